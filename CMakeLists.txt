@@ -1,0 +1,105 @@
+cmake_minimum_required(VERSION 3.22)
+project(legotracker LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(LEGO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+add_compile_options(-Wall -Wextra)
+if(LEGO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio imgcodecs)
+# OpenImageIO's CMake package in Debian references its command-line tools and
+# the Python Imath bindings; pkg-config needs neither.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+
+include(CTest)
+include(GoogleTest)
+
+# One library per folder; sources are every .cpp beside the headers except the
+# *_test.cpp unit tests, which go into one test binary per library.
+function(lego_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*_test.cpp)
+  if(tests)
+    list(REMOVE_ITEM srcs ${tests})
+  endif()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR} ${PCG_INCLUDE_DIR})
+  set(${name}_TESTS ${tests} PARENT_SCOPE)
+endfunction()
+
+lego_library(lego_core tracker/core)
+target_link_libraries(lego_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      spdlog::spdlog ${OpenCV_LIBS} PkgConfig::OIIO TBB::tbb)
+target_include_directories(lego_core PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+lego_library(lego_sim sim)
+target_link_libraries(lego_sim PUBLIC lego_core embree)
+
+lego_library(lego_tracker tracker)
+target_link_libraries(lego_tracker PUBLIC lego_core Ceres::ceres)
+
+lego_library(lego_eval eval)
+target_link_libraries(lego_eval PUBLIC lego_sim lego_tracker)
+
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/cli/*.cpp)
+add_executable(legotracker ${cli_srcs})
+target_link_libraries(legotracker PRIVATE lego_eval CLI11::CLI11)
+
+# Unit tests: one binary per library, each test case registered with ctest.
+function(lego_test_binary name lib)
+  if(${lib}_TESTS)
+    add_executable(${name} ${${lib}_TESTS})
+    target_link_libraries(${name} PRIVATE ${lib} lego_eval GTest::gtest GTest::gtest_main GTest::gmock)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "LEGO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endif()
+endfunction()
+lego_test_binary(lego_core_test lego_core)
+lego_test_binary(lego_sim_test lego_sim)
+lego_test_binary(lego_tracker_test lego_tracker)
+lego_test_binary(lego_eval_test lego_eval)
+
+# Cross-module and end-to-end tests in tests/.
+file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
+if(e2e_tests)
+  add_executable(lego_e2e_test ${e2e_tests})
+  target_link_libraries(lego_e2e_test PRIVATE lego_eval GTest::gtest GTest::gtest_main)
+  target_compile_definitions(lego_e2e_test PRIVATE
+      LEGO_CLI_PATH="$<TARGET_FILE:legotracker>" LEGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(lego_e2e_test legotracker)
+  gtest_discover_tests(lego_e2e_test DISCOVERY_TIMEOUT 60)
+endif()
+
+if(benchmark_FOUND)
+  file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/bench/*.cpp)
+  if(bench_srcs)
+    add_executable(lego_bench ${bench_srcs})
+    target_link_libraries(lego_bench PRIVATE lego_eval benchmark::benchmark)
+  endif()
+endif()
