@@ -60,6 +60,12 @@ target_include_directories(lego_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 lego_library(lego_sim sim)
 target_link_libraries(lego_sim PUBLIC lego_core embree)
+# scenes/default.json is compiled in, so `legotracker run` works without files.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/default.json)
+file(READ ${CMAKE_SOURCE_DIR}/scenes/default.json LEGO_DEFAULT_SCENE_TEXT)
+configure_file(cmake/embedded_default_scene.h.in
+               ${CMAKE_BINARY_DIR}/generated/sim/embedded_default_scene.h @ONLY)
+target_include_directories(lego_sim PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 lego_library(lego_tracker tracker)
 target_link_libraries(lego_tracker PUBLIC lego_core Ceres::ceres)

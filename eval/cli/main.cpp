@@ -1,1 +1,64 @@
-int main() { return 0; }
+// legotracker: the one command line of the testbench.
+//   render  scene -> videos, truth, cameras      (sim)
+//   track   videos (+ cameras) -> track.json     (tracker; also real footage)
+//   score   truth + track -> scores.json         (eval)
+//   run     all three on one scene
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "eval/cli/verbs.h"
+#include "tracker/core/input_error.h"
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_st("legotracker"));
+  spdlog::set_pattern("[%H:%M:%S.%e] %^%l%$ %v");
+
+  CLI::App app{
+      "legotracker: a testbench for video-based baseball tracking (the Legotracker paper).\n"
+      "Renders synthetic plays with exact ground truth, tracks the ball with FMO-C + GBCV,\n"
+      "estimates its speed from one camera (vertical-plane approximation) and from several\n"
+      "calibrated blocks (PITCHf/x nine-parameter fit), and scores the result.\n"
+      "Exit codes: 0 success, 2 bad input (file, option, argument), 1 internal error."};
+  app.require_subcommand(1);
+  bool verbose = false;
+  bool quiet = false;
+  app.add_flag("-v,--verbose", verbose, "Log debug messages");
+  app.add_flag("-q,--quiet", quiet, "Log warnings and errors only");
+
+  std::map<CLI::App*, lego::cli::Action> actions;
+  auto add = [&](auto adder) {
+    const size_t before = app.get_subcommands({}).size();
+    lego::cli::Action action = adder(app);
+    actions[app.get_subcommands({})[before]] = std::move(action);
+  };
+  add(lego::cli::AddRenderVerb);
+  add(lego::cli::AddTrackVerb);
+  add(lego::cli::AddScoreVerb);
+  add(lego::cli::AddRunVerb);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  spdlog::set_level(verbose ? spdlog::level::debug
+                            : (quiet ? spdlog::level::warn : spdlog::level::info));
+  try {
+    for (auto& [sub, action] : actions) {
+      if (sub->parsed()) action();
+    }
+  } catch (const lego::InputError& e) {
+    std::fprintf(stderr, "legotracker: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "legotracker: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

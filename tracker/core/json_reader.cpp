@@ -208,6 +208,24 @@ Eigen::Vector3d JsonView::Vector3(const std::string& key) const {
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
+Eigen::Matrix3d JsonView::Matrix3(const std::string& key) const {
+  const JsonView rows = Array(key);
+  if (rows.Size() != 3) Fail(key, "expected a 3x3 matrix as three rows of three numbers");
+  Eigen::Matrix3d m;
+  for (size_t r = 0; r < 3; ++r) {
+    const auto& row = rows.value()[r];
+    const std::string row_key = key + "/" + std::to_string(r);
+    if (!row.is_array() || row.size() != 3) Fail(row_key, "expected a row of 3 numbers");
+    for (size_t c = 0; c < 3; ++c) {
+      if (!row[c].is_number() || !std::isfinite(row[c].get<double>())) {
+        Fail(row_key + "/" + std::to_string(c), "expected a finite number");
+      }
+      m(r, c) = row[c].get<double>();
+    }
+  }
+  return m;
+}
+
 void JsonView::RequireFormat(const std::string& expected_format) const {
   const std::string got = String("format");
   if (got != expected_format) Fail("format", "expected \"" + expected_format + "\", got \"" + got + "\"");

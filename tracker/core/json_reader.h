@@ -57,6 +57,8 @@ class JsonView {
   // Array of exactly N finite numbers.
   Eigen::Vector3d Vector3(const std::string& key) const;
   std::vector<double> Doubles(const std::string& key, size_t expected_size) const;
+  // A 3x3 matrix written as three rows of three finite numbers.
+  Eigen::Matrix3d Matrix3(const std::string& key) const;
 
   // Checks "format" equals `expected_format` (e.g. "legotracker.scene/1").
   void RequireFormat(const std::string& expected_format) const;

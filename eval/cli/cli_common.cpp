@@ -1,0 +1,44 @@
+#include "eval/cli/cli_common.h"
+
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+
+#include "tracker/core/json_reader.h"
+
+namespace lego::cli {
+
+void AddCommonOptions(CLI::App& cmd, CommonOptions& options) {
+  cmd.add_option("-j,--threads", options.threads,
+                 "Worker threads (-1: all cores). Results do not depend on it.")
+      ->check(CLI::Range(-1, 1024));
+}
+
+void ApplyThreadLimit(int threads) {
+  if (threads == 0 || threads < -1) throw InputError("--threads", "expected -1 or a count >= 1");
+  if (threads > 0) {
+    static std::unique_ptr<tbb::global_control> control;
+    control = std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+  }
+}
+
+void ApplyCommonOptions(const CommonOptions& options, Scene* scene) {
+  ApplyThreadLimit(options.threads);
+  if (options.threads > 0) scene->render.num_threads = options.threads;
+}
+
+Scene LoadSceneOrDefault(const std::string& path) {
+  if (!path.empty()) return LoadScene(path);
+  spdlog::info("no scene given: using the embedded default scene (scenes/default.json)");
+  return ParseScene(nlohmann::json::parse(EmbeddedDefaultSceneText()), "<embedded default.json>");
+}
+
+TrackerOptions LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
+                                  const std::string& path) {
+  TrackerOptions options;
+  if (!base.empty()) options = TrackerOptionsFromJson(base, base_where, options);
+  if (!path.empty()) options = ReadTrackerOptionsFile(path, options);
+  return options;
+}
+
+}  // namespace lego::cli

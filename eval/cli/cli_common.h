@@ -1,0 +1,30 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "sim/scene.h"
+#include "tracker/tracker_options.h"
+
+namespace lego::cli {
+
+// Options every heavy verb takes.
+struct CommonOptions {
+  int threads = -1;  // -1: all cores
+};
+
+void AddCommonOptions(CLI::App& cmd, CommonOptions& options);
+// Caps TBB's worker count for the rest of the process (-1: leave as is).
+void ApplyThreadLimit(int threads);
+void ApplyCommonOptions(const CommonOptions& options, Scene* scene);
+
+// Loads SCENE, or the embedded default scene when the path is empty.
+Scene LoadSceneOrDefault(const std::string& path);
+
+// Tracker options: defaults, overlaid by `base` (e.g. a scene's
+// tracker_options), overlaid by the file at `path` when not empty.
+TrackerOptions LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
+                                  const std::string& path);
+
+}  // namespace lego::cli

@@ -1,0 +1,31 @@
+#include <spdlog/spdlog.h>
+
+#include "eval/cli/cli_common.h"
+#include "eval/cli/verbs.h"
+#include "sim/render_job.h"
+
+namespace lego::cli {
+
+Action AddRenderVerb(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "render",
+      "Render a scene: one MP4 per camera block, truth.json (ball, events) and cameras.json\n"
+      "(what a calibrated rig knows). Without SCENE the embedded default scene is used.");
+  auto scene_path = std::make_shared<std::string>();
+  auto out_dir = std::make_shared<std::string>();
+  auto common = std::make_shared<CommonOptions>();
+  cmd->add_option("scene", *scene_path, "Scene file (legotracker.scene/1); default: embedded");
+  cmd->add_option("-o,--out", *out_dir, "Output directory")->required();
+  AddCommonOptions(*cmd, *common);
+  return [=] {
+    Scene scene = LoadSceneOrDefault(*scene_path);
+    ApplyCommonOptions(*common, &scene);
+    const RenderJobResult r = RunRenderJob(scene, *out_dir);
+    std::printf("rendered %d frames in %.1f s (render %.1f ms/frame)\n", r.frames_rendered,
+                r.total_seconds, 1000.0 * r.render_seconds / std::max(1, r.frames_rendered));
+    for (const auto& v : r.video_files) std::printf("  %s\n", v.c_str());
+    std::printf("  %s\n  %s\n", r.truth_file.c_str(), r.cameras_file.c_str());
+  };
+}
+
+}  // namespace lego::cli

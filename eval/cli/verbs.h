@@ -1,0 +1,17 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace lego::cli {
+
+// Each verb registers its subcommand and returns the action to run when it
+// was chosen. Actions throw InputError for bad input (exit 2).
+using Action = std::function<void()>;
+
+Action AddRenderVerb(CLI::App& app);
+Action AddTrackVerb(CLI::App& app);
+Action AddScoreVerb(CLI::App& app);
+Action AddRunVerb(CLI::App& app);
+
+}  // namespace lego::cli

@@ -1,0 +1,139 @@
+#include "eval/play_scores.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
+
+namespace lego {
+namespace {
+
+template <class T>
+nlohmann::json OrNull(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json PlayScores::ToJson() const {
+  nlohmann::json jb = nlohmann::json::array();
+  for (const auto& b : blocks) {
+    jb.push_back({{"name", b.name},
+                  {"ball", b.ball.ToJson()},
+                  {"release_frame_truth", b.release_frame_truth},
+                  {"release_frame_estimate", OrNull(b.release_frame_estimate)},
+                  {"release_frame_error", OrNull(b.release_frame_error)},
+                  {"single_camera_release_frame_error", OrNull(b.single_camera_release_frame_error)},
+                  {"plane_release_speed_mph", OrNull(b.plane_release_speed_mph)},
+                  {"plane_release_speed_error_mph", OrNull(b.plane_release_speed_error_mph)},
+                  {"track_ms_per_frame", b.track_ms_per_frame}});
+  }
+  return {{"format", "legotracker.scores/1"},
+          {"blocks", jb},
+          {"truth_release_speed_mph", truth_release_speed_mph},
+          {"truth_start_speed_mph", truth_start_speed_mph},
+          {"multi_block",
+           {{"release_speed_mph", OrNull(multi_release_speed_mph)},
+            {"release_speed_error_mph", OrNull(multi_release_speed_error_mph)},
+            {"start_speed_mph", OrNull(multi_start_speed_mph)},
+            {"start_speed_error_mph", OrNull(multi_start_speed_error_mph)}}}};
+}
+
+PlayScores ScorePlay(const Truth& truth, const TrackResult& track,
+                     const BallScoringOptions& options) {
+  PlayScores scores;
+  scores.truth_release_speed_mph = MpsToMph(truth.release_speed_m_s);
+  scores.truth_start_speed_mph = MpsToMph(truth.pitchfx.StartSpeed());
+  for (const auto& bt : track.blocks) {
+    const BlockTruth* truth_block = nullptr;
+    for (const auto& t : truth.blocks) {
+      if (t.name == bt.name) truth_block = &t;
+    }
+    if (!truth_block) {
+      throw InputError(bt.video.empty() ? bt.name : bt.video,
+                       "block \"" + bt.name + "\" of the track is not in the truth file");
+    }
+    BlockScores s;
+    s.name = bt.name;
+    std::vector<FrameDetection> detections;
+    for (const auto& p : bt.ball.points) detections.push_back({p.frame, p.pixel});
+    s.ball = ScoreBallDetections(*truth_block, detections, options);
+    s.release_frame_truth = truth_block->release_frame;
+    if (bt.release_frame) {
+      s.release_frame_estimate = *bt.release_frame;
+      s.release_frame_error = *bt.release_frame - truth_block->release_frame;
+    }
+    if (bt.single_camera_release_frame) {
+      s.single_camera_release_frame_error =
+          *bt.single_camera_release_frame - truth_block->release_frame;
+    }
+    if (bt.plane && bt.plane->ok) {
+      s.plane_release_speed_mph = MpsToMph(bt.plane->release_speed_mps);
+      s.plane_release_speed_error_mph = *s.plane_release_speed_mph - scores.truth_release_speed_mph;
+    }
+    s.track_ms_per_frame = bt.timings.PerFrameMs();
+    scores.blocks.push_back(s);
+  }
+  if (track.multi_block && track.multi_block->ok) {
+    scores.multi_release_speed_mph = MpsToMph(track.multi_block->release_speed_m_s);
+    scores.multi_release_speed_error_mph =
+        *scores.multi_release_speed_mph - scores.truth_release_speed_mph;
+    scores.multi_start_speed_mph = MpsToMph(track.multi_block->pitchfx.StartSpeed());
+    scores.multi_start_speed_error_mph =
+        *scores.multi_start_speed_mph - scores.truth_start_speed_mph;
+  }
+  return scores;
+}
+
+std::string FormatScoreTable(const PlayScores& s) {
+  std::string out;
+  char line[256];
+  auto speed = [](const std::optional<double>& v) {
+    char buf[32];
+    if (v) {
+      std::snprintf(buf, sizeof(buf), "%.2f", *v);
+    } else {
+      std::snprintf(buf, sizeof(buf), "-");
+    }
+    return std::string(buf);
+  };
+  std::snprintf(line, sizeof(line), "%-14s %6s %6s %6s %5s  %-14s %-22s\n", "block", "prec",
+                "recall", "F1", "TP/P", "release frame", "plane speed mph (err)");
+  out += line;
+  for (const auto& b : s.blocks) {
+    char rel[32], tp[16];
+    if (b.release_frame_estimate) {
+      std::snprintf(rel, sizeof(rel), "%d vs %d (%+d)", *b.release_frame_estimate,
+                    b.release_frame_truth, *b.release_frame_error);
+    } else {
+      std::snprintf(rel, sizeof(rel), "- vs %d", b.release_frame_truth);
+    }
+    std::snprintf(tp, sizeof(tp), "%d/%d", b.ball.true_positives, b.ball.positives);
+    const std::string plane =
+        b.plane_release_speed_mph ? speed(b.plane_release_speed_mph) + " (" +
+                                        speed(b.plane_release_speed_error_mph) + ")"
+                                  : "-";
+    std::snprintf(line, sizeof(line), "%-14s %6.3f %6.3f %6.3f %5s  %-14s %-22s\n",
+                  b.name.c_str(), b.ball.precision, b.ball.recall, b.ball.f1, tp, rel,
+                  plane.c_str());
+    out += line;
+  }
+  std::snprintf(line, sizeof(line), "truth release speed: %.2f mph (%.2f m/s)\n",
+                s.truth_release_speed_mph, MphToMps(s.truth_release_speed_mph));
+  out += line;
+  if (s.multi_release_speed_mph) {
+    std::snprintf(line, sizeof(line),
+                  "multi-block 3D fit: release %.2f mph (err %+.2f), start speed at 50 ft %.2f "
+                  "mph vs %.2f (err %+.2f)\n",
+                  *s.multi_release_speed_mph, *s.multi_release_speed_error_mph,
+                  *s.multi_start_speed_mph, s.truth_start_speed_mph,
+                  *s.multi_start_speed_error_mph);
+  } else {
+    std::snprintf(line, sizeof(line), "multi-block 3D fit: not available\n");
+  }
+  out += line;
+  return out;
+}
+
+}  // namespace lego

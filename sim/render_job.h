@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/scene.h"
+#include "sim/truth.h"
+
+namespace lego {
+
+struct RenderJobResult {
+  Truth truth;
+  std::vector<std::string> video_files;  // one MP4 per block, final paths
+  std::string truth_file;
+  std::string cameras_file;
+  int frames_rendered = 0;
+  double render_seconds = 0;  // rendering alone, without encoding
+  double total_seconds = 0;
+};
+
+// Renders every block of the scene into `out_dir`: <block>.mp4 (and
+// <block>/frame_NNNNNN.png when the scene asks for PNG frames), truth.json and
+// cameras.json. All files are staged and appear together only when the whole
+// job succeeds.
+RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir);
+
+}  // namespace lego

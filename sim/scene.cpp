@@ -1,0 +1,168 @@
+#include "sim/scene.h"
+
+#include <cmath>
+
+#include "sim/embedded_default_scene.h"
+#include "tracker/core/json_reader.h"
+
+namespace lego {
+namespace {
+
+Camera ParseBlock(const JsonView& v) {
+  const std::string name = v.String("name");
+  if (name.empty()) v.Fail("name", "expected a non-empty block name");
+  const Eigen::Vector3d position = v.Vector3("position_m");
+  const Eigen::Vector3d look_at = v.Vector3("look_at_m");
+  if ((look_at - position).norm() < 1e-6) {
+    v.Fail("look_at_m", "expected a point different from position_m");
+  }
+  const int width = v.PositiveInt("width_px");
+  const int height = v.PositiveInt("height_px");
+  Camera cam;
+  if (v.Has("K")) {
+    if (v.Has("hfov_deg")) v.Fail("hfov_deg", "expected either K or hfov_deg, not both");
+    const Eigen::Matrix3d k = v.Matrix3("K");
+    if (!(k(0, 0) > 0) || !(k(1, 1) > 0)) v.Fail("K", "expected focal lengths fx, fy > 0");
+    cam = Camera::LookAt(name, position, look_at, width, height, 60.0);
+    cam.fx = k(0, 0);
+    cam.fy = k(1, 1);
+    cam.cx = k(0, 2);
+    cam.cy = k(1, 2);
+  } else {
+    const double hfov = v.PositiveDouble("hfov_deg");
+    if (hfov >= 179) v.Fail("hfov_deg", "expected a field of view in (0, 179) degrees");
+    cam = Camera::LookAt(name, position, look_at, width, height, hfov);
+  }
+  if (v.Has("distortion")) {
+    const auto d = v.Doubles("distortion", 5);
+    for (int i = 0; i < 5; ++i) cam.distortion[i] = d[i];
+  }
+  cam.fps = v.PositiveDouble("fps");
+  if (cam.fps > 10000) v.Fail("fps", "expected at most 10000 frames per second");
+  cam.shutter_s = v.PositiveDouble("shutter_s");
+  if (cam.shutter_s > 1.0 / cam.fps + 1e-12) {
+    v.Fail("shutter_s", "expected an exposure no longer than the frame interval 1/fps = " +
+                            std::to_string(1.0 / cam.fps) + " s");
+  }
+  cam.clock_offset_s = v.Double("clock_offset_s", 0.0);
+  cam.rolling_shutter_s = v.NonNegativeDouble("rolling_shutter_s", 0.0);
+  return cam;
+}
+
+}  // namespace
+
+int Scene::FrameCount(size_t block) const {
+  const Camera& c = blocks.at(block);
+  const double last_close = duration_s - c.shutter_s - c.rolling_shutter_s;
+  const int n = static_cast<int>(std::floor((last_close - c.clock_offset_s) * c.fps + 1e-9)) + 1;
+  return std::max(0, n);
+}
+
+Scene ParseScene(const nlohmann::json& doc, const std::string& file) {
+  const JsonView root(doc, file);
+  root.RequireFormat("legotracker.scene/1");
+  Scene scene;
+  scene.file = file;
+  const int seed = root.Int("seed", 1);
+  if (seed < 0) root.Fail("seed", "expected an integer >= 0");
+  scene.seed = static_cast<uint64_t>(seed);
+  scene.duration_s = root.PositiveDouble("duration_s");
+  if (scene.duration_s > 60) root.Fail("duration_s", "expected at most 60 s for one play");
+
+  if (root.Has("weather")) {
+    const JsonView w = root.Object("weather");
+    scene.weather.temperature_c = w.Double("temperature_c", scene.weather.temperature_c);
+    scene.weather.pressure_inhg = w.Double("pressure_inhg", scene.weather.pressure_inhg);
+    scene.weather.relative_humidity_pct =
+        w.Double("relative_humidity_pct", scene.weather.relative_humidity_pct);
+    scene.weather.elevation_m = w.Double("elevation_m", scene.weather.elevation_m);
+    try {
+      scene.weather.Check();
+    } catch (const InputError& e) {
+      throw InputError(w.Where(), e.what());
+    }
+  }
+
+  if (root.Has("stadium")) {
+    const JsonView s = root.Object("stadium");
+    StadiumOptions& o = scene.stadium;
+    o.wall_distance_m = s.Double("wall_distance_m", o.wall_distance_m);
+    o.wall_height_m = s.Double("wall_height_m", o.wall_height_m);
+    o.stands = s.Bool("stands", o.stands);
+    o.stands_height_m = s.Double("stands_height_m", o.stands_height_m);
+    o.sun_azimuth_deg = s.Double("sun_azimuth_deg", o.sun_azimuth_deg);
+    o.sun_elevation_deg = s.Double("sun_elevation_deg", o.sun_elevation_deg);
+    o.sun_irradiance = s.Double("sun_irradiance", o.sun_irradiance);
+    o.sky_irradiance = s.Double("sky_irradiance", o.sky_irradiance);
+    try {
+      o.Check();
+    } catch (const InputError& e) {
+      throw InputError(s.Where(), e.what());
+    }
+  }
+
+  {
+    const JsonView p = root.Object("pitch");
+    PitchSpec& o = scene.pitch;
+    o.type = p.String("type", o.type);
+    o.release_time_s = p.NonNegativeDouble("release_time_s");
+    o.release_m = p.Vector3("release_m");
+    o.release_speed_mph = p.PositiveDouble("release_speed_mph");
+    o.spin_rpm = p.NonNegativeDouble("spin_rpm");
+    o.spin_tilt_deg = p.Double("spin_tilt_deg", o.spin_tilt_deg);
+    o.spin_efficiency = p.Double("spin_efficiency", o.spin_efficiency);
+    const auto target = p.Doubles("plate_target_m", 2);
+    o.plate_target_m = Eigen::Vector2d(target[0], target[1]);
+    scene.flight.stop_below_y_m = p.Double("catch_y_m", -1.0);
+    if (o.release_time_s >= scene.duration_s) {
+      p.Fail("release_time_s", "expected a release inside the scene (< duration_s)");
+    }
+    try {
+      o.Check();
+      scene.flight.Check();
+    } catch (const InputError& e) {
+      throw InputError(p.Where(), e.what());
+    }
+  }
+
+  const JsonView blocks = root.Array("blocks");
+  if (blocks.Size() == 0) root.Fail("blocks", "expected at least one camera block");
+  for (size_t i = 0; i < blocks.Size(); ++i) {
+    scene.blocks.push_back(ParseBlock(blocks.Element(i)));
+    for (size_t j = 0; j + 1 < scene.blocks.size(); ++j) {
+      if (scene.blocks[j].name == scene.blocks.back().name) {
+        blocks.Element(i).Fail("name", "expected a unique block name");
+      }
+    }
+    if (scene.FrameCount(i) < 3) {
+      blocks.Element(i).Fail("fps", "expected at least 3 frames within duration_s");
+    }
+  }
+
+  if (root.Has("render")) {
+    const JsonView r = root.Object("render");
+    scene.render.spatial_samples_per_axis =
+        r.Int("spatial_samples_per_axis", scene.render.spatial_samples_per_axis);
+    scene.render.time_samples = r.Int("time_samples", scene.render.time_samples);
+    scene.render.num_threads = r.Int("num_threads", scene.render.num_threads);
+    scene.video.crf = r.Int("crf", scene.video.crf);
+    scene.png_frames = r.Bool("png_frames", false);
+    try {
+      scene.render.Check();
+      scene.video.Check();
+    } catch (const InputError& e) {
+      throw InputError(r.Where(), e.what());
+    }
+  }
+  if (root.Has("tracker_options")) scene.tracker_options = root.Object("tracker_options").value();
+  return scene;
+}
+
+Scene LoadScene(const std::string& path) { return ParseScene(ReadJsonFile(path), path); }
+
+const std::string& EmbeddedDefaultSceneText() {
+  static const std::string text = kEmbeddedDefaultScene;
+  return text;
+}
+
+}  // namespace lego

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/air_density.h"
+#include "sim/ball_flight.h"
+#include "sim/pitch_launch.h"
+#include "sim/renderer.h"
+#include "sim/stadium_geometry.h"
+#include "sim/video_writer.h"
+#include "tracker/core/camera.h"
+
+namespace lego {
+
+// Everything the simulator needs to render one play: a parsed and validated
+// "legotracker.scene/1" document (see docs/formats.md).
+struct Scene {
+  std::string file;      // where it was read from, for messages
+  uint64_t seed = 1;     // root of every random stream
+  double duration_s = 0; // the scene clock runs over [0, duration_s)
+  Weather weather;
+  StadiumOptions stadium;
+  PitchSpec pitch;
+  BallFlightOptions flight;
+  std::vector<Camera> blocks;
+  RenderOptions render;
+  VideoEncodingOptions video;
+  bool png_frames = false;
+  // Tracker settings a user would pass with --tracker-options; optional.
+  nlohmann::json tracker_options = nlohmann::json::object();
+
+  // Number of frames block `b` records: every frame whose exposure (all rows)
+  // closes before duration_s.
+  int FrameCount(size_t block) const;
+};
+
+// Parses a scene document; every error names the file, the JSON path and
+// what was expected (InputError).
+Scene ParseScene(const nlohmann::json& doc, const std::string& file);
+Scene LoadScene(const std::string& path);
+
+// The scene shipped as scenes/default.json, compiled into the binary.
+const std::string& EmbeddedDefaultSceneText();
+
+}  // namespace lego

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tracker/core/camera.h"
+
+namespace lego {
+
+// cameras.json (format "legotracker.cameras/1"): everything the tracker may
+// know about each block, i.e. what a calibrated real rig provides.
+//   {"format": "legotracker.cameras/1",
+//    "blocks": [{"name", "width_px", "height_px",
+//                "K": [[fx,0,cx],[0,fy,cy],[0,0,1]],
+//                "distortion": [k1,k2,p1,p2,k3],
+//                "cam_from_world": {"rotation_wxyz": [w,x,y,z], "translation_m": [x,y,z]},
+//                "fps", "shutter_s", "clock_offset_s", "rolling_shutter_s"}]}
+nlohmann::json CameraToJson(const Camera& camera);
+nlohmann::json CamerasToJson(const std::vector<Camera>& cameras);
+
+// Parses and validates; errors name the file and JSON path.
+std::vector<Camera> ReadCamerasFile(const std::string& path);
+std::vector<Camera> CamerasFromJson(const nlohmann::json& doc, const std::string& file);
+
+}  // namespace lego

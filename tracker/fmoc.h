@@ -1,0 +1,143 @@
+#pragma once
+
+// FMO-C, the paper's fast-moving-object candidate detector (appendix "Fast
+// Moving Object Candidate detection"): three grey frames t-k, t, t+k, their
+// thresholded absolute differences combined as
+//   D^t = d(t-k, t) AND d(t, t+k) AND NOT d(t-k, t+k),
+// jitter suppression F^t = D^t minus the union of the previous m D images, and
+// connected components of F^t with at least a minimum area.
+
+#include <Eigen/Core>
+#include <deque>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
+
+namespace lego {
+
+// Parameters of FMO-C. Defaults are the paper's authors' code at the ball-speed
+// call site (k = 1, mean + 3 sqrt(std), jitter over 2k + 1 = 3 frames, area 20).
+struct FmocOptions {
+  // Frame step k >= 1 (speed sensitivity). The detector compares frames t-k, t,
+  // t+k, so an object is found when it moves more than about its own size in k
+  // frames: larger k finds slower motion (the paper uses k = 1 for the ball and
+  // k = 3 for the pitcher's leg) but delays output by k frames and lets more
+  // slow clutter (players, crowd) through.
+  int k = 1;
+
+  // How each absolute-difference image is turned into a binary mask.
+  enum class Threshold {
+    // level = mean + threshold_n * sqrt(std) of the difference image: the
+    // authors' code (a quirk: sqrt makes the level only weakly depend on the
+    // noise spread). Adapts to global brightness changes.
+    kMeanPlusSqrtStd,
+    // level = mean + threshold_n * std: the textbook adaptive rule; rises faster
+    // with noise, so it misses faint objects in noisy video.
+    kMeanPlusStd,
+    // level = fixed_level grey levels: predictable, but blind to exposure and
+    // noise changes across videos.
+    kFixed,
+  };
+  Threshold threshold = Threshold::kMeanPlusSqrtStd;
+  // n of the adaptive rules (> 0). Higher: fewer noise pixels, fainter objects lost.
+  double threshold_n = 3;
+  // Level of Threshold::kFixed in grey levels, in [0, 255).
+  double fixed_level = 15;
+  // Floor on every level in grey levels, in [0, 255): without it a perfectly
+  // static, noiseless video (std = 0) thresholds at its mean and flags any
+  // one-level flicker (compression, rounding). 5 is about twice the per-pixel
+  // noise of a compressed broadcast frame; raise it for noisy footage, lower it
+  // for faint, low-contrast balls.
+  double min_level = 5;
+  // m >= 0: pixels set in any of the previous m D images are removed
+  // (F = D - union(D^{t-m..t-1})). Suppresses camera shake, whose differences
+  // recur at the same edges, but also erases any object that moves less than
+  // its own size per frame over m frames; 0 turns suppression off. The
+  // authors' code uses 2k + 1.
+  int jitter_frames = 3;
+  // Grows the union of the previous m D images by this many pixels (a square
+  // (2r+1)^2 dilation, r >= 0) before removing it. The paper's rule (r = 0)
+  // only removes shake differences that recur on exactly the same pixels;
+  // random 2D shake of s px moves them by up to s px, so r = s removes far
+  // more of it (2.5x fewer shake candidates in fmoc_test). But the grown set
+  // also eats into the ball wherever shake edges surround it: on a densely
+  // textured, shaking background r = 1 lost the ball in over half the frames
+  // that r = 0 kept. Also erases anything that moved less than its size plus r
+  // per frame. Use it only for shaky footage over plain backgrounds.
+  int jitter_dilation_px = 0;
+  // Minimum connected-component area in pixels (>= 1), 8-connectivity. The
+  // authors use 20 at the ball-speed call site, 40-50 for first movement, 1000
+  // for the bat and 400 as their generic default. Too small admits noise
+  // specks; too large loses a small or distant ball.
+  int min_area_px = 20;
+
+  // Throws lego::InputError naming the field and the broken constraint.
+  void Check() const;
+};
+
+// One connected component of F^t.
+struct MotionCandidate {
+  int frame = 0;
+  // Axis-aligned bounding box of the component's pixels.
+  cv::Rect box;
+  // Mean of the component's pixel coordinates; origin at the centre of the
+  // top-left pixel, x right, y down.
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  // Number of pixels in the component (>= FmocOptions::min_area_px).
+  int area_px = 0;
+};
+
+// The candidates of one frame, as emitted by FmocDetector::Push.
+struct FmocFrame {
+  int frame = 0;
+  // Empty for frames t < k (no frame t-k exists).
+  std::vector<MotionCandidate> candidates;
+};
+
+// Streaming FMO-C over frames pushed in order (the first pushed frame is frame
+// 0). Holds the last 2k + 1 frames and the last m D images; results never
+// depend on how the video is chunked.
+class FmocDetector {
+ public:
+  // Throws lego::InputError when options.Check() fails.
+  explicit FmocDetector(const FmocOptions& options);
+
+  // Adds frame n (CV_8UC1, the same size as the first frame; copied, so the
+  // caller may reuse its buffer). Once n >= k, returns the result of frame
+  // n - k, which is now final; returns nullopt for n < k. Every frame except
+  // the last k pushed is thus emitted exactly once, in order. Throws
+  // lego::InputError on an empty, non-CV_8UC1 or differently sized frame.
+  std::optional<FmocFrame> Push(const cv::Mat& grey_u8);
+
+  // Number of frames pushed so far.
+  int frames_pushed() const { return frames_pushed_; }
+
+  // F^t (CV_8UC1, 0 or 255) of the frame last emitted with candidates; empty
+  // before the first such frame. Useful for debugging and drawing.
+  const cv::Mat& last_motion_mask() const { return last_motion_mask_; }
+
+  const FmocOptions& options() const { return options_; }
+
+ private:
+  // Thresholded |a - b| as a 0/255 mask.
+  cv::Mat ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) const;
+
+  FmocOptions options_;
+  int frames_pushed_ = 0;
+  cv::Size size_;
+  // The last up to 2k + 1 frames; frames_.back() is frame frames_pushed_ - 1.
+  std::deque<cv::Mat> frames_;
+  // d(s, s + k) for the last up to k + 1 values of s, newest (s = n - k) at the back.
+  std::deque<cv::Mat> pair_masks_;
+  // The last up to m D images, newest at the back.
+  std::deque<cv::Mat> past_d_;
+  cv::Mat last_motion_mask_;
+};
+
+// Runs FmocDetector over a whole clip: result[t] holds frame t's candidates;
+// empty for the first and last k frames (no t-k or t+k). Throws
+// lego::InputError on bad options or frames, as FmocDetector does.
+std::vector<std::vector<MotionCandidate>> DetectMotionCandidates(
+    const std::vector<cv::Mat>& grey_frames, const FmocOptions& options);
+
+}  // namespace lego

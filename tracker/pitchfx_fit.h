@@ -1,0 +1,135 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tracker/core/camera.h"
+#include "tracker/core/pitchfx_model.h"
+
+namespace lego {
+
+// One 2D ball observation in one camera block.
+struct BlockObservation {
+  int block = 0;      // index into the cameras vector
+  double time_s = 0;  // scene time of the observation (include the rolling-shutter row delay)
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+};
+
+// Loss applied to each observation's pixel residual norm.
+enum class PitchFxLoss {
+  kSquared,  // plain least squares
+  kHuber,    // quadratic up to huber_px, linear beyond
+  kCauchy,   // log(1 + (r / huber_px)^2): stronger down-weighting of gross outliers
+};
+
+struct PitchFxFitOptions {
+  // Scale of the robust loss, pixels: residuals below it count as in plain
+  // least squares.
+  double huber_px = 2.0;
+  PitchFxLoss loss = PitchFxLoss::kHuber;
+  int max_iterations = 100;
+  // Reference distance of the reported PitchFx9 (PITCHf/x: 50 ft).
+  double y0_m = kPitchFxY0;
+  // Release distance used for release_speed_mps when no release time is given
+  // (54 ft: about 6.5 ft of extension in front of the rubber).
+  double release_y_m = 54.0 * kMetersPerFoot;
+  // Initial guess: a block's pixel is interpolated at another block's
+  // observation time only between two of its observations at most this far
+  // apart in time (no extrapolation).
+  double max_pair_gap_s = 0.05;
+  // Initial guess: pairs of rays closer to parallel than this are not triangulated.
+  double min_triangulation_angle_deg = 1.5;
+
+  // Throws InputError naming the field: huber_px > 0, max_iterations >= 1,
+  // max_pair_gap_s > 0, min_triangulation_angle_deg in [0, 90), y0_m and
+  // release_y_m finite.
+  void Check() const;
+};
+
+// The option fields for the tracker's options file, as visitor calls
+// v("key", o.field) / v.Enum(...) on a PitchFxFitOptions `o` (one list for
+// the JSON reader and writer).
+#define LEGO_PITCHFX_FIT_FIELDS                       \
+  v("huber_px", o.huber_px);                          \
+  v.Enum("loss", o.loss,                              \
+         {{"squared", ::lego::PitchFxLoss::kSquared}, \
+          {"huber", ::lego::PitchFxLoss::kHuber},     \
+          {"cauchy", ::lego::PitchFxLoss::kCauchy}}); \
+  v("max_iterations", o.max_iterations);              \
+  v("y0_m", o.y0_m);                                  \
+  v("release_y_m", o.release_y_m);                    \
+  v("max_pair_gap_s", o.max_pair_gap_s);              \
+  v("min_triangulation_angle_deg", o.min_triangulation_angle_deg);
+
+// Where the initial guess of the fit came from.
+enum class PitchFxInitialSource {
+  kGiven,          // passed in by the caller
+  kTriangulation,  // rays of two blocks at (interpolated) equal times, then FitPitchFxToPositions
+  kPlane,          // rays intersected with the vertical plane x = 0 (one usable block)
+};
+
+struct PitchFxInitialGuess {
+  PitchFx9 pitchfx;
+  PitchFxInitialSource source = PitchFxInitialSource::kTriangulation;
+  int points = 0;  // 3D points the guess was fitted to (after outlier trimming)
+};
+
+struct PitchFxFitResult {
+  // True when the fit converged to a usable trajectory; otherwise `reason`.
+  bool ok = false;
+  std::string reason;
+  // The fitted trajectory, referenced at options.y0_m (p0.y() = y0_m).
+  PitchFx9 pitchfx;
+  // The starting point of the optimization.
+  PitchFxInitialGuess initial;
+  // Per block (indexed like `cameras`): RMS pixel reprojection error of all
+  // its observations at the fit (outliers included), NaN for blocks without
+  // observations; and the number of observations used.
+  std::vector<double> rms_px;
+  std::vector<int> observations_per_block;
+  // Observations whose residual exceeds 3 * huber_px at the fit.
+  int outliers = 0;
+  // |v| of the fit at release_time_s; release_time_s is the given release
+  // time, else the time the fit reaches options.release_y_m, else (the fit
+  // never gets there) the first observation's time, as release_method says:
+  // "given", "release_y" or "first_observation".
+  double release_time_s = 0;
+  double release_speed_mps = 0;
+  std::string release_method;
+  int iterations = 0;
+  double final_cost = 0;  // Ceres cost (1/2 sum of loss), px^2
+};
+
+// Initial trajectory for FitPitchFx: triangulates each observation of one block
+// with the pixel of each other block linearly interpolated at its time (rays
+// under min_triangulation_angle_deg, behind a camera, or with no bracketing
+// observations within max_pair_gap_s are skipped), trims points far from a
+// first fit and fits FitPitchFxToPositions; with fewer than 3 such points,
+// uses the rays' intersections with the plane x = 0 instead. nullopt when
+// neither gives 3 points at distinct times. Throws InputError for an
+// observation whose block is out of range or which is not finite.
+std::optional<PitchFxInitialGuess> InitialPitchFxGuess(
+    const std::vector<BlockObservation>& observations, const std::vector<Camera>& cameras,
+    const PitchFxFitOptions& options = {});
+
+// Multi-block nine-parameter fit: minimizes the (robust) pixel reprojection
+// error of PitchFx9 positions at each observation's time through its block's
+// camera (Ceres, automatic derivatives). Internally the position is a
+// quadratic polynomial in (t - t_ref), t_ref the mean observation time, with
+// all nine coefficients free; the result is re-expressed at options.y0_m.
+// Exact data of a constant-acceleration trajectory are reproduced to solver
+// precision. Observations behind their camera at the initial guess are not
+// used. Throws InputError when options are invalid, a block index is out of
+// range or an input is not finite.
+PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
+                            const std::vector<Camera>& cameras,
+                            const PitchFxFitOptions& options = {},
+                            std::optional<double> release_time_s = std::nullopt,
+                            const std::optional<PitchFx9>& initial_guess = std::nullopt);
+
+// "given", "triangulation", "plane".
+const char* PitchFxInitialSourceName(PitchFxInitialSource source);
+
+}  // namespace lego

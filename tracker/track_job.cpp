@@ -1,0 +1,204 @@
+#include "tracker/track_job.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "tracker/core/cameras_io.h"
+#include "tracker/core/input_error.h"
+#include "tracker/core/video_reader.h"
+
+namespace lego {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Scene time at which a pixel of frame `frame` was exposed (mid-exposure of
+// its row, which the rolling shutter delays by rolling_shutter_s * row / h).
+double ObservationTime(const Camera& cam, int frame, const Eigen::Vector2d& pixel) {
+  const double row = std::clamp(pixel.y(), 0.0, double(cam.height - 1));
+  return cam.FrameOpenTime(frame) + cam.rolling_shutter_s * row / cam.height +
+         0.5 * cam.shutter_s;
+}
+
+const Camera* FindCamera(const std::vector<Camera>& cameras, const std::string& name) {
+  for (const auto& c : cameras) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+void CheckVideoMatchesCamera(const std::string& video, const VideoInfo& info, const Camera& cam,
+                             const std::string& cameras_file) {
+  if (info.width != cam.width || info.height != cam.height) {
+    throw InputError(video, "video is " + std::to_string(info.width) + "x" +
+                                std::to_string(info.height) + " but block \"" + cam.name +
+                                "\" in " + cameras_file + " expects " +
+                                std::to_string(cam.width) + "x" + std::to_string(cam.height));
+  }
+  if (info.fps > 0 && std::abs(info.fps - cam.fps) > 0.01 * cam.fps) {
+    throw InputError(video, "video runs at " + std::to_string(info.fps) + " fps but block \"" +
+                                cam.name + "\" in " + cameras_file + " says fps = " +
+                                std::to_string(cam.fps));
+  }
+}
+
+// Extrapolates the first track points, placed on the vertical plane, back to
+// y = release_y: a straight-line fit of y over time, solved for the release.
+std::optional<double> ReleaseTimeFromPlane(const PlaneSpeedResult& plane, double release_y,
+                                           int fit_points) {
+  const int n = std::min<int>(fit_points, plane.points_m.size());
+  if (n < 3) return std::nullopt;
+  double st = 0, sy = 0, stt = 0, sty = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = plane.times_s[i], y = plane.points_m[i].y();
+    st += t;
+    sy += y;
+    stt += t * t;
+    sty += t * y;
+  }
+  const double denom = n * stt - st * st;
+  if (std::abs(denom) < 1e-15) return std::nullopt;
+  const double slope = (n * sty - st * sy) / denom;
+  const double intercept = (sy - slope * st) / n;
+  if (slope > -1.0) return std::nullopt;  // not a pitch toward the plate
+  return (release_y - intercept) / slope;
+}
+
+BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
+                         const std::string& cameras_file, const TrackerOptions& options) {
+  BlockTrack block;
+  block.name = std::filesystem::path(video).stem().string();
+  block.video = video;
+  auto t0 = Clock::now();
+  VideoInfo info;
+  const std::vector<cv::Mat> frames = ReadVideoGrey(video, &info);
+  block.timings.decode_ms = MsSince(t0);
+  if (cam) CheckVideoMatchesCamera(video, info, *cam, cameras_file);
+  block.width = info.width;
+  block.height = info.height;
+  block.fps = cam ? cam->fps : info.fps;
+  block.frame_count = info.frame_count;
+  block.timings.frames = info.frame_count;
+  block.has_camera = cam != nullptr;
+
+  t0 = Clock::now();
+  const auto candidates = DetectMotionCandidates(frames, options.fmoc);
+  block.timings.fmoc_ms = MsSince(t0);
+
+  t0 = Clock::now();
+  block.ball = TrackBall(candidates, options.gbcv);
+  block.timings.gbcv_ms = MsSince(t0);
+  spdlog::info("track {}: {} frames, ball in {} frames", block.name, block.frame_count,
+               block.ball.points.size());
+  if (block.ball.points.empty()) {
+    block.release_method = "none: no ball track";
+    return block;
+  }
+
+  t0 = Clock::now();
+  block.release_frame = block.ball.points.front().frame;
+  block.release_method = "first_detection";
+  if (cam) {
+    std::vector<TimedPixel> timed;
+    for (const auto& p : block.ball.points) {
+      timed.push_back({ObservationTime(*cam, p.frame, p.pixel), p.pixel});
+    }
+    PlaneSpeedResult plane = EstimatePlaneSpeed(timed, *cam, std::nullopt, options.plane);
+    const auto release =
+        ReleaseTimeFromPlane(plane, options.fit.release_y_m, options.release.fit_points);
+    if (release) {
+      block.release_time_s = *release;
+      block.release_frame = cam->FrameAtTime(*release);
+      block.release_method = "plane_extrapolation";
+      if (plane.ok) {
+        // The linear speed fit is referenced at plane.release_time_s; move the
+        // intercept to the estimated release.
+        plane.release_speed_mps += plane.slope_mps2 * (*release - plane.release_time_s);
+        plane.release_time_s = *release;
+      }
+    }
+    block.plane = plane;
+  }
+  block.single_camera_release_frame = block.release_frame;
+  block.single_camera_release_method = block.release_method;
+  block.timings.speed_ms = MsSince(t0);
+  return block;
+}
+
+}  // namespace
+
+TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& options) {
+  options.Check();
+  if (input.videos.empty()) throw InputError("track", "expected at least one video");
+  std::vector<Camera> cameras;
+  if (!input.cameras_file.empty()) cameras = ReadCamerasFile(input.cameras_file);
+
+  TrackResult result;
+  result.options = TrackerOptionsToJson(options);
+  std::vector<const Camera*> block_cameras;
+  for (const auto& video : input.videos) {
+    const std::string name = std::filesystem::path(video).stem().string();
+    const Camera* cam = nullptr;
+    if (!cameras.empty()) {
+      cam = FindCamera(cameras, name);
+      if (!cam) {
+        std::string names;
+        for (const auto& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
+        throw InputError(video, "no block named \"" + name + "\" in " + input.cameras_file +
+                                    "; expected the video's file stem to be one of: " + names);
+      }
+    }
+    for (const auto& b : result.blocks) {
+      if (b.name == name) throw InputError(video, "block \"" + name + "\" given twice");
+    }
+    result.blocks.push_back(TrackOneBlock(video, cam, input.cameras_file, options));
+    block_cameras.push_back(cam);
+  }
+
+  // Multi-block fit on the pixels of every calibrated block with a track.
+  std::vector<Camera> fit_cameras;
+  std::vector<BlockObservation> observations;
+  std::vector<std::string> fit_names;
+  for (size_t b = 0; b < result.blocks.size(); ++b) {
+    if (!block_cameras[b] || result.blocks[b].ball.points.empty()) continue;
+    const int index = static_cast<int>(fit_cameras.size());
+    fit_cameras.push_back(*block_cameras[b]);
+    fit_names.push_back(result.blocks[b].name);
+    for (const auto& p : result.blocks[b].ball.points) {
+      observations.push_back({index, ObservationTime(*block_cameras[b], p.frame, p.pixel), p.pixel});
+    }
+  }
+  if (fit_cameras.size() >= 2) {
+    const auto t0 = Clock::now();
+    const PitchFxFitResult fit = FitPitchFx(observations, fit_cameras, options.fit);
+    MultiBlockTrack m;
+    m.ok = fit.ok;
+    m.reason = fit.reason;
+    m.pitchfx = fit.pitchfx;
+    m.observations = static_cast<int>(observations.size());
+    m.blocks = fit_names;
+    m.rms_px = fit.rms_px;
+    m.release_time_s = fit.release_time_s;
+    m.release_speed_m_s = fit.release_speed_mps;
+    m.fit_ms = MsSince(t0);
+    result.multi_block = m;
+    if (fit.ok) {
+      for (size_t b = 0; b < result.blocks.size(); ++b) {
+        if (!block_cameras[b] || result.blocks[b].ball.points.empty()) continue;
+        result.blocks[b].release_time_s = fit.release_time_s;
+        result.blocks[b].release_frame = block_cameras[b]->FrameAtTime(fit.release_time_s);
+        result.blocks[b].release_method = "multi_block_fit";
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace lego

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tracker/track_result.h"
+#include "tracker/tracker_options.h"
+
+namespace lego {
+
+struct TrackJobInput {
+  // One video per block; a video's file stem names its block in cameras.json.
+  std::vector<std::string> videos;
+  // Calibration (legotracker.cameras/1); empty for uncalibrated footage, which
+  // gives pixel tracks and frame indices but no metric speed.
+  std::string cameras_file;
+};
+
+// Runs the ball pipeline on every video: decode, FMO-C, GBCV, release frame,
+// single-camera plane speed; then the multi-block PITCHf/x fit when two or
+// more calibrated blocks have a track. Never reads truth. Throws InputError
+// when a video is missing or does not match its camera (size, fps, name).
+TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& options);
+
+}  // namespace lego

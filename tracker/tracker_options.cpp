@@ -1,0 +1,193 @@
+#include "tracker/tracker_options.h"
+
+#include <set>
+
+#include "tracker/core/json_reader.h"
+
+namespace lego {
+namespace {
+
+// One list of fields per options struct drives both directions of the JSON
+// mapping, so the writer and the reader cannot drift apart.
+template <class Visitor>
+void VisitFields(FmocOptions& o, Visitor& v) {
+  v("k", o.k);
+  v.Enum("threshold", o.threshold,
+         {{"mean_plus_sqrt_std", FmocOptions::Threshold::kMeanPlusSqrtStd},
+          {"mean_plus_std", FmocOptions::Threshold::kMeanPlusStd},
+          {"fixed", FmocOptions::Threshold::kFixed}});
+  v("threshold_n", o.threshold_n);
+  v("fixed_level", o.fixed_level);
+  v("min_level", o.min_level);
+  v("jitter_frames", o.jitter_frames);
+  v("jitter_dilation_px", o.jitter_dilation_px);
+  v("min_area_px", o.min_area_px);
+}
+
+template <class Visitor>
+void VisitFields(GbcvOptions& o, Visitor& v) {
+  v("min_dist_px", o.min_dist_px);
+  v("max_dist_px", o.max_dist_px);
+  v("slope_weight", o.slope_weight);
+  v("distance_weight", o.distance_weight);
+  v("confidence_threshold", o.confidence_threshold);
+  v("merge_slope_tolerance", o.merge_slope_tolerance);
+  v("merge_min_step_ratio", o.merge_min_step_ratio);
+  v("max_gap_frames", o.max_gap_frames);
+  v("min_track_length", o.min_track_length);
+}
+
+template <class Visitor>
+void VisitFields(PlaneSpeedOptions& o, Visitor& v) {
+  v("min_speed_mph", o.min_speed_mph);
+  v("max_speed_mph", o.max_speed_mph);
+  v("plane_rotation_deg", o.plane_rotation_deg);
+  v("plane_offset_m", o.plane_offset_m);
+  v("time_speeds_at_midpoint", o.time_speeds_at_midpoint);
+}
+
+template <class Visitor>
+void VisitFields(PitchFxFitOptions& o, Visitor& v) {
+  LEGO_PITCHFX_FIT_FIELDS
+}
+
+template <class Visitor>
+void VisitFields(ReleaseOptions& o, Visitor& v) {
+  v("fit_points", o.fit_points);
+}
+
+template <class Visitor>
+void VisitSections(TrackerOptions& o, Visitor& v) {
+  v.Section("fmoc", o.fmoc);
+  v.Section("gbcv", o.gbcv);
+  v.Section("plane", o.plane);
+  v.Section("fit", o.fit);
+  v.Section("release", o.release);
+}
+
+class JsonWriterVisitor {
+ public:
+  explicit JsonWriterVisitor(nlohmann::json* out) : out_(out) {}
+  template <class T>
+  void operator()(const char* key, T& value) {
+    (*out_)[key] = value;
+  }
+  template <class E>
+  void Enum(const char* key, E& value, const std::vector<std::pair<std::string, E>>& names) {
+    for (const auto& [name, e] : names) {
+      if (e == value) (*out_)[key] = name;
+    }
+  }
+  template <class S>
+  void Section(const char* key, S& section) {
+    nlohmann::json j = nlohmann::json::object();
+    JsonWriterVisitor inner(&j);
+    VisitFields(section, inner);
+    (*out_)[key] = j;
+  }
+
+ private:
+  nlohmann::json* out_;
+};
+
+class JsonReaderVisitor {
+ public:
+  explicit JsonReaderVisitor(const JsonView& view) : view_(view) {}
+  ~JsonReaderVisitor() = default;
+
+  void operator()(const char* key, int& value) {
+    known_.insert(key);
+    value = view_.Int(key, value);
+  }
+  void operator()(const char* key, double& value) {
+    known_.insert(key);
+    value = view_.Double(key, value);
+  }
+  void operator()(const char* key, bool& value) {
+    known_.insert(key);
+    value = view_.Bool(key, value);
+  }
+  template <class E>
+  void Enum(const char* key, E& value, const std::vector<std::pair<std::string, E>>& names) {
+    known_.insert(key);
+    if (!view_.Has(key)) return;
+    const std::string name = view_.String(key);
+    std::string choices;
+    for (const auto& [n, e] : names) {
+      if (n == name) {
+        value = e;
+        return;
+      }
+      choices += (choices.empty() ? "" : ", ") + ("\"" + n + "\"");
+    }
+    view_.Fail(key, "expected one of " + choices + ", got \"" + name + "\"");
+  }
+  template <class S>
+  void Section(const char* key, S& section) {
+    known_.insert(key);
+    if (!view_.Has(key)) return;
+    const JsonView inner_view = view_.Object(key);
+    JsonReaderVisitor inner(inner_view);
+    VisitFields(section, inner);
+    inner.RejectUnknownKeys();
+    try {
+      section.Check();
+    } catch (const InputError& e) {
+      throw InputError(inner_view.Where(), e.what());
+    }
+  }
+  void Allow(const char* key) { known_.insert(key); }
+  void RejectUnknownKeys() const {
+    for (auto it = view_.value().begin(); it != view_.value().end(); ++it) {
+      if (!known_.count(it.key())) {
+        std::string keys;
+        for (const auto& k : known_) keys += (keys.empty() ? "" : ", ") + k;
+        view_.Fail(it.key(), "unknown option; expected one of: " + keys);
+      }
+    }
+  }
+
+ private:
+  const JsonView& view_;
+  std::set<std::string> known_;
+};
+
+}  // namespace
+
+void ReleaseOptions::Check() const {
+  if (fit_points < 3) throw InputError("release.fit_points", "expected at least 3 points");
+}
+
+void TrackerOptions::Check() const {
+  fmoc.Check();
+  gbcv.Check();
+  plane.Check();
+  fit.Check();
+  release.Check();
+}
+
+nlohmann::json TrackerOptionsToJson(const TrackerOptions& options) {
+  nlohmann::json out = {{"format", "legotracker.tracker_options/1"}};
+  TrackerOptions copy = options;
+  JsonWriterVisitor writer(&out);
+  VisitSections(copy, writer);
+  return out;
+}
+
+TrackerOptions TrackerOptionsFromJson(const nlohmann::json& doc, const std::string& file,
+                                      TrackerOptions defaults) {
+  const JsonView root(doc, file);
+  if (!doc.is_object()) root.Fail("", "expected a JSON object of tracker options");
+  if (root.Has("format")) root.RequireFormat("legotracker.tracker_options/1");
+  JsonReaderVisitor reader(root);
+  reader.Allow("format");
+  VisitSections(defaults, reader);
+  reader.RejectUnknownKeys();
+  return defaults;
+}
+
+TrackerOptions ReadTrackerOptionsFile(const std::string& path, TrackerOptions defaults) {
+  return TrackerOptionsFromJson(ReadJsonFile(path), path, defaults);
+}
+
+}  // namespace lego
