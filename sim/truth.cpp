@@ -157,6 +157,7 @@ Truth TruthFromJson(const nlohmann::json& doc, const std::string& file) {
   t.plate_crossing_time_s = pitch.Double("plate_crossing_time_s");
   t.catch_time_s = pitch.Double("catch_time_s");
   t.ball_radius_m = pitch.PositiveDouble("ball_radius_m");
+  t.pitchfx = PitchFx9::FromJson(pitch.Object("pitchfx"));
   const JsonView blocks = root.Array("blocks");
   for (size_t i = 0; i < blocks.Size(); ++i) {
     const JsonView bv = blocks.Element(i);

@@ -1,0 +1,238 @@
+// End-to-end tests through the legotracker command line: the verbs a user
+// runs, their exit codes, their files, and what they must never leave behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult RunCli(const std::string& args) {
+  const fs::path log = fs::temp_directory_path() / ("lego_e2e_" + std::to_string(::getpid()) + ".log");
+  const std::string cmd = std::string(LEGO_CLI_PATH) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  fs::remove(log);
+  return r;
+}
+
+nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+std::string ReadBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("lego_e2e_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+size_t CountFiles(const fs::path& dir) {
+  if (!fs::exists(dir)) return 0;
+  size_t n = 0;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
+    if (it->is_regular_file()) ++n;
+  }
+  return n;
+}
+
+const std::string kTinyScene = std::string(LEGO_SOURCE_DIR) + "/tests/data/tiny_scene.json";
+const std::string kDefaultScene = std::string(LEGO_SOURCE_DIR) + "/scenes/default.json";
+
+// Renders, tracks and scores the tiny scene once for every test below.
+class TinySceneRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(FreshDir("tiny_run"));
+    result_ = new CommandResult(RunCli("run " + kTinyScene + " --out " + dir_->string()));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete result_;
+  }
+  static fs::path* dir_;
+  static CommandResult* result_;
+};
+fs::path* TinySceneRun::dir_ = nullptr;
+CommandResult* TinySceneRun::result_ = nullptr;
+
+TEST_F(TinySceneRun, SucceedsAndWritesEveryOutput) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  for (const char* f : {"side.mp4", "diag.mp4", "truth.json", "cameras.json", "track.json",
+                        "scores.json"}) {
+    EXPECT_TRUE(fs::is_regular_file(*dir_ / f)) << f;
+  }
+  // No staging leftovers.
+  for (const auto& e : fs::directory_iterator(*dir_)) {
+    EXPECT_EQ(e.path().filename().string().rfind(".staging", 0), std::string::npos);
+  }
+  // The table and the per-stage timings are printed.
+  EXPECT_NE(result_->output.find("F1"), std::string::npos);
+  EXPECT_NE(result_->output.find("ms/frame"), std::string::npos);
+}
+
+TEST_F(TinySceneRun, TrackAgreesWithTruth) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const nlohmann::json scores = ReadJson(*dir_ / "scores.json");
+  EXPECT_EQ(scores["format"], "legotracker.scores/1");
+  // The side block sees the last 5 m of the flight crossing the image.
+  const nlohmann::json& side = scores["blocks"][0];
+  ASSERT_EQ(side["name"], "side");
+  EXPECT_GE(side["ball"]["f1"].get<double>(), 0.9);
+  EXPECT_EQ(side["ball"]["false_positives_invisible"].get<int>(), 0);
+  // Two blocks give a 3D fit; the truth's release speed is the flight's
+  // initial speed (94.2 mph in the scene file).
+  EXPECT_NEAR(scores["truth_release_speed_mph"].get<double>(), 94.2, 1e-6);
+  ASSERT_FALSE(scores["multi_block"]["release_speed_mph"].is_null());
+  EXPECT_LE(std::abs(scores["multi_block"]["release_speed_error_mph"].get<double>()), 1.5);
+  for (const auto& b : scores["blocks"]) {
+    ASSERT_FALSE(b["release_frame_error"].is_null()) << b["name"];
+    EXPECT_LE(std::abs(b["release_frame_error"].get<int>()), 2) << b["name"];
+  }
+}
+
+TEST_F(TinySceneRun, SeparateVerbsGiveTheSameScores) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const fs::path dir = FreshDir("tiny_verbs");
+  // The tracker options the run verb took from the scene.
+  const nlohmann::json scene = ReadJson(kTinyScene);
+  {
+    std::ofstream out(dir / "options.json");
+    out << scene["tracker_options"].dump();
+  }
+  const CommandResult track = RunCli(
+      "track " + (*dir_ / "side.mp4").string() + " " + (*dir_ / "diag.mp4").string() +
+      " --cameras " + (*dir_ / "cameras.json").string() + " --options " +
+      (dir / "options.json").string() + " --out " + (dir / "track.json").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  const CommandResult score =
+      RunCli("score --truth " + (*dir_ / "truth.json").string() + " --track " +
+             (dir / "track.json").string() + " --out " + (dir / "scores.json").string());
+  ASSERT_EQ(score.exit_code, 0) << score.output;
+  const nlohmann::json a = ReadJson(*dir_ / "scores.json");
+  nlohmann::json b = ReadJson(dir / "scores.json");
+  // Timings differ between runs; everything else must not.
+  nlohmann::json a_blocks = a["blocks"], b_blocks = b["blocks"];
+  for (auto* blocks : {&a_blocks, &b_blocks}) {
+    for (auto& blk : *blocks) blk.erase("track_ms_per_frame");
+  }
+  EXPECT_EQ(a_blocks, b_blocks);
+  EXPECT_EQ(a["multi_block"], b["multi_block"]);
+  fs::remove_all(dir);
+}
+
+TEST(CliBadInput, BrokenSceneExitsTwoNamingThePathAndWritesNothing) {
+  const fs::path dir = FreshDir("broken_scene");
+  nlohmann::json scene = ReadJson(kTinyScene);
+  scene["blocks"][1]["fps"] = -120;
+  const fs::path scene_file = dir / "scene.json";
+  std::ofstream(scene_file) << scene.dump();
+  const fs::path out = dir / "out";
+  const CommandResult r = RunCli("run " + scene_file.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("/blocks/1/fps"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected"), std::string::npos) << r.output;
+  EXPECT_EQ(CountFiles(out), 0u);
+
+  scene = ReadJson(kTinyScene);
+  scene["pitch"].erase("release_speed_mph");
+  std::ofstream(scene_file) << scene.dump();
+  const CommandResult missing = RunCli("render " + scene_file.string() + " --out " + out.string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("/pitch/release_speed_mph"), std::string::npos) << missing.output;
+  EXPECT_EQ(CountFiles(out), 0u);
+
+  std::ofstream(scene_file) << "{\"format\": \"legotracker.scene/1\", \"duration_s\": NaN}";
+  const CommandResult nan = RunCli("render " + scene_file.string() + " --out " + out.string());
+  EXPECT_EQ(nan.exit_code, 2);
+  EXPECT_NE(nan.output.find("duration_s"), std::string::npos) << nan.output;
+  EXPECT_NE(nan.output.find("finite number"), std::string::npos) << nan.output;
+  EXPECT_EQ(CountFiles(out), 0u);
+  fs::remove_all(dir);
+}
+
+TEST_F(TinySceneRun, MissingVideoAndMismatchedCamerasExitTwo) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const fs::path dir = FreshDir("bad_track");
+  const fs::path out = dir / "track.json";
+  const CommandResult missing =
+      RunCli("track " + (dir / "nowhere.mp4").string() + " --out " + out.string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("nowhere.mp4"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(out));
+
+  // A calibration whose block is larger than the video.
+  nlohmann::json cameras = ReadJson(*dir_ / "cameras.json");
+  cameras["blocks"][0]["width_px"] = 640;
+  std::ofstream(dir / "cameras.json") << cameras.dump();
+  const CommandResult mismatch = RunCli("track " + (*dir_ / "side.mp4").string() + " --cameras " +
+                                        (dir / "cameras.json").string() + " --out " + out.string());
+  EXPECT_EQ(mismatch.exit_code, 2);
+  EXPECT_NE(mismatch.output.find("640"), std::string::npos) << mismatch.output;
+  EXPECT_FALSE(fs::exists(out));
+
+  // A video whose file stem names no block.
+  fs::copy_file(*dir_ / "side.mp4", dir / "left.mp4");
+  const CommandResult unknown = RunCli("track " + (dir / "left.mp4").string() + " --cameras " +
+                                       (*dir_ / "cameras.json").string() + " --out " + out.string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("\"left\""), std::string::npos) << unknown.output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+TEST(CliDeterminism, DefaultSceneRendersToTheSameBytesWithOneAndTwoThreads) {
+  const fs::path a = FreshDir("det_a"), b = FreshDir("det_b");
+  const CommandResult ra = RunCli("render " + kDefaultScene + " --out " + a.string() + " -j 1");
+  const CommandResult rb = RunCli("render " + kDefaultScene + " --out " + b.string() + " -j 2");
+  ASSERT_EQ(ra.exit_code, 0) << ra.output;
+  ASSERT_EQ(rb.exit_code, 0) << rb.output;
+  size_t compared = 0;
+  for (const auto& e : fs::directory_iterator(a)) {
+    const fs::path other = b / e.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_TRUE(ReadBytes(e.path()) == ReadBytes(other)) << e.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4u);  // two videos, truth.json, cameras.json
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(CliHelp, EveryVerbExplainsItself) {
+  for (const char* verb : {"render", "track", "score", "run"}) {
+    const CommandResult r = RunCli(std::string(verb) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << verb;
+    EXPECT_NE(r.output.find("--out"), std::string::npos) << verb << r.output;
+  }
+  EXPECT_EQ(RunCli("no-such-verb").exit_code, 2);
+}
+
+}  // namespace

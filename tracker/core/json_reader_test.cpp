@@ -1,0 +1,242 @@
+#include "tracker/core/json_reader.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+namespace lego {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// A fresh directory for one test, removed when the test ends.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("lego_json_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string File(const std::string& name) const { return (path_ / name).string(); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// Runs `f`, which must throw InputError, and returns the error's what().
+std::string InputErrorText(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return "";
+}
+
+TEST(JsonReader, MissingFileNamesTheFile) {
+  const TempDir dir;
+  const std::string path = dir.File("does_not_exist.json");
+  const std::string msg = InputErrorText([&] { ReadJsonFile(path); });
+  EXPECT_THAT(msg, HasSubstr(path));
+  EXPECT_THAT(msg, HasSubstr("cannot open"));
+}
+
+TEST(JsonReader, NanLiteralNamesLineColumnKeyAndExpectation) {
+  const TempDir dir;
+  const std::string path = dir.File("scene.json");
+  // Line 3 is `  "fps": NaN,`: two spaces, "fps" (5 chars), ':' and a space
+  // put the N at column 10.
+  WriteText(path, "{\n  \"format\": \"x\",\n  \"fps\": NaN,\n  \"width_px\": 3\n}\n");
+  const std::string msg = InputErrorText([&] { ReadJsonFile(path); });
+  EXPECT_THAT(msg, HasSubstr(path + ":3:10"));
+  EXPECT_THAT(msg, HasSubstr("\"fps\""));
+  EXPECT_THAT(msg, HasSubstr("finite number"));
+}
+
+TEST(JsonReader, InfinityLiteralIsReportedAsNotFinite) {
+  const TempDir dir;
+  const std::string path = dir.File("inf.json");
+  // `{"shutter_s": -Infinity}`: '{' is column 1, the quoted key ends at 12,
+  // ':' 13, ' ' 14, '-' 15, so the parser trips on the I at column 16.
+  WriteText(path, "{\"shutter_s\": -Infinity}");
+  const std::string msg = InputErrorText([&] { ReadJsonFile(path); });
+  EXPECT_THAT(msg, HasSubstr(path + ":1:16"));
+  EXPECT_THAT(msg, HasSubstr("\"shutter_s\""));
+  EXPECT_THAT(msg, HasSubstr("finite number"));
+}
+
+TEST(JsonReader, SyntaxErrorNamesTheLine) {
+  const TempDir dir;
+  const std::string path = dir.File("broken.json");
+  // The stray comma closes line 2; the parser trips on the '}' of line 3.
+  WriteText(path, "{\n  \"a\": 1,\n}\n");
+  const std::string msg = InputErrorText([&] { ReadJsonFile(path); });
+  EXPECT_THAT(msg, HasSubstr(path + ":3:1"));
+  EXPECT_THAT(msg, HasSubstr("expected valid JSON"));
+}
+
+const nlohmann::json& Doc() {
+  static const nlohmann::json doc = nlohmann::json::parse(R"({
+    "format": "legotracker.scene/1",
+    "block": {"name": "cam", "fps": "fast", "shutter_s": -0.002, "ok_s": 0.5,
+              "position_m": [1, 2], "K": [[1, 0, 2], [0, 1], [0, 0, 1]],
+              "K2": [[1, 0, 2], [0, 1, 3], [0, 0, "one"]], "K3": [[1, 0, 2], [0, 1, 3]]}
+  })");
+  return doc;
+}
+
+TEST(JsonView, MissingKeyNamesFilePathAndExpectation) {
+  const JsonView root(Doc(), "in.json");
+  const JsonView block = root.Object("block");
+  EXPECT_EQ(block.path(), "/block");
+  try {
+    block.Double("width_px");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "in.json:/block/width_px");
+    EXPECT_THAT(std::string(e.what()), HasSubstr("missing"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("expected a finite number"));
+  }
+  const std::string msg = InputErrorText([&] { root.Object("pitch"); });
+  EXPECT_THAT(msg, HasSubstr("in.json:/pitch"));
+  EXPECT_THAT(msg, HasSubstr("expected an object"));
+}
+
+TEST(JsonView, WrongTypeNamesPathAndBothTypes) {
+  const JsonView block = JsonView(Doc(), "in.json").Object("block");
+  const std::string msg = InputErrorText([&] { block.Double("fps"); });
+  EXPECT_THAT(msg, HasSubstr("in.json:/block/fps"));
+  EXPECT_THAT(msg, HasSubstr("expected a finite number"));
+  EXPECT_THAT(msg, HasSubstr("string"));
+  // The other direction: a number where a string is wanted.
+  const std::string msg2 = InputErrorText([&] { block.String("ok_s"); });
+  EXPECT_THAT(msg2, HasSubstr("in.json:/block/ok_s"));
+  EXPECT_THAT(msg2, HasSubstr("expected a string"));
+}
+
+TEST(JsonView, NegativeWherePositiveNamesPathAndBound) {
+  const JsonView block = JsonView(Doc(), "in.json").Object("block");
+  const std::string msg = InputErrorText([&] { block.PositiveDouble("shutter_s"); });
+  EXPECT_THAT(msg, HasSubstr("in.json:/block/shutter_s"));
+  EXPECT_THAT(msg, HasSubstr("expected a number > 0"));
+  EXPECT_THAT(msg, HasSubstr("-0.002"));
+  const std::string msg2 = InputErrorText([&] { block.NonNegativeDouble("shutter_s"); });
+  EXPECT_THAT(msg2, HasSubstr("in.json:/block/shutter_s"));
+  EXPECT_THAT(msg2, HasSubstr("expected a number >= 0"));
+  // A valid value passes through unchanged; a default is used only when absent.
+  EXPECT_EQ(block.PositiveDouble("ok_s"), 0.5);
+  EXPECT_EQ(block.Double("absent_s", 7.25), 7.25);
+  EXPECT_EQ(block.Double("ok_s", 7.25), 0.5);
+}
+
+TEST(JsonView, Vector3OfWrongLengthNamesPathAndLength) {
+  const JsonView block = JsonView(Doc(), "in.json").Object("block");
+  const std::string msg = InputErrorText([&] { block.Vector3("position_m"); });
+  EXPECT_THAT(msg, HasSubstr("in.json:/block/position_m"));
+  EXPECT_THAT(msg, HasSubstr("expected an array of 3 finite numbers"));
+}
+
+TEST(JsonView, MalformedMatrix3NamesTheBadRowOrEntry) {
+  const JsonView block = JsonView(Doc(), "in.json").Object("block");
+  // Row 1 has two entries.
+  const std::string short_row = InputErrorText([&] { block.Matrix3("K"); });
+  EXPECT_THAT(short_row, HasSubstr("in.json:/block/K/1"));
+  EXPECT_THAT(short_row, HasSubstr("expected a row of 3 numbers"));
+  // Entry (2, 2) is a string.
+  const std::string bad_entry = InputErrorText([&] { block.Matrix3("K2"); });
+  EXPECT_THAT(bad_entry, HasSubstr("in.json:/block/K2/2/2"));
+  EXPECT_THAT(bad_entry, HasSubstr("expected a finite number"));
+  // Only two rows.
+  const std::string two_rows = InputErrorText([&] { block.Matrix3("K3"); });
+  EXPECT_THAT(two_rows, HasSubstr("in.json:/block/K3"));
+  EXPECT_THAT(two_rows, HasSubstr("expected a 3x3 matrix"));
+}
+
+TEST(JsonView, Matrix3ReadsRowsInOrder) {
+  const nlohmann::json doc = {{"K", {{1.0, 2.0, 3.0}, {4.0, 5.0, 6.0}, {7.0, 8.0, 9.0}}}};
+  const Eigen::Matrix3d m = JsonView(doc, "k.json").Matrix3("K");
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(m(r, c), 3 * r + c + 1) << r << "," << c;
+  }
+}
+
+TEST(JsonView, RequireFormatMismatchNamesBothFormats) {
+  const JsonView root(Doc(), "in.json");
+  EXPECT_NO_THROW(root.RequireFormat("legotracker.scene/1"));
+  const std::string msg = InputErrorText([&] { root.RequireFormat("legotracker.cameras/1"); });
+  EXPECT_THAT(msg, HasSubstr("in.json:/format"));
+  EXPECT_THAT(msg, HasSubstr("expected \"legotracker.cameras/1\""));
+  EXPECT_THAT(msg, HasSubstr("\"legotracker.scene/1\""));
+}
+
+TEST(JsonView, ElementPathsIndexArrays) {
+  const nlohmann::json doc = {{"blocks", {{{"fps", 60}}, {{"fps", -1}}}}};
+  const JsonView blocks = JsonView(doc, "b.json").Array("blocks");
+  EXPECT_EQ(blocks.Size(), 2u);
+  EXPECT_EQ(blocks.Element(0).PositiveInt("fps"), 60);
+  const std::string msg = InputErrorText([&] { blocks.Element(1).PositiveInt("fps"); });
+  EXPECT_THAT(msg, HasSubstr("b.json:/blocks/1/fps"));
+  EXPECT_THAT(msg, HasSubstr("expected an integer > 0"));
+  const std::string out_of_range = InputErrorText([&] { blocks.Element(2); });
+  EXPECT_THAT(out_of_range, HasSubstr("b.json:/blocks"));
+}
+
+TEST(WriteJsonFileAtomic, LeavesNoTempFileAndParsesBackEqual) {
+  const TempDir dir;
+  const std::string path = dir.File("nested/out.json");
+  const nlohmann::json doc = {
+      {"format", "legotracker.test/1"},
+      {"tenth", 0.1},
+      {"tiny", 1e-300},
+      {"third", 1.0 / 3.0},
+      {"big_int", 1234567890123LL},
+      {"text", "caf\xc3\xa9 \"quoted\"\n"},
+      {"list", {1, 2.5, false, nullptr, {{"k", "v"}}}},
+  };
+  WriteJsonFileAtomic(path, doc);
+  EXPECT_EQ(ReadJsonFile(path), doc);
+  // Overwrite with a different document: the new content replaces the old.
+  nlohmann::json doc2 = doc;
+  doc2["tenth"] = 0.2;
+  WriteJsonFileAtomic(path, doc2, 4);
+  EXPECT_EQ(ReadJsonFile(path), doc2);
+  // Only the target is left in its folder.
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir.path() / "nested")) {
+    names.push_back(entry.path().filename().string());
+  }
+  EXPECT_EQ(names, std::vector<std::string>{"out.json"});
+}
+
+TEST(WriteJsonFileAtomic, TextWriteRoundTripsBytes) {
+  const TempDir dir;
+  const std::string path = dir.File("raw.txt");
+  const std::string text = std::string("line 1\nline 2\0binary", 20);
+  WriteTextFileAtomic(path, text);
+  std::ifstream in(path, std::ios::binary);
+  const std::string back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(back, text);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
+}
+
+}  // namespace
+}  // namespace lego
