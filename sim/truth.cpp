@@ -147,6 +147,9 @@ Truth TruthFromJson(const nlohmann::json& doc, const std::string& file) {
   root.RequireFormat("legotracker.truth/1");
   Truth t;
   t.scene_file = root.String("scene", "");
+  const int seed = root.Int("seed", 0);
+  if (seed < 0) root.Fail("seed", "expected an integer >= 0");
+  t.seed = static_cast<uint64_t>(seed);
   const JsonView pitch = root.Object("pitch");
   t.pitch_type = pitch.String("type");
   t.release_time_s = pitch.Double("release_time_s");

@@ -27,7 +27,7 @@ class VideoFileWriter {
 
   // Appends one CV_8UC3 BGR frame of the size given at construction.
   void Write(const cv::Mat& bgr);
-  // Finishes the file and moves it to its final name.
+  // Finishes the file (the trailer is written here; before it the MP4 is unreadable).
   void Close();
 
  private:

@@ -1,5 +1,6 @@
 #include "tracker/core/json_reader.h"
 
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -59,13 +60,19 @@ nlohmann::json ReadJsonFile(const std::string& path) {
       }
     }
     throw InputError(path + ":" + DescribePosition(text, offset), hint + " (" + e.what() + ")");
+  } catch (const nlohmann::json::out_of_range& e) {
+    // e.g. 1e400: valid JSON grammar, but no double holds it.
+    throw InputError(path, std::string("number out of range; expected a finite number (") +
+                               e.what() + ")");
   }
 }
 
 void WriteTextFileAtomic(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  std::error_code ec;
+  // A failure here shows up as the open failure below, with the path.
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
   const fs::path temp = target.string() + ".tmp" + std::to_string(::getpid());
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
@@ -77,7 +84,13 @@ void WriteTextFileAtomic(const std::string& path, const std::string& text) {
       throw InputError(path, "write failed (disk full?)");
     }
   }
-  fs::rename(temp, target);
+  fs::rename(temp, target, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw InputError(path, "cannot replace the file (" + ec.message() +
+                               "); expected a writable file path");
+  }
 }
 
 void WriteJsonFileAtomic(const std::string& path, const nlohmann::json& doc, int indent) {
@@ -158,6 +171,14 @@ double JsonView::NonNegativeDouble(const std::string& key, double default_value)
 int JsonView::Int(const std::string& key) const {
   const auto& j = Member(key, "an integer");
   if (!j.is_number_integer()) Fail(key, std::string("expected an integer, got ") + TypeName(j));
+  // get<int>() would silently wrap values outside int's range.
+  const bool fits = j.is_number_unsigned()
+                        ? j.get<uint64_t>() <= static_cast<uint64_t>(INT_MAX)
+                        : j.get<int64_t>() >= INT_MIN && j.get<int64_t>() <= INT_MAX;
+  if (!fits) {
+    Fail(key, "expected an integer in [" + std::to_string(INT_MIN) + ", " +
+                  std::to_string(INT_MAX) + "], got " + j.dump());
+  }
   return j.get<int>();
 }
 

@@ -1,5 +1,7 @@
 #include "tracker/core/json_reader.h"
 
+#include "tracker/core/test_util.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,45 +14,12 @@
 namespace lego {
 namespace {
 
+using ::lego::testing::InputErrorText;
+using ::lego::testing::TempDir;
+using ::lego::testing::WriteText;
+
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-// A fresh directory for one test, removed when the test ends.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("lego_json_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-// Runs `f`, which must throw InputError, and returns the error's what().
-std::string InputErrorText(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
 
 TEST(JsonReader, MissingFileNamesTheFile) {
   const TempDir dir;
@@ -92,6 +61,16 @@ TEST(JsonReader, SyntaxErrorNamesTheLine) {
   const std::string msg = InputErrorText([&] { ReadJsonFile(path); });
   EXPECT_THAT(msg, HasSubstr(path + ":3:1"));
   EXPECT_THAT(msg, HasSubstr("expected valid JSON"));
+}
+
+TEST(JsonReader, NumberBeyondDoubleRangeNamesTheFile) {
+  const TempDir dir;
+  const std::string path = dir.File("huge.json");
+  // Valid JSON grammar, but larger than any double (max ~1.8e308).
+  WriteText(path, "{\"fps\": 1e400}");
+  const std::string msg = InputErrorText([&] { ReadJsonFile(path); });
+  EXPECT_THAT(msg, HasSubstr(path));
+  EXPECT_THAT(msg, HasSubstr("finite number"));
 }
 
 const nlohmann::json& Doc() {
@@ -200,6 +179,21 @@ TEST(JsonView, ElementPathsIndexArrays) {
   EXPECT_THAT(out_of_range, HasSubstr("b.json:/blocks"));
 }
 
+TEST(JsonView, IntOutsideIntRangeIsRejectedNotWrapped) {
+  const nlohmann::json doc = nlohmann::json::parse(
+      R"({"max": 2147483647, "min": -2147483648, "w": 4294967297, "n": -3000000000})");
+  const JsonView v(doc, "i.json");
+  EXPECT_EQ(v.Int("max"), 2147483647);
+  EXPECT_EQ(v.Int("min"), -2147483647 - 1);
+  // 2^32 + 1 would wrap to 1, -3e9 to 1294967296.
+  const std::string msg = InputErrorText([&] { v.Int("w"); });
+  EXPECT_THAT(msg, HasSubstr("i.json:/w"));
+  EXPECT_THAT(msg, HasSubstr("expected an integer in"));
+  EXPECT_THAT(msg, HasSubstr("4294967297"));
+  EXPECT_THAT(InputErrorText([&] { v.PositiveInt("w"); }), HasSubstr("i.json:/w"));
+  EXPECT_THAT(InputErrorText([&] { v.Int("n", 5); }), HasSubstr("i.json:/n"));
+}
+
 TEST(WriteJsonFileAtomic, LeavesNoTempFileAndParsesBackEqual) {
   const TempDir dir;
   const std::string path = dir.File("nested/out.json");
@@ -236,6 +230,26 @@ TEST(WriteJsonFileAtomic, TextWriteRoundTripsBytes) {
   const std::string back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(back, text);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
+}
+
+TEST(WriteJsonFileAtomic, FailedRenameThrowsInputErrorAndLeavesNoTempFile) {
+  const TempDir dir;
+  // The target name is taken by a directory: the rename cannot replace it.
+  const std::string path = dir.File("taken.json");
+  fs::create_directories(path);
+  const std::string msg =
+      InputErrorText([&] { WriteJsonFileAtomic(path, nlohmann::json{{"a", 1}}); });
+  EXPECT_THAT(msg, HasSubstr(path));
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    names.push_back(entry.path().filename().string());
+  }
+  EXPECT_EQ(names, std::vector<std::string>{"taken.json"});
+  // A parent that is a regular file: also an InputError naming the path.
+  WriteText(dir.File("plain_file"), "x");
+  const std::string under_file = dir.File("plain_file/out.json");
+  EXPECT_THAT(InputErrorText([&] { WriteJsonFileAtomic(under_file, nlohmann::json{}); }),
+              HasSubstr(under_file));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "tracker/core/output_stage.h"
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <unistd.h>
 
@@ -15,7 +16,11 @@ OutputStage::OutputStage(const std::string& out_dir) : out_dir_(out_dir) {
   if (ec || !fs::is_directory(out_dir_)) {
     throw InputError(out_dir_, "cannot create the output directory (" + ec.message() + ")");
   }
-  stage_dir_ = (fs::path(out_dir_) / (".staging-" + std::to_string(::getpid()))).string();
+  // Unique per process and per stage, so two stages on one folder never share.
+  static std::atomic<int> counter{0};
+  stage_dir_ = (fs::path(out_dir_) / (".staging-" + std::to_string(::getpid()) + "-" +
+                                      std::to_string(counter++)))
+                   .string();
   fs::remove_all(stage_dir_, ec);
   fs::create_directories(stage_dir_, ec);
   if (ec) throw InputError(stage_dir_, "cannot create a staging directory (" + ec.message() + ")");

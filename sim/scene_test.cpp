@@ -1,0 +1,228 @@
+#include "sim/scene.h"
+
+#include "tracker/core/test_util.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "tracker/core/input_error.h"
+#include "tracker/core/json_reader.h"
+
+namespace lego {
+namespace {
+
+using ::lego::testing::InputErrorText;
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// scenes/default.json of the source tree: from LEGO_SOURCE_DIR (ctest sets
+// it), else beside this source file, else relative to the working directory.
+std::string DefaultScenePath() {
+  if (const char* dir = std::getenv("LEGO_SOURCE_DIR")) {
+    return (fs::path(dir) / "scenes" / "default.json").string();
+  }
+  const fs::path beside = fs::path(__FILE__).parent_path().parent_path() / "scenes/default.json";
+  if (fs::exists(beside)) return beside.string();
+  for (const char* rel : {"scenes/default.json", "../scenes/default.json",
+                          "../../scenes/default.json"}) {
+    if (fs::exists(rel)) return rel;
+  }
+  return "scenes/default.json";
+}
+
+// A small valid scene: one block, defaults for everything optional.
+nlohmann::json SmallScene() {
+  return nlohmann::json::parse(R"({
+    "format": "legotracker.scene/1",
+    "duration_s": 0.9,
+    "pitch": {"release_time_s": 0.25, "release_m": [-0.5, 16.7, 1.8],
+              "release_speed_mph": 92, "spin_rpm": 2200, "plate_target_m": [0.0, 0.8]},
+    "blocks": [{"name": "cam", "position_m": [0.5, -20, 10], "look_at_m": [0, 5, 1],
+                "width_px": 320, "height_px": 180, "hfov_deg": 30,
+                "fps": 120, "shutter_s": 0.002}]
+  })");
+}
+
+std::string ParseError(const nlohmann::json& doc) {
+  return InputErrorText([&] { ParseScene(doc, "s.json"); });
+}
+
+TEST(Scene, EmbeddedDefaultEqualsShippedFile) {
+  const std::string path = DefaultScenePath();
+  ASSERT_TRUE(fs::exists(path)) << path;
+  const nlohmann::json file_doc = ReadJsonFile(path);
+  const nlohmann::json embedded_doc = nlohmann::json::parse(EmbeddedDefaultSceneText());
+  EXPECT_EQ(embedded_doc, file_doc);
+
+  // Both parse, to the values written in the file.
+  const Scene from_file = LoadScene(path);
+  const Scene embedded = ParseScene(embedded_doc, "<embedded>");
+  for (const Scene* s : {&from_file, &embedded}) {
+    EXPECT_EQ(s->duration_s, file_doc["duration_s"].get<double>());
+    EXPECT_EQ(s->seed, file_doc["seed"].get<uint64_t>());
+    EXPECT_EQ(s->pitch.release_speed_mph, file_doc["pitch"]["release_speed_mph"].get<double>());
+    EXPECT_EQ(s->pitch.release_time_s, file_doc["pitch"]["release_time_s"].get<double>());
+    ASSERT_EQ(s->blocks.size(), file_doc["blocks"].size());
+    for (size_t b = 0; b < s->blocks.size(); ++b) {
+      const auto& jb = file_doc["blocks"][b];
+      EXPECT_EQ(s->blocks[b].name, jb["name"].get<std::string>());
+      EXPECT_EQ(s->blocks[b].width, jb["width_px"].get<int>());
+      EXPECT_EQ(s->blocks[b].fps, jb["fps"].get<double>());
+      EXPECT_EQ(s->blocks[b].shutter_s, jb["shutter_s"].get<double>());
+      for (int i = 0; i < 5; ++i) EXPECT_EQ(s->blocks[b].distortion[i], jb["distortion"][i]);
+      // The camera sits where the file puts it and looks at its target.
+      const Eigen::Vector3d pos(jb["position_m"][0], jb["position_m"][1], jb["position_m"][2]);
+      const Eigen::Vector3d at(jb["look_at_m"][0], jb["look_at_m"][1], jb["look_at_m"][2]);
+      EXPECT_NEAR((s->blocks[b].CenterInWorld() - pos).norm(), 0.0, 1e-9);
+      const auto px = s->blocks[b].ProjectToPixel(at);
+      ASSERT_TRUE(px);
+      EXPECT_NEAR(px->x(), 0.5 * (jb["width_px"].get<int>() - 1), 1e-6);
+      EXPECT_NEAR(px->y(), 0.5 * (jb["height_px"].get<int>() - 1), 1e-6);
+    }
+    EXPECT_EQ(s->tracker_options, file_doc["tracker_options"]);
+  }
+  EXPECT_EQ(from_file.file, path);
+}
+
+TEST(Scene, FrameCountHandWorked) {
+  nlohmann::json doc = SmallScene();
+  // Frame i is exposed over [i/120, i/120 + 0.002]; it must close by 0.9 s:
+  // i <= (0.9 - 0.002) * 120 = 107.76, so frames 0..107.
+  EXPECT_EQ(ParseScene(doc, "s.json").FrameCount(0), 108);
+  // Offset 10 ms and a 1 ms rolling shutter: the last row closes at
+  // i/120 + 0.010 + 0.002 + 0.001 <= 0.9, i <= 0.887 * 120 = 106.44: 107 frames.
+  doc["blocks"][0]["clock_offset_s"] = 0.010;
+  doc["blocks"][0]["rolling_shutter_s"] = 0.001;
+  EXPECT_EQ(ParseScene(doc, "s.json").FrameCount(0), 107);
+  // 60 fps, 1/250 s shutter, 0.5 s: i/60 + 0.004 <= 0.5, i <= 29.76: 30 frames.
+  doc = SmallScene();
+  doc["duration_s"] = 0.5;
+  doc["pitch"]["release_time_s"] = 0.1;
+  doc["blocks"][0]["fps"] = 60;
+  doc["blocks"][0]["shutter_s"] = 0.004;
+  EXPECT_EQ(ParseScene(doc, "s.json").FrameCount(0), 30);
+}
+
+TEST(Scene, OptionalSectionsKeepDefaults) {
+  const Scene s = ParseScene(SmallScene(), "s.json");
+  const Weather default_weather;
+  EXPECT_EQ(s.weather.temperature_c, default_weather.temperature_c);
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_EQ(s.blocks[0].clock_offset_s, 0.0);
+  EXPECT_EQ(s.blocks[0].rolling_shutter_s, 0.0);
+  EXPECT_EQ(s.pitch.type, PitchSpec().type);
+  EXPECT_EQ(s.flight.stop_below_y_m, -1.0);  // documented default catch_y_m
+  // hfov 30 deg on 320 px: fx = 160 / tan(15 deg).
+  EXPECT_NEAR(s.blocks[0].fx, 160.0 / std::tan(15.0 * M_PI / 180.0), 1e-9);
+}
+
+TEST(Scene, MissingPitchIsRejected) {
+  nlohmann::json doc = SmallScene();
+  doc.erase("pitch");
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/pitch"));
+  EXPECT_THAT(msg, HasSubstr("missing; expected an object"));
+}
+
+TEST(Scene, NegativeFpsIsRejected) {
+  nlohmann::json doc = SmallScene();
+  doc["blocks"][0]["fps"] = -120;
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/blocks/0/fps"));
+  EXPECT_THAT(msg, HasSubstr("expected a number > 0"));
+}
+
+TEST(Scene, FpsOfWrongTypeIsRejected) {
+  nlohmann::json doc = SmallScene();
+  doc["blocks"][0]["fps"] = "fast";
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/blocks/0/fps"));
+  EXPECT_THAT(msg, HasSubstr("expected a finite number, got string"));
+}
+
+TEST(Scene, MissingHfovWithoutKIsRejected) {
+  nlohmann::json doc = SmallScene();
+  doc["blocks"][0].erase("hfov_deg");
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/blocks/0/hfov_deg"));
+  EXPECT_THAT(msg, HasSubstr("missing; expected"));
+  // With K instead it parses, and K is used as given.
+  doc["blocks"][0]["K"] = {{400.0, 0.0, 161.0}, {0.0, 401.0, 88.5}, {0.0, 0.0, 1.0}};
+  const Scene s = ParseScene(doc, "s.json");
+  EXPECT_EQ(s.blocks[0].fx, 400.0);
+  EXPECT_EQ(s.blocks[0].fy, 401.0);
+  EXPECT_EQ(s.blocks[0].cx, 161.0);
+  EXPECT_EQ(s.blocks[0].cy, 88.5);
+  // Both at once is ambiguous.
+  doc["blocks"][0]["hfov_deg"] = 30;
+  EXPECT_THAT(ParseError(doc), HasSubstr("s.json:/blocks/0/hfov_deg: expected either K"));
+}
+
+TEST(Scene, DuplicateBlockNamesAreRejected) {
+  nlohmann::json doc = SmallScene();
+  doc["blocks"].push_back(doc["blocks"][0]);
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/blocks/1/name"));
+  EXPECT_THAT(msg, HasSubstr("expected a unique block name"));
+}
+
+TEST(Scene, ReleaseAfterDurationIsRejected) {
+  nlohmann::json doc = SmallScene();
+  doc["pitch"]["release_time_s"] = 1.2;  // duration_s is 0.9
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/pitch/release_time_s"));
+  EXPECT_THAT(msg, HasSubstr("expected"));
+}
+
+TEST(Scene, UnknownFormatIsRejected) {
+  nlohmann::json doc = SmallScene();
+  doc["format"] = "legotracker.scene/9";
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/format"));
+  EXPECT_THAT(msg, HasSubstr("expected \"legotracker.scene/1\""));
+  EXPECT_THAT(msg, HasSubstr("legotracker.scene/9"));
+}
+
+TEST(Scene, ShutterLongerThanFrameIsRejected) {
+  nlohmann::json doc = SmallScene();
+  doc["blocks"][0]["shutter_s"] = 0.01;  // 1/120 s = 8.33 ms
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/blocks/0/shutter_s"));
+  EXPECT_THAT(msg, HasSubstr("expected an exposure no longer than"));
+}
+
+TEST(Scene, NanLiteralInFileIsRejected) {
+  const fs::path path =
+      fs::temp_directory_path() / ("lego_scene_nan_" + std::to_string(::getpid()) + ".json");
+  // Take the valid small scene and replace the block's fps by a NaN literal.
+  std::string text = SmallScene().dump(2);
+  const std::string fps = "\"fps\": 120";
+  const size_t at = text.find(fps);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, fps.size(), "\"fps\": NaN");
+  {
+    std::ofstream out(path);
+    out << text;
+  }
+  const std::string msg = InputErrorText([&] { LoadScene(path.string()); });
+  fs::remove(path);
+  EXPECT_THAT(msg, HasSubstr(path.string() + ":"));
+  EXPECT_THAT(msg, HasSubstr("\"fps\""));
+  EXPECT_THAT(msg, HasSubstr("finite number"));
+  // The line of the NaN: one more than the newlines in front of it.
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  EXPECT_THAT(msg, HasSubstr(path.string() + ":" + std::to_string(line) + ":"));
+}
+
+}  // namespace
+}  // namespace lego

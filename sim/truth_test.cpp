@@ -1,0 +1,206 @@
+#include "sim/truth.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "sim/air_density.h"
+#include "sim/pitch_launch.h"
+#include "sim/scene.h"
+
+namespace lego {
+namespace {
+
+// One block of 320x180 at 60 fps, 1/250 s shutter, its clock 3.7 ms late;
+// release at 0.2137 s; 0.8 s of scene.
+constexpr double kFps = 60.0;
+constexpr double kShutter = 0.004;
+constexpr double kOffset = 0.0037;
+constexpr double kRelease = 0.2137;
+constexpr double kReleaseMph = 92.0;
+
+nlohmann::json SmallSceneDoc() {
+  return nlohmann::json::parse(R"({
+    "format": "legotracker.scene/1",
+    "seed": 7,
+    "duration_s": 0.8,
+    "pitch": {"type": "FF", "release_time_s": 0.2137, "release_m": [-0.5, 16.7, 1.8],
+              "release_speed_mph": 92.0, "spin_rpm": 2200, "spin_tilt_deg": -10,
+              "plate_target_m": [0.1, 0.75]},
+    "blocks": [{"name": "behind_home", "position_m": [0.8, -6.0, 2.5],
+                "look_at_m": [0.0, 9.0, 1.3], "width_px": 320, "height_px": 180,
+                "hfov_deg": 35, "distortion": [-0.05, 0.01, 0, 0, 0],
+                "fps": 60, "shutter_s": 0.004, "clock_offset_s": 0.0037}]
+  })");
+}
+
+struct Fixture {
+  Scene scene;
+  BallFlight flight;
+  Truth truth;
+};
+
+const Fixture& Play() {
+  static const Fixture* fixture = [] {
+    Scene scene = ParseScene(SmallSceneDoc(), "small.json");
+    BallFlight flight =
+        SimulatePitch(scene.pitch, AirDensityKgPerM3(scene.weather), scene.flight);
+    Truth truth = ComputeTruth(scene, flight);
+    return new Fixture{std::move(scene), std::move(flight), std::move(truth)};
+  }();
+  return *fixture;
+}
+
+// First time in [lo, hi] where f changes sign, by bisection (f(lo) > 0 > f(hi)).
+double Bisect(const std::function<double(double)>& f, double lo, double hi) {
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) > 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Scene time at which the simulated ball passes y (moving toward -y).
+double TimeAtYByBisection(const BallFlight& flight, double y) {
+  return Bisect([&](double t) { return flight.PositionAt(t).y() - y; }, kRelease,
+                flight.EndTime());
+}
+
+TEST(Truth, FrameCountAndReleaseFrameHandWorked) {
+  const Fixture& p = Play();
+  ASSERT_EQ(p.truth.blocks.size(), 1u);
+  const BlockTruth& b = p.truth.blocks[0];
+  EXPECT_EQ(b.name, "behind_home");
+  // Frame i closes at 0.0037 + i/60 + 0.004 <= 0.8: i <= 47.538, frames 0..47.
+  EXPECT_EQ(b.frame_count, 48);
+  ASSERT_EQ(b.frames.size(), 48u);
+  // floor((0.2137 - 0.0037) * 60) = floor(12.6) = 12.
+  EXPECT_EQ(b.release_frame, 12);
+  EXPECT_EQ(b.release_frame,
+            static_cast<int>(std::floor((kRelease - kOffset) * kFps)));
+  EXPECT_EQ(p.truth.release_time_s, kRelease);
+  EXPECT_EQ(p.truth.seed, 7u);
+  EXPECT_EQ(p.truth.pitch_type, "FF");
+  // The flight starts at the release point with exactly the release speed.
+  EXPECT_NEAR((p.truth.release_m - Eigen::Vector3d(-0.5, 16.7, 1.8)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(p.truth.release_speed_m_s, kReleaseMph * 0.44704, 1e-9);
+}
+
+TEST(Truth, PlateCrossingFrameMatchesBisectedCrossing) {
+  const Fixture& p = Play();
+  const double t_plate = TimeAtYByBisection(p.flight, 0.4318);
+  EXPECT_NEAR(p.truth.plate_crossing_time_s, t_plate, 1e-8);
+  EXPECT_EQ(p.truth.blocks[0].plate_crossing_frame,
+            static_cast<int>(std::floor((t_plate - kOffset) * kFps)));
+  // And the ball is where the scene aimed it.
+  const Eigen::Vector3d at_plate = p.flight.PositionAt(t_plate);
+  EXPECT_NEAR(at_plate.x(), 0.1, 1e-5);
+  EXPECT_NEAR(at_plate.z(), 0.75, 1e-5);
+}
+
+TEST(Truth, StreakEndsAreProjectionsAtExposureOpenAndClose) {
+  const Fixture& p = Play();
+  const Camera& cam = p.scene.blocks[0];
+  const BlockTruth& b = p.truth.blocks[0];
+  for (int i : {0, 13, 20, 27, 33}) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    const BallFrameTruth& f = b.frames[i];
+    EXPECT_EQ(f.frame, i);
+    // No rolling shutter: every row opens at offset + i/fps.
+    const double open = kOffset + i / kFps;
+    const double close = open + kShutter;
+    const double mid = open + 0.5 * kShutter;
+    EXPECT_NEAR(f.time_mid_s, mid, 1e-12);
+    const auto start = cam.ProjectToPixel(p.flight.PositionAt(open));
+    const auto end = cam.ProjectToPixel(p.flight.PositionAt(close));
+    const auto centre = cam.ProjectToPixel(p.flight.PositionAt(mid));
+    ASSERT_TRUE(start && end && centre);
+    ASSERT_TRUE(f.in_front);
+    EXPECT_NEAR((f.streak_start_px - *start).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((f.streak_end_px - *end).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((f.pixel - *centre).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((f.position_m - p.flight.PositionAt(mid)).norm(), 0.0, 1e-12);
+    // Radius: the ball's radius over its depth, times the focal length.
+    const double depth = (cam.cam_from_world * p.flight.PositionAt(mid)).z();
+    EXPECT_NEAR(f.radius_px, cam.fx * p.scene.flight.ball_radius_m / depth, 1e-9);
+  }
+  // Before release the ball is held: a zero-length streak at the release point.
+  const BallFrameTruth& held = b.frames[3];
+  EXPECT_NEAR((held.streak_start_px - held.streak_end_px).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((held.position_m - p.truth.release_m).norm(), 0.0, 1e-12);
+  // In flight the streak is long: the ball covers ~0.16 m in 4 ms.
+  EXPECT_GT((b.frames[20].streak_end_px - b.frames[20].streak_start_px).norm(), 0.5);
+  // From behind home, looking toward the mound, the ball 5 m out of the hand
+  // is well inside the 35 deg field of view.
+  EXPECT_TRUE(b.frames[20].in_image);
+}
+
+TEST(Truth, InFlightOnlyWhenTheWholeExposureIsBetweenReleaseAndCatch) {
+  const Fixture& p = Play();
+  const double catch_time = p.flight.EndTime();
+  EXPECT_EQ(p.truth.catch_time_s, catch_time);
+  for (const BallFrameTruth& f : p.truth.blocks[0].frames) {
+    const double open = kOffset + f.frame / kFps;
+    const double close = open + kShutter;
+    const bool expected = open >= kRelease && close <= catch_time;
+    EXPECT_EQ(f.in_flight, expected) << "frame " << f.frame;
+  }
+  // By hand: frame 12 opens at 0.2037 s < 0.2137 s, frame 13 at 0.2204 s.
+  EXPECT_FALSE(p.truth.blocks[0].frames[12].in_flight);
+  EXPECT_TRUE(p.truth.blocks[0].frames[13].in_flight);
+  for (int i = 0; i <= 12; ++i) EXPECT_FALSE(p.truth.blocks[0].frames[i].in_flight) << i;
+}
+
+TEST(Truth, JsonRoundTripPreservesPerFramePixels) {
+  const Fixture& p = Play();
+  const nlohmann::json doc = nlohmann::json::parse(TruthToJson(p.truth).dump(1));
+  EXPECT_EQ(doc.at("format"), "legotracker.truth/1");
+  const Truth back = TruthFromJson(doc, "truth.json");
+  EXPECT_EQ(back.scene_file, "small.json");
+  EXPECT_EQ(back.release_time_s, p.truth.release_time_s);
+  EXPECT_EQ(back.release_m, p.truth.release_m);
+  EXPECT_EQ(back.release_velocity_m_s, p.truth.release_velocity_m_s);
+  EXPECT_EQ(back.plate_crossing_time_s, p.truth.plate_crossing_time_s);
+  EXPECT_EQ(back.catch_time_s, p.truth.catch_time_s);
+  EXPECT_NEAR(back.pitchfx.StartSpeed(), p.truth.pitchfx.StartSpeed(), 1e-12);
+  ASSERT_EQ(back.blocks.size(), 1u);
+  const BlockTruth& a = p.truth.blocks[0];
+  const BlockTruth& b = back.blocks[0];
+  EXPECT_EQ(b.name, a.name);
+  EXPECT_EQ(b.frame_count, a.frame_count);
+  EXPECT_EQ(b.release_frame, a.release_frame);
+  EXPECT_EQ(b.plate_crossing_frame, a.plate_crossing_frame);
+  ASSERT_EQ(b.frames.size(), a.frames.size());
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_EQ(b.frames[i].frame, a.frames[i].frame);
+    EXPECT_EQ(b.frames[i].time_mid_s, a.frames[i].time_mid_s);
+    EXPECT_EQ(b.frames[i].position_m, a.frames[i].position_m);
+    EXPECT_EQ(b.frames[i].in_front, a.frames[i].in_front);
+    EXPECT_EQ(b.frames[i].in_image, a.frames[i].in_image);
+    EXPECT_EQ(b.frames[i].in_flight, a.frames[i].in_flight);
+    EXPECT_EQ(b.frames[i].pixel, a.frames[i].pixel);
+    EXPECT_EQ(b.frames[i].streak_start_px, a.frames[i].streak_start_px);
+    EXPECT_EQ(b.frames[i].streak_end_px, a.frames[i].streak_end_px);
+    EXPECT_EQ(b.frames[i].radius_px, a.frames[i].radius_px);
+  }
+}
+
+TEST(Truth, PitchFxStartSpeedMatchesFlightSpeedAtFiftyFeet) {
+  const Fixture& p = Play();
+  const double t50 = TimeAtYByBisection(p.flight, 50 * 0.3048);
+  const double mph_per_mps = 3600.0 / 1609.344;
+  const double true_mph = p.flight.VelocityAt(t50).norm() * mph_per_mps;
+  EXPECT_NEAR(p.truth.pitchfx.StartSpeed() * mph_per_mps, true_mph, 0.5);
+  // The fit is referenced at 50 ft, at about the time the flight is there.
+  EXPECT_NEAR(p.truth.pitchfx.p0_m.y(), 50 * 0.3048, 1e-9);
+  EXPECT_NEAR(p.truth.pitchfx.t0_s, t50, 2e-3);
+  // Drag slows the ball: start speed below release speed, above 90 % of it.
+  EXPECT_LT(true_mph, kReleaseMph);
+  EXPECT_GT(true_mph, 0.9 * kReleaseMph);
+}
+
+}  // namespace
+}  // namespace lego
