@@ -3,6 +3,7 @@
 //   track   videos (+ cameras) -> track.json     (tracker; also real footage)
 //   score   truth + track -> scores.json         (eval)
 //   run     all three on one scene
+//   sample  scene with distributions -> N concrete scenes
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   add(lego::cli::AddTrackVerb);
   add(lego::cli::AddScoreVerb);
   add(lego::cli::AddRunVerb);
+  add(lego::cli::AddSampleVerb);
 
   try {
     app.parse(argc, argv);

@@ -13,5 +13,6 @@ Action AddRenderVerb(CLI::App& app);
 Action AddTrackVerb(CLI::App& app);
 Action AddScoreVerb(CLI::App& app);
 Action AddRunVerb(CLI::App& app);
+Action AddSampleVerb(CLI::App& app);
 
 }  // namespace lego::cli
