@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cmath>
 #include <iostream>
+
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
@@ -309,7 +309,9 @@ TEST(Fmoc, RejectsBadFrames) {
   EXPECT_THROW(detector.Push(cv::Mat(10, 12, CV_8U, cv::Scalar(0))), InputError);
 }
 
-TEST(Fmoc, TimingAt960x540) {
+// Full-size frames: one candidate per frame where t-1 and t+1 exist (the
+// speed of this path is measured by the fmoc benchmark, not here).
+TEST(Fmoc, FindsTheDiscInEveryFrameAt960x540) {
   std::mt19937 rng(6);
   std::vector<cv::Mat> clip;
   for (int t = 0; t < 30; ++t) {
@@ -318,18 +320,11 @@ TEST(Fmoc, TimingAt960x540) {
     clip.push_back(ToU8(img));
   }
   FmocDetector detector{FmocOptions()};
-  const auto start = std::chrono::steady_clock::now();
   int found = 0;
   for (const cv::Mat& frame : clip) {
     if (const auto out = detector.Push(frame)) found += static_cast<int>(out->candidates.size());
   }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-      clip.size();
-  std::cout << "FMO-C 960x540: " << ms << " ms/frame\n";
-  RecordProperty("ms_per_frame", std::to_string(ms));
   EXPECT_EQ(found, 28);
-  EXPECT_LT(ms, 100.0);  // generous: only guards against pathological slowness
 }
 
 }  // namespace
