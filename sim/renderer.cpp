@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -142,6 +143,383 @@ RTCRayHit MakeRayHit(const SampleRay& r, float tfar, float time) {
   return rh;
 }
 
+
+constexpr int kSteps = StadiumRenderer::kMotionTimeSteps;
+constexpr double kDInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+// A capsule shorter than this fraction of its radius at every time step is
+// drawn as a sphere alone (an Embree cone curve has no surface when its end
+// points coincide).
+constexpr double kMinCapsuleLength = 1e-3;
+
+std::string Indexed(const char* what, size_t i) {
+  return std::string(what) + "[" + std::to_string(i) + "]";
+}
+
+// Every mover of one frame sampled at the kMotionTimeSteps of the frame's
+// exposure union [t0, t0 + span].
+struct FrameMotion {
+  double t0 = 0, span = 0;
+  struct Sphere {
+    std::array<Eigen::Vector3d, kSteps> centre;
+    double radius = 0;
+  };
+  // One capsule of a body; a sphere (centre a, radius ra) when as_sphere.
+  struct Capsule {
+    std::array<Eigen::Vector3d, kSteps> a, b;
+    std::array<double, kSteps> ra, rb;
+    bool as_sphere = false;
+  };
+  std::vector<Sphere> spheres;
+  std::vector<std::vector<Capsule>> bodies;
+
+  double TimeAt(int k) const { return t0 + span * k / (kSteps - 1); }
+};
+
+bool Finite(const Eigen::Vector3d& p) { return p.allFinite(); }
+
+// Samples and validates every mover (throws InputError naming the mover).
+FrameMotion SampleMotion(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres,
+                         const std::vector<MovingBody>& bodies) {
+  FrameMotion m;
+  const auto [t0, t1] = StadiumRenderer::FrameExposureUnion(camera, frame);
+  m.t0 = t0;
+  m.span = t1 - t0;
+  for (size_t i = 0; i < spheres.size(); ++i) {
+    const MovingSphere& s = spheres[i];
+    if (!s.position_m) throw InputError(Indexed("MovingSphere", i) + ".position_m", "must be set");
+    if (!(std::isfinite(s.radius_m) && s.radius_m > 0)) {
+      throw InputError(Indexed("MovingSphere", i) + ".radius_m",
+                       "must be positive and finite, got " + std::to_string(s.radius_m));
+    }
+    FrameMotion::Sphere out;
+    out.radius = s.radius_m;
+    for (int k = 0; k < kSteps; ++k) {
+      out.centre[k] = s.position_m(m.TimeAt(k));
+      if (!Finite(out.centre[k])) {
+        throw InputError(Indexed("MovingSphere", i) + ".position_m",
+                         "must be finite, got NaN or infinity at t = " + std::to_string(m.TimeAt(k)));
+      }
+    }
+    m.spheres.push_back(out);
+  }
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const MovingBody& body = bodies[i];
+    const std::string where = Indexed("MovingBody", i);
+    if (!body.segments_at) throw InputError(where + ".segments_at", "must be set");
+    std::vector<FrameMotion::Capsule> caps;
+    for (int k = 0; k < kSteps; ++k) {
+      const double t = m.TimeAt(k);
+      const std::vector<CapsuleSegment> segs = body.segments_at(t);
+      if (k == 0) {
+        caps.resize(segs.size());
+      } else if (segs.size() != caps.size()) {
+        throw InputError(where + ".segments_at",
+                         "must return the same number of segments at every time, got " +
+                             std::to_string(caps.size()) + " and then " +
+                             std::to_string(segs.size()) + " at t = " + std::to_string(t));
+      }
+      for (size_t j = 0; j < segs.size(); ++j) {
+        const CapsuleSegment& sg = segs[j];
+        if (!Finite(sg.a) || !Finite(sg.b) || !(std::isfinite(sg.radius_a_m) && sg.radius_a_m > 0) ||
+            !(std::isfinite(sg.radius_b_m) && sg.radius_b_m > 0)) {
+          throw InputError(where + ".segments_at",
+                           "segment " + std::to_string(j) + " at t = " + std::to_string(t) +
+                               " needs finite end points and positive finite radii");
+        }
+        caps[j].a[k] = sg.a;
+        caps[j].b[k] = sg.b;
+        caps[j].ra[k] = sg.radius_a_m;
+        caps[j].rb[k] = sg.radius_b_m;
+      }
+    }
+    if (body.albedo.size() != 1 && body.albedo.size() != caps.size()) {
+      throw InputError(where + ".albedo", "must have 1 or " + std::to_string(caps.size()) +
+                                              " entries (one per segment), got " +
+                                              std::to_string(body.albedo.size()));
+    }
+    for (FrameMotion::Capsule& c : caps) {
+      auto short_at = [&c](int k) {
+        return (c.b[k] - c.a[k]).norm() < kMinCapsuleLength * std::max(c.ra[k], c.rb[k]);
+      };
+      bool all_short = true;
+      for (int k = 0; k < kSteps; ++k) all_short = all_short && short_at(k);
+      if (all_short) {
+        c.as_sphere = true;
+        for (int k = 0; k < kSteps; ++k) {
+          c.a[k] = 0.5 * (c.a[k] + c.b[k]);
+          c.ra[k] = std::max(c.ra[k], c.rb[k]);
+          c.b[k] = c.a[k];
+          c.rb[k] = c.ra[k];
+        }
+      }
+    }
+    m.bodies.push_back(std::move(caps));
+  }
+  return m;
+}
+
+// Screen bounds (pixel coordinates) of what some spheres can cover.
+struct ScreenBounds {
+  double x0 = kDInf, y0 = kDInf, x1 = -kDInf, y1 = -kDInf;
+};
+
+// Adds the projection of the ball (p_world, r) to `b` (16 rim points plus a
+// margin for the silhouette between them and lens curvature). Returns false
+// when the ball is behind, touching or very close to the camera: then no
+// useful screen box exists.
+bool AddBall(const Camera& camera, const Eigen::Vector3d& p_world, double r, ScreenBounds* b) {
+  auto project = [&](const Eigen::Vector3d& p_in_cam) {
+    const Eigen::Vector2d d = camera.Distort(p_in_cam.head<2>() / p_in_cam.z());
+    return Eigen::Vector2d(camera.fx * d.x() + camera.cx, camera.fy * d.y() + camera.cy);
+  };
+  constexpr int kRim = 16;
+  static const std::array<std::pair<double, double>, kRim> kRimCosSin = [] {
+    std::array<std::pair<double, double>, kRim> cs;
+    for (int i = 0; i < kRim; ++i) cs[i] = {std::cos(2 * kPi * i / kRim), std::sin(2 * kPi * i / kRim)};
+    return cs;
+  }();
+  const Eigen::Vector3d c = camera.cam_from_world * p_world;
+  const double d = c.norm();
+  if (!std::isfinite(d) || c.z() - r < 0.05 || r >= 0.5 * d) return false;
+  const Eigen::Vector3d axis = c / d;
+  const double sin_a = r / d, cos_a = std::sqrt(1 - sin_a * sin_a);
+  Eigen::Vector3d e1 =
+      axis.cross(std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
+  e1.normalize();
+  const Eigen::Vector3d e2 = axis.cross(e1);
+  double sx0 = kDInf, sy0 = kDInf, sx1 = -kDInf, sy1 = -kDInf;
+  auto add = [&](const Eigen::Vector2d& px) {
+    sx0 = std::min(sx0, px.x());
+    sx1 = std::max(sx1, px.x());
+    sy0 = std::min(sy0, px.y());
+    sy1 = std::max(sy1, px.y());
+  };
+  add(project(c));
+  for (const auto& [cos_b, sin_b] : kRimCosSin) {
+    const Eigen::Vector3d dir = cos_a * axis + sin_a * (cos_b * e1 + sin_b * e2);
+    if (dir.z() < 1e-3) return false;
+    add(project(dir));
+  }
+  // The 16 rim points can miss up to 2 % of the silhouette's extent.
+  const double pad = 0.05 * std::max(sx1 - sx0, sy1 - sy0) + 2.0;
+  b->x0 = std::min(b->x0, sx0 - pad);
+  b->x1 = std::max(b->x1, sx1 + pad);
+  b->y0 = std::min(b->y0, sy0 - pad);
+  b->y1 = std::max(b->y1, sy1 + pad);
+  return true;
+}
+
+// Pixels whose footprint [x - 0.5, x + 0.5] × [y - 0.5, y + 0.5] meets the
+// bounds, clipped to the image.
+cv::Rect PixelRect(const Camera& camera, const ScreenBounds& b) {
+  if (!(b.x0 <= b.x1 && b.y0 <= b.y1)) return cv::Rect();
+  const double lim = 4.0 * (camera.width + camera.height);
+  const int x0 = static_cast<int>(std::floor(std::clamp(b.x0 + 0.5, -lim, lim)));
+  const int x1 = static_cast<int>(std::floor(std::clamp(b.x1 + 0.5, -lim, lim))) + 1;
+  const int y0 = static_cast<int>(std::floor(std::clamp(b.y0 + 0.5, -lim, lim)));
+  const int y1 = static_cast<int>(std::floor(std::clamp(b.y1 + 0.5, -lim, lim))) + 1;
+  return cv::Rect(cv::Point(x0, y0), cv::Point(x1, y1)) & cv::Rect(0, 0, camera.width, camera.height);
+}
+
+// One screen box per mover primitive and time step interval (see
+// StadiumRenderer::MoverBoxes). Without lens distortion a primitive's shape at
+// any time of the interval lies in the convex hull of the balls at its end
+// points at both steps (radius: the largest), and a pinhole maps hulls to
+// hulls, so those balls bound it; with distortion the interval and the axis
+// are subdivided so the lens's curvature stays inside the margin.
+std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m) {
+  const cv::Rect full(0, 0, camera.width, camera.height);
+  bool distorted = false;
+  for (double k : camera.distortion) distorted = distorted || k != 0;
+  const int sub = distorted ? 4 : 1;
+  std::vector<cv::Rect> out;
+  auto emit = [&](const ScreenBounds& b) {
+    const cv::Rect r = PixelRect(camera, b);
+    if (!r.empty()) out.push_back(r);
+  };
+  for (const FrameMotion::Sphere& s : m.spheres) {
+    for (int k = 0; k + 1 < kSteps; ++k) {
+      ScreenBounds b;
+      for (int q = 0; q <= sub; ++q) {
+        const Eigen::Vector3d p = s.centre[k] + (s.centre[k + 1] - s.centre[k]) * (double(q) / sub);
+        if (!AddBall(camera, p, s.radius, &b)) return {full};
+      }
+      emit(b);
+    }
+  }
+  for (const std::vector<FrameMotion::Capsule>& body : m.bodies) {
+    for (const FrameMotion::Capsule& c : body) {
+      for (int k = 0; k + 1 < kSteps; ++k) {
+        const double r = std::max({c.ra[k], c.rb[k], c.ra[k + 1], c.rb[k + 1]});
+        ScreenBounds b;
+        for (int q = 0; q <= sub; ++q) {
+          const double f = double(q) / sub;
+          const Eigen::Vector3d a = c.a[k] + (c.a[k + 1] - c.a[k]) * f;
+          const Eigen::Vector3d e = c.b[k] + (c.b[k + 1] - c.b[k]) * f;
+          const int na =
+              distorted ? std::clamp(static_cast<int>(std::ceil((e - a).norm() / r)), 1, 8) : 1;
+          for (int j = 0; j <= na; ++j) {
+            if (!AddBall(camera, a + (e - a) * (double(j) / na), r, &b)) return {full};
+            if (c.as_sphere) break;
+          }
+        }
+        emit(b);
+      }
+    }
+  }
+  return out;
+}
+
+// Balls whose union holds every mover at every time of the frame, with a
+// margin for float rounding: a ray that misses them all misses every mover at
+// any time, so RenderFrame gives such a sample the background without casting
+// its time rays (the image does not change). Over one time step interval a
+// capsule lies in capsule(mid a, mid b, largest radius + half the largest end
+// point displacement), and balls of radius 1.2 R spaced <= 1.3 R along an
+// axis cover the capsule of radius R about it (1 + 0.65² < 1.2²).
+std::vector<Eigen::Vector4d> HullBalls(const FrameMotion& m) {
+  std::vector<Eigen::Vector4d> out;
+  auto chain = [&out](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+    const int n = std::clamp(static_cast<int>(std::ceil((b - a).norm() / (1.3 * r))), 1, 1000);
+    const double rh = 1.2 * r + 1e-3;
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector3d p = a + (b - a) * (double(i) / n);
+      out.emplace_back(p.x(), p.y(), p.z(), rh);
+    }
+  };
+  for (const FrameMotion::Sphere& s : m.spheres) {
+    for (int k = 0; k + 1 < kSteps; ++k) chain(s.centre[k], s.centre[k + 1], s.radius);
+  }
+  for (const std::vector<FrameMotion::Capsule>& body : m.bodies) {
+    for (const FrameMotion::Capsule& c : body) {
+      for (int k = 0; k + 1 < kSteps; ++k) {
+        const double d =
+            0.5 * std::max((c.a[k + 1] - c.a[k]).norm(), (c.b[k + 1] - c.b[k]).norm());
+        const double r = std::max({c.ra[k], c.rb[k], c.ra[k + 1], c.rb[k + 1]}) + d;
+        chain(0.5 * (c.a[k] + c.a[k + 1]), 0.5 * (c.b[k] + c.b[k + 1]), r);
+      }
+    }
+  }
+  return out;
+}
+
+// The union of some pixel boxes as merged [x0, x1) spans per row.
+struct Region {
+  int y0 = 0, y1 = 0;
+  std::vector<std::vector<std::pair<int, int>>> spans;  // row y at spans[y - y0]
+};
+
+Region MakeRegion(const std::vector<cv::Rect>& boxes) {
+  Region region;
+  if (boxes.empty()) return region;
+  region.y0 = std::numeric_limits<int>::max();
+  region.y1 = std::numeric_limits<int>::min();
+  for (const cv::Rect& b : boxes) {
+    region.y0 = std::min(region.y0, b.y);
+    region.y1 = std::max(region.y1, b.y + b.height);
+  }
+  region.spans.resize(region.y1 - region.y0);
+  for (const cv::Rect& b : boxes) {
+    for (int y = b.y; y < b.y + b.height; ++y) {
+      region.spans[y - region.y0].emplace_back(b.x, b.x + b.width);
+    }
+  }
+  for (auto& row : region.spans) {
+    std::sort(row.begin(), row.end());
+    std::vector<std::pair<int, int>> merged;
+    for (const auto& s : row) {
+      if (!merged.empty() && s.first <= merged.back().second) {
+        merged.back().second = std::max(merged.back().second, s.second);
+      } else {
+        merged.push_back(s);
+      }
+    }
+    row = std::move(merged);
+  }
+  return region;
+}
+
+// What an Embree geometry of a frame scene is.
+enum class GeomKind : uint8_t { kField, kSphere, kBodyCurves, kBodySpheres };
+struct GeomInfo {
+  GeomKind kind = GeomKind::kField;
+  int mover = -1;                     // index into spheres or bodies
+  std::vector<int> segment_of_prim;   // bodies: primID -> segment index
+};
+
+// The movers of one frame as Embree geometry (plus the field for the reference).
+struct FrameScene {
+  explicit FrameScene(const EmbreeDevice& device) : scene(device) {}
+  EmbreeScene scene;
+  std::vector<EmbreeGeometry> geoms;
+  std::vector<GeomInfo> info;  // by geomID
+
+  void Attach(EmbreeGeometry geom, GeomInfo gi) {
+    const unsigned id = scene.Attach(geom);
+    geoms.push_back(std::move(geom));
+    if (info.size() <= id) info.resize(id + 1);
+    info[id] = std::move(gi);
+  }
+};
+
+// One accumulated spatial sample: exactly `base` when no time ray met a mover,
+// else the mean of the per-ray colours in time order. Both render paths resolve
+// their samples through this, so equal hits give equal bytes.
+struct SampleSum {
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  bool any_mover = false;
+
+  void Add(const Eigen::Vector3f& c, bool mover) {
+    sum += c;
+    any_mover = any_mover || mover;
+  }
+  Eigen::Vector3f Resolve(const Eigen::Vector3f& base, float inv_t) const {
+    return any_mover ? Eigen::Vector3f(sum * inv_t) : base;
+  }
+};
+
+// Intersects one spatial sample's rays at n times (same origin, direction and
+// tfar) with `scene`, in packets of 8 (a packet's rays share their path and
+// Embree traces them together, about twice as fast as single rays). Both
+// render paths trace through this.
+void IntersectTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r, float tfar,
+                    const float* times, int n, RTCRayHit* out) {
+  for (int base = 0; base < n; base += 8) {
+    const int m = std::min(8, n - base);
+    alignas(32) int valid[8];
+    alignas(32) RTCRayHit8 rh;
+    for (int j = 0; j < 8; ++j) {
+      valid[j] = j < m ? -1 : 0;
+      rh.ray.org_x[j] = r.org[0];
+      rh.ray.org_y[j] = r.org[1];
+      rh.ray.org_z[j] = r.org[2];
+      rh.ray.tnear[j] = 0.0f;
+      rh.ray.dir_x[j] = r.dir[0];
+      rh.ray.dir_y[j] = r.dir[1];
+      rh.ray.dir_z[j] = r.dir[2];
+      rh.ray.time[j] = j < m ? times[base + j] : 0.0f;
+      rh.ray.tfar[j] = tfar;
+      rh.ray.mask[j] = 0xFFFFFFFFu;
+      rh.ray.id[j] = 0;
+      rh.ray.flags[j] = 0;
+      rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, scene, ctx, &rh);
+    for (int j = 0; j < m; ++j) {
+      RTCRayHit& o = out[base + j];
+      o = MakeRayHit(r, rh.ray.tfar[j], rh.ray.time[j]);
+      o.hit.geomID = rh.hit.geomID[j];
+      o.hit.primID = rh.hit.primID[j];
+      o.hit.Ng_x = rh.hit.Ng_x[j];
+      o.hit.Ng_y = rh.hit.Ng_y[j];
+      o.hit.Ng_z = rh.hit.Ng_z[j];
+    }
+  }
+}
+
 }  // namespace
 
 void RenderOptions::Check() const {
@@ -172,10 +550,12 @@ struct StadiumRenderer::Impl {
   std::list<Background> cache;  // most recently used first
   int s_axis, s2, t_count;
   std::vector<double> sub_offsets;  // sub-pixel offsets per axis
+  Eigen::Vector3d sun_direction;
 
   Impl(const StadiumOptions& so, const RenderOptions& ro, uint64_t sd)
       : stadium(so), render(ro), seed(sd), mesh(BuildStadiumMesh(so)), static_scene(device) {
     render.Check();
+    sun_direction = SunDirection(stadium);
     s_axis = render.spatial_samples_per_axis;
     s2 = s_axis * s_axis;
     t_count = render.time_samples;
@@ -214,23 +594,112 @@ struct StadiumRenderer::Impl {
     return geom;
   }
 
-  // A motion-blurred sphere with kMotionTimeSteps positions over [t0, t0 + span].
-  EmbreeGeometry MakeMover(const MovingSphere& m, double t0, double span) const {
+  // n spheres (x, y, z, r) with `steps` time steps (1: static): point(i, k)
+  // gives sphere i at step k.
+  template <typename F>
+  EmbreeGeometry MakeSpheres(int n, const F& point, int steps = kSteps) const {
     EmbreeGeometry geom(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    rtcSetGeometryTimeStepCount(geom.get(), kMotionTimeSteps);
-    geom.ThrowIfError("rtcSetGeometryTimeStepCount");
-    for (int k = 0; k < kMotionTimeSteps; ++k) {
-      const Eigen::Vector3d p = m.position_m(t0 + span * k / (kMotionTimeSteps - 1));
+    rtcSetGeometryTimeStepCount(geom.get(), steps);
+    geom.ThrowIfError("rtcSetGeometryTimeStepCount(spheres)");
+    for (int k = 0; k < steps; ++k) {
       auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-          geom.get(), RTC_BUFFER_TYPE_VERTEX, k, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+          geom.get(), RTC_BUFFER_TYPE_VERTEX, k, RTC_FORMAT_FLOAT4, 4 * sizeof(float), n));
       geom.ThrowIfError("rtcSetNewGeometryBuffer(sphere vertex)");
-      v[0] = static_cast<float>(p.x());
-      v[1] = static_cast<float>(p.y());
-      v[2] = static_cast<float>(p.z());
-      v[3] = static_cast<float>(m.radius_m);
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector4d p = point(i, k);
+        for (int c = 0; c < 4; ++c) v[4 * i + c] = static_cast<float>(p[c]);
+      }
     }
     geom.Commit();
     return geom;
+  }
+
+  // Motion-blurred capped cones (Embree cone linear curves), one unconnected
+  // two-point curve per capsule; the end spheres come separately.
+  EmbreeGeometry MakeCapsules(const std::vector<const FrameMotion::Capsule*>& caps) const {
+    const size_t n = caps.size();
+    EmbreeGeometry geom(device, RTC_GEOMETRY_TYPE_CONE_LINEAR_CURVE);
+    rtcSetGeometryTimeStepCount(geom.get(), kSteps);
+    geom.ThrowIfError("rtcSetGeometryTimeStepCount(capsules)");
+    for (int k = 0; k < kSteps; ++k) {
+      auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+          geom.get(), RTC_BUFFER_TYPE_VERTEX, k, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 2 * n));
+      geom.ThrowIfError("rtcSetNewGeometryBuffer(curve vertex)");
+      for (size_t i = 0; i < n; ++i) {
+        const FrameMotion::Capsule& c = *caps[i];
+        for (int d = 0; d < 3; ++d) {
+          v[8 * i + d] = static_cast<float>(c.a[k][d]);
+          v[8 * i + 4 + d] = static_cast<float>(c.b[k][d]);
+        }
+        v[8 * i + 3] = static_cast<float>(c.ra[k]);
+        v[8 * i + 7] = static_cast<float>(c.rb[k]);
+      }
+    }
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geom.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned), n));
+    geom.ThrowIfError("rtcSetNewGeometryBuffer(curve index)");
+    for (size_t i = 0; i < n; ++i) idx[i] = static_cast<unsigned>(2 * i);
+    auto* flags = static_cast<uint8_t*>(rtcSetNewGeometryBuffer(
+        geom.get(), RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, sizeof(uint8_t), n));
+    geom.ThrowIfError("rtcSetNewGeometryBuffer(curve flags)");
+    std::fill(flags, flags + n, uint8_t{0});  // no neighbours: flat caps at both ends
+    geom.Commit();
+    return geom;
+  }
+
+  // A scene with every mover of `m` (and the field first when with_field).
+  std::unique_ptr<FrameScene> BuildScene(const FrameMotion& m, bool with_field) const {
+    auto fs = std::make_unique<FrameScene>(device);
+    if (with_field) fs->Attach(MakeTriangles(), GeomInfo{GeomKind::kField, -1, {}});
+    for (size_t i = 0; i < m.spheres.size(); ++i) {
+      const FrameMotion::Sphere& s = m.spheres[i];
+      fs->Attach(MakeSpheres(1,
+                             [&s](int, int k) {
+                               return Eigen::Vector4d(s.centre[k].x(), s.centre[k].y(),
+                                                      s.centre[k].z(), s.radius);
+                             }),
+                 GeomInfo{GeomKind::kSphere, static_cast<int>(i), {}});
+    }
+    // A body is one geometry of capped cones (radius linear from end to end)
+    // plus one of spheres at every capsule end. Their union is the capsule
+    // (for tapered ones within ~(Δr/length)² · r of the tangent hull, far below
+    // a pixel). Embree's round linear curves would give the hull directly, but
+    // they and cone curves alike have no surface for rays within about 1e-3
+    // rad of their axis; the end spheres fill that hole (an end-on capsule
+    // shows its near end sphere), and cones are faster to intersect.
+    for (size_t i = 0; i < m.bodies.size(); ++i) {
+      struct Ball {
+        const FrameMotion::Capsule* c;
+        bool end_b;
+      };
+      std::vector<const FrameMotion::Capsule*> curves;
+      std::vector<Ball> balls;
+      GeomInfo curve_info{GeomKind::kBodyCurves, static_cast<int>(i), {}};
+      GeomInfo ball_info{GeomKind::kBodySpheres, static_cast<int>(i), {}};
+      for (size_t j = 0; j < m.bodies[i].size(); ++j) {
+        const FrameMotion::Capsule& c = m.bodies[i][j];
+        balls.push_back({&c, false});
+        ball_info.segment_of_prim.push_back(static_cast<int>(j));
+        if (c.as_sphere) continue;
+        balls.push_back({&c, true});
+        ball_info.segment_of_prim.push_back(static_cast<int>(j));
+        curves.push_back(&c);
+        curve_info.segment_of_prim.push_back(static_cast<int>(j));
+      }
+      if (!curves.empty()) fs->Attach(MakeCapsules(curves), std::move(curve_info));
+      if (!balls.empty()) {
+        fs->Attach(MakeSpheres(static_cast<int>(balls.size()),
+                               [&balls](int b, int k) {
+                                 const Ball& ball = balls[b];
+                                 const Eigen::Vector3d& p = ball.end_b ? ball.c->b[k] : ball.c->a[k];
+                                 const double r = ball.end_b ? ball.c->rb[k] : ball.c->ra[k];
+                                 return Eigen::Vector4d(p.x(), p.y(), p.z(), r);
+                               }),
+                   std::move(ball_info));
+      }
+    }
+    fs->scene.Commit();
+    return fs;
   }
 
   template <typename F>
@@ -244,7 +713,10 @@ struct StadiumRenderer::Impl {
 
   SampleRay RayAt(const Camera& camera, int x, int y, int s) const {
     const Eigen::Vector2d sub(x + sub_offsets[s % s_axis], y + sub_offsets[s / s_axis]);
-    const Ray3d ray = camera.RayThroughPixel(sub);
+    return ToSampleRay(camera.RayThroughPixel(sub));
+  }
+
+  static SampleRay ToSampleRay(const Ray3d& ray) {
     SampleRay r;
     for (int k = 0; k < 3; ++k) {
       r.org[k] = static_cast<float>(ray.origin[k]);
@@ -264,12 +736,36 @@ struct StadiumRenderer::Impl {
     return facing <= 0 ? radiance_front[prim] : radiance_back[prim];
   }
 
-  Eigen::Vector3f MoverRadiance(const MovingSphere& m, const RTCRayHit& rh) const {
+  // Radiance of a mover hit (geometry `gi`), shaded with Embree's normal.
+  Eigen::Vector3f MoverRadiance(const GeomInfo& gi, const RTCRayHit& rh,
+                                const std::vector<MovingSphere>& spheres,
+                                const std::vector<MovingBody>& bodies) const {
     Eigen::Vector3d n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
     const double len = n.norm();
     if (len > 0) n /= len;
     if (n.dot(Eigen::Vector3d(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z)) > 0) n = -n;
-    return ShadeLambert(m.albedo, n, stadium);
+    const Eigen::Vector3f* albedo = nullptr;
+    if (gi.kind == GeomKind::kSphere) {
+      albedo = &spheres[gi.mover].albedo;
+    } else {
+      const MovingBody& body = bodies[gi.mover];
+      albedo = &body.albedo[body.albedo.size() == 1 ? 0 : gi.segment_of_prim[rh.hit.primID]];
+    }
+    // ShadeLambert with the sun direction computed once.
+    const double sun = stadium.sun_irradiance * std::max(0.0, n.dot(sun_direction));
+    const double sky = stadium.sky_irradiance * (0.5 + 0.5 * n.z());
+    return *albedo * static_cast<float>((sun + sky) / kPi);
+  }
+
+  static int InstanceId(const GeomInfo& gi, const std::vector<MovingSphere>& spheres,
+                        const std::vector<MovingBody>& bodies) {
+    switch (gi.kind) {
+      case GeomKind::kSphere: return spheres[gi.mover].instance_id;
+      case GeomKind::kBodyCurves:
+      case GeomKind::kBodySpheres: return bodies[gi.mover].instance_id;
+      case GeomKind::kField: break;
+    }
+    return -1;
   }
 
   // Key of the random stream family of (camera, frame).
@@ -357,73 +853,19 @@ std::pair<double, double> StadiumRenderer::FrameExposureUnion(const Camera& came
   return {open + std::min(0.0, last_row), open + std::max(0.0, last_row) + camera.shutter_s};
 }
 
-cv::Rect StadiumRenderer::MoverBox(const Camera& camera, int frame,
-                                   const std::vector<MovingSphere>& movers) const {
+std::vector<cv::Rect> StadiumRenderer::MoverBoxes(const Camera& camera, int frame,
+                                                  const std::vector<MovingSphere>& spheres,
+                                                  const std::vector<MovingBody>& bodies) const {
   ValidateCamera(camera);
-  const cv::Rect full(0, 0, camera.width, camera.height);
-  if (movers.empty()) return cv::Rect();
-  const auto [t0, t1] = FrameExposureUnion(camera, frame);
-  const double span = t1 - t0;
-  auto project = [&](const Eigen::Vector3d& p_in_cam) {
-    const Eigen::Vector2d d = camera.Distort(p_in_cam.head<2>() / p_in_cam.z());
-    return Eigen::Vector2d(camera.fx * d.x() + camera.cx, camera.fy * d.y() + camera.cy);
-  };
-  double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
-  double max_x = -min_x, max_y = -min_x;
-  constexpr int kSubSteps = 4;
-  constexpr int kRim = 16;
-  for (const MovingSphere& m : movers) {
-    const double r = m.radius_m;
-    std::vector<Eigen::Vector3d> steps;
-    for (int k = 0; k < kMotionTimeSteps; ++k) {
-      steps.push_back(m.position_m(t0 + span * k / (kMotionTimeSteps - 1)));
-    }
-    for (int k = 0; k < kMotionTimeSteps; ++k) {
-      for (int q = 0; q < (k + 1 < kMotionTimeSteps ? kSubSteps : 1); ++q) {
-        const Eigen::Vector3d p_world =
-            q == 0 ? steps[k]
-                   : Eigen::Vector3d(steps[k] + (steps[k + 1] - steps[k]) * (double(q) / kSubSteps));
-        const Eigen::Vector3d c = camera.cam_from_world * p_world;
-        const double d = c.norm();
-        // Behind, touching or very close to the camera: no useful screen box.
-        if (!std::isfinite(d) || c.z() - r < 0.05 || r >= 0.5 * d) return full;
-        const Eigen::Vector3d axis = c / d;
-        const double sin_a = r / d, cos_a = std::sqrt(1 - sin_a * sin_a);
-        Eigen::Vector3d e1 = axis.cross(std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX()
-                                                                 : Eigen::Vector3d::UnitY());
-        e1.normalize();
-        const Eigen::Vector3d e2 = axis.cross(e1);
-        double sx0 = std::numeric_limits<double>::infinity(), sy0 = sx0, sx1 = -sx0, sy1 = -sx0;
-        auto add = [&](const Eigen::Vector2d& px) {
-          sx0 = std::min(sx0, px.x());
-          sx1 = std::max(sx1, px.x());
-          sy0 = std::min(sy0, px.y());
-          sy1 = std::max(sy1, px.y());
-        };
-        add(project(c));
-        for (int i = 0; i < kRim; ++i) {
-          const double b = 2 * M_PI * i / kRim;
-          const Eigen::Vector3d dir =
-              cos_a * axis + sin_a * (std::cos(b) * e1 + std::sin(b) * e2);
-          if (dir.z() < 1e-3) return full;
-          add(project(dir));
-        }
-        // The 16 rim points can miss up to 2 % of the silhouette's extent.
-        const double pad = 0.05 * std::max(sx1 - sx0, sy1 - sy0) + 2.0;
-        min_x = std::min(min_x, sx0 - pad);
-        max_x = std::max(max_x, sx1 + pad);
-        min_y = std::min(min_y, sy0 - pad);
-        max_y = std::max(max_y, sy1 + pad);
-      }
-    }
-  }
-  // Pixels whose footprint [x - 0.5, x + 0.5] meets [min_x, max_x].
-  const double lim = 4.0 * (camera.width + camera.height);
-  const int x0 = static_cast<int>(std::floor(std::clamp(min_x + 0.5, -lim, lim)));
-  const int x1 = static_cast<int>(std::floor(std::clamp(max_x + 0.5, -lim, lim))) + 1;
-  const int y0 = static_cast<int>(std::floor(std::clamp(min_y + 0.5, -lim, lim)));
-  const int y1 = static_cast<int>(std::floor(std::clamp(max_y + 0.5, -lim, lim))) + 1;
-  return cv::Rect(cv::Point(x0, y0), cv::Point(x1, y1)) & full;
+  return ComputeBoxes(camera, SampleMotion(camera, frame, spheres, bodies));
+}
+
+cv::Rect StadiumRenderer::MoverBox(const Camera& camera, int frame,
+                                   const std::vector<MovingSphere>& spheres,
+                                   const std::vector<MovingBody>& bodies) const {
+  cv::Rect box;
+  for (const cv::Rect& r : MoverBoxes(camera, frame, spheres, bodies)) box = box.empty() ? r : box | r;
+  return box;
 }
 
 cv::Mat StadiumRenderer::RenderBackground(const Camera& camera) {
@@ -432,52 +874,83 @@ cv::Mat StadiumRenderer::RenderBackground(const Camera& camera) {
 }
 
 cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
-                                     const std::vector<MovingSphere>& movers) {
+                                     const std::vector<MovingSphere>& spheres) {
+  return RenderFrame(camera, frame, spheres, {});
+}
+
+cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
+                                     const std::vector<MovingSphere>& spheres,
+                                     const std::vector<MovingBody>& bodies) {
   ValidateCamera(camera);
   Impl& im = *impl_;
+  const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   const Background& bg = im.GetBackground(camera);
   cv::Mat out = bg.image.clone();
-  const cv::Rect box = MoverBox(camera, frame, movers);
-  if (box.empty()) return out;
+  const Region region = MakeRegion(ComputeBoxes(camera, motion));
+  if (region.spans.empty()) return out;
 
-  const auto [t0, t1] = FrameExposureUnion(camera, frame);
-  const double span = t1 - t0;
-  EmbreeScene scene(im.device);
-  std::vector<EmbreeGeometry> geoms;
-  for (const MovingSphere& m : movers) {
-    geoms.push_back(im.MakeMover(m, t0, span));
-    scene.Attach(geoms.back());
+  const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
+  // The static hull of the movers, unless the camera is inside it (then every
+  // ray would "hit" it anyway).
+  const std::vector<Eigen::Vector4d> hull_balls = HullBalls(motion);
+  const Eigen::Vector3d eye = camera.CenterInWorld();
+  bool use_hull = true;
+  for (const Eigen::Vector4d& b : hull_balls) {
+    use_hull = use_hull && (b.head<3>() - eye).norm() > b.w() + 1e-2;
   }
-  scene.Commit();
+  EmbreeScene hull(im.device);
+  if (use_hull) {
+    const EmbreeGeometry balls = im.MakeSpheres(
+        static_cast<int>(hull_balls.size()), [&](int i, int) { return hull_balls[i]; }, 1);
+    hull.Attach(balls);
+  }
+  hull.Commit();
   const uint64_t frame_key = im.FrameKey(camera, frame);
   const int s2 = im.s2, tn = im.t_count;
   const float inv_t = 1.0f / static_cast<float>(tn);
-  im.ForRows(box.y, box.y + box.height, [&](int y0, int y1) {
+  im.ForRows(region.y0, region.y1, [&](int y0, int y1) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     std::vector<float> times(static_cast<size_t>(s2) * tn);
+    std::vector<RTCRayHit> hits(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
       uint8_t* row = out.ptr<uint8_t>(y);
-      for (int x = box.x; x < box.x + box.width; ++x) {
-        im.PixelTimes(camera, frame, frame_key, x, y, t0, span, times.data());
-        const BgSample* bgs = &bg.samples[(static_cast<size_t>(y) * camera.width + x) * s2];
-        for (int s = 0; s < s2; ++s) {
-          const SampleRay ray = im.RayAt(camera, x, y, s);
-          const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
-          Eigen::Vector3f delta = Eigen::Vector3f::Zero();
-          for (int t = 0; t < tn; ++t) {
-            RTCRayHit rh = MakeRayHit(ray, bgs[s].depth, times[s * tn + t]);
-            rtcIntersect1(scene.get(), &ctx, &rh);
-            if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-              delta += im.MoverRadiance(movers[rh.hit.geomID], rh) - bgc;
+      for (const auto& [xa, xb] : region.spans[y - region.y0]) {
+        for (int x = xa; x < xb; ++x) {
+          const BgSample* bgs = &bg.samples[(static_cast<size_t>(y) * camera.width + x) * s2];
+          bool times_ready = false;
+          for (int s = 0; s < s2; ++s) {
+            const SampleRay ray = im.RayAt(camera, x, y, s);
+            const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
+            if (use_hull) {
+              RTCRay probe = MakeRayHit(ray, bgs[s].depth, 0.0f).ray;
+              rtcOccluded1(hull.get(), &ctx, &probe);
+              if (probe.tfar >= 0.0f) {  // missed the hull: no mover at any time
+                colours[s] = bgc;
+                continue;
+              }
             }
+            if (!times_ready) {
+              im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
+              times_ready = true;
+            }
+            SampleSum acc;
+            IntersectTimes(fs->scene.get(), &ctx, ray, bgs[s].depth, &times[s * tn], tn,
+                           hits.data());
+            for (int t = 0; t < tn; ++t) {
+              const RTCRayHit& rh = hits[t];
+              if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+                acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
+              } else {
+                acc.Add(bgc, false);
+              }
+            }
+            colours[s] = acc.Resolve(bgc, inv_t);
           }
-          // A sample whose rays all miss keeps bgc exactly (bgc + 0).
-          colours[s] = bgc + delta * inv_t;
+          EncodePixel(colours.data(), s2, row + 3 * x);
         }
-        EncodePixel(colours.data(), s2, row + 3 * x);
       }
     }
   });
@@ -486,23 +959,17 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
 }
 
 cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
-                                              const std::vector<MovingSphere>& movers) {
+                                              const std::vector<MovingSphere>& spheres) {
+  return RenderFrameReference(camera, frame, spheres, {});
+}
+
+cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
+                                              const std::vector<MovingSphere>& spheres,
+                                              const std::vector<MovingBody>& bodies) {
   ValidateCamera(camera);
   Impl& im = *impl_;
-  const auto [t0, t1] = FrameExposureUnion(camera, frame);
-  const double span = t1 - t0;
-  EmbreeScene scene(im.device);
-  EmbreeGeometry field = im.MakeTriangles();
-  const unsigned field_id = scene.Attach(field);
-  std::vector<EmbreeGeometry> geoms;
-  std::vector<unsigned> mover_of_geom;
-  for (size_t i = 0; i < movers.size(); ++i) {
-    geoms.push_back(im.MakeMover(movers[i], t0, span));
-    const unsigned id = scene.Attach(geoms.back());
-    if (mover_of_geom.size() <= id) mover_of_geom.resize(id + 1, 0);
-    mover_of_geom[id] = static_cast<unsigned>(i);
-  }
-  scene.Commit();
+  const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
+  const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/true);
   cv::Mat out(camera.height, camera.width, CV_8UC3);
   const uint64_t frame_key = im.FrameKey(camera, frame);
   const int s2 = im.s2, tn = im.t_count;
@@ -511,30 +978,143 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     std::vector<float> times(static_cast<size_t>(s2) * tn);
+    std::vector<RTCRayHit> hits(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
       uint8_t* row = out.ptr<uint8_t>(y);
       for (int x = 0; x < camera.width; ++x) {
-        im.PixelTimes(camera, frame, frame_key, x, y, t0, span, times.data());
+        im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
         for (int s = 0; s < s2; ++s) {
           const SampleRay ray = im.RayAt(camera, x, y, s);
-          Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+          SampleSum acc;
+          Eigen::Vector3f still = Eigen::Vector3f::Zero();  // field or sky (the same at every time)
+          IntersectTimes(fs->scene.get(), &ctx, ray, kInf, &times[s * tn], tn, hits.data());
           for (int t = 0; t < tn; ++t) {
-            RTCRayHit rh = MakeRayHit(ray, kInf, times[s * tn + t]);
-            rtcIntersect1(scene.get(), &ctx, &rh);
-            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.hit.geomID == field_id) {
-              sum += im.StaticRadiance(rh);
+            const RTCRayHit& rh = hits[t];
+            const bool mover = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
+                               fs->info[rh.hit.geomID].kind != GeomKind::kField;
+            if (mover) {
+              acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
             } else {
-              sum += im.MoverRadiance(movers[mover_of_geom[rh.hit.geomID]], rh);
+              still = im.StaticRadiance(rh);
+              acc.Add(still, false);
             }
           }
-          colours[s] = sum * inv_t;
+          colours[s] = acc.Resolve(still, inv_t);
         }
         EncodePixel(colours.data(), s2, row + 3 * x);
       }
     }
   });
   im.device.ThrowIfError("RenderFrameReference");
+  return out;
+}
+
+cv::Mat StadiumRenderer::RenderInstanceIds(const Camera& camera, int frame,
+                                           const std::vector<MovingSphere>& spheres,
+                                           const std::vector<MovingBody>& bodies) const {
+  ValidateCamera(camera);
+  const Impl& im = *impl_;
+  const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
+  cv::Mat ids(camera.height, camera.width, CV_32SC1, cv::Scalar(-1));
+  const Region region = MakeRegion(ComputeBoxes(camera, motion));
+  if (region.spans.empty()) return ids;
+  const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
+  // Serial: cheap (one ray pair per pixel) and keeps this method const.
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  for (int y = region.y0; y < region.y1; ++y) {
+    const double mid = camera.FrameOpenTime(frame) +
+                       camera.rolling_shutter_s * y / camera.height + 0.5 * camera.shutter_s;
+    const float time = motion.span > 0
+                           ? static_cast<float>(std::clamp((mid - motion.t0) / motion.span, 0.0, 1.0))
+                           : 0.0f;
+    int* row = ids.ptr<int>(y);
+    for (const auto& [xa, xb] : region.spans[y - region.y0]) {
+      for (int x = xa; x < xb; ++x) {
+        const SampleRay ray = Impl::ToSampleRay(camera.RayThroughPixel(Eigen::Vector2d(x, y)));
+        RTCRayHit field = MakeRayHit(ray, kInf, time);
+        rtcIntersect1(im.static_scene.get(), &ctx, &field);
+        RTCRayHit rh = MakeRayHit(ray, field.ray.tfar, time);
+        rtcIntersect1(fs->scene.get(), &ctx, &rh);
+        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+          row[x] = Impl::InstanceId(fs->info[rh.hit.geomID], spheres, bodies);
+        }
+      }
+    }
+  }
+  im.device.ThrowIfError("RenderInstanceIds");
+  return ids;
+}
+
+std::vector<PointVisibility> StadiumRenderer::PointsVisible(
+    const Camera& camera, int frame, double t_s, const std::vector<Eigen::Vector3d>& points,
+    const std::vector<double>& self_radius_m, const std::vector<MovingSphere>& spheres,
+    const std::vector<MovingBody>& bodies) const {
+  ValidateCamera(camera);
+  if (self_radius_m.size() != points.size()) {
+    throw InputError("PointsVisible.self_radius_m",
+                     "must have one entry per point (" + std::to_string(points.size()) + "), got " +
+                         std::to_string(self_radius_m.size()));
+  }
+  const Impl& im = *impl_;
+  const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
+  const double eps = 1e-9 * (1.0 + std::abs(t_s));
+  if (!(t_s >= motion.t0 - eps && t_s <= motion.t0 + motion.span + eps)) {
+    throw InputError("PointsVisible.t_s",
+                     "must lie in frame " + std::to_string(frame) + "'s exposure [" +
+                         std::to_string(motion.t0) + ", " + std::to_string(motion.t0 + motion.span) +
+                         "] s, got " + std::to_string(t_s));
+  }
+  const float time =
+      motion.span > 0 ? static_cast<float>(std::clamp((t_s - motion.t0) / motion.span, 0.0, 1.0))
+                      : 0.0f;
+  const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
+  const Eigen::Vector3d centre = camera.CenterInWorld();
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  std::vector<PointVisibility> out(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d& p = points[i];
+    const double self_r = self_radius_m[i];
+    if (!Finite(p)) throw InputError(Indexed("PointsVisible.points", i), "must be finite");
+    if (!(std::isfinite(self_r) && self_r >= 0)) {
+      throw InputError(Indexed("PointsVisible.self_radius_m", i), "must be >= 0 and finite");
+    }
+    PointVisibility& v = out[i];
+    const auto px = camera.ProjectToPixel(p);
+    v.in_view = px.has_value() && camera.InImage(*px);
+    const Eigen::Vector3d to_p = p - centre;
+    v.distance_m = to_p.norm();
+    v.hit_distance_m = kDInf;
+    if (!(v.distance_m > 0)) continue;
+    SampleRay ray;
+    for (int k = 0; k < 3; ++k) {
+      ray.org[k] = static_cast<float>(centre[k]);
+      ray.dir[k] = static_cast<float>(to_p[k] / v.distance_m);
+    }
+    RTCRayHit field = MakeRayHit(ray, static_cast<float>(v.distance_m), time);
+    rtcIntersect1(im.static_scene.get(), &ctx, &field);
+    RTCRayHit mover = MakeRayHit(ray, field.ray.tfar, time);
+    rtcIntersect1(fs->scene.get(), &ctx, &mover);
+    if (mover.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+      const GeomInfo& gi = fs->info[mover.hit.geomID];
+      v.hit_distance_m = mover.ray.tfar;
+      v.occluder = gi.kind == GeomKind::kSphere ? Occluder::kSphere : Occluder::kBody;
+      v.occluder_index = gi.mover;
+      v.occluder_instance_id = Impl::InstanceId(gi, spheres, bodies);
+    } else if (field.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+      v.hit_distance_m = field.ray.tfar;
+      v.occluder = Occluder::kField;
+    }
+    v.occluded = v.hit_distance_m < v.distance_m - self_r - kVisibilitySlackM;
+    if (!v.occluded) {
+      v.occluder = Occluder::kNone;
+      v.occluder_index = -1;
+      v.occluder_instance_id = -1;
+    }
+  }
+  im.device.ThrowIfError("PointsVisible");
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/stadium_geometry.h"
@@ -28,9 +29,10 @@ struct RenderOptions {
   void Check() const;
 };
 
-// A sphere that moves during exposures (the ball). position_m(t) is sampled at
-// the renderer's motion time steps inside each frame's exposure and linearly
-// interpolated between them.
+// A sphere that moves during exposures (the ball). position_m(t) (scene clock,
+// seconds; called on the calling thread only) is sampled at the renderer's
+// kMotionTimeSteps inside each frame's exposure union and linearly
+// interpolated between them; it is shaded like the field (sun + sky, no shadows).
 struct MovingSphere {
   std::function<Eigen::Vector3d(double t_s)> position_m;
   double radius_m = 0.0366;
@@ -38,11 +40,68 @@ struct MovingSphere {
   int instance_id = 0;  // for ID buffers and ground truth; not used for shading
 };
 
-// Renders the stadium with moving spheres through a Camera, with motion blur
-// over each row's exposure (rolling shutter included) and the camera's lens
-// distortion. Deterministic: the same (options, seed, camera, frame, movers)
-// give the same bytes whatever num_threads is. Not thread-safe: one caller at
-// a time (it caches backgrounds).
+// One capsule of a moving body: the ball of radius radius_a_m about a, the
+// ball of radius_b_m about b and the cone between them whose radius goes
+// linearly from one to the other (for equal radii exactly the capsule; a
+// sphere when a == b). World frame, metres.
+struct CapsuleSegment {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double radius_a_m = 0.05;
+  double radius_b_m = 0.05;
+};
+
+// A person, a bat or a glove: a set of capsules that move during exposures.
+// segments_at(t) (scene clock, seconds; called on the calling thread only)
+// must return the same number of segments in the same order at every t; each
+// segment's end points and radii are sampled at the renderer's kMotionTimeSteps
+// inside each frame's exposure union and linearly interpolated between them.
+// Shaded like the field (sun + sky, no shadows), with Embree's surface normal.
+// The renderer throws lego::InputError naming MovingBody[i] when segments_at
+// is unset, changes its segment count, gives a radius <= 0 or a non-finite
+// value, or when albedo has neither 1 nor one entry per segment.
+struct MovingBody {
+  std::function<std::vector<CapsuleSegment>(double t_s)> segments_at;
+  // Linear-RGB albedo per segment, in segment order; a single entry colours
+  // every segment.
+  std::vector<Eigen::Vector3f> albedo{Eigen::Vector3f(0.6f, 0.6f, 0.6f)};
+  int instance_id = 0;  // for ID buffers and ground truth; not used for shading
+};
+
+// What hides a world point from a camera (PointVisibility::occluder).
+enum class Occluder : uint8_t {
+  kNone,    // nothing: the point is not occluded
+  kField,   // the static stadium (ground, mound, walls, stands)
+  kSphere,  // a MovingSphere
+  kBody,    // a MovingBody (possibly the point's own body)
+};
+
+// Answer of StadiumRenderer::PointsVisible for one world point.
+struct PointVisibility {
+  // The point is in front of the camera and its pixel lies inside the image.
+  bool in_view = false;
+  // Something lies on the segment camera centre -> point, closer than
+  // (distance - self_radius_m - kVisibilitySlackM).
+  bool occluded = false;
+  // What occludes it (kNone unless occluded).
+  Occluder occluder = Occluder::kNone;
+  // Index into the spheres or bodies argument and that mover's instance_id
+  // (-1 unless occluder is kSphere or kBody).
+  int occluder_index = -1;
+  int occluder_instance_id = -1;
+  // Distance from the camera centre to the point and to the first hit
+  // (infinity when nothing was hit before the point).
+  double distance_m = 0;
+  double hit_distance_m = 0;
+
+  bool visible() const { return in_view && !occluded; }
+};
+
+// Renders the stadium with moving spheres and bodies through a Camera, with
+// motion blur over each row's exposure (rolling shutter included) and the
+// camera's lens distortion. Deterministic: the same (options, seed, camera,
+// frame, movers) give the same bytes whatever num_threads is. Not
+// thread-safe: one caller at a time (it caches backgrounds).
 class StadiumRenderer {
  public:
   // Builds the field mesh and its Embree scene; calls both Check()s.
@@ -55,20 +114,55 @@ class StadiumRenderer {
   // camera.height. Row r integrates over [FrameOpenTime(frame) +
   // rolling_shutter_s · r / height, + shutter_s]. The static background is
   // rendered once per camera (name, size, intrinsics, distortion, pose) and
-  // cached (a few cameras); per frame only the screen box swept by the movers
-  // is ray-cast with time samples, and every sample that misses the movers
-  // takes the cached background value, so pixels away from the movers equal
-  // the background exactly. Throws lego::InputError for an invalid camera.
-  cv::Mat RenderFrame(const Camera& camera, int frame, const std::vector<MovingSphere>& movers);
+  // cached (a few cameras); per frame only the pixels of MoverBoxes (the
+  // screen boxes swept by each mover primitive) are ray-cast, and of those
+  // only the samples whose ray meets a static hull of everything the movers
+  // sweep get time rays; every sample that misses the movers takes the cached
+  // background value, so pixels away from the movers equal the background
+  // exactly. Equal byte for byte to RenderFrameReference (up to exact ties
+  // between two surfaces at the same distance). Throws lego::InputError for an
+  // invalid camera (size, focal lengths, fps, shutter) or body (see
+  // MovingBody) and EmbreeError if Embree fails.
+  cv::Mat RenderFrame(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres,
+                      const std::vector<MovingBody>& bodies);
+  cv::Mat RenderFrame(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres);
 
   // Same image model by brute force: every pixel casts all spatial × time
-  // samples against one scene holding the field and the movers. Equal to
-  // RenderFrame up to float rounding; slow, for tests.
+  // samples against one scene holding the field and the movers. Slow, for tests.
   cv::Mat RenderFrameReference(const Camera& camera, int frame,
-                               const std::vector<MovingSphere>& movers);
+                               const std::vector<MovingSphere>& spheres,
+                               const std::vector<MovingBody>& bodies);
+  cv::Mat RenderFrameReference(const Camera& camera, int frame,
+                               const std::vector<MovingSphere>& spheres);
 
   // The static field without movers (the cached background of RenderFrame).
   cv::Mat RenderBackground(const Camera& camera);
+
+  // CV_32SC1 camera.height × camera.width: the instance_id of the mover that
+  // the ray through each pixel centre meets first at its row's mid-exposure
+  // (field and stands occlude), -1 where it meets the field or the sky.
+  // Throws like RenderFrame.
+  cv::Mat RenderInstanceIds(const Camera& camera, int frame,
+                            const std::vector<MovingSphere>& spheres,
+                            const std::vector<MovingBody>& bodies) const;
+
+  // Ground-truth visibility of world points at scene time t_s, which must lie
+  // in FrameExposureUnion(camera, frame) (else lego::InputError). The movers
+  // are the very geometry RenderFrame uses for that frame (kMotionTimeSteps,
+  // interpolated at t_s) together with the field. A point is occluded when the
+  // ray from the camera centre toward it first meets a surface closer than
+  // distance - self_radius_m[i] - kVisibilitySlackM: pass the radius of the
+  // capsule the point lies in (a joint inside its limb), 0 for a surface
+  // point. A point is still occluded by its own body beyond that tolerance,
+  // e.g. an elbow seen along the forearm. self_radius_m must be as long as
+  // points (else lego::InputError).
+  std::vector<PointVisibility> PointsVisible(const Camera& camera, int frame, double t_s,
+                                             const std::vector<Eigen::Vector3d>& points,
+                                             const std::vector<double>& self_radius_m,
+                                             const std::vector<MovingSphere>& spheres,
+                                             const std::vector<MovingBody>& bodies) const;
+  // Extra tolerance of PointsVisible on top of self_radius_m.
+  static constexpr double kVisibilitySlackM = 0.005;
 
   // Union of all rows' exposures of `frame`: [open of row 0 .. close of the last row].
   static std::pair<double, double> FrameExposureUnion(const Camera& camera, int frame);
@@ -77,10 +171,18 @@ class StadiumRenderer {
   // exposure union, endpoints included).
   static constexpr int kMotionTimeSteps = 9;
 
-  // The pixel box [x0, x1) × [y0, y1) that RenderFrame ray-casts for `movers`
-  // in `frame` (the whole image when a mover is behind or too close to the
-  // camera; empty when none can be seen).
-  cv::Rect MoverBox(const Camera& camera, int frame, const std::vector<MovingSphere>& movers) const;
+  // The pixel boxes [x0, x1) × [y0, y1), clipped to the image and non-empty,
+  // whose union RenderFrame ray-casts: one per mover primitive (sphere or
+  // capsule) and motion time step interval, each holding everything that
+  // primitive can cover in that interval. A single whole-image box when a
+  // mover comes behind or too close to the camera; none when nothing can be
+  // seen.
+  std::vector<cv::Rect> MoverBoxes(const Camera& camera, int frame,
+                                   const std::vector<MovingSphere>& spheres,
+                                   const std::vector<MovingBody>& bodies) const;
+  // The bounding box of MoverBoxes (empty when there are none).
+  cv::Rect MoverBox(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres,
+                    const std::vector<MovingBody>& bodies = {}) const;
 
   const StadiumMesh& mesh() const;
   const StadiumOptions& stadium_options() const;

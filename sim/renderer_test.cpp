@@ -311,12 +311,8 @@ TEST(RenderFrame, FastPathEqualsReference) {
     const cv::Mat fast = renderer.RenderFrame(cam, frame, cases[i]);
     const cv::Mat ref = renderer.RenderFrameReference(cam, frame, cases[i]);
     const cv::Mat bg = renderer.RenderBackground(cam);
-    cv::Mat d;
-    cv::absdiff(fast, ref, d);
-    double max_d = 0;
-    cv::minMaxLoc(d.reshape(1), nullptr, &max_d);
-    EXPECT_LT(cv::mean(d)[0], 0.5) << "case " << i;
-    EXPECT_LE(max_d, 2) << "case " << i;
+    // Byte for byte: both paths resolve the same hits the same way.
+    EXPECT_EQ(cv::norm(fast, ref, cv::NORM_INF), 0) << "case " << i;
     EXPECT_GT(cv::norm(fast, bg, cv::NORM_L1), 100) << "case " << i << ": ball not visible";
     // No seam: the box's border ring inside the image is exactly the
     // background (the box is padded beyond the ball).
@@ -417,6 +413,503 @@ TEST(RenderFrame, GroundThroughDistortionHasShadedAlbedo) {
     ++line_points;
   }
   EXPECT_GT(line_points, 2);
+}
+
+
+// ---------------------------------------------------------------------------
+// Moving bodies (capsule sets), visibility and instance ids.
+
+double SrgbToLinear(uint8_t v) {
+  const double s = v / 255.0;
+  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+}
+
+// Fraction of each pixel covered by a black (albedo 0) mover: a pixel is
+// (1 - c) · background in linear light, so c = 1 - L / L_background.
+cv::Mat BlackCoverage(const cv::Mat& frame, const cv::Mat& bg) {
+  cv::Mat cov(frame.rows, frame.cols, CV_64F, cv::Scalar(0));
+  for (int y = 0; y < frame.rows; ++y) {
+    for (int x = 0; x < frame.cols; ++x) {
+      const cv::Vec3b f = frame.at<cv::Vec3b>(y, x), b = bg.at<cv::Vec3b>(y, x);
+      if (f == b) continue;
+      double lf = 0, lb = 0;
+      for (int c = 0; c < 3; ++c) {
+        lf += SrgbToLinear(f[c]);
+        lb += SrgbToLinear(b[c]);
+      }
+      cov.at<double>(y, x) = lb > 0 ? std::clamp(1.0 - lf / lb, 0.0, 1.0) : 0.0;
+    }
+  }
+  return cov;
+}
+
+MovingBody StillBody(const std::vector<CapsuleSegment>& segs, const Eigen::Vector3f& albedo,
+                     int id) {
+  MovingBody b;
+  b.segments_at = [segs](double) { return segs; };
+  b.albedo = {albedo};
+  b.instance_id = id;
+  return b;
+}
+
+// Every segment translates with velocity v, at `segs` at time t0.
+MovingBody TranslatingBody(const std::vector<CapsuleSegment>& segs, double t0,
+                           const Eigen::Vector3d& v, const Eigen::Vector3f& albedo, int id) {
+  MovingBody b;
+  b.segments_at = [=](double t) {
+    std::vector<CapsuleSegment> out = segs;
+    for (CapsuleSegment& s : out) {
+      s.a += v * (t - t0);
+      s.b += v * (t - t0);
+    }
+    return out;
+  };
+  b.albedo = {albedo};
+  b.instance_id = id;
+  return b;
+}
+
+// A stick figure standing at `feet` (facing -y) whose right arm swings about
+// the shoulder at `arm_rad_s` and which walks with velocity `walk`; 14
+// capsules, the head a sphere (a == b).
+MovingBody StickFigure(const Eigen::Vector3d& feet, double t0, double arm_rad_s,
+                       const Eigen::Vector3d& walk, int id) {
+  MovingBody b;
+  b.instance_id = id;
+  b.segments_at = [=](double t) {
+    const Eigen::Vector3d base = feet + walk * (t - t0);
+    auto P = [&](double x, double z) { return Eigen::Vector3d(base + Eigen::Vector3d(x, 0, z)); };
+    std::vector<CapsuleSegment> s;
+    auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& c, double ra, double rb) {
+      s.push_back({a, c, ra, rb});
+    };
+    add(P(-0.13, 0.08), P(-0.12, 0.50), 0.05, 0.06);
+    add(P(0.13, 0.08), P(0.12, 0.50), 0.05, 0.06);
+    add(P(-0.12, 0.50), P(-0.11, 0.95), 0.06, 0.08);
+    add(P(0.12, 0.50), P(0.11, 0.95), 0.06, 0.08);
+    add(P(0, 1.0), P(0, 1.42), 0.16, 0.18);
+    add(P(-0.21, 1.45), P(0.21, 1.45), 0.07, 0.07);
+    add(P(-0.21, 1.45), P(-0.30, 1.18), 0.05, 0.045);
+    add(P(-0.30, 1.18), P(-0.32, 0.93), 0.045, 0.04);
+    const double ang = arm_rad_s * (t - t0);
+    const Eigen::Vector3d dir =
+        Eigen::Vector3d(0.3 * std::sin(ang), -0.6 * std::sin(ang), -std::cos(ang)).normalized();
+    const Eigen::Vector3d sh = P(0.21, 1.45), el = sh + 0.28 * dir, wr = el + 0.26 * dir;
+    add(sh, el, 0.05, 0.045);
+    add(el, wr, 0.045, 0.04);
+    add(P(0, 1.5), P(0, 1.62), 0.055, 0.055);
+    add(P(0, 1.76), P(0, 1.76), 0.11, 0.11);  // head
+    add(P(-0.13, 0.04), P(-0.13, 0.04) + Eigen::Vector3d(0, -0.2, 0), 0.045, 0.045);
+    add(P(0.13, 0.04), P(0.13, 0.04) + Eigen::Vector3d(0, -0.2, 0), 0.045, 0.045);
+    return s;
+  };
+  const Eigen::Vector3f shirt(0.85f, 0.85f, 0.82f), pants(0.55f, 0.55f, 0.58f),
+      skin(0.62f, 0.45f, 0.34f), shoe(0.05f, 0.05f, 0.06f), sleeve(0.1f, 0.15f, 0.45f);
+  b.albedo = {pants, pants,  pants, pants, shirt, shirt, sleeve,
+              skin,  sleeve, skin,  skin,  skin,  shoe,  shoe};
+  return b;
+}
+
+// A vertical black capsule 10 m in front of a level camera.
+struct FrontalSetup {
+  Camera cam = TestCamera("front", {0, 8, 1.5}, {0, 18, 1.5}, 30);
+  double x0 = 0.37, depth = 10.0, r = 0.12;
+  CapsuleSegment Segment() const {
+    return {{x0, 18, 1.0}, {x0, 18, 2.0}, r, r};
+  }
+  // Exact width in pixels of the silhouette of the infinite cylinder: the
+  // tangent rays from the camera, through the pinhole.
+  double ExactWidthPx() const {
+    const double phi = std::atan2(x0, depth), alpha = std::asin(r / std::hypot(x0, depth));
+    return cam.fx * (std::tan(phi + alpha) - std::tan(phi - alpha));
+  }
+};
+
+// (6) A still capsule seen frontally: 2·r·f/z wide and centred on the
+// projection of its midpoint.
+TEST(RenderBody, StillCapsuleWidthAndCentroid) {
+  // 4 × 4 samples per pixel: a still edge's coverage is exact to 1/4 pixel.
+  RenderOptions ro;
+  ro.spatial_samples_per_axis = 4;
+  StadiumRenderer renderer(StadiumOptions(), ro, 21);
+  const FrontalSetup setup;
+  const Camera& cam = setup.cam;
+  const std::vector<MovingBody> bodies = {
+      StillBody({setup.Segment()}, Eigen::Vector3f::Zero(), 5)};
+  const cv::Mat bg = renderer.RenderBackground(cam);
+  const cv::Mat cov = BlackCoverage(renderer.RenderFrame(cam, 4, {}, bodies), bg);
+  // Width: coverage summed across rows of the cylindrical part.
+  const double y_top = cam.ProjectToPixel({setup.x0, 18, 1.75})->y();
+  const double y_bottom = cam.ProjectToPixel({setup.x0, 18, 1.25})->y();
+  double width_sum = 0;
+  int rows = 0;
+  for (int y = static_cast<int>(std::ceil(y_top)); y <= static_cast<int>(y_bottom); ++y) {
+    width_sum += cv::sum(cov.row(y))[0];
+    ++rows;
+  }
+  ASSERT_GT(rows, 20);
+  const double width = width_sum / rows;
+  EXPECT_NEAR(width, 2 * setup.r * cam.fx / setup.depth, 1.0);
+  EXPECT_NEAR(width, setup.ExactWidthPx(), 0.3);
+  EXPECT_GT(width, 10);
+  // Centroid of the whole coverage (end spheres included) at the midpoint.
+  double sw = 0, sx = 0, sy = 0;
+  for (int y = 0; y < cov.rows; ++y) {
+    for (int x = 0; x < cov.cols; ++x) {
+      const double w = cov.at<double>(y, x);
+      sw += w;
+      sx += w * x;
+      sy += w * y;
+    }
+  }
+  const Eigen::Vector2d mid = *cam.ProjectToPixel({setup.x0, 18, 1.5});
+  EXPECT_NEAR(sx / sw, mid.x(), 0.5);
+  EXPECT_NEAR(sy / sw, mid.y(), 0.5);
+  // Total coverage: the silhouette's area (rectangle plus two discs), in pixels.
+  const double px_per_m = cam.fx / setup.depth;
+  const double area = (1.0 * 2 * setup.r + kPi * setup.r * setup.r) * px_per_m * px_per_m;
+  EXPECT_NEAR(sw, area, 0.03 * area);
+}
+
+// (7) A capsule translating across the view smears by speed × shutter, and
+// keeps its width as total coverage per row.
+TEST(RenderBody, TranslatingCapsuleSmearsBySpeedTimesShutter) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 22);
+  FrontalSetup setup;
+  setup.x0 = 0.0;
+  Camera& cam = setup.cam;
+  cam.shutter_s = 0.01;
+  const int frame = 6;
+  const double t_mid = cam.FrameMidTime(frame);
+  const Eigen::Vector3d v(40, 0, 0);
+  const std::vector<MovingBody> bodies = {
+      TranslatingBody({setup.Segment()}, t_mid, v, Eigen::Vector3f::Zero(), 5)};
+  const cv::Mat cov =
+      BlackCoverage(renderer.RenderFrame(cam, frame, {}, bodies), renderer.RenderBackground(cam));
+  const double open = cam.FrameOpenTime(frame), close = open + cam.shutter_s;
+  const Eigen::Vector3d mid(0, 18, 1.5);
+  const double smear = (*cam.ProjectToPixel(mid + v * (close - t_mid)) -
+                        *cam.ProjectToPixel(mid + v * (open - t_mid)))
+                           .norm();
+  ASSERT_GT(smear, 20);
+  const int y0 = static_cast<int>(std::ceil(cam.ProjectToPixel({0, 18, 1.75})->y()));
+  const int y1 = static_cast<int>(cam.ProjectToPixel({0, 18, 1.25})->y());
+  double extent_sum = 0, width_sum = 0;
+  for (int y = y0; y <= y1; ++y) {
+    int x_min = cov.cols, x_max = -1;
+    for (int x = 0; x < cov.cols; ++x) {
+      if (cov.at<double>(y, x) > 0.02) {
+        x_min = std::min(x_min, x);
+        x_max = std::max(x_max, x);
+      }
+    }
+    ASSERT_GE(x_max, 0) << "row " << y;
+    extent_sum += x_max - x_min + 1;
+    width_sum += cv::sum(cov.row(y))[0];
+  }
+  const int rows = y1 - y0 + 1;
+  const double measured = extent_sum / rows - setup.ExactWidthPx();
+  EXPECT_NEAR(measured, smear, 0.1 * smear);
+  // Motion blur moves coverage around but does not create or lose any.
+  EXPECT_NEAR(width_sum / rows, setup.ExactWidthPx(), 0.5);
+}
+
+// (8) Fast path == brute force with bodies (a walking, arm-swinging figure,
+// a capsule a == b, a fast bat-like capsule and the ball), through a lens with
+// rolling shutter; and with a body so close that the whole frame is ray-cast.
+TEST(RenderBody, FastPathEqualsReference) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 23);
+  Camera cam = TestCamera("body_cam", {1.2, 9, 2.2}, {0, 18.3, 1.0}, 30);
+  cam.distortion = {-0.05, 0.01, 0, 0, 0};
+  cam.rolling_shutter_s = 0.02;
+  cam.shutter_s = 1.0 / 250;
+  const int frame = 9;
+  const double t = cam.FrameMidTime(frame);
+  MovingBody bat;
+  bat.instance_id = 9;
+  bat.albedo = {Eigen::Vector3f(0.7f, 0.5f, 0.3f)};
+  bat.segments_at = [t](double s) {
+    const double ang = 30.0 * (s - t);
+    const Eigen::Vector3d knob(1.0, 18.0, 1.0);
+    const Eigen::Vector3d dir(std::cos(ang), -std::sin(ang), 0.2);
+    return std::vector<CapsuleSegment>{{knob, knob + 0.84 * dir.normalized(), 0.017, 0.033}};
+  };
+  const std::vector<MovingBody> bodies = {
+      StickFigure({0, 18.3, 0.24}, t, 25.0, {0.5, -1.0, 0}, 1), bat};
+  const std::vector<MovingSphere> spheres = {Linear({0.2, 15.0, 1.6}, t, {0, -38, -1}, 0.0366, 0.85f)};
+  const cv::Mat fast = renderer.RenderFrame(cam, frame, spheres, bodies);
+  const cv::Mat ref = renderer.RenderFrameReference(cam, frame, spheres, bodies);
+  const cv::Mat bg = renderer.RenderBackground(cam);
+  EXPECT_EQ(cv::norm(fast, ref, cv::NORM_INF), 0);
+  EXPECT_GT(cv::countNonZero(AbsDiff(fast, bg) > 0), 500);
+  const cv::Rect box = renderer.MoverBox(cam, frame, spheres, bodies);
+  EXPECT_LT(box.area(), cam.width * cam.height / 2);
+  // The boxes RenderFrame casts are much less than their bounding box.
+  double boxes_area = 0;
+  for (const cv::Rect& b : renderer.MoverBoxes(cam, frame, spheres, bodies)) boxes_area += b.area();
+  EXPECT_GT(boxes_area, 0);
+
+  // A capsule 6 cm in front of the lens: the whole frame is ray-cast.
+  const Eigen::Vector3d eye = cam.CenterInWorld();
+  const Eigen::Vector3d ahead = cam.RayThroughPixel({100, 60}).direction;
+  const std::vector<MovingBody> close = {StillBody(
+      {{eye + 0.06 * ahead, eye + 0.06 * ahead + Eigen::Vector3d(0, 0, 0.3), 0.02, 0.02}},
+      Eigen::Vector3f(0.3f, 0.2f, 0.1f), 4)};
+  EXPECT_EQ(renderer.MoverBox(cam, frame, {}, close), cv::Rect(0, 0, cam.width, cam.height));
+  const cv::Mat fast_close = renderer.RenderFrame(cam, frame, {}, close);
+  EXPECT_EQ(cv::norm(fast_close, renderer.RenderFrameReference(cam, frame, {}, close), cv::NORM_INF),
+            0);
+  EXPECT_GT(cv::countNonZero(AbsDiff(fast_close, bg) > 0), 50);
+}
+
+// (9) The bytes do not depend on the thread count, with bodies.
+TEST(RenderBody, SameBytesForAnyThreadCount) {
+  Camera cam = TestCamera("cf_body", {0.6, -22, 13}, {0, 18.3, 1.0}, 8);
+  cam.rolling_shutter_s = 0.01;
+  const double t = cam.FrameMidTime(3);
+  const std::vector<MovingBody> bodies = {StickFigure({0, 18.3, 0.24}, t, 25.0, {0, -2, 0}, 1)};
+  const std::vector<MovingSphere> spheres = {Linear({0.1, 17.0, 1.8}, t, {0, -39, -2}, 0.0366, 0.85f)};
+  cv::Mat frames[2];
+  for (int k = 0; k < 2; ++k) {
+    RenderOptions ro;
+    ro.num_threads = k + 1;
+    StadiumRenderer renderer(StadiumOptions(), ro, 31);
+    frames[k] = renderer.RenderFrame(cam, 3, spheres, bodies);
+    if (k == 1) {
+      EXPECT_GT(cv::countNonZero(AbsDiff(frames[k], renderer.RenderBackground(cam)) > 0), 1000);
+    }
+  }
+  EXPECT_EQ(cv::norm(frames[0], frames[1], cv::NORM_INF), 0);
+}
+
+// Distance from p to the segment ab in the plane.
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double u = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p - (a + u * ab)).norm();
+}
+
+// (10) A body changes only the pixels its silhouette touches: every pixel
+// clear of the projected capsules equals the background byte for byte, and
+// every pixel well inside them differs.
+TEST(RenderBody, RestOfTheImageIsTheBackground) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 24);
+  const Camera cam = TestCamera("mound", {0.6, -2, 4}, {0, 18.3, 1.0}, 10);
+  const MovingBody body = StickFigure({0, 18.3, 0.24}, 0.0, 0.0, Eigen::Vector3d::Zero(), 1);
+  const std::vector<CapsuleSegment> segs = body.segments_at(0.0);
+  const cv::Mat frame = renderer.RenderFrame(cam, 2, {}, {body});
+  const cv::Mat bg = renderer.RenderBackground(cam);
+  int outside = 0, inside = 0;
+  for (int y = 0; y < cam.height; ++y) {
+    for (int x = 0; x < cam.width; ++x) {
+      double margin = 1e9;  // > 0: outside every capsule's silhouette by that many pixels
+      for (const CapsuleSegment& s : segs) {
+        const Eigen::Vector2d pa = *cam.ProjectToPixel(s.a), pb = *cam.ProjectToPixel(s.b);
+        const double depth = std::min((cam.cam_from_world * s.a).z(), (cam.cam_from_world * s.b).z());
+        const double r_px = std::max(s.radius_a_m, s.radius_b_m) * cam.fx / depth;
+        margin = std::min(margin, SegmentDistance(Eigen::Vector2d(x, y), pa, pb) - r_px);
+      }
+      const cv::Vec3b f = frame.at<cv::Vec3b>(y, x), b = bg.at<cv::Vec3b>(y, x);
+      if (margin > 1.5) {
+        ++outside;
+        ASSERT_EQ(f, b) << x << "," << y;
+      } else if (margin < -1.5) {
+        ++inside;
+        EXPECT_NE(f, b) << x << "," << y;
+      }
+    }
+  }
+  EXPECT_GT(inside, 300);
+  EXPECT_GT(outside, cam.width * cam.height / 2);
+}
+
+// (11) A capsule with a == b is a sphere: the same image as a MovingSphere.
+TEST(RenderBody, DegenerateCapsuleIsTheSphere) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 25);
+  const Camera cam = TestCamera("sph", {3, 5, 2}, {0, 12, 1}, 25);
+  const double t = cam.FrameMidTime(1);
+  const Eigen::Vector3d p0(0.2, 12, 1.2), v(3, -8, 1);
+  const float albedo = 0.7f;
+  MovingBody head;
+  head.segments_at = [=](double s) {
+    const Eigen::Vector3d p = p0 + v * (s - t);
+    return std::vector<CapsuleSegment>{{p, p, 0.11, 0.11}};
+  };
+  head.albedo = {Eigen::Vector3f::Constant(albedo)};
+  const cv::Mat as_body = renderer.RenderFrame(cam, 1, {}, {head});
+  const cv::Mat as_sphere = renderer.RenderFrame(cam, 1, {Linear(p0, t, v, 0.11, albedo)});
+  EXPECT_EQ(cv::norm(as_body, as_sphere, cv::NORM_INF), 0);
+  EXPECT_GT(cv::countNonZero(AbsDiff(as_body, renderer.RenderBackground(cam)) > 0), 100);
+}
+
+// (12) A capsule seen end-on is solid: rays within ~1e-3 rad of an Embree
+// curve's axis mostly miss its near end (and find the far end or nothing);
+// the end spheres cover them, so the first hit is the near end sphere.
+TEST(Visibility, EndOnCapsuleIsSolid) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 26);
+  const Camera cam = TestCamera("endon", {0.7, -3, 2.9}, {-1.3, 10, 0.6}, 30);
+  const Eigen::Vector3d eye = cam.CenterInWorld();
+  int checked = 0;
+  for (const Eigen::Vector2d& px : {Eigen::Vector2d(159.75, 89.75), Eigen::Vector2d(100.25, 60.75),
+                                    Eigen::Vector2d(220.75, 130.25), Eigen::Vector2d(60.25, 150.25)}) {
+    const Eigen::Vector3d ray = cam.RayThroughPixel(px).direction;
+    for (double tilt : {0.0, 1e-5, 5e-5, 2e-4}) {
+      const Eigen::Vector3d axis =
+          (ray + tilt * ray.cross(Eigen::Vector3d::UnitZ()).normalized()).normalized();
+      for (double r_far : {0.1, 0.12}) {
+        const std::vector<MovingBody> bodies = {StillBody(
+            {{eye + 8.0 * axis, eye + 9.0 * axis, 0.1, r_far}}, Eigen::Vector3f::Ones(), 1)};
+        const PointVisibility v = renderer.PointsVisible(cam, 0, cam.FrameMidTime(0),
+                                                         {eye + 8.5 * ray}, {0.0}, {}, bodies)[0];
+        EXPECT_TRUE(v.occluded) << px.transpose() << " tilt " << tilt << " r " << r_far;
+        EXPECT_NEAR(v.hit_distance_m, 7.9, 2e-3) << px.transpose() << " tilt " << tilt;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 32);
+}
+
+// (13) Bad bodies throw InputError naming the field.
+TEST(RenderBody, BadBodiesThrowNamingTheField) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 27);
+  const Camera cam = TestCamera("bad", {0, 0, 1.5}, {0, 10, 1.5}, 30);
+  auto expect_error = [&](const MovingBody& body, const std::string& field) {
+    try {
+      renderer.RenderFrame(cam, 0, {}, {body});
+      FAIL() << "expected InputError for " << field;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  const CapsuleSegment seg{{0, 10, 1}, {0, 10, 2}, 0.1, 0.1};
+  MovingBody growing = StillBody({seg}, Eigen::Vector3f::Ones(), 1);
+  growing.segments_at = [seg, cam](double t) {
+    return std::vector<CapsuleSegment>(t > cam.FrameMidTime(0) ? 2 : 1, seg);
+  };
+  expect_error(growing, "MovingBody[0].segments_at");
+  MovingBody colours = StillBody({seg, seg, seg}, Eigen::Vector3f::Ones(), 1);
+  colours.albedo = {Eigen::Vector3f::Ones(), Eigen::Vector3f::Ones()};
+  expect_error(colours, "MovingBody[0].albedo");
+  CapsuleSegment flat = seg;
+  flat.radius_b_m = 0;
+  expect_error(StillBody({flat}, Eigen::Vector3f::Ones(), 1), "segments_at");
+  expect_error(MovingBody(), "MovingBody[0].segments_at");
+}
+
+// A big capsule across the view of a level camera, 10 m ahead.
+struct VisibilitySetup {
+  Camera cam = TestCamera("vis", {0, 0, 1.5}, {0, 10, 1.5}, 30);
+  MovingBody wall = StillBody({{{-1, 10, 1.5}, {1, 10, 1.5}, 0.3, 0.3}}, Eigen::Vector3f::Ones(), 7);
+};
+
+// (14) Visibility: behind a capsule is occluded, in front is visible; a
+// point inside or on its own capsule counts as seen from the near side only.
+TEST(Visibility, PointsBehindInFrontAndOnTheirOwnCapsule) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 28);
+  const VisibilitySetup v;
+  const double t = v.cam.FrameMidTime(0);
+  const std::vector<Eigen::Vector3d> points = {
+      {0, 15, 1.5},   // 0 behind the capsule
+      {0, 5, 1.5},    // 1 in front of it
+      {0, 10.3, 1.5}, // 2 far side of its own capsule
+      {0, 9.7, 1.5},  // 3 near side of its own capsule
+      {0, 10, 1.5},   // 4 on the axis, inside its own capsule
+      {0, 10, 1.5},   // 5 the same without tolerance
+      {3, 20, -1},    // 6 under the ground
+      {0, -5, 1.5},    // 7 behind the camera
+      {0.2, 9.7, 1.5},  // 8 on the near surface, no tolerance
+      {0.2, 9.85, 1.5}, // 9 inside, 0.15 m from the axis, no tolerance
+      {0.2, 9.85, 1.5}, // 10 the same with its capsule's radius
+  };
+  const std::vector<double> self_r = {0, 0, 0.3, 0.3, 0.3, 0, 0, 0, 0, 0, 0.3};
+  const std::vector<PointVisibility> vis =
+      renderer.PointsVisible(v.cam, 0, t, points, self_r, {}, {v.wall});
+  ASSERT_EQ(vis.size(), points.size());
+  EXPECT_TRUE(vis[0].occluded);
+  EXPECT_FALSE(vis[0].visible());
+  EXPECT_TRUE(vis[0].in_view);
+  EXPECT_EQ(vis[0].occluder, Occluder::kBody);
+  EXPECT_EQ(vis[0].occluder_index, 0);
+  EXPECT_EQ(vis[0].occluder_instance_id, 7);
+  EXPECT_NEAR(vis[0].hit_distance_m, 9.7, 1e-3);
+  EXPECT_NEAR(vis[0].distance_m, 15, 1e-9);
+  EXPECT_TRUE(vis[1].visible());
+  EXPECT_EQ(vis[1].occluder, Occluder::kNone);
+  EXPECT_EQ(vis[1].occluder_instance_id, -1);
+  EXPECT_TRUE(vis[2].occluded);
+  EXPECT_EQ(vis[2].occluder_instance_id, 7);
+  EXPECT_TRUE(vis[3].visible());
+  EXPECT_TRUE(vis[4].visible());
+  EXPECT_TRUE(vis[5].occluded);
+  EXPECT_TRUE(vis[6].occluded);
+  EXPECT_EQ(vis[6].occluder, Occluder::kField);
+  EXPECT_EQ(vis[6].occluder_instance_id, -1);
+  EXPECT_FALSE(vis[7].in_view);
+  EXPECT_FALSE(vis[7].visible());
+  EXPECT_FALSE(vis[7].occluded);
+  // A surface point is hit where it is; a point inside its capsule needs
+  // the tolerance (its ray enters the capsule ~15 cm before it).
+  EXPECT_TRUE(vis[8].visible());
+  EXPECT_NEAR(vis[8].hit_distance_m, vis[8].distance_m, 2e-3);
+  EXPECT_TRUE(vis[9].occluded);
+  EXPECT_NEAR(vis[9].distance_m - vis[9].hit_distance_m, 0.15, 2e-3);
+  EXPECT_TRUE(vis[10].visible());
+}
+
+// (15) Visibility follows the movers through the exposure and sees the ball.
+TEST(Visibility, FollowsMoversInTimeAndReportsTheBall) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 29);
+  VisibilitySetup v;
+  const int frame = 3;
+  const double open = v.cam.FrameOpenTime(frame), close = open + v.cam.shutter_s;
+  const double t_mid = v.cam.FrameMidTime(frame);
+  // A thin upright capsule crossing the line of sight at 100 m/s: x = -0.2 at
+  // the open, 0 mid-exposure, +0.2 at the close.
+  const MovingBody runner = TranslatingBody({{{0, 10, 1.0}, {0, 10, 2.0}, 0.1, 0.1}}, t_mid,
+                                            {100, 0, 0}, Eigen::Vector3f::Ones(), 11);
+  const std::vector<Eigen::Vector3d> behind = {{0, 15, 1.5}};
+  auto occluded_at = [&](double t) {
+    return renderer.PointsVisible(v.cam, frame, t, behind, {0.0}, {}, {runner})[0].occluded;
+  };
+  EXPECT_FALSE(occluded_at(open));
+  EXPECT_TRUE(occluded_at(t_mid));
+  EXPECT_FALSE(occluded_at(close));
+  EXPECT_THROW(occluded_at(close + 0.01), InputError);
+  EXPECT_THROW(renderer.PointsVisible(v.cam, frame, t_mid, behind, {}, {}, {runner}), InputError);
+  // The ball in front of the wall capsule occludes first.
+  MovingSphere ball = Still({0, 6, 1.5}, 0.0366, 0.85f);
+  ball.instance_id = 3;
+  const PointVisibility pv =
+      renderer.PointsVisible(v.cam, frame, t_mid, behind, {0.0}, {ball}, {v.wall})[0];
+  EXPECT_EQ(pv.occluder, Occluder::kSphere);
+  EXPECT_EQ(pv.occluder_index, 0);
+  EXPECT_EQ(pv.occluder_instance_id, 3);
+  EXPECT_NEAR(pv.hit_distance_m, 6 - 0.0366, 1e-3);
+}
+
+// (16) Instance ids: the nearest mover's id at each pixel centre, -1 elsewhere.
+TEST(Visibility, InstanceIdImage) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 30);
+  VisibilitySetup v;
+  MovingSphere ball = Still({0.5, 6, 1.5}, 0.1, 0.85f);
+  ball.instance_id = 3;
+  const cv::Mat ids = renderer.RenderInstanceIds(v.cam, 0, {ball}, {v.wall});
+  ASSERT_EQ(ids.type(), CV_32SC1);
+  const Eigen::Vector2d on_ball = *v.cam.ProjectToPixel({0.5, 6, 1.5});
+  const Eigen::Vector2d on_wall = *v.cam.ProjectToPixel({-0.5, 10, 1.5});
+  auto id_at = [&](const Eigen::Vector2d& p) {
+    return ids.at<int>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
+  };
+  EXPECT_EQ(id_at(on_ball), 3);
+  EXPECT_EQ(id_at(on_wall), 7);
+  EXPECT_EQ(ids.at<int>(5, 5), -1);
+  // The capsule's pixel count is about its projected area less the ball's.
+  const double px_per_m = v.cam.fx / 10.0;
+  const double wall_area = (2 * 2 * 0.3 + kPi * 0.09) * px_per_m * px_per_m;
+  const int wall_px = cv::countNonZero(ids == 7);
+  EXPECT_GT(wall_px, 0.8 * wall_area);
+  EXPECT_LT(wall_px, 1.05 * wall_area);
 }
 
 }  // namespace
