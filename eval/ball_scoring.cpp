@@ -18,6 +18,7 @@ nlohmann::json BallDetectionScore::ToJson() const {
           {"false_positives_far", false_positives_far},
           {"false_positives_invisible", false_positives_invisible},
           {"false_negatives", false_negatives},
+          {"ignored_on_batted_ball", ignored_on_batted_ball},
           {"precision", precision},
           {"recall", recall},
           {"f1", f1},
@@ -40,20 +41,31 @@ BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
   BallDetectionScore score;
   auto positive = [&](int frame) {
     if (frame < 0 || frame >= static_cast<int>(truth.frames.size())) return false;
-    const BallFrameTruth& f = truth.frames[frame];
+    const BallFrameTruth& f = truth.frames[frame].ball;
     return f.in_flight && f.in_image;
   };
-  for (const auto& f : truth.frames) score.positives += (f.in_flight && f.in_image) ? 1 : 0;
+  for (const auto& f : truth.frames) score.positives += (f.ball.in_flight && f.ball.in_image) ? 1 : 0;
 
   std::set<int> matched_frames;
   double squared_error = 0;
   for (const auto& d : detections) {
     ++score.detections;
     if (!positive(d.frame)) {
-      ++score.false_positives_invisible;
+      // A batted ball is a real ball, but not the pitch: a detection on it
+      // counts neither way.
+      const bool on_batted_ball =
+          d.frame >= 0 && d.frame < static_cast<int>(truth.frames.size()) &&
+          truth.frames[d.frame].ball.batted && truth.frames[d.frame].ball.in_image &&
+          DistanceToSegment(d.pixel, truth.frames[d.frame].ball.streak_start_px,
+                            truth.frames[d.frame].ball.streak_end_px) <= options.max_distance_px;
+      if (on_batted_ball) {
+        ++score.ignored_on_batted_ball;
+      } else {
+        ++score.false_positives_invisible;
+      }
       continue;
     }
-    const BallFrameTruth& f = truth.frames[d.frame];
+    const BallFrameTruth& f = truth.frames[d.frame].ball;
     const double dist = DistanceToSegment(d.pixel, f.streak_start_px, f.streak_end_px);
     if (dist <= options.max_distance_px && !matched_frames.count(d.frame)) {
       ++score.true_positives;
@@ -64,7 +76,8 @@ BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
     }
   }
   score.false_negatives = score.positives - score.true_positives;
-  score.precision = score.detections ? double(score.true_positives) / score.detections : 0.0;
+  const int counted = score.detections - score.ignored_on_batted_ball;
+  score.precision = counted ? double(score.true_positives) / counted : 0.0;
   score.recall = score.positives ? double(score.true_positives) / score.positives : 0.0;
   score.f1 = (score.precision + score.recall) > 0
                  ? 2 * score.precision * score.recall / (score.precision + score.recall)

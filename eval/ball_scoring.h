@@ -22,7 +22,8 @@ struct FrameDetection {
 };
 
 // Detection quality of one block against truth. Positives are frames where the
-// ball is in flight for the whole exposure and its centre is in the image.
+// pitch is in flight for the whole exposure and its centre is in the image.
+// Precision counts every detection except those on the batted ball.
 struct BallDetectionScore {
   int positives = 0;
   int detections = 0;
@@ -30,6 +31,7 @@ struct BallDetectionScore {
   int false_positives_far = 0;        // ball visible, detection too far (FP1)
   int false_positives_invisible = 0;  // detection in a frame without a visible ball (FP2)
   int false_negatives = 0;
+  int ignored_on_batted_ball = 0;  // on the ball after contact: neither TP nor FP
   double precision = 0;
   double recall = 0;
   double f1 = 0;

@@ -12,7 +12,8 @@ BlockTruth MakeTruth() {
   t.name = "b";
   t.frame_count = 10;
   for (int i = 0; i < 10; ++i) {
-    BallFrameTruth f;
+    FrameTruth fr;
+    BallFrameTruth& f = fr.ball;
     f.frame = i;
     f.in_front = true;
     f.in_image = true;
@@ -20,7 +21,7 @@ BlockTruth MakeTruth() {
     f.streak_start_px = {10.0 * i, 50};
     f.streak_end_px = {10.0 * i + 4, 50};
     f.pixel = {10.0 * i + 2, 50};
-    t.frames.push_back(f);
+    t.frames.push_back(fr);
   }
   return t;
 }
@@ -59,6 +60,16 @@ TEST(BallScoring, DuplicateDetectionInOneFrameIsAFalsePositive) {
   const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
   EXPECT_EQ(s.true_positives, 1);
   EXPECT_EQ(s.false_positives_far, 1);
+}
+
+TEST(BallScoring, DetectionOnTheBattedBallCountsNeitherWay) {
+  BlockTruth truth = MakeTruth();
+  truth.frames[8].ball.batted = true;  // frame 8: after contact, streak (80,50)-(84,50)
+  const std::vector<FrameDetection> dets = {{8, {82, 51}}, {9, {82, 51}}};
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(s.ignored_on_batted_ball, 1);
+  EXPECT_EQ(s.false_positives_invisible, 1);  // frame 9 holds no ball in flight
+  EXPECT_DOUBLE_EQ(s.precision, 0.0);         // 0 TP of 1 counted detection
 }
 
 TEST(BallScoring, PerfectTrackScoresOne) {

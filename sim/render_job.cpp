@@ -16,6 +16,36 @@
 namespace lego {
 namespace {
 
+constexpr int kBallInstanceId = 1;
+constexpr int kGloveInstanceId = 2;
+constexpr int kBatInstanceId = 3;
+constexpr int kFirstPersonInstanceId = 10;
+
+// Uniform colours, linear RGB.
+struct TeamColors {
+  Eigen::Vector3f jersey, pants, socks, cap;
+};
+
+TeamColors ColorsForRole(const std::string& role) {
+  if (role == "batter") return {{0.75f, 0.75f, 0.72f}, {0.75f, 0.75f, 0.72f}, {0.45f, 0.03f, 0.03f}, {0.45f, 0.03f, 0.03f}};
+  if (role == "umpire") return {{0.03f, 0.04f, 0.08f}, {0.20f, 0.20f, 0.22f}, {0.02f, 0.02f, 0.02f}, {0.02f, 0.02f, 0.02f}};
+  // The fielding team: grey road uniforms, navy trim.
+  return {{0.40f, 0.40f, 0.42f}, {0.40f, 0.40f, 0.42f}, {0.03f, 0.05f, 0.20f}, {0.03f, 0.05f, 0.20f}};
+}
+
+Eigen::Vector3f CapsuleColor(const TeamColors& c, int a, int b) {
+  const Eigen::Vector3f skin(0.45f, 0.30f, 0.22f);
+  auto is = [&](CocoJoint j) { return a == static_cast<int>(j) || b == static_cast<int>(j); };
+  if (is(CocoJoint::kNose) || is(CocoJoint::kRightEye) || is(CocoJoint::kLeftEye) ||
+      is(CocoJoint::kRightEar) || is(CocoJoint::kLeftEar)) {
+    return c.cap;
+  }
+  if (is(CocoJoint::kRightWrist) || is(CocoJoint::kLeftWrist)) return skin;
+  if (is(CocoJoint::kRightAnkle) || is(CocoJoint::kLeftAnkle)) return c.socks;
+  if (is(CocoJoint::kRightKnee) || is(CocoJoint::kLeftKnee)) return c.pants;
+  return c.jersey;
+}
+
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point start) {
@@ -36,21 +66,84 @@ void WritePng(const std::string& path, const cv::Mat& bgr) {
 
 }  // namespace
 
+std::vector<MovingSphere> PlaySpheres(const Play& play, double ball_radius_m) {
+  std::vector<MovingSphere> spheres;
+  MovingSphere ball;
+  ball.position_m = [&play](double t) { return play.BallAt(t); };
+  ball.radius_m = ball_radius_m;
+  ball.instance_id = kBallInstanceId;
+  spheres.push_back(ball);
+  if (play.GloveAt(0.0)) {
+    MovingSphere glove;
+    glove.position_m = [&play](double t) { return *play.GloveAt(t); };
+    glove.radius_m = Play::kGloveRadiusM;
+    glove.albedo = {0.28f, 0.13f, 0.05f};  // brown leather
+    glove.instance_id = kGloveInstanceId;
+    spheres.push_back(glove);
+  }
+  return spheres;
+}
+
+std::vector<MovingBody> PlayBodies(const Play& play) {
+  std::vector<MovingBody> bodies;
+  int id = kFirstPersonInstanceId;
+  for (const PlayPerson& person : play.people()) {
+    const TeamColors colors = ColorsForRole(person.role);
+    MovingBody body;
+    body.instance_id = id++;
+    const Pose3d rest = person.pose_at(0.0);
+    body.albedo.clear();
+    for (const BodyCapsule& c : BodyCapsules(person.proportions, rest)) {
+      body.albedo.push_back(CapsuleColor(colors, c.joint_a, c.joint_b));
+    }
+    const PlayPerson* p = &person;
+    body.segments_at = [p](double t) {
+      std::vector<CapsuleSegment> segments;
+      for (const BodyCapsule& c : BodyCapsules(p->proportions, p->pose_at(t))) {
+        segments.push_back({c.a_m, c.b_m, c.radius_m, c.radius_m});
+      }
+      return segments;
+    };
+    bodies.push_back(std::move(body));
+  }
+  if (play.BatAt(0.0)) {
+    MovingBody bat;
+    bat.instance_id = kBatInstanceId;
+    // Knob to the end of the handle, the taper, the barrel: light ash wood.
+    bat.albedo = {{0.62f, 0.45f, 0.26f}, {0.62f, 0.45f, 0.26f}, {0.62f, 0.45f, 0.26f}};
+    bat.segments_at = [&play](double t) {
+      const BatState b = *play.BatAt(t);
+      const double s[4] = {0.0, BatState::kTaperBeginS, BatState::kTaperEndS, 1.0};
+      std::vector<CapsuleSegment> segments;
+      for (int i = 0; i < 3; ++i) {
+        segments.push_back({b.PointAt(s[i]), b.PointAt(s[i + 1]), b.RadiusAt(s[i]), b.RadiusAt(s[i + 1])});
+      }
+      return segments;
+    };
+    bodies.push_back(std::move(bat));
+  }
+  return bodies;
+}
+
 RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
   const auto job_start = Clock::now();
   RenderJobResult result;
   OutputStage stage(out_dir);
 
-  const double air_density = AirDensityKgPerM3(scene.weather);
-  const BallFlight flight = SimulatePitch(scene.pitch, air_density, scene.flight);
-  result.truth = ComputeTruth(scene, flight);
-
+  const Play play(scene);
   StadiumRenderer renderer(scene.stadium, scene.render, scene.seed);
-  MovingSphere ball;
-  ball.position_m = [&flight](double t) { return flight.PositionAt(t); };
-  ball.radius_m = scene.flight.ball_radius_m;
-  ball.instance_id = 1;
-  const std::vector<MovingSphere> movers = {ball};
+  const std::vector<MovingSphere> spheres = PlaySpheres(play, scene.flight.ball_radius_m);
+  const std::vector<MovingBody> bodies = PlayBodies(play);
+  const VisibilityFn visibility = [&](const Camera& cam, int frame, double t,
+                                      const std::vector<Eigen::Vector3d>& points,
+                                      const std::vector<double>& radii) {
+    const std::vector<PointVisibility> v =
+        renderer.PointsVisible(cam, frame, t, points, radii, spheres, bodies);
+    std::vector<bool> seen(v.size());
+    for (size_t i = 0; i < v.size(); ++i) seen[i] = !v[i].occluded;
+    return seen;
+  };
+  result.truth = ComputeTruth(scene, play, visibility);
 
   for (size_t b = 0; b < scene.blocks.size(); ++b) {
     const Camera& cam = scene.blocks[b];
@@ -62,7 +155,7 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
                  cam.height, cam.fps);
     for (int i = 0; i < frames; ++i) {
       const auto t0 = Clock::now();
-      const cv::Mat image = renderer.RenderFrame(cam, i, movers);
+      const cv::Mat image = renderer.RenderFrame(cam, i, spheres, bodies);
       result.render_seconds += SecondsSince(t0);
       writer.Write(image);
       if (scene.png_frames) {

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/play.h"
+#include "sim/renderer.h"
 #include "sim/scene.h"
 #include "sim/truth.h"
 
@@ -17,6 +19,11 @@ struct RenderJobResult {
   double render_seconds = 0;  // rendering alone, without encoding
   double total_seconds = 0;
 };
+
+// The ball (and the catcher's glove) as spheres and the people and the bat as
+// capsule bodies, for the renderer. They refer to `play`, which must outlive them.
+std::vector<MovingSphere> PlaySpheres(const Play& play, double ball_radius_m);
+std::vector<MovingBody> PlayBodies(const Play& play);
 
 // Renders every block of the scene into `out_dir`: <block>.mp4 (and
 // <block>/frame_NNNNNN.png when the scene asks for PNG frames), truth.json and

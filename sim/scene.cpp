@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sim/embedded_default_scene.h"
+#include "sim/pitch_types.h"
 #include "tracker/core/json_reader.h"
 
 namespace lego {
@@ -47,6 +48,55 @@ Camera ParseBlock(const JsonView& v) {
   cam.clock_offset_s = v.Double("clock_offset_s", 0.0);
   cam.rolling_shutter_s = v.NonNegativeDouble("rolling_shutter_s", 0.0);
   return cam;
+}
+
+template <class E>
+E ParseChoice(const JsonView& v, const std::string& key, E default_value,
+              const std::vector<std::pair<std::string, E>>& names) {
+  if (!v.Has(key)) return default_value;
+  const std::string name = v.String(key);
+  std::string choices;
+  for (const auto& [n, e] : names) {
+    if (n == name) return e;
+    choices += (choices.empty() ? "\"" : ", \"") + n + "\"";
+  }
+  v.Fail(key, "expected one of " + choices + ", got \"" + name + "\"");
+}
+
+PlaySpec ParsePlay(const JsonView& v) {
+  PlaySpec spec;
+  const JsonView pitcher = v.Object("pitcher");
+  spec.pitcher.pitcher_id = pitcher.Int("id", 0);
+  spec.pitcher.hand =
+      ParseChoice(pitcher, "hand", Hand::kRight, {{"right", Hand::kRight}, {"left", Hand::kLeft}});
+  spec.pitcher.position = ParseChoice(
+      pitcher, "position", PitchingPosition::kWindup,
+      {{"windup", PitchingPosition::kWindup}, {"stretch", PitchingPosition::kStretch}});
+  spec.pitcher.height_m = pitcher.Double("height_m", spec.pitcher.height_m);
+  spec.pitcher.first_movement_time_s = pitcher.NonNegativeDouble("first_movement_time_s");
+  const JsonView batter = v.Object("batter");
+  spec.batter.batter_id = batter.Int("id", 0);
+  spec.batter.side = ParseChoice(batter, "side", BatterSide::kRight,
+                                 {{"right", BatterSide::kRight}, {"left", BatterSide::kLeft}});
+  spec.batter.height_m = batter.Double("height_m", spec.batter.height_m);
+  spec.batter.intent = ParseChoice(batter, "intent", PlayOutcome::kInPlay,
+                                   {{"take", PlayOutcome::kNoSwing},
+                                    {"swing_miss", PlayOutcome::kSwingMiss},
+                                    {"foul", PlayOutcome::kFoul},
+                                    {"in_play", PlayOutcome::kInPlay}});
+  spec.batter.timing_error_s = batter.Double("timing_error_s", 0.0);
+  if (v.Has("catcher")) {
+    spec.catcher_height_m = v.Object("catcher").Double("height_m", spec.catcher_height_m);
+  }
+  if (v.Has("umpire")) {
+    spec.umpire_height_m = v.Object("umpire").Double("height_m", spec.umpire_height_m);
+  }
+  try {
+    spec.Check();
+  } catch (const InputError& e) {
+    throw InputError(v.Where(), e.what());
+  }
+  return spec;
 }
 
 }  // namespace
@@ -101,22 +151,38 @@ Scene ParseScene(const nlohmann::json& doc, const std::string& file) {
     }
   }
 
+  if (root.Has("play")) scene.play = ParsePlay(root.Object("play"));
+
   {
     const JsonView p = root.Object("pitch");
     PitchSpec& o = scene.pitch;
     o.type = p.String("type", o.type);
-    o.release_time_s = p.NonNegativeDouble("release_time_s");
-    o.release_m = p.Vector3("release_m");
-    o.release_speed_mph = p.PositiveDouble("release_speed_mph");
-    o.spin_rpm = p.NonNegativeDouble("spin_rpm");
-    o.spin_tilt_deg = p.Double("spin_tilt_deg", o.spin_tilt_deg);
-    o.spin_efficiency = p.Double("spin_efficiency", o.spin_efficiency);
+    const PitchTypeStats& stats = PitchTypeByCode(o.type, p.Where("type"));
+    const bool left_handed = scene.play && scene.play->pitcher.hand == Hand::kLeft;
+    const PitchDraw draw = DrawPitch(stats, left_handed, scene.seed);
+    if (scene.play) {
+      // The delivery decides where and when the ball leaves the hand.
+      for (const char* key : {"release_time_s", "release_m"}) {
+        if (p.Has(key)) {
+          p.Fail(key, "expected no release point or time when the scene has a \"play\": the "
+                      "pitcher's delivery decides them");
+        }
+      }
+    } else {
+      o.release_time_s = p.NonNegativeDouble("release_time_s");
+      o.release_m = p.Vector3("release_m");
+      if (o.release_time_s >= scene.duration_s) {
+        p.Fail("release_time_s", "expected a release inside the scene (< duration_s)");
+      }
+    }
+    o.release_speed_mph = p.Has("release_speed_mph") ? p.PositiveDouble("release_speed_mph")
+                                                     : draw.release_speed_mph;
+    o.spin_rpm = p.NonNegativeDouble("spin_rpm", draw.spin_rpm);
+    o.spin_tilt_deg = p.Double("spin_tilt_deg", draw.spin_tilt_deg);
+    o.spin_efficiency = p.Double("spin_efficiency", draw.spin_efficiency);
     const auto target = p.Doubles("plate_target_m", 2);
     o.plate_target_m = Eigen::Vector2d(target[0], target[1]);
     scene.flight.stop_below_y_m = p.Double("catch_y_m", -1.0);
-    if (o.release_time_s >= scene.duration_s) {
-      p.Fail("release_time_s", "expected a release inside the scene (< duration_s)");
-    }
     try {
       o.Check();
       scene.flight.Check();

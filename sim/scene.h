@@ -2,12 +2,14 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sim/air_density.h"
 #include "sim/ball_flight.h"
 #include "sim/pitch_launch.h"
+#include "sim/play.h"
 #include "sim/renderer.h"
 #include "sim/stadium_geometry.h"
 #include "sim/video_writer.h"
@@ -24,6 +26,8 @@ struct Scene {
   Weather weather;
   StadiumOptions stadium;
   PitchSpec pitch;
+  // The people of the play; without it the scene is the ball alone.
+  std::optional<PlaySpec> play;
   BallFlightOptions flight;
   std::vector<Camera> blocks;
   RenderOptions render;

@@ -1,12 +1,16 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "sim/ball_flight.h"
+#include "sim/play.h"
 #include "sim/scene.h"
+#include "tracker/core/coco_joints.h"
 #include "tracker/core/pitchfx_model.h"
 
 namespace lego {
@@ -14,15 +18,52 @@ namespace lego {
 // The ball as block `b` sees it in one frame.
 struct BallFrameTruth {
   int frame = 0;
-  double time_mid_s = 0;            // mid-exposure of the rows the ball lies on
-  Eigen::Vector3d position_m{0, 0, 0};  // at time_mid_s
-  Eigen::Vector2d pixel{0, 0};      // projected centre at time_mid_s
+  double time_mid_s = 0;                  // mid-exposure of the rows the ball lies on
+  Eigen::Vector3d position_m{0, 0, 0};    // at time_mid_s
+  Eigen::Vector2d pixel{0, 0};            // projected centre at time_mid_s
   Eigen::Vector2d streak_start_px{0, 0};  // projected centre when the exposure opens
   Eigen::Vector2d streak_end_px{0, 0};    // ... and when it closes
-  double radius_px = 0;             // projected ball radius at time_mid_s
-  bool in_front = false;            // centre in front of the camera
-  bool in_image = false;            // centre inside the image
-  bool in_flight = false;           // whole exposure between release and catch
+  double radius_px = 0;                   // projected ball radius at time_mid_s
+  bool in_front = false;                  // centre in front of the camera
+  bool in_image = false;                  // centre inside the image
+  // The pitch is in flight for the whole exposure: after release and before
+  // the catch or the bat's contact. These are the frames ball detection is
+  // scored on.
+  bool in_flight = false;
+  // After contact: the batted ball, scored neither way.
+  bool batted = false;
+};
+
+// One person in one frame of one block, COCO-18 order. Joints at the frame's
+// mid-exposure (row 0).
+struct PersonFrameTruth {
+  std::string role;
+  std::array<Eigen::Vector3d, kNumCocoJoints> joints_m;
+  std::array<Eigen::Vector2d, kNumCocoJoints> joints_px;
+  std::array<bool, kNumCocoJoints> in_image{};
+  // Something (another body, the bat, this body's other parts, the stadium)
+  // lies between the camera and the joint (Embree visibility ray).
+  std::array<bool, kNumCocoJoints> occluded{};
+  std::array<double, 4> box_px{0, 0, 0, 0};  // left, top, right, bottom of the projected joints
+};
+
+struct BatFrameTruth {
+  Eigen::Vector3d knob_m{0, 0, 0}, tip_m{0, 0, 0};
+  Eigen::Vector2d knob_px{0, 0}, tip_px{0, 0};
+  bool knob_in_image = false, tip_in_image = false;
+};
+
+struct GloveFrameTruth {
+  Eigen::Vector3d position_m{0, 0, 0};
+  Eigen::Vector2d pixel{0, 0};
+  bool in_image = false;
+};
+
+struct FrameTruth {
+  BallFrameTruth ball;
+  std::vector<PersonFrameTruth> people;
+  std::optional<BatFrameTruth> bat;
+  std::optional<GloveFrameTruth> glove;
 };
 
 struct BlockTruth {
@@ -30,7 +71,13 @@ struct BlockTruth {
   int frame_count = 0;
   int release_frame = -1;         // frame whose exposure interval contains the release
   int plate_crossing_frame = -1;  // ... the crossing of y = 0.4318 m
-  std::vector<BallFrameTruth> frames;
+  std::vector<FrameTruth> frames;
+};
+
+struct EventTruth {
+  std::string name;
+  double time_s = 0;
+  std::vector<int> frames;  // per block, same order as Truth::blocks
 };
 
 // Ground truth of one rendered play ("legotracker.truth/1").
@@ -38,20 +85,32 @@ struct Truth {
   std::string scene_file;
   uint64_t seed = 0;
   std::string pitch_type;
+  std::string pitching_position;  // "windup", "stretch" or "" (no people)
+  std::string outcome;            // "take", "swing_miss", "foul", "in_play" or ""
+  std::string outcome_class;      // the paper's: "no_swing", "swing_without_run", "run"
   double release_time_s = 0;
   Eigen::Vector3d release_m{0, 0, 0};
   Eigen::Vector3d release_velocity_m_s{0, 0, 0};
   double release_speed_m_s = 0;
   double spin_rpm = 0;
   double plate_crossing_time_s = 0;
-  double catch_time_s = 0;
+  double catch_time_s = 0;  // end of the pitch: caught, hit or stopped
   double ball_radius_m = 0;
   PitchFx9 pitchfx;  // nine-parameter fit of the true flight, y0 = 50 ft to the plate
+  std::vector<EventTruth> events;
   std::vector<BlockTruth> blocks;
 };
 
-// Projects the simulated flight into every block of the scene.
-Truth ComputeTruth(const Scene& scene, const BallFlight& flight);
+// For each world point, whether the camera sees it at scene time t in frame
+// `frame`: the first hit along the ray lies no closer than the point minus its
+// own body radius. Given by the renderer, which knows the geometry.
+using VisibilityFn = std::function<std::vector<bool>(
+    const Camera& camera, int frame, double t_s, const std::vector<Eigen::Vector3d>& points,
+    const std::vector<double>& self_radius_m)>;
+
+// Projects the play into every block of the scene. Without `visibility` no
+// joint is marked occluded.
+Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& visibility = {});
 
 nlohmann::json TruthToJson(const Truth& truth);
 Truth TruthFromJson(const nlohmann::json& doc, const std::string& file);

@@ -42,12 +42,12 @@ struct Fixture {
   Truth truth;
 };
 
-const Fixture& Play() {
+const Fixture& Simulated() {
   static const Fixture* fixture = [] {
     Scene scene = ParseScene(SmallSceneDoc(), "small.json");
     BallFlight flight =
         SimulatePitch(scene.pitch, AirDensityKgPerM3(scene.weather), scene.flight);
-    Truth truth = ComputeTruth(scene, flight);
+    Truth truth = ComputeTruth(scene, Play(scene));
     return new Fixture{std::move(scene), std::move(flight), std::move(truth)};
   }();
   return *fixture;
@@ -69,7 +69,7 @@ double TimeAtYByBisection(const BallFlight& flight, double y) {
 }
 
 TEST(Truth, FrameCountAndReleaseFrameHandWorked) {
-  const Fixture& p = Play();
+  const Fixture& p = Simulated();
   ASSERT_EQ(p.truth.blocks.size(), 1u);
   const BlockTruth& b = p.truth.blocks[0];
   EXPECT_EQ(b.name, "behind_home");
@@ -89,7 +89,7 @@ TEST(Truth, FrameCountAndReleaseFrameHandWorked) {
 }
 
 TEST(Truth, PlateCrossingFrameMatchesBisectedCrossing) {
-  const Fixture& p = Play();
+  const Fixture& p = Simulated();
   const double t_plate = TimeAtYByBisection(p.flight, 0.4318);
   EXPECT_NEAR(p.truth.plate_crossing_time_s, t_plate, 1e-8);
   EXPECT_EQ(p.truth.blocks[0].plate_crossing_frame,
@@ -101,12 +101,12 @@ TEST(Truth, PlateCrossingFrameMatchesBisectedCrossing) {
 }
 
 TEST(Truth, StreakEndsAreProjectionsAtExposureOpenAndClose) {
-  const Fixture& p = Play();
+  const Fixture& p = Simulated();
   const Camera& cam = p.scene.blocks[0];
   const BlockTruth& b = p.truth.blocks[0];
   for (int i : {0, 13, 20, 27, 33}) {
     SCOPED_TRACE("frame " + std::to_string(i));
-    const BallFrameTruth& f = b.frames[i];
+    const BallFrameTruth& f = b.frames[i].ball;
     EXPECT_EQ(f.frame, i);
     // No rolling shutter: every row opens at offset + i/fps.
     const double open = kOffset + i / kFps;
@@ -127,34 +127,35 @@ TEST(Truth, StreakEndsAreProjectionsAtExposureOpenAndClose) {
     EXPECT_NEAR(f.radius_px, cam.fx * p.scene.flight.ball_radius_m / depth, 1e-9);
   }
   // Before release the ball is held: a zero-length streak at the release point.
-  const BallFrameTruth& held = b.frames[3];
+  const BallFrameTruth& held = b.frames[3].ball;
   EXPECT_NEAR((held.streak_start_px - held.streak_end_px).norm(), 0.0, 1e-12);
   EXPECT_NEAR((held.position_m - p.truth.release_m).norm(), 0.0, 1e-12);
   // In flight the streak is long: the ball covers ~0.16 m in 4 ms.
-  EXPECT_GT((b.frames[20].streak_end_px - b.frames[20].streak_start_px).norm(), 0.5);
+  EXPECT_GT((b.frames[20].ball.streak_end_px - b.frames[20].ball.streak_start_px).norm(), 0.5);
   // From behind home, looking toward the mound, the ball 5 m out of the hand
   // is well inside the 35 deg field of view.
-  EXPECT_TRUE(b.frames[20].in_image);
+  EXPECT_TRUE(b.frames[20].ball.in_image);
 }
 
 TEST(Truth, InFlightOnlyWhenTheWholeExposureIsBetweenReleaseAndCatch) {
-  const Fixture& p = Play();
+  const Fixture& p = Simulated();
   const double catch_time = p.flight.EndTime();
   EXPECT_EQ(p.truth.catch_time_s, catch_time);
-  for (const BallFrameTruth& f : p.truth.blocks[0].frames) {
+  for (const FrameTruth& fr : p.truth.blocks[0].frames) {
+    const BallFrameTruth& f = fr.ball;
     const double open = kOffset + f.frame / kFps;
     const double close = open + kShutter;
     const bool expected = open >= kRelease && close <= catch_time;
     EXPECT_EQ(f.in_flight, expected) << "frame " << f.frame;
   }
   // By hand: frame 12 opens at 0.2037 s < 0.2137 s, frame 13 at 0.2204 s.
-  EXPECT_FALSE(p.truth.blocks[0].frames[12].in_flight);
-  EXPECT_TRUE(p.truth.blocks[0].frames[13].in_flight);
-  for (int i = 0; i <= 12; ++i) EXPECT_FALSE(p.truth.blocks[0].frames[i].in_flight) << i;
+  EXPECT_FALSE(p.truth.blocks[0].frames[12].ball.in_flight);
+  EXPECT_TRUE(p.truth.blocks[0].frames[13].ball.in_flight);
+  for (int i = 0; i <= 12; ++i) EXPECT_FALSE(p.truth.blocks[0].frames[i].ball.in_flight) << i;
 }
 
 TEST(Truth, JsonRoundTripPreservesPerFramePixels) {
-  const Fixture& p = Play();
+  const Fixture& p = Simulated();
   const nlohmann::json doc = nlohmann::json::parse(TruthToJson(p.truth).dump(1));
   EXPECT_EQ(doc.at("format"), "legotracker.truth/1");
   const Truth back = TruthFromJson(doc, "truth.json");
@@ -175,21 +176,21 @@ TEST(Truth, JsonRoundTripPreservesPerFramePixels) {
   ASSERT_EQ(b.frames.size(), a.frames.size());
   for (size_t i = 0; i < a.frames.size(); ++i) {
     SCOPED_TRACE("frame " + std::to_string(i));
-    EXPECT_EQ(b.frames[i].frame, a.frames[i].frame);
-    EXPECT_EQ(b.frames[i].time_mid_s, a.frames[i].time_mid_s);
-    EXPECT_EQ(b.frames[i].position_m, a.frames[i].position_m);
-    EXPECT_EQ(b.frames[i].in_front, a.frames[i].in_front);
-    EXPECT_EQ(b.frames[i].in_image, a.frames[i].in_image);
-    EXPECT_EQ(b.frames[i].in_flight, a.frames[i].in_flight);
-    EXPECT_EQ(b.frames[i].pixel, a.frames[i].pixel);
-    EXPECT_EQ(b.frames[i].streak_start_px, a.frames[i].streak_start_px);
-    EXPECT_EQ(b.frames[i].streak_end_px, a.frames[i].streak_end_px);
-    EXPECT_EQ(b.frames[i].radius_px, a.frames[i].radius_px);
+    EXPECT_EQ(b.frames[i].ball.frame, a.frames[i].ball.frame);
+    EXPECT_EQ(b.frames[i].ball.time_mid_s, a.frames[i].ball.time_mid_s);
+    EXPECT_EQ(b.frames[i].ball.position_m, a.frames[i].ball.position_m);
+    EXPECT_EQ(b.frames[i].ball.in_front, a.frames[i].ball.in_front);
+    EXPECT_EQ(b.frames[i].ball.in_image, a.frames[i].ball.in_image);
+    EXPECT_EQ(b.frames[i].ball.in_flight, a.frames[i].ball.in_flight);
+    EXPECT_EQ(b.frames[i].ball.pixel, a.frames[i].ball.pixel);
+    EXPECT_EQ(b.frames[i].ball.streak_start_px, a.frames[i].ball.streak_start_px);
+    EXPECT_EQ(b.frames[i].ball.streak_end_px, a.frames[i].ball.streak_end_px);
+    EXPECT_EQ(b.frames[i].ball.radius_px, a.frames[i].ball.radius_px);
   }
 }
 
 TEST(Truth, PitchFxStartSpeedMatchesFlightSpeedAtFiftyFeet) {
-  const Fixture& p = Play();
+  const Fixture& p = Simulated();
   const double t50 = TimeAtYByBisection(p.flight, 50 * 0.3048);
   const double mph_per_mps = 3600.0 / 1609.344;
   const double true_mph = p.flight.VelocityAt(t50).norm() * mph_per_mps;

@@ -162,11 +162,11 @@ TEST(CliBadInput, BrokenSceneExitsTwoNamingThePathAndWritesNothing) {
   EXPECT_EQ(CountFiles(out), 0u);
 
   scene = ReadJson(kTinyScene);
-  scene["pitch"].erase("release_speed_mph");
+  scene["pitch"].erase("plate_target_m");
   std::ofstream(scene_file) << scene.dump();
   const CommandResult missing = RunCli("render " + scene_file.string() + " --out " + out.string());
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_NE(missing.output.find("/pitch/release_speed_mph"), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find("/pitch/plate_target_m"), std::string::npos) << missing.output;
   EXPECT_EQ(CountFiles(out), 0u);
 
   std::ofstream(scene_file) << "{\"format\": \"legotracker.scene/1\", \"duration_s\": NaN}";

@@ -1,0 +1,57 @@
+#include "sim/pitch_types.h"
+
+#include <algorithm>
+#include <cmath>
+#include <pcg_random.hpp>
+#include <random>
+
+#include "tracker/core/input_error.h"
+
+namespace lego {
+
+const std::vector<PitchTypeStats>& PitchTypeTable() {
+  // Tilts: atan2(horizontal, induced vertical break) with the REFERENCE
+  // table's magnitudes (its signs mix conventions), signed as a right-hander's
+  // pitches move seen from the catcher: fastballs, sinkers, splitters and
+  // changeups to the arm side (-x), cutters, sliders and curves to the glove
+  // side (+x).
+  // Efficiencies: fastballs mostly transverse spin, sliders and cutters mostly
+  // gyro. Knuckleball: almost no spin, any axis.
+  static const std::vector<PitchTypeStats> table = {
+      {"FF", "four-seam fastball", 94.2, 2.3, 2283, 150, -11.5, 12, 0.90, 0.05},
+      {"FT", "two-seam fastball", 93.0, 2.4, 2150, 150, -41.5, 12, 0.90, 0.05},
+      {"FC", "cutter", 89.2, 2.5, 2388, 170, 11.0, 20, 0.45, 0.10},
+      {"FS", "split-finger", 86.0, 2.5, 1400, 200, -30.0, 20, 0.75, 0.10},
+      {"SI", "sinker", 93.3, 2.4, 2150, 150, -41.5, 12, 0.90, 0.05},
+      {"CU", "curveball", 79.3, 3.0, 2529, 220, 158.0, 15, 0.70, 0.10},
+      {"SL", "slider", 85.1, 2.8, 2409, 200, 63.0, 20, 0.35, 0.10},
+      {"KC", "knuckle curve", 81.5, 3.0, 2550, 220, 160.0, 15, 0.70, 0.10},
+      {"KN", "knuckleball", 71.0, 3.5, 150, 80, 0.0, 90, 0.50, 0.20},
+      {"CH", "changeup", 85.5, 2.8, 1789, 180, -40.0, 15, 0.85, 0.07},
+  };
+  return table;
+}
+
+const PitchTypeStats& PitchTypeByCode(const std::string& code, const std::string& where) {
+  std::string known;
+  for (const auto& s : PitchTypeTable()) {
+    if (s.code == code) return s;
+    known += (known.empty() ? "" : ", ") + s.code;
+  }
+  throw InputError(where, "unknown pitch type \"" + code + "\"; expected one of " + known);
+}
+
+PitchDraw DrawPitch(const PitchTypeStats& s, bool left_handed, uint64_t seed) {
+  // Stream 0x7069746368 = "pitch": one purpose, one stream.
+  pcg32 rng(seed, 0x7069746368ULL);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  PitchDraw d;
+  d.release_speed_mph = std::clamp(s.speed_mph_mean + s.speed_mph_sd * normal(rng), 50.0, 105.0);
+  d.spin_rpm = std::max(0.0, s.spin_rpm_mean + s.spin_rpm_sd * normal(rng));
+  d.spin_tilt_deg = s.tilt_deg_mean + s.tilt_deg_sd * normal(rng);
+  if (left_handed) d.spin_tilt_deg = -d.spin_tilt_deg;
+  d.spin_efficiency = std::clamp(s.efficiency_mean + s.efficiency_sd * normal(rng), 0.05, 1.0);
+  return d;
+}
+
+}  // namespace lego
