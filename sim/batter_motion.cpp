@@ -1,5 +1,7 @@
 #include "sim/batter_motion.h"
 
+#include "sim/random_streams.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -28,13 +30,6 @@ constexpr double kMissClearanceM = 0.04;
 // Stream purposes (the low byte of the stream key).
 constexpr uint64_t kStyleStream = 1;
 constexpr uint64_t kPlayStream = 2;
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // Portable draws from a PCG stream keyed by (scene seed, batter id, purpose):
 // the same key gives the same numbers on every platform and thread count.
@@ -140,25 +135,7 @@ Eigen::Vector3d BatterMotion::Mirror(const Eigen::Vector3d& p) const {
 }
 
 BodyTargets BatterMotion::MirrorTargets(const BodyTargets& t) const {
-  if (spec_.side == BatterSide::kRight) return t;
-  auto m = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(-p.x(), p.y(), p.z()); };
-  BodyTargets o = t;
-  o.pelvis_m = m(t.pelvis_m);
-  o.pelvis_yaw_rad = -t.pelvis_yaw_rad;
-  o.trunk_yaw_rad = -t.trunk_yaw_rad;
-  o.trunk_pitch_rad = t.trunk_pitch_rad;
-  o.trunk_roll_rad = -t.trunk_roll_rad;
-  o.left_ankle_m = m(t.right_ankle_m);
-  o.right_ankle_m = m(t.left_ankle_m);
-  o.left_wrist_m = m(t.right_wrist_m);
-  o.right_wrist_m = m(t.left_wrist_m);
-  o.left_knee_pole = m(t.right_knee_pole);
-  o.right_knee_pole = m(t.left_knee_pole);
-  o.left_elbow_pole = m(t.right_elbow_pole);
-  o.right_elbow_pole = m(t.left_elbow_pole);
-  o.head_yaw_rad = -t.head_yaw_rad;
-  o.head_pitch_rad = t.head_pitch_rad;
-  return o;
+  return spec_.side == BatterSide::kRight ? t : MirrorTargetsAcrossX0(t);
 }
 
 void BatterMotion::HandsOnBat(const BatState& bat_world, Eigen::Vector3d* left,

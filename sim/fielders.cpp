@@ -1,5 +1,7 @@
 #include "sim/fielders.h"
 
+#include "sim/random_streams.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -15,13 +17,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 int J(CocoJoint j) { return static_cast<int>(j); }
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // A PCG stream keyed by (seed, purpose).
 pcg32 Stream(uint64_t seed, uint64_t purpose) {

@@ -1,5 +1,7 @@
 #include "sim/pitcher_delivery.h"
 
+#include "sim/random_streams.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -16,13 +18,6 @@ constexpr double kDeg = kPi / 180.0;
 constexpr double kMph = 0.44704;
 
 int J(CocoJoint j) { return static_cast<int>(j); }
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // A PCG stream keyed by (seed, purpose, entity).
 pcg32 Stream(uint64_t seed, uint64_t purpose, int entity) {
@@ -56,26 +51,7 @@ void RequireRange(const std::string& where, double v, double lo, double hi) {
   }
 }
 
-// Mirror image across the x = 0 plane with left and right swapped: a
-// right-hander's targets become the left-hander's.
 Eigen::Vector3d Mx(const Eigen::Vector3d& v) { return {-v.x(), v.y(), v.z()}; }
-BodyTargets Mirror(const BodyTargets& t) {
-  BodyTargets m = t;
-  m.pelvis_m = Mx(t.pelvis_m);
-  m.pelvis_yaw_rad = -t.pelvis_yaw_rad;
-  m.trunk_yaw_rad = -t.trunk_yaw_rad;
-  m.trunk_roll_rad = -t.trunk_roll_rad;
-  m.left_ankle_m = Mx(t.right_ankle_m);
-  m.right_ankle_m = Mx(t.left_ankle_m);
-  m.left_wrist_m = Mx(t.right_wrist_m);
-  m.right_wrist_m = Mx(t.left_wrist_m);
-  m.left_knee_pole = Mx(t.right_knee_pole);
-  m.right_knee_pole = Mx(t.left_knee_pole);
-  m.left_elbow_pole = Mx(t.right_elbow_pole);
-  m.right_elbow_pole = Mx(t.left_elbow_pole);
-  m.head_yaw_rad = -t.head_yaw_rad;
-  return m;
-}
 
 // Pulls `target` toward `root` so that its distance d becomes
 // L·(k + (1 − k)·tanh((d/L − k)/(1 − k))) once d exceeds k·L (k = 0.975):
@@ -962,7 +938,7 @@ Pose3d PitcherDelivery::PoseAt(double t) const {
     SoftReach(trunk[J(CocoJoint::kRightShoulder)], arm, &targets.right_wrist_m);
     SoftReach(trunk[J(CocoJoint::kLeftShoulder)], arm, &targets.left_wrist_m);
   }
-  return SolvePose(proportions_, mirror_ ? Mirror(targets) : targets);
+  return SolvePose(proportions_, mirror_ ? MirrorTargetsAcrossX0(targets) : targets);
 }
 
 double PitcherDelivery::BallHoldDistance() const { return 0.045 * proportions_.height_m; }

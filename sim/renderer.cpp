@@ -1,5 +1,7 @@
 #include "sim/renderer.h"
 
+#include "sim/random_streams.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -28,23 +30,6 @@ constexpr size_t kMaxCachedBackgrounds = 4;
 struct BgSample {
   float r, g, b, depth;
 };
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
-// FNV-1a: a camera-name hash that is the same on every platform and build.
-uint64_t HashName(const std::string& s) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
 
 uint8_t LinearToSrgb8(float v) {
   if (!(v > 0.0f)) return 0;  // also NaN
@@ -770,7 +755,7 @@ struct StadiumRenderer::Impl {
 
   // Key of the random stream family of (camera, frame).
   uint64_t FrameKey(const Camera& camera, int frame) const {
-    return SplitMix64(seed ^ SplitMix64(HashName(camera.name) ^
+    return SplitMix64(seed ^ SplitMix64(Fnv1a64(camera.name) ^
                                         SplitMix64(static_cast<uint64_t>(static_cast<int64_t>(frame)))));
   }
 

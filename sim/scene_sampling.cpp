@@ -1,5 +1,7 @@
 #include "sim/scene_sampling.h"
 
+#include "sim/random_streams.h"
+
 #include <cmath>
 #include <initializer_list>
 #include <pcg_random.hpp>
@@ -20,28 +22,11 @@ constexpr uint64_t kNodeDrawPurpose = 0x6e6f64652d647261ull;   // "node-dra"
 constexpr uint64_t kSceneSeedPurpose = 0x7363656e652d7365ull;  // "scene-se"
 constexpr int kMaxTruncationTries = 10000;
 
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
-// FNV-1a, 64 bit.
-uint64_t HashString(const std::string& s) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
 uint64_t IndexKey(int index) { return static_cast<uint64_t>(static_cast<int64_t>(index)); }
 
 // The stream of the node at JSON pointer `path` of concrete scene `index`.
 pcg32 NodeStream(uint64_t seed, int index, const std::string& path) {
-  const uint64_t path_hash = HashString(path);
+  const uint64_t path_hash = Fnv1a64(path);
   const uint64_t key =
       SplitMix64(SplitMix64(SplitMix64(seed ^ kNodeDrawPurpose) ^ IndexKey(index)) ^ path_hash);
   return pcg32(key, SplitMix64(path_hash));

@@ -423,4 +423,23 @@ double JointRadius(const BodyProportions& p, int joint) {
   return r * p.height_m;
 }
 
+BodyTargets MirrorTargetsAcrossX0(const BodyTargets& t) {
+  auto m = [](const Eigen::Vector3d& v) { return Eigen::Vector3d(-v.x(), v.y(), v.z()); };
+  BodyTargets o = t;
+  o.pelvis_m = m(t.pelvis_m);
+  o.pelvis_yaw_rad = -t.pelvis_yaw_rad;
+  o.trunk_yaw_rad = -t.trunk_yaw_rad;
+  o.trunk_roll_rad = -t.trunk_roll_rad;
+  o.left_ankle_m = m(t.right_ankle_m);
+  o.right_ankle_m = m(t.left_ankle_m);
+  o.left_wrist_m = m(t.right_wrist_m);
+  o.right_wrist_m = m(t.left_wrist_m);
+  o.left_knee_pole = m(t.right_knee_pole);
+  o.right_knee_pole = m(t.left_knee_pole);
+  o.left_elbow_pole = m(t.right_elbow_pole);
+  o.right_elbow_pole = m(t.left_elbow_pole);
+  o.head_yaw_rad = -t.head_yaw_rad;
+  return o;
+}
+
 }  // namespace lego

@@ -72,6 +72,11 @@ struct BodyTargets {
 // head angles) at fixed offsets scaled by height.
 Pose3d SolvePose(const BodyProportions& proportions, const BodyTargets& targets);
 
+// The mirror image across the plane x = 0 with left and right swapped: a
+// right-hander's (or right-handed batter's) targets become the left-hander's.
+// SolvePose of the mirrored targets is the mirrored pose.
+BodyTargets MirrorTargetsAcrossX0(const BodyTargets& targets);
+
 // Interpolates two target sets: positions and pole vectors linearly, angles by
 // the shortest arc. w = 0 gives a, w = 1 gives b; w is not clamped. With a
 // weight that is C1 in time the blended motion has continuous velocity.

@@ -1,0 +1,32 @@
+#pragma once
+
+// Building blocks of the simulator's reproducible random streams: every draw
+// comes from a pcg32 whose state and stream are derived from the scene seed
+// and a purpose/entity/frame key with these mixers, so a result depends only
+// on that key, never on thread count or the order of other draws. Both are
+// fixed arithmetic, identical on every platform and build.
+
+#include <cstdint>
+#include <string_view>
+
+namespace lego {
+
+// SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
+constexpr uint64_t SplitMix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// FNV-1a, 64 bit: a name or JSON path as a stream key.
+constexpr uint64_t Fnv1a64(std::string_view s) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+}  // namespace lego
