@@ -14,6 +14,38 @@
 namespace lego {
 namespace {
 
+// The two interior probes of a golden-section search for a minimum of f on
+// [a, b], after at most max_iterations steps or once b - a <= tolerance, or as
+// soon as a probe's value is <= stop_at_or_below.
+struct GoldenProbes {
+  double c, d, fc, fd;
+};
+template <class F>
+GoldenProbes GoldenSectionMinimum(const F& f, double a, double b, double tolerance,
+                                  int max_iterations, double stop_at_or_below) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double c = b - kInvPhi * (b - a), d = a + kInvPhi * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int i = 0; i < max_iterations && b - a > tolerance; ++i) {
+    if (fc <= stop_at_or_below || fd <= stop_at_or_below) break;
+    if (fc < fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - kInvPhi * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + kInvPhi * (b - a);
+      fd = f(d);
+    }
+  }
+  return {c, d, fc, fd};
+}
+
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
 
@@ -84,28 +116,10 @@ std::optional<BatBallContact> FindBatBallContact(const BallFlight& pitch, const 
     if (g <= 0) {
       t_contact = bisect(prev_t, t);
     } else if (std::min(prev_gap, g) < near) {
-      // Golden-section search for the gap's minimum inside (prev_t, t).
-      constexpr double kInvPhi = 0.6180339887498949;
-      double a = prev_t, b = t;
-      double c = b - kInvPhi * (b - a), d = a + kInvPhi * (b - a);
-      double gc = gap(c), gd = gap(d);
-      for (int i = 0; i < 60 && b - a > options.time_tolerance_s; ++i) {
-        if (gc <= 0 || gd <= 0) break;
-        if (gc < gd) {
-          b = d;
-          d = c;
-          gd = gc;
-          c = b - kInvPhi * (b - a);
-          gc = gap(c);
-        } else {
-          a = c;
-          c = d;
-          gc = gd;
-          d = a + kInvPhi * (b - a);
-          gd = gap(d);
-        }
-      }
-      if (gc <= 0 || gd <= 0) t_contact = bisect(prev_t, gc <= 0 ? c : d);
+      // Search the gap's minimum inside (prev_t, t): a graze between samples.
+      const GoldenProbes p = GoldenSectionMinimum(gap, prev_t, t, options.time_tolerance_s, 60,
+                                                  /*stop_at_or_below=*/0.0);
+      if (p.fc <= 0 || p.fd <= 0) t_contact = bisect(prev_t, p.fc <= 0 ? p.c : p.d);
     }
     prev_t = t;
     prev_gap = g;
@@ -154,28 +168,13 @@ double MinimumBallBatGap(const BallFlight& pitch, const BatMotionFn& bat, double
     if (g[k] < best) best = g[k], best_t = t_at(k);
     const bool local_min = (k == 0 || g[k] <= g[k - 1]) && (k == n || g[k] <= g[k + 1]);
     if (!local_min) continue;
-    // Golden-section search on [t_{k-1}, t_{k+1}].
-    constexpr double kInvPhi = 0.6180339887498949;
-    double a = t_at(std::max(0, k - 1)), b = t_at(std::min(n, k + 1));
-    double c = b - kInvPhi * (b - a), d = a + kInvPhi * (b - a);
-    double gc = gap(c), gd = gap(d);
-    for (int i = 0; i < 80 && b - a > options.time_tolerance_s; ++i) {
-      if (gc < gd) {
-        b = d;
-        d = c;
-        gd = gc;
-        c = b - kInvPhi * (b - a);
-        gc = gap(c);
-      } else {
-        a = c;
-        c = d;
-        gc = gd;
-        d = a + kInvPhi * (b - a);
-        gd = gap(d);
-      }
-    }
-    if (gc < best) best = gc, best_t = c;
-    if (gd < best) best = gd, best_t = d;
+    // Refine on [t_{k-1}, t_{k+1}].
+    const GoldenProbes p =
+        GoldenSectionMinimum(gap, t_at(std::max(0, k - 1)), t_at(std::min(n, k + 1)),
+                             options.time_tolerance_s, 80,
+                             -std::numeric_limits<double>::infinity());
+    if (p.fc < best) best = p.fc, best_t = p.c;
+    if (p.fd < best) best = p.fd, best_t = p.d;
   }
   if (time_s) *time_s = best_t;
   return best;
