@@ -3,12 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <OpenImageIO/imageio.h>
 #include <opencv2/imgproc.hpp>
 
 #include "sim/renderer.h"
 #include "sim/video_writer.h"
 #include "tracker/core/cameras_io.h"
+#include "tracker/core/image_io.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"
@@ -52,17 +52,6 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-void WritePng(const std::string& path, const cv::Mat& bgr) {
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw InputError(path, "cannot create a PNG writer");
-  const OIIO::ImageSpec spec(rgb.cols, rgb.rows, 3, OIIO::TypeDesc::UINT8);
-  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data)) {
-    throw InputError(path, "cannot write PNG: " + out->geterror());
-  }
-  out->close();
-}
 
 }  // namespace
 
@@ -161,7 +150,7 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
       if (scene.png_frames) {
         char name[64];
         std::snprintf(name, sizeof(name), "/frame_%06d.png", i);
-        WritePng(stage.Path(cam.name + name), image);
+        WriteBgrPng(stage.Path(cam.name + name), image);
       }
       ++result.frames_rendered;
       if ((i + 1) % 50 == 0 || i + 1 == frames) {

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   add(lego::cli::AddScoreVerb);
   add(lego::cli::AddRunVerb);
   add(lego::cli::AddSampleVerb);
+  add(lego::cli::AddOverlayVerb);
 
   try {
     app.parse(argc, argv);

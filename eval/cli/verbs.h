@@ -14,5 +14,6 @@ Action AddTrackVerb(CLI::App& app);
 Action AddScoreVerb(CLI::App& app);
 Action AddRunVerb(CLI::App& app);
 Action AddSampleVerb(CLI::App& app);
+Action AddOverlayVerb(CLI::App& app);
 
 }  // namespace lego::cli
