@@ -48,21 +48,6 @@ struct PitchFxFitOptions {
   void Check() const;
 };
 
-// The option fields for the tracker's options file, as visitor calls
-// v("key", o.field) / v.Enum(...) on a PitchFxFitOptions `o` (one list for
-// the JSON reader and writer).
-#define LEGO_PITCHFX_FIT_FIELDS                       \
-  v("huber_px", o.huber_px);                          \
-  v.Enum("loss", o.loss,                              \
-         {{"squared", ::lego::PitchFxLoss::kSquared}, \
-          {"huber", ::lego::PitchFxLoss::kHuber},     \
-          {"cauchy", ::lego::PitchFxLoss::kCauchy}}); \
-  v("max_iterations", o.max_iterations);              \
-  v("y0_m", o.y0_m);                                  \
-  v("release_y_m", o.release_y_m);                    \
-  v("max_pair_gap_s", o.max_pair_gap_s);              \
-  v("min_triangulation_angle_deg", o.min_triangulation_angle_deg);
-
 // Where the initial guess of the fit came from.
 enum class PitchFxInitialSource {
   kGiven,          // passed in by the caller

@@ -48,7 +48,16 @@ void VisitFields(PlaneSpeedOptions& o, Visitor& v) {
 
 template <class Visitor>
 void VisitFields(PitchFxFitOptions& o, Visitor& v) {
-  LEGO_PITCHFX_FIT_FIELDS
+  v("huber_px", o.huber_px);
+  v.Enum("loss", o.loss,
+         {{"squared", PitchFxLoss::kSquared},
+          {"huber", PitchFxLoss::kHuber},
+          {"cauchy", PitchFxLoss::kCauchy}});
+  v("max_iterations", o.max_iterations);
+  v("y0_m", o.y0_m);
+  v("release_y_m", o.release_y_m);
+  v("max_pair_gap_s", o.max_pair_gap_s);
+  v("min_triangulation_angle_deg", o.min_triangulation_angle_deg);
 }
 
 template <class Visitor>
