@@ -1,0 +1,48 @@
+#pragma once
+
+// Pose estimator output in the layouts real tools write, read into PoseFrames
+// (COCO-18 order), and written in OpenPose's own layout by the simulator.
+//
+// Readable inputs (ReadPoses picks by what the path is):
+//  - a folder of OpenPose per-frame files `<name>_<frame:012d>_keypoints.json`,
+//    each {"version": 1.3, "people": [{"pose_keypoints_2d": [x0, y0, c0, ...]}]};
+//    18 triples are COCO-18, 25 are BODY_25 (mapped by name); frames are
+//    numbered by the 12-digit field of the file name;
+//  - one file {"format": "legotracker.openpose/1", "frames": [{"frame": n,
+//    "version": 1.3, "people": [...]}, ...], ...}: the same per-frame objects in
+//    one list (what `render` writes as <block>.openpose.json);
+//  - one COCO-17 keypoint results file: a JSON array of {"image_id": n,
+//    "keypoints": [x, y, v] * 17, "score": s}, image_id taken as the frame.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tracker/core/pose_types.h"
+
+namespace lego {
+
+// What a legotracker.openpose/1 file says about the video besides the poses.
+struct OpenPoseFileInfo {
+  std::string block;  // block name, "" for real footage
+  double fps = 0;     // 0 when unknown
+  int width_px = 0, height_px = 0;
+};
+
+// Reads poses from a folder or file as above. The result is indexed by frame:
+// result[n].frame == n for every n up to the largest frame present; frames
+// without data have no people. Throws InputError naming the file, the JSON
+// path and what was expected (a keypoint array whose length is not 3 * 18 or
+// 3 * 25 (3 * 17 for COCO-17), non-finite numbers, negative confidence,
+// duplicate frames, an empty folder).
+std::vector<PoseFrame> ReadPoses(const std::string& path);
+
+// One frame in OpenPose's own per-frame layout (COCO-18, version 1.3,
+// "person_id": [-1], zeros for joints not found).
+nlohmann::json PoseFrameToOpenPoseJson(const PoseFrame& frame);
+
+// Writes a legotracker.openpose/1 file atomically.
+void WriteOpenPoseFile(const std::string& path, const std::vector<PoseFrame>& frames,
+                       const OpenPoseFileInfo& info);
+
+}  // namespace lego
