@@ -362,10 +362,10 @@ void PitcherDelivery::Build() {
       std::clamp(pivot.y() - style_.stride_length * h, ball_y + 0.05, ball_y + 0.45);
   // Set by the release solve, which may lengthen the stride (see there).
   Eigen::Vector3d front(rubber_x_m_ + stride_x_m_, stride_y,
-                        MoundGeometry::SurfaceZ(stride_y) + ankle);
+                        MoundGeometry::HeightAt(rubber_x_m_ + stride_x_m_, stride_y) + ankle);
 
   auto at_ground = [&](double x, double y) {
-    return Eigen::Vector3d(x, y, MoundGeometry::SurfaceZ(y) + ankle);
+    return Eigen::Vector3d(x, y, MoundGeometry::HeightAt(x, y) + ankle);
   };
   // Highest pelvis z (at pelvis xy and yaw) with each listed ankle within
   // frac·leg of its hip; side +1 = right leg, -1 = left leg.
@@ -617,7 +617,7 @@ void PitcherDelivery::Build() {
     const double longest_y = pivot.y() - 0.88 * h;
     if (short_by < 0.003 || front.y() <= longest_y + 1e-6) break;
     front.y() = std::max(longest_y, front.y() - short_by - 0.01);
-    front.z() = MoundGeometry::SurfaceZ(front.y()) + ankle;
+    front.z() = MoundGeometry::HeightAt(front.x(), front.y()) + ankle;
   }
   rel.left_ankle_m = front;
   knees_forward(&rel);
@@ -804,7 +804,7 @@ void PitcherDelivery::Build() {
     for (int i = 0; i < 30; ++i) {
       knee = hip + p.Thigh() * dir(hip_flex);
       foot = knee + p.Shank() * dir(hip_flex - knee_flex);
-      if (foot.z() >= MoundGeometry::SurfaceZ(foot.y()) + ankle + 0.06) break;
+      if (foot.z() >= MoundGeometry::HeightAt(foot.x(), foot.y()) + ankle + 0.06) break;
       hip_flex += 2 * kDeg;
       knee_flex += 4 * kDeg;
     }

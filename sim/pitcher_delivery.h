@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/mound_geometry.h"
 #include "sim/skeleton.h"
 
 namespace lego {
@@ -17,24 +18,6 @@ enum class PitchingPosition { kWindup, kStretch };
 
 // Throwing hand.
 enum class Hand { kRight, kLeft };
-
-// The pitcher's ground as the delivery assumes it (official rules): the rubber's
-// front edge at y = 18.44 m, its top 0.254 m above the plate level; the mound
-// is flat at that height from behind the rubber to 6 in in front of it, then
-// slopes down toward home by 1 in per ft until it meets the field (z = 0).
-struct MoundGeometry {
-  static constexpr double kRubberFrontYM = 18.44;
-  static constexpr double kRubberTopZM = 0.254;
-  static constexpr double kFlatAheadM = 0.1524;  // 6 in
-  static constexpr double kSlope = 1.0 / 12.0;   // 1 in per ft
-  // Surface height at distance y from the plate's rear point (any x near the
-  // rubber), m. Non-increasing toward home, in [0, kRubberTopZM].
-  static double SurfaceZ(double y_m) {
-    const double drop = (kRubberFrontYM - kFlatAheadM - y_m) * kSlope;
-    if (drop <= 0) return kRubberTopZM;
-    return drop >= kRubberTopZM ? 0.0 : kRubberTopZM - drop;
-  }
-};
 
 // A pitcher's personal mechanics, constant over his pitches.
 struct PitcherStyle {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
 
@@ -91,6 +92,13 @@ double KindArea(const StadiumMesh& mesh, SurfaceKind kind) {
   return area;
 }
 
+// Height of triangle `tri`'s plane at (x, y).
+double HeightInTriangle(const StadiumMesh& mesh, int tri, double x, double y) {
+  const Eigen::Vector3d a = mesh.vertices[mesh.triangles[tri][0]].cast<double>();
+  const Eigen::Vector3d n = mesh.normal[tri].cast<double>();
+  return a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z();
+}
+
 TEST(StadiumGeometry, FewThousandValidTriangles) {
   const StadiumMesh mesh = BuildStadiumMesh(StadiumOptions());
   EXPECT_GT(mesh.NumTriangles(), 1000);
@@ -118,7 +126,7 @@ TEST(StadiumGeometry, HomePlateRubberAndMoundFollowTheRules) {
   const double in = 0.0254;
   EXPECT_NEAR(KindArea(mesh, SurfaceKind::kHomePlate), (17 * 8.5 + 0.5 * 17 * 8.5) * in * in, 1e-6);
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
-  Eigen::Vector3f rubber_lo = lo, rubber_hi = hi, mound_hi = hi;
+  Eigen::Vector3f rubber_lo = lo, rubber_hi = hi;
   for (int i = 0; i < mesh.NumTriangles(); ++i) {
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3f& v = mesh.vertices[mesh.triangles[i][k]];
@@ -128,8 +136,6 @@ TEST(StadiumGeometry, HomePlateRubberAndMoundFollowTheRules) {
       } else if (mesh.kind[i] == SurfaceKind::kRubber) {
         rubber_lo = rubber_lo.cwiseMin(v);
         rubber_hi = rubber_hi.cwiseMax(v);
-      } else if (mesh.kind[i] == SurfaceKind::kMound) {
-        mound_hi = mound_hi.cwiseMax(v);
       }
     }
   }
@@ -140,8 +146,20 @@ TEST(StadiumGeometry, HomePlateRubberAndMoundFollowTheRules) {
   EXPECT_NEAR(rubber_hi.y() - rubber_lo.y(), 6 * in, 1e-5);
   EXPECT_NEAR(rubber_hi.x() - rubber_lo.x(), 24 * in, 1e-5);
   EXPECT_NEAR(rubber_hi.z(), 0.254, 1e-6);
-  EXPECT_LT(mound_hi.z(), 0.254);
-  EXPECT_GT(mound_hi.z(), 0.24);
+  // Mound along the plate-rubber line, where the pitcher's feet land: the
+  // rules' profile (10 in high to 6 in in front of the rubber, then 1 in/ft
+  // down) to within the few-millimetre layer offset of flat markings.
+  for (double x = -0.5; x <= 0.5; x += 0.25) {
+    for (double y = 15.3; y <= 18.7; y += 0.1) {
+      const double rules = std::clamp(0.254 - std::max(0.0, (18.44 - 0.1524 - y) / 12), 0.0, 0.254);
+      const int tri = TopTriangleAt(mesh, x, y);
+      ASSERT_GE(tri, 0) << x << " " << y;
+      const bool on_rubber = std::abs(x) < 12 * in && y > 18.44 && y < 18.44 + 6 * in;
+      ASSERT_EQ(mesh.kind[tri], on_rubber ? SurfaceKind::kRubber : SurfaceKind::kMound)
+          << x << " " << y;
+      EXPECT_NEAR(HeightInTriangle(mesh, tri, x, y), rules, 0.0081) << x << " " << y;
+    }
+  }
   // Grass, dirt and plate are where the rules put them.
   EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 0.0, 0.2)], SurfaceKind::kHomePlate);
   EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 0.0, 17.5)], SurfaceKind::kMound);

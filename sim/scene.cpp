@@ -1,9 +1,12 @@
 #include "sim/scene.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
 
 #include "sim/embedded_default_scene.h"
 #include "sim/pitch_types.h"
+#include "sim/scene_sampling.h"
 #include "tracker/core/json_reader.h"
 
 namespace lego {
@@ -108,7 +111,9 @@ int Scene::FrameCount(size_t block) const {
   return std::max(0, n);
 }
 
-Scene ParseScene(const nlohmann::json& doc, const std::string& file) {
+namespace {
+
+Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
   const JsonView root(doc, file);
   root.RequireFormat("legotracker.scene/1");
   Scene scene;
@@ -222,6 +227,20 @@ Scene ParseScene(const nlohmann::json& doc, const std::string& file) {
   }
   if (root.Has("tracker_options")) scene.tracker_options = root.Object("tracker_options").value();
   return scene;
+}
+
+}  // namespace
+
+Scene ParseScene(const nlohmann::json& doc, const std::string& file) {
+  if (!ContainsDistribution(doc)) return ParseConcreteScene(doc, file);
+  // A scene family: parse its draw 0, the scene `sample` writes first.
+  const JsonView root(doc, file);
+  const int seed = root.Int("seed", 1);
+  if (seed < 0) root.Fail("seed", "expected an integer >= 0");
+  spdlog::info("{} holds distributions: using its draw 0 (what `sample {} --seed {}` writes as "
+               "scene_0000.json)",
+               file, file, seed);
+  return ParseConcreteScene(SampleConcreteScene(doc, static_cast<uint64_t>(seed), 0, file), file);
 }
 
 Scene LoadScene(const std::string& path) { return ParseScene(ReadJsonFile(path), path); }

@@ -42,7 +42,9 @@ struct Scene {
 };
 
 // Parses a scene document; every error names the file, the JSON path and
-// what was expected (InputError).
+// what was expected (InputError). A document holding distribution nodes
+// (sim/scene_sampling.h) is a family of scenes: it parses as its draw 0, the
+// scene `legotracker sample` writes first with the document's own seed.
 Scene ParseScene(const nlohmann::json& doc, const std::string& file);
 Scene LoadScene(const std::string& path);
 

@@ -69,12 +69,12 @@ bool HasExactlyKeys(const json& value, std::initializer_list<const char*> keys) 
   return true;
 }
 
-enum class Kind { kUniform, kNormal, kChoice };
+enum class Kind { kUniform, kUniformInt, kNormal, kChoice };
 
 // A validated distribution node.
 struct Distribution {
   Kind kind = Kind::kUniform;
-  double a = 0, b = 0;          // uniform [a, b]; normal (mu, sigma)
+  double a = 0, b = 0;          // uniform [a, b]; uniform_int [a, b]; normal (mu, sigma)
   bool truncated = false;       // normal only
   double lo = 0, hi = 0;        // truncation bounds
   std::vector<double> weights;  // choice; empty: equally likely
@@ -120,6 +120,20 @@ Distribution ParseDistribution(const json& value, const std::string& file,
     if (!(d.a <= d.b)) {
       node.Fail("uniform", "expected [a, b] with a <= b, got " + value["uniform"].dump());
     }
+  } else if (value.contains("uniform_int")) {
+    d.kind = Kind::kUniformInt;
+    const std::string expected = "[a, b], two integers with a <= b and b - a < 2^32";
+    const json& j = value["uniform_int"];
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number_integer() ||
+        !j[1].is_number_integer()) {
+      node.Fail("uniform_int", "expected " + expected + ", got " + j.dump());
+    }
+    const int64_t lo = j[0].get<int64_t>(), hi = j[1].get<int64_t>();
+    if (!(lo <= hi) || hi - lo >= (int64_t{1} << 32)) {
+      node.Fail("uniform_int", "expected " + expected + ", got " + j.dump());
+    }
+    d.a = static_cast<double>(lo);
+    d.b = static_cast<double>(hi);
   } else if (value.contains("normal")) {
     d.kind = Kind::kNormal;
     NumberPair(node, "normal", "[mu, sigma], two finite numbers", &d.a, &d.b);
@@ -219,6 +233,16 @@ struct Sampler {
     switch (d.kind) {
       case Kind::kUniform:
         return d.a == d.b ? d.a : d.a + (d.b - d.a) * Uniform01(rng);
+      case Kind::kUniformInt: {
+        const int64_t lo = value["uniform_int"][0].get<int64_t>();
+        const int64_t hi = value["uniform_int"][1].get<int64_t>();
+        const uint64_t span = static_cast<uint64_t>(hi - lo) + 1;  // in [1, 2^32]
+        // Rejection sampling on 32-bit words: every integer exactly equally likely.
+        const uint64_t limit = (uint64_t{1} << 32) - ((uint64_t{1} << 32) % span);
+        uint64_t r = rng();
+        while (r >= limit) r = rng();
+        return lo + static_cast<int64_t>(r % span);
+      }
       case Kind::kNormal: {
         if (!d.truncated) return d.a + d.b * StandardNormal(rng);
         for (int t = 0; t < kMaxTruncationTries; ++t) {
@@ -261,7 +285,8 @@ struct Sampler {
 }  // namespace
 
 bool IsDistributionNode(const json& value) {
-  return HasExactlyKeys(value, {"uniform"}) || HasExactlyKeys(value, {"normal"}) ||
+  return HasExactlyKeys(value, {"uniform"}) || HasExactlyKeys(value, {"uniform_int"}) ||
+         HasExactlyKeys(value, {"normal"}) ||
          HasExactlyKeys(value, {"normal", "min", "max"}) || HasExactlyKeys(value, {"choice"}) ||
          HasExactlyKeys(value, {"choice", "weights"});
 }

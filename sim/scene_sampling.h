@@ -5,12 +5,14 @@
 //
 // A distribution node is a JSON object whose keys are exactly one of
 //   {"uniform": [a, b]}                          a + (b - a) * U[0, 1), a <= b
+//   {"uniform_int": [a, b]}                      an integer in [a, b], each equally likely
+//                                                (integers a <= b, b - a < 2^32)
 //   {"normal": [mu, sigma]}                      N(mu, sigma²), sigma >= 0
 //   {"normal": [mu, sigma], "min": lo, "max": hi} the same, redrawn until in [lo, hi]
 //   {"choice": [v1, v2, ...]}                    one of the values, equally likely
 //   {"choice": [v1, ...], "weights": [w1, ...]}  one of the values, P(vi) ∝ wi
 // Any other object (or array) is an ordinary value and is walked into. uniform
-// and normal give doubles; choice gives the chosen value as written, which is
+// and normal give doubles, uniform_int an integer; choice gives the chosen value as written, which is
 // then expanded in turn when it contains distribution nodes.
 
 #include <cstdint>

@@ -160,6 +160,31 @@ TEST(SceneSamplingTest, WeightedChoiceFrequenciesMatchWeights) {
   EXPECT_LT(chi2, 16.27);
 }
 
+TEST(SceneSamplingTest, UniformIntGivesEveryIntegerInRangeEquallyOften) {
+  // 7 outcomes; chi-square with 6 degrees of freedom, 0.999 quantile 22.46.
+  std::map<std::string, int> counts;
+  for (const json& v : DrawsOf(SceneWith({{"id", {{"uniform_int", {-2, 4}}}}}), "id")) {
+    ASSERT_TRUE(v.is_number_integer()) << v.dump();
+    ASSERT_GE(v.get<int>(), -2);
+    ASSERT_LE(v.get<int>(), 4);
+    ++counts[v.dump()];
+  }
+  std::map<std::string, double> expected;
+  for (int k = -2; k <= 4; ++k) expected[std::to_string(k)] = 1.0 / 7;
+  EXPECT_LT(ChiSquare(counts, expected, kDraws), 22.46);
+}
+
+TEST(SceneSamplingTest, UniformIntRejectsNonIntegersAndReversedBounds) {
+  for (const json& bad : {json::array({1.5, 3}), json::array({4, 3}), json::array({1}),
+                          json::array({0, int64_t{1} << 33})}) {
+    const std::string message = ErrorOf([&] {
+      SampleConcreteScene(SceneWith({{"id", {{"uniform_int", bad}}}}), kSeed, 0, "s.json");
+    });
+    EXPECT_THAT(message, HasSubstr("s.json:/pitch/id/uniform_int")) << bad.dump();
+    EXPECT_THAT(message, HasSubstr("two integers")) << bad.dump();
+  }
+}
+
 TEST(SceneSamplingTest, PlainChoiceIsUniform) {
   const auto counts =
       Counts(DrawsOf(SceneWith({{"type", {{"choice", {"FF", "SI", "SL", "CU"}}}}}), "type"));

@@ -14,6 +14,7 @@
 #include <functional>
 #include <string>
 
+#include "sim/scene_sampling.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 
@@ -64,14 +65,20 @@ TEST(Scene, EmbeddedDefaultEqualsShippedFile) {
   const nlohmann::json embedded_doc = nlohmann::json::parse(EmbeddedDefaultSceneText());
   EXPECT_EQ(embedded_doc, file_doc);
 
-  // Both parse, to the values written in the file.
+  // The default is a family of plays (distributions for the pitch type,
+  // position, hands, heights, intent); both copies parse as its draw 0.
+  ASSERT_TRUE(ContainsDistribution(file_doc));
+  const nlohmann::json draw0 =
+      SampleConcreteScene(file_doc, file_doc["seed"].get<uint64_t>(), 0, path);
   const Scene from_file = LoadScene(path);
   const Scene embedded = ParseScene(embedded_doc, "<embedded>");
   for (const Scene* s : {&from_file, &embedded}) {
     EXPECT_EQ(s->duration_s, file_doc["duration_s"].get<double>());
-    EXPECT_EQ(s->seed, file_doc["seed"].get<uint64_t>());
-    EXPECT_EQ(s->pitch.release_speed_mph, file_doc["pitch"]["release_speed_mph"].get<double>());
-    EXPECT_EQ(s->pitch.release_time_s, file_doc["pitch"]["release_time_s"].get<double>());
+    EXPECT_EQ(s->seed, SampledSceneSeed(file_doc["seed"].get<uint64_t>(), 0));
+    EXPECT_EQ(s->pitch.type, draw0["pitch"]["type"].get<std::string>());
+    ASSERT_TRUE(s->play.has_value());
+    EXPECT_EQ(s->play->pitcher.pitcher_id, draw0["play"]["pitcher"]["id"].get<int>());
+    EXPECT_EQ(s->play->batter.height_m, draw0["play"]["batter"]["height_m"].get<double>());
     ASSERT_EQ(s->blocks.size(), file_doc["blocks"].size());
     for (size_t b = 0; b < s->blocks.size(); ++b) {
       const auto& jb = file_doc["blocks"][b];
@@ -92,6 +99,24 @@ TEST(Scene, EmbeddedDefaultEqualsShippedFile) {
     EXPECT_EQ(s->tracker_options, file_doc["tracker_options"]);
   }
   EXPECT_EQ(from_file.file, path);
+}
+
+TEST(Scene, SceneWithDistributionsParsesAsItsDrawZero) {
+  nlohmann::json doc = SmallScene();
+  doc["seed"] = 5;
+  doc["pitch"]["release_speed_mph"] = {{"uniform", {80.0, 99.0}}};
+  doc["blocks"][0]["fps"] = {{"choice", {60, 120, 240}}};
+  const Scene scene = ParseScene(doc, "family.json");
+  const nlohmann::json draw0 = SampleConcreteScene(doc, 5, 0, "family.json");
+  // The family's member 0, as `sample --seed 5` writes it, with its own seed.
+  EXPECT_EQ(scene.seed, SampledSceneSeed(5, 0));
+  EXPECT_EQ(scene.pitch.release_speed_mph, draw0["pitch"]["release_speed_mph"].get<double>());
+  EXPECT_GE(scene.pitch.release_speed_mph, 80.0);
+  EXPECT_LE(scene.pitch.release_speed_mph, 99.0);
+  EXPECT_EQ(scene.blocks[0].fps, draw0["blocks"][0]["fps"].get<double>());
+  // Bad nodes are reported with their path, as sample reports them.
+  doc["pitch"]["spin_rpm"] = {{"normal", {2200, -1}}};
+  EXPECT_THAT(ParseError(doc), HasSubstr("s.json:/pitch/spin_rpm/normal"));
 }
 
 TEST(Scene, FrameCountHandWorked) {

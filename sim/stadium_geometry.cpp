@@ -6,6 +6,7 @@
 #include <pcg_random.hpp>
 #include <string>
 
+#include "sim/mound_geometry.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -26,7 +27,6 @@ constexpr double kZPlate = 0.012;
 
 // Field landmarks.
 constexpr double kRubberFrontY = 18.44;
-constexpr double kMoundCenterY = kRubberFrontY - 18 * kIn;  // 59 ft from the plate point
 constexpr double kBaseDistance = 90 * kFt;
 constexpr double kBackstopDistance = 18.0;  // backstop and foul-side walls from the lines
 constexpr double kPoleFraction = 0.83;      // foul-pole distance / centre-field distance
@@ -256,24 +256,40 @@ StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
   // Home-plate circle (26 ft across) around the plate.
   b.FlatPolygon(Circle(Vec2(0, 0.2159), 13 * kFt, 32), kZHomeCircle, kDirt, SurfaceKind::kDirt);
 
-  // Mound: plateau of radius 1 m at 10 in (just below the rubber top), sloping
-  // to the ground at 9 ft radius; centred 18 in in front of the rubber.
+  // Mound: MoundGeometry::HeightAt on a grid whose rows fall on the rules
+  // profile's kinks (8 in apart: 15 rows span the 1 in/ft slope), so the
+  // interpolated surface equals the profile exactly where the pitcher's feet
+  // go. Rendered heights are lifted by a layer offset that blends from the
+  // home-circle layer at the foot to 2 mm under the rubber's top.
   {
-    const Vec2 c(0, kMoundCenterY);
-    const int seg = 32;
-    const double r_top = 1.0, r_out = 9 * kFt, h_top = 0.244;
-    const Vec3 apex(c.x(), c.y(), kZHomeCircle + h_top);
-    for (int i = 0; i < seg; ++i) {
-      const double a0 = 2 * kPi * i / seg, a1 = 2 * kPi * (i + 1) / seg;
-      const Vec2 d0(std::cos(a0), std::sin(a0)), d1(std::cos(a1), std::sin(a1));
-      const Vec2 t0 = c + r_top * d0, t1 = c + r_top * d1;
-      const Vec2 o0 = c + r_out * d0, o1 = c + r_out * d1;
-      const double zt = kZHomeCircle + h_top, zo = kZHomeCircle;
-      b.Triangle(apex, Vec3(t0.x(), t0.y(), zt), Vec3(t1.x(), t1.y(), zt), kMoundDirt,
-                 SurfaceKind::kMound, Vec3::UnitZ());
-      b.Quad(Vec3(t0.x(), t0.y(), zt), Vec3(o0.x(), o0.y(), zo), Vec3(o1.x(), o1.y(), zo),
-             Vec3(t1.x(), t1.y(), zt), kMoundDirt, kMoundDirt, SurfaceKind::kMound,
-             Vec3::UnitZ());
+    const double step = (MoundGeometry::SlopeTopYM() - MoundGeometry::SlopeFootYM()) / 15;
+    const int half = static_cast<int>(std::ceil(MoundGeometry::kRadiusM / step)) + 1;
+    const double y_base = MoundGeometry::SlopeFootYM();
+    const double top = MoundGeometry::kRubberTopZM;
+    auto vertex = [&](int i, int j) {
+      const double x = i * step;
+      const double y = y_base + j * step;
+      const double h = MoundGeometry::HeightAt(x, y);
+      return Vec3(x, y, h + kZHomeCircle + (-0.002 - kZHomeCircle) * h / top);
+    };
+    const int j0 = static_cast<int>(
+        std::floor((MoundGeometry::kCentreYM - MoundGeometry::kRadiusM - y_base) / step)) - 1;
+    const int j1 = static_cast<int>(
+        std::ceil((MoundGeometry::kCentreYM + MoundGeometry::kRadiusM - y_base) / step)) + 1;
+    for (int j = j0; j < j1; ++j) {
+      for (int i = -half; i < half; ++i) {
+        const Vec3 p00 = vertex(i, j), p10 = vertex(i + 1, j), p11 = vertex(i + 1, j + 1),
+                   p01 = vertex(i, j + 1);
+        const double base = kZHomeCircle + 1e-9;
+        // Triangles entirely on the field would only paint the mound's colour
+        // on the grass; skip them.
+        if (p00.z() > base || p10.z() > base || p11.z() > base) {
+          b.Triangle(p00, p10, p11, kMoundDirt, SurfaceKind::kMound, Vec3::UnitZ());
+        }
+        if (p00.z() > base || p11.z() > base || p01.z() > base) {
+          b.Triangle(p00, p11, p01, kMoundDirt, SurfaceKind::kMound, Vec3::UnitZ());
+        }
+      }
     }
   }
 

@@ -70,6 +70,20 @@ BallFrameTruth BallTruth(const Camera& cam, const Play& play, int frame, double 
 
 }  // namespace
 
+std::optional<PitchFx9> FitTruePitchFx(const BallFlight& flight) {
+  const auto t50 = flight.TimeAtY(50 * kMetersPerFoot);
+  const auto crossing = flight.TimeAtY(kPitchFxPlateY);
+  if (!t50 || !crossing) return std::nullopt;
+  std::vector<double> times;
+  std::vector<Eigen::Vector3d> positions;
+  for (double t = *t50; t <= *crossing; t += 1e-3) {
+    times.push_back(t);
+    positions.push_back(flight.PositionAt(t));
+  }
+  if (times.size() < 3) return std::nullopt;
+  return FitPitchFxToPositions(times, positions);
+}
+
 Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& visibility) {
   const BallFlight& flight = play.pitch_flight();
   Truth truth;
@@ -89,18 +103,7 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
   const auto crossing = flight.TimeAtY(kPlateFrontY);
   truth.plate_crossing_time_s = crossing ? *crossing : std::nan("");
 
-  // Nine-parameter fit of the true flight from y0 = 50 ft to the plate front,
-  // sampled every millisecond, as PITCHf/x would report it with perfect data.
-  const auto t50 = flight.TimeAtY(50 * kMetersPerFoot);
-  if (t50 && crossing) {
-    std::vector<double> times;
-    std::vector<Eigen::Vector3d> positions;
-    for (double t = *t50; t <= *crossing; t += 1e-3) {
-      times.push_back(t);
-      positions.push_back(flight.PositionAt(t));
-    }
-    truth.pitchfx = FitPitchFxToPositions(times, positions);
-  }
+  if (const auto fit = FitTruePitchFx(flight)) truth.pitchfx = *fit;
 
   for (const PlayEvent& e : play.events()) {
     EventTruth et{e.name, e.time_s, {}};

@@ -108,6 +108,11 @@ using VisibilityFn = std::function<std::vector<bool>(
     const Camera& camera, int frame, double t_s, const std::vector<Eigen::Vector3d>& points,
     const std::vector<double>& self_radius_m)>;
 
+// Nine-parameter fit of the true flight from y0 = 50 ft to the plate front,
+// sampled every millisecond: what PITCHf/x would report with perfect data.
+// nullopt when the flight never spans that interval.
+std::optional<PitchFx9> FitTruePitchFx(const BallFlight& flight);
+
 // Projects the play into every block of the scene. Without `visibility` no
 // joint is marked occluded.
 Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& visibility = {});

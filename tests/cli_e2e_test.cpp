@@ -209,9 +209,17 @@ TEST_F(TinySceneRun, MissingVideoAndMismatchedCamerasExitTwo) {
 }
 
 TEST(CliDeterminism, DefaultSceneRendersToTheSameBytesWithOneAndTwoThreads) {
+  // The default play, cut to its first 0.6 s (the pitcher starts moving at
+  // 0.2 s), so the test stays short while people, bat and glove are drawn.
+  nlohmann::json scene;
+  std::ifstream(kDefaultScene) >> scene;
+  scene["duration_s"] = 0.6;
+  const fs::path scene_dir = FreshDir("det_scene");
+  const std::string scene_file = (scene_dir / "default_short.json").string();
+  std::ofstream(scene_file) << scene.dump(1);
   const fs::path a = FreshDir("det_a"), b = FreshDir("det_b");
-  const CommandResult ra = RunCli("render " + kDefaultScene + " --out " + a.string() + " -j 1");
-  const CommandResult rb = RunCli("render " + kDefaultScene + " --out " + b.string() + " -j 2");
+  const CommandResult ra = RunCli("render " + scene_file + " --out " + a.string() + " -j 1");
+  const CommandResult rb = RunCli("render " + scene_file + " --out " + b.string() + " -j 2");
   ASSERT_EQ(ra.exit_code, 0) << ra.output;
   ASSERT_EQ(rb.exit_code, 0) << rb.output;
   size_t compared = 0;
@@ -224,6 +232,7 @@ TEST(CliDeterminism, DefaultSceneRendersToTheSameBytesWithOneAndTwoThreads) {
   EXPECT_EQ(compared, 4u);  // two videos, truth.json, cameras.json
   fs::remove_all(a);
   fs::remove_all(b);
+  fs::remove_all(scene_dir);
 }
 
 TEST(CliHelp, EveryVerbExplainsItself) {

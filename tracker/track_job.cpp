@@ -1,5 +1,7 @@
 #include "tracker/track_job.h"
 
+#include "tracker/pitch_track_selection.h"
+
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -93,10 +95,14 @@ BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
   block.timings.fmoc_ms = MsSince(t0);
 
   t0 = Clock::now();
-  block.ball = TrackBall(candidates, options.gbcv);
+  const std::vector<BallTrack2d> tracks = TrackAllBallCandidates(candidates, options.gbcv);
+  const PitchTrackChoice pitch = SelectPitchTrack(tracks, cam, options.pitch_selection);
+  block.ball = pitch.track;
+  block.ball_selection = pitch.method;
+  block.ball_tracks_found = static_cast<int>(tracks.size());
   block.timings.gbcv_ms = MsSince(t0);
-  spdlog::info("track {}: {} frames, ball in {} frames", block.name, block.frame_count,
-               block.ball.points.size());
+  spdlog::info("track {}: {} frames, ball in {} frames ({} of {} tracks)", block.name,
+               block.frame_count, block.ball.points.size(), pitch.method, tracks.size());
   if (block.ball.points.empty()) {
     block.release_method = "none: no ball track";
     return block;

@@ -47,7 +47,11 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
                          {"fps", b.fps},
                          {"frame_count", b.frame_count},
                          {"has_camera", b.has_camera},
-                         {"ball", {{"track", track}, {"confidence", b.ball.confidence}}},
+                         {"ball",
+                          {{"track", track},
+                           {"confidence", b.ball.confidence},
+                           {"selection", b.ball_selection},
+                           {"tracks_found", b.ball_tracks_found}}},
                          {"timings_ms",
                           {{"decode", b.timings.decode_ms},
                            {"fmoc", b.timings.fmoc_ms},
@@ -96,7 +100,10 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
     b.frame_count = bv.Int("frame_count", 0);
     b.fps = bv.Double("fps", 0);
     b.has_camera = bv.Bool("has_camera", false);
-    const JsonView track = bv.Object("ball").Array("track");
+    const JsonView ball = bv.Object("ball");
+    b.ball_selection = ball.String("selection", "");
+    b.ball_tracks_found = ball.Int("tracks_found", 0);
+    const JsonView track = ball.Array("track");
     for (size_t j = 0; j < track.Size(); ++j) {
       const JsonView pv = track.Element(j);
       BallObservation p;

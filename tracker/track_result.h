@@ -33,6 +33,10 @@ struct BlockTrack {
   int frame_count = 0;
   bool has_camera = false;  // calibrated: metric results below are present
   BallTrack2d ball;
+  // How `ball` was chosen among GBCV's tracks (PitchTrackChoice::method) and
+  // how many tracks there were.
+  std::string ball_selection;
+  int ball_tracks_found = 0;
   // Best release estimate: from the multi-block fit when this block took part
   // in one, else this block's own estimate below.
   std::optional<int> release_frame;

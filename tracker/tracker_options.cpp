@@ -38,6 +38,15 @@ void VisitFields(GbcvOptions& o, Visitor& v) {
 }
 
 template <class Visitor>
+void VisitFields(PitchSelectionOptions& o, Visitor& v) {
+  v("max_direction_deviation_deg", o.max_direction_deviation_deg);
+  v("max_offset_fraction", o.max_offset_fraction);
+  v("along_margin", o.along_margin);
+  v("min_inside_share", o.min_inside_share);
+  v("min_length_share_uncalibrated", o.min_length_share_uncalibrated);
+}
+
+template <class Visitor>
 void VisitFields(PlaneSpeedOptions& o, Visitor& v) {
   v("min_speed_mph", o.min_speed_mph);
   v("max_speed_mph", o.max_speed_mph);
@@ -69,6 +78,7 @@ template <class Visitor>
 void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("fmoc", o.fmoc);
   v.Section("gbcv", o.gbcv);
+  v.Section("pitch_selection", o.pitch_selection);
   v.Section("plane", o.plane);
   v.Section("fit", o.fit);
   v.Section("release", o.release);
@@ -170,6 +180,7 @@ void ReleaseOptions::Check() const {
 void TrackerOptions::Check() const {
   fmoc.Check();
   gbcv.Check();
+  pitch_selection.Check();
   plane.Check();
   fit.Check();
   release.Check();

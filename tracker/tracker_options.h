@@ -5,6 +5,7 @@
 
 #include "tracker/fmoc.h"
 #include "tracker/gbcv.h"
+#include "tracker/pitch_track_selection.h"
 #include "tracker/pitchfx_fit.h"
 #include "tracker/plane_speed.h"
 
@@ -26,6 +27,7 @@ struct ReleaseOptions {
 struct TrackerOptions {
   FmocOptions fmoc;
   GbcvOptions gbcv;
+  PitchSelectionOptions pitch_selection;
   PlaneSpeedOptions plane;
   PitchFxFitOptions fit;
   ReleaseOptions release;

@@ -4,6 +4,8 @@
 //   score   truth + track -> scores.json         (eval)
 //   run     all three on one scene
 //   sample  scene with distributions -> N concrete scenes
+//   overlay truth drawn over a rendered frame
+//   stats   plays simulated without rendering -> spreads per pitch type
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
   add(lego::cli::AddRunVerb);
   add(lego::cli::AddSampleVerb);
   add(lego::cli::AddOverlayVerb);
+  add(lego::cli::AddStatsVerb);
 
   try {
     app.parse(argc, argv);

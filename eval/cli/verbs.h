@@ -15,5 +15,6 @@ Action AddScoreVerb(CLI::App& app);
 Action AddRunVerb(CLI::App& app);
 Action AddSampleVerb(CLI::App& app);
 Action AddOverlayVerb(CLI::App& app);
+Action AddStatsVerb(CLI::App& app);
 
 }  // namespace lego::cli
