@@ -1,0 +1,160 @@
+#pragma once
+
+// The batter's events from his joint trajectories (paper appendix C.1 "Batter's
+// first step" and C.2 "Raise of the batter's leg"):
+//  * first step: the first frame where the x-gradient of the joints (their
+//    median) exceeds a threshold, lowering the threshold until a frame is
+//    found (the paper's gradient method, the labels its LSTM was trained on);
+//  * leg lift l: the frame in [r - 20, s - 10] where the leg is highest
+//    (smallest mean knee/ankle y), r the release frame, s the first step;
+//  * foot down g: the frame in [l, l + foot_down_range] whose leg height is
+//    closest to the resting height m, the mean leg height over the frames up
+//    to l - 10.
+// All frame counts are the paper's at 30 fps and are scaled by fps / 30.
+
+#include <optional>
+#include <vector>
+
+#include "tracker/body_joint_series.h"
+
+namespace lego {
+
+// Which way the batter runs toward first base in the image.
+enum class RunDirection {
+  // Threshold |gradient| (the authors' code): any sideways motion counts, so a
+  // big lunge back from the plate can be taken for the first step.
+  kEither,
+  // Threshold the gradient along +x (first base to the image's right) or -x.
+  // Best when the camera is calibrated: project first base and the plate.
+  kPositiveX,
+  kNegativeX,
+  // The sign of the median joint's net x displacement from the start of the
+  // search window to the end of the series: a batter who runs ends far from
+  // where he stood. Wrong when he does not run (walk, strikeout) or the clip
+  // ends before he has moved. Falls back to kEither when no joint has two
+  // found samples from the window start on.
+  kInfer,
+};
+
+// Parameters of the batter's event detectors. Defaults are the paper's and its
+// authors' code (threshold 4 px/frame lowered by 0.3 down to 0.4, windows
+// r - 20, s - 10, l - 10, foot down within 10 frames, first step in
+// [r + 10, r + 50]), frame counts at 30 fps.
+struct BatterEventsOptions {
+  // --- first step ---
+  // Starting threshold on the median joint x-gradient, pixels per frame at
+  // reference_fps (> 0; scaled by reference_fps / fps, so it is a fixed image
+  // speed, 120 px/s by default). Not scaled with the image size: the lowering
+  // below adapts it to a video. Higher finds only a clear run; lower lets the
+  // swing's hip and leg motion through.
+  double gradient_threshold_px = 4;
+  // Step (> 0) by which the threshold is lowered while no frame exceeds it.
+  // Smaller finds a slow start more precisely, at more passes over the series.
+  double threshold_step_px = 0.3;
+  // Give up (no first step) once the threshold falls below this (> 0, <=
+  // gradient_threshold_px), in the same units. Lower finds a slow jog, but
+  // also mere noise of a batter who never runs.
+  double min_gradient_threshold_px = 0.4;
+  // Consecutive frames (>= 1) over the threshold needed; the first of them is
+  // the first step. The authors' code needs 2 (its minimum_sequ_len = 1 means
+  // one successor). More rejects one-frame pose glitches but delays nothing
+  // for a real run, whose speed keeps rising.
+  int min_run_frames = 2;
+  // Joints whose x-gradients enter the median (slots into kBodyJoints; the
+  // authors use all 12). The median ignores the arms' swing as long as fewer
+  // than half the joints swing.
+  std::vector<int> gradient_joints = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
+  RunDirection run_direction = RunDirection::kEither;
+  // When the release frame r is known, the first step is searched in
+  // [r + first_step_after_release_min, r + first_step_after_release_max]
+  // (the paper's LSTM window [r + 10, r + 50]: the first step comes ~30
+  // frames after release). 0 <= min <= max.
+  int first_step_after_release_min = 10;
+  int first_step_after_release_max = 50;
+
+  // --- leg lift and foot down ---
+  // The leg lift is searched in [r - leg_lift_before_release, s -
+  // leg_lift_before_first_step] (paper: 20 and 10; both >= 0). Without a first
+  // step, s = r + first_step_default_after_release (the authors' r + 30).
+  int leg_lift_before_release = 20;
+  int leg_lift_before_first_step = 10;
+  int first_step_default_after_release = 30;
+  // The resting leg height m is the mean over frames first_frame .. l -
+  // rest_before_lift (paper: 10, >= 0).
+  int rest_before_lift = 10;
+  // Foot down is searched in [l, l + foot_down_range] (paper's r: "10-20
+  // frames"; the authors' code uses 10; >= 1). Longer reaches a slow step, but
+  // also the stride of the swing itself.
+  int foot_down_range = 10;
+  // How the leg height y^t is measured (the paper: mean of knees and ankles).
+  LegHeight leg_height = LegHeight::kMeanOfBothLegs;
+
+  // Frame rate (> 0) at which every frame count and the pixel-per-frame
+  // thresholds above are given (the paper's 30 fps). Set it to the video's fps
+  // to use the numbers unscaled.
+  double reference_fps = kPaperFps;
+
+  // Throws lego::InputError naming the field and the broken constraint.
+  void Check() const;
+};
+
+// The first step and how it was found.
+struct BatterFirstStep {
+  int frame = 0;
+  // The threshold level (px/frame at the series' fps) at which it was found.
+  double threshold_px_per_frame = 0;
+  // +1 or -1: the direction thresholded (the gradient's sign at `frame` for
+  // RunDirection::kEither).
+  int direction = 0;
+};
+
+// The batter's first step: scans threshold levels gradient_threshold_px,
+// minus threshold_step_px, ... (scaled to the series' fps) down to
+// min_gradient_threshold_px, and at the first level where min_run_frames
+// consecutive frames of the search window have a median x-gradient beyond it
+// (in the run direction), returns the first of those frames. The gradient of
+// a joint at frame t is (x(t+1) - x(t-1)) / 2 when both neighbours are found,
+// else the one-sided difference with t; a frame needs gradients of at least
+// half the gradient joints. The window is [r + first_step_after_release_min,
+// r + first_step_after_release_max] (scaled) when `release_frame` is given,
+// else the whole series. nullopt when no level finds a run. Throws
+// lego::InputError on bad options or a bad series.
+std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batter,
+                                                     std::optional<int> release_frame,
+                                                     const BatterEventsOptions& options);
+
+// Leg lift and foot down.
+struct BatterLegLift {
+  // l: the frame of the highest leg in the window (ties: earliest).
+  int leg_lift_frame = 0;
+  // g: the frame in [l, l + foot_down_range] closest to the resting height m
+  // (ties: earliest); nullopt when m is unknown (no leg height before l - 10).
+  std::optional<int> foot_down_frame;
+  // m, in pixels (image y).
+  std::optional<double> rest_leg_y_px;
+  // The leg-lift window searched, in video frames.
+  int window_first_frame = 0;
+  int window_last_frame = 0;
+};
+
+// The paper's leg lift and foot down given the release frame r and, when
+// known, the first step s. nullopt when the window is empty or holds no frame
+// with a leg height. Throws lego::InputError on bad options or a bad series.
+std::optional<BatterLegLift> DetectBatterLegLift(const BodyJointSeries& batter, int release_frame,
+                                                 std::optional<int> first_step_frame,
+                                                 const BatterEventsOptions& options);
+
+// All of the batter's events.
+struct BatterEvents {
+  std::optional<BatterFirstStep> first_step;
+  // Only with a release frame (its window is anchored there).
+  std::optional<BatterLegLift> leg_lift;
+};
+
+// DetectBatterFirstStep, then DetectBatterLegLift with that first step when a
+// release frame is given. Cost: O(frames * joints * threshold levels), well
+// under a millisecond for a play.
+BatterEvents DetectBatterEvents(const BodyJointSeries& batter, std::optional<int> release_frame,
+                                const BatterEventsOptions& options);
+
+}  // namespace lego
