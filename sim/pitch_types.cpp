@@ -10,24 +10,27 @@
 namespace lego {
 
 const std::vector<PitchTypeStats>& PitchTypeTable() {
-  // Tilts: atan2(horizontal, induced vertical break) with the REFERENCE
-  // table's magnitudes (its signs mix conventions), signed as a right-hander's
-  // pitches move seen from the catcher: fastballs, sinkers, splitters and
-  // changeups to the arm side (-x), cutters, sliders and curves to the glove
-  // side (+x).
-  // Efficiencies: fastballs mostly transverse spin, sliders and cutters mostly
-  // gyro. Knuckleball: almost no spin, any axis.
+  // Movement: REFERENCE gives induced vertical break (IVB) and horizontal
+  // break (HB) means, with signs that mix conventions. The tilt is
+  // atan2(|HB|, IVB - d) and the efficiency scales the Magnus break to
+  // hypot(|HB|, IVB - d), where d ≈ 2 in is drag's own share of IVB (a
+  // spinless pitch shows it) and the full-efficiency break of each type's
+  // speed and spin was measured with `legotracker stats` (≈ 19-22 in). Signs
+  // are a right-hander's seen from the catcher: fastballs, sinkers, splitters
+  // and changeups to the arm side (-x), cutters, sliders and curves to the
+  // glove side (+x). FS has no HB in REFERENCE: 6 in (a splitter's fade);
+  // KN: almost no spin, any axis.
   static const std::vector<PitchTypeStats> table = {
-      {"FF", "four-seam fastball", 94.2, 2.3, 2283, 150, -11.5, 12, 0.90, 0.05},
-      {"FT", "two-seam fastball", 93.0, 2.4, 2150, 150, -41.5, 12, 0.90, 0.05},
-      {"FC", "cutter", 89.2, 2.5, 2388, 170, 11.0, 20, 0.45, 0.10},
-      {"FS", "split-finger", 86.0, 2.5, 1400, 200, -30.0, 20, 0.75, 0.10},
-      {"SI", "sinker", 93.3, 2.4, 2150, 150, -41.5, 12, 0.90, 0.05},
-      {"CU", "curveball", 79.3, 3.0, 2529, 220, 158.0, 15, 0.70, 0.10},
-      {"SL", "slider", 85.1, 2.8, 2409, 200, 63.0, 20, 0.35, 0.10},
-      {"KC", "knuckle curve", 81.5, 3.0, 2550, 220, 160.0, 15, 0.70, 0.10},
+      {"FF", "four-seam fastball", 94.2, 2.3, 2283, 150, -13.1, 10, 0.72, 0.05},
+      {"FT", "two-seam fastball", 93.0, 2.4, 2150, 150, -50.0, 10, 0.45, 0.05},
+      {"FC", "cutter", 89.2, 2.5, 2388, 170, 14.7, 15, 0.31, 0.06},
+      {"FS", "split-finger", 86.0, 2.5, 1400, 200, -80.5, 15, 0.35, 0.07},
+      {"SI", "sinker", 93.3, 2.4, 2150, 150, -50.0, 10, 0.45, 0.05},
+      {"CU", "curveball", 79.3, 3.0, 2529, 220, 161.6, 12, 0.55, 0.08},
+      {"SL", "slider", 85.1, 2.8, 2409, 200, 97.0, 15, 0.16, 0.05},
+      {"KC", "knuckle curve", 81.5, 3.0, 2550, 220, 161.6, 12, 0.55, 0.08},
       {"KN", "knuckleball", 71.0, 3.5, 150, 80, 0.0, 90, 0.50, 0.20},
-      {"CH", "changeup", 85.5, 2.8, 1789, 180, -40.0, 15, 0.85, 0.07},
+      {"CH", "changeup", 85.5, 2.8, 1789, 180, -52.0, 12, 0.33, 0.06},
   };
   return table;
 }

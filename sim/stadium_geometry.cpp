@@ -266,9 +266,16 @@ StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
     const int half = static_cast<int>(std::ceil(MoundGeometry::kRadiusM / step)) + 1;
     const double y_base = MoundGeometry::SlopeFootYM();
     const double top = MoundGeometry::kRubberTopZM;
+    // Grid points outside the circle move onto it, so the mound's outline is
+    // round; they have height 0 either way.
     auto vertex = [&](int i, int j) {
-      const double x = i * step;
-      const double y = y_base + j * step;
+      double x = i * step;
+      double y = y_base + j * step;
+      const double r = std::hypot(x, y - MoundGeometry::kCentreYM);
+      if (r > MoundGeometry::kRadiusM) {
+        x *= MoundGeometry::kRadiusM / r;
+        y = MoundGeometry::kCentreYM + (y - MoundGeometry::kCentreYM) * MoundGeometry::kRadiusM / r;
+      }
       const double h = MoundGeometry::HeightAt(x, y);
       return Vec3(x, y, h + kZHomeCircle + (-0.002 - kZHomeCircle) * h / top);
     };

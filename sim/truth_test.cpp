@@ -28,6 +28,7 @@ nlohmann::json SmallSceneDoc() {
     "duration_s": 0.8,
     "pitch": {"type": "FF", "release_time_s": 0.2137, "release_m": [-0.5, 16.7, 1.8],
               "release_speed_mph": 92.0, "spin_rpm": 2200, "spin_tilt_deg": -10,
+              "spin_efficiency": 0.9,
               "plate_target_m": [0.1, 0.75]},
     "blocks": [{"name": "behind_home", "position_m": [0.8, -6.0, 2.5],
                 "look_at_m": [0.0, 9.0, 1.3], "width_px": 320, "height_px": 180,
