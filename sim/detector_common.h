@@ -22,6 +22,9 @@
 namespace lego {
 namespace detector_internal {
 
+using ::lego::StandardNormal;
+using ::lego::Uniform01;
+
 // The stream of one (seed, purpose, block, frame, entity) key: its draws
 // depend on that key alone, so the result does not depend on which other
 // frames or entities are simulated, in which order or on which thread.
@@ -34,22 +37,7 @@ inline pcg32 Stream(uint64_t seed, uint64_t purpose, std::string_view block, int
   return pcg32(key, SplitMix64(key ^ purpose));
 }
 
-// Uniform double in [0, 1) with 53 random bits (two draws).
-inline double Uniform01(pcg32& rng) {
-  const uint64_t hi = rng() >> 5;  // 27 bits
-  const uint64_t lo = rng() >> 6;  // 26 bits
-  return static_cast<double>((hi << 26) | lo) * (1.0 / 9007199254740992.0);
-}
-
 inline double Uniform(pcg32& rng, double a, double b) { return a + (b - a) * Uniform01(rng); }
-
-// Standard normal by Box-Muller (four draws; our own formula, so the bytes do
-// not depend on the standard library's distributions).
-inline double StandardNormal(pcg32& rng) {
-  const double u1 = 1.0 - Uniform01(rng);  // (0, 1]
-  const double u2 = Uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
 
 // Uniform integer in [0, n), n >= 1 (pcg's unbiased bounded draw).
 inline uint32_t UniformIndex(pcg32& rng, uint32_t n) { return rng(n); }

@@ -6,7 +6,9 @@
 // on that key, never on thread count or the order of other draws. Both are
 // fixed arithmetic, identical on every platform and build.
 
+#include <cmath>
 #include <cstdint>
+#include <pcg_random.hpp>
 #include <string_view>
 
 namespace lego {
@@ -27,6 +29,22 @@ constexpr uint64_t Fnv1a64(std::string_view s) {
     h *= 0x100000001b3ull;
   }
   return h;
+}
+
+// Uniform double in [0, 1) with 53 random bits (two draws).
+inline double Uniform01(pcg32& rng) {
+  const uint64_t hi = rng() >> 5;  // 27 bits
+  const uint64_t lo = rng() >> 6;  // 26 bits
+  return static_cast<double>((hi << 26) | lo) * (1.0 / 9007199254740992.0);
+}
+
+// Standard normal by Box-Muller (four draws; our own formula, so the bytes do
+// not depend on the standard library's distributions, which differ between
+// implementations).
+inline double StandardNormal(pcg32& rng) {
+  const double u1 = 1.0 - Uniform01(rng);  // (0, 1]
+  const double u2 = Uniform01(rng);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
 }  // namespace lego

@@ -32,21 +32,6 @@ pcg32 NodeStream(uint64_t seed, int index, const std::string& path) {
   return pcg32(key, SplitMix64(path_hash));
 }
 
-// Uniform double in [0, 1) with 53 random bits.
-double Uniform01(pcg32& rng) {
-  const uint64_t hi = rng() >> 5;  // 27 bits
-  const uint64_t lo = rng() >> 6;  // 26 bits
-  return static_cast<double>((hi << 26) | lo) * (1.0 / 9007199254740992.0);
-}
-
-// Standard normal by Box-Muller (its own formula, so the bytes do not depend on
-// the standard library's std::normal_distribution).
-double StandardNormal(pcg32& rng) {
-  const double u1 = 1.0 - Uniform01(rng);  // (0, 1]
-  const double u2 = Uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
-
 std::string EscapePointerToken(const std::string& key) {
   std::string out;
   for (char c : key) {

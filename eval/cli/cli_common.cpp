@@ -41,4 +41,22 @@ TrackerOptions LoadTrackerOptions(const nlohmann::json& base, const std::string&
   return options;
 }
 
+uint64_t SamplingRootSeed(const nlohmann::json& scene, const std::string& file, bool given,
+                          int64_t seed) {
+  if (given) {
+    if (seed < 0) {
+      throw InputError("--seed", "expected an integer >= 0, got " + std::to_string(seed));
+    }
+    return static_cast<uint64_t>(seed);
+  }
+  if (!scene.is_object() || !scene.contains("seed")) return 1;
+  const nlohmann::json& s = scene["seed"];
+  if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0)) {
+    throw InputError(
+        file + ":/seed",
+        "expected an integer >= 0 to seed the sampling (or pass --seed), got " + s.dump());
+  }
+  return s.get<uint64_t>();
+}
+
 }  // namespace lego::cli

@@ -27,4 +27,10 @@ Scene LoadSceneOrDefault(const std::string& path);
 TrackerOptions LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
                                   const std::string& path);
 
+// Root seed of `sample`-style expansion: `seed` when `given` (must be >= 0),
+// else the scene's own integer "seed" (1 when absent). Throws InputError
+// naming --seed or the file's /seed.
+uint64_t SamplingRootSeed(const nlohmann::json& scene, const std::string& file, bool given,
+                          int64_t seed);
+
 }  // namespace lego::cli

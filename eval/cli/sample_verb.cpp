@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
 #include "sim/scene_sampling.h"
 #include "tracker/core/input_error.h"
@@ -18,24 +19,6 @@ std::string SampledSceneName(int index) {
   char name[32];
   std::snprintf(name, sizeof(name), "scene_%04d.json", index);
   return name;
-}
-
-// --seed when given, else the scene's own integer "seed" (1 when absent).
-uint64_t RootSeed(const nlohmann::json& scene, const std::string& file, bool given, int64_t seed) {
-  if (given) {
-    if (seed < 0) {
-      throw InputError("--seed", "expected an integer >= 0, got " + std::to_string(seed));
-    }
-    return static_cast<uint64_t>(seed);
-  }
-  if (!scene.is_object() || !scene.contains("seed")) return 1;
-  const nlohmann::json& s = scene["seed"];
-  if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0)) {
-    throw InputError(
-        file + ":/seed",
-        "expected an integer >= 0 to seed the sampling (or pass --seed), got " + s.dump());
-  }
-  return s.get<uint64_t>();
 }
 
 }  // namespace
@@ -64,7 +47,7 @@ Action AddSampleVerb(CLI::App& app) {
     if (*count < 1)
       throw InputError("--count", "expected an integer >= 1, got " + std::to_string(*count));
     const nlohmann::json scene = ReadJsonFile(*scene_path);
-    const uint64_t root_seed = RootSeed(scene, *scene_path, seed_option->count() > 0, *seed);
+    const uint64_t root_seed = SamplingRootSeed(scene, *scene_path, seed_option->count() > 0, *seed);
     const bool has_distributions = ContainsDistribution(scene);
     // Index 0 first: it checks every node, so bad input fails before DIR is made.
     nlohmann::json concrete = SampleConcreteScene(scene, root_seed, 0, *scene_path);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
 #include "sim/play.h"
 #include "sim/play_statistics.h"
@@ -59,28 +60,25 @@ Action AddStatsVerb(CLI::App& app) {
       "memory exactly as `sample --count N` would.");
   auto paths = std::make_shared<std::vector<std::string>>();
   auto count = std::make_shared<int>(0);
-  auto seed = std::make_shared<int64_t>(-1);
+  auto seed = std::make_shared<int64_t>(0);
   auto out_file = std::make_shared<std::string>();
   cmd->add_option("paths", *paths, "Scene files or directories of scene files")->required();
-  cmd->add_option("-n,--count", *count, "Expand one scene with distributions into N plays");
-  cmd->add_option("-s,--seed", *seed, "Sampling seed with --count (default: the scene's seed)");
+  auto* count_option =
+      cmd->add_option("-n,--count", *count, "Expand one scene with distributions into N plays");
+  auto* seed_option =
+      cmd->add_option("-s,--seed", *seed, "Sampling seed with --count (default: the scene's seed)");
   cmd->add_option("-o,--out", *out_file, "Also write every play and group as JSON here");
   return [=] {
     std::vector<std::pair<std::string, nlohmann::json>> docs;
-    if (*count != 0) {
-      if (*count < 0) throw InputError("--count", "expected an integer >= 1");
+    if (count_option->count() > 0) {
+      if (*count < 1) throw InputError("--count", "expected an integer >= 1");
       if (paths->size() != 1) {
         throw InputError("--count", "expected exactly one scene file to expand, got " +
                                         std::to_string(paths->size()) + " paths");
       }
       const std::string& file = paths->front();
       const nlohmann::json family = ReadJsonFile(file);
-      uint64_t root = 1;
-      if (*seed >= 0) {
-        root = static_cast<uint64_t>(*seed);
-      } else if (family.is_object() && family.contains("seed")) {
-        root = static_cast<uint64_t>(JsonView(family, file).Int("seed"));
-      }
+      const uint64_t root = SamplingRootSeed(family, file, seed_option->count() > 0, *seed);
       for (int i = 0; i < *count; ++i) {
         char name[64];
         std::snprintf(name, sizeof(name), "%s#%04d", file.c_str(), i);
