@@ -3,14 +3,20 @@
 // Object detector output (COCO results layout) and the start hint.
 //
 // Detections: a JSON array of {"frame": n, "category": "bat", "bbox": [x, y,
-// w, h], "score": s} (COCO results; "image_id" is accepted for "frame", and
-// "category_id" 1/2/3 for person/bat/glove when "category" is absent), or
-// {"format": "legotracker.detections/1", "block": ..., "detections": [...]}
+// w, h], "score": s} (COCO results; "image_id" is accepted for "frame"; when
+// "category" is absent, COCO's "category_id" is used: 1 person, 37 ball,
+// 39 bat, 40 glove, any other id n becomes "coco_n"; COCO's names "baseball
+// bat", "baseball glove" and "sports ball" become "bat", "glove" and "ball"),
+// or {"format": "legotracker.detections/1", "block": ..., "detections": [...]}
 // holding the same array (what `render` writes as <block>.detections.json).
+// Other keys are ignored. The result is sorted by frame, file order kept
+// within a frame.
 //
 // Hint: {"format": "legotracker.hint/1" (optional), "frame": 0 (optional),
 // "pitcher": {"left", "top", "right", "bottom"}, "batter": {...}}, either role
-// optional but not both.
+// optional but not both absent ("Pitcher" and "Batter", the paper's metadata
+// spelling, are accepted too). Boxes need right > left and bottom > top; an
+// unknown key is an error (a misspelt role would otherwise vanish).
 
 #include <string>
 #include <vector>
@@ -20,12 +26,18 @@
 namespace lego {
 
 // Throws InputError naming the file, the JSON path and what was expected
-// (w or h < 0, score outside [0, 1], non-finite numbers, negative frame).
+// (w or h < 0, score missing or outside [0, 1], non-finite numbers, negative
+// frame).
 std::vector<Detection> ReadDetections(const std::string& path);
+// Writes a legotracker.detections/1 file atomically (bbox as COCO's
+// [left, top, width, height]).
 void WriteDetectionsFile(const std::string& path, const std::vector<Detection>& detections,
                          const std::string& block);
 
+// Throws InputError naming the file and the JSON path (no role, an empty or
+// inverted box, a negative frame, an unknown key, a wrong "format").
 StartHint ReadStartHint(const std::string& path);
+// Writes atomically, with "format": "legotracker.hint/1".
 void WriteStartHintFile(const std::string& path, const StartHint& hint);
 
 }  // namespace lego

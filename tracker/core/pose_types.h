@@ -5,8 +5,8 @@
 // truth), pixel boxes, and the start hint naming pitcher and batter.
 
 #include <Eigen/Core>
-#include <array>
 #include <algorithm>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,14 +62,16 @@ inline constexpr std::array<CocoJoint, 12> kBodyJoints = {
 
 // The box over a person's found hips, shoulders, knees and ankles (the joints
 // the paper's localization compares); nullopt when fewer than two are found.
+// It has zero width or height when the found joints line up (its IoU with any
+// box is then 0).
 std::optional<PixelBox> TorsoLegBox(const PersonPose& person);
 
 // One object detection (COCO results: bbox, category, score, frame).
 struct Detection {
   int frame = 0;
-  std::string category;  // "bat", "glove", "person", ...
+  std::string category;  // "bat", "glove", "person", "ball", or "coco_<id>"
   PixelBox box;
-  double score = 0;      // in [0, 1]
+  double score = 0;  // in [0, 1]
 };
 
 // Who is the pitcher and who the batter at the start, as pixel boxes in frame

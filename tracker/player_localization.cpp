@@ -1,0 +1,143 @@
+#include "tracker/player_localization.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "tracker/core/input_error.h"
+
+namespace lego {
+namespace {
+
+void Require(bool ok, const std::string& field, const std::string& constraint) {
+  if (!ok) throw InputError("LocalizationOptions." + field, "must be " + constraint);
+}
+
+std::string Str(double v) { return std::to_string(v); }
+
+// Decides frame `frame` against the previous target box.
+LocalizedFrame Decide(const PoseFrame& frame, const PixelBox& previous,
+                      const LocalizationOptions& options) {
+  LocalizedFrame out;
+  out.frame = frame.frame;
+  const double pad =
+      std::max(options.roi_padding_fraction * std::max(previous.Width(), previous.Height()),
+               options.roi_min_padding_px);
+  const PixelBox roi = previous.Padded(pad);
+  int best = -1;
+  int ties = 0;
+  double best_iou = -1;
+  PixelBox best_box;
+  int above_max = 0;
+  for (size_t i = 0; i < frame.people.size(); ++i) {
+    const std::optional<PixelBox> box = TorsoLegBox(frame.people[i]);
+    if (!box) continue;
+    const Eigen::Vector2d c = box->Centre();
+    if (c.x() < roi.left || c.x() > roi.right || c.y() < roi.top || c.y() > roi.bottom) continue;
+    ++out.candidates;
+    const double iou = IntersectionOverUnion(*box, previous);
+    if (iou > options.theta_max_iou) ++above_max;
+    if (iou > best_iou) {
+      best = static_cast<int>(i);
+      best_iou = iou;
+      best_box = *box;
+      ties = 0;
+    } else if (iou == best_iou) {
+      ++ties;
+    }
+  }
+  if (out.candidates == 0) {
+    out.miss = LocalizationMiss::kNoPersonInRoi;
+  } else if (above_max > 1) {
+    out.miss = LocalizationMiss::kAmbiguous;
+  } else if (!(best_iou > options.theta_min_iou)) {
+    out.miss = LocalizationMiss::kBelowMinIou;
+    out.iou = best_iou;
+  } else if (ties > 0) {
+    // Two people equally like the target (e.g. a duplicated entry): the list
+    // order would decide, and it carries no identity.
+    out.miss = LocalizationMiss::kAmbiguous;
+  } else {
+    out.miss = LocalizationMiss::kNone;
+    out.person_index = best;
+    out.pose = frame.people[best];
+    out.box = best_box;
+    out.iou = best_iou;
+  }
+  return out;
+}
+
+}  // namespace
+
+void LocalizationOptions::Check() const {
+  Require(std::isfinite(theta_min_iou) && theta_min_iou >= 0 && theta_min_iou < 1, "theta_min_iou",
+          "in [0, 1), got " + Str(theta_min_iou));
+  Require(std::isfinite(theta_max_iou) && theta_max_iou >= theta_min_iou && theta_max_iou <= 1,
+          "theta_max_iou",
+          "in [theta_min_iou (" + Str(theta_min_iou) + "), 1], got " + Str(theta_max_iou));
+  Require(std::isfinite(roi_padding_fraction) && roi_padding_fraction >= 0, "roi_padding_fraction",
+          "finite and >= 0, got " + Str(roi_padding_fraction));
+  Require(std::isfinite(roi_min_padding_px) && roi_min_padding_px >= 0, "roi_min_padding_px",
+          "finite and >= 0, got " + Str(roi_min_padding_px));
+}
+
+const char* LocalizationMissName(LocalizationMiss miss) {
+  switch (miss) {
+    case LocalizationMiss::kNone:
+      return "found";
+    case LocalizationMiss::kNoPersonInRoi:
+      return "no_person_in_roi";
+    case LocalizationMiss::kBelowMinIou:
+      return "below_min_iou";
+    case LocalizationMiss::kAmbiguous:
+      return "ambiguous";
+  }
+  return "?";
+}
+
+int LocalizedTrack::NumFound() const {
+  return static_cast<int>(std::count_if(frames.begin(), frames.end(),
+                                        [](const LocalizedFrame& f) { return f.Found(); }));
+}
+
+LocalizedTrack LocalizePlayer(const std::vector<PoseFrame>& poses, const PixelBox& start_box,
+                              int start_frame, const LocalizationOptions& options) {
+  options.Check();
+  const int num_frames = static_cast<int>(poses.size());
+  for (int n = 0; n < num_frames; ++n) {
+    if (poses[n].frame != n) {
+      throw InputError(
+          "LocalizePlayer: poses[" + std::to_string(n) + "].frame",
+          "must equal its index " + std::to_string(n) + ", got " + std::to_string(poses[n].frame));
+    }
+  }
+  if (start_frame < 0 || start_frame >= num_frames) {
+    throw InputError("LocalizePlayer: start_frame", "must be a frame of the pose input [0, " +
+                                                        std::to_string(num_frames) + "), got " +
+                                                        std::to_string(start_frame));
+  }
+  if (!(start_box.Area() > 0) || !std::isfinite(start_box.Area())) {
+    throw InputError("LocalizePlayer: start_box",
+                     "must be a finite box with right > left and "
+                     "bottom > top");
+  }
+  LocalizedTrack track;
+  track.start_frame = start_frame;
+  track.start_box = start_box;
+  track.frames.resize(num_frames);
+
+  PixelBox previous = start_box;
+  for (int n = start_frame; n < num_frames; ++n) {
+    track.frames[n] = Decide(poses[n], previous, options);
+    if (track.frames[n].Found()) previous = track.frames[n].box;
+  }
+  const LocalizedFrame& start = track.frames[start_frame];
+  previous = start.Found() ? start.box : start_box;
+  for (int n = start_frame - 1; n >= 0; --n) {
+    track.frames[n] = Decide(poses[n], previous, options);
+    if (track.frames[n].Found()) previous = track.frames[n].box;
+  }
+  return track;
+}
+
+}  // namespace lego

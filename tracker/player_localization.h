@@ -1,0 +1,109 @@
+#pragma once
+
+// Player localization (the paper's appendix A, "Player localization"): which
+// of a frame's estimated people is the target player. Each person is
+// represented by the box over its found shoulders, hips, knees and ankles
+// (TorsoLegBox); the target of frame t is the person whose box has the
+// highest IoU with the target's box of frame t-1, provided it exceeds
+// theta_min_iou; the frame is missing when no one does, or when more than one
+// person exceeds theta_max_iou (the pose estimator has mixed two people up:
+// skip the frame rather than risk a swap). Candidates are first restricted to
+// people whose box centre lies in the padded region of interest around the
+// previous target box (the paper's ROI, appendix A "Pose estimation").
+//
+// The poses come from a whole-frame pose estimator, so the ROI only restricts
+// the candidates here; it is built from the previous target's TorsoLegBox
+// rather than from all 18 joints as in the paper.
+
+#include <string>
+#include <vector>
+
+#include "tracker/core/pose_types.h"
+
+namespace lego {
+
+// Parameters of the localization. Defaults: the paper's thresholds; the ROI
+// padding follows the authors' code (half the box width on every side) but
+// scales with the larger side of the torso-leg box.
+struct LocalizationOptions {
+  // A person is the target only when its IoU with the previous target box is
+  // > theta_min_iou (in [0, 1)). Lower follows faster motion and survives
+  // longer gaps (the previous box is the last one seen), but may pick up a
+  // neighbour when the target is not detected; higher loses the target when
+  // it moves a lot between frames (low fps, running).
+  double theta_min_iou = 0.1;
+  // The frame is missing when more than one candidate has IoU >
+  // theta_max_iou (in [theta_min_iou, 1]). Lower skips more frames where
+  // players overlap (batter, catcher, umpire); 1 disables the check.
+  double theta_max_iou = 0.5;
+  // ROI: the previous target box grown on every side by
+  // max(roi_padding_fraction * max(width, height), roi_min_padding_px).
+  // A candidate whose box centre lies outside it is not considered.
+  // roi_padding_fraction >= 0 (0.5: the centre may move half the box's larger
+  // side beyond the box; a box of IoU > 0.1 with a same-sized one has its
+  // centre within 0.82 of its size along one axis, so this rarely rejects a
+  // person the IoU test would accept, but drops large stray detections whose
+  // box merely overlaps). roi_min_padding_px >= 0 keeps the ROI usable for
+  // tiny, distant players (the authors used 30 px at their resolution; 0
+  // keeps the ROI resolution independent).
+  double roi_padding_fraction = 0.5;
+  double roi_min_padding_px = 0;
+
+  // Throws lego::InputError naming the field and the broken constraint.
+  void Check() const;
+};
+
+// Why a frame has no target.
+enum class LocalizationMiss {
+  kNone,           // found
+  kNoPersonInRoi,  // no person with a torso-leg box centred in the ROI
+  kBelowMinIou,    // candidates in the ROI, none with IoU > theta_min_iou
+  kAmbiguous,      // more than one candidate with IoU > theta_max_iou, or an
+                   // exact tie for the highest IoU (list order carries no
+                   // identity, so it must not decide)
+};
+
+// "found", "no_person_in_roi", "below_min_iou", "ambiguous".
+const char* LocalizationMissName(LocalizationMiss miss);
+
+// The target in one frame.
+struct LocalizedFrame {
+  int frame = 0;
+  // Index into that frame's PoseFrame::people, -1 when missing.
+  int person_index = -1;
+  // The chosen person and its TorsoLegBox (meaningful only when found).
+  PersonPose pose;
+  PixelBox box;
+  // IoU of `box` with the previous target box (the start box at the start).
+  double iou = 0;
+  LocalizationMiss miss = LocalizationMiss::kNoPersonInRoi;
+  // How many people of the frame were candidates (box centre in the ROI).
+  int candidates = 0;
+
+  bool Found() const { return person_index >= 0; }
+};
+
+// The target over a whole video: frames[n].frame == n for every frame of the
+// pose input.
+struct LocalizedTrack {
+  std::vector<LocalizedFrame> frames;
+  int start_frame = 0;
+  PixelBox start_box;
+
+  int NumFound() const;
+};
+
+// Tracks the person that `start_box` (the start hint, e.g. the paper's
+// metadata box) marks in frame `start_frame`: that frame is decided like any
+// other with start_box as the previous target box (so the chosen person is
+// the one whose TorsoLegBox has the highest IoU with the hint, above
+// theta_min_iou and unambiguous), then the track runs forward to the last
+// frame and backward to frame 0. A missing frame keeps the last target box as
+// "previous". Costs O(people) per frame.
+//
+// `poses[n].frame` must equal n (ReadPoses gives that); start_frame must be a
+// frame of `poses` and start_box non-empty, else InputError.
+LocalizedTrack LocalizePlayer(const std::vector<PoseFrame>& poses, const PixelBox& start_box,
+                              int start_frame, const LocalizationOptions& options = {});
+
+}  // namespace lego

@@ -1,0 +1,365 @@
+#include "tracker/player_localization.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "tracker/core/input_error.h"
+#include "tracker/core/test_util.h"
+
+namespace lego {
+namespace {
+
+using ::lego::testing::InputErrorText;
+using ::testing::HasSubstr;
+
+void Set(PersonPose& p, CocoJoint j, double x, double y) {
+  p.joints[static_cast<int>(j)].px = {x, y};
+  p.joints[static_cast<int>(j)].confidence = 0.8;
+}
+
+// A person whose TorsoLegBox is exactly `box`; head and wrists lie outside it
+// (they must not count).
+PersonPose PersonIn(const PixelBox& b) {
+  const double w = b.Width(), h = b.Height();
+  PersonPose p;
+  Set(p, CocoJoint::kRightShoulder, b.left, b.top);
+  Set(p, CocoJoint::kLeftShoulder, b.right, b.top + 2);
+  Set(p, CocoJoint::kRightHip, b.left + 0.2 * w, b.top + 0.45 * h);
+  Set(p, CocoJoint::kLeftHip, b.right - 0.2 * w, b.top + 0.45 * h);
+  Set(p, CocoJoint::kRightKnee, b.left + 0.1 * w, b.top + 0.7 * h);
+  Set(p, CocoJoint::kLeftKnee, b.right - 0.1 * w, b.top + 0.7 * h);
+  Set(p, CocoJoint::kRightAnkle, b.left, b.bottom);
+  Set(p, CocoJoint::kLeftAnkle, b.right, b.bottom);
+  Set(p, CocoJoint::kNose, 0.5 * (b.left + b.right), b.top - 0.2 * h);
+  Set(p, CocoJoint::kRightWrist, b.left - 0.4 * w, b.top + 0.5 * h);
+  Set(p, CocoJoint::kLeftWrist, b.right + 0.4 * w, b.top + 0.3 * h);
+  return p;
+}
+
+// The walking scene: the target (60 x 150 torso-leg box) walks right 4 px a
+// frame; the umpire stands behind, close enough to be a candidate with IoU up
+// to 0.42 (its box overlaps the target's rows 100-180 when aligned); a
+// pitcher stands far away.
+constexpr int kFrames = 60;
+PixelBox TargetBox(int n) {
+  const double cx = 200 + 4.0 * n;
+  return {cx - 30, 100, cx + 30, 250};
+}
+const PixelBox kUmpire{350, 60, 410, 180};
+const PixelBox kPitcher{900, 50, 940, 130};
+
+struct Scene {
+  std::vector<PoseFrame> poses;
+  std::vector<int> target_index;  // per frame, -1 when the target is absent
+};
+
+Scene WalkingScene(bool shuffle) {
+  Scene s;
+  std::mt19937 rng(42);
+  for (int n = 0; n < kFrames; ++n) {
+    std::vector<std::pair<PersonPose, bool>> people = {
+        {PersonIn(kUmpire), false}, {PersonIn(TargetBox(n)), true}, {PersonIn(kPitcher), false}};
+    if (shuffle) std::shuffle(people.begin(), people.end(), rng);
+    PoseFrame f;
+    f.frame = n;
+    int target = -1;
+    for (size_t i = 0; i < people.size(); ++i) {
+      f.people.push_back(people[i].first);
+      if (people[i].second) target = static_cast<int>(i);
+    }
+    s.poses.push_back(f);
+    s.target_index.push_back(target);
+  }
+  return s;
+}
+
+// The hint as the paper's metadata gives it: a box around the whole player
+// (head and arms too), larger than the torso-leg box.
+PixelBox HintFor(const PixelBox& torso) {
+  return {torso.left - 10, torso.top - 40, torso.right + 10, torso.bottom + 10};
+}
+
+TEST(LocalizationOptions, CheckNamesTheField) {
+  LocalizationOptions o;
+  EXPECT_NO_THROW(o.Check());
+  o.theta_min_iou = 1;
+  EXPECT_THAT(InputErrorText([&] { o.Check(); }),
+              HasSubstr("LocalizationOptions.theta_min_iou: must be in [0, 1)"));
+  o = {};
+  o.theta_max_iou = 0.05;
+  EXPECT_THAT(InputErrorText([&] { o.Check(); }),
+              HasSubstr("LocalizationOptions.theta_max_iou: must be in [theta_min_iou"));
+  o = {};
+  o.roi_padding_fraction = -0.1;
+  EXPECT_THAT(InputErrorText([&] { o.Check(); }),
+              HasSubstr("LocalizationOptions.roi_padding_fraction"));
+  o = {};
+  o.roi_min_padding_px = std::nan("");
+  EXPECT_THAT(InputErrorText([&] { o.Check(); }),
+              HasSubstr("LocalizationOptions.roi_min_padding_px"));
+}
+
+TEST(LocalizePlayer, FollowsTargetPastNearbyUmpire) {
+  const Scene s = WalkingScene(false);
+  // The umpire is a real distractor: a candidate (centre in the ROI) with an
+  // IoU above theta_min in the frames where the target passes it.
+  double max_umpire_iou = 0;
+  for (int n = 0; n < kFrames; ++n) {
+    max_umpire_iou = std::max(max_umpire_iou, IntersectionOverUnion(TargetBox(n), kUmpire));
+  }
+  EXPECT_GT(max_umpire_iou, 0.3);
+  EXPECT_LT(max_umpire_iou, 0.5);
+
+  const int start = 20;
+  const LocalizedTrack track = LocalizePlayer(s.poses, HintFor(TargetBox(start)), start);
+  ASSERT_EQ(track.frames.size(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(track.start_frame, start);
+  EXPECT_EQ(track.NumFound(), kFrames);
+  int with_umpire_candidate = 0;
+  for (int n = 0; n < kFrames; ++n) {
+    SCOPED_TRACE(n);
+    const LocalizedFrame& f = track.frames[n];
+    EXPECT_EQ(f.frame, n);
+    ASSERT_TRUE(f.Found()) << LocalizationMissName(f.miss);
+    EXPECT_EQ(f.person_index, s.target_index[n]);
+    EXPECT_EQ(f.miss, LocalizationMiss::kNone);
+    EXPECT_EQ(f.box.left, TargetBox(n).left);
+    EXPECT_EQ(f.box.bottom, TargetBox(n).bottom);
+    EXPECT_EQ(f.pose.joints[static_cast<int>(CocoJoint::kRightAnkle)].px,
+              Eigen::Vector2d(TargetBox(n).left, 250));
+    // IoU with the box 4 px back: 56 * 150 / (2 * 9000 - 56 * 150).
+    if (n != start) {
+      EXPECT_NEAR(f.iou, 8400.0 / 9600.0, 1e-12);
+    }
+    if (f.candidates >= 2) ++with_umpire_candidate;
+    EXPECT_LE(f.candidates, 2);  // the pitcher is never in the ROI
+  }
+  EXPECT_GT(with_umpire_candidate, 20);
+}
+
+TEST(LocalizePlayer, SurvivesListOrderChangingEveryFrame) {
+  const Scene s = WalkingScene(true);
+  int order_changes = 0;
+  for (int n = 1; n < kFrames; ++n) order_changes += s.target_index[n] != s.target_index[n - 1];
+  EXPECT_GT(order_changes, 20);
+  const LocalizedTrack track = LocalizePlayer(s.poses, HintFor(TargetBox(0)), 0);
+  for (int n = 0; n < kFrames; ++n) {
+    SCOPED_TRACE(n);
+    ASSERT_TRUE(track.frames[n].Found());
+    EXPECT_EQ(track.frames[n].person_index, s.target_index[n]);
+    EXPECT_EQ(track.frames[n].box.left, TargetBox(n).left);
+  }
+}
+
+// The pose estimator merges target and umpire in frames 10-12: one entry has
+// the target's right-side joints and the umpire's left-side ones, its box
+// spanning both (IoU 0.71 with the target's box), beside the target's own
+// entry (IoU ~1) and the umpire (0.43). Two entries exceed theta_max: the
+// paper sets those frames missing instead of guessing.
+TEST(LocalizePlayer, MergedDetectionIsAmbiguousNotASwap) {
+  const PixelBox target{300, 100, 360, 250};
+  const PixelBox umpire{320, 90, 380, 230};
+  PersonPose merged = PersonIn(target);
+  const PersonPose u = PersonIn(umpire);
+  for (CocoJoint j : {CocoJoint::kLeftShoulder, CocoJoint::kLeftHip, CocoJoint::kLeftKnee,
+                      CocoJoint::kLeftAnkle, CocoJoint::kLeftWrist}) {
+    merged.joints[static_cast<int>(j)] = u.joints[static_cast<int>(j)];
+  }
+  const auto merged_box = TorsoLegBox(merged);
+  ASSERT_TRUE(merged_box);
+  EXPECT_NEAR(IntersectionOverUnion(*merged_box, target), 9000.0 / (80 * 158), 1e-12);
+  EXPECT_NEAR(IntersectionOverUnion(umpire, target), 5200.0 / 12200.0, 1e-12);
+
+  std::vector<PoseFrame> poses(25);
+  std::vector<int> target_index(25);
+  for (int n = 0; n < 25; ++n) {
+    poses[n].frame = n;
+    // The target sways 1 px left and right.
+    const double dx = n % 2;
+    const PixelBox t{target.left + dx, target.top, target.right + dx, target.bottom};
+    if (n >= 10 && n <= 12) {
+      poses[n].people = {u, merged, PersonIn(t)};
+      target_index[n] = 2;
+    } else {
+      poses[n].people = {PersonIn(t), u};
+      target_index[n] = 0;
+    }
+  }
+  const LocalizedTrack track = LocalizePlayer(poses, HintFor(target), 0);
+  for (int n = 0; n < 25; ++n) {
+    SCOPED_TRACE(n);
+    const LocalizedFrame& f = track.frames[n];
+    if (n >= 10 && n <= 12) {
+      EXPECT_FALSE(f.Found());
+      EXPECT_EQ(f.miss, LocalizationMiss::kAmbiguous);
+      EXPECT_EQ(f.candidates, 3);
+    } else {
+      ASSERT_TRUE(f.Found()) << LocalizationMissName(f.miss);
+      EXPECT_EQ(f.person_index, target_index[n]);  // never the umpire
+    }
+  }
+
+  // Without the ambiguity rule (theta_max = 1) the highest IoU still wins
+  // here, which is the target: the rule only skips, it never picks.
+  LocalizationOptions no_max;
+  no_max.theta_max_iou = 1;
+  const LocalizedTrack greedy = LocalizePlayer(poses, HintFor(target), 0, no_max);
+  for (int n = 10; n <= 12; ++n) EXPECT_EQ(greedy.frames[n].person_index, 2);
+}
+
+TEST(LocalizePlayer, AbsentTargetIsMissingAndTrackingResumes) {
+  // The target walks 2 px a frame; gone in frames 20-23.
+  auto box = [](int n) {
+    const double cx = 200 + 2.0 * n;
+    return PixelBox{cx - 30, 100, cx + 30, 250};
+  };
+  std::vector<PoseFrame> poses(40);
+  for (int n = 0; n < 40; ++n) {
+    poses[n].frame = n;
+    if (n < 20 || n > 23) poses[n].people.push_back(PersonIn(box(n)));
+  }
+  // Frame 21: only a person far away. Frame 22: a small person inside the
+  // ROI overlapping the last target box (frame 19: [208, 268] x [100, 250])
+  // by 6 x 50 px: IoU 300 / 10500 < theta_min.
+  poses[21].people.push_back(PersonIn(kPitcher));
+  const PixelBox small{262, 200, 292, 260};
+  EXPECT_NEAR(IntersectionOverUnion(small, box(19)), 300.0 / 10500.0, 1e-12);
+  poses[22].people.push_back(PersonIn(small));
+  poses[22].people.push_back(PersonIn(kPitcher));
+
+  const LocalizedTrack track = LocalizePlayer(poses, HintFor(box(0)), 0);
+  for (int n = 0; n < 40; ++n) {
+    SCOPED_TRACE(n);
+    const LocalizedFrame& f = track.frames[n];
+    if (n >= 20 && n <= 23) {
+      EXPECT_FALSE(f.Found());
+      EXPECT_EQ(f.person_index, -1);
+    } else {
+      ASSERT_TRUE(f.Found()) << LocalizationMissName(f.miss);
+      EXPECT_EQ(f.box.left, box(n).left);
+    }
+  }
+  EXPECT_EQ(track.frames[20].miss, LocalizationMiss::kNoPersonInRoi);
+  EXPECT_EQ(track.frames[21].miss, LocalizationMiss::kNoPersonInRoi);
+  EXPECT_EQ(track.frames[22].miss, LocalizationMiss::kBelowMinIou);
+  EXPECT_EQ(track.frames[22].candidates, 1);
+  EXPECT_NEAR(track.frames[22].iou, 300.0 / 10500.0, 1e-12);
+  EXPECT_EQ(track.frames[23].miss, LocalizationMiss::kNoPersonInRoi);
+  // Frame 24 is compared with the last box seen (frame 19), 10 px back.
+  EXPECT_NEAR(track.frames[24].iou, 50.0 * 150 / (18000 - 50.0 * 150), 1e-12);
+  EXPECT_EQ(track.NumFound(), 36);
+}
+
+TEST(LocalizePlayer, HintPicksItsPersonAndTracksBackward) {
+  // Two people side by side, the hint over the right one in frame 5; the
+  // target is not detected in frame 5 itself, so the start is missing and
+  // both passes compare with the hint box.
+  const PixelBox left{100, 100, 160, 250};
+  const PixelBox right{175, 100, 235, 250};
+  std::vector<PoseFrame> poses(10);
+  for (int n = 0; n < 10; ++n) {
+    poses[n].frame = n;
+    poses[n].people.push_back(PersonIn(left));
+    if (n != 5) poses[n].people.push_back(PersonIn(right));
+  }
+  const LocalizedTrack track = LocalizePlayer(poses, HintFor(right), 5);
+  EXPECT_FALSE(track.frames[5].Found());
+  EXPECT_EQ(track.frames[5].miss, LocalizationMiss::kBelowMinIou);  // the left one: IoU 0
+  for (int n = 0; n < 10; ++n) {
+    if (n == 5) continue;
+    SCOPED_TRACE(n);
+    ASSERT_TRUE(track.frames[n].Found());
+    EXPECT_EQ(track.frames[n].person_index, 1);
+  }
+  // Hint over the left person instead.
+  const LocalizedTrack other = LocalizePlayer(poses, HintFor(left), 5);
+  for (int n = 0; n < 10; ++n) EXPECT_EQ(other.frames[n].person_index, 0);
+}
+
+TEST(LocalizePlayer, ExactTieIsAmbiguous) {
+  // The estimator lists the same person twice.
+  const PixelBox b{100, 100, 160, 250};
+  std::vector<PoseFrame> poses(3);
+  for (int n = 0; n < 3; ++n) {
+    poses[n].frame = n;
+    poses[n].people = {PersonIn(b)};
+  }
+  LocalizationOptions o;
+  o.theta_max_iou = 1;  // so only the tie rule applies
+  poses[1].people.push_back(PersonIn(b));
+  const LocalizedTrack track = LocalizePlayer(poses, HintFor(b), 0, o);
+  EXPECT_TRUE(track.frames[0].Found());
+  EXPECT_EQ(track.frames[1].miss, LocalizationMiss::kAmbiguous);
+  EXPECT_TRUE(track.frames[2].Found());
+}
+
+TEST(LocalizePlayer, PeopleWithoutABoxAreNoCandidates) {
+  std::vector<PoseFrame> poses(1);
+  PersonPose one_joint;
+  Set(one_joint, CocoJoint::kRightHip, 130, 150);
+  poses[0].people = {one_joint};
+  const LocalizedTrack track = LocalizePlayer(poses, {100, 100, 160, 250}, 0);
+  EXPECT_EQ(track.frames[0].miss, LocalizationMiss::kNoPersonInRoi);
+  EXPECT_EQ(track.frames[0].candidates, 0);
+}
+
+TEST(LocalizePlayer, BadArgumentsAreInputErrors) {
+  std::vector<PoseFrame> poses(3);
+  for (int n = 0; n < 3; ++n) poses[n].frame = n;
+  EXPECT_THAT(InputErrorText([&] {
+                LocalizePlayer(poses, {0, 0, 10, 10}, 3);
+              }),
+              HasSubstr("LocalizePlayer: start_frame: must be a frame of the pose input [0, 3)"));
+  EXPECT_THAT(InputErrorText([&] {
+                LocalizePlayer({}, {0, 0, 10, 10}, 0);
+              }),
+              HasSubstr("start_frame"));
+  EXPECT_THAT(InputErrorText([&] {
+                LocalizePlayer(poses, {0, 0, 0, 10}, 0);
+              }),
+              HasSubstr("LocalizePlayer: start_box"));
+  poses[2].frame = 7;
+  EXPECT_THAT(InputErrorText([&] {
+                LocalizePlayer(poses, {0, 0, 10, 10}, 0);
+              }),
+              HasSubstr("LocalizePlayer: poses[2].frame: must equal its index 2, got 7"));
+  poses[2].frame = 2;
+  LocalizationOptions o;
+  o.theta_min_iou = -1;
+  EXPECT_THAT(InputErrorText([&] {
+                LocalizePlayer(poses, {0, 0, 10, 10}, 0, o);
+              }),
+              HasSubstr("LocalizationOptions.theta_min_iou"));
+}
+
+TEST(LocalizePlayer, MicrosecondsPerFrame) {
+  // 6 people a frame, as with catcher, umpire, fielders and audience.
+  const int frames = 5000;
+  std::vector<PoseFrame> poses(frames);
+  for (int n = 0; n < frames; ++n) {
+    poses[n].frame = n;
+    for (int p = 0; p < 6; ++p) {
+      const double cx = 100 + 150 * p + 10 * std::sin(0.1 * n);
+      poses[n].people.push_back(PersonIn({cx - 30, 100, cx + 30, 250}));
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const LocalizedTrack track = LocalizePlayer(poses, {60, 60, 140, 260}, 0);
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+      frames;
+  EXPECT_EQ(track.NumFound(), frames);
+  // Well under a microsecond in a release build; the bound leaves room for
+  // sanitizers and a loaded machine (FMO-C takes milliseconds a frame).
+  EXPECT_LT(us, 50.0);
+  RecordProperty("us_per_frame", std::to_string(us));
+}
+
+}  // namespace
+}  // namespace lego
