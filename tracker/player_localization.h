@@ -39,13 +39,15 @@ struct LocalizationOptions {
   // ROI: the previous target box grown on every side by
   // max(roi_padding_fraction * max(width, height), roi_min_padding_px).
   // A candidate whose box centre lies outside it is not considered.
-  // roi_padding_fraction >= 0 (0.5: the centre may move half the box's larger
-  // side beyond the box; a box of IoU > 0.1 with a same-sized one has its
-  // centre within 0.82 of its size along one axis, so this rarely rejects a
-  // person the IoU test would accept, but drops large stray detections whose
-  // box merely overlaps). roi_min_padding_px >= 0 keeps the ROI usable for
-  // tiny, distant players (the authors used 30 px at their resolution; 0
-  // keeps the ROI resolution independent).
+  // roi_padding_fraction >= 0; with 0.5 the centre may lie at least one box
+  // size (along each axis) from the previous centre. A same-sized box with
+  // IoU > 0.1 has its centre within 0.82 box sizes along each axis, so this
+  // never rejects such a person; it drops people of very different size whose
+  // box merely overlaps (a large stray or merged detection, someone far
+  // behind). Smaller values restrict more, 0 only keeps centres inside the
+  // previous box. roi_min_padding_px >= 0 keeps the ROI usable for tiny,
+  // distant players (the authors used 30 px at their resolution; 0 keeps the
+  // ROI resolution independent).
   double roi_padding_fraction = 0.5;
   double roi_min_padding_px = 0;
 

@@ -282,6 +282,25 @@ TEST(LocalizePlayer, HintPicksItsPersonAndTracksBackward) {
   for (int n = 0; n < 10; ++n) EXPECT_EQ(other.frames[n].person_index, 0);
 }
 
+TEST(LocalizePlayer, RoiRestrictsCandidates) {
+  // The target jumps 35 px right in frame 1: IoU 25 * 150 / (18000 - 3750)
+  // = 0.26 > theta_min, its centre 5 px outside the previous box.
+  const PixelBox b0{100, 100, 160, 250};
+  const PixelBox b1{135, 100, 195, 250};
+  std::vector<PoseFrame> poses(2);
+  poses[0] = {0, {PersonIn(b0)}};
+  poses[1] = {1, {PersonIn(b1)}};
+  const LocalizedTrack wide = LocalizePlayer(poses, b0, 0);
+  ASSERT_TRUE(wide.frames[1].Found());
+  EXPECT_NEAR(wide.frames[1].iou, 3750.0 / 14250.0, 1e-12);
+  LocalizationOptions tight;
+  tight.roi_padding_fraction = 0;  // only centres inside the previous box
+  const LocalizedTrack narrow = LocalizePlayer(poses, b0, 0, tight);
+  EXPECT_EQ(narrow.frames[1].miss, LocalizationMiss::kNoPersonInRoi);
+  tight.roi_min_padding_px = 6;  // ... or up to 6 px outside it
+  EXPECT_TRUE(LocalizePlayer(poses, b0, 0, tight).frames[1].Found());
+}
+
 TEST(LocalizePlayer, ExactTieIsAmbiguous) {
   // The estimator lists the same person twice.
   const PixelBox b{100, 100, 160, 250};
