@@ -5,9 +5,13 @@
 #include <chrono>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/object_detector_model.h"
+#include "sim/pose_detector_model.h"
 #include "sim/renderer.h"
 #include "sim/video_writer.h"
 #include "tracker/core/cameras_io.h"
+#include "tracker/core/detections_io.h"
+#include "tracker/core/openpose_io.h"
 #include "tracker/core/image_io.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
@@ -52,6 +56,68 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+
+// The start hint of one block, as the paper's metadata gives it: the true
+// boxes of pitcher and batter in the first frame where both are mostly (half
+// their joints) in view; failing that, whichever is in view in frame 0.
+StartHint HintFromTruth(const BlockTruth& block) {
+  auto box_of = [](const FrameTruth& f, const char* role) -> std::optional<PixelBox> {
+    for (const PersonFrameTruth& p : f.people) {
+      if (p.role != role) continue;
+      int in_image = 0;
+      for (bool v : p.in_image) in_image += v;
+      if (2 * in_image < kNumCocoJoints) return std::nullopt;
+      return PixelBox{p.box_px[0], p.box_px[1], p.box_px[2], p.box_px[3]};
+    }
+    return std::nullopt;
+  };
+  StartHint hint;
+  for (size_t i = 0; i < block.frames.size(); ++i) {
+    hint.pitcher = box_of(block.frames[i], "pitcher");
+    hint.batter = box_of(block.frames[i], "batter");
+    if (hint.pitcher && hint.batter) {
+      hint.frame = static_cast<int>(i);
+      return hint;
+    }
+  }
+  hint.frame = 0;
+  hint.pitcher = block.frames.empty() ? std::nullopt : box_of(block.frames[0], "pitcher");
+  hint.batter = block.frames.empty() ? std::nullopt : box_of(block.frames[0], "batter");
+  return hint;
+}
+
+// What a pose estimator and an object detector would report on each block's
+// video, through the scene's error models: <block>.openpose.json,
+// <block>.detections.json, and the start hint <block>.hint.json.
+void WriteDetectorOutputs(const Scene& scene, const Truth& truth, OutputStage& stage,
+                          RenderJobResult* result) {
+  const nlohmann::json empty = nlohmann::json::object();
+  const nlohmann::json& pose_doc = scene.detectors.contains("pose") ? scene.detectors["pose"] : empty;
+  const nlohmann::json& object_doc =
+      scene.detectors.contains("objects") ? scene.detectors["objects"] : empty;
+  const PoseDetectorOptions pose =
+      PoseDetectorOptionsFromJson(JsonView(pose_doc, scene.file, "/detectors/pose"));
+  const ObjectDetectorOptions objects =
+      ObjectDetectorOptionsFromJson(JsonView(object_doc, scene.file, "/detectors/objects"));
+  for (size_t b = 0; b < scene.blocks.size(); ++b) {
+    const Camera& cam = scene.blocks[b];
+    const BlockTruth& block = truth.blocks[b];
+    const std::vector<PoseFrame> poses = SimulatePoseDetector(block, cam, pose, scene.seed);
+    const std::vector<Detection> detections =
+        SimulateObjectDetector(block, cam, objects, scene.seed);
+    OpenPoseFileInfo info;
+    info.block = cam.name;
+    info.fps = cam.fps;
+    info.width_px = cam.width;
+    info.height_px = cam.height;
+    WriteOpenPoseFile(stage.Path(cam.name + ".openpose.json"), poses, info);
+    WriteDetectionsFile(stage.Path(cam.name + ".detections.json"), detections, cam.name);
+    WriteStartHintFile(stage.Path(cam.name + ".hint.json"), HintFromTruth(block));
+    result->openpose_files.push_back(stage.FinalPath(cam.name + ".openpose.json"));
+    result->detection_files.push_back(stage.FinalPath(cam.name + ".detections.json"));
+    result->hint_files.push_back(stage.FinalPath(cam.name + ".hint.json"));
+  }
+}
 
 }  // namespace
 
@@ -160,6 +226,8 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
     writer.Close();
     result.video_files.push_back(stage.FinalPath(video_name));
   }
+
+  if (play.has_people()) WriteDetectorOutputs(scene, result.truth, stage, &result);
 
   WriteJsonFileAtomic(stage.Path("truth.json"), TruthToJson(result.truth));
   WriteJsonFileAtomic(stage.Path("cameras.json"), CamerasToJson(scene.blocks));

@@ -15,6 +15,9 @@ struct RenderJobResult {
   std::vector<std::string> video_files;  // one MP4 per block, final paths
   std::string truth_file;
   std::string cameras_file;
+  // With people in the play, per block (same order as video_files): the
+  // simulated pose estimator's and object detector's output and the start hint.
+  std::vector<std::string> openpose_files, detection_files, hint_files;
   int frames_rendered = 0;
   double render_seconds = 0;  // rendering alone, without encoding
   double total_seconds = 0;
@@ -27,7 +30,9 @@ std::vector<MovingBody> PlayBodies(const Play& play);
 
 // Renders every block of the scene into `out_dir`: <block>.mp4 (and
 // <block>/frame_NNNNNN.png when the scene asks for PNG frames), truth.json and
-// cameras.json. All files are staged and appear together only when the whole
+// cameras.json; with people in the play also <block>.openpose.json and
+// <block>.detections.json (the simulated detectors, scene "detectors") and
+// <block>.hint.json (pitcher and batter boxes from truth). All files are staged and appear together only when the whole
 // job succeeds.
 RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir);
 

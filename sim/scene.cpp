@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include "sim/embedded_default_scene.h"
+#include "sim/object_detector_model.h"
 #include "sim/pitch_types.h"
+#include "sim/pose_detector_model.h"
 #include "sim/scene_sampling.h"
 #include "tracker/core/json_reader.h"
 
@@ -226,6 +228,15 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
     }
   }
   if (root.Has("tracker_options")) scene.tracker_options = root.Object("tracker_options").value();
+  if (root.Has("detectors")) {
+    const JsonView d = root.Object("detectors");
+    for (const auto& [key, value] : d.value().items()) {
+      if (key != "pose" && key != "objects") d.Fail(key, "expected only \"pose\" and \"objects\"");
+    }
+    if (d.Has("pose")) PoseDetectorOptionsFromJson(d.Object("pose"));
+    if (d.Has("objects")) ObjectDetectorOptionsFromJson(d.Object("objects"));
+    scene.detectors = d.value();
+  }
   return scene;
 }
 

@@ -35,6 +35,10 @@ struct Scene {
   bool png_frames = false;
   // Tracker settings a user would pass with --tracker-options; optional.
   nlohmann::json tracker_options = nlohmann::json::object();
+  // The simulated pose estimator's and object detector's error models
+  // ("detectors": {"pose": {...}, "objects": {...}}), validated when parsed;
+  // read with PoseDetectorOptionsFromJson / ObjectDetectorOptionsFromJson.
+  nlohmann::json detectors = nlohmann::json::object();
 
   // Number of frames block `b` records: every frame whose exposure (all rows)
   // closes before duration_s.

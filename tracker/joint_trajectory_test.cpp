@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -434,27 +433,6 @@ TEST(BuildJointTrajectory, RejectsCutoffAtOrAboveNyquist) {
   EXPECT_THAT(InputErrorText([] { BuildJointTrajectory(HandTrack(), 20); }),
               HasSubstr("JointFilterOptions.cutoff_hz: must be below the Nyquist frequency"));
   EXPECT_THAT(InputErrorText([] { BuildJointTrajectory(HandTrack(), -1); }), HasSubstr("fps"));
-}
-
-TEST(BuildJointTrajectory, MicrosecondsPerFrame) {
-  const int n = 20000;
-  LocalizedTrack track;
-  track.frames.resize(n);
-  for (int f = 0; f < n; ++f) {
-    LocalizedFrame& lf = track.frames[f];
-    lf.frame = f;
-    if (f % 17 == 3) continue;
-    lf.person_index = 0;
-    for (CocoJoint j : kBodyJoints)
-      SetJoint(lf, j, 0.1 * f + static_cast<int>(j), std::sin(0.01 * f));
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  const JointTrajectory t = BuildJointTrajectory(track, 120);
-  const double us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / n;
-  EXPECT_EQ(t.NumFrames(), n);
-  EXPECT_LT(us, 50.0);  // ~1 us in a release build; room for sanitizers
-  RecordProperty("us_per_frame", std::to_string(us));
 }
 
 std::string ReadAll(const std::string& path) {

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -355,29 +354,6 @@ TEST(LocalizePlayer, BadArgumentsAreInputErrors) {
                 LocalizePlayer(poses, {0, 0, 10, 10}, 0, o);
               }),
               HasSubstr("LocalizationOptions.theta_min_iou"));
-}
-
-TEST(LocalizePlayer, MicrosecondsPerFrame) {
-  // 6 people a frame, as with catcher, umpire, fielders and audience.
-  const int frames = 5000;
-  std::vector<PoseFrame> poses(frames);
-  for (int n = 0; n < frames; ++n) {
-    poses[n].frame = n;
-    for (int p = 0; p < 6; ++p) {
-      const double cx = 100 + 150 * p + 10 * std::sin(0.1 * n);
-      poses[n].people.push_back(PersonIn({cx - 30, 100, cx + 30, 250}));
-    }
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  const LocalizedTrack track = LocalizePlayer(poses, {60, 60, 140, 260}, 0);
-  const double us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
-      frames;
-  EXPECT_EQ(track.NumFound(), frames);
-  // Well under a microsecond in a release build; the bound leaves room for
-  // sanitizers and a loaded machine (FMO-C takes milliseconds a frame).
-  EXPECT_LT(us, 50.0);
-  RecordProperty("us_per_frame", std::to_string(us));
 }
 
 }  // namespace

@@ -7,8 +7,12 @@
 #include <random>
 #include <vector>
 
+#include <cmath>
+
 #include "tracker/fmoc.h"
 #include "tracker/gbcv.h"
+#include "tracker/joint_trajectory.h"
+#include "tracker/player_localization.h"
 
 namespace lego {
 namespace {
@@ -43,6 +47,40 @@ void BM_GbcvTrackBall(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(TrackBall(candidates, GbcvOptions()));
 }
 BENCHMARK(BM_GbcvTrackBall)->Unit(benchmark::kMicrosecond);
+
+// 6 people a frame (pitcher or batter among catcher, umpire, fielders,
+// spectators), each a full COCO-18 pose in a 60 x 150 px box.
+std::vector<PoseFrame> SyntheticPoses(int frames) {
+  std::vector<PoseFrame> poses(frames);
+  for (int n = 0; n < frames; ++n) {
+    poses[n].frame = n;
+    for (int p = 0; p < 6; ++p) {
+      const double cx = 100 + 150 * p + 10 * std::sin(0.1 * n);
+      PersonPose person;
+      for (int j = 0; j < kNumCocoJoints; ++j) {
+        person.joints[j].px = {cx - 30 + 60.0 * (j % 3) / 2, 100 + 150.0 * j / (kNumCocoJoints - 1)};
+        person.joints[j].confidence = 0.8;
+      }
+      poses[n].people.push_back(person);
+    }
+  }
+  return poses;
+}
+
+// Per frame: compare with FMO-C's milliseconds per frame above.
+void BM_LocalizePlayerPerFrame(benchmark::State& state) {
+  const std::vector<PoseFrame> poses = SyntheticPoses(1000);
+  for (auto _ : state) benchmark::DoNotOptimize(LocalizePlayer(poses, {70, 100, 130, 250}, 0));
+  state.SetItemsProcessed(state.iterations() * 1000);
+}
+BENCHMARK(BM_LocalizePlayerPerFrame)->Unit(benchmark::kMicrosecond);
+
+void BM_JointTrajectoryPerFrame(benchmark::State& state) {
+  const LocalizedTrack track = LocalizePlayer(SyntheticPoses(1000), {70, 100, 130, 250}, 0);
+  for (auto _ : state) benchmark::DoNotOptimize(BuildJointTrajectory(track, 120));
+  state.SetItemsProcessed(state.iterations() * 1000);
+}
+BENCHMARK(BM_JointTrajectoryPerFrame)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace lego
