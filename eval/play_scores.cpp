@@ -28,6 +28,7 @@ nlohmann::json PlayScores::ToJson() const {
                   {"plane_release_speed_mph", OrNull(b.plane_release_speed_mph)},
                   {"plane_release_speed_error_mph", OrNull(b.plane_release_speed_error_mph)},
                   {"track_ms_per_frame", b.track_ms_per_frame}});
+    if (b.players) jb.back()["players"] = b.players->ToJson();
   }
   return {{"format", "legotracker.scores/1"},
           {"blocks", jb},
@@ -73,6 +74,10 @@ PlayScores ScorePlay(const Truth& truth, const TrackResult& track,
       s.plane_release_speed_error_mph = *s.plane_release_speed_mph - scores.truth_release_speed_mph;
     }
     s.track_ms_per_frame = bt.timings.PerFrameMs();
+    if (bt.players) {
+      const size_t index = static_cast<size_t>(truth_block - truth.blocks.data());
+      s.players = ScorePlayers(truth, index, bt);
+    }
     scores.blocks.push_back(s);
   }
   if (track.multi_block && track.multi_block->ok) {
@@ -88,7 +93,7 @@ PlayScores ScorePlay(const Truth& truth, const TrackResult& track,
 
 std::string FormatScoreTable(const PlayScores& s) {
   std::string out;
-  char line[256];
+  char line[320];
   auto speed = [](const std::optional<double>& v) {
     char buf[32];
     if (v) {
@@ -133,6 +138,36 @@ std::string FormatScoreTable(const PlayScores& s) {
     std::snprintf(line, sizeof(line), "multi-block 3D fit: not available\n");
   }
   out += line;
+  for (const auto& b : s.blocks) {
+    if (!b.players) continue;
+    const PlayerModuleScores& p = *b.players;
+    auto frames = [](const std::optional<int>& e) {
+      return e ? (*e >= 0 ? "+" : "") + std::to_string(*e) : std::string("-");
+    };
+    for (const LocalizationScore& l : p.localization) {
+      std::snprintf(line, sizeof(line),
+                    "%-14s %-7s right person %5.1f %% of %d frames (%d wrong, %d missing, %d "
+                    "swaps), joint error %.1f px\n",
+                    b.name.c_str(), l.role.c_str(), 100 * l.ShareRight(), l.frames_with_target,
+                    l.frames_wrong, l.frames_missing, l.swaps, l.mean_joint_error_px);
+      out += line;
+    }
+    std::snprintf(line, sizeof(line),
+                  "%-14s events (frames, estimate - truth): first movement (leg peak) %s (run "
+                  "start vs delivery start %s), release from arm %s, batter leg lift %s, foot "
+                  "down %s, first step %s\n",
+                  b.name.c_str(), frames(p.first_movement_error).c_str(),
+                  frames(p.first_movement_run_error).c_str(),
+                  frames(p.release_from_arm_error).c_str(), frames(p.batter_leg_lift_error).c_str(),
+                  frames(p.batter_foot_down_error).c_str(), frames(p.batter_first_step_error).c_str());
+    out += line;
+    std::snprintf(line, sizeof(line),
+                  "%-14s bat tip and base within 10 px in %d of %d swing frames; glove within 10 px "
+                  "in %d of %d frames\n",
+                  b.name.c_str(), p.bat_frames_within, p.swing_frames, p.glove_frames_within,
+                  p.glove_frames);
+    out += line;
+  }
   return out;
 }
 

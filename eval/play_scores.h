@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "eval/ball_scoring.h"
+#include "eval/player_scoring.h"
 #include "sim/truth.h"
 #include "tracker/track_result.h"
 
@@ -22,6 +23,8 @@ struct BlockScores {
   std::optional<double> plane_release_speed_mph;  // the paper's single-camera estimate
   std::optional<double> plane_release_speed_error_mph;
   double track_ms_per_frame = 0;
+  // When the block was tracked with pose input.
+  std::optional<PlayerModuleScores> players;
 };
 
 // Scores of one play ("legotracker.scores/1").

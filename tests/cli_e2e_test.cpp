@@ -245,3 +245,114 @@ TEST(CliHelp, EveryVerbExplainsItself) {
 }
 
 }  // namespace
+
+namespace lego {
+namespace {
+
+const std::string kTinyPlayScene =
+    std::string(LEGO_SOURCE_DIR) + "/tests/data/tiny_play_scene.json";
+
+// Renders the tiny play once: one 320x180 block at 30 fps, 2 s, with people.
+class TinyPlayRender : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(FreshDir("tiny_play"));
+    result_ = new CommandResult(RunCli("render " + kTinyPlayScene + " --out " + dir_->string()));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete result_;
+  }
+  static fs::path* dir_;
+  static CommandResult* result_;
+};
+fs::path* TinyPlayRender::dir_ = nullptr;
+CommandResult* TinyPlayRender::result_ = nullptr;
+
+TEST_F(TinyPlayRender, WritesSimulatedDetectorsAndHintsThatTrackReadsBesideTheVideo) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  for (const char* f : {"cam.openpose.json", "cam.detections.json", "cam.hint.json"}) {
+    ASSERT_TRUE(fs::is_regular_file(*dir_ / f)) << f;
+  }
+  const nlohmann::json poses = ReadJson(*dir_ / "cam.openpose.json");
+  EXPECT_EQ(poses["format"], "legotracker.openpose/1");
+  EXPECT_EQ(poses["frames"].size(), 60u);  // 2 s at 30 fps
+  const nlohmann::json hint = ReadJson(*dir_ / "cam.hint.json");
+  EXPECT_TRUE(hint.contains("pitcher") && hint.contains("batter")) << hint.dump();
+
+  // Uncalibrated: no cameras.json, the side files are found by name.
+  const fs::path track = *dir_ / "track.json";
+  const CommandResult r = RunCli("track " + (*dir_ / "cam.mp4").string() + " --out " + track.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("players: localization"), std::string::npos) << r.output;
+  const nlohmann::json t = ReadJson(track);
+  const nlohmann::json& play = t["blocks"][0]["play"];
+  // The pitcher and batter are in view all along: localization finds them in
+  // most frames (the simulated estimator misses some joints, never whole people).
+  EXPECT_GT(play["players"]["pitcher"]["found_frames"].get<int>(), 40);
+  EXPECT_GT(play["players"]["batter"]["found_frames"].get<int>(), 40);
+  // Scoring against truth gives the per-module lines.
+  const CommandResult s = RunCli("score --truth " + (*dir_ / "truth.json").string() + " --track " +
+                                 track.string() + " --out " + (*dir_ / "scores.json").string());
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_NE(s.output.find("right person"), std::string::npos) << s.output;
+}
+
+TEST_F(TinyPlayRender, RealFootageLayoutsWithoutCameraFile) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  // Footage the simulator did not make: the clip re-encoded at 1.5x the size
+  // by FFmpeg, its poses rewritten as a folder of real OpenPose per-frame
+  // files (BODY_25 layout, coordinates scaled), the hint scaled likewise.
+  const fs::path dir = FreshDir("real_footage");
+  const fs::path clip = dir / "clip.mp4";
+  const std::string ffmpeg = "ffmpeg -loglevel error -y -i " + (*dir_ / "cam.mp4").string() +
+                             " -vf scale=480:270 -c:v libx264 -pix_fmt yuv420p " + clip.string();
+  ASSERT_EQ(std::system(ffmpeg.c_str()), 0);
+  const nlohmann::json poses = ReadJson(*dir_ / "cam.openpose.json");
+  const fs::path folder = dir / "openpose";
+  fs::create_directories(folder);
+  // COCO-18 index of each BODY_25 keypoint 0..18 (8 = mid-hip has none).
+  const int coco_of_body25[19] = {0, 1, 2, 3, 4, 5, 6, 7, -1, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17};
+  for (const auto& frame : poses["frames"]) {
+    nlohmann::json people = nlohmann::json::array();
+    for (const auto& person : frame["people"]) {
+      const auto& k = person["pose_keypoints_2d"];
+      std::vector<double> body25(75, 0.0);
+      for (int b = 0; b < 19; ++b) {
+        const int c = coco_of_body25[b];
+        if (c < 0) continue;
+        body25[3 * b] = 1.5 * k[3 * c].get<double>();
+        body25[3 * b + 1] = 1.5 * k[3 * c + 1].get<double>();
+        body25[3 * b + 2] = k[3 * c + 2].get<double>();
+      }
+      people.push_back({{"person_id", {-1}}, {"pose_keypoints_2d", body25}});
+    }
+    char name[64];
+    std::snprintf(name, sizeof(name), "clip_%012d_keypoints.json", frame["frame"].get<int>());
+    std::ofstream(folder / name) << nlohmann::json{{"version", 1.3}, {"people", people}}.dump();
+  }
+  nlohmann::json hint = ReadJson(*dir_ / "cam.hint.json");
+  for (const char* role : {"pitcher", "batter"}) {
+    for (const char* side : {"left", "top", "right", "bottom"}) {
+      hint[role][side] = 1.5 * hint[role][side].get<double>();
+    }
+  }
+  std::ofstream(dir / "hint.json") << hint.dump();
+
+  const fs::path track = dir / "track.json";
+  const CommandResult r = RunCli("track " + clip.string() + " --openpose " + folder.string() +
+                                 " --hint " + (dir / "hint.json").string() + " --out " +
+                                 track.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json t = ReadJson(track);
+  const nlohmann::json& b = t["blocks"][0];
+  EXPECT_EQ(b["width_px"], 480);
+  EXPECT_FALSE(b["has_camera"].get<bool>());
+  EXPECT_GT(b["play"]["players"]["pitcher"]["found_frames"].get<int>(), 40);
+  EXPECT_GT(b["play"]["players"]["batter"]["found_frames"].get<int>(), 40);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lego

@@ -9,6 +9,8 @@
 #include <filesystem>
 
 #include "tracker/core/cameras_io.h"
+#include "tracker/core/detections_io.h"
+#include "tracker/core/openpose_io.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/video_reader.h"
 
@@ -73,11 +75,50 @@ std::optional<double> ReleaseTimeFromPlane(const PlaneSpeedResult& plane, double
   return (release_y - intercept) / slope;
 }
 
+// The file given for video `index` in `files`, else the one beside the video
+// with `suffix` when it exists, else "".
+std::string SideFile(const std::vector<std::string>& files, size_t index, const std::string& video,
+                     const std::string& suffix) {
+  if (index < files.size() && !files[index].empty()) return files[index];
+  const std::filesystem::path p(video);
+  const std::filesystem::path beside = p.parent_path() / (p.stem().string() + suffix);
+  std::error_code ec;
+  return std::filesystem::is_regular_file(beside, ec) ? beside.string() : "";
+}
+
+// Players, events and bat of one block from its pose input (when there is
+// one and a hint), anchored at the block's own release estimate.
+void TrackPlayers(const std::vector<cv::Mat>& frames, const TrackerOptions& options,
+                  BlockTrack* block) {
+  if (block->pose_file.empty()) return;
+  if (block->hint_file.empty()) {
+    spdlog::warn("track {}: poses in {} but no start hint (<block>.hint.json or --hint): "
+                 "players not tracked",
+                 block->name, block->pose_file);
+    return;
+  }
+  const std::vector<PoseFrame> poses = ReadPoses(block->pose_file);
+  const std::vector<Detection> detections =
+      block->detections_file.empty() ? std::vector<Detection>{} : ReadDetections(block->detections_file);
+  const StartHint hint = ReadStartHint(block->hint_file);
+  block->players = TrackPlay(frames, poses, detections, hint, block->fps, block->release_frame,
+                             options.players);
+  const PlayTrack& p = *block->players;
+  spdlog::info("track {}: pitcher in {} frames, batter in {}, bat in {}, first movement {}",
+               block->name, p.pitcher ? p.pitcher->localized.NumFound() : 0,
+               p.batter ? p.batter->localized.NumFound() : 0, p.bat.points.size(),
+               p.first_movement.frame ? std::to_string(*p.first_movement.frame) : "none");
+}
+
 BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
-                         const std::string& cameras_file, const TrackerOptions& options) {
+                         const std::string& cameras_file, const TrackerOptions& options,
+                         const TrackJobInput& input, size_t index) {
   BlockTrack block;
   block.name = std::filesystem::path(video).stem().string();
   block.video = video;
+  block.pose_file = SideFile(input.openpose_files, index, video, ".openpose.json");
+  block.detections_file = SideFile(input.detection_files, index, video, ".detections.json");
+  block.hint_file = SideFile(input.hint_files, index, video, ".hint.json");
   auto t0 = Clock::now();
   VideoInfo info;
   const std::vector<cv::Mat> frames = ReadVideoGrey(video, &info);
@@ -105,6 +146,7 @@ BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
                block.frame_count, block.ball.points.size(), pitch.method, tracks.size());
   if (block.ball.points.empty()) {
     block.release_method = "none: no ball track";
+    TrackPlayers(frames, options, &block);
     return block;
   }
 
@@ -135,6 +177,7 @@ BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
   block.single_camera_release_frame = block.release_frame;
   block.single_camera_release_method = block.release_method;
   block.timings.speed_ms = MsSince(t0);
+  TrackPlayers(frames, options, &block);
   return block;
 }
 
@@ -164,7 +207,8 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
     for (const auto& b : result.blocks) {
       if (b.name == name) throw InputError(video, "block \"" + name + "\" given twice");
     }
-    result.blocks.push_back(TrackOneBlock(video, cam, input.cameras_file, options));
+    result.blocks.push_back(
+        TrackOneBlock(video, cam, input.cameras_file, options, input, result.blocks.size()));
     block_cameras.push_back(cam);
   }
 

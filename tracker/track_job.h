@@ -14,6 +14,12 @@ struct TrackJobInput {
   // Calibration (legotracker.cameras/1); empty for uncalibrated footage, which
   // gives pixel tracks and frame indices but no metric speed.
   std::string cameras_file;
+  // Per video (same order; may be shorter or empty): the pose estimator's
+  // output (any layout ReadPoses reads), the object detections and the start
+  // hint. An empty or missing entry means the file beside the video,
+  // <dir>/<stem>.openpose.json, .detections.json, .hint.json, when it exists.
+  // With poses and a hint the block also gets players, events and the bat.
+  std::vector<std::string> openpose_files, detection_files, hint_files;
 };
 
 // Runs the ball pipeline on every video: decode, FMO-C, GBCV, release frame,

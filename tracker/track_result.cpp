@@ -27,6 +27,167 @@ nlohmann::json PlaneToJson(const PlaneSpeedResult& p) {
           {"speeds", speeds}};
 }
 
+nlohmann::json BoxJson(const PixelBox& b) { return {b.left, b.top, b.right, b.bottom}; }
+nlohmann::json OptFrame(const std::optional<int>& f) {
+  return f ? nlohmann::json(*f) : nlohmann::json(nullptr);
+}
+
+nlohmann::json PlayerToJson(const PlayerTrack& p) {
+  nlohmann::json frames = nlohmann::json::array();
+  for (const LocalizedFrame& f : p.localized.frames) {
+    nlohmann::json jf = {{"frame", f.frame}, {"person_index", f.person_index}};
+    if (f.Found()) {
+      jf["box_px"] = BoxJson(f.box);
+    } else {
+      jf["miss"] = LocalizationMissName(f.miss);
+    }
+    frames.push_back(jf);
+  }
+  return {{"found_frames", p.localized.NumFound()},
+          {"frames", frames},
+          {"joints", JointTrajectoryToJson(p.joints)}};
+}
+
+nlohmann::json PlayTrackToJson(const PlayTrack& t) {
+  nlohmann::json players = nlohmann::json::object();
+  if (t.pitcher) players["pitcher"] = PlayerToJson(*t.pitcher);
+  if (t.batter) players["batter"] = PlayerToJson(*t.batter);
+  std::optional<int> leg_lift, foot_down, first_step;
+  if (t.batter_events.leg_lift) {
+    leg_lift = t.batter_events.leg_lift->leg_lift_frame;
+    foot_down = t.batter_events.leg_lift->foot_down_frame;
+  }
+  if (t.batter_events.first_step) first_step = t.batter_events.first_step->frame;
+  nlohmann::json events = {{"pitcher_first_movement", OptFrame(t.first_movement.frame)},
+                           {"batter_leg_lift", OptFrame(leg_lift)},
+                           {"batter_foot_down", OptFrame(foot_down)},
+                           {"batter_first_step", OptFrame(first_step)},
+                           {"ball_release_from_arm", OptFrame(t.release_from_arm.release_frame)}};
+  if (t.release_from_arm.throwing_arm) {
+    events["throwing_arm"] = *t.release_from_arm.throwing_arm == BodySide::kRight ? "right" : "left";
+  }
+  nlohmann::json bat = nlohmann::json::array();
+  for (const BatObservation& b : t.bat.points) {
+    nlohmann::json jb = {{"frame", b.frame},
+                         {"source", b.source == BatObservation::Source::kDetector ? "detector" : "motion"},
+                         {"box_px", BoxJson(b.box)}};
+    if (b.ends) {
+      jb["tip_px"] = {b.ends->tip_px.x(), b.ends->tip_px.y()};
+      jb["base_px"] = {b.ends->base_px.x(), b.ends->base_px.y()};
+    }
+    bat.push_back(jb);
+  }
+  nlohmann::json glove = nlohmann::json::array();
+  for (const GloveObservation& g : t.glove) {
+    glove.push_back({{"frame", g.frame},
+                     {"centre_px", {g.centre_px.x(), g.centre_px.y()}},
+                     {"interpolated", g.interpolated}});
+  }
+  return {{"players", players},
+          {"events", events},
+          {"bat", bat},
+          {"glove", glove},
+          {"timings_ms",
+           {{"localization", t.timings.localization_ms},
+            {"filter", t.timings.filter_ms},
+            {"first_movement_fmoc", t.timings.first_movement_fmoc_ms},
+            {"events", t.timings.events_ms},
+            {"bat_fmoc", t.timings.bat_fmoc_ms},
+            {"bat", t.timings.bat_ms}}}};
+}
+
+std::optional<int> ReadOptFrame(const JsonView& v, const std::string& key) {
+  if (!v.Has(key) || v.value().at(key).is_null()) return std::nullopt;
+  return v.Int(key);
+}
+
+PlayerTrack PlayerFromJson(const JsonView& v, const std::string& role) {
+  PlayerTrack p;
+  p.role = role;
+  const JsonView frames = v.Array("frames");
+  for (size_t i = 0; i < frames.Size(); ++i) {
+    const JsonView f = frames.Element(i);
+    LocalizedFrame lf;
+    lf.frame = f.Int("frame");
+    lf.person_index = f.Int("person_index", -1);
+    if (f.Has("box_px")) {
+      const auto b = f.Doubles("box_px", 4);
+      lf.box = {b[0], b[1], b[2], b[3]};
+      lf.miss = LocalizationMiss::kNone;
+    }
+    p.localized.frames.push_back(lf);
+  }
+  const JsonView joints = v.Object("joints");
+  p.joints.fps = joints.Double("fps", 0);
+  p.joints.first_frame = joints.Int("first_frame", 0);
+  const JsonView jf = joints.Array("frames");
+  for (size_t i = 0; i < jf.Size(); ++i) {
+    const JsonView f = jf.Element(i).Object("joints_px");
+    std::array<Eigen::Vector2d, 12> px;
+    std::array<bool, 12> valid{};
+    for (int j = 0; j < 12; ++j) {
+      const std::string name(CocoJointName(kBodyJoints[j]));
+      if (f.Has(name) && !f.value().at(name).is_null()) {
+        const auto xy = f.Doubles(name, 2);
+        px[j] = {xy[0], xy[1]};
+        valid[j] = true;
+      } else {
+        px[j] = Eigen::Vector2d::Zero();
+      }
+    }
+    p.joints.px.push_back(px);
+    p.joints.valid.push_back(valid);
+  }
+  return p;
+}
+
+PlayTrack PlayTrackFromJson(const JsonView& v) {
+  PlayTrack t;
+  const JsonView players = v.Object("players");
+  if (players.Has("pitcher")) t.pitcher = PlayerFromJson(players.Object("pitcher"), "pitcher");
+  if (players.Has("batter")) t.batter = PlayerFromJson(players.Object("batter"), "batter");
+  const JsonView e = v.Object("events");
+  t.first_movement.frame = ReadOptFrame(e, "pitcher_first_movement");
+  if (const auto ll = ReadOptFrame(e, "batter_leg_lift")) {
+    BatterLegLift lift;
+    lift.leg_lift_frame = *ll;
+    lift.foot_down_frame = ReadOptFrame(e, "batter_foot_down");
+    t.batter_events.leg_lift = lift;
+  }
+  if (const auto fs = ReadOptFrame(e, "batter_first_step")) {
+    BatterFirstStep step;
+    step.frame = *fs;
+    t.batter_events.first_step = step;
+  }
+  t.release_from_arm.release_frame = ReadOptFrame(e, "ball_release_from_arm");
+  const JsonView bat = v.Array("bat");
+  for (size_t i = 0; i < bat.Size(); ++i) {
+    const JsonView b = bat.Element(i);
+    BatObservation o;
+    o.frame = b.Int("frame");
+    o.source = b.String("source", "detector") == "motion" ? BatObservation::Source::kMotion
+                                                           : BatObservation::Source::kDetector;
+    const auto box = b.Doubles("box_px", 4);
+    o.box = {box[0], box[1], box[2], box[3]};
+    if (b.Has("tip_px") && b.Has("base_px")) {
+      const auto tip = b.Doubles("tip_px", 2), base = b.Doubles("base_px", 2);
+      o.ends = BatEnds{{tip[0], tip[1]}, {base[0], base[1]}};
+    }
+    t.bat.points.push_back(o);
+  }
+  const JsonView glove = v.Array("glove");
+  for (size_t i = 0; i < glove.Size(); ++i) {
+    const JsonView g = glove.Element(i);
+    GloveObservation o;
+    o.frame = g.Int("frame");
+    const auto c = g.Doubles("centre_px", 2);
+    o.centre_px = {c[0], c[1]};
+    o.interpolated = g.Bool("interpolated", false);
+    t.glove.push_back(o);
+  }
+  return t;
+}
+
 }  // namespace
 
 nlohmann::json TrackResultToJson(const TrackResult& result) {
@@ -66,6 +227,8 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
       jb["release"]["single_camera_frame"] = *b.single_camera_release_frame;
     }
     if (b.plane) jb["plane_speed"] = PlaneToJson(*b.plane);
+    jb["inputs"] = {{"openpose", b.pose_file}, {"detections", b.detections_file}, {"hint", b.hint_file}};
+    if (b.players) jb["play"] = PlayTrackToJson(*b.players);
     blocks.push_back(jb);
   }
   nlohmann::json out = {{"format", "legotracker.track/1"}, {"blocks", blocks}};
@@ -121,6 +284,7 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       b.single_camera_release_method = rv.String("single_camera_method", "");
       if (rv.Has("single_camera_frame")) b.single_camera_release_frame = rv.Int("single_camera_frame");
     }
+    if (bv.Has("play")) b.players = PlayTrackFromJson(bv.Object("play"));
     if (bv.Has("plane_speed")) {
       const JsonView pv = bv.Object("plane_speed");
       PlaneSpeedResult p;

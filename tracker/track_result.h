@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tracker/core/pitchfx_model.h"
+#include "tracker/play_tracking.h"
 #include "tracker/gbcv.h"
 #include "tracker/plane_speed.h"
 
@@ -48,6 +49,9 @@ struct BlockTrack {
   std::string single_camera_release_method;
   // Single-camera vertical-plane speed (the paper's approximation).
   std::optional<PlaneSpeedResult> plane;
+  // Players, events, bat and glove, when the block had pose input and a hint.
+  std::string pose_file, detections_file, hint_file;
+  std::optional<PlayTrack> players;
   StageTimings timings;
 };
 

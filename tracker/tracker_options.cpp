@@ -75,6 +75,67 @@ void VisitFields(ReleaseOptions& o, Visitor& v) {
 }
 
 template <class Visitor>
+void VisitFields(LocalizationOptions& o, Visitor& v) {
+  v("theta_min_iou", o.theta_min_iou);
+  v("theta_max_iou", o.theta_max_iou);
+  v("roi_padding_fraction", o.roi_padding_fraction);
+  v("roi_min_padding_px", o.roi_min_padding_px);
+}
+
+template <class Visitor>
+void VisitFields(JointFilterOptions& o, Visitor& v) {
+  v("order", o.order);
+  v("cutoff_hz", o.cutoff_hz);
+}
+
+template <class Visitor>
+void VisitFields(FirstMovementOptions& o, Visitor& v) {
+  v("fmoc_k", o.fmoc.k);
+  v("fmoc_min_area_px", o.fmoc.min_area_px);
+  v("b", o.b);
+  v("theta_min_length", o.theta_min_length);
+  v("theta_max_apart", o.theta_max_apart);
+  v("refine", o.refine);
+  v("p", o.p);
+  v("reference_fps", o.reference_fps);
+}
+
+template <class Visitor>
+void VisitFields(BatterEventsOptions& o, Visitor& v) {
+  v("gradient_threshold_px", o.gradient_threshold_px);
+  v("threshold_step_px", o.threshold_step_px);
+  v("min_gradient_threshold_px", o.min_gradient_threshold_px);
+  v("min_run_frames", o.min_run_frames);
+  v("first_step_after_release_min", o.first_step_after_release_min);
+  v("first_step_after_release_max", o.first_step_after_release_max);
+  v("leg_lift_before_release", o.leg_lift_before_release);
+  v("leg_lift_before_first_step", o.leg_lift_before_first_step);
+  v("foot_down_range", o.foot_down_range);
+  v("reference_fps", o.reference_fps);
+}
+
+template <class Visitor>
+void VisitFields(ReleaseFromArmOptions& o, Visitor& v) {
+  v("reliability_half_window", o.reliability_half_window);
+  v("min_found_fraction", o.min_found_fraction);
+  v("min_peak_speed_forearms_per_s", o.min_peak_speed_forearms_per_s);
+  v("reference_fps", o.reference_fps);
+}
+
+template <class Visitor>
+void VisitFields(BatTrackerOptions& o, Visitor& v) {
+  v("min_score", o.min_score);
+  v("max_dist_bat_lengths", o.max_dist_bat_lengths);
+  v("merge_gap_bat_lengths", o.merge_gap_bat_lengths);
+  v("prefer_detections", o.prefer_detections);
+  v("max_lost_frames", o.max_lost_frames);
+  v("glove_max_gap_frames", o.glove_max_gap_frames);
+  v("min_area_px", o.min_area_px);
+  v("reference_width_px", o.reference_width_px);
+  v("reference_height_px", o.reference_height_px);
+}
+
+template <class Visitor>
 void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("fmoc", o.fmoc);
   v.Section("gbcv", o.gbcv);
@@ -82,6 +143,12 @@ void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("plane", o.plane);
   v.Section("fit", o.fit);
   v.Section("release", o.release);
+  v.Section("localization", o.players.localization);
+  v.Section("joint_filter", o.players.joint_filter);
+  v.Section("first_movement", o.players.first_movement);
+  v.Section("batter_events", o.players.batter_events);
+  v.Section("release_from_arm", o.players.release_from_arm);
+  v.Section("bat", o.players.bat);
 }
 
 class JsonWriterVisitor {
@@ -184,6 +251,7 @@ void TrackerOptions::Check() const {
   plane.Check();
   fit.Check();
   release.Check();
+  players.Check();
 }
 
 nlohmann::json TrackerOptionsToJson(const TrackerOptions& options) {

@@ -6,6 +6,7 @@
 #include "tracker/fmoc.h"
 #include "tracker/gbcv.h"
 #include "tracker/pitch_track_selection.h"
+#include "tracker/play_tracking.h"
 #include "tracker/pitchfx_fit.h"
 #include "tracker/plane_speed.h"
 
@@ -31,6 +32,8 @@ struct TrackerOptions {
   PlaneSpeedOptions plane;
   PitchFxFitOptions fit;
   ReleaseOptions release;
+  // Players, events and bat (used when a block has pose input).
+  PlayTrackingOptions players;
   void Check() const;
 };
 

@@ -1,5 +1,6 @@
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
+#include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/track_job.h"
 
@@ -17,6 +18,14 @@ void PrintTrackTimings(const TrackResult& result) {
                 result.multi_block->observations, result.multi_block->fit_ms,
                 result.multi_block->ok ? "" : (" (failed: " + result.multi_block->reason + ")").c_str());
   }
+  for (const auto& b : result.blocks) {
+    if (!b.players) continue;
+    const PlayTrackingTimings& t = b.players->timings;
+    std::printf("track %-12s players: localization %.2f, filter %.2f, first-movement FMO-C %.1f, "
+                "events %.2f, bat FMO-C %.1f, bat %.2f ms\n",
+                b.name.c_str(), t.localization_ms, t.filter_ms, t.first_movement_fmoc_ms,
+                t.events_ms, t.bat_fmoc_ms, t.bat_ms);
+  }
 }
 
 Action AddTrackVerb(CLI::App& app) {
@@ -25,7 +34,12 @@ Action AddTrackVerb(CLI::App& app) {
       "Track the ball in one or more videos (one per camera block) and write track.json.\n"
       "With --cameras each video's file stem must name a block of cameras.json; then the\n"
       "release time and speeds are metric. Without it (real footage) the track is in pixels\n"
-      "and frames only. Never reads ground truth.");
+      "and frames only. With pose input (OpenPose per-frame folder or file, BODY_25, COCO-18\n"
+      "or COCO-17) and a start hint it also localizes pitcher and batter, filters their\n"
+      "joints, finds the first movement, the batter's leg lift, foot down and first step, the\n"
+      "release from the throwing arm, and the bat and glove (with --detections). Files named\n"
+      "<stem>.openpose.json, <stem>.detections.json, <stem>.hint.json beside a video are used\n"
+      "when no flag names one. Never reads ground truth.");
   auto videos = std::make_shared<std::vector<std::string>>();
   auto cameras = std::make_shared<std::string>();
   auto options_file = std::make_shared<std::string>();
@@ -38,12 +52,35 @@ Action AddTrackVerb(CLI::App& app) {
                   "Tracker options JSON (legotracker.tracker_options/1); any subset of keys");
   cmd->add_option("-o,--out", *out, "Output track file")->required();
   cmd->add_flag("--dump-options", *dump, "Also print the effective options as JSON");
+  auto openpose = std::make_shared<std::vector<std::string>>();
+  auto detections = std::make_shared<std::vector<std::string>>();
+  auto hints = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--openpose", *openpose,
+                  "Pose input per video, in video order (folder of OpenPose per-frame files or "
+                  "one file)");
+  cmd->add_option("--detections", *detections, "Object detections per video (COCO results)");
+  cmd->add_option("--hint", *hints,
+                  "Start hint per video: {\"pitcher\": {left, top, right, bottom}, \"batter\": ...}");
   AddCommonOptions(*cmd, *common);
   return [=] {
     ApplyThreadLimit(common->threads);
     const TrackerOptions options = LoadTrackerOptions({}, "", *options_file);
     if (*dump) std::printf("%s\n", TrackerOptionsToJson(options).dump(2).c_str());
-    const TrackResult result = RunTrackJob({*videos, *cameras}, options);
+    TrackJobInput input;
+    input.videos = *videos;
+    input.cameras_file = *cameras;
+    input.openpose_files = *openpose;
+    input.detection_files = *detections;
+    input.hint_files = *hints;
+    for (const auto* list : {&input.openpose_files, &input.detection_files, &input.hint_files}) {
+      if (list->size() > input.videos.size()) {
+        throw InputError("--openpose/--detections/--hint",
+                         "expected at most one file per video (" +
+                             std::to_string(input.videos.size()) + "), got " +
+                             std::to_string(list->size()));
+      }
+    }
+    const TrackResult result = RunTrackJob(input, options);
     WriteJsonFileAtomic(*out, TrackResultToJson(result));
     PrintTrackTimings(result);
     std::printf("wrote %s\n", out->c_str());

@@ -1,0 +1,65 @@
+#pragma once
+
+// Scores of the player, event and bat modules of one block against truth:
+// localization (right person, swaps, joint error), event frame errors, bat
+// tip and base, glove.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/truth.h"
+#include "tracker/track_result.h"
+
+namespace lego {
+
+struct LocalizationScore {
+  std::string role;
+  // Frames in which the true target has at least half its joints in the image.
+  int frames_with_target = 0;
+  // Of those: the tracker's person is the target (its torso-leg box overlaps
+  // the target's true one best among all true people, with IoU >= 0.3), is
+  // someone else, or is missing.
+  int frames_right = 0, frames_wrong = 0, frames_missing = 0;
+  // Changes between right and wrong identity over consecutive found frames.
+  int swaps = 0;
+  // Mean |filtered joint - true joint| over valid trajectory joints whose true
+  // joint is in the image, px (NaN when none).
+  double mean_joint_error_px = 0;
+  int joint_samples = 0;
+  double ShareRight() const;
+};
+
+struct PlayerModuleScores {
+  std::vector<LocalizationScore> localization;
+  // Estimate minus truth, frames of this block; nullopt when either is missing.
+  // The paper defines the pitcher's first movement as "the moment the leg is
+  // raised", refined to the highest leg: first_movement_error compares the
+  // tracker's (refined) first movement with the true pitcher_leg_peak;
+  // first_movement_run_error its unrefined run start with the true start of
+  // the delivery (pitcher_first_movement).
+  std::optional<int> first_movement_error, first_movement_run_error, batter_leg_lift_error, batter_foot_down_error,
+      batter_first_step_error, release_from_arm_error;
+  // Swing frames: swing start to contact (or 0.15 s after the swing start
+  // without contact) with the bat's knob or tip in the image; those where the
+  // tracker's tip and base are both within bat_max_px of the true tip and knob.
+  int swing_frames = 0, bat_frames_within = 0;
+  // Frames with the true glove in the image; those where the tracked glove
+  // centre is within glove_max_px of it.
+  int glove_frames = 0, glove_frames_within = 0;
+  nlohmann::json ToJson() const;
+};
+
+struct PlayerScoringOptions {
+  double bat_max_px = 10;
+  double glove_max_px = 10;
+  double min_identity_iou = 0.3;
+};
+
+// Scores block `block_index` of `truth` against `track` (which must hold
+// players). Events are looked up by their DESIGN names in truth.events.
+PlayerModuleScores ScorePlayers(const Truth& truth, size_t block_index, const BlockTrack& track,
+                                const PlayerScoringOptions& options = {});
+
+}  // namespace lego

@@ -1,0 +1,105 @@
+#include "eval/player_scoring.h"
+
+#include <gtest/gtest.h>
+
+namespace lego {
+namespace {
+
+// A true person standing still at horizontal offset x0 (px): joints on a
+// vertical line, 100 px tall, all in the image.
+PersonFrameTruth Standing(const std::string& role, double x0) {
+  PersonFrameTruth p;
+  p.role = role;
+  for (int j = 0; j < kNumCocoJoints; ++j) {
+    p.joints_px[j] = {x0 + (j % 2 ? 10.0 : -10.0), 100.0 + 5.0 * j};
+    p.in_image[j] = true;
+  }
+  return p;
+}
+
+// 10 frames with the batter at x = 200 and the catcher at x = 400; the
+// tracker follows the batter in frames 0-5, the catcher in 6-7, nobody in 8,
+// the batter in 9.
+struct Case {
+  Truth truth;
+  BlockTrack track;
+};
+
+Case MakeCase() {
+  Case c;
+  BlockTruth block;
+  block.name = "cam";
+  for (int n = 0; n < 10; ++n) {
+    FrameTruth f;
+    f.people = {Standing("batter", 200), Standing("catcher", 400)};
+    block.frames.push_back(f);
+  }
+  c.truth.blocks.push_back(block);
+  c.truth.events = {{"batter_first_step", 0, {7}}, {"pitcher_leg_peak", 0, {3}}};
+
+  PlayTrack play;
+  PlayerTrack batter;
+  batter.role = "batter";
+  for (int n = 0; n < 10; ++n) {
+    LocalizedFrame lf;
+    lf.frame = n;
+    if (n != 8) {
+      const double x = (n == 6 || n == 7) ? 400 : 200;
+      lf.person_index = 0;
+      lf.box = {x - 10, 110, x + 10, 165};  // torso-leg box of a Standing person
+      lf.miss = LocalizationMiss::kNone;
+    }
+    batter.localized.frames.push_back(lf);
+  }
+  // Joints: frame 0 only, right shoulder 3 px off, the rest exact.
+  batter.joints.fps = 30;
+  batter.joints.first_frame = 0;
+  std::array<Eigen::Vector2d, 12> px;
+  std::array<bool, 12> valid{};
+  for (int j = 0; j < 12; ++j) {
+    px[j] = c.truth.blocks[0].frames[0].people[0].joints_px[static_cast<int>(kBodyJoints[j])];
+    valid[j] = true;
+  }
+  px[0] += Eigen::Vector2d(3, 0);
+  batter.joints.px.push_back(px);
+  batter.joints.valid.push_back(valid);
+  play.batter = batter;
+  BatterFirstStep step;
+  step.frame = 9;
+  play.batter_events.first_step = step;
+  play.first_movement.frame = 2;
+  c.track.name = "cam";
+  c.track.fps = 30;
+  c.track.players = play;
+  return c;
+}
+
+TEST(PlayerScoring, LocalizationCountsRightWrongMissingAndSwaps) {
+  const Case c = MakeCase();
+  const PlayerModuleScores s = ScorePlayers(c.truth, 0, c.track);
+  ASSERT_EQ(s.localization.size(), 1u);
+  const LocalizationScore& l = s.localization[0];
+  EXPECT_EQ(l.frames_with_target, 10);
+  EXPECT_EQ(l.frames_right, 7);  // 0-5 and 9
+  EXPECT_EQ(l.frames_wrong, 2);  // 6, 7
+  EXPECT_EQ(l.frames_missing, 1);
+  EXPECT_EQ(l.swaps, 2);  // right -> wrong at 6, wrong -> right at 9
+  EXPECT_DOUBLE_EQ(l.ShareRight(), 0.7);
+  // 12 joints, one 3 px off.
+  EXPECT_EQ(l.joint_samples, 12);
+  EXPECT_NEAR(l.mean_joint_error_px, 3.0 / 12, 1e-12);
+}
+
+TEST(PlayerScoring, EventErrorsAreEstimateMinusTruth) {
+  const Case c = MakeCase();
+  const PlayerModuleScores s = ScorePlayers(c.truth, 0, c.track);
+  ASSERT_TRUE(s.batter_first_step_error);
+  EXPECT_EQ(*s.batter_first_step_error, 2);  // 9 - 7
+  ASSERT_TRUE(s.first_movement_error);
+  EXPECT_EQ(*s.first_movement_error, -1);  // 2 - 3 (leg peak)
+  EXPECT_FALSE(s.batter_leg_lift_error);   // not estimated
+  EXPECT_FALSE(s.release_from_arm_error);  // no truth event either
+}
+
+}  // namespace
+}  // namespace lego
