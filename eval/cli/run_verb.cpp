@@ -56,7 +56,7 @@ Action AddRunVerb(CLI::App& app) {
                 render.total_seconds);
     PrintTrackTimings(track);
     std::printf("outputs in %s: %s\n", out_dir->c_str(),
-                "<block>.mp4, truth.json, cameras.json, track.json, scores.json");
+                "<block>.mp4, <block>.openpose.json, <block>.detections.json, <block>.hint.json, truth.json, cameras.json, track.json, scores.json");
   };
 }
 
