@@ -35,7 +35,7 @@ std::optional<int> Error(const std::optional<int>& estimate, const std::optional
 }
 
 LocalizationScore ScoreRole(const BlockTruth& block, const PlayerTrack& player,
-                            const PlayerScoringOptions& o) {
+                            const PlayerScoringOptions&) {
   LocalizationScore s;
   s.role = player.role;
   std::optional<bool> last_right;
@@ -54,8 +54,11 @@ LocalizationScore ScoreRole(const BlockTruth& block, const PlayerTrack& player,
       ++s.frames_missing;
       continue;
     }
-    double best_iou = 0;
+    // Identity: the true person whose torso-leg box overlaps the tracked one
+    // most; with no overlap at all, the one whose box centre is nearest.
+    double best_iou = 0, best_distance = std::numeric_limits<double>::infinity();
     const PersonFrameTruth* best = nullptr;
+    const PersonFrameTruth* nearest = nullptr;
     for (const PersonFrameTruth& p : f.people) {
       const auto box = TrueTorsoLegBox(p);
       if (!box) continue;
@@ -64,8 +67,13 @@ LocalizationScore ScoreRole(const BlockTruth& block, const PlayerTrack& player,
         best_iou = iou;
         best = &p;
       }
+      const double d = (box->Centre() - lf->box.Centre()).norm();
+      if (d < best_distance) {
+        best_distance = d;
+        nearest = &p;
+      }
     }
-    const bool right = best == target && best_iou >= o.min_identity_iou;
+    const bool right = (best ? best : nearest) == target;
     (right ? s.frames_right : s.frames_wrong)++;
     if (last_right && *last_right != right) ++s.swaps;
     last_right = right;

@@ -19,8 +19,8 @@ struct LocalizationScore {
   // Frames in which the true target has at least half its joints in the image.
   int frames_with_target = 0;
   // Of those: the tracker's person is the target (its torso-leg box overlaps
-  // the target's true one best among all true people, with IoU >= 0.3), is
-  // someone else, or is missing.
+  // the target's true one best among all true people; with no overlap, the
+  // target's box centre is the nearest), is someone else, or is missing.
   int frames_right = 0, frames_wrong = 0, frames_missing = 0;
   // Changes between right and wrong identity over consecutive found frames.
   int swaps = 0;
@@ -54,7 +54,6 @@ struct PlayerModuleScores {
 struct PlayerScoringOptions {
   double bat_max_px = 10;
   double glove_max_px = 10;
-  double min_identity_iou = 0.3;
 };
 
 // Scores block `block_index` of `truth` against `track` (which must hold
