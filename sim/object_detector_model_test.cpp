@@ -67,11 +67,16 @@ BlockTruth BatBlock(const Eigen::Vector2d& v, const std::string& name = "home") 
   return block;
 }
 
+// A pointer into `ds`: keep the vector alive while it is used.
 const Detection* Find(const std::vector<Detection>& ds, const std::string& category) {
   for (const Detection& d : ds) {
     if (d.category == category) return &d;
   }
   return nullptr;
+}
+const Detection* Find(std::vector<Detection>&&, const std::string&) = delete;
+bool Has(const std::vector<Detection>& ds, const std::string& category) {
+  return Find(ds, category) != nullptr;
 }
 
 void ExpectBinomial(int hits, int n, double p, const std::string& what) {
@@ -109,7 +114,7 @@ TEST(ObjectDetectorModel, BatDetectionRateFollowsTheConfiguredCurve) {
       const BlockTruth block = BatBlock({v, 0});
       int hits = 0;
       for (int s = 0; s < n; ++s) {
-        hits += Find(SimulateObjectFrame(block, 1, TestCamera(), o, 77 + s), "bat") ? 1 : 0;
+        hits += Has(SimulateObjectFrame(block, 1, TestCamera(), o, 77 + s), "bat") ? 1 : 0;
       }
       ExpectBinomial(hits, n, p0 * std::exp(-blur_diameters / k),
                      "p0 " + std::to_string(p0) + " blur " + std::to_string(blur_diameters));
@@ -170,7 +175,7 @@ TEST(ObjectDetectorModel, GloveDetectedAtItsRate) {
   int hits = 0;
   const int n = 3000;
   for (int s = 0; s < n; ++s) {
-    hits += Find(SimulateObjectFrame(block, 1, TestCamera(), o, s), "glove") ? 1 : 0;
+    hits += Has(SimulateObjectFrame(block, 1, TestCamera(), o, s), "glove") ? 1 : 0;
   }
   ExpectBinomial(hits, n, 0.62, "glove");
 }
@@ -273,14 +278,15 @@ TEST(ObjectDetectorModel, PerfectPresetGivesTheGeometricBoxes) {
   // camera) is never reported.
   BlockTruth edge = BatBlock({0, 0});
   edge.frames[1].bat = Bat({-50, 300}, {30, 260});
-  const Detection* clipped = Find(SimulateObjectFrame(edge, 1, TestCamera(), o, 3), "bat");
+  const std::vector<Detection> at_edge = SimulateObjectFrame(edge, 1, TestCamera(), o, 3);
+  const Detection* clipped = Find(at_edge, "bat");
   ASSERT_NE(clipped, nullptr);
   EXPECT_EQ(clipped->box.left, -0.5);
   edge.frames[1].bat = Bat({-150, 300}, {-30, 260});
   edge.frames[1].glove->in_image = false;
   EXPECT_TRUE(SimulateObjectFrame(edge, 1, TestCamera(), o, 3).empty());
   edge.frames[1].bat = Bat({600, 300}, {680, 260}, -5.0);
-  EXPECT_EQ(Find(SimulateObjectFrame(edge, 1, TestCamera(), o, 3), "bat"), nullptr);
+  EXPECT_FALSE(Has(SimulateObjectFrame(edge, 1, TestCamera(), o, 3), "bat"));
 
   const nlohmann::json doc = {{"preset", "perfect"}};
   const ObjectDetectorOptions from_json = ObjectDetectorOptionsFromJson(JsonView(doc, "s.json"));
