@@ -59,6 +59,7 @@ nlohmann::json PlayTrackToJson(const PlayTrack& t) {
   }
   if (t.batter_events.first_step) first_step = t.batter_events.first_step->frame;
   nlohmann::json events = {{"pitcher_first_movement", OptFrame(t.first_movement.frame)},
+                           {"pitcher_first_movement_run_start", OptFrame(t.first_movement.run_first_frame)},
                            {"batter_leg_lift", OptFrame(leg_lift)},
                            {"batter_foot_down", OptFrame(foot_down)},
                            {"batter_first_step", OptFrame(first_step)},
@@ -148,6 +149,7 @@ PlayTrack PlayTrackFromJson(const JsonView& v) {
   if (players.Has("batter")) t.batter = PlayerFromJson(players.Object("batter"), "batter");
   const JsonView e = v.Object("events");
   t.first_movement.frame = ReadOptFrame(e, "pitcher_first_movement");
+  t.first_movement.run_first_frame = ReadOptFrame(e, "pitcher_first_movement_run_start");
   if (const auto ll = ReadOptFrame(e, "batter_leg_lift")) {
     BatterLegLift lift;
     lift.leg_lift_frame = *ll;
