@@ -112,10 +112,18 @@ void WriteDetectorOutputs(const Scene& scene, const Truth& truth, OutputStage& s
     info.height_px = cam.height;
     WriteOpenPoseFile(stage.Path(cam.name + ".openpose.json"), poses, info);
     WriteDetectionsFile(stage.Path(cam.name + ".detections.json"), detections, cam.name);
-    WriteStartHintFile(stage.Path(cam.name + ".hint.json"), HintFromTruth(block));
     result->openpose_files.push_back(stage.FinalPath(cam.name + ".openpose.json"));
     result->detection_files.push_back(stage.FinalPath(cam.name + ".detections.json"));
-    result->hint_files.push_back(stage.FinalPath(cam.name + ".hint.json"));
+    // A block that never sees pitcher or batter gets no hint (nothing to track).
+    const StartHint hint = HintFromTruth(block);
+    if (hint.pitcher || hint.batter) {
+      WriteStartHintFile(stage.Path(cam.name + ".hint.json"), hint);
+      result->hint_files.push_back(stage.FinalPath(cam.name + ".hint.json"));
+    } else {
+      result->hint_files.push_back("");
+      spdlog::warn("render {}: neither pitcher nor batter is in view; no start hint written",
+                   cam.name);
+    }
   }
 }
 

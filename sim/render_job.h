@@ -16,7 +16,8 @@ struct RenderJobResult {
   std::string truth_file;
   std::string cameras_file;
   // With people in the play, per block (same order as video_files): the
-  // simulated pose estimator's and object detector's output and the start hint.
+  // simulated pose estimator's and object detector's output and the start hint
+  // ("" for a block that never sees pitcher or batter).
   std::vector<std::string> openpose_files, detection_files, hint_files;
   int frames_rendered = 0;
   double render_seconds = 0;  // rendering alone, without encoding
