@@ -229,7 +229,9 @@ TEST(CliDeterminism, DefaultSceneRendersToTheSameBytesWithOneAndTwoThreads) {
     EXPECT_TRUE(ReadBytes(e.path()) == ReadBytes(other)) << e.path().filename();
     ++compared;
   }
-  EXPECT_EQ(compared, 4u);  // two videos, truth.json, cameras.json
+  // Two videos, truth.json, cameras.json, and per block the simulated
+  // detectors' two files and the start hint.
+  EXPECT_EQ(compared, 10u);
   fs::remove_all(a);
   fs::remove_all(b);
   fs::remove_all(scene_dir);
