@@ -1,5 +1,7 @@
+#include <filesystem>
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
+#include "eval/track_overlay.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/track_job.h"
@@ -55,6 +57,11 @@ Action AddTrackVerb(CLI::App& app) {
   auto openpose = std::make_shared<std::vector<std::string>>();
   auto detections = std::make_shared<std::vector<std::string>>();
   auto hints = std::make_shared<std::vector<std::string>>();
+  auto overlay = std::make_shared<std::string>();
+  cmd->add_option("--overlay", *overlay,
+                  "Also draw what was found (ball track, skeletons, bat, glove, events) over the "
+                  "video: with one video the output MP4, with several a directory for "
+                  "<block>.overlay.mp4");
   cmd->add_option("--openpose", *openpose,
                   "Pose input per video, in video order (folder of OpenPose per-frame files or "
                   "one file)");
@@ -82,6 +89,16 @@ Action AddTrackVerb(CLI::App& app) {
     }
     const TrackResult result = RunTrackJob(input, options);
     WriteJsonFileAtomic(*out, TrackResultToJson(result));
+    if (!overlay->empty()) {
+      for (const BlockTrack& b : result.blocks) {
+        const std::string path =
+            result.blocks.size() == 1
+                ? *overlay
+                : (std::filesystem::path(*overlay) / (b.name + ".overlay.mp4")).string();
+        WriteTrackOverlayVideo(b, path);
+        std::printf("wrote %s\n", path.c_str());
+      }
+    }
     PrintTrackTimings(result);
     std::printf("wrote %s\n", out->c_str());
   };
