@@ -55,8 +55,11 @@ Action AddRunVerb(CLI::App& app) {
                 1000.0 * render.render_seconds / std::max(1, render.frames_rendered),
                 render.total_seconds);
     PrintTrackTimings(track);
-    std::printf("outputs in %s: %s\n", out_dir->c_str(),
-                "<block>.mp4, <block>.openpose.json, <block>.detections.json, <block>.hint.json, truth.json, cameras.json, track.json, scores.json");
+    std::printf("outputs in %s: <block>.mp4, %struth.json, cameras.json, track.json, scores.json\n",
+                out_dir->c_str(),
+                render.openpose_files.empty()
+                    ? ""
+                    : "<block>.openpose.json, <block>.detections.json, <block>.hint.json, ");
   };
 }
 
