@@ -44,9 +44,7 @@ LocalizationScore ScoreRole(const BlockTruth& block, const PlayerTrack& player,
     const FrameTruth& f = block.frames[n];
     const PersonFrameTruth* target = RoleIn(f, player.role);
     if (!target) continue;
-    int in_image = 0;
-    for (bool v : target->in_image) in_image += v;
-    if (2 * in_image < kNumCocoJoints) continue;
+    if (!MostlyInImage(*target)) continue;
     ++s.frames_with_target;
     const LocalizedFrame* lf =
         n < player.localized.frames.size() ? &player.localized.frames[n] : nullptr;

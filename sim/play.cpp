@@ -109,11 +109,15 @@ std::optional<Eigen::Vector3d> Play::GloveAt(double t) const {
   return catcher_->GloveAt(t);
 }
 
-std::optional<double> Play::EventTime(const std::string& name) const {
-  for (const auto& e : events_) {
+std::optional<double> EventTimeIn(const std::vector<PlayEvent>& events, const std::string& name) {
+  for (const auto& e : events) {
     if (e.name == name) return e.time_s;
   }
   return std::nullopt;
+}
+
+std::optional<double> Play::EventTime(const std::string& name) const {
+  return EventTimeIn(events_, name);
 }
 
 std::string Play::pitching_position() const {

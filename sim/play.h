@@ -33,6 +33,9 @@ struct PlayEvent {
   double time_s = 0;
 };
 
+// Time of the first event named `name` in `events`; nullopt when absent.
+std::optional<double> EventTimeIn(const std::vector<PlayEvent>& events, const std::string& name);
+
 // A person on the field: a role, a body, and a pose at any time.
 struct PlayPerson {
   std::string role;  // "pitcher", "batter", "catcher", "umpire"

@@ -55,17 +55,11 @@ nlohmann::json Optional(const std::optional<double>& v) {
 }  // namespace
 
 std::string EventOrderViolation(const std::vector<PlayEvent>& events, bool has_people) {
-  auto time_of = [&](const char* name) -> std::optional<double> {
-    for (const PlayEvent& e : events) {
-      if (e.name == name) return e.time_s;
-    }
-    return std::nullopt;
-  };
   auto check_chain = [&](const std::vector<const char*>& chain, bool all_required) -> std::string {
     std::optional<double> last_time;
     const char* last_name = nullptr;
     for (const char* name : chain) {
-      const auto t = time_of(name);
+      const auto t = EventTimeIn(events, name);
       if (!t) {
         if (all_required) return std::string(name) + " is missing";
         continue;

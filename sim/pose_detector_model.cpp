@@ -79,16 +79,6 @@ Eigen::Vector2d ClampToImage(const Eigen::Vector2d& px, const Camera& cam) {
   return {std::clamp(px.x(), -0.5, cam.width - 0.5), std::clamp(px.y(), -0.5, cam.height - 0.5)};
 }
 
-// IoU of two boxes, 0 when either is empty. (Our own: lego_core's
-// IntersectionOverUnion is declared but not yet implemented on this branch.)
-double BoxIoU(const PixelBox& a, const PixelBox& b) {
-  const double iw = std::min(a.right, b.right) - std::max(a.left, b.left);
-  const double ih = std::min(a.bottom, b.bottom) - std::max(a.top, b.top);
-  if (!(a.Area() > 0) || !(b.Area() > 0) || !(iw > 0) || !(ih > 0)) return 0;
-  const double inter = iw * ih;
-  return inter / (a.Area() + b.Area() - inter);
-}
-
 int CountFound(const PersonPose& p) {
   int n = 0;
   for (const Keypoint2d& k : p.joints) n += k.Found() ? 1 : 0;
@@ -147,7 +137,7 @@ std::vector<PersonPose> MergePeople(std::vector<Candidate> people, const std::st
   if (o.merge_probability > 0) {
     for (size_t a = 0; a < people.size(); ++a) {
       for (size_t b = a + 1; b < people.size(); ++b) {
-        const double iou = BoxIoU(people[a].truth_box, people[b].truth_box);
+        const double iou = IntersectionOverUnion(people[a].truth_box, people[b].truth_box);
         if (iou > o.merge_iou_threshold) pairs.push_back({iou, a, b});
       }
     }

@@ -64,9 +64,7 @@ StartHint HintFromTruth(const BlockTruth& block) {
   auto box_of = [](const FrameTruth& f, const char* role) -> std::optional<PixelBox> {
     for (const PersonFrameTruth& p : f.people) {
       if (p.role != role) continue;
-      int in_image = 0;
-      for (bool v : p.in_image) in_image += v;
-      if (2 * in_image < kNumCocoJoints) return std::nullopt;
+      if (!MostlyInImage(p)) return std::nullopt;
       return PixelBox{p.box_px[0], p.box_px[1], p.box_px[2], p.box_px[3]};
     }
     return std::nullopt;

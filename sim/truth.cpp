@@ -70,6 +70,12 @@ BallFrameTruth BallTruth(const Camera& cam, const Play& play, int frame, double 
 
 }  // namespace
 
+bool MostlyInImage(const PersonFrameTruth& person) {
+  int in_image = 0;
+  for (bool v : person.in_image) in_image += v;
+  return 2 * in_image >= kNumCocoJoints;
+}
+
 std::optional<PitchFx9> FitTruePitchFx(const BallFlight& flight) {
   const auto t50 = flight.TimeAtY(50 * kMetersPerFoot);
   const auto crossing = flight.TimeAtY(kPitchFxPlateY);

@@ -47,6 +47,10 @@ struct PersonFrameTruth {
   std::array<double, 4> box_px{0, 0, 0, 0};  // left, top, right, bottom of the projected joints
 };
 
+// At least half of the person's joints are in the image: enough of them to
+// be a usable target (start hints, localization scoring).
+bool MostlyInImage(const PersonFrameTruth& person);
+
 struct BatFrameTruth {
   Eigen::Vector3d knob_m{0, 0, 0}, tip_m{0, 0, 0};
   Eigen::Vector2d knob_px{0, 0}, tip_px{0, 0};
