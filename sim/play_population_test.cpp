@@ -48,12 +48,11 @@ struct PopulationResult {
   double worst_bone_change_m = 0;
   double worst_speed_m_s = 0;  // any joint except the exempt wrists
   std::string worst_speed_where;
-  // Plays whose batter has a wrist within 0.11 m (height-scaled) of its
-  // shoulder during the swing: there the reach assist pushes the trunk along
-  // the shoulder-wrist direction, which turns fast, and joints whip (a known
-  // defect, issue 3). Their worst speed is kept apart.
-  std::vector<std::string> jammed_swings;
-  double worst_jammed_speed_m_s = 0;
+  // Closest approach of a batter's wrist to its own shoulder during the swing
+  // (height-scaled to a 1.85 m batter): where a hand passes by its shoulder
+  // the elbow has to whip around it, so this is what the speed bound stresses.
+  double closest_wrist_to_shoulder_m = 1e9;
+  std::string closest_wrist_where;
   double worst_foot_below_ground_m = 0;  // ankle below its sole height over the surface
   int contacts = 0;
   double worst_contact_excess_m = -1;  // bat-ball gap minus the radii, at contact
@@ -105,18 +104,20 @@ const PopulationResult& Population() {
       const bool right_hander = scene.play->pitcher.hand == Hand::kRight;
       const int throwing_wrist = J(right_hander ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
       const auto swing = play.EventTime("swing_start");
-      bool jammed = false;
       if (swing) {
         const PlayPerson& batter = play.people()[1];
         for (double t = *swing; t < *swing + 0.4 && t < scene.duration_s; t += 1e-3) {
           const Pose3d p = batter.pose_at(t);
           for (const auto& [s, w] : {std::pair{CocoJoint::kLeftShoulder, CocoJoint::kLeftWrist},
                                      std::pair{CocoJoint::kRightShoulder, CocoJoint::kRightWrist}}) {
-            if ((p[J(w)] - p[J(s)]).norm() < 0.11 * batter.proportions.height_m / 1.85) jammed = true;
+            const double d = (p[J(w)] - p[J(s)]).norm() * 1.85 / batter.proportions.height_m;
+            if (d < r.closest_wrist_to_shoulder_m) {
+              r.closest_wrist_to_shoulder_m = d;
+              r.closest_wrist_where = name + " t=" + std::to_string(t);
+            }
           }
         }
       }
-      if (jammed) r.jammed_swings.push_back(name);
       for (const PlayPerson& person : play.people()) {
         const double ankle = person.proportions.AnkleHeight();
         Pose3d prev = person.pose_at(0);
@@ -137,10 +138,6 @@ const PopulationResult& Population() {
             }
             if (person.role == "batter" && wrist && swing && t > *swing - 0.02) continue;
             const double v = (p[q] - prev[q]).norm() / kDt;
-            if (jammed) {
-              r.worst_jammed_speed_m_s = std::max(r.worst_jammed_speed_m_s, v);
-              continue;
-            }
             if (v > r.worst_speed_m_s) {
               r.worst_speed_m_s = v;
               r.worst_speed_where = name + " " + person.role + " " +
@@ -160,10 +157,10 @@ const PopulationResult& Population() {
     std::printf(
         "[population] %d plays: worst bone change %.2e m, worst joint speed %.1f m/s (%s), worst "
         "foot below ground %.2e m, %d contacts (worst gap minus radii %.4f m), worst release "
-        "speed difference %.2e mph; %zu jammed swings (worst joint speed there %.1f m/s)\n",
+        "speed difference %.2e mph; closest batter wrist to its shoulder in a swing %.3f m (%s)\n",
         r.plays, r.worst_bone_change_m, r.worst_speed_m_s, r.worst_speed_where.c_str(),
         r.worst_foot_below_ground_m, r.contacts, r.worst_contact_excess_m,
-        r.worst_release_speed_diff_mph, r.jammed_swings.size(), r.worst_jammed_speed_m_s);
+        r.worst_release_speed_diff_mph, r.closest_wrist_to_shoulder_m, r.closest_wrist_where.c_str());
     return r;
   }();
   return result;
@@ -179,10 +176,7 @@ TEST(PlayPopulation, BonesKeepTheirLengths) {
   EXPECT_LT(Population().worst_bone_change_m, 1e-6);
 }
 
-// The acceptance bound holds in every play but the jammed swings (see
-// PopulationResult::jammed_swings): there it does NOT hold (up to ~70 m/s for
-// ~8 ms at contact, 1 play in 120), which keeps issue 3 open.
-TEST(PlayPopulation, NoJointFasterThan40MetresPerSecondExceptWristsOutsideJammedSwings) {
+TEST(PlayPopulation, NoJointFasterThan40MetresPerSecondExceptWrists) {
   const PopulationResult& r = Population();
   EXPECT_LT(r.worst_speed_m_s, 40.0) << r.worst_speed_where;
 }
