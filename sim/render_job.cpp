@@ -186,7 +186,7 @@ std::vector<MovingBody> PlayBodies(const Play& play) {
   return bodies;
 }
 
-RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
+RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, bool brute_force) {
   const auto job_start = Clock::now();
   RenderJobResult result;
   OutputStage stage(out_dir);
@@ -216,7 +216,8 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
                  cam.height, cam.fps);
     for (int i = 0; i < frames; ++i) {
       const auto t0 = Clock::now();
-      const cv::Mat image = renderer.RenderFrame(cam, i, spheres, bodies);
+      const cv::Mat image = brute_force ? renderer.RenderFrameReference(cam, i, spheres, bodies)
+                                        : renderer.RenderFrame(cam, i, spheres, bodies);
       result.render_seconds += SecondsSince(t0);
       writer.Write(image);
       if (scene.png_frames) {

@@ -35,6 +35,10 @@ std::vector<MovingBody> PlayBodies(const Play& play);
 // <block>.detections.json (the simulated detectors, scene "detectors") and
 // <block>.hint.json (pitcher and batter boxes from truth). All files are staged and appear together only when the whole
 // job succeeds.
-RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir);
+// With `brute_force` every frame is rendered by
+// StadiumRenderer::RenderFrameReference (every pixel, every sample; ~50x
+// slower), e.g. to check the fast path on a whole play.
+RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir,
+                             bool brute_force = false);
 
 }  // namespace lego

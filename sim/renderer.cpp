@@ -12,6 +12,7 @@
 #include <cstring>
 #include <limits>
 #include <list>
+#include <optional>
 #include <pcg_random.hpp>
 #include <string>
 #include <utility>
@@ -96,16 +97,19 @@ struct CameraKey {
   }
 };
 
-struct Background {
-  CameraKey key;
-  std::vector<BgSample> samples;  // (y * width + x) * spatial² + s
-  cv::Mat image;                  // CV_8UC3 BGR
-};
-
 // A ray through one sub-pixel sample, in float for Embree.
 struct SampleRay {
   float org[3];
   float dir[3];
+};
+
+struct Background {
+  CameraKey key;
+  std::vector<BgSample> samples;  // (y * width + x) * spatial² + s
+  cv::Mat image;                  // CV_8UC3 BGR
+  // Each sample's ray (same index as samples): lens undistortion per ray is
+  // a good part of a mover pixel's cost, and the rays never change.
+  std::vector<SampleRay> rays;
 };
 
 RTCRayHit MakeRayHit(const SampleRay& r, float tfar, float time) {
@@ -313,25 +317,30 @@ cv::Rect PixelRect(const Camera& camera, const ScreenBounds& b) {
 // points at both steps (radius: the largest), and a pinhole maps hulls to
 // hulls, so those balls bound it; with distortion the interval and the axis
 // are subdivided so the lens's curvature stays inside the margin.
-std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m) {
-  const cv::Rect full(0, 0, camera.width, camera.height);
+// Calls emit(primitive, box) for every mover primitive (spheres first, then
+// each body's capsules, in order) and time step interval; returns false (and
+// stops) when a primitive comes behind or too close to the camera, where no
+// useful box exists.
+template <typename Emit>
+bool ForEachPrimitiveBox(const Camera& camera, const FrameMotion& m, Emit&& emit) {
   bool distorted = false;
   for (double k : camera.distortion) distorted = distorted || k != 0;
   const int sub = distorted ? 4 : 1;
-  std::vector<cv::Rect> out;
-  auto emit = [&](const ScreenBounds& b) {
+  int primitive = 0;
+  auto emit_rect = [&](const ScreenBounds& b) {
     const cv::Rect r = PixelRect(camera, b);
-    if (!r.empty()) out.push_back(r);
+    if (!r.empty()) emit(primitive, r);
   };
   for (const FrameMotion::Sphere& s : m.spheres) {
     for (int k = 0; k + 1 < kSteps; ++k) {
       ScreenBounds b;
       for (int q = 0; q <= sub; ++q) {
         const Eigen::Vector3d p = s.centre[k] + (s.centre[k + 1] - s.centre[k]) * (double(q) / sub);
-        if (!AddBall(camera, p, s.radius, &b)) return {full};
+        if (!AddBall(camera, p, s.radius, &b)) return false;
       }
-      emit(b);
+      emit_rect(b);
     }
+    ++primitive;
   }
   for (const std::vector<FrameMotion::Capsule>& body : m.bodies) {
     for (const FrameMotion::Capsule& c : body) {
@@ -345,15 +354,106 @@ std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m) {
           const int na =
               distorted ? std::clamp(static_cast<int>(std::ceil((e - a).norm() / r)), 1, 8) : 1;
           for (int j = 0; j <= na; ++j) {
-            if (!AddBall(camera, a + (e - a) * (double(j) / na), r, &b)) return {full};
+            if (!AddBall(camera, a + (e - a) * (double(j) / na), r, &b)) return false;
             if (c.as_sphere) break;
           }
         }
-        emit(b);
+        emit_rect(b);
       }
+      ++primitive;
     }
   }
+  return true;
+}
+
+// One screen box per mover primitive and time step interval (see
+// StadiumRenderer::MoverBoxes). Without lens distortion a primitive's shape at
+// any time of the interval lies in the convex hull of the balls at its end
+// points at both steps (radius: the largest), and a pinhole maps hulls to
+// hulls, so those balls bound it; with distortion the interval and the axis
+// are subdivided so the lens's curvature stays inside the margin.
+struct PrimitiveBox {
+  int primitive = -1;  // -1: the whole-image fallback
+  cv::Rect box;
+};
+
+std::vector<PrimitiveBox> ComputePrimitiveBoxes(const Camera& camera, const FrameMotion& m) {
+  std::vector<PrimitiveBox> out;
+  if (!ForEachPrimitiveBox(camera, m, [&](int p, const cv::Rect& r) { out.push_back({p, r}); })) {
+    return {{-1, cv::Rect(0, 0, camera.width, camera.height)}};
+  }
   return out;
+}
+
+std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m) {
+  std::vector<cv::Rect> out;
+  for (const PrimitiveBox& b : ComputePrimitiveBoxes(camera, m)) out.push_back(b.box);
+  return out;
+}
+
+// Screen path length (px) over the exposure union of each mover primitive, in
+// ForEachPrimitiveBox's order: of a sphere's centre, of a capsule's end point
+// that travels further (a rigid segment's points move no further than its
+// ends, up to the lens's curvature). Infinite when a point leaves the front of
+// the camera.
+std::vector<double> PrimitiveScreenMotion(const Camera& camera, const FrameMotion& m) {
+  auto path = [&camera](const std::array<Eigen::Vector3d, kSteps>& p) {
+    double length = 0;
+    std::optional<Eigen::Vector2d> prev = camera.ProjectToPixel(p[0]);
+    for (int k = 1; k < kSteps && prev; ++k) {
+      const std::optional<Eigen::Vector2d> next = camera.ProjectToPixel(p[k]);
+      if (!next) return kDInf;
+      length += (*next - *prev).norm();
+      prev = next;
+    }
+    return prev ? length : kDInf;
+  };
+  std::vector<double> out;
+  for (const FrameMotion::Sphere& s : m.spheres) out.push_back(path(s.centre));
+  for (const std::vector<FrameMotion::Capsule>& body : m.bodies) {
+    for (const FrameMotion::Capsule& c : body) out.push_back(std::max(path(c.a), path(c.b)));
+  }
+  return out;
+}
+
+// How many of the time samples each pixel of `area` casts (RenderOptions::
+// motion_px_per_time_sample): the most any primitive whose boxes cover the
+// pixel needs, each the smallest divisor of time_samples that gives at most
+// that many px of motion per sample. Pixels no box covers keep 1.
+struct TimeSampleMap {
+  cv::Rect area;
+  std::vector<uint8_t> count;  // row-major over area
+  int At(int x, int y) const {
+    return count[static_cast<size_t>(y - area.y) * area.width + (x - area.x)];
+  }
+};
+
+TimeSampleMap MakeTimeSampleMap(const Camera& camera, const FrameMotion& m,
+                                const std::vector<PrimitiveBox>& boxes, const cv::Rect& area,
+                                int time_samples, double px_per_sample) {
+  TimeSampleMap map{area, std::vector<uint8_t>(static_cast<size_t>(area.area()), 1)};
+  const std::vector<double> motion = PrimitiveScreenMotion(camera, m);
+  std::vector<uint8_t> need(motion.size());
+  for (size_t i = 0; i < motion.size(); ++i) {
+    const double wanted = std::ceil(motion[i] / px_per_sample);
+    int n = time_samples;
+    for (int d = 1; d <= time_samples; ++d) {
+      if (time_samples % d == 0 && d >= wanted) {
+        n = d;
+        break;
+      }
+    }
+    need[i] = static_cast<uint8_t>(n);
+  }
+  for (const PrimitiveBox& pb : boxes) {
+    const cv::Rect b = pb.box & area;
+    const uint8_t n = pb.primitive >= 0 ? need[pb.primitive] : static_cast<uint8_t>(time_samples);
+    for (int y = b.y; y < b.y + b.height; ++y) {
+      uint8_t* row = &map.count[static_cast<size_t>(y - area.y) * area.width];
+      for (int x = b.x; x < b.x + b.width; ++x) row[x - area.x] = std::max(row[x - area.x], n);
+    }
+  }
+  return map;
 }
 
 // Balls whose union holds every mover at every time of the frame, with a
@@ -515,6 +615,10 @@ void RenderOptions::Check() const {
   if (time_samples < 1 || time_samples > 64) {
     throw InputError("RenderOptions.time_samples",
                      "must be in [1, 64], got " + std::to_string(time_samples));
+  }
+  if (!(std::isfinite(motion_px_per_time_sample) && motion_px_per_time_sample >= 0)) {
+    throw InputError("RenderOptions.motion_px_per_time_sample",
+                     "must be a finite number >= 0, got " + std::to_string(motion_px_per_time_sample));
   }
   if (num_threads != -1 && num_threads < 1) {
     throw InputError("RenderOptions.num_threads",
@@ -790,8 +894,9 @@ struct StadiumRenderer::Impl {
         return cache.front();
       }
     }
-    Background bg{key, {}, cv::Mat(camera.height, camera.width, CV_8UC3)};
+    Background bg{key, {}, cv::Mat(camera.height, camera.width, CV_8UC3), {}};
     bg.samples.resize(static_cast<size_t>(camera.width) * camera.height * s2);
+    bg.rays.resize(bg.samples.size());
     ForRows(0, camera.height, [&](int y0, int y1) {
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
@@ -800,9 +905,11 @@ struct StadiumRenderer::Impl {
       for (int y = y0; y < y1; ++y) {
         uint8_t* row = bg.image.ptr<uint8_t>(y);
         for (int x = 0; x < camera.width; ++x) {
-          BgSample* out = &bg.samples[(static_cast<size_t>(y) * camera.width + x) * s2];
+          const size_t first = (static_cast<size_t>(y) * camera.width + x) * s2;
+          BgSample* out = &bg.samples[first];
           for (int s = 0; s < s2; ++s) {
-            RTCRayHit rh = MakeRayHit(RayAt(camera, x, y, s), kInf, 0.0f);
+            bg.rays[first + s] = RayAt(camera, x, y, s);
+            RTCRayHit rh = MakeRayHit(bg.rays[first + s], kInf, 0.0f);
             rtcIntersect1(static_scene.get(), &ctx, &rh);
             const Eigen::Vector3f c = StaticRadiance(rh);
             const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
@@ -871,8 +978,22 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   const Background& bg = im.GetBackground(camera);
   cv::Mat out = bg.image.clone();
-  const Region region = MakeRegion(ComputeBoxes(camera, motion));
+  const std::vector<PrimitiveBox> primitive_boxes = ComputePrimitiveBoxes(camera, motion);
+  std::vector<cv::Rect> boxes;
+  cv::Rect area;
+  for (const PrimitiveBox& b : primitive_boxes) {
+    boxes.push_back(b.box);
+    area = area.empty() ? b.box : (area | b.box);
+  }
+  const Region region = MakeRegion(boxes);
   if (region.spans.empty()) return out;
+  // Fewer time rays where the movers hardly move on screen during the
+  // exposure.
+  const bool adaptive = im.render.motion_px_per_time_sample > 0;
+  const TimeSampleMap time_map =
+      adaptive ? MakeTimeSampleMap(camera, motion, primitive_boxes, area, im.t_count,
+                                   im.render.motion_px_per_time_sample)
+               : TimeSampleMap{};
 
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
   // The static hull of the movers, unless the camera is inside it (then every
@@ -898,16 +1019,23 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     std::vector<float> times(static_cast<size_t>(s2) * tn);
+    std::vector<float> chosen(tn);
     std::vector<RTCRayHit> hits(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
       uint8_t* row = out.ptr<uint8_t>(y);
       for (const auto& [xa, xb] : region.spans[y - region.y0]) {
         for (int x = xa; x < xb; ++x) {
-          const BgSample* bgs = &bg.samples[(static_cast<size_t>(y) * camera.width + x) * s2];
+          const size_t first = (static_cast<size_t>(y) * camera.width + x) * s2;
+          const BgSample* bgs = &bg.samples[first];
+          // nt of the tn time strata, evenly spread and centred: strata
+          // j·(tn/nt) + (tn/nt)/2.
+          const int nt = adaptive ? time_map.At(x, y) : tn;
+          const int stride = tn / nt;
+          const float inv_nt = 1.0f / static_cast<float>(nt);
           bool times_ready = false;
           for (int s = 0; s < s2; ++s) {
-            const SampleRay ray = im.RayAt(camera, x, y, s);
+            const SampleRay& ray = bg.rays[first + s];
             const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
             if (use_hull) {
               RTCRay probe = MakeRayHit(ray, bgs[s].depth, 0.0f).ray;
@@ -921,10 +1049,14 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
               im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
               times_ready = true;
             }
+            const float* sample_times = &times[s * tn];
+            if (nt < tn) {
+              for (int j = 0; j < nt; ++j) chosen[j] = sample_times[j * stride + stride / 2];
+              sample_times = chosen.data();
+            }
             SampleSum acc;
-            IntersectTimes(fs->scene.get(), &ctx, ray, bgs[s].depth, &times[s * tn], tn,
-                           hits.data());
-            for (int t = 0; t < tn; ++t) {
+            IntersectTimes(fs->scene.get(), &ctx, ray, bgs[s].depth, sample_times, nt, hits.data());
+            for (int t = 0; t < nt; ++t) {
               const RTCRayHit& rh = hits[t];
               if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
                 acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
@@ -932,7 +1064,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
                 acc.Add(bgc, false);
               }
             }
-            colours[s] = acc.Resolve(bgc, inv_t);
+            colours[s] = acc.Resolve(bgc, nt == tn ? inv_t : inv_nt);
           }
           EncodePixel(colours.data(), s2, row + 3 * x);
         }

@@ -21,11 +21,20 @@ struct RenderOptions {
   // Stratified ray times per spatial sample over the row's exposure; together
   // a pixel has spatial² × time_samples time strata, each jittered once.
   int time_samples = 8;
+  // Adaptive time sampling of RenderFrame: a pixel casts only as many of the
+  // time samples (an even, centred subset: a divisor of time_samples) as its
+  // movers need for at most this many px of screen motion per sample during
+  // the exposure; most of a player hardly moves within a short shutter, while
+  // a thrown ball or a swung bat keeps all samples. Larger is faster and
+  // grainier in the blur; 0 casts every sample, and then RenderFrame equals
+  // RenderFrameReference byte for byte. RenderFrameReference always casts all.
+  double motion_px_per_time_sample = 0.5;
   // Worker threads; -1 = all cores. The image never depends on it.
   int num_threads = -1;
 
   // Throws lego::InputError naming the field: spatial_samples_per_axis in
-  // [1, 8], time_samples in [1, 64], num_threads == -1 or >= 1.
+  // [1, 8], time_samples in [1, 64], motion_px_per_time_sample finite and
+  // >= 0, num_threads == -1 or >= 1.
   void Check() const;
 };
 
@@ -119,8 +128,10 @@ class StadiumRenderer {
   // only the samples whose ray meets a static hull of everything the movers
   // sweep get time rays; every sample that misses the movers takes the cached
   // background value, so pixels away from the movers equal the background
-  // exactly. Equal byte for byte to RenderFrameReference (up to exact ties
-  // between two surfaces at the same distance). Throws lego::InputError for an
+  // exactly. Where movers hardly move, fewer time rays are cast
+  // (RenderOptions::motion_px_per_time_sample); with that option 0 the image
+  // equals RenderFrameReference byte for byte (up to exact ties between two
+  // surfaces at the same distance). Throws lego::InputError for an
   // invalid camera (size, focal lengths, fps, shutter) or body (see
   // MovingBody) and EmbreeError if Embree fails.
   cv::Mat RenderFrame(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres,

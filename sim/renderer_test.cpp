@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "sim/embree_device.h"
 #include "sim/stadium_geometry.h"
@@ -203,6 +204,16 @@ TEST(RenderOptions, CheckNamesTheField) {
   o = RenderOptions();
   o.spatial_samples_per_axis = 9;
   EXPECT_THROW(StadiumRenderer(StadiumOptions(), o, 1), InputError);
+  for (double bad : {-0.1, std::nan("")}) {
+    o = RenderOptions();
+    o.motion_px_per_time_sample = bad;
+    try {
+      o.Check();
+      FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("motion_px_per_time_sample"), std::string::npos);
+    }
+  }
 }
 
 TEST(RenderEmbree, ErrorsBecomeExceptions) {
@@ -305,7 +316,9 @@ TEST(RenderFrame, StreakLengthIsSpeedTimesShutter) {
 // with rolling shutter, distortion and a ball close enough for the full-frame
 // fallback.
 TEST(RenderFrame, FastPathEqualsReference) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 13);
+  RenderOptions exact;
+  exact.motion_px_per_time_sample = 0;  // every time sample, as the reference
+  StadiumRenderer renderer(StadiumOptions(), exact, 13);
   Camera cam = TestCamera("behind_home", {0.5, -12, 3}, {0, 18, 1.2}, 30);
   cam.distortion = {-0.05, 0.01, 0, 0, 0};
   cam.rolling_shutter_s = 0.02;
@@ -635,14 +648,29 @@ TEST(RenderBody, TranslatingCapsuleSmearsBySpeedTimesShutter) {
 // (8) Fast path == brute force with bodies (a walking, arm-swinging figure,
 // a capsule a == b, a fast bat-like capsule and the ball), through a lens with
 // rolling shutter; and with a body so close that the whole frame is ray-cast.
-TEST(RenderBody, FastPathEqualsReference) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 23);
-  Camera cam = TestCamera("body_cam", {1.2, 9, 2.2}, {0, 18.3, 1.0}, 30);
-  cam.distortion = {-0.05, 0.01, 0, 0, 0};
-  cam.rolling_shutter_s = 0.02;
-  cam.shutter_s = 1.0 / 250;
-  const int frame = 9;
-  const double t = cam.FrameMidTime(frame);
+// Every time sample cast (motion_px_per_time_sample = 0): exactly the reference.
+RenderOptions ExactTimeSampling() {
+  RenderOptions ro;
+  ro.motion_px_per_time_sample = 0;
+  return ro;
+}
+
+// A person, a swung bat and a thrown ball seen close, with distortion and
+// rolling shutter (the scene of the fast-path tests below).
+struct BodyScene {
+  Camera cam;
+  int frame = 9;
+  std::vector<MovingSphere> spheres;
+  std::vector<MovingBody> bodies;
+};
+
+BodyScene MakeBodyScene() {
+  BodyScene b;
+  b.cam = TestCamera("body_cam", {1.2, 9, 2.2}, {0, 18.3, 1.0}, 30);
+  b.cam.distortion = {-0.05, 0.01, 0, 0, 0};
+  b.cam.rolling_shutter_s = 0.02;
+  b.cam.shutter_s = 1.0 / 250;
+  const double t = b.cam.FrameMidTime(b.frame);
   MovingBody bat;
   bat.instance_id = 9;
   bat.albedo = {Eigen::Vector3f(0.7f, 0.5f, 0.3f)};
@@ -652,9 +680,18 @@ TEST(RenderBody, FastPathEqualsReference) {
     const Eigen::Vector3d dir(std::cos(ang), -std::sin(ang), 0.2);
     return std::vector<CapsuleSegment>{{knob, knob + 0.84 * dir.normalized(), 0.017, 0.033}};
   };
-  const std::vector<MovingBody> bodies = {
-      StickFigure({0, 18.3, 0.24}, t, 25.0, {0.5, -1.0, 0}, 1), bat};
-  const std::vector<MovingSphere> spheres = {Linear({0.2, 15.0, 1.6}, t, {0, -38, -1}, 0.0366, 0.85f)};
+  b.bodies = {StickFigure({0, 18.3, 0.24}, t, 25.0, {0.5, -1.0, 0}, 1), bat};
+  b.spheres = {Linear({0.2, 15.0, 1.6}, t, {0, -38, -1}, 0.0366, 0.85f)};
+  return b;
+}
+
+TEST(RenderBody, FastPathEqualsReference) {
+  StadiumRenderer renderer(StadiumOptions(), ExactTimeSampling(), 23);
+  const BodyScene scene = MakeBodyScene();
+  const Camera& cam = scene.cam;
+  const int frame = scene.frame;
+  const std::vector<MovingSphere>& spheres = scene.spheres;
+  const std::vector<MovingBody>& bodies = scene.bodies;
   const cv::Mat fast = renderer.RenderFrame(cam, frame, spheres, bodies);
   const cv::Mat ref = renderer.RenderFrameReference(cam, frame, spheres, bodies);
   const cv::Mat bg = renderer.RenderBackground(cam);
@@ -678,6 +715,42 @@ TEST(RenderBody, FastPathEqualsReference) {
   EXPECT_EQ(cv::norm(fast_close, renderer.RenderFrameReference(cam, frame, {}, close), cv::NORM_INF),
             0);
   EXPECT_GT(cv::countNonZero(AbsDiff(fast_close, bg) > 0), 50);
+}
+
+// (4b) Adaptive time sampling (the default) against brute force: below one
+// grey level on average, and within a few levels everywhere except where a
+// mover's edge sweeps during the exposure. Those pixels are the ones whose
+// content at the shutter's opening and at its closing differ (two still
+// frames of the reference, a microsecond of shutter each, dilated by a pixel).
+TEST(RenderBody, AdaptiveTimeSamplingAgreesWithReference) {
+  const BodyScene scene = MakeBodyScene();
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 23);
+  const cv::Mat fast = renderer.RenderFrame(scene.cam, scene.frame, scene.spheres, scene.bodies);
+  const cv::Mat ref =
+      renderer.RenderFrameReference(scene.cam, scene.frame, scene.spheres, scene.bodies);
+  Camera open = scene.cam, close = scene.cam;
+  open.shutter_s = close.shutter_s = 1e-6;
+  close.clock_offset_s += scene.cam.shutter_s - 1e-6;
+  const cv::Mat at_open =
+      renderer.RenderFrameReference(open, scene.frame, scene.spheres, scene.bodies);
+  const cv::Mat at_close =
+      renderer.RenderFrameReference(close, scene.frame, scene.spheres, scene.bodies);
+  cv::Mat edges;
+  cv::dilate(AbsDiff(at_open, at_close) > 0, edges, cv::Mat::ones(3, 3, CV_8U));
+  // Per channel, 8-bit levels.
+  cv::Mat diff;
+  cv::absdiff(fast, ref, diff);
+  const cv::Scalar mean = cv::mean(diff);
+  EXPECT_LT((mean[0] + mean[1] + mean[2]) / 3, 1.0);
+  cv::Mat channels[3];
+  cv::split(diff, channels);
+  const cv::Mat largest = cv::max(cv::max(channels[0], channels[1]), channels[2]);
+  double outside_edges = 0;
+  cv::minMaxLoc(largest, nullptr, &outside_edges, nullptr, nullptr, ~edges);
+  EXPECT_LE(outside_edges, 3.0);
+  // The scene has moving edges, and the fast path draws the movers.
+  EXPECT_GT(cv::countNonZero(edges), 200);
+  EXPECT_GT(cv::countNonZero(AbsDiff(fast, renderer.RenderBackground(scene.cam)) > 0), 500);
 }
 
 // (9) The bytes do not depend on the thread count, with bodies.

@@ -217,6 +217,8 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
     scene.render.spatial_samples_per_axis =
         r.Int("spatial_samples_per_axis", scene.render.spatial_samples_per_axis);
     scene.render.time_samples = r.Int("time_samples", scene.render.time_samples);
+    scene.render.motion_px_per_time_sample =
+        r.NonNegativeDouble("motion_px_per_time_sample", scene.render.motion_px_per_time_sample);
     scene.render.num_threads = r.Int("num_threads", scene.render.num_threads);
     scene.video.crf = r.Int("crf", scene.video.crf);
     scene.png_frames = r.Bool("png_frames", false);

@@ -14,13 +14,17 @@ Action AddRenderVerb(CLI::App& app) {
   auto scene_path = std::make_shared<std::string>();
   auto out_dir = std::make_shared<std::string>();
   auto common = std::make_shared<CommonOptions>();
+  auto reference = std::make_shared<bool>(false);
   cmd->add_option("scene", *scene_path, "Scene file (legotracker.scene/1); default: embedded");
   cmd->add_option("-o,--out", *out_dir, "Output directory")->required();
+  cmd->add_flag("--reference", *reference,
+                "Brute force: every pixel casts every sample (no cached background, no\n"
+                "adaptive time sampling); ~50x slower, to check the fast path");
   AddCommonOptions(*cmd, *common);
   return [=] {
     Scene scene = LoadSceneOrDefault(*scene_path);
     ApplyCommonOptions(*common, &scene);
-    const RenderJobResult r = RunRenderJob(scene, *out_dir);
+    const RenderJobResult r = RunRenderJob(scene, *out_dir, *reference);
     std::printf("rendered %d frames in %.1f s (render %.1f ms/frame)\n", r.frames_rendered,
                 r.total_seconds, 1000.0 * r.render_seconds / std::max(1, r.frames_rendered));
     for (const auto& v : r.video_files) std::printf("  %s\n", v.c_str());
