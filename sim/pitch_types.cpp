@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <pcg_random.hpp>
-#include <random>
 
+#include "sim/random_streams.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -47,7 +47,9 @@ const PitchTypeStats& PitchTypeByCode(const std::string& code, const std::string
 PitchDraw DrawPitch(const PitchTypeStats& s, bool left_handed, uint64_t seed) {
   // Stream 0x7069746368 = "pitch": one purpose, one stream.
   pcg32 rng(seed, 0x7069746368ULL);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  // Our own normal draw: std::normal_distribution differs between standard
+  // libraries, and the scene must give the same pitch everywhere.
+  auto normal = [](pcg32& r) { return StandardNormal(r); };
   PitchDraw d;
   d.release_speed_mph = std::clamp(s.speed_mph_mean + s.speed_mph_sd * normal(rng), 50.0, 105.0);
   d.spin_rpm = std::max(0.0, s.spin_rpm_mean + s.spin_rpm_sd * normal(rng));
