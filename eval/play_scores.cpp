@@ -147,9 +147,10 @@ std::string FormatScoreTable(const PlayScores& s) {
     for (const LocalizationScore& l : p.localization) {
       std::snprintf(line, sizeof(line),
                     "%-14s %-7s right person %5.1f %% of %d frames (%d wrong, %d missing, %d "
-                    "swaps), joint error %.1f px\n",
+                    "swaps; %d frames out of view), joint error %.1f px\n",
                     b.name.c_str(), l.role.c_str(), 100 * l.ShareRight(), l.frames_with_target,
-                    l.frames_wrong, l.frames_missing, l.swaps, l.mean_joint_error_px);
+                    l.frames_wrong, l.frames_missing, l.swaps, l.frames_out_of_view,
+                    l.mean_joint_error_px);
       out += line;
     }
     std::snprintf(line, sizeof(line),

@@ -29,10 +29,6 @@ std::optional<int> EventFrame(const Truth& truth, size_t block, const std::strin
   return std::nullopt;
 }
 
-std::optional<int> Error(const std::optional<int>& estimate, const std::optional<int>& truth) {
-  if (!estimate || !truth) return std::nullopt;
-  return *estimate - *truth;
-}
 
 LocalizationScore ScoreRole(const BlockTruth& block, const PlayerTrack& player,
                             const PlayerScoringOptions&) {
@@ -44,10 +40,14 @@ LocalizationScore ScoreRole(const BlockTruth& block, const PlayerTrack& player,
     const FrameTruth& f = block.frames[n];
     const PersonFrameTruth* target = RoleIn(f, player.role);
     if (!target) continue;
-    if (!MostlyInImage(*target)) continue;
-    ++s.frames_with_target;
     const LocalizedFrame* lf =
         n < player.localized.frames.size() ? &player.localized.frames[n] : nullptr;
+    if (!MostlyInImage(*target)) {
+      ++s.frames_out_of_view;
+      if (lf && lf->Found()) ++s.frames_out_of_view_found;
+      continue;
+    }
+    ++s.frames_with_target;
     if (!lf || !lf->Found()) {
       ++s.frames_missing;
       continue;
@@ -101,6 +101,11 @@ nlohmann::json OrNull(const std::optional<int>& v) {
 
 }  // namespace
 
+std::optional<int> EventComparison::Error() const {
+  if (!estimate_frame || !truth_frame) return std::nullopt;
+  return *estimate_frame - *truth_frame;
+}
+
 double LocalizationScore::ShareRight() const {
   return frames_with_target ? static_cast<double>(frames_right) / frames_with_target : 0.0;
 }
@@ -113,13 +118,22 @@ nlohmann::json PlayerModuleScores::ToJson() const {
                    {"frames_right", l.frames_right},
                    {"frames_wrong", l.frames_wrong},
                    {"frames_missing", l.frames_missing},
+                   {"frames_out_of_view", l.frames_out_of_view},
+                   {"frames_out_of_view_found", l.frames_out_of_view_found},
                    {"share_right", l.ShareRight()},
                    {"swaps", l.swaps},
                    {"mean_joint_error_px",
                     std::isnan(l.mean_joint_error_px) ? nlohmann::json(nullptr)
                                                       : nlohmann::json(l.mean_joint_error_px)}});
   }
+  nlohmann::json events = nlohmann::json::object();
+  for (const EventComparison& e : this->events) {
+    events[e.name] = {{"estimate_frame", OrNull(e.estimate_frame)},
+                      {"truth_frame", OrNull(e.truth_frame)},
+                      {"error_frames", OrNull(e.Error())}};
+  }
   return {{"localization", loc},
+          {"events", events},
           {"first_movement_error_frames", OrNull(first_movement_error)},
           {"first_movement_run_error_frames", OrNull(first_movement_run_error)},
           {"batter_leg_lift_error_frames", OrNull(batter_leg_lift_error)},
@@ -139,22 +153,24 @@ PlayerModuleScores ScorePlayers(const Truth& truth, size_t block_index, const Bl
   for (const std::optional<PlayerTrack>* role : {&p.pitcher, &p.batter}) {
     if (*role) s.localization.push_back(ScoreRole(block, **role, options));
   }
-  s.first_movement_error =
-      Error(p.first_movement.frame, EventFrame(truth, block_index, "pitcher_leg_peak"));
-  s.first_movement_run_error = Error(p.first_movement.run_first_frame,
-                                     EventFrame(truth, block_index, "pitcher_first_movement"));
+  std::optional<int> leg_lift, foot_down, first_step;
   if (p.batter_events.leg_lift) {
-    s.batter_leg_lift_error = Error(p.batter_events.leg_lift->leg_lift_frame,
-                                    EventFrame(truth, block_index, "batter_leg_lift"));
-    s.batter_foot_down_error = Error(p.batter_events.leg_lift->foot_down_frame,
-                                     EventFrame(truth, block_index, "batter_foot_down"));
+    leg_lift = p.batter_events.leg_lift->leg_lift_frame;
+    foot_down = p.batter_events.leg_lift->foot_down_frame;
   }
-  if (p.batter_events.first_step) {
-    s.batter_first_step_error = Error(p.batter_events.first_step->frame,
-                                      EventFrame(truth, block_index, "batter_first_step"));
-  }
+  if (p.batter_events.first_step) first_step = p.batter_events.first_step->frame;
+  auto compare = [&](const char* name, std::optional<int> estimate, const char* truth_name) {
+    s.events.push_back({name, estimate, EventFrame(truth, block_index, truth_name)});
+    return s.events.back().Error();
+  };
+  s.first_movement_error = compare("first_movement", p.first_movement.frame, "pitcher_leg_peak");
+  s.first_movement_run_error =
+      compare("first_movement_run", p.first_movement.run_first_frame, "pitcher_first_movement");
   s.release_from_arm_error =
-      Error(p.release_from_arm.release_frame, EventFrame(truth, block_index, "ball_release"));
+      compare("release_from_arm", p.release_from_arm.release_frame, "ball_release");
+  s.batter_leg_lift_error = compare("batter_leg_lift", leg_lift, "batter_leg_lift");
+  s.batter_foot_down_error = compare("batter_foot_down", foot_down, "batter_foot_down");
+  s.batter_first_step_error = compare("batter_first_step", first_step, "batter_first_step");
 
   // Bat over the swing.
   if (const auto swing = EventFrame(truth, block_index, "swing_start")) {

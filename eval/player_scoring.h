@@ -22,6 +22,13 @@ struct LocalizationScore {
   // the target's true one best among all true people; with no overlap, the
   // target's box centre is the nearest), is someone else, or is missing.
   int frames_right = 0, frames_wrong = 0, frames_missing = 0;
+  // Frames in which the target is in the truth but has fewer than half its
+  // joints in the image (walked out of view, at the frame's edge). They are
+  // not in frames_with_target nor in the share: the tracker cannot be right
+  // or wrong about someone it cannot see. Of those, the frames in which the
+  // tracker still reported a person (a partly visible target, or someone
+  // else), counted apart.
+  int frames_out_of_view = 0, frames_out_of_view_found = 0;
   // Changes between right and wrong identity over consecutive found frames.
   int swaps = 0;
   // Mean |filtered joint - true joint| over valid trajectory joints whose true
@@ -31,8 +38,22 @@ struct LocalizationScore {
   double ShareRight() const;
 };
 
+// One event of one block: the tracker's frame and the true one (either may be
+// missing: no truth event when the batter does not run, no estimate when the
+// detector found none).
+struct EventComparison {
+  std::string name;  // "first_movement", "batter_first_step", ...
+  std::optional<int> estimate_frame, truth_frame;
+  std::optional<int> Error() const;
+};
+
 struct PlayerModuleScores {
   std::vector<LocalizationScore> localization;
+  // Every event compared, in a fixed order: first_movement (vs the true
+  // pitcher_leg_peak), first_movement_run (vs pitcher_first_movement),
+  // release_from_arm (vs ball_release), batter_leg_lift, batter_foot_down,
+  // batter_first_step. The *_error fields below are their errors.
+  std::vector<EventComparison> events;
   // Estimate minus truth, frames of this block; nullopt when either is missing.
   // The paper defines the pitcher's first movement as "the moment the leg is
   // raised", refined to the highest leg: first_movement_error compares the

@@ -101,5 +101,45 @@ TEST(PlayerScoring, EventErrorsAreEstimateMinusTruth) {
   EXPECT_FALSE(s.release_from_arm_error);  // no truth event either
 }
 
+TEST(PlayerScoring, FramesWithTheTargetOutOfViewAreCountedApart) {
+  Case c = MakeCase();
+  // Frame 2: the batter has only 8 of 18 joints in the image (the tracker
+  // still reports him); frame 8: none (the tracker reports nobody).
+  for (int j = 0; j < kNumCocoJoints; ++j) {
+    c.truth.blocks[0].frames[2].people[0].in_image[j] = j < 8;
+    c.truth.blocks[0].frames[8].people[0].in_image[j] = false;
+  }
+  const LocalizationScore l = ScorePlayers(c.truth, 0, c.track).localization[0];
+  EXPECT_EQ(l.frames_out_of_view, 2);
+  EXPECT_EQ(l.frames_out_of_view_found, 1);  // frame 2
+  EXPECT_EQ(l.frames_with_target, 8);
+  EXPECT_EQ(l.frames_right, 6);   // 0, 1, 3-5, 9
+  EXPECT_EQ(l.frames_wrong, 2);   // 6, 7
+  EXPECT_EQ(l.frames_missing, 0);  // frame 8 is out of view
+  EXPECT_DOUBLE_EQ(l.ShareRight(), 0.75);
+}
+
+TEST(PlayerScoring, EventsListEstimateAndTruthEvenWhenOneIsMissing) {
+  const Case c = MakeCase();
+  const PlayerModuleScores s = ScorePlayers(c.truth, 0, c.track);
+  auto find = [&](const std::string& name) -> const EventComparison* {
+    for (const EventComparison& e : s.events) {
+      if (e.name == name) return &e;
+    }
+    return nullptr;
+  };
+  const EventComparison* step = find("batter_first_step");
+  ASSERT_NE(step, nullptr);
+  EXPECT_EQ(step->estimate_frame, std::optional<int>(9));
+  EXPECT_EQ(step->truth_frame, std::optional<int>(7));
+  const EventComparison* lift = find("batter_leg_lift");
+  ASSERT_NE(lift, nullptr);
+  EXPECT_FALSE(lift->estimate_frame);
+  EXPECT_FALSE(lift->truth_frame);
+  const nlohmann::json j = s.ToJson();
+  EXPECT_EQ(j["events"]["batter_first_step"]["error_frames"], 2);
+  EXPECT_TRUE(j["events"]["batter_leg_lift"]["truth_frame"].is_null());
+}
+
 }  // namespace
 }  // namespace lego

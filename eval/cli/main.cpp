@@ -6,6 +6,7 @@
 //   sample  scene with distributions -> N concrete scenes
 //   overlay truth drawn over a rendered frame
 //   stats   plays simulated without rendering -> spreads per pitch type
+//   evaluate many plays' scores.json -> one table and summary JSON
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   add(lego::cli::AddSampleVerb);
   add(lego::cli::AddOverlayVerb);
   add(lego::cli::AddStatsVerb);
+  add(lego::cli::AddEvaluateVerb);
 
   try {
     app.parse(argc, argv);

@@ -16,5 +16,6 @@ Action AddRunVerb(CLI::App& app);
 Action AddSampleVerb(CLI::App& app);
 Action AddOverlayVerb(CLI::App& app);
 Action AddStatsVerb(CLI::App& app);
+Action AddEvaluateVerb(CLI::App& app);
 
 }  // namespace lego::cli

@@ -1,0 +1,54 @@
+#include <map>
+#include <string>
+#include <vector>
+
+#include "eval/cli/verbs.h"
+#include "eval/score_summary.h"
+#include "tracker/core/input_error.h"
+#include "tracker/core/json_reader.h"
+
+namespace lego::cli {
+
+Action AddEvaluateVerb(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "evaluate",
+      "Aggregate the scores of many plays: per block, every event's plays within its frame\n"
+      "tolerance (a missed event counts as outside), mean and mean |error|; pooled shares\n"
+      "(ball, bat, glove, right person); means of continuous errors. PATHs are scores.json\n"
+      "files, run folders holding one, or folders of run folders.");
+  auto paths = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto tolerance_args = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("paths", *paths, "scores.json files or folders")->required();
+  cmd->add_option("-o,--out", *out, "Write the summary JSON here (legotracker.score_summary/1)");
+  cmd->add_option("--tolerance", *tolerance_args,
+                  "EVENT=FRAMES, overriding a default tolerance (repeatable), e.g.\n"
+                  "batter_first_step=12");
+  return [=] {
+    std::map<std::string, int> tolerances = DefaultEventTolerances();
+    for (const std::string& t : *tolerance_args) {
+      const size_t eq = t.find('=');
+      const std::string name = t.substr(0, eq);
+      if (eq == std::string::npos || !tolerances.count(name)) {
+        throw InputError("--tolerance " + t, "expected EVENT=FRAMES with EVENT one of the events "
+                                             "in docs/cli.md (evaluate)");
+      }
+      try {
+        size_t used = 0;
+        const int frames = std::stoi(t.substr(eq + 1), &used);
+        if (used != t.size() - eq - 1 || frames < 0) throw std::invalid_argument(t);
+        tolerances[name] = frames;
+      } catch (const std::exception&) {
+        throw InputError("--tolerance " + t, "expected a whole number of frames >= 0");
+      }
+    }
+    const std::vector<std::string> files = FindScoreFiles(*paths);
+    std::vector<nlohmann::json> docs;
+    for (const std::string& f : files) docs.push_back(ReadJsonFile(f));
+    const ScoreSummary summary = SummarizeScores(docs, files, tolerances);
+    if (!out->empty()) WriteJsonFileAtomic(*out, summary.ToJson());
+    std::printf("%s", FormatScoreSummary(summary).c_str());
+  };
+}
+
+}  // namespace lego::cli

@@ -1,0 +1,94 @@
+#pragma once
+
+// Scores of many plays aggregated per block and module: what `legotracker
+// evaluate` prints. Reads the "legotracker.scores/1" documents that `score`
+// and `run` write, one per play, and gives for every event the number of
+// plays within a frame tolerance, for every per-frame module the pooled
+// counts, and for every continuous error its mean, mean absolute value and
+// RMS.
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lego {
+
+// Frame errors of one event over the plays.
+struct EventSummary {
+  std::string name;
+  int tolerance_frames = 0;
+  // Plays with a true event; of those the ones the tracker gave an estimate
+  // for, and the ones whose |estimate - truth| <= tolerance_frames.
+  int plays_with_truth = 0, estimated = 0, within = 0;
+  // Plays with an estimate but no true event (e.g. a first step of a batter
+  // who never ran).
+  int false_estimates = 0;
+  // Over the estimated plays with truth (NaN when none).
+  double mean_error_frames = 0, mean_abs_error_frames = 0;
+  // within / plays_with_truth (NaN when no play has the event): a missed
+  // event counts as outside the tolerance.
+  double ShareWithin() const;
+};
+
+// A share pooled over plays: sum of `count` over sum of `total`.
+struct CountSummary {
+  std::string name;
+  long count = 0, total = 0;
+  int plays = 0;
+  double Share() const;  // NaN when total == 0
+};
+
+// A continuous error over plays.
+struct ValueSummary {
+  std::string name;
+  int plays = 0;
+  double mean = 0, mean_abs = 0, rms = 0;  // NaN when plays == 0
+};
+
+// One camera block (by name) over all plays that have it.
+struct BlockSummary {
+  std::string name;
+  int plays = 0;
+  int plays_with_players = 0;
+  std::vector<EventSummary> events;
+  std::vector<CountSummary> counts;
+  std::vector<ValueSummary> values;
+};
+
+struct ScoreSummary {
+  std::vector<std::string> sources;  // the score files, in input order
+  std::vector<BlockSummary> blocks;  // in order of first appearance
+  ValueSummary multi_release_speed_error_mph, multi_start_speed_error_mph;
+  nlohmann::json ToJson() const;  // "legotracker.score_summary/1"
+};
+
+// Frame tolerance per event name. The defaults are the acceptance tolerances
+// of the tracker issue: release frames +-1 (release_frame,
+// single_camera_release_frame, release_from_arm), the pitcher's first
+// movement +-2 (first_movement, first_movement_run), the batter's events +-3
+// (batter_leg_lift, batter_foot_down, batter_first_step).
+std::map<std::string, int> DefaultEventTolerances();
+
+// Aggregates `scores` (parsed scores.json documents; `sources[i]` names
+// scores[i] in error messages). Events missing from `tolerances` use 0.
+// Throws InputError naming the source and the JSON path on a document that
+// is not "legotracker.scores/1" or has a field of the wrong type. A score file
+// without the per-event "events" object (written before it existed) counts a
+// play for an event only when its *_error_frames field is a number.
+ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
+                             const std::vector<std::string>& sources,
+                             const std::map<std::string, int>& tolerances);
+
+// The table for the terminal: per block one line per event (within/plays,
+// share, mean, mean |error|, missed, false), per count and per value.
+std::string FormatScoreSummary(const ScoreSummary& summary);
+
+// The score files under `paths`: a file is taken as is; a directory holding
+// scores.json gives that file; any other directory gives the scores.json of
+// its immediate subdirectories, sorted by name. Throws InputError for a path
+// that does not exist or yields no score file.
+std::vector<std::string> FindScoreFiles(const std::vector<std::string>& paths);
+
+}  // namespace lego
