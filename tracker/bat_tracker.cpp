@@ -103,11 +103,24 @@ void BatTrackerOptions::Check() const {
   Require(min_area_px >= 1, "min_area_px", ">= 1, got " + std::to_string(min_area_px));
   Require(reference_width_px >= 1, "reference_width_px",
           ">= 1, got " + std::to_string(reference_width_px));
+  Require(std::isfinite(min_area_bat_lengths_sq) && min_area_bat_lengths_sq >= 0,
+          "min_area_bat_lengths_sq",
+          "finite and >= 0, got " + std::to_string(min_area_bat_lengths_sq));
   Require(reference_height_px >= 1, "reference_height_px",
           ">= 1, got " + std::to_string(reference_height_px));
 }
 
-FmocOptions BatFmocOptions(const BatTrackerOptions& options, cv::Size image_size) {
+double BatLengthPx(const std::vector<Detection>& detections, const BatTrackerOptions& options) {
+  options.Check();
+  double length = 0;
+  for (const auto& [frame, d] : BestPerFrame(detections, options.bat_category, options.min_score)) {
+    length = std::max(length, Diagonal(d->box));
+  }
+  return length;
+}
+
+FmocOptions BatFmocOptions(const BatTrackerOptions& options, cv::Size image_size,
+                           double bat_length_px) {
   options.Check();
   if (image_size.width < 1 || image_size.height < 1) {
     throw InputError("BatFmocOptions(image_size)", "must be at least 1x1, got " +
@@ -119,6 +132,10 @@ FmocOptions BatFmocOptions(const BatTrackerOptions& options, cv::Size image_size
       static_cast<double>(image_size.width) * image_size.height /
       (static_cast<double>(options.reference_width_px) * options.reference_height_px);
   out.min_area_px = static_cast<int>(std::max<long>(1, std::lround(options.min_area_px * ratio)));
+  if (options.min_area_bat_lengths_sq > 0 && std::isfinite(bat_length_px) && bat_length_px > 0) {
+    out.min_area_px = static_cast<int>(std::max<long>(
+        1, std::lround(options.min_area_bat_lengths_sq * bat_length_px * bat_length_px)));
+  }
   return out;
 }
 
@@ -205,7 +222,12 @@ BatTrack TrackBat(const std::vector<std::vector<MotionCandidate>>& candidates_pe
     }
     lost = 0;
     last = obs->box;
-    if (const auto w = WristsAt(batter, t)) obs->ends = BatEndsFromBox(obs->box, *w);
+    if (const auto w = WristsAt(batter, t)) {
+      obs->ends = BatEndsFromBox(obs->box, *w);
+      if (obs->source == BatObservation::Source::kMotion && options.motion_base_at_wrists) {
+        obs->ends->base_px = *w;
+      }
+    }
     track.points.push_back(*obs);
   }
   return track;

@@ -64,6 +64,20 @@ struct BatTrackerOptions {
   int min_area_px = 1000;
   int reference_width_px = 1920;
   int reference_height_px = 1080;
+  // When > 0 and the clip has bat detections, FMO-C's minimum area is this
+  // times the squared bat length instead (BatLengthPx; resolution and
+  // distance independent): a swinging bat's motion region is about its
+  // length times a few pixels of its width, so an image-area rule keeps it
+  // only when the bat is large in the frame. 0 uses min_area_px scaled by
+  // image area. Larger drops small bat regions, smaller admits arm and
+  // body motion (the nearest candidate to the last bat is still taken).
+  double min_area_bat_lengths_sq = 0.02;
+  // For a bat found by FMO-C, the base is the batter's wrists (the knob is
+  // in the hands) rather than the box corner nearest them: the knob barely
+  // moves, so a motion region covers the fast outer part of the bat only.
+  // The tip stays the corner opposite the one nearest the wrists. False is
+  // the paper's corners for both.
+  bool motion_base_at_wrists = true;
 
   // Throws lego::InputError naming the field and the broken constraint.
   void Check() const;
@@ -71,9 +85,15 @@ struct BatTrackerOptions {
 
 // FMO-C settings for bat candidates: FmocOptions' defaults (k = 1, jitter
 // suppression over 2k + 1 = 3 frames, the authors' bat call site) with
-// min_area_px = round(options.min_area_px * image area / reference area), at
+// min_area_px = round(min_area_bat_lengths_sq * bat_length_px^2) when both
+// are > 0, else round(options.min_area_px * image area / reference area); at
 // least 1. Throws lego::InputError on bad options or an empty image size.
-FmocOptions BatFmocOptions(const BatTrackerOptions& options, cv::Size image_size);
+FmocOptions BatFmocOptions(const BatTrackerOptions& options, cv::Size image_size,
+                           double bat_length_px = 0);
+
+// The bat length in pixels: the largest box diagonal among the bat
+// detections scoring >= min_score (0 without any).
+double BatLengthPx(const std::vector<Detection>& detections, const BatTrackerOptions& options);
 
 // The pixel box of an FMO-C component: from the centre of its leftmost /
 // topmost pixel to the centre of its rightmost / bottommost pixel, so a thin
@@ -98,7 +118,8 @@ struct BatObservation {
   // The detector's score; 0 for motion.
   double score = 0;
   // Tip and base, when a wrist of the batter is found in this frame (the mean
-  // of both wrists when both are).
+  // of both wrists when both are); for kMotion with motion_base_at_wrists the
+  // base is that wrist point.
   std::optional<BatEnds> ends;
 };
 

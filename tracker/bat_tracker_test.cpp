@@ -198,7 +198,10 @@ TEST(BatTracker, HandWorkedEnds) {
 
 TEST(BatTracker, FollowsTheRotatingBatAndIgnoresClutter) {
   const Scene scene;
-  const BatTrack track = TrackBat(scene.frames, scene.detections, scene.batter, {});
+  // The paper's corners for both ends: the candidates cover the whole bat.
+  BatTrackerOptions corners;
+  corners.motion_base_at_wrists = false;
+  const BatTrack track = TrackBat(scene.frames, scene.detections, scene.batter, corners);
   EXPECT_NEAR(track.bat_length_px, kLength, 1e-9);  // the detection box's diagonal
   EXPECT_NEAR(track.max_dist_px, 2 * kLength, 1e-9);
   std::vector<int> expected_frames;
@@ -217,6 +220,54 @@ TEST(BatTracker, FollowsTheRotatingBatAndIgnoresClutter) {
     EXPECT_LE((o.ends->base_px - truth.base).norm(), 1.0);
     EXPECT_LE((o.ends->tip_px - truth.tip).norm(), 1.0);
   }
+}
+
+TEST(BatTracker, MotionOfTheOuterBatAloneTakesTheBaseAtTheWrists) {
+  // FMO-C finds only the fast outer half of the swinging bat (the knob end
+  // barely moves between frames): candidates from the bat's middle to its
+  // tip. The tip is still the far corner; the base is the wrists' point.
+  Scene scene;
+  for (int t = kSwingStart; t <= kSwingEnd; ++t) {
+    const Segment s = BatAt(t);
+    scene.frames[t].clear();
+    scene.frames[t].push_back(LineCandidate(t, 0.5 * (s.base + s.tip), s.tip));
+  }
+  const BatTrack track = TrackBat(scene.frames, scene.detections, scene.batter, {});
+  BatTrackerOptions corners;
+  corners.motion_base_at_wrists = false;
+  const BatTrack paper = TrackBat(scene.frames, scene.detections, scene.batter, corners);
+  ASSERT_EQ(track.points.size(), paper.points.size());
+  int motion = 0;
+  for (size_t i = 0; i < track.points.size(); ++i) {
+    const BatObservation& o = track.points[i];
+    if (o.source != BatObservation::Source::kMotion) continue;
+    SCOPED_TRACE(o.frame);
+    ++motion;
+    const Segment truth = BatAt(o.frame);
+    ASSERT_TRUE(o.ends && paper.points[i].ends);
+    EXPECT_LE((o.ends->tip_px - truth.tip).norm(), 1.0);
+    EXPECT_LE((o.ends->base_px - kWrists).norm(), 1e-9);  // kGrip = 10 px from the true base
+    // The paper's nearest corner is the bat's middle, half a bat away.
+    EXPECT_GT((paper.points[i].ends->base_px - truth.base).norm(), 0.4 * kLength);
+  }
+  EXPECT_EQ(motion, kSwingEnd - kSwingStart + 1);
+}
+
+TEST(BatTracker, FmocAreaFromTheBatLength) {
+  const Scene scene;
+  const BatTrackerOptions o;
+  EXPECT_NEAR(BatLengthPx(scene.detections, o), kLength, 1e-9);
+  EXPECT_EQ(BatLengthPx({}, o), 0);
+  // 0.02 * 150^2 = 450, whatever the image size; without a bat length the
+  // image-area rule.
+  EXPECT_EQ(BatFmocOptions(o, {960, 540}, kLength).min_area_px, 450);
+  EXPECT_EQ(BatFmocOptions(o, {1920, 1080}, kLength).min_area_px, 450);
+  EXPECT_EQ(BatFmocOptions(o, {960, 540}, 0).min_area_px, 250);
+  BatTrackerOptions by_image;
+  by_image.min_area_bat_lengths_sq = 0;
+  EXPECT_EQ(BatFmocOptions(by_image, {960, 540}, kLength).min_area_px, 250);
+  by_image.min_area_bat_lengths_sq = -1;
+  EXPECT_THROW(by_image.Check(), InputError);
 }
 
 TEST(BatTracker, LostFramesAndMissingWrists) {

@@ -70,7 +70,86 @@ int InferDirection(const BodyJointSeries& s, int from, const std::vector<int>& j
   return m > 0 ? 1 : (m < 0 ? -1 : 0);
 }
 
+// Median over `joints` of x minus the joint's first found x at or after
+// index `from`, at every index from `from` on; invalid where fewer than half
+// the joints are found (or have no reference yet).
+void MedianDisplacement(const BodyJointSeries& s, const std::vector<int>& joints, int from,
+                        std::vector<double>* x, std::vector<bool>* valid) {
+  const int n = static_cast<int>(s.px.size());
+  x->assign(n, 0.0);
+  valid->assign(n, false);
+  std::vector<std::optional<double>> ref(12);
+  const size_t needed = (joints.size() + 1) / 2;
+  std::vector<double> d;
+  for (int i = std::max(0, from); i < n; ++i) {
+    d.clear();
+    for (int j : joints) {
+      if (!s.valid[i][j]) continue;
+      if (!ref[j]) ref[j] = s.px[i][j].x();
+      d.push_back(s.px[i][j].x() - *ref[j]);
+    }
+    if (!d.empty() && d.size() >= needed) {
+      (*x)[i] = Median(d);
+      (*valid)[i] = true;
+    }
+  }
+}
+
 }  // namespace
+
+double BatterBodyHeightPx(const BodyJointSeries& batter) {
+  std::vector<double> heights;
+  for (size_t i = 0; i < batter.px.size(); ++i) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    int found = 0;
+    for (int j = 0; j < 12; ++j) {
+      if (!batter.valid[i][j]) continue;
+      lo = std::min(lo, batter.px[i][j].y());
+      hi = std::max(hi, batter.px[i][j].y());
+      ++found;
+    }
+    if (found >= 6) heights.push_back(hi - lo);
+  }
+  return heights.empty() ? 0.0 : Median(heights);
+}
+
+std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,
+                                                const std::vector<bool>& valid, int first_frame,
+                                                int direction, int t0_min, int t0_max) {
+  int count = 0;
+  for (size_t i = 0; i < x.size() && i < valid.size(); ++i) count += valid[i];
+  if (count < 3 || direction == 0) return std::nullopt;
+  std::optional<int> best;
+  double best_sse = std::numeric_limits<double>::infinity();
+  for (int t0 = t0_min; t0 <= t0_max; ++t0) {
+    // Linear least squares of y = c + a u with u = max(0, t - t0)^2.
+    double n = 0, su = 0, sy = 0, suu = 0, suy = 0, syy = 0;
+    for (size_t i = 0; i < x.size() && i < valid.size(); ++i) {
+      if (!valid[i]) continue;
+      const double dt = std::max(0.0, static_cast<double>(first_frame + static_cast<int>(i) - t0));
+      const double u = dt * dt, y = x[i];
+      n += 1;
+      su += u;
+      sy += y;
+      suu += u * u;
+      suy += u * y;
+      syy += y * y;
+    }
+    const double det = n * suu - su * su;
+    if (!(det > 0)) continue;
+    const double a = (n * suy - su * sy) / det;
+    if (!(a * direction > 0)) continue;
+    const double c = (sy - a * su) / n;
+    // Residual sum of squares, expanded.
+    const double sse =
+        syy - 2 * c * sy - 2 * a * suy + n * c * c + 2 * a * c * su + a * a * suu;
+    if (!best || sse < best_sse - 1e-12 * std::max(1.0, std::abs(best_sse))) {
+      best_sse = sse;
+      best = t0;
+    }
+  }
+  return best;
+}
 
 void BatterEventsOptions::Check() const {
   Require(std::isfinite(gradient_threshold_px) && gradient_threshold_px > 0,
@@ -81,6 +160,12 @@ void BatterEventsOptions::Check() const {
               min_gradient_threshold_px <= gradient_threshold_px,
           "min_gradient_threshold_px",
           "finite, > 0 and <= gradient_threshold_px, got " + Str(min_gradient_threshold_px));
+  Require(first_step_method == FirstStepMethod::kGradientThreshold ||
+              first_step_method == FirstStepMethod::kDisplacementOnset,
+          "first_step_method", "one of kGradientThreshold, kDisplacementOnset");
+  Require(std::isfinite(leave_body_heights) && leave_body_heights > 0, "leave_body_heights",
+          "finite and > 0, got " + Str(leave_body_heights));
+  Require(onset_window >= 2, "onset_window", ">= 2, got " + std::to_string(onset_window));
   Require(min_run_frames >= 1, "min_run_frames", ">= 1, got " + std::to_string(min_run_frames));
   Require(!gradient_joints.empty(), "gradient_joints", "non-empty");
   for (int j : gradient_joints) {
@@ -143,6 +228,35 @@ std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batt
       break;
     case RunDirection::kEither:
       break;
+  }
+
+  if (options.first_step_method == FirstStepMethod::kDisplacementOnset) {
+    const double leave = options.leave_body_heights * BatterBodyHeightPx(batter);
+    if (!(leave > 0)) return std::nullopt;
+    const int back = ScaleFrameCount(options.onset_window, fps, ref, 2);
+    std::vector<double> x;
+    std::vector<bool> valid;
+    MedianDisplacement(batter, options.gradient_joints, lo - back, &x, &valid);
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (int e = lo; e <= hi; ++e) {
+      if (!valid[e]) continue;
+      lowest = std::min(lowest, x[e]);
+      highest = std::max(highest, x[e]);
+      int sign = 0;
+      if (direction >= 0 && x[e] - lowest >= leave) sign = 1;
+      if (sign == 0 && direction <= 0 && highest - x[e] >= leave) sign = -1;
+      if (sign == 0) continue;
+      const int from = std::max(0, e - back);
+      const std::vector<double> xs(x.begin() + from, x.begin() + e + 1);
+      const std::vector<bool> vs(valid.begin() + from, valid.begin() + e + 1);
+      const int f0 = batter.first_frame + from, fe = batter.first_frame + e;
+      const std::optional<int> t0 = FitRestThenAccelerationOnset(xs, vs, f0, sign, f0, fe - 1);
+      BatterFirstStep out;
+      out.frame = t0 ? *t0 : fe;
+      out.direction = sign;
+      return out;
+    }
+    return std::nullopt;
   }
 
   const std::vector<std::optional<double>> grad = MedianXGradient(batter, options.gradient_joints);

@@ -36,13 +36,45 @@ enum class RunDirection {
   kInfer,
 };
 
+// How the first step is found.
+enum class FirstStepMethod {
+  // The paper's gradient method: the first frame where the median joint
+  // x-gradient exceeds a threshold, lowered until a frame is found. A
+  // threshold on speed fires only once the runner is fast: an accelerating
+  // start (a 0.8 s speed build-up, as a sprinter's) is found 0.3-0.7 s late.
+  kGradientThreshold,
+  // The run is found where the batter's median joint x has moved
+  // leave_body_heights body heights from its extreme since the window
+  // start (a swing or a lunge moves him far less); its onset is then the
+  // frame t0 of the least-squares fit of "at rest, then constant
+  // acceleration" (x = c for t < t0, c + a (t - t0)^2 after, a > 0 in the run
+  // direction) to the median joint x over the onset_window frames before.
+  // This is the moment the paper's manually corrected labels mark: the start
+  // of the run, not the frame it gets fast.
+  kDisplacementOnset,
+};
+
 // Parameters of the batter's event detectors. Defaults are the paper's and its
 // authors' code (threshold 4 px/frame lowered by 0.3 down to 0.4, windows
 // r - 20, s - 10, l - 10, foot down within 10 frames, first step in
 // [r + 10, r + 50]), frame counts at 30 fps.
 struct BatterEventsOptions {
   // --- first step ---
-  // Starting threshold on the median joint x-gradient, pixels per frame at
+  FirstStepMethod first_step_method = FirstStepMethod::kDisplacementOnset;
+  // kDisplacementOnset: the run is found once the median joint x has moved
+  // this many body heights (> 0; the batter's median height over the series,
+  // from the highest to the lowest found joint of a frame) in the run
+  // direction from its extreme since the window start. Resolution and
+  // distance independent. Lower finds a run sooner but may take a big lunge
+  // or stride for one; higher needs more of the run in the clip.
+  double leave_body_heights = 0.4;
+  // kDisplacementOnset: frames (at reference_fps, >= 2) before the detection
+  // searched for the onset and fitted. Must reach back to the onset: the run
+  // covers leave_body_heights in ~0.3-0.5 s. Longer averages more pose noise
+  // but fits the constant-acceleration model over a longer, less quadratic
+  // stretch.
+  int onset_window = 12;
+  // kGradientThreshold: starting threshold on the median joint x-gradient, pixels per frame at
   // reference_fps (> 0; scaled by reference_fps / fps, so it is a fixed image
   // speed, 120 px/s by default). Not scaled with the image size: the lowering
   // below adapts it to a video. Higher finds only a clear run; lower lets the
@@ -108,7 +140,21 @@ struct BatterFirstStep {
   int direction = 0;
 };
 
-// The batter's first step: scans threshold levels gradient_threshold_px,
+// The batter's height in pixels: the median over frames with at least 6
+// found joints of (largest - smallest found joint y); 0 when no frame has.
+double BatterBodyHeightPx(const BodyJointSeries& batter);
+
+// The onset t0 of the least-squares fit of x(t) = c (t < t0), c + a (t -
+// t0)^2 (t >= t0), a * direction > 0, to the samples x[i] at frames
+// first_frame + i with valid[i], t0 searched over [t0_min, t0_max] (frames);
+// ties go to the earliest. nullopt when no candidate gives a > 0 or fewer
+// than 3 samples are valid.
+std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,
+                                                const std::vector<bool>& valid, int first_frame,
+                                                int direction, int t0_min, int t0_max);
+
+// The batter's first step with options.first_step_method. kGradientThreshold
+// (the paper's): scans threshold levels gradient_threshold_px,
 // minus threshold_step_px, ... (scaled to the series' fps) down to
 // min_gradient_threshold_px, and at the first level where min_run_frames
 // consecutive frames of the search window have a median x-gradient beyond it
@@ -117,7 +163,15 @@ struct BatterFirstStep {
 // else the one-sided difference with t; a frame needs gradients of at least
 // half the gradient joints. The window is [r + first_step_after_release_min,
 // r + first_step_after_release_max] (scaled) when `release_frame` is given,
-// else the whole series. nullopt when no level finds a run. Throws
+// else the whole series. nullopt when no level finds a run.
+// kDisplacementOnset: the same window and run direction; the median over the
+// gradient joints of x minus the joint's first found x (from the window start
+// less onset_window) is the batter's displacement; the first window frame e
+// where it lies leave_body_heights * BatterBodyHeightPx beyond its extreme
+// since the window start (beyond the minimum for +x, the maximum for -x;
+// either for kEither, whichever comes first) detects the run, and the first
+// step is FitRestThenAccelerationOnset over [e - onset_window, e]; nullopt
+// when no frame gets that far. threshold_px_per_frame is then 0. Throws
 // lego::InputError on bad options or a bad series.
 std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batter,
                                                      std::optional<int> release_frame,

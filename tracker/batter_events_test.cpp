@@ -14,6 +14,13 @@ namespace {
 constexpr int kLKnee = BodyJointSlot(CocoJoint::kLeftKnee);
 constexpr int kLAnkle = BodyJointSlot(CocoJoint::kLeftAnkle);
 
+// The paper's gradient method (the default is the displacement onset).
+BatterEventsOptions Gradient() {
+  BatterEventsOptions o;
+  o.first_step_method = FirstStepMethod::kGradientThreshold;
+  return o;
+}
+
 // A play of the batter, frame counts given at 30 fps and stretched by c =
 // fps / 30:
 //  * standing, knees at y 300 and ankles at y 380 (rest leg height 340);
@@ -92,6 +99,12 @@ TEST(BatterEventsOptions, DefaultsAreThePapersAndBadFieldsAreNamed) {
   o.min_run_frames = 0;
   expect_field(o, "min_run_frames");
   o = {};
+  o.leave_body_heights = 0;
+  expect_field(o, "leave_body_heights");
+  o = {};
+  o.onset_window = 1;
+  expect_field(o, "onset_window");
+  o = {};
   o.gradient_joints = {3, 12};
   expect_field(o, "gradient_joints");
   o = {};
@@ -123,27 +136,27 @@ TEST(BatterFirstStep, HandWorkedGradient) {
     ok.fill(true);
     s.valid.push_back(ok);
   }
-  auto step = DetectBatterFirstStep(s, std::nullopt, {});
+  auto step = DetectBatterFirstStep(s, std::nullopt, Gradient());
   ASSERT_TRUE(step);
   EXPECT_EQ(step->frame, 8);
   EXPECT_EQ(step->direction, 1);
   EXPECT_DOUBLE_EQ(step->threshold_px_per_frame, 4);
-  BatterEventsOptions left;
+  BatterEventsOptions left = Gradient();
   left.run_direction = RunDirection::kNegativeX;
   EXPECT_FALSE(DetectBatterFirstStep(s, std::nullopt, left));
   // Half the joints lost at index 1 still leaves a median (6 of 12 needed);
   // seven lost does not, so the run starts at index 2.
   for (int j = 0; j < 6; ++j) s.valid[0][j] = s.valid[2][j] = false;
-  EXPECT_EQ(DetectBatterFirstStep(s, std::nullopt, {})->frame, 8);
+  EXPECT_EQ(DetectBatterFirstStep(s, std::nullopt, Gradient())->frame, 8);
   s.valid[0][6] = s.valid[2][6] = false;
-  EXPECT_EQ(DetectBatterFirstStep(s, std::nullopt, {})->frame, 9);
+  EXPECT_EQ(DetectBatterFirstStep(s, std::nullopt, Gradient())->frame, 9);
 }
 
 TEST(BatterFirstStep, BothSidesAndEveryDirectionRule) {
   for (int dir : {1, -1}) {
     SCOPED_TRACE(dir);
     const BodyJointSeries s = Batter(30, dir, 6);
-    BatterEventsOptions o;
+    BatterEventsOptions o = Gradient();
     for (RunDirection rule : {RunDirection::kEither, RunDirection::kInfer,
                               dir > 0 ? RunDirection::kPositiveX : RunDirection::kNegativeX}) {
       o.run_direction = rule;
@@ -166,7 +179,7 @@ TEST(BatterFirstStep, BothSidesAndEveryDirectionRule) {
 TEST(BatterFirstStep, LowersTheThresholdUntilFound) {
   // 3 px/frame: levels 4, 3.7, 3.4, 3.1 find nothing, 2.8 finds frame 121
   // (frame 120's gradient is 1.5).
-  const auto slow = DetectBatterFirstStep(Batter(30, -1, 3), 90, {});
+  const auto slow = DetectBatterFirstStep(Batter(30, -1, 3), 90, Gradient());
   ASSERT_TRUE(slow);
   EXPECT_EQ(slow->frame, 121);
   EXPECT_NEAR(slow->threshold_px_per_frame, 2.8, 1e-9);
@@ -180,15 +193,96 @@ TEST(BatterFirstStep, LowersTheThresholdUntilFound) {
 TEST(BatterFirstStep, ScalesWithFrameRate) {
   // At 60 fps: 3 px per frame, threshold 4 * 30 / 60 = 2, two-frame run -> 4
   // frames; gradient 1.5 at frame 240, 3 from 241 on.
-  const auto step = DetectBatterFirstStep(Batter(60, 1, 6), 180, {});
+  const auto step = DetectBatterFirstStep(Batter(60, 1, 6), 180, Gradient());
   ASSERT_TRUE(step);
   EXPECT_EQ(step->frame, 241);
   EXPECT_DOUBLE_EQ(step->threshold_px_per_frame, 2);
 }
 
+// Batter(fps, dir, 0) (stance, leg lift, swing, no run) with an accelerating
+// run from 120c on: every joint's x moves dir * accel_30 * ((t - 120c) / c)^2,
+// i.e. from rest with constant acceleration (2 accel_30 px per 30 fps frame^2).
+BodyJointSeries AcceleratingBatter(double fps, int dir, double accel_30, uint64_t seed = 1) {
+  BodyJointSeries s = Batter(fps, dir, 0, seed);
+  const double c = fps / 30;
+  for (size_t t = 0; t < s.px.size(); ++t) {
+    const double tau = std::max(0.0, (static_cast<double>(t) - 120 * c) / c);
+    for (int j = 0; j < 12; ++j) s.px[t][j].x() += dir * accel_30 * tau * tau;
+  }
+  return s;
+}
+
+TEST(FitRestThenAccelerationOnset, RecoversAPlantedOnset) {
+  // x = 5 before frame 31, 5 + 0.3 (t - 31)^2 from then on; frames 20..50.
+  std::vector<double> x;
+  std::vector<bool> valid;
+  for (int t = 20; t <= 50; ++t) {
+    x.push_back(5 + (t > 31 ? 0.3 * (t - 31) * (t - 31) : 0.0));
+    valid.push_back(t != 33);  // a lost sample changes nothing
+  }
+  EXPECT_EQ(FitRestThenAccelerationOnset(x, valid, 20, 1, 20, 49), std::optional<int>(31));
+  // Mirrored, and asked for the mirrored direction.
+  for (double& v : x) v = -v;
+  EXPECT_EQ(FitRestThenAccelerationOnset(x, valid, 20, -1, 20, 49), std::optional<int>(31));
+  // The wrong direction: no onset with a > 0 along it.
+  EXPECT_FALSE(FitRestThenAccelerationOnset(x, valid, 20, 1, 20, 49));
+  // Too few samples.
+  EXPECT_FALSE(FitRestThenAccelerationOnset({1, 2}, {true, true}, 0, 1, 0, 1));
+}
+
+TEST(BatterFirstStep, DisplacementOnsetFindsTheStartOfAnAcceleratingRun) {
+  // Body height: joints from y 100 to 380, 280 px; leave 0.4 * 280 = 112 px.
+  for (double fps : {30.0, 120.0}) {
+    for (int dir : {1, -1}) {
+      SCOPED_TRACE(std::to_string(fps) + " fps, dir " + std::to_string(dir));
+      const BodyJointSeries s = AcceleratingBatter(fps, dir, 2);
+      EXPECT_DOUBLE_EQ(BatterBodyHeightPx(s), 280);
+      const int onset = static_cast<int>(std::lround(120 * fps / 30));
+      for (std::optional<int> release : {std::optional<int>(90 * fps / 30), std::optional<int>()}) {
+        const auto step = DetectBatterFirstStep(s, release, {});
+        ASSERT_TRUE(step);
+        // The speed threshold of the paper's method fires later: at 30 fps
+        // the gradient first exceeds 4 px/frame at frame 121 + 1.
+        EXPECT_EQ(step->frame, onset);
+        EXPECT_EQ(step->direction, dir);
+      }
+      const auto paper = DetectBatterFirstStep(s, std::nullopt, Gradient());
+      ASSERT_TRUE(paper);
+      EXPECT_GT(paper->frame, onset);
+    }
+  }
+}
+
+TEST(BatterFirstStep, DisplacementOnsetIsIndependentOfImageScale) {
+  BodyJointSeries s = AcceleratingBatter(120, 1, 2);
+  for (auto& frame : s.px) {
+    for (auto& p : frame) p *= 2.5;
+  }
+  EXPECT_DOUBLE_EQ(BatterBodyHeightPx(s), 700);
+  const auto step = DetectBatterFirstStep(s, 360, {});
+  ASSERT_TRUE(step);
+  EXPECT_EQ(step->frame, 480);
+}
+
+TEST(BatterFirstStep, DisplacementOnsetIgnoresSwingAndLunge) {
+  // No run: the swing moves 4 of 12 joints by 80 px, the median does not move.
+  EXPECT_FALSE(DetectBatterFirstStep(Batter(30, 1, 0), 90, {}));
+  // A lunge of every joint by 0.3 body heights (84 px) that stays: not a run.
+  BodyJointSeries lunge = Batter(30, 1, 0);
+  for (size_t t = 100; t < lunge.px.size(); ++t) {
+    for (auto& p : lunge.px[t]) p.x() += 84 * std::min(1.0, (t - 100) / 10.0);
+  }
+  EXPECT_FALSE(DetectBatterFirstStep(lunge, 90, {}));
+  // A run only the other way than asked for.
+  BatterEventsOptions left;
+  left.run_direction = RunDirection::kNegativeX;
+  EXPECT_FALSE(DetectBatterFirstStep(AcceleratingBatter(30, 1, 2), 90, left));
+  EXPECT_EQ(DetectBatterFirstStep(AcceleratingBatter(30, -1, 2), 90, left)->frame, 120);
+}
+
 TEST(BatterLegLift, HighestLegAndFootDown) {
   for (LegHeight mode : {LegHeight::kMeanOfBothLegs, LegHeight::kHigherLeg}) {
-    BatterEventsOptions o;
+    BatterEventsOptions o = Gradient();
     o.leg_height = mode;
     const BatterEvents e = DetectBatterEvents(Batter(30, 1, 6), 90, o);
     ASSERT_TRUE(e.first_step && e.leg_lift);
@@ -240,7 +334,7 @@ TEST(BatterLegLift, MissingJointsAndNoRestFrames) {
 
 TEST(BatterLegLift, ScalesWithFrameRate) {
   // At 60 fps every window doubles: lift peak at 160, back at rest at 176.
-  const BatterEvents e = DetectBatterEvents(Batter(60, -1, 6), 180, {});
+  const BatterEvents e = DetectBatterEvents(Batter(60, -1, 6), 180, Gradient());
   ASSERT_TRUE(e.first_step && e.leg_lift);
   EXPECT_EQ(e.first_step->frame, 241);
   EXPECT_EQ(e.leg_lift->window_first_frame, 140);

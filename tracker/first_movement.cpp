@@ -141,13 +141,38 @@ FirstMovementResult DetectFirstMovement(
 
   const int n = *result.run_first_frame, p = result.refine_half_window_frames;
   double best = std::numeric_limits<double>::infinity();
-  for (int f = n - p; f <= n + p; ++f) {
-    const int i = SeriesIndex(pitcher, f);
-    if (i < 0) continue;
-    const std::optional<double> y = LegHeightY(pitcher, i, options.leg_height);
-    if (y && *y < best) {
-      best = *y;
-      result.refined_frame = f;
+  // Highest leg in [lo, hi] below `best` (ties: earliest); updates best.
+  auto search = [&](int lo, int hi) {
+    std::optional<int> found;
+    for (int f = lo; f <= hi; ++f) {
+      const int i = SeriesIndex(pitcher, f);
+      if (i < 0) continue;
+      const std::optional<double> y = LegHeightY(pitcher, i, options.leg_height);
+      if (y && *y < best) {
+        best = *y;
+        found = f;
+      }
+    }
+    return found;
+  };
+  result.refined_frame = search(n - p, n + p);
+  if (result.refined_frame && options.follow_rising_leg && p > 0) {
+    // Beyond the upper edge while the best sits at it, then the lower edge.
+    int edge = n + p;
+    while (*result.refined_frame == edge) {
+      const std::optional<int> beyond = search(edge + 1, edge + p);
+      if (!beyond) break;
+      result.refined_frame = beyond;
+      edge += p;
+      if (*beyond != edge) break;
+    }
+    edge = n - p;
+    while (*result.refined_frame == edge) {
+      const std::optional<int> before = search(edge - p, edge - 1);
+      if (!before) break;
+      result.refined_frame = before;
+      edge -= p;
+      if (*before != edge) break;
     }
   }
   if (result.refined_frame) result.frame = result.refined_frame;

@@ -62,6 +62,13 @@ struct FirstMovementOptions {
   // p >= 0: half-width of the refinement window. Too small stops short of the
   // leg's peak; too large can reach the leg's peak of a later phase.
   int p = 10;
+  // When the highest leg of [n - p, n + p] is at the window's edge, the leg
+  // is still rising there (the run started early, at the first stir of the
+  // delivery, or late): follow it, repeating the search over the next p
+  // frames beyond that edge until the highest leg lies inside, so the result
+  // is the leg's peak the paper's refinement means. False keeps the window
+  // hard (the authors' code).
+  bool follow_rising_leg = true;
   // How the leg's height is measured for the refinement (the paper: mean y of
   // both knees and ankles).
   LegHeight leg_height = LegHeight::kMeanOfBothLegs;
@@ -94,8 +101,9 @@ struct FirstMovementResult {
   // The run: its first hit and its theta_min_length-th hit (video frames).
   std::optional<int> run_first_frame;
   std::optional<int> run_last_frame;
-  // Frame of the highest leg within +-p of run_first_frame (ties: earliest);
-  // nullopt when not refining or no leg height was found there.
+  // Frame of the highest leg within +-p of run_first_frame (ties: earliest),
+  // followed beyond the window's edge with follow_rising_leg; nullopt when
+  // not refining or no leg height was found there.
   std::optional<int> refined_frame;
   // The windows actually used, in frames at the series' fps.
   int min_length_frames = 0;

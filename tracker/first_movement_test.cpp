@@ -216,6 +216,28 @@ TEST(FirstMovement, FindsTheLegLiftAndRefinesToTheHighestLeg) {
   EXPECT_EQ(DetectFirstMovement(scene.frames, scene.pitcher, higher).frame, 58);
 }
 
+TEST(FirstMovement, FollowsALegStillRisingAtTheWindowEdge) {
+  // A slow lift over [50, 110], highest at 80; the run is planted at the
+  // first stir, 50..54, so the +-10 window [40, 60] ends while the leg still
+  // rises. Following it reaches the peak; the hard window stops at its edge.
+  const BodyJointSeries pitcher = Pitcher(30, 160, 50, 60);
+  Frames frames(160);
+  PlantAtLeftKnee(frames, pitcher, Range(50, 54));
+  const FirstMovementResult r = DetectFirstMovement(frames, pitcher, {});
+  ASSERT_TRUE(r.run_first_frame);
+  EXPECT_EQ(*r.run_first_frame, 50);
+  EXPECT_EQ(r.frame, std::optional<int>(80));
+  FirstMovementOptions hard;
+  hard.follow_rising_leg = false;
+  EXPECT_EQ(DetectFirstMovement(frames, pitcher, hard).frame, std::optional<int>(60));
+  // A run planted late, 95..99: the window [85, 105] starts while the leg is
+  // already falling from its peak at 80, so the search follows it back.
+  Frames late(160);
+  PlantAtLeftKnee(late, pitcher, Range(95, 99));
+  EXPECT_EQ(DetectFirstMovement(late, pitcher, {}).frame, std::optional<int>(80));
+  EXPECT_EQ(DetectFirstMovement(late, pitcher, hard).frame, std::optional<int>(85));
+}
+
 TEST(FirstMovement, ToleratesGapsShorterThanMaxApart) {
   // Five hits spanning 7 frames (< 10).
   Scene gapped({50, 52, 53, 55, 57});

@@ -85,7 +85,8 @@ PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<P
     if (!grey_frames.empty()) {
       t0 = Clock::now();
       const auto bat_candidates = DetectMotionCandidates(
-          grey_frames, BatFmocOptions(options.bat, grey_frames.front().size()));
+          grey_frames, BatFmocOptions(options.bat, grey_frames.front().size(),
+                                      BatLengthPx(detections, options.bat)));
       out.timings.bat_fmoc_ms = MsSince(t0);
       t0 = Clock::now();
       out.bat = TrackBat(bat_candidates, detections, batter, options.bat);

@@ -97,11 +97,17 @@ void VisitFields(FirstMovementOptions& o, Visitor& v) {
   v("theta_max_apart", o.theta_max_apart);
   v("refine", o.refine);
   v("p", o.p);
+  v("follow_rising_leg", o.follow_rising_leg);
   v("reference_fps", o.reference_fps);
 }
 
 template <class Visitor>
 void VisitFields(BatterEventsOptions& o, Visitor& v) {
+  v.Enum("first_step_method", o.first_step_method,
+         {{"displacement_onset", FirstStepMethod::kDisplacementOnset},
+          {"gradient_threshold", FirstStepMethod::kGradientThreshold}});
+  v("leave_body_heights", o.leave_body_heights);
+  v("onset_window", o.onset_window);
   v("gradient_threshold_px", o.gradient_threshold_px);
   v("threshold_step_px", o.threshold_step_px);
   v("min_gradient_threshold_px", o.min_gradient_threshold_px);
@@ -133,6 +139,8 @@ void VisitFields(BatTrackerOptions& o, Visitor& v) {
   v("min_area_px", o.min_area_px);
   v("reference_width_px", o.reference_width_px);
   v("reference_height_px", o.reference_height_px);
+  v("min_area_bat_lengths_sq", o.min_area_bat_lengths_sq);
+  v("motion_base_at_wrists", o.motion_base_at_wrists);
 }
 
 template <class Visitor>
