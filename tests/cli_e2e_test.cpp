@@ -178,6 +178,40 @@ TEST(CliBadInput, BrokenSceneExitsTwoNamingThePathAndWritesNothing) {
   fs::remove_all(dir);
 }
 
+TEST_F(TinySceneRun, EvaluateAggregatesRunFolders) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  // The same run twice: as a run folder and as a folder of run folders.
+  const fs::path runs = FreshDir("evaluate_runs");
+  fs::create_directories(runs / "a");
+  fs::copy_file(*dir_ / "scores.json", runs / "a" / "scores.json");
+  const fs::path summary = runs / "summary.json";
+  const CommandResult r =
+      RunCli("evaluate " + dir_->string() + " " + runs.string() + " --out " + summary.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("release_frame"), std::string::npos) << r.output;
+  const nlohmann::json scores = ReadJson(*dir_ / "scores.json");
+  const nlohmann::json sum = ReadJson(summary);
+  EXPECT_EQ(sum["format"], "legotracker.score_summary/1");
+  ASSERT_EQ(sum["blocks"].size(), scores["blocks"].size());
+  for (size_t i = 0; i < scores["blocks"].size(); ++i) {
+    const nlohmann::json& b = scores["blocks"][i];
+    const nlohmann::json& s = sum["blocks"][i];
+    EXPECT_EQ(s["name"], b["name"]);
+    EXPECT_EQ(s["plays"], 2);
+    // Oracle: the play's own release error, counted twice.
+    const nlohmann::json& release = s["events"]["release_frame"];
+    EXPECT_EQ(release["plays_with_truth"], 2);
+    const bool within = !b["release_frame_error"].is_null() &&
+                        std::abs(b["release_frame_error"].get<int>()) <= 1;
+    EXPECT_EQ(release["within"], within ? 2 : 0);
+    EXPECT_EQ(s["counts"]["ball_true_positives_per_positive"]["count"],
+              2 * b["ball"]["true_positives"].get<int>());
+  }
+  EXPECT_EQ(RunCli("evaluate " + dir_->string() + " --tolerance first_step=3").exit_code, 2);
+  EXPECT_EQ(RunCli("evaluate " + (runs / "missing").string()).exit_code, 2);
+  fs::remove_all(runs);
+}
+
 TEST_F(TinySceneRun, MissingVideoAndMismatchedCamerasExitTwo) {
   ASSERT_EQ(result_->exit_code, 0) << result_->output;
   const fs::path dir = FreshDir("bad_track");
