@@ -15,6 +15,38 @@ void Require(bool ok, const std::string& field, const std::string& constraint) {
 
 std::string Str(double v) { return std::to_string(v); }
 
+// The re-acquisition fallback (LocalizationOptions::reacquire_min_cover):
+// fills `out` when exactly one person's box covers enough of `previous` and
+// is enough larger; marks it ambiguous when several do.
+void Reacquire(const PoseFrame& frame, const PixelBox& previous, const LocalizationOptions& options,
+               LocalizedFrame* out) {
+  const double area = previous.Area();
+  if (!(options.reacquire_min_cover > 0) || !(area > 0)) return;
+  int found = -1, count = 0;
+  PixelBox found_box;
+  for (size_t i = 0; i < frame.people.size(); ++i) {
+    const std::optional<PixelBox> box = TorsoLegBox(frame.people[i]);
+    if (!box) continue;
+    const double w = std::min(box->right, previous.right) - std::max(box->left, previous.left);
+    const double h = std::min(box->bottom, previous.bottom) - std::max(box->top, previous.top);
+    const double cover = (w > 0 && h > 0) ? w * h / area : 0;
+    if (cover >= options.reacquire_min_cover && box->Area() >= options.reacquire_min_growth * area) {
+      ++count;
+      found = static_cast<int>(i);
+      found_box = *box;
+    }
+  }
+  if (count > 1) {
+    out->miss = LocalizationMiss::kAmbiguous;
+  } else if (count == 1) {
+    out->miss = LocalizationMiss::kNone;
+    out->person_index = found;
+    out->pose = frame.people[found];
+    out->box = found_box;
+    out->iou = IntersectionOverUnion(found_box, previous);
+  }
+}
+
 // Decides frame `frame` against the previous target box.
 LocalizedFrame Decide(const PoseFrame& frame, const PixelBox& previous,
                       const LocalizationOptions& options) {
@@ -64,6 +96,9 @@ LocalizedFrame Decide(const PoseFrame& frame, const PixelBox& previous,
     out.box = best_box;
     out.iou = best_iou;
   }
+  if (out.miss == LocalizationMiss::kNoPersonInRoi || out.miss == LocalizationMiss::kBelowMinIou) {
+    Reacquire(frame, previous, options, &out);
+  }
   return out;
 }
 
@@ -79,6 +114,11 @@ void LocalizationOptions::Check() const {
           "finite and >= 0, got " + Str(roi_padding_fraction));
   Require(std::isfinite(roi_min_padding_px) && roi_min_padding_px >= 0, "roi_min_padding_px",
           "finite and >= 0, got " + Str(roi_min_padding_px));
+  Require(std::isfinite(reacquire_min_cover) && reacquire_min_cover >= 0 &&
+              reacquire_min_cover <= 1,
+          "reacquire_min_cover", "in [0, 1], got " + Str(reacquire_min_cover));
+  Require(std::isfinite(reacquire_min_growth) && reacquire_min_growth >= 1, "reacquire_min_growth",
+          ">= 1, got " + Str(reacquire_min_growth));
 }
 
 const char* LocalizationMissName(LocalizationMiss miss) {

@@ -51,6 +51,19 @@ struct LocalizationOptions {
   double roi_padding_fraction = 0.5;
   double roi_min_padding_px = 0;
 
+  // Re-acquiring a target seen only in part: a player at the image's edge
+  // (or half hidden) gives a narrow box, and once he steps fully into view
+  // his box overlaps that sliver with IoU below theta_min_iou, so the track
+  // would stay lost for good. When a frame finds no target by IoU (nobody in
+  // the ROI or no IoU above theta_min_iou), the person whose box covers at
+  // least reacquire_min_cover (in (0, 1]; 0 disables) of the previous target
+  // box and is at least reacquire_min_growth (>= 1) times its area is taken
+  // instead; two such people make the frame ambiguous. The growth condition
+  // keeps a same-sized neighbour who merely overlaps the last box (the
+  // catcher behind the batter) from being taken for the target.
+  double reacquire_min_cover = 0.8;
+  double reacquire_min_growth = 2;
+
   // Throws lego::InputError naming the field and the broken constraint.
   void Check() const;
 };

@@ -358,3 +358,51 @@ TEST(LocalizePlayer, BadArgumentsAreInputErrors) {
 
 }  // namespace
 }  // namespace lego
+
+namespace lego {
+namespace {
+
+// A pitcher at the image's right edge, seen as a 4 px sliver in frames 0-4,
+// steps fully into view from frame 5; the batter stands far away.
+std::vector<PoseFrame> EdgeScene(bool second_big_person) {
+  const PixelBox sliver{950, 230, 954, 295}, full{900, 228, 955, 296}, batter{80, 230, 120, 290};
+  std::vector<PoseFrame> poses(10);
+  for (int n = 0; n < 10; ++n) {
+    poses[n].frame = n;
+    poses[n].people.push_back(PersonIn(batter));
+    poses[n].people.push_back(PersonIn(n < 5 ? sliver : full));
+    if (second_big_person && n >= 5) poses[n].people.push_back(PersonIn({905, 225, 958, 300}));
+  }
+  return poses;
+}
+
+TEST(LocalizePlayer, ReacquiresATargetThatStepsIntoFullView) {
+  const PixelBox sliver{950, 230, 954, 295};
+  // IoU of the sliver with the full box: 4 * 65 / (55 * 68) = 0.07 < 0.1.
+  EXPECT_LT(IntersectionOverUnion(sliver, {900, 228, 955, 296}), 0.1);
+  const LocalizedTrack t = LocalizePlayer(EdgeScene(false), sliver, 0);
+  for (int n = 0; n < 10; ++n) {
+    SCOPED_TRACE(n);
+    ASSERT_TRUE(t.frames[n].Found());
+    EXPECT_EQ(t.frames[n].person_index, 1);
+  }
+  EXPECT_NEAR(t.frames[5].box.left, 900, 1e-9);
+  // Disabled, the paper's rule loses him for good.
+  LocalizationOptions paper;
+  paper.reacquire_min_cover = 0;
+  const LocalizedTrack lost = LocalizePlayer(EdgeScene(false), sliver, 0, paper);
+  for (int n = 5; n < 10; ++n) {
+    EXPECT_FALSE(lost.frames[n].Found()) << n;
+    EXPECT_EQ(lost.frames[n].miss, LocalizationMiss::kBelowMinIou) << n;
+  }
+  // Two large people covering the sliver: ambiguous, no guess.
+  const LocalizedTrack two = LocalizePlayer(EdgeScene(true), sliver, 0);
+  EXPECT_FALSE(two.frames[5].Found());
+  EXPECT_EQ(two.frames[5].miss, LocalizationMiss::kAmbiguous);
+  LocalizationOptions bad;
+  bad.reacquire_min_growth = 0.5;
+  EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("reacquire_min_growth"));
+}
+
+}  // namespace
+}  // namespace lego

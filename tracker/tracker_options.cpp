@@ -80,6 +80,8 @@ void VisitFields(LocalizationOptions& o, Visitor& v) {
   v("theta_max_iou", o.theta_max_iou);
   v("roi_padding_fraction", o.roi_padding_fraction);
   v("roi_min_padding_px", o.roi_min_padding_px);
+  v("reacquire_min_cover", o.reacquire_min_cover);
+  v("reacquire_min_growth", o.reacquire_min_growth);
 }
 
 template <class Visitor>
