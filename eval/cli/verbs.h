@@ -16,6 +16,7 @@ Action AddRunVerb(CLI::App& app);
 Action AddSampleVerb(CLI::App& app);
 Action AddOverlayVerb(CLI::App& app);
 Action AddStatsVerb(CLI::App& app);
+Action AddEvaluateVerb(CLI::App& app);
 Action AddBenchVerb(CLI::App& app);
 
 }  // namespace lego::cli
