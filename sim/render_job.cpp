@@ -5,6 +5,8 @@
 #include <chrono>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/aux_buffers.h"
+#include "sim/calibration_error.h"
 #include "sim/object_detector_model.h"
 #include "sim/pose_detector_model.h"
 #include "sim/renderer.h"
@@ -206,12 +208,19 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
   };
   result.truth = ComputeTruth(scene, play, visibility);
 
+  const auto effects_of = [&scene](size_t b) {
+    return b < scene.block_effects.size() ? scene.block_effects[b] : BlockEffects{};
+  };
   for (size_t b = 0; b < scene.blocks.size(); ++b) {
     const Camera& cam = scene.blocks[b];
+    const BlockEffects fx = effects_of(b);
+    renderer.SetCameraEffects(cam.name, fx.camera);
+    VideoEncodingOptions video = scene.video;
+    if (fx.crf) video.crf = *fx.crf;
     const int frames = scene.FrameCount(b);
     const std::string video_name = cam.name + ".mp4";
     VideoFileWriter writer(stage.Path(video_name), cam.fps, cv::Size(cam.width, cam.height),
-                           scene.video);
+                           video);
     spdlog::info("render {}: {} frames {}x{} at {} fps", cam.name, frames, cam.width,
                  cam.height, cam.fps);
     for (int i = 0; i < frames; ++i) {
@@ -223,6 +232,12 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
         char name[64];
         std::snprintf(name, sizeof(name), "/frame_%06d.png", i);
         WriteBgrPng(stage.Path(cam.name + name), image);
+      }
+      if (scene.aux_frames) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "/aux_%06d.exr", i);
+        WriteAuxExr(stage.Path(cam.name + name),
+                    renderer.RenderAux(cam, i, spheres, bodies, kBallInstanceId), cam.name, i);
       }
       ++result.frames_rendered;
       if ((i + 1) % 50 == 0 || i + 1 == frames) {
@@ -236,7 +251,14 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
   if (play.has_people()) WriteDetectorOutputs(scene, result.truth, stage, &result);
 
   WriteJsonFileAtomic(stage.Path("truth.json"), TruthToJson(result.truth));
-  WriteJsonFileAtomic(stage.Path("cameras.json"), CamerasToJson(scene.blocks));
+  // The tracker's cameras: each block's calibration error applied (truth keeps
+  // the exact cameras).
+  std::vector<Camera> calibrated;
+  for (size_t b = 0; b < scene.blocks.size(); ++b) {
+    calibrated.push_back(
+        PerturbCalibration(scene.blocks[b], effects_of(b).calibration_error, scene.seed));
+  }
+  WriteJsonFileAtomic(stage.Path("cameras.json"), CamerasToJson(calibrated));
   result.truth_file = stage.FinalPath("truth.json");
   result.cameras_file = stage.FinalPath("cameras.json");
   stage.Commit();

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <limits>
 #include <list>
+#include <map>
 #include <pcg_random.hpp>
 #include <string>
 #include <utility>
@@ -38,12 +39,19 @@ uint8_t LinearToSrgb8(float v) {
   return static_cast<uint8_t>(std::min(255.0f, s * 255.0f + 0.5f));
 }
 
-// The one place a pixel's samples become bytes: both paths of RenderFrame go
-// through it with the same sample order, so equal samples give equal bytes.
-void EncodePixel(const Eigen::Vector3f* colours, int n, uint8_t* bgr) {
+// The mean of a pixel's samples in sample order (the linear pixel value).
+Eigen::Vector3f MeanColour(const Eigen::Vector3f* colours, int n) {
   Eigen::Vector3f sum = Eigen::Vector3f::Zero();
   for (int i = 0; i < n; ++i) sum += colours[i];
   sum *= 1.0f / static_cast<float>(n);
+  return sum;
+}
+
+// The one place a pixel's samples become bytes: both paths of RenderFrame go
+// through it with the same sample order, so equal samples give equal bytes.
+// (With a sensor model the linear MeanColour goes to ApplySensor instead.)
+void EncodePixel(const Eigen::Vector3f* colours, int n, uint8_t* bgr) {
+  const Eigen::Vector3f sum = MeanColour(colours, n);
   bgr[0] = LinearToSrgb8(sum.z());
   bgr[1] = LinearToSrgb8(sum.y());
   bgr[2] = LinearToSrgb8(sum.x());
@@ -100,6 +108,7 @@ struct Background {
   CameraKey key;
   std::vector<BgSample> samples;  // (y * width + x) * spatial² + s
   cv::Mat image;                  // CV_8UC3 BGR
+  cv::Mat linear;                 // CV_32FC3 linear RGB, filled on demand (sensor model)
 };
 
 // A ray through one sub-pixel sample, in float for Embree.
@@ -507,6 +516,11 @@ void IntersectTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r
 
 }  // namespace
 
+void CameraEffects::Check() const {
+  if (jitter) jitter->Check();
+  if (sensor) sensor->Check();
+}
+
 void RenderOptions::Check() const {
   if (spatial_samples_per_axis < 1 || spatial_samples_per_axis > 8) {
     throw InputError("RenderOptions.spatial_samples_per_axis",
@@ -782,7 +796,7 @@ struct StadiumRenderer::Impl {
     }
   }
 
-  const Background& GetBackground(const Camera& camera) {
+  Background& GetBackground(const Camera& camera) {
     const CameraKey key(camera);
     for (auto it = cache.begin(); it != cache.end(); ++it) {
       if (it->key == key) {
@@ -790,7 +804,15 @@ struct StadiumRenderer::Impl {
         return cache.front();
       }
     }
-    Background bg{key, {}, cv::Mat(camera.height, camera.width, CV_8UC3)};
+    cache.push_front(CastBackground(camera, nullptr));
+    if (cache.size() > kMaxCachedBackgrounds) cache.pop_back();
+    return cache.front();
+  }
+
+  // The static field through `camera`, or through its jittered rows (one
+  // camera per row) when `rows` is given.
+  Background CastBackground(const Camera& camera, const std::vector<Camera>* rows) {
+    Background bg{CameraKey(camera), {}, cv::Mat(camera.height, camera.width, CV_8UC3), {}};
     bg.samples.resize(static_cast<size_t>(camera.width) * camera.height * s2);
     ForRows(0, camera.height, [&](int y0, int y1) {
       RTCIntersectContext ctx;
@@ -799,10 +821,11 @@ struct StadiumRenderer::Impl {
       std::vector<Eigen::Vector3f> colours(s2);
       for (int y = y0; y < y1; ++y) {
         uint8_t* row = bg.image.ptr<uint8_t>(y);
+        const Camera& rc = rows ? (*rows)[y] : camera;
         for (int x = 0; x < camera.width; ++x) {
           BgSample* out = &bg.samples[(static_cast<size_t>(y) * camera.width + x) * s2];
           for (int s = 0; s < s2; ++s) {
-            RTCRayHit rh = MakeRayHit(RayAt(camera, x, y, s), kInf, 0.0f);
+            RTCRayHit rh = MakeRayHit(RayAt(rc, x, y, s), kInf, 0.0f);
             rtcIntersect1(static_scene.get(), &ctx, &rh);
             const Eigen::Vector3f c = StaticRadiance(rh);
             const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
@@ -814,11 +837,107 @@ struct StadiumRenderer::Impl {
       }
     });
     device.ThrowIfError("background render");
-    cache.push_front(std::move(bg));
-    if (cache.size() > kMaxCachedBackgrounds) cache.pop_back();
-    return cache.front();
+    return bg;
+  }
+
+  // The linear image of a background (CV_32FC3 r, g, b): each pixel the
+  // MeanColour of its samples, as EncodePixel averages them. Computed once.
+  const cv::Mat& BackgroundLinear(Background& bg, const Camera& camera) {
+    if (!bg.linear.empty()) return bg.linear;
+    bg.linear.create(camera.height, camera.width, CV_32FC3);
+    ForRows(0, camera.height, [&](int y0, int y1) {
+      std::vector<Eigen::Vector3f> colours(s2);
+      for (int y = y0; y < y1; ++y) {
+        cv::Vec3f* row = bg.linear.ptr<cv::Vec3f>(y);
+        for (int x = 0; x < camera.width; ++x) {
+          const BgSample* in = &bg.samples[(static_cast<size_t>(y) * camera.width + x) * s2];
+          for (int s = 0; s < s2; ++s) colours[s] = Eigen::Vector3f(in[s].r, in[s].g, in[s].b);
+          const Eigen::Vector3f m = MeanColour(colours.data(), s2);
+          row[x] = cv::Vec3f(m.x(), m.y(), m.z());
+        }
+      }
+    });
+    return bg.linear;
+  }
+
+  // ---- Camera effects ----
+  struct EffectsState {
+    CameraEffects effects;
+    std::shared_ptr<const CameraJitter> jitter;  // when effects.jitter
+  };
+  std::map<std::string, EffectsState> effects;
+
+  const EffectsState* EffectsOf(const Camera& camera) const {
+    const auto it = effects.find(camera.name);
+    return it == effects.end() ? nullptr : &it->second;
+  }
+
+  // One camera per row: `camera` rotated about its centre by the jitter at
+  // the row's mid-exposure time. Also returns the largest rotation angle
+  // (radians) over the rows in *max_angle.
+  static std::vector<Camera> RowCameras(const Camera& camera, int frame, const CameraJitter& jitter,
+                                        double* max_angle) {
+    std::vector<Camera> rows(camera.height, camera);
+    *max_angle = 0;
+    for (int y = 0; y < camera.height; ++y) {
+      const double t = camera.FrameOpenTime(frame) + camera.rolling_shutter_s * y / camera.height +
+                       0.5 * camera.shutter_s;
+      const Eigen::Vector3d a = jitter.Angles(t);
+      *max_angle = std::max(*max_angle, a.cwiseAbs().sum());
+      if (a.isZero(0.0)) continue;  // exactly the nominal camera
+      Rigid3d jittered_from_nominal;
+      jittered_from_nominal.rotation = jitter.CamFromNominal(t);
+      rows[y].cam_from_world = jittered_from_nominal * camera.cam_from_world;
+    }
+    return rows;
+  }
+
+  // Jitter of a frame: per-row cameras (empty without jitter) and how far (px)
+  // the jitter can move a point's image.
+  struct FrameJitter {
+    std::vector<Camera> rows;
+    double pad_px = 0;
+    const std::vector<Camera>* get() const { return rows.empty() ? nullptr : &rows; }
+  };
+  FrameJitter JitterOf(const Camera& camera, int frame) const {
+    FrameJitter fj;
+    const EffectsState* fx = EffectsOf(camera);
+    if (!fx || !fx->jitter) return fj;
+    double angle = 0;
+    fj.rows = RowCameras(camera, frame, *fx->jitter, &angle);
+    // A rotation by angle a moves the image of a ray at normalized radius ρ by
+    // at most f·a·(1 + ρ²) (pan/tilt) and of one at ρ·f by ρ·f·a (roll); the
+    // sum bounds both, times 1.5 for the lens and the rotations' order, + 2 px.
+    const double f = std::max(camera.fx, camera.fy);
+    const double rx = std::max(camera.cx + 0.5, camera.width - 0.5 - camera.cx) / camera.fx;
+    const double ry = std::max(camera.cy + 0.5, camera.height - 0.5 - camera.cy) / camera.fy;
+    const double rho2 = rx * rx + ry * ry;
+    fj.pad_px = 1.5 * angle * f * (1.0 + rho2 + std::sqrt(rho2)) + 2.0;
+    return fj;
+  }
+
+  const SensorOptions* SensorOf(const Camera& camera) const {
+    const EffectsState* fx = EffectsOf(camera);
+    if (!fx || !fx->effects.sensor || fx->effects.sensor->IsIdentity()) return nullptr;
+    return &*fx->effects.sensor;
+  }
+
+  cv::Mat ApplySensorInArena(const SensorOptions& sensor, const cv::Mat& linear,
+                             const Camera& camera, int frame) {
+    cv::Mat out;
+    const uint64_t key = SensorNoiseKey(seed, camera.name, frame);
+    arena->execute([&] { out = ApplySensor(sensor, linear, key); });
+    return out;
   }
 };
+
+// Grows every box by pad pixels (clipped to the image).
+static std::vector<cv::Rect> PadBoxes(const Camera& camera, std::vector<cv::Rect> boxes, double pad_px) {
+  const int p = static_cast<int>(std::ceil(std::min(pad_px, 4.0 * (camera.width + camera.height))));
+  const cv::Rect full(0, 0, camera.width, camera.height);
+  for (cv::Rect& b : boxes) b = cv::Rect(b.x - p, b.y - p, b.width + 2 * p, b.height + 2 * p) & full;
+  return boxes;
+}
 
 StadiumRenderer::StadiumRenderer(const StadiumOptions& stadium, const RenderOptions& render,
                                  uint64_t seed)
@@ -853,6 +972,107 @@ cv::Rect StadiumRenderer::MoverBox(const Camera& camera, int frame,
   return box;
 }
 
+void StadiumRenderer::SetCameraEffects(const std::string& camera_name, const CameraEffects& effects) {
+  effects.Check();
+  Impl& im = *impl_;
+  if (!effects.Any()) {
+    im.effects.erase(camera_name);
+    return;
+  }
+  Impl::EffectsState state;
+  state.effects = effects;
+  if (effects.jitter) {
+    state.jitter = std::make_shared<const CameraJitter>(
+        *effects.jitter, SplitMix64(im.seed ^ Fnv1a64("jitter/" + camera_name)));
+  }
+  im.effects[camera_name] = std::move(state);
+}
+
+const CameraEffects& StadiumRenderer::camera_effects(const std::string& camera_name) const {
+  static const CameraEffects kNone;
+  const auto it = impl_->effects.find(camera_name);
+  return it == impl_->effects.end() ? kNone : it->second.effects;
+}
+
+Camera StadiumRenderer::JitteredRowCamera(const Camera& camera, int frame, int row) const {
+  const Impl::FrameJitter jitter = impl_->JitterOf(camera, frame);
+  if (!jitter.get() || row < 0 || row >= camera.height) return camera;
+  return jitter.rows[row];
+}
+
+AuxFrame StadiumRenderer::RenderAux(const Camera& camera, int frame,
+                                    const std::vector<MovingSphere>& spheres,
+                                    const std::vector<MovingBody>& bodies, int coverage_instance_id) {
+  ValidateCamera(camera);
+  Impl& im = *impl_;
+  const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
+  const Impl::FrameJitter jitter = im.JitterOf(camera, frame);
+  AuxFrame aux;
+  aux.depth_m.create(camera.height, camera.width, CV_32FC1);
+  aux.instance_id = cv::Mat(camera.height, camera.width, CV_32SC1, cv::Scalar(-1));
+  aux.coverage = cv::Mat::zeros(camera.height, camera.width, CV_32FC1);
+  std::vector<cv::Rect> boxes = ComputeBoxes(camera, motion);
+  if (jitter.get()) boxes = PadBoxes(camera, std::move(boxes), jitter.pad_px);
+  const Region region = MakeRegion(boxes);
+  const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
+  const uint64_t frame_key = im.FrameKey(camera, frame);
+  const int s2 = im.s2, tn = im.t_count;
+  const float inv_n = 1.0f / static_cast<float>(s2 * tn);
+  im.ForRows(0, camera.height, [&](int y0, int y1) {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    std::vector<float> times(static_cast<size_t>(s2) * tn);
+    std::vector<RTCRayHit> hits(tn);
+    for (int y = y0; y < y1; ++y) {
+      const Camera& rc = jitter.get() ? jitter.rows[y] : camera;
+      const double mid = camera.FrameOpenTime(frame) +
+                         camera.rolling_shutter_s * y / camera.height + 0.5 * camera.shutter_s;
+      const float time =
+          motion.span > 0 ? static_cast<float>(std::clamp((mid - motion.t0) / motion.span, 0.0, 1.0))
+                          : 0.0f;
+      float* depth = aux.depth_m.ptr<float>(y);
+      int* ids = aux.instance_id.ptr<int>(y);
+      float* cov = aux.coverage.ptr<float>(y);
+      for (int x = 0; x < camera.width; ++x) {
+        const SampleRay ray = Impl::ToSampleRay(rc.RayThroughPixel(Eigen::Vector2d(x, y)));
+        RTCRayHit field = MakeRayHit(ray, kInf, time);
+        rtcIntersect1(im.static_scene.get(), &ctx, &field);
+        depth[x] = field.hit.geomID != RTC_INVALID_GEOMETRY_ID ? field.ray.tfar : kInf;
+      }
+      if (y < region.y0 || y >= region.y1) continue;
+      for (const auto& [xa, xb] : region.spans[y - region.y0]) {
+        for (int x = xa; x < xb; ++x) {
+          const SampleRay ray = Impl::ToSampleRay(rc.RayThroughPixel(Eigen::Vector2d(x, y)));
+          RTCRayHit rh = MakeRayHit(ray, depth[x], time);
+          rtcIntersect1(fs->scene.get(), &ctx, &rh);
+          if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+            ids[x] = Impl::InstanceId(fs->info[rh.hit.geomID], spheres, bodies);
+            depth[x] = rh.ray.tfar;
+          }
+          im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
+          int count = 0;
+          for (int s = 0; s < s2; ++s) {
+            const SampleRay sray = im.RayAt(rc, x, y, s);
+            RTCRayHit f = MakeRayHit(sray, kInf, 0.0f);
+            rtcIntersect1(im.static_scene.get(), &ctx, &f);
+            IntersectTimes(fs->scene.get(), &ctx, sray, f.ray.tfar, &times[s * tn], tn, hits.data());
+            for (int t = 0; t < tn; ++t) {
+              const RTCRayHit& h = hits[t];
+              if (h.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
+                  Impl::InstanceId(fs->info[h.hit.geomID], spheres, bodies) == coverage_instance_id) {
+                ++count;
+              }
+            }
+          }
+          cov[x] = static_cast<float>(count) * inv_n;
+        }
+      }
+    }
+  });
+  im.device.ThrowIfError("RenderAux");
+  return aux;
+}
+
 cv::Mat StadiumRenderer::RenderBackground(const Camera& camera) {
   ValidateCamera(camera);
   return impl_->GetBackground(camera).image.clone();
@@ -869,10 +1089,26 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   ValidateCamera(camera);
   Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
-  const Background& bg = im.GetBackground(camera);
-  cv::Mat out = bg.image.clone();
-  const Region region = MakeRegion(ComputeBoxes(camera, motion));
-  if (region.spans.empty()) return out;
+  // Effects: with jitter the background of this frame is cast through the
+  // jittered rows (not cached); with a sensor model the pixels are assembled
+  // as linear values and encoded by ApplySensor at the end.
+  const Impl::FrameJitter jitter = im.JitterOf(camera, frame);
+  const SensorOptions* sensor = im.SensorOf(camera);
+  Background jittered_bg{CameraKey(camera), {}, {}, {}};
+  if (jitter.get()) jittered_bg = im.CastBackground(camera, jitter.get());
+  Background& bg = jitter.get() ? jittered_bg : im.GetBackground(camera);
+  cv::Mat out, linear;
+  if (sensor) {
+    linear = im.BackgroundLinear(bg, camera).clone();
+  } else {
+    out = bg.image.clone();
+  }
+  std::vector<cv::Rect> boxes = ComputeBoxes(camera, motion);
+  if (jitter.get()) boxes = PadBoxes(camera, std::move(boxes), jitter.pad_px);
+  const Region region = MakeRegion(boxes);
+  if (region.spans.empty()) {
+    return sensor ? im.ApplySensorInArena(*sensor, linear, camera, frame) : out;
+  }
 
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
   // The static hull of the movers, unless the camera is inside it (then every
@@ -901,13 +1137,15 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
     std::vector<RTCRayHit> hits(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
-      uint8_t* row = out.ptr<uint8_t>(y);
+      uint8_t* row = sensor ? nullptr : out.ptr<uint8_t>(y);
+      cv::Vec3f* lin_row = sensor ? linear.ptr<cv::Vec3f>(y) : nullptr;
+      const Camera& rc = jitter.get() ? jitter.rows[y] : camera;
       for (const auto& [xa, xb] : region.spans[y - region.y0]) {
         for (int x = xa; x < xb; ++x) {
           const BgSample* bgs = &bg.samples[(static_cast<size_t>(y) * camera.width + x) * s2];
           bool times_ready = false;
           for (int s = 0; s < s2; ++s) {
-            const SampleRay ray = im.RayAt(camera, x, y, s);
+            const SampleRay ray = im.RayAt(rc, x, y, s);
             const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
             if (use_hull) {
               RTCRay probe = MakeRayHit(ray, bgs[s].depth, 0.0f).ray;
@@ -934,13 +1172,18 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
             }
             colours[s] = acc.Resolve(bgc, inv_t);
           }
-          EncodePixel(colours.data(), s2, row + 3 * x);
+          if (sensor) {
+            const Eigen::Vector3f m = MeanColour(colours.data(), s2);
+            lin_row[x] = cv::Vec3f(m.x(), m.y(), m.z());
+          } else {
+            EncodePixel(colours.data(), s2, row + 3 * x);
+          }
         }
       }
     }
   });
   im.device.ThrowIfError("RenderFrame");
-  return out;
+  return sensor ? im.ApplySensorInArena(*sensor, linear, camera, frame) : out;
 }
 
 cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
@@ -955,7 +1198,9 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
   Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/true);
-  cv::Mat out(camera.height, camera.width, CV_8UC3);
+  const Impl::FrameJitter jitter = im.JitterOf(camera, frame);
+  const SensorOptions* sensor = im.SensorOf(camera);
+  cv::Mat out(camera.height, camera.width, sensor ? CV_32FC3 : CV_8UC3);
   const uint64_t frame_key = im.FrameKey(camera, frame);
   const int s2 = im.s2, tn = im.t_count;
   const float inv_t = 1.0f / static_cast<float>(tn);
@@ -966,11 +1211,11 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
     std::vector<RTCRayHit> hits(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
-      uint8_t* row = out.ptr<uint8_t>(y);
+      const Camera& rc = jitter.get() ? jitter.rows[y] : camera;
       for (int x = 0; x < camera.width; ++x) {
         im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
         for (int s = 0; s < s2; ++s) {
-          const SampleRay ray = im.RayAt(camera, x, y, s);
+          const SampleRay ray = im.RayAt(rc, x, y, s);
           SampleSum acc;
           Eigen::Vector3f still = Eigen::Vector3f::Zero();  // field or sky (the same at every time)
           IntersectTimes(fs->scene.get(), &ctx, ray, kInf, &times[s * tn], tn, hits.data());
@@ -987,12 +1232,17 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
           }
           colours[s] = acc.Resolve(still, inv_t);
         }
-        EncodePixel(colours.data(), s2, row + 3 * x);
+        if (sensor) {
+          const Eigen::Vector3f m = MeanColour(colours.data(), s2);
+          out.at<cv::Vec3f>(y, x) = cv::Vec3f(m.x(), m.y(), m.z());
+        } else {
+          EncodePixel(colours.data(), s2, out.ptr<uint8_t>(y) + 3 * x);
+        }
       }
     }
   });
   im.device.ThrowIfError("RenderFrameReference");
-  return out;
+  return sensor ? im.ApplySensorInArena(*sensor, out, camera, frame) : out;
 }
 
 cv::Mat StadiumRenderer::RenderInstanceIds(const Camera& camera, int frame,
@@ -1002,7 +1252,10 @@ cv::Mat StadiumRenderer::RenderInstanceIds(const Camera& camera, int frame,
   const Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   cv::Mat ids(camera.height, camera.width, CV_32SC1, cv::Scalar(-1));
-  const Region region = MakeRegion(ComputeBoxes(camera, motion));
+  const Impl::FrameJitter jitter = im.JitterOf(camera, frame);
+  std::vector<cv::Rect> boxes = ComputeBoxes(camera, motion);
+  if (jitter.get()) boxes = PadBoxes(camera, std::move(boxes), jitter.pad_px);
+  const Region region = MakeRegion(boxes);
   if (region.spans.empty()) return ids;
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
   // Serial: cheap (one ray pair per pixel) and keeps this method const.
@@ -1017,7 +1270,8 @@ cv::Mat StadiumRenderer::RenderInstanceIds(const Camera& camera, int frame,
     int* row = ids.ptr<int>(y);
     for (const auto& [xa, xb] : region.spans[y - region.y0]) {
       for (int x = xa; x < xb; ++x) {
-        const SampleRay ray = Impl::ToSampleRay(camera.RayThroughPixel(Eigen::Vector2d(x, y)));
+        const Camera& rc = jitter.get() ? jitter.rows[y] : camera;
+        const SampleRay ray = Impl::ToSampleRay(rc.RayThroughPixel(Eigen::Vector2d(x, y)));
         RTCRayHit field = MakeRayHit(ray, kInf, time);
         rtcIntersect1(im.static_scene.get(), &ctx, &field);
         RTCRayHit rh = MakeRayHit(ray, field.ray.tfar, time);

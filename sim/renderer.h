@@ -5,10 +5,13 @@
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "sim/camera_jitter.h"
+#include "sim/sensor_model.h"
 #include "sim/stadium_geometry.h"
 #include "tracker/core/camera.h"
 
@@ -27,6 +30,38 @@ struct RenderOptions {
   // Throws lego::InputError naming the field: spatial_samples_per_axis in
   // [1, 8], time_samples in [1, 64], num_threads == -1 or >= 1.
   void Check() const;
+};
+
+// Camera and sensor effects of one camera block; each is off when empty, and
+// with all off the renderer's bytes are exactly those without effects.
+struct CameraEffects {
+  // A slow random rotation of the camera about its centre (sim/camera_jitter.h),
+  // evaluated per row at the row's mid-exposure time (scene clock); the
+  // rotation is held during a row's exposure. Seeded from the renderer's seed
+  // and the camera's name.
+  std::optional<JitterOptions> jitter;
+  // Linear radiance -> 8 bits through shot and read noise, white balance and
+  // gamma (sim/sensor_model.h) instead of plain sRGB. Noise is seeded from the
+  // renderer's seed, the camera's name and the frame.
+  std::optional<SensorOptions> sensor;
+
+  bool Any() const { return jitter.has_value() || sensor.has_value(); }
+  void Check() const;  // the Check() of each effect that is on
+};
+
+// Auxiliary ground truth of one frame (StadiumRenderer::RenderAux).
+struct AuxFrame {
+  // CV_32FC1: distance in metres along the ray through the pixel centre (from
+  // the camera centre to the first surface: field, stands or mover) at the
+  // row's mid-exposure time, with the row's jitter; +infinity for sky.
+  cv::Mat depth_m;
+  // CV_32SC1: instance_id of the mover that ray meets first, -1 for field or sky
+  // (the same as RenderInstanceIds).
+  cv::Mat instance_id;
+  // CV_32FC1 in [0, 1]: the share of the pixel's spatial × time samples (the
+  // very rays and times RenderFrame integrates) whose first hit is a mover
+  // with instance_id == coverage_instance_id.
+  cv::Mat coverage;
 };
 
 // A sphere that moves during exposures (the ball). position_m(t) (scene clock,
@@ -126,6 +161,27 @@ class StadiumRenderer {
   cv::Mat RenderFrame(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres,
                       const std::vector<MovingBody>& bodies);
   cv::Mat RenderFrame(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres);
+
+  // Turns the effects of every camera named `camera_name` on or off (all off
+  // until set). They apply to RenderFrame, RenderFrameReference,
+  // RenderInstanceIds and RenderAux; RenderBackground stays the nominal
+  // camera's noiseless background, MoverBoxes the nominal camera's boxes.
+  // Throws lego::InputError for invalid options (CameraEffects::Check).
+  // With jitter, RenderFrame ray-casts the static background per frame
+  // through the jittered rows (exact, so it still equals the reference byte
+  // for byte, but slower) and pads the mover boxes by the jitter's largest
+  // image displacement in that frame.
+  void SetCameraEffects(const std::string& camera_name, const CameraEffects& effects);
+  const CameraEffects& camera_effects(const std::string& camera_name) const;
+  // The camera row `row` of frame `frame` is exposed through: `camera` rotated
+  // about its centre by its jitter at the row's mid-exposure time (`camera`
+  // itself without jitter).
+  Camera JitteredRowCamera(const Camera& camera, int frame, int row) const;
+
+  // Depth, instance id and the coverage of one instance (the ball) of frame
+  // `frame`, with the camera's jitter (see AuxFrame). Throws like RenderFrame.
+  AuxFrame RenderAux(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres,
+                     const std::vector<MovingBody>& bodies, int coverage_instance_id);
 
   // Same image model by brute force: every pixel casts all spatial × time
   // samples against one scene holding the field and the movers. Slow, for tests.

@@ -55,6 +55,93 @@ Camera ParseBlock(const JsonView& v) {
   return cam;
 }
 
+// A block's optional "effects" and "calibration_error" objects.
+BlockEffects ParseBlockEffects(const JsonView& block) {
+  BlockEffects out;
+  if (block.Has("calibration_error")) {
+    const JsonView c = block.Object("calibration_error");
+    for (const auto& [key, value] : c.value().items()) {
+      if (key != "focal_px" && key != "principal_point_px" && key != "rotation_deg" &&
+          key != "translation_m") {
+        c.Fail(key, "expected only focal_px, principal_point_px, rotation_deg, translation_m");
+      }
+    }
+    CalibrationError& e = out.calibration_error;
+    e.focal_px = c.NonNegativeDouble("focal_px", 0.0);
+    e.principal_point_px = c.NonNegativeDouble("principal_point_px", 0.0);
+    e.rotation_deg = c.NonNegativeDouble("rotation_deg", 0.0);
+    e.translation_m = c.NonNegativeDouble("translation_m", 0.0);
+  }
+  if (!block.Has("effects")) return out;
+  const JsonView fx = block.Object("effects");
+  for (const auto& [key, value] : fx.value().items()) {
+    if (key != "jitter" && key != "noise" && key != "exposure_gain" && key != "white_balance" &&
+        key != "gamma" && key != "crf") {
+      fx.Fail(key, "expected only jitter, noise, exposure_gain, white_balance, gamma, crf");
+    }
+  }
+  if (fx.Has("jitter")) {
+    const JsonView j = fx.Object("jitter");
+    for (const auto& [key, value] : j.value().items()) {
+      if (key != "std_deg" && key != "correlation_time_s") {
+        j.Fail(key, "expected only std_deg and correlation_time_s");
+      }
+    }
+    JitterOptions o;
+    if (j.value().contains("std_deg") && j.value()["std_deg"].is_number()) {
+      o.std_deg = Eigen::Vector3d::Constant(j.NonNegativeDouble("std_deg"));
+    } else if (j.Has("std_deg")) {
+      o.std_deg = j.Vector3("std_deg");
+      if ((o.std_deg.array() < 0).any()) j.Fail("std_deg", "expected angles >= 0 degrees");
+    }
+    if (j.Has("correlation_time_s")) o.correlation_time_s = j.PositiveDouble("correlation_time_s");
+    out.camera.jitter = o;
+  }
+  const bool sensor = fx.Has("noise") || fx.Has("exposure_gain") || fx.Has("white_balance") ||
+                      fx.Has("gamma");
+  if (sensor) {
+    SensorOptions o;
+    o.noise = fx.Has("noise");
+    if (o.noise) {
+      const JsonView n = fx.Object("noise");
+      for (const auto& [key, value] : n.value().items()) {
+        if (key != "full_well_e" && key != "read_noise_e") {
+          n.Fail(key, "expected only full_well_e and read_noise_e");
+        }
+      }
+      o.full_well_e = n.Has("full_well_e") ? n.PositiveDouble("full_well_e") : o.full_well_e;
+      o.read_noise_e = n.NonNegativeDouble("read_noise_e", o.read_noise_e);
+    }
+    if (fx.Has("exposure_gain")) o.exposure_gain = fx.PositiveDouble("exposure_gain");
+    if (fx.Has("white_balance")) {
+      o.white_balance = fx.Vector3("white_balance");
+      if (!(o.white_balance.array() > 0).all()) {
+        fx.Fail("white_balance", "expected three gains > 0 [r, g, b]");
+      }
+    }
+    if (fx.Has("gamma")) {
+      if (fx.value()["gamma"].is_string()) {
+        if (fx.String("gamma") != "srgb") fx.Fail("gamma", "expected \"srgb\" or a number in [0.2, 5]");
+      } else {
+        o.gamma = fx.PositiveDouble("gamma");
+        if (o.gamma < 0.2 || o.gamma > 5) fx.Fail("gamma", "expected \"srgb\" or a number in [0.2, 5]");
+      }
+    }
+    out.camera.sensor = o;
+  }
+  if (fx.Has("crf")) {
+    const int crf = fx.Int("crf");
+    if (crf < 0 || crf > 51) fx.Fail("crf", "expected an integer in [0, 51]");
+    out.crf = crf;
+  }
+  try {
+    out.camera.Check();
+  } catch (const InputError& e) {
+    throw InputError(fx.Where(), e.what());
+  }
+  return out;
+}
+
 template <class E>
 E ParseChoice(const JsonView& v, const std::string& key, E default_value,
               const std::vector<std::pair<std::string, E>>& names) {
@@ -202,6 +289,7 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
   if (blocks.Size() == 0) root.Fail("blocks", "expected at least one camera block");
   for (size_t i = 0; i < blocks.Size(); ++i) {
     scene.blocks.push_back(ParseBlock(blocks.Element(i)));
+    scene.block_effects.push_back(ParseBlockEffects(blocks.Element(i)));
     for (size_t j = 0; j + 1 < scene.blocks.size(); ++j) {
       if (scene.blocks[j].name == scene.blocks.back().name) {
         blocks.Element(i).Fail("name", "expected a unique block name");
@@ -220,6 +308,7 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
     scene.render.num_threads = r.Int("num_threads", scene.render.num_threads);
     scene.video.crf = r.Int("crf", scene.video.crf);
     scene.png_frames = r.Bool("png_frames", false);
+    scene.aux_frames = r.Bool("aux", false);
     try {
       scene.render.Check();
       scene.video.Check();

@@ -8,6 +8,7 @@
 
 #include "sim/air_density.h"
 #include "sim/ball_flight.h"
+#include "sim/calibration_error.h"
 #include "sim/pitch_launch.h"
 #include "sim/play.h"
 #include "sim/renderer.h"
@@ -16,6 +17,14 @@
 #include "tracker/core/camera.h"
 
 namespace lego {
+
+// A block's "effects" and "calibration_error" (docs/formats.md): everything
+// off by default.
+struct BlockEffects {
+  CameraEffects camera;  // jitter and sensor model, for StadiumRenderer::SetCameraEffects
+  std::optional<int> crf;  // this block's H.264 CRF, overriding render.crf
+  CalibrationError calibration_error;  // of the camera written to cameras.json
+};
 
 // Everything the simulator needs to render one play: a parsed and validated
 // "legotracker.scene/1" document (see docs/formats.md).
@@ -30,9 +39,13 @@ struct Scene {
   std::optional<PlaySpec> play;
   BallFlightOptions flight;
   std::vector<Camera> blocks;
+  // One per block, same order.
+  std::vector<BlockEffects> block_effects;
   RenderOptions render;
   VideoEncodingOptions video;
   bool png_frames = false;
+  // Also write <block>/aux_NNNNNN.exr per frame (render.aux or `render --aux`).
+  bool aux_frames = false;
   // Tracker settings a user would pass with --tracker-options; optional.
   nlohmann::json tracker_options = nlohmann::json::object();
   // The simulated pose estimator's and object detector's error models

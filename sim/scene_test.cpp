@@ -249,5 +249,71 @@ TEST(Scene, NanLiteralInFileIsRejected) {
   EXPECT_THAT(msg, HasSubstr(path.string() + ":" + std::to_string(line) + ":"));
 }
 
+TEST(Scene, BlockEffectsParseAndDefaultOff) {
+  const Scene plain = ParseScene(SmallScene(), "s.json");
+  ASSERT_EQ(plain.block_effects.size(), 1u);
+  EXPECT_FALSE(plain.block_effects[0].camera.Any());
+  EXPECT_FALSE(plain.block_effects[0].crf.has_value());
+  EXPECT_TRUE(plain.block_effects[0].calibration_error.IsZero());
+  EXPECT_FALSE(plain.aux_frames);
+  nlohmann::json doc = SmallScene();
+  doc["blocks"][0]["effects"] = nlohmann::json::parse(R"({
+      "jitter": {"std_deg": [0.03, 0.02, 0.01], "correlation_time_s": 0.4},
+      "noise": {"full_well_e": 5000, "read_noise_e": 3},
+      "white_balance": [1.1, 1.0, 0.9], "gamma": 2.2, "exposure_gain": 0.8, "crf": 23})");
+  doc["blocks"][0]["calibration_error"] =
+      nlohmann::json::parse(R"({"focal_px": 5, "rotation_deg": 0.05, "translation_m": 0.02})");
+  doc["render"] = {{"aux", true}};
+  const Scene s = ParseScene(doc, "s.json");
+  const BlockEffects& fx = s.block_effects[0];
+  ASSERT_TRUE(fx.camera.jitter && fx.camera.sensor);
+  EXPECT_EQ(fx.camera.jitter->std_deg, Eigen::Vector3d(0.03, 0.02, 0.01));
+  EXPECT_EQ(fx.camera.jitter->correlation_time_s, 0.4);
+  EXPECT_TRUE(fx.camera.sensor->noise);
+  EXPECT_EQ(fx.camera.sensor->full_well_e, 5000);
+  EXPECT_EQ(fx.camera.sensor->read_noise_e, 3);
+  EXPECT_EQ(fx.camera.sensor->white_balance, Eigen::Vector3d(1.1, 1.0, 0.9));
+  EXPECT_EQ(fx.camera.sensor->gamma, 2.2);
+  EXPECT_EQ(fx.camera.sensor->exposure_gain, 0.8);
+  EXPECT_EQ(fx.crf, 23);
+  EXPECT_EQ(fx.calibration_error.focal_px, 5);
+  EXPECT_EQ(fx.calibration_error.principal_point_px, 0);
+  EXPECT_EQ(fx.calibration_error.rotation_deg, 0.05);
+  EXPECT_TRUE(s.aux_frames);
+  // White balance alone is a noiseless sensor model; one number is every axis.
+  doc["blocks"][0]["effects"] = nlohmann::json::parse(R"({"white_balance": [1, 1, 0.5], "jitter": {"std_deg": 0.05}})");
+  const Scene wb = ParseScene(doc, "s.json");
+  EXPECT_FALSE(wb.block_effects[0].camera.sensor->noise);
+  EXPECT_EQ(wb.block_effects[0].camera.jitter->std_deg, Eigen::Vector3d::Constant(0.05));
+  EXPECT_EQ(wb.block_effects[0].camera.jitter->correlation_time_s, JitterOptions().correlation_time_s);
+}
+
+TEST(Scene, BadBlockEffectsNameTheJsonPath) {
+  auto error_with = [](const char* key, const char* json) {
+    nlohmann::json doc = SmallScene();
+    doc["blocks"][0][key] = nlohmann::json::parse(json);
+    return ParseError(doc);
+  };
+  EXPECT_THAT(error_with("effects", R"({"jiter": {}})"), HasSubstr("s.json:/blocks/0/effects/jiter"));
+  EXPECT_THAT(error_with("effects", R"({"jitter": {"std_deg": -1}})"),
+              HasSubstr("s.json:/blocks/0/effects/jitter/std_deg"));
+  EXPECT_THAT(error_with("effects", R"({"jitter": {"correlation_time_s": 0}})"),
+              HasSubstr("s.json:/blocks/0/effects/jitter/correlation_time_s"));
+  EXPECT_THAT(error_with("effects", R"({"noise": {"full_well_e": 0}})"),
+              HasSubstr("s.json:/blocks/0/effects/noise/full_well_e"));
+  EXPECT_THAT(error_with("effects", R"({"noise": {"shot": 1}})"),
+              HasSubstr("s.json:/blocks/0/effects/noise/shot"));
+  EXPECT_THAT(error_with("effects", R"({"white_balance": [1, 0, 1]})"),
+              HasSubstr("s.json:/blocks/0/effects/white_balance"));
+  EXPECT_THAT(error_with("effects", R"({"gamma": 9})"), HasSubstr("s.json:/blocks/0/effects/gamma"));
+  EXPECT_THAT(error_with("effects", R"({"gamma": "rec709"})"),
+              HasSubstr("s.json:/blocks/0/effects/gamma"));
+  EXPECT_THAT(error_with("effects", R"({"crf": 60})"), HasSubstr("s.json:/blocks/0/effects/crf"));
+  EXPECT_THAT(error_with("calibration_error", R"({"focal_px": -2})"),
+              HasSubstr("s.json:/blocks/0/calibration_error/focal_px"));
+  EXPECT_THAT(error_with("calibration_error", R"({"K": 1})"),
+              HasSubstr("s.json:/blocks/0/calibration_error/K"));
+}
+
 }  // namespace
 }  // namespace lego

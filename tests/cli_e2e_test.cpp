@@ -237,6 +237,56 @@ TEST(CliDeterminism, DefaultSceneRendersToTheSameBytesWithOneAndTwoThreads) {
   fs::remove_all(scene_dir);
 }
 
+// Every camera and sensor effect on, aux EXRs and PNG frames: the same bytes
+// with one and two threads for everything but the lossy codec (the PNG
+// frames are the frames the MP4s encode), and cameras.json holds the
+// perturbed calibration while truth keeps its own.
+TEST(CliDeterminism, AllEffectsAndAuxGiveTheSameBytesWithOneAndTwoThreads) {
+  nlohmann::json scene;
+  std::ifstream(kTinyScene) >> scene;
+  scene["duration_s"] = 0.15;
+  scene["render"]["png_frames"] = true;
+  scene["blocks"][0]["rolling_shutter_s"] = 0.004;
+  scene["blocks"][0]["effects"] = nlohmann::json::parse(R"({
+      "jitter": {"std_deg": [0.1, 0.1, 0.05], "correlation_time_s": 0.05},
+      "noise": {"full_well_e": 4000, "read_noise_e": 4},
+      "white_balance": [1.1, 1.0, 0.9], "gamma": 2.2, "crf": 0})");
+  scene["blocks"][0]["calibration_error"] = nlohmann::json::parse(
+      R"({"focal_px": 4, "principal_point_px": 2, "rotation_deg": 0.1, "translation_m": 0.05})");
+  const fs::path scene_dir = FreshDir("fx_scene");
+  const std::string scene_file = (scene_dir / "effects.json").string();
+  std::ofstream(scene_file) << scene.dump(1);
+  const fs::path a = FreshDir("fx_a"), b = FreshDir("fx_b");
+  const CommandResult ra = RunCli("render " + scene_file + " --aux --out " + a.string() + " -j 1");
+  const CommandResult rb = RunCli("render " + scene_file + " --aux --out " + b.string() + " -j 2");
+  ASSERT_EQ(ra.exit_code, 0) << ra.output;
+  ASSERT_EQ(rb.exit_code, 0) << rb.output;
+  size_t compared = 0, exr = 0;
+  for (auto it = fs::recursive_directory_iterator(a); it != fs::recursive_directory_iterator(); ++it) {
+    if (!it->is_regular_file()) continue;
+    const fs::path rel = fs::relative(it->path(), a);
+    // x264 through OpenCV's FFmpeg writer: its bytes follow the thread count
+    // (OpenCV 4.6 ignores the writer options; see docs/formats.md).
+    if (rel.extension() == ".mp4") continue;
+    ASSERT_TRUE(fs::exists(b / rel)) << rel;
+    EXPECT_TRUE(ReadBytes(it->path()) == ReadBytes(b / rel)) << rel;
+    ++compared;
+    if (rel.extension() == ".exr") ++exr;
+  }
+  EXPECT_GT(exr, 6u);
+  EXPECT_GT(compared, 2 * exr);
+  // The "side" block's calibration is off; "diag" has none.
+  const nlohmann::json cams = ReadJson(a / "cameras.json");
+  const double fx_side = cams["blocks"][0]["K"][0][0], cx_side = cams["blocks"][0]["K"][0][2];
+  EXPECT_NE(cx_side, 159.5);
+  EXPECT_NEAR(fx_side, 160.0 / std::tan(30.0 * M_PI / 180.0), 30.0);
+  EXPECT_NE(fx_side, 160.0 / std::tan(30.0 * M_PI / 180.0));
+  EXPECT_DOUBLE_EQ(static_cast<double>(cams["blocks"][1]["K"][0][2]), 159.5);
+  fs::remove_all(a);
+  fs::remove_all(b);
+  fs::remove_all(scene_dir);
+}
+
 TEST(CliHelp, EveryVerbExplainsItself) {
   for (const char* verb : {"render", "track", "score", "run"}) {
     const CommandResult r = RunCli(std::string(verb) + " --help");

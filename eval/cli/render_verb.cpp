@@ -15,11 +15,16 @@ Action AddRenderVerb(CLI::App& app) {
   auto out_dir = std::make_shared<std::string>();
   auto common = std::make_shared<CommonOptions>();
   cmd->add_option("scene", *scene_path, "Scene file (legotracker.scene/1); default: embedded");
+  auto aux = std::make_shared<bool>(false);
   cmd->add_option("-o,--out", *out_dir, "Output directory")->required();
+  cmd->add_flag("--aux", *aux,
+                "Also write <block>/aux_NNNNNN.exr per frame: depth along the ray, instance id, "
+                "ball coverage (same as render.aux in the scene)");
   AddCommonOptions(*cmd, *common);
   return [=] {
     Scene scene = LoadSceneOrDefault(*scene_path);
     ApplyCommonOptions(*common, &scene);
+    if (*aux) scene.aux_frames = true;
     const RenderJobResult r = RunRenderJob(scene, *out_dir);
     std::printf("rendered %d frames in %.1f s (render %.1f ms/frame)\n", r.frames_rendered,
                 r.total_seconds, 1000.0 * r.render_seconds / std::max(1, r.frames_rendered));

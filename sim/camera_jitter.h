@@ -1,0 +1,59 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <mutex>
+#include <pcg_random.hpp>
+#include <vector>
+
+namespace lego {
+
+// A camera's vibration: a slow random rotation about its own centre, one
+// stationary Ornstein-Uhlenbeck process per camera axis (pan about the
+// camera's y axis, tilt about x, roll about the optical axis z).
+struct JitterOptions {
+  // Stationary standard deviation of each axis' angle, degrees: [pan, tilt,
+  // roll]. 0 turns an axis off.
+  Eigen::Vector3d std_deg = Eigen::Vector3d(0.02, 0.02, 0.0);
+  // Correlation time θ (s): the autocorrelation at lag τ is exp(-τ / θ).
+  double correlation_time_s = 0.2;
+
+  // Throws lego::InputError naming the field: std_deg finite and >= 0,
+  // correlation_time_s finite and > 0.
+  void Check() const;
+};
+
+// The jitter of one camera as a function of scene time: deterministic from
+// `seed` (the same seed gives the same rotation at every time, whatever else
+// was evaluated before and on which thread). The process is drawn exactly on a
+// grid of step GridStep() anchored at t = 0 (x(0) from the stationary law,
+// then forward and backward in time by the exact OU transition, each direction
+// from its own random stream) and linearly interpolated between grid points.
+// The grid grows on demand under a lock; Angles and CamFromNominal are
+// thread-safe.
+class CameraJitter {
+ public:
+  CameraJitter(const JitterOptions& options, uint64_t seed);
+
+  // [pan, tilt, roll] in radians at scene time t_s.
+  Eigen::Vector3d Angles(double t_s) const;
+  // The rotation jittered_cam_from_nominal_cam at t_s: Ry(pan) · Rx(tilt) · Rz(roll).
+  // A camera's jittered cam_from_world is this times the nominal one.
+  Eigen::Quaterniond CamFromNominal(double t_s) const;
+  // Grid step: correlation_time_s / 64, but at least 1e-4 s.
+  double GridStep() const { return step_; }
+  const JitterOptions& options() const { return options_; }
+
+ private:
+  // Extends forward_ (k >= 0) or backward_ (k < 0) to hold grid index k; under mu_.
+  void GrowTo(long k) const;
+  JitterOptions options_;
+  uint64_t seed_;
+  double step_;
+  mutable std::mutex mu_;
+  // forward_[k] = x(k·step), backward_[k] = x(-k·step) (backward_[0] == forward_[0]).
+  mutable std::vector<Eigen::Vector3d> forward_, backward_;
+  mutable pcg32 forward_rng_, backward_rng_;
+};
+
+}  // namespace lego

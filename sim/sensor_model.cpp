@@ -1,0 +1,122 @@
+#include "sim/sensor_model.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <pcg_random.hpp>
+#include <string>
+
+#include "sim/random_streams.h"
+#include "tracker/core/input_error.h"
+
+namespace lego {
+namespace {
+
+constexpr double kExactPoissonBelow = 32.0;
+
+// Poisson(lambda) by inversion of one uniform (lambda < kExactPoissonBelow),
+// else Normal(lambda, lambda).
+double PoissonElectrons(double lambda, pcg32& rng) {
+  if (!(lambda > 0)) return 0.0;
+  if (lambda >= kExactPoissonBelow) return lambda + std::sqrt(lambda) * StandardNormal(rng);
+  const double u = Uniform01(rng);
+  double p = std::exp(-lambda), cdf = p;
+  int k = 0;
+  while (u > cdf && k < 1000) {
+    ++k;
+    p *= lambda / k;
+    cdf += p;
+  }
+  return k;
+}
+
+}  // namespace
+
+void SensorOptions::Check() const {
+  if (!(std::isfinite(full_well_e) && full_well_e > 0)) {
+    throw InputError("sensor.full_well_e", "expected a full well > 0 electrons");
+  }
+  if (!(std::isfinite(read_noise_e) && read_noise_e >= 0)) {
+    throw InputError("sensor.read_noise_e", "expected a read noise >= 0 electrons");
+  }
+  if (!(std::isfinite(exposure_gain) && exposure_gain > 0)) {
+    throw InputError("sensor.exposure_gain", "expected a gain > 0");
+  }
+  for (int c = 0; c < 3; ++c) {
+    if (!(std::isfinite(white_balance[c]) && white_balance[c] > 0)) {
+      throw InputError("white_balance", "expected three gains > 0 [r, g, b]");
+    }
+  }
+  if (!(gamma == 0 || (std::isfinite(gamma) && gamma >= 0.2 && gamma <= 5))) {
+    throw InputError("gamma", "expected 0 (sRGB) or a power in [0.2, 5], got " + std::to_string(gamma));
+  }
+}
+
+bool SensorOptions::IsIdentity() const {
+  return !noise && exposure_gain == 1 && white_balance == Eigen::Vector3d::Ones() && gamma == 0;
+}
+
+uint64_t SensorNoiseKey(uint64_t seed, const std::string& camera_name, int frame) {
+  return SplitMix64(seed ^ SplitMix64(Fnv1a64("sensor/" + camera_name) ^
+                                      SplitMix64(static_cast<uint64_t>(static_cast<int64_t>(frame)))));
+}
+
+Eigen::Vector3f SensorRaw(const SensorOptions& o, const Eigen::Vector3f& linear_rgb,
+                          uint64_t rng_key, uint64_t pixel) {
+  Eigen::Vector3f out;
+  if (!o.noise) {
+    for (int c = 0; c < 3; ++c) {
+      const double v = std::clamp(o.exposure_gain * linear_rgb[c], 0.0, 1.0);
+      out[c] = static_cast<float>(std::min(1.0, o.white_balance[c] * v));
+    }
+    return out;
+  }
+  pcg32 rng(rng_key, pixel);
+  for (int c = 0; c < 3; ++c) {
+    const double l = static_cast<double>(linear_rgb[c]);
+    const double lambda = o.exposure_gain * (std::isfinite(l) ? std::max(0.0, l) : 0.0) * o.full_well_e;
+    double e = PoissonElectrons(std::min(lambda, 1e12), rng);
+    if (o.read_noise_e > 0) e += o.read_noise_e * StandardNormal(rng);
+    const double v = std::clamp(e / o.full_well_e, 0.0, 1.0);
+    out[c] = static_cast<float>(std::min(1.0, o.white_balance[c] * v));
+  }
+  return out;
+}
+
+uint8_t SensorEncode8(const SensorOptions& o, float v) {
+  if (!(v > 0.0f)) return 0;
+  if (v >= 1.0f) return 255;
+  float s;
+  if (o.gamma == 0) {
+    // The renderer's sRGB encoder, the same float arithmetic.
+    s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+  } else {
+    s = static_cast<float>(std::pow(static_cast<double>(v), 1.0 / o.gamma));
+  }
+  return static_cast<uint8_t>(std::min(255.0f, s * 255.0f + 0.5f));
+}
+
+cv::Mat ApplySensor(const SensorOptions& options, const cv::Mat& linear_rgb, uint64_t rng_key) {
+  CV_Assert(linear_rgb.type() == CV_32FC3);
+  cv::Mat out(linear_rgb.size(), CV_8UC3);
+  const int w = linear_rgb.cols;
+  tbb::parallel_for(tbb::blocked_range<int>(0, linear_rgb.rows), [&](const tbb::blocked_range<int>& r) {
+    for (int y = r.begin(); y < r.end(); ++y) {
+      const cv::Vec3f* in = linear_rgb.ptr<cv::Vec3f>(y);
+      uint8_t* row = out.ptr<uint8_t>(y);
+      for (int x = 0; x < w; ++x) {
+        const Eigen::Vector3f raw =
+            SensorRaw(options, Eigen::Vector3f(in[x][0], in[x][1], in[x][2]), rng_key,
+                      static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + static_cast<uint64_t>(x));
+        row[3 * x + 0] = SensorEncode8(options, raw.z());
+        row[3 * x + 1] = SensorEncode8(options, raw.y());
+        row[3 * x + 2] = SensorEncode8(options, raw.x());
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace lego
