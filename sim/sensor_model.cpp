@@ -16,20 +16,54 @@ namespace {
 
 constexpr double kExactPoissonBelow = 32.0;
 
-// Poisson(lambda) by inversion of one uniform (lambda < kExactPoissonBelow),
-// else Normal(lambda, lambda).
-double PoissonElectrons(double lambda, pcg32& rng) {
-  if (!(lambda > 0)) return 0.0;
-  if (lambda >= kExactPoissonBelow) return lambda + std::sqrt(lambda) * StandardNormal(rng);
-  const double u = Uniform01(rng);
-  double p = std::exp(-lambda), cdf = p;
-  int k = 0;
-  while (u > cdf && k < 1000) {
-    ++k;
-    p *= lambda / k;
-    cdf += p;
+// Standard normals two at a time (Box-Muller, both outputs: one log and one
+// sincos per pair), from a pixel's own stream.
+class NormalPairs {
+ public:
+  explicit NormalPairs(pcg32& rng) : rng_(rng) {}
+  double Next() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double u1 = 1.0 - Uniform01(rng_);  // (0, 1]
+    const double u2 = Uniform01(rng_);
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double a = 2.0 * M_PI * u2;
+    spare_ = r * std::sin(a);
+    has_spare_ = true;
+    return r * std::cos(a);
   }
-  return k;
+
+ private:
+  pcg32& rng_;
+  double spare_ = 0;
+  bool has_spare_ = false;
+};
+
+// Signal electrons plus read noise: Poisson(lambda) by inversion of one
+// uniform plus Normal(0, read²) for lambda < kExactPoissonBelow, else the sum
+// as one Normal(lambda, lambda + read²) (the sum of the two independent
+// Gaussians).
+double Electrons(double lambda, double read_noise_e, pcg32& rng, NormalPairs& normal) {
+  if (!(lambda > 0)) lambda = 0;
+  if (lambda >= kExactPoissonBelow) {
+    return lambda + std::sqrt(lambda + read_noise_e * read_noise_e) * normal.Next();
+  }
+  double e = 0;
+  if (lambda > 0) {
+    const double u = Uniform01(rng);
+    double p = std::exp(-lambda), cdf = p;
+    int k = 0;
+    while (u > cdf && k < 1000) {
+      ++k;
+      p *= lambda / k;
+      cdf += p;
+    }
+    e = k;
+  }
+  if (read_noise_e > 0) e += read_noise_e * normal.Next();
+  return e;
 }
 
 }  // namespace
@@ -74,11 +108,11 @@ Eigen::Vector3f SensorRaw(const SensorOptions& o, const Eigen::Vector3f& linear_
     return out;
   }
   pcg32 rng(rng_key, pixel);
+  NormalPairs normal(rng);
   for (int c = 0; c < 3; ++c) {
     const double l = static_cast<double>(linear_rgb[c]);
     const double lambda = o.exposure_gain * (std::isfinite(l) ? std::max(0.0, l) : 0.0) * o.full_well_e;
-    double e = PoissonElectrons(std::min(lambda, 1e12), rng);
-    if (o.read_noise_e > 0) e += o.read_noise_e * StandardNormal(rng);
+    const double e = Electrons(std::min(lambda, 1e12), o.read_noise_e, rng, normal);
     const double v = std::clamp(e / o.full_well_e, 0.0, 1.0);
     out[c] = static_cast<float>(std::min(1.0, o.white_balance[c] * v));
   }

@@ -12,7 +12,8 @@ namespace lego {
 //   1. signal electrons  λ = exposure_gain · L_c · full_well_e  (L: linear
 //      radiance as the renderer computes it; L = 1 fills the well at gain 1);
 //   2. electrons e = Poisson(λ) + Normal(0, read_noise_e²) when `noise`
-//      (Poisson drawn exactly for λ < 32, else as Normal(λ, λ)), else e = λ;
+//      (Poisson drawn exactly for λ < 32; above, the sum is drawn as one
+//      Normal(λ, λ + read_noise_e²)), else e = λ;
 //   3. raw value v = clamp(e / full_well_e, 0, 1)   (saturation at the full well);
 //   4. white balance: v = min(1, white_balance_c · v);
 //   5. transfer: sRGB when gamma == 0, else v^(1/gamma);
