@@ -5,6 +5,7 @@
 #include <chrono>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/crowd.h"
 #include "sim/object_detector_model.h"
 #include "sim/pose_detector_model.h"
 #include "sim/renderer.h"
@@ -23,6 +24,7 @@ namespace {
 constexpr int kBallInstanceId = 1;
 constexpr int kGloveInstanceId = 2;
 constexpr int kBatInstanceId = 3;
+constexpr int kCrowdInstanceId = 4;  // every moving spectator of a block
 constexpr int kFirstPersonInstanceId = 10;
 
 // Uniform colours, linear RGB.
@@ -206,17 +208,25 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir) {
   };
   result.truth = ComputeTruth(scene, play, visibility);
 
+  // The moving spectators render with the players, each block with those it
+  // may see (their pixels only; they never hide a player from these cameras,
+  // so the truth's visibility leaves them out).
+  const std::vector<MovingSpectator> crowd = MovingSpectators(scene.stadium, scene.seed);
+
   for (size_t b = 0; b < scene.blocks.size(); ++b) {
     const Camera& cam = scene.blocks[b];
     const int frames = scene.FrameCount(b);
+    std::vector<MovingBody> block_bodies = bodies;
+    const std::vector<MovingSpectator> in_view = SpectatorsInView(crowd, cam);
+    if (!in_view.empty()) block_bodies.push_back(CrowdBody(in_view, kCrowdInstanceId));
     const std::string video_name = cam.name + ".mp4";
     VideoFileWriter writer(stage.Path(video_name), cam.fps, cv::Size(cam.width, cam.height),
                            scene.video);
-    spdlog::info("render {}: {} frames {}x{} at {} fps", cam.name, frames, cam.width,
-                 cam.height, cam.fps);
+    spdlog::info("render {}: {} frames {}x{} at {} fps, {} moving spectators in view", cam.name,
+                 frames, cam.width, cam.height, cam.fps, in_view.size());
     for (int i = 0; i < frames; ++i) {
       const auto t0 = Clock::now();
-      const cv::Mat image = renderer.RenderFrame(cam, i, spheres, bodies);
+      const cv::Mat image = renderer.RenderFrame(cam, i, spheres, block_bodies);
       result.render_seconds += SecondsSince(t0);
       writer.Write(image);
       if (scene.png_frames) {

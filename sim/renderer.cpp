@@ -527,8 +527,6 @@ struct StadiumRenderer::Impl {
   RenderOptions render;
   uint64_t seed;
   StadiumMesh mesh;
-  // Radiance of each triangle seen from the side its normal faces / the other.
-  std::vector<Eigen::Vector3f> radiance_front, radiance_back;
   EmbreeDevice device;
   EmbreeScene static_scene;
   std::unique_ptr<tbb::task_arena> arena;
@@ -545,13 +543,6 @@ struct StadiumRenderer::Impl {
     s2 = s_axis * s_axis;
     t_count = render.time_samples;
     for (int i = 0; i < s_axis; ++i) sub_offsets.push_back((i + 0.5) / s_axis - 0.5);
-    radiance_front.resize(mesh.NumTriangles());
-    radiance_back.resize(mesh.NumTriangles());
-    for (int i = 0; i < mesh.NumTriangles(); ++i) {
-      const Eigen::Vector3d n = mesh.normal[i].cast<double>();
-      radiance_front[i] = ShadeLambert(mesh.albedo[i], n, stadium);
-      radiance_back[i] = ShadeLambert(mesh.albedo[i], -n, stadium);
-    }
     EmbreeGeometry tris = MakeTriangles();
     static_scene.Attach(tris);
     static_scene.Commit();
@@ -716,9 +707,40 @@ struct StadiumRenderer::Impl {
           Eigen::Vector3d(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z).normalized(), stadium);
     }
     const unsigned prim = rh.hit.primID;
-    const Eigen::Vector3f& n = mesh.normal[prim];
-    const float facing = n.x() * rh.ray.dir_x + n.y() * rh.ray.dir_y + n.z() * rh.ray.dir_z;
-    return facing <= 0 ? radiance_front[prim] : radiance_back[prim];
+    const Eigen::Vector3f& nf = mesh.normal[prim];
+    const float facing = nf.x() * rh.ray.dir_x + nf.y() * rh.ray.dir_y + nf.z() * rh.ray.dir_z;
+    const Eigen::Vector3d n = (facing <= 0 ? nf : Eigen::Vector3f(-nf)).cast<double>();
+    const Eigen::Vector3d p = HitPoint(rh);
+    const Eigen::Vector3f albedo = SurfaceAlbedo(mesh, static_cast<int>(prim), p, stadium);
+    return ShadeLambert(albedo, n, stadium, SunVisibility(p, n));
+  }
+
+  static Eigen::Vector3d HitPoint(const RTCRayHit& rh) {
+    return Eigen::Vector3d(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z) +
+           static_cast<double>(rh.ray.tfar) *
+               Eigen::Vector3d(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+  }
+
+  // 1 when the sun is seen from surface point p with facing unit normal n
+  // past the static field, else 0 (also 1 without sun or shadows, and where
+  // the sun term vanishes anyway: n·sun <= 0). The ray starts
+  // kShadowOffsetM off the surface so the surface does not shadow itself.
+  static constexpr double kShadowOffsetM = 2e-3;
+  double SunVisibility(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
+    if (!stadium.sun_shadows || !(stadium.sun_irradiance > 0) || n.dot(sun_direction) <= 0) {
+      return 1.0;
+    }
+    const Eigen::Vector3d o = p + kShadowOffsetM * n;
+    SampleRay r;
+    for (int k = 0; k < 3; ++k) {
+      r.org[k] = static_cast<float>(o[k]);
+      r.dir[k] = static_cast<float>(sun_direction[k]);
+    }
+    RTCRay ray = MakeRayHit(r, kInf, 0.0f).ray;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    rtcOccluded1(static_scene.get(), &ctx, &ray);
+    return ray.tfar >= 0.0f ? 1.0 : 0.0;
   }
 
   // Radiance of a mover hit (geometry `gi`), shaded with Embree's normal.
@@ -736,8 +758,10 @@ struct StadiumRenderer::Impl {
       const MovingBody& body = bodies[gi.mover];
       albedo = &body.albedo[body.albedo.size() == 1 ? 0 : gi.segment_of_prim[rh.hit.primID]];
     }
-    // ShadeLambert with the sun direction computed once.
-    const double sun = stadium.sun_irradiance * std::max(0.0, n.dot(sun_direction));
+    // ShadeLambert with the sun direction computed once; the static field
+    // shadows movers too.
+    const double sun = stadium.sun_irradiance * std::max(0.0, n.dot(sun_direction)) *
+                       (sun_direction.dot(n) > 0 ? SunVisibility(HitPoint(rh), n) : 1.0);
     const double sky = stadium.sky_irradiance * (0.5 + 0.5 * n.z());
     return *albedo * static_cast<float>((sun + sky) / kPi);
   }
@@ -972,7 +996,9 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
         for (int s = 0; s < s2; ++s) {
           const SampleRay ray = im.RayAt(camera, x, y, s);
           SampleSum acc;
-          Eigen::Vector3f still = Eigen::Vector3f::Zero();  // field or sky (the same at every time)
+          // Field or sky: the same at every time, so shaded once.
+          Eigen::Vector3f still = Eigen::Vector3f::Zero();
+          bool still_ready = false;
           IntersectTimes(fs->scene.get(), &ctx, ray, kInf, &times[s * tn], tn, hits.data());
           for (int t = 0; t < tn; ++t) {
             const RTCRayHit& rh = hits[t];
@@ -981,7 +1007,10 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
             if (mover) {
               acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
             } else {
-              still = im.StaticRadiance(rh);
+              if (!still_ready) {
+                still = im.StaticRadiance(rh);
+                still_ready = true;
+              }
               acc.Add(still, false);
             }
           }

@@ -99,10 +99,13 @@ double HeightInTriangle(const StadiumMesh& mesh, int tri, double x, double y) {
   return a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z();
 }
 
-TEST(StadiumGeometry, FewThousandValidTriangles) {
+TEST(StadiumGeometry, ValidTrianglesAndAFieldOfFewThousand) {
   const StadiumMesh mesh = BuildStadiumMesh(StadiumOptions());
-  EXPECT_GT(mesh.NumTriangles(), 1000);
-  EXPECT_LT(mesh.NumTriangles(), 10000);
+  const int spectator_tris = static_cast<int>(
+      std::count(mesh.kind.begin(), mesh.kind.end(), SurfaceKind::kSpectator));
+  EXPECT_GT(mesh.NumTriangles() - spectator_tris, 1000);
+  EXPECT_LT(mesh.NumTriangles() - spectator_tris, 20000);
+  EXPECT_GT(spectator_tris, 100000);  // ten thousand seated spectators or more
   ASSERT_EQ(mesh.albedo.size(), mesh.triangles.size());
   ASSERT_EQ(mesh.normal.size(), mesh.triangles.size());
   ASSERT_EQ(mesh.kind.size(), mesh.triangles.size());
@@ -373,7 +376,10 @@ TEST(RenderFrame, SameBytesForAnyThreadCount) {
 // shows the shaded albedo of the mesh triangle under it, and a point of the
 // foul line shows chalk.
 TEST(RenderFrame, GroundThroughDistortionHasShadedAlbedo) {
-  const StadiumOptions so;
+  // Flat albedos and no shadows: the oracle is the triangle's albedo in the sun.
+  StadiumOptions so;
+  so.texture_contrast = 0;
+  so.sun_shadows = false;
   StadiumRenderer renderer(so, RenderOptions(), 14);
   Camera cam = TestCamera("lens", {-6, -8, 5}, {4, 25, 0}, 70);
   cam.distortion = {-0.22, 0.05, 0, 0, 0};

@@ -2,8 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "sim/camera_presets.h"
 #include "sim/embedded_default_scene.h"
 #include "sim/object_detector_model.h"
 #include "sim/pitch_types.h"
@@ -14,16 +16,31 @@
 namespace lego {
 namespace {
 
+// A block's camera preset ("preset": name, sim/camera_presets.h), or nullptr.
+const CameraPreset* BlockPreset(const JsonView& v) {
+  if (!v.Has("preset")) return nullptr;
+  const std::string name = v.String("preset");
+  const CameraPreset* preset = FindCameraPreset(name);
+  if (!preset) {
+    v.Fail("preset", "expected one of " + CameraPresetNames() + ", got \"" + name + "\"");
+  }
+  return preset;
+}
+
 Camera ParseBlock(const JsonView& v) {
-  const std::string name = v.String("name");
+  // With a preset every key below is optional and overrides the preset's value.
+  const CameraPreset* preset = BlockPreset(v);
+  const bool own = preset == nullptr;
+  auto own_or = [&](const char* key) { return own || v.Has(key); };
+  const std::string name = own_or("name") ? v.String("name") : preset->name;
   if (name.empty()) v.Fail("name", "expected a non-empty block name");
-  const Eigen::Vector3d position = v.Vector3("position_m");
-  const Eigen::Vector3d look_at = v.Vector3("look_at_m");
+  const Eigen::Vector3d position = own_or("position_m") ? v.Vector3("position_m") : preset->position_m;
+  const Eigen::Vector3d look_at = own_or("look_at_m") ? v.Vector3("look_at_m") : preset->look_at_m;
   if ((look_at - position).norm() < 1e-6) {
     v.Fail("look_at_m", "expected a point different from position_m");
   }
-  const int width = v.PositiveInt("width_px");
-  const int height = v.PositiveInt("height_px");
+  const int width = own_or("width_px") ? v.PositiveInt("width_px") : preset->width_px;
+  const int height = own_or("height_px") ? v.PositiveInt("height_px") : preset->height_px;
   Camera cam;
   if (v.Has("K")) {
     if (v.Has("hfov_deg")) v.Fail("hfov_deg", "expected either K or hfov_deg, not both");
@@ -35,17 +52,21 @@ Camera ParseBlock(const JsonView& v) {
     cam.cx = k(0, 2);
     cam.cy = k(1, 2);
   } else {
-    const double hfov = v.PositiveDouble("hfov_deg");
+    const double hfov = own_or("hfov_deg") ? v.PositiveDouble("hfov_deg") : preset->hfov_deg;
     if (hfov >= 179) v.Fail("hfov_deg", "expected a field of view in (0, 179) degrees");
     cam = Camera::LookAt(name, position, look_at, width, height, hfov);
   }
   if (v.Has("distortion")) {
     const auto d = v.Doubles("distortion", 5);
     for (int i = 0; i < 5; ++i) cam.distortion[i] = d[i];
+  } else if (preset) {
+    cam.distortion = preset->distortion;
   }
-  cam.fps = v.PositiveDouble("fps");
+  cam.fps = own_or("fps") ? v.PositiveDouble("fps") : preset->fps;
   if (cam.fps > 10000) v.Fail("fps", "expected at most 10000 frames per second");
-  cam.shutter_s = v.PositiveDouble("shutter_s");
+  // A preset's exposure shortens to the frame interval of an overriding fps.
+  cam.shutter_s = own_or("shutter_s") ? v.PositiveDouble("shutter_s")
+                                      : std::min(preset->shutter_s, 1.0 / cam.fps);
   if (cam.shutter_s > 1.0 / cam.fps + 1e-12) {
     v.Fail("shutter_s", "expected an exposure no longer than the frame interval 1/fps = " +
                             std::to_string(1.0 / cam.fps) + " s");
@@ -143,6 +164,10 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
   if (root.Has("stadium")) {
     const JsonView s = root.Object("stadium");
     StadiumOptions& o = scene.stadium;
+    // The lighting preset first: explicit irradiances below override it.
+    ApplyLightingPreset(ParseChoice(s, "lighting", Lighting::kDay,
+                                    {{"day", Lighting::kDay}, {"night", Lighting::kNight}}),
+                        &o);
     o.wall_distance_m = s.Double("wall_distance_m", o.wall_distance_m);
     o.wall_height_m = s.Double("wall_height_m", o.wall_height_m);
     o.stands = s.Bool("stands", o.stands);
@@ -151,6 +176,10 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
     o.sun_elevation_deg = s.Double("sun_elevation_deg", o.sun_elevation_deg);
     o.sun_irradiance = s.Double("sun_irradiance", o.sun_irradiance);
     o.sky_irradiance = s.Double("sky_irradiance", o.sky_irradiance);
+    o.sun_shadows = s.Bool("sun_shadows", o.sun_shadows);
+    o.texture_contrast = s.Double("texture_contrast", o.texture_contrast);
+    o.crowd_occupancy = s.Double("crowd_occupancy", o.crowd_occupancy);
+    o.moving_spectators = s.Int("moving_spectators", o.moving_spectators);
     try {
       o.Check();
     } catch (const InputError& e) {

@@ -3,10 +3,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <pcg_random.hpp>
 #include <string>
 
 #include "sim/mound_geometry.h"
+#include "sim/random_streams.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -43,6 +43,15 @@ const Eigen::Vector3f kOutfieldWall(0.030f, 0.075f, 0.045f);
 const Eigen::Vector3f kSideWall(0.045f, 0.055f, 0.080f);
 const Eigen::Vector3f kPoleYellow(0.800f, 0.600f, 0.040f);
 const Eigen::Vector3f kStandsBack(0.180f, 0.180f, 0.190f);
+const Eigen::Vector3f kRiserConcrete(0.200f, 0.200f, 0.205f);
+const Eigen::Vector3f kSeatBlue(0.035f, 0.070f, 0.180f);
+
+// Stands: rows of this rise, seats this far apart along a row, a walkway
+// behind the wall, a 33° rake.
+constexpr double kRowRiseM = 0.5;
+constexpr double kSeatPitchM = 0.55;
+constexpr double kWalkwayM = 0.8;
+constexpr double kRakeDeg = 33;
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
@@ -122,6 +131,24 @@ class MeshBuilder {
     }
   }
 
+  // A box like Box with separate side and top albedos, top as two triangles
+  // (for the many spectators: 10 triangles a box).
+  void ColouredBox(const Vec2& c, const Vec2& u, const Vec2& v, double hu, double hv, double z0,
+                   double z1, const Eigen::Vector3f& side, const Eigen::Vector3f& top,
+                   SurfaceKind kind) {
+    const Vec2 p[4] = {c - hu * u - hv * v, c + hu * u - hv * v, c + hu * u + hv * v,
+                       c - hu * u + hv * v};
+    Quad(Vec3(p[0].x(), p[0].y(), z1), Vec3(p[1].x(), p[1].y(), z1), Vec3(p[2].x(), p[2].y(), z1),
+         Vec3(p[3].x(), p[3].y(), z1), top, top, kind, Vec3::UnitZ());
+    for (int i = 0; i < 4; ++i) {
+      const Vec2& a = p[i];
+      const Vec2& b = p[(i + 1) % 4];
+      const Vec2 mid = 0.5 * (a + b) - c;
+      Quad(Vec3(a.x(), a.y(), z0), Vec3(b.x(), b.y(), z0), Vec3(b.x(), b.y(), z1),
+           Vec3(a.x(), a.y(), z1), side, side, kind, Vec3(mid.x(), mid.y(), 0));
+    }
+  }
+
  private:
   StadiumMesh* mesh_;
 };
@@ -148,28 +175,112 @@ std::vector<Vec2> Circle(const Vec2& c, double r, int n) {
   return poly;
 }
 
-// Crowd colour for one stands triangle: empty seats or a random shirt.
-Eigen::Vector3f CrowdColour(pcg32& rng) {
-  static const Eigen::Vector3f kPalette[] = {
-      {0.70f, 0.70f, 0.68f},  // white shirt
-      {0.50f, 0.05f, 0.05f},  // red
-      {0.04f, 0.08f, 0.35f},  // royal blue
-      {0.02f, 0.03f, 0.08f},  // navy
-      {0.03f, 0.03f, 0.03f},  // black
-      {0.25f, 0.25f, 0.25f},  // grey
-      {0.60f, 0.50f, 0.08f},  // yellow
-      {0.45f, 0.28f, 0.18f},  // skin / tan
-      {0.10f, 0.25f, 0.10f},  // green
+// Uniform in [0, 1) from a 64-bit key.
+double Hash01(uint64_t key) { return static_cast<double>(SplitMix64(key) >> 11) * 0x1.0p-53; }
+
+// Value noise in [0, 1): smoothstep interpolation of hashed lattice values
+// with period 1 in (x, y).
+double ValueNoise(double x, double y, uint64_t salt) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const auto ix = static_cast<int64_t>(fx), iy = static_cast<int64_t>(fy);
+  const double u = x - fx, v = y - fy;
+  const double su = u * u * (3 - 2 * u), sv = v * v * (3 - 2 * v);
+  auto at = [salt](int64_t i, int64_t j) {
+    return Hash01(salt ^ SplitMix64(static_cast<uint64_t>(i) * 0x9e3779b97f4a7c15ull ^
+                                    SplitMix64(static_cast<uint64_t>(j))));
   };
-  auto uniform = [&rng]() { return static_cast<float>(rng() >> 8) * (1.0f / 16777216.0f); };
-  if (uniform() < 0.25f) {
-    const float g = 0.16f + 0.06f * uniform();  // concrete / seats
-    return {g, g, g * 1.05f};
+  const double a = at(ix, iy), b = at(ix + 1, iy), c = at(ix, iy + 1), d = at(ix + 1, iy + 1);
+  return (a + (b - a) * su) + ((c + (d - c) * su) - (a + (b - a) * su)) * sv;
+}
+
+// One octave of a texture: period (m) and amplitude of 2·noise - 1.
+struct Octave {
+  double period_m, amplitude;
+};
+constexpr Octave kGrassOctaves[] = {{3.0, 0.10}, {0.8, 0.08}, {0.2, 0.06}};
+constexpr Octave kDirtOctaves[] = {{1.7, 0.10}, {0.35, 0.08}, {0.09, 0.07}};
+
+double Octaves(const Octave* oct, int n, const Eigen::Vector3d& p, uint64_t salt) {
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    sum += oct[i].amplitude *
+           (2 * ValueNoise(p.x() / oct[i].period_m, p.y() / oct[i].period_m, salt + i) - 1);
   }
-  const int idx = static_cast<int>(uniform() * 9.0f) % 9;
-  const float scale = 0.7f + 0.6f * uniform();
-  Eigen::Vector3f c = kPalette[idx] * scale;
-  return c.cwiseMin(1.0f);
+  return sum;
+}
+
+// The closed wall loop around the field, clockwise seen from above (interior
+// on the right): outfield arc, first-base corner, first-base side wall,
+// backstop arc behind home, third-base side wall, third-base corner. The last
+// segment runs from the last point back to the first (the third-base pole).
+struct WallLoop {
+  enum Part : uint8_t { kOutfield, kSide, kBackstop };
+  std::vector<Vec2> points;
+  std::vector<Part> part;  // of the segment starting at points[i]
+
+  int size() const { return static_cast<int>(points.size()); }
+  Vec2 Outward(int i) const {
+    const Vec2 d = (points[(i + 1) % size()] - points[i]).normalized();
+    return Vec2(-d.y(), d.x());
+  }
+  // Mitred offset direction at vertex i (offsetting by o moves both adjacent
+  // segments outward by o).
+  Vec2 Miter(int i) const {
+    const Vec2 o0 = Outward((i + size() - 1) % size()), o1 = Outward(i);
+    const Vec2 m = (o0 + o1).normalized();
+    return m / std::max(0.5, m.dot(o1));
+  }
+};
+
+WallLoop MakeWallLoop(const StadiumOptions& options) {
+  const double R = options.wall_distance_m;
+  const double pole = kPoleFraction * R;
+  const Vec2 u1 = Vec2(1, 1).normalized(), u3 = Vec2(-1, 1).normalized();
+  const Vec2 n1 = Vec2(1, -1).normalized(), n3 = Vec2(-1, -1).normalized();
+  WallLoop loop;
+  auto add = [&loop](const Vec2& p, WallLoop::Part part) {
+    loop.points.push_back(p);
+    loop.part.push_back(part);
+  };
+  const int arc_seg = 36;
+  for (int i = 0; i < arc_seg; ++i) {
+    const double phi = (-45.0 + 90.0 * i / arc_seg) * kDeg;
+    const double rho = R * (kPoleFraction + (1 - kPoleFraction) * std::cos(2 * phi));
+    add(rho * Vec2(std::sin(phi), std::cos(phi)), WallLoop::kOutfield);
+  }
+  add(pole * u1, WallLoop::kSide);
+  const int side_seg = std::max(4, static_cast<int>(std::ceil(pole / 6.0)));
+  for (int i = 0; i < side_seg; ++i) {
+    add((pole * (1.0 - static_cast<double>(i) / side_seg)) * u1 + kBackstopDistance * n1,
+        WallLoop::kSide);
+  }
+  const int back_seg = 16;
+  for (int i = 0; i < back_seg; ++i) {
+    const double phi = (135.0 + 90.0 * i / back_seg) * kDeg;
+    add(kBackstopDistance * Vec2(std::sin(phi), std::cos(phi)), WallLoop::kBackstop);
+  }
+  // The arc's last segment (into the third-base side wall) counts as side wall.
+  loop.part[loop.part.size() - 1] = WallLoop::kSide;
+  for (int i = 0; i < side_seg; ++i) {
+    add((pole * static_cast<double>(i) / side_seg) * u3 + kBackstopDistance * n3, WallLoop::kSide);
+  }
+  add(pole * u3 + kBackstopDistance * n3, WallLoop::kSide);
+  return loop;
+}
+
+// Rows of the stands: how many and their depth.
+struct StandsLayout {
+  int rows = 0;
+  double rise = 0, depth = 0;  // per row
+};
+
+StandsLayout MakeStandsLayout(const StadiumOptions& options) {
+  StandsLayout l;
+  const double total = options.stands_height_m - options.wall_height_m;
+  l.rows = std::max(1, static_cast<int>(std::lround(total / kRowRiseM)));
+  l.rise = total / l.rows;
+  l.depth = l.rise / std::tan(kRakeDeg * kDeg);
+  return l;
 }
 
 }  // namespace
@@ -192,6 +303,99 @@ void StadiumOptions::Check() const {
           "must be >= 0, got " + std::to_string(sun_irradiance));
   Require(finite(sky_irradiance) && sky_irradiance >= 0, "sky_irradiance",
           "must be >= 0, got " + std::to_string(sky_irradiance));
+  Require(finite(texture_contrast) && texture_contrast >= 0 && texture_contrast <= 4,
+          "texture_contrast", "must be in [0, 4], got " + std::to_string(texture_contrast));
+  Require(finite(crowd_occupancy) && crowd_occupancy >= 0 && crowd_occupancy <= 1,
+          "crowd_occupancy", "must be in [0, 1], got " + std::to_string(crowd_occupancy));
+  Require(moving_spectators >= 0 && moving_spectators <= 2000, "moving_spectators",
+          "must be in [0, 2000], got " + std::to_string(moving_spectators));
+}
+
+void ApplyLightingPreset(Lighting lighting, StadiumOptions* o) {
+  o->lighting = lighting;
+  if (lighting == Lighting::kDay) {
+    o->sun_irradiance = 2.6;
+    o->sky_irradiance = 0.7;
+  } else {
+    o->sun_irradiance = 0.0;
+    o->sky_irradiance = 1.5;
+  }
+}
+
+std::vector<SpectatorSeat> StadiumSeats(const StadiumOptions& options) {
+  std::vector<SpectatorSeat> seats;
+  if (!options.stands) return seats;
+  const WallLoop loop = MakeWallLoop(options);
+  const StandsLayout rows = MakeStandsLayout(options);
+  const int n = loop.size();
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    const Vec2 out = loop.Outward(i);
+    const Vec2 along = (loop.points[j] - loop.points[i]).normalized();
+    for (int k = 0; k < rows.rows; ++k) {
+      // Hips above the back part of the tread of row k, 0.45 m above it.
+      const double o = kWalkwayM + rows.depth * (k + 0.62);
+      const double z = options.wall_height_m + rows.rise * (k + 1) + 0.45;
+      const Vec2 a = loop.points[i] + o * loop.Miter(i), b = loop.points[j] + o * loop.Miter(j);
+      const double len = (b - a).norm();
+      const int count = static_cast<int>(std::floor(len / kSeatPitchM));
+      for (int m = 0; m < count; ++m) {
+        const Vec2 p = a + (b - a) * ((m + 0.5) / count);
+        SpectatorSeat seat;
+        seat.hip_m = Vec3(p.x(), p.y(), z);
+        seat.toward_field = Vec3(-out.x(), -out.y(), 0);
+        seat.along_row = Vec3(along.x(), along.y(), 0);
+        seat.row = k;
+        seat.behind_home = loop.part[i] == WallLoop::kBackstop;
+        seats.push_back(seat);
+      }
+    }
+  }
+  // Occupancy and looks from fixed hashes of the seat index; the moving ones
+  // by a weighted race (exponential keys, behind home 10× as likely).
+  std::vector<std::pair<double, int>> race;
+  for (size_t s = 0; s < seats.size(); ++s) {
+    SpectatorSeat& seat = seats[s];
+    seat.occupied = Hash01(0x5ea7ull << 32 ^ s) < options.crowd_occupancy;
+    seat.colour_key = static_cast<uint32_t>(SplitMix64(0xc0105ull << 32 ^ s) >> 32);
+    if (!seat.occupied) continue;
+    const double u = 1.0 - Hash01(0x30e5ull << 32 ^ s);  // (0, 1]
+    race.emplace_back(-std::log(u) / (seat.behind_home ? 10.0 : 1.0), static_cast<int>(s));
+  }
+  const size_t moving = std::min(race.size(), static_cast<size_t>(options.moving_spectators));
+  std::partial_sort(race.begin(), race.begin() + moving, race.end());
+  for (size_t m = 0; m < moving; ++m) seats[race[m].second].moving = true;
+  return seats;
+}
+
+SpectatorLook SpectatorLookFor(uint32_t key) {
+  static const Eigen::Vector3f kShirts[] = {
+      {0.70f, 0.70f, 0.68f},  // white
+      {0.50f, 0.05f, 0.05f},  // red
+      {0.04f, 0.08f, 0.35f},  // royal blue
+      {0.02f, 0.03f, 0.08f},  // navy
+      {0.03f, 0.03f, 0.03f},  // black
+      {0.25f, 0.25f, 0.25f},  // grey
+      {0.60f, 0.50f, 0.08f},  // yellow
+      {0.10f, 0.25f, 0.10f},  // green
+      {0.55f, 0.22f, 0.04f},  // orange
+      {0.30f, 0.10f, 0.30f},  // purple
+  };
+  static const Eigen::Vector3f kSkins[] = {
+      {0.62f, 0.43f, 0.32f}, {0.50f, 0.33f, 0.23f}, {0.33f, 0.20f, 0.13f}, {0.16f, 0.09f, 0.06f}};
+  static const Eigen::Vector3f kHair[] = {
+      {0.03f, 0.02f, 0.015f}, {0.15f, 0.09f, 0.04f}, {0.45f, 0.33f, 0.15f}, {0.35f, 0.35f, 0.35f},
+      {0.45f, 0.03f, 0.03f},  // red cap
+      {0.03f, 0.05f, 0.25f},  // blue cap
+  };
+  const uint64_t h = SplitMix64(key);
+  SpectatorLook look;
+  const float brightness = 0.75f + 0.5f * static_cast<float>((h >> 40) & 0xff) / 255.0f;
+  look.shirt = (kShirts[(h >> 0) % 10] * brightness).cwiseMin(1.0f);
+  look.skin = kSkins[(h >> 8) % 4];
+  look.hair = kHair[(h >> 16) % 6];
+  look.scale = 0.85 + 0.25 * static_cast<double>((h >> 24) & 0xff) / 255.0;
+  return look;
 }
 
 Eigen::Vector3d SunDirection(const StadiumOptions& o) {
@@ -200,13 +404,39 @@ Eigen::Vector3d SunDirection(const StadiumOptions& o) {
 }
 
 Eigen::Vector3f ShadeLambert(const Eigen::Vector3f& albedo, const Eigen::Vector3d& n,
-                             const StadiumOptions& o) {
-  const double sun = o.sun_irradiance * std::max(0.0, n.dot(SunDirection(o)));
+                             const StadiumOptions& o, double sun_visibility) {
+  const double sun = sun_visibility * o.sun_irradiance * std::max(0.0, n.dot(SunDirection(o)));
   const double sky = o.sky_irradiance * (0.5 + 0.5 * n.z());
   return albedo * static_cast<float>((sun + sky) / kPi);
 }
 
+double TextureFactor(SurfaceKind kind, const Eigen::Vector3d& p, const StadiumOptions& o) {
+  if (o.texture_contrast == 0) return 1.0;
+  switch (kind) {
+    case SurfaceKind::kGrass:
+    case SurfaceKind::kInfieldGrass:
+      return 1.0 + o.texture_contrast * Octaves(kGrassOctaves, 3, p, 0x6a55);
+    case SurfaceKind::kDirt:
+    case SurfaceKind::kMound:
+      return 1.0 + o.texture_contrast * Octaves(kDirtOctaves, 3, p, 0xd127);
+    default:
+      return 1.0;
+  }
+}
+
+Eigen::Vector3f SurfaceAlbedo(const StadiumMesh& mesh, int tri, const Eigen::Vector3d& p,
+                              const StadiumOptions& o) {
+  const double f = TextureFactor(mesh.kind[tri], p, o);
+  return (mesh.albedo[tri] * static_cast<float>(std::max(0.0, f))).cwiseMin(1.0f);
+}
+
 Eigen::Vector3f SkyRadiance(const Eigen::Vector3d& d, const StadiumOptions& o) {
+  if (o.lighting == Lighting::kNight) {
+    const Eigen::Vector3f glow(0.030f, 0.028f, 0.030f);  // floodlights on the haze
+    const Eigen::Vector3f zenith(0.003f, 0.004f, 0.010f);
+    const float t = static_cast<float>(std::pow(std::clamp(d.z(), 0.0, 1.0), 0.35));
+    return (1 - t) * glow + t * zenith;
+  }
   const Eigen::Vector3f horizon(0.48f, 0.58f, 0.72f);
   const Eigen::Vector3f zenith(0.12f, 0.25f, 0.62f);
   const float t = static_cast<float>(std::sqrt(std::clamp(d.z(), 0.0, 1.0)));
@@ -335,101 +565,69 @@ StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
     b.Box(second, u1, u3, half, half, 0, high, kPlateWhite, SurfaceKind::kBase);
   }
 
-  // The wall loop, clockwise seen from above (interior on the right): outfield
-  // arc, first-base corner, first-base side wall, backstop arc behind home,
-  // third-base side wall, third-base corner.
-  std::vector<Vec2> loop;
-  std::vector<bool> outfield;  // per segment starting at loop[i]
-  {
-    const int arc_seg = 36;
-    for (int i = 0; i < arc_seg; ++i) {
-      const double phi = (-45.0 + 90.0 * i / arc_seg) * kDeg;
-      const double rho = R * (kPoleFraction + (1 - kPoleFraction) * std::cos(2 * phi));
-      loop.push_back(rho * Vec2(std::sin(phi), std::cos(phi)));
-      outfield.push_back(true);
-    }
-    loop.push_back(pole * u1);
-    outfield.push_back(false);
-    const int side_seg = std::max(4, static_cast<int>(std::ceil(pole / 6.0)));
-    for (int i = 0; i < side_seg; ++i) {
-      loop.push_back((pole * (1.0 - static_cast<double>(i) / side_seg)) * u1 +
-                     kBackstopDistance * n1);
-      outfield.push_back(false);
-    }
-    const int back_seg = 16;
-    for (int i = 0; i < back_seg; ++i) {
-      const double phi = (135.0 + 90.0 * i / back_seg) * kDeg;
-      loop.push_back(kBackstopDistance * Vec2(std::sin(phi), std::cos(phi)));
-      outfield.push_back(false);
-    }
-    for (int i = 0; i < side_seg; ++i) {
-      loop.push_back((pole * static_cast<double>(i) / side_seg) * u3 + kBackstopDistance * n3);
-      outfield.push_back(false);
-    }
-    loop.push_back(pole * u3 + kBackstopDistance * n3);
-    outfield.push_back(false);
-    // The last segment runs back to loop[0], the third-base pole.
-  }
-  const int n_loop = static_cast<int>(loop.size());
-  auto outward_of_segment = [&](int i) {
-    const Vec2 d = (loop[(i + 1) % n_loop] - loop[i]).normalized();
-    return Vec2(-d.y(), d.x());
-  };
+  // The wall loop (see WallLoop) and the wall along it.
+  const WallLoop loop = MakeWallLoop(options);
+  const int n_loop = loop.size();
   const double hw = options.wall_height_m;
   for (int i = 0; i < n_loop; ++i) {
-    const Vec2& a = loop[i];
-    const Vec2& c = loop[(i + 1) % n_loop];
-    const Vec2 in = -outward_of_segment(i);
+    const Vec2& a = loop.points[i];
+    const Vec2& c = loop.points[(i + 1) % n_loop];
+    const Vec2 in = -loop.Outward(i);
+    const bool outfield = loop.part[i] == WallLoop::kOutfield;
     b.Quad(Vec3(a.x(), a.y(), 0), Vec3(c.x(), c.y(), 0), Vec3(c.x(), c.y(), hw),
-           Vec3(a.x(), a.y(), hw), outfield[i] ? kOutfieldWall : kSideWall,
-           outfield[i] ? kOutfieldWall : kSideWall, SurfaceKind::kWall, Vec3(in.x(), in.y(), 0));
+           Vec3(a.x(), a.y(), hw), outfield ? kOutfieldWall : kSideWall,
+           outfield ? kOutfieldWall : kSideWall, SurfaceKind::kWall, Vec3(in.x(), in.y(), 0));
   }
   // Foul poles.
   for (const Vec2& p : {Vec2(pole * u1), Vec2(pole * u3)}) {
     b.Box(p, Vec2(1, 0), Vec2(0, 1), 0.15, 0.15, 0, hw + 22, kPoleYellow, SurfaceKind::kWall);
   }
 
-  // Tiered stands rising outward from the top of the wall loop, continuous
-  // around the loop (mitred offsets at the loop's vertices).
+  // Stands rising outward from the top of the wall loop in rows, continuous
+  // around the loop (mitred offsets at the loop's vertices): concrete risers,
+  // seat-coloured treads, and a seated spectator in every occupied seat whose
+  // spectator does not move.
   if (options.stands) {
-    std::vector<Vec2> miter(n_loop);
-    for (int i = 0; i < n_loop; ++i) {
-      const Vec2 o0 = outward_of_segment((i + n_loop - 1) % n_loop), o1 = outward_of_segment(i);
-      Vec2 m = (o0 + o1).normalized();
-      const double cos_half = std::max(0.5, m.dot(o1));
-      miter[i] = m / cos_half;
-    }
-    const int tiers = 8;
-    const double rise = options.stands_height_m - hw;
-    const double depth = rise / std::tan(33 * kDeg);
-    const double walkway = 0.8;
-    pcg32 rng(0x5eed57ad1u, 0x9e3779b97f4a7c15ull);  // fixed: the crowd is static
+    const StandsLayout rows = MakeStandsLayout(options);
     auto point = [&](int i, double offset, double z) {
-      const Vec2 p = loop[i % n_loop] + offset * miter[i % n_loop];
+      const Vec2 p = loop.points[i % n_loop] + offset * loop.Miter(i % n_loop);
       return Vec3(p.x(), p.y(), z);
     };
     for (int i = 0; i < n_loop; ++i) {
       const int j = i + 1;
-      const Vec2 out2 = outward_of_segment(i);
+      const Vec2 out2 = loop.Outward(i);
       const Vec3 in(-out2.x(), -out2.y(), 0);
       const Vec3 in_up = (in + Vec3::UnitZ()).normalized();
       // Walkway behind the wall.
-      b.Quad(point(i, 0, hw), point(j, 0, hw), point(j, walkway, hw), point(i, walkway, hw),
+      b.Quad(point(i, 0, hw), point(j, 0, hw), point(j, kWalkwayM, hw), point(i, kWalkwayM, hw),
              kStandsBack, kStandsBack, SurfaceKind::kStands, in_up);
-      for (int k = 0; k < tiers; ++k) {
-        const double o = walkway + depth * k / tiers, o_next = walkway + depth * (k + 1) / tiers;
-        const double z = hw + rise * k / tiers, z_next = hw + rise * (k + 1) / tiers;
-        // Riser (people's fronts) and tread (seats seen from above).
+      for (int k = 0; k < rows.rows; ++k) {
+        const double o = kWalkwayM + rows.depth * k, o_next = kWalkwayM + rows.depth * (k + 1);
+        const double z = hw + rows.rise * k, z_next = hw + rows.rise * (k + 1);
         b.Quad(point(i, o, z), point(j, o, z), point(j, o, z_next), point(i, o, z_next),
-               CrowdColour(rng), CrowdColour(rng), SurfaceKind::kStands, in);
+               kRiserConcrete, kRiserConcrete, SurfaceKind::kStands, in);
         b.Quad(point(i, o, z_next), point(j, o, z_next), point(j, o_next, z_next),
-               point(i, o_next, z_next), CrowdColour(rng), CrowdColour(rng),
-               SurfaceKind::kStands, Vec3::UnitZ());
+               point(i, o_next, z_next), kSeatBlue, kSeatBlue, SurfaceKind::kStands,
+               Vec3::UnitZ());
       }
-      // Back wall above the top tier.
-      const double o_top = walkway + depth, z_top = options.stands_height_m;
+      // Back wall above the top row.
+      const double o_top = kWalkwayM + rows.depth * rows.rows, z_top = options.stands_height_m;
       b.Quad(point(i, o_top, z_top), point(j, o_top, z_top), point(j, o_top, z_top + 2.5),
              point(i, o_top, z_top + 2.5), kStandsBack, kStandsBack, SurfaceKind::kStands, in);
+    }
+    // Seated spectators: a torso box from the hips up and a head box (skin on
+    // the sides, hair or cap on top).
+    for (const SpectatorSeat& seat : StadiumSeats(options)) {
+      if (!seat.occupied || seat.moving) continue;
+      const SpectatorLook look = SpectatorLookFor(seat.colour_key);
+      const Vec2 f = seat.toward_field.head<2>(), a = seat.along_row.head<2>();
+      const Vec2 c = seat.hip_m.head<2>() + 0.04 * f;
+      const double z0 = seat.hip_m.z(), sc = look.scale;
+      const double z_shoulder = z0 + 0.56 * sc;
+      b.ColouredBox(c, a, f, 0.20 * sc, 0.12 * sc, z0, z_shoulder, look.shirt, look.shirt,
+                    SurfaceKind::kSpectator);
+      b.ColouredBox(c + 0.01 * f, a, f, 0.085 * sc, 0.10 * sc, z_shoulder + 0.03 * sc,
+                    z_shoulder + 0.27 * sc, look.skin, look.hair, SurfaceKind::kSpectator);
     }
   }
   return mesh;
