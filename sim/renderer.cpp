@@ -29,6 +29,8 @@ constexpr size_t kMaxCachedBackgrounds = 4;
 // (infinity for sky).
 struct BgSample {
   float r, g, b, depth;
+  uint32_t prim;     // triangle hit (RTC_INVALID_GEOMETRY_ID for sky)
+  bool can_shadow;   // lit by the sun past the field: a mover may shadow it
 };
 
 uint8_t LinearToSrgb8(float v) {
@@ -313,7 +315,18 @@ cv::Rect PixelRect(const Camera& camera, const ScreenBounds& b) {
 // points at both steps (radius: the largest), and a pinhole maps hulls to
 // hulls, so those balls bound it; with distortion the interval and the axis
 // are subdivided so the lens's curvature stays inside the margin.
-std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m) {
+// With `sun` (unit, toward the sun; nullptr = no mover shadows) each
+// primitive also gets a box around its shadow on the ground: every ball's
+// shadow on the planes z = 0, 0.05, …, kShadowGroundTopM (the mound's top)
+// lies in balls of radius r / sun_z about the points where the sun ray
+// through the ball's centre meets those planes (5 cm apart, the sampled
+// shadows of balls of >= 3.6 cm overlap).
+constexpr double kShadowGroundTopM = 0.3;
+// Below this sun height (sin of the elevation, ≈ 11.5°) movers cast no
+// shadows: they would reach far beyond the movers' boxes.
+constexpr double kMinShadowSunZ = 0.2;
+std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m,
+                                   const Eigen::Vector3d* sun = nullptr) {
   const cv::Rect full(0, 0, camera.width, camera.height);
   bool distorted = false;
   for (double k : camera.distortion) distorted = distorted || k != 0;
@@ -323,14 +336,37 @@ std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m) {
     const cv::Rect r = PixelRect(camera, b);
     if (!r.empty()) out.push_back(r);
   };
+  // Adds the shadow balls of ball (p, r) to `b`; false like AddBall.
+  auto add_shadow = [&](const Eigen::Vector3d& p, double r, ScreenBounds* b) {
+    const double rs = r / sun->z();
+    for (int q = 0; q <= 6; ++q) {
+      const double h = kShadowGroundTopM * q / 6;
+      if (p.z() + r < h) continue;  // below this plane: no shadow on it
+      if (!AddBall(camera, p - *sun * ((p.z() - h) / sun->z()), rs, b)) return false;
+    }
+    return true;
+  };
   for (const FrameMotion::Sphere& s : m.spheres) {
     for (int k = 0; k + 1 < kSteps; ++k) {
-      ScreenBounds b;
+      ScreenBounds b, shadow;
       for (int q = 0; q <= sub; ++q) {
         const Eigen::Vector3d p = s.centre[k] + (s.centre[k + 1] - s.centre[k]) * (double(q) / sub);
         if (!AddBall(camera, p, s.radius, &b)) return {full};
+        // The shadow moves as fast as the ball: sample the step's end points
+        // and (sub-divided) the segment between them.
+        if (sun) {
+          const int n = std::clamp(static_cast<int>(std::ceil(
+                                       (s.centre[k + 1] - s.centre[k]).norm() / (sun->z() * s.radius * sub))),
+                                   1, 64);
+          for (int j = 0; j <= (q < sub ? n : 0); ++j) {
+            const Eigen::Vector3d ps =
+                p + (s.centre[k + 1] - s.centre[k]) * (double(j) / (n * sub));
+            if (!add_shadow(ps, s.radius, &shadow)) return {full};
+          }
+        }
       }
       emit(b);
+      if (sun) emit(shadow);
     }
   }
   for (const std::vector<FrameMotion::Capsule>& body : m.bodies) {
@@ -350,6 +386,20 @@ std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m) {
           }
         }
         emit(b);
+        if (sun) {
+          // The capsule over the step lies in balls of radius R (the hull's
+          // bound: largest radius + half the end points' displacement) along
+          // its mid axis, spaced <= R so their shadows chain (see HullBalls).
+          const double d = 0.5 * std::max((c.a[k + 1] - c.a[k]).norm(), (c.b[k + 1] - c.b[k]).norm());
+          const double R = r + d;
+          const Eigen::Vector3d a = 0.5 * (c.a[k] + c.a[k + 1]), e = 0.5 * (c.b[k] + c.b[k + 1]);
+          const int n = std::clamp(static_cast<int>(std::ceil((e - a).norm() / R)), 1, 64);
+          ScreenBounds shadow;
+          for (int j = 0; j <= n; ++j) {
+            if (!add_shadow(a + (e - a) * (double(j) / n), R * 1.2, &shadow)) return {full};
+          }
+          emit(shadow);
+        }
       }
     }
   }
@@ -505,6 +555,35 @@ void IntersectTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r
   }
 }
 
+// Occlusion of one ray (to infinity) at n times by `scene`, in packets of 8:
+// out[t] = 1 when something meets it at times[t]. Both render paths cast the
+// movers' shadow rays through this.
+void OccludedTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r,
+                   const float* times, int n, char* out) {
+  for (int base = 0; base < n; base += 8) {
+    const int m = std::min(8, n - base);
+    alignas(32) int valid[8];
+    alignas(32) RTCRay8 ray;
+    for (int j = 0; j < 8; ++j) {
+      valid[j] = j < m ? -1 : 0;
+      ray.org_x[j] = r.org[0];
+      ray.org_y[j] = r.org[1];
+      ray.org_z[j] = r.org[2];
+      ray.tnear[j] = 0.0f;
+      ray.dir_x[j] = r.dir[0];
+      ray.dir_y[j] = r.dir[1];
+      ray.dir_z[j] = r.dir[2];
+      ray.time[j] = j < m ? times[base + j] : 0.0f;
+      ray.tfar[j] = kInf;
+      ray.mask[j] = 0xFFFFFFFFu;
+      ray.id[j] = 0;
+      ray.flags[j] = 0;
+    }
+    rtcOccluded8(valid, scene, ctx, &ray);
+    for (int j = 0; j < m; ++j) out[base + j] = ray.tfar[j] < 0.0f ? 1 : 0;
+  }
+}
+
 }  // namespace
 
 void RenderOptions::Check() const {
@@ -534,11 +613,16 @@ struct StadiumRenderer::Impl {
   int s_axis, s2, t_count;
   std::vector<double> sub_offsets;  // sub-pixel offsets per axis
   Eigen::Vector3d sun_direction;
+  // Movers shadow ground-level static surfaces (StadiumOptions::mover_shadows,
+  // a sun above kMinShadowSunZ).
+  bool mover_shadows = false;
 
   Impl(const StadiumOptions& so, const RenderOptions& ro, uint64_t sd)
       : stadium(so), render(ro), seed(sd), mesh(BuildStadiumMesh(so)), static_scene(device) {
     render.Check();
     sun_direction = SunDirection(stadium);
+    mover_shadows = stadium.mover_shadows && stadium.sun_irradiance > 0 &&
+                    sun_direction.z() >= kMinShadowSunZ;
     s_axis = render.spatial_samples_per_axis;
     s2 = s_axis * s_axis;
     t_count = render.time_samples;
@@ -701,18 +785,46 @@ struct StadiumRenderer::Impl {
     return r;
   }
 
-  Eigen::Vector3f StaticRadiance(const RTCRayHit& rh) const {
+  Eigen::Vector3f StaticRadiance(const RTCRayHit& rh, bool* can_shadow = nullptr) const {
+    if (can_shadow) *can_shadow = false;
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
       return SkyRadiance(
           Eigen::Vector3d(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z).normalized(), stadium);
     }
     const unsigned prim = rh.hit.primID;
-    const Eigen::Vector3f& nf = mesh.normal[prim];
-    const float facing = nf.x() * rh.ray.dir_x + nf.y() * rh.ray.dir_y + nf.z() * rh.ray.dir_z;
-    const Eigen::Vector3d n = (facing <= 0 ? nf : Eigen::Vector3f(-nf)).cast<double>();
+    const Eigen::Vector3d n = FacingNormal(rh);
     const Eigen::Vector3d p = HitPoint(rh);
     const Eigen::Vector3f albedo = SurfaceAlbedo(mesh, static_cast<int>(prim), p, stadium);
-    return ShadeLambert(albedo, n, stadium, SunVisibility(p, n));
+    const double vis = SunVisibility(p, n);
+    if (can_shadow) {
+      *can_shadow = mover_shadows && vis > 0 && p.z() <= kShadowGroundTopM &&
+                    n.dot(sun_direction) > 0;
+    }
+    return ShadeLambert(albedo, n, stadium, vis);
+  }
+
+  // The same static hit with the sun hidden (by a mover's shadow).
+  Eigen::Vector3f ShadowedRadiance(const RTCRayHit& rh) const {
+    const Eigen::Vector3d p = HitPoint(rh);
+    return ShadeLambert(SurfaceAlbedo(mesh, static_cast<int>(rh.hit.primID), p, stadium),
+                        FacingNormal(rh), stadium, 0.0);
+  }
+
+  // The ray from a static hit toward the sun (the one SunVisibility casts).
+  SampleRay SunRay(const RTCRayHit& rh) const {
+    const Eigen::Vector3d o = HitPoint(rh) + kShadowOffsetM * FacingNormal(rh);
+    SampleRay r;
+    for (int k = 0; k < 3; ++k) {
+      r.org[k] = static_cast<float>(o[k]);
+      r.dir[k] = static_cast<float>(sun_direction[k]);
+    }
+    return r;
+  }
+
+  Eigen::Vector3d FacingNormal(const RTCRayHit& rh) const {
+    const Eigen::Vector3f& nf = mesh.normal[rh.hit.primID];
+    const float facing = nf.x() * rh.ray.dir_x + nf.y() * rh.ray.dir_y + nf.z() * rh.ray.dir_z;
+    return (facing <= 0 ? nf : Eigen::Vector3f(-nf)).cast<double>();
   }
 
   static Eigen::Vector3d HitPoint(const RTCRayHit& rh) {
@@ -777,6 +889,9 @@ struct StadiumRenderer::Impl {
     return -1;
   }
 
+  // The sun direction for ComputeBoxes' shadow boxes, nullptr without mover shadows.
+  const Eigen::Vector3d* ShadowSun() const { return mover_shadows ? &sun_direction : nullptr; }
+
   // Key of the random stream family of (camera, frame).
   uint64_t FrameKey(const Camera& camera, int frame) const {
     return SplitMix64(seed ^ SplitMix64(Fnv1a64(camera.name) ^
@@ -828,9 +943,11 @@ struct StadiumRenderer::Impl {
           for (int s = 0; s < s2; ++s) {
             RTCRayHit rh = MakeRayHit(RayAt(camera, x, y, s), kInf, 0.0f);
             rtcIntersect1(static_scene.get(), &ctx, &rh);
-            const Eigen::Vector3f c = StaticRadiance(rh);
+            bool can_shadow = false;
+            const Eigen::Vector3f c = StaticRadiance(rh, &can_shadow);
             const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-            out[s] = {c.x(), c.y(), c.z(), hit ? rh.ray.tfar : kInf};
+            out[s] = {c.x(), c.y(), c.z(), hit ? rh.ray.tfar : kInf,
+                      hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID, can_shadow};
             colours[s] = c;
           }
           EncodePixel(colours.data(), s2, row + 3 * x);
@@ -866,7 +983,7 @@ std::vector<cv::Rect> StadiumRenderer::MoverBoxes(const Camera& camera, int fram
                                                   const std::vector<MovingSphere>& spheres,
                                                   const std::vector<MovingBody>& bodies) const {
   ValidateCamera(camera);
-  return ComputeBoxes(camera, SampleMotion(camera, frame, spheres, bodies));
+  return ComputeBoxes(camera, SampleMotion(camera, frame, spheres, bodies), impl_->ShadowSun());
 }
 
 cv::Rect StadiumRenderer::MoverBox(const Camera& camera, int frame,
@@ -895,7 +1012,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   const Background& bg = im.GetBackground(camera);
   cv::Mat out = bg.image.clone();
-  const Region region = MakeRegion(ComputeBoxes(camera, motion));
+  const Region region = MakeRegion(ComputeBoxes(camera, motion, im.ShadowSun()));
   if (region.spans.empty()) return out;
 
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
@@ -907,13 +1024,17 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   for (const Eigen::Vector4d& b : hull_balls) {
     use_hull = use_hull && (b.head<3>() - eye).norm() > b.w() + 1e-2;
   }
-  EmbreeScene hull(im.device);
-  if (use_hull) {
+  EmbreeScene hull(im.device), sun_hull_scene(im.device);
+  if (use_hull || im.mover_shadows) {
     const EmbreeGeometry balls = im.MakeSpheres(
         static_cast<int>(hull_balls.size()), [&](int i, int) { return hull_balls[i]; }, 1);
-    hull.Attach(balls);
+    if (use_hull) hull.Attach(balls);
+    // Shadow rays start on the ground, outside every mover: the hull serves
+    // them whatever the camera's position.
+    if (im.mover_shadows) sun_hull_scene.Attach(balls);
   }
   hull.Commit();
+  sun_hull_scene.Commit();
   const uint64_t frame_key = im.FrameKey(camera, frame);
   const int s2 = im.s2, tn = im.t_count;
   const float inv_t = 1.0f / static_cast<float>(tn);
@@ -923,6 +1044,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     std::vector<float> times(static_cast<size_t>(s2) * tn);
     std::vector<RTCRayHit> hits(tn);
+    std::vector<char> shadowed(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
       uint8_t* row = out.ptr<uint8_t>(y);
@@ -933,25 +1055,46 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
           for (int s = 0; s < s2; ++s) {
             const SampleRay ray = im.RayAt(camera, x, y, s);
             const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
+            // The background hit as the reference path sees it.
+            RTCRayHit field = MakeRayHit(ray, bgs[s].depth, 0.0f);
+            field.hit.geomID = bgs[s].prim == RTC_INVALID_GEOMETRY_ID ? RTC_INVALID_GEOMETRY_ID : 0;
+            field.hit.primID = bgs[s].prim;
+            bool view_hull = true, sun_hull = bgs[s].can_shadow;
             if (use_hull) {
               RTCRay probe = MakeRayHit(ray, bgs[s].depth, 0.0f).ray;
               rtcOccluded1(hull.get(), &ctx, &probe);
-              if (probe.tfar >= 0.0f) {  // missed the hull: no mover at any time
-                colours[s] = bgc;
-                continue;
-              }
+              view_hull = probe.tfar < 0.0f;
+            }
+            if (sun_hull) {
+              RTCRay probe = MakeRayHit(im.SunRay(field), kInf, 0.0f).ray;
+              rtcOccluded1(sun_hull_scene.get(), &ctx, &probe);
+              sun_hull = probe.tfar < 0.0f;
+            }
+            if (!view_hull && !sun_hull) {  // no mover, nor its shadow, at any time
+              colours[s] = bgc;
+              continue;
             }
             if (!times_ready) {
               im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
               times_ready = true;
             }
             SampleSum acc;
-            IntersectTimes(fs->scene.get(), &ctx, ray, bgs[s].depth, &times[s * tn], tn,
-                           hits.data());
+            if (view_hull) {
+              IntersectTimes(fs->scene.get(), &ctx, ray, bgs[s].depth, &times[s * tn], tn,
+                             hits.data());
+            } else {
+              for (int t = 0; t < tn; ++t) hits[t].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            }
+            if (sun_hull) {
+              OccludedTimes(fs->scene.get(), &ctx, im.SunRay(field), &times[s * tn], tn,
+                            shadowed.data());
+            }
             for (int t = 0; t < tn; ++t) {
               const RTCRayHit& rh = hits[t];
               if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
                 acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
+              } else if (sun_hull && shadowed[t]) {
+                acc.Add(im.ShadowedRadiance(field), true);
               } else {
                 acc.Add(bgc, false);
               }
@@ -979,6 +1122,8 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
   Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/true);
+  // Movers alone, for the shadow rays (the field's shadow is in StaticRadiance).
+  const std::unique_ptr<FrameScene> movers = im.BuildScene(motion, /*with_field=*/false);
   cv::Mat out(camera.height, camera.width, CV_8UC3);
   const uint64_t frame_key = im.FrameKey(camera, frame);
   const int s2 = im.s2, tn = im.t_count;
@@ -988,6 +1133,7 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
     rtcInitIntersectContext(&ctx);
     std::vector<float> times(static_cast<size_t>(s2) * tn);
     std::vector<RTCRayHit> hits(tn);
+    std::vector<char> shadowed(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
       uint8_t* row = out.ptr<uint8_t>(y);
@@ -999,6 +1145,7 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
           // Field or sky: the same at every time, so shaded once.
           Eigen::Vector3f still = Eigen::Vector3f::Zero();
           bool still_ready = false;
+          bool can_shadow = false;
           IntersectTimes(fs->scene.get(), &ctx, ray, kInf, &times[s * tn], tn, hits.data());
           for (int t = 0; t < tn; ++t) {
             const RTCRayHit& rh = hits[t];
@@ -1006,11 +1153,19 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
                                fs->info[rh.hit.geomID].kind != GeomKind::kField;
             if (mover) {
               acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
-            } else {
-              if (!still_ready) {
-                still = im.StaticRadiance(rh);
-                still_ready = true;
+              continue;
+            }
+            if (!still_ready) {
+              still = im.StaticRadiance(rh, &can_shadow);
+              still_ready = true;
+              if (can_shadow) {
+                OccludedTimes(movers->scene.get(), &ctx, im.SunRay(rh), &times[s * tn], tn,
+                              shadowed.data());
               }
+            }
+            if (can_shadow && shadowed[t]) {
+              acc.Add(im.ShadowedRadiance(rh), true);
+            } else {
               acc.Add(still, false);
             }
           }

@@ -32,7 +32,9 @@ struct RenderOptions {
 // A sphere that moves during exposures (the ball). position_m(t) (scene clock,
 // seconds; called on the calling thread only) is sampled at the renderer's
 // kMotionTimeSteps inside each frame's exposure union and linearly
-// interpolated between them; it is shaded like the field (sun + sky, no shadows).
+// interpolated between them; it is shaded like the field (sun + sky, the sun
+// hidden where the static field shadows it) and casts a shadow on the
+// ground-level field (StadiumOptions::mover_shadows).
 struct MovingSphere {
   std::function<Eigen::Vector3d(double t_s)> position_m;
   double radius_m = 0.0366;
@@ -56,7 +58,9 @@ struct CapsuleSegment {
 // must return the same number of segments in the same order at every t; each
 // segment's end points and radii are sampled at the renderer's kMotionTimeSteps
 // inside each frame's exposure union and linearly interpolated between them.
-// Shaded like the field (sun + sky, no shadows), with Embree's surface normal.
+// Shaded like the field (sun + sky, the sun hidden where the static field
+// shadows it), with Embree's surface normal; casts a shadow on the
+// ground-level field like a MovingSphere.
 // The renderer throws lego::InputError naming MovingBody[i] when segments_at
 // is unset, changes its segment count, gives a radius <= 0 or a non-finite
 // value, or when albedo has neither 1 nor one entry per segment.
@@ -174,7 +178,8 @@ class StadiumRenderer {
   // The pixel boxes [x0, x1) × [y0, y1), clipped to the image and non-empty,
   // whose union RenderFrame ray-casts: one per mover primitive (sphere or
   // capsule) and motion time step interval, each holding everything that
-  // primitive can cover in that interval. A single whole-image box when a
+  // primitive can cover in that interval, and with mover shadows a second one
+  // holding everything its shadow can cover on the ground-level field. A single whole-image box when a
   // mover comes behind or too close to the camera; none when nothing can be
   // seen.
   std::vector<cv::Rect> MoverBoxes(const Camera& camera, int frame,

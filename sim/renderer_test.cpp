@@ -80,6 +80,14 @@ int TopTriangleAt(const StadiumMesh& mesh, double x, double y) {
   return best;
 }
 
+// Default stadium whose movers cast no shadows, for tests of the movers' own
+// pixels (sim/stadium_lighting_test.cpp tests the shadows).
+StadiumOptions NoMoverShadows() {
+  StadiumOptions o;
+  o.mover_shadows = false;
+  return o;
+}
+
 double KindArea(const StadiumMesh& mesh, SurfaceKind kind) {
   double area = 0;
   for (int i = 0; i < mesh.NumTriangles(); ++i) {
@@ -229,7 +237,7 @@ TEST(RenderEmbree, ErrorsBecomeExceptions) {
 // (1) A still ball: the centroid of |frame - background| is the projection of
 // its centre, through a lens with distortion.
 TEST(RenderFrame, StillBallCentroidIsProjectedCentre) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 11);
+  StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 11);  // the mover's own pixels only
   Camera cam = TestCamera("down", {0, 15, 10}, {0, 15, 0}, 50);
   cam.distortion = {-0.25, 0.05, 0.001, -0.001, 0};
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(2.8, 13.2, 1.0), Eigen::Vector3d(-1.3, 16.2, 0.6)}) {
@@ -308,7 +316,7 @@ TEST(RenderFrame, StreakLengthIsSpeedTimesShutter) {
 // with rolling shutter, distortion and a ball close enough for the full-frame
 // fallback.
 TEST(RenderFrame, FastPathEqualsReference) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 13);
+  StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 13);  // the mover's own pixels only
   Camera cam = TestCamera("behind_home", {0.5, -12, 3}, {0, 18, 1.2}, 30);
   cam.distortion = {-0.05, 0.01, 0, 0, 0};
   cam.rolling_shutter_s = 0.02;
@@ -555,7 +563,7 @@ TEST(RenderBody, StillCapsuleWidthAndCentroid) {
   // 4 × 4 samples per pixel: a still edge's coverage is exact to 1/4 pixel.
   RenderOptions ro;
   ro.spatial_samples_per_axis = 4;
-  StadiumRenderer renderer(StadiumOptions(), ro, 21);
+  StadiumRenderer renderer(NoMoverShadows(), ro, 21);  // the mover's own pixels only
   const FrontalSetup setup;
   const Camera& cam = setup.cam;
   const std::vector<MovingBody> bodies = {
@@ -642,7 +650,7 @@ TEST(RenderBody, TranslatingCapsuleSmearsBySpeedTimesShutter) {
 // a capsule a == b, a fast bat-like capsule and the ball), through a lens with
 // rolling shutter; and with a body so close that the whole frame is ray-cast.
 TEST(RenderBody, FastPathEqualsReference) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 23);
+  StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 23);  // the mover's own pixels only
   Camera cam = TestCamera("body_cam", {1.2, 9, 2.2}, {0, 18.3, 1.0}, 30);
   cam.distortion = {-0.05, 0.01, 0, 0, 0};
   cam.rolling_shutter_s = 0.02;
@@ -717,7 +725,7 @@ double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
 // clear of the projected capsules equals the background byte for byte, and
 // every pixel well inside them differs.
 TEST(RenderBody, RestOfTheImageIsTheBackground) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 24);
+  StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 24);  // the mover's own pixels only
   const Camera cam = TestCamera("mound", {0.6, -2, 4}, {0, 18.3, 1.0}, 10);
   const MovingBody body = StickFigure({0, 18.3, 0.24}, 0.0, 0.0, Eigen::Vector3d::Zero(), 1);
   const std::vector<CapsuleSegment> segs = body.segments_at(0.0);

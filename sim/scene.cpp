@@ -177,6 +177,7 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
     o.sun_irradiance = s.Double("sun_irradiance", o.sun_irradiance);
     o.sky_irradiance = s.Double("sky_irradiance", o.sky_irradiance);
     o.sun_shadows = s.Bool("sun_shadows", o.sun_shadows);
+    o.mover_shadows = s.Bool("mover_shadows", o.mover_shadows);
     o.texture_contrast = s.Double("texture_contrast", o.texture_contrast);
     o.crowd_occupancy = s.Double("crowd_occupancy", o.crowd_occupancy);
     o.moving_spectators = s.Int("moving_spectators", o.moving_spectators);

@@ -37,6 +37,10 @@ struct StadiumOptions {
   // The static field (stands, walls, spectators, mound) shadows the sun: one
   // occlusion ray per background sample toward the sun.
   bool sun_shadows = true;
+  // Movers (ball, people, bat) shadow the ground-level field (surfaces at
+  // most 0.3 m high: grass, dirt, mound, plate, bases) in the sun, resolved
+  // over each exposure; off below 11.5° of sun elevation.
+  bool mover_shadows = true;
   // Scale of the procedural albedo texture (value noise in world coordinates
   // on grass, dirt and mound; 1 = the built-in amplitudes, 0 = flat albedos).
   double texture_contrast = 1.0;

@@ -152,6 +152,67 @@ TEST(StadiumLighting, DayAndNightPresets) {
   }
 }
 
+// A still ball of 0.5 m radius 2 m above open grass casts its shadow where
+// the sun ray through its centre meets the ground: there the grass has the
+// sky term alone; 1.5 m beside the shadow it keeps the sun; the fast path
+// equals the reference; without mover shadows the ground is the background.
+TEST(StadiumLighting, MoverShadowOnTheGround) {
+  StadiumOptions so;
+  so.texture_contrast = 0;
+  const Eigen::Vector3d sun = SunDirection(so);
+  const Eigen::Vector3d centre(14, 44, 2.0);
+  const Eigen::Vector3d shade = centre - sun * (centre.z() / sun.z());
+  const Eigen::Vector3d beside = shade + 1.5 * Eigen::Vector3d(sun.y(), -sun.x(), 0).normalized();
+  Eigen::Vector3f a_shade, a_beside;
+  ASSERT_TRUE(FlatAlbedoAround(BuildStadiumMesh(so), shade.x(), shade.y(), &a_shade));
+  ASSERT_TRUE(FlatAlbedoAround(BuildStadiumMesh(so), beside.x(), beside.y(), &a_beside));
+  const Camera cam = SmallCamera("shadow_ball", shade + Eigen::Vector3d(-3, -9, 5), shade, 50);
+  MovingSphere ball;
+  ball.position_m = [centre](double) { return centre; };
+  ball.radius_m = 0.5;
+  StadiumRenderer renderer(so, RenderOptions(), 9);
+  const cv::Mat frame = renderer.RenderFrame(cam, 1, {ball});
+  const double e_sun = so.sun_irradiance * sun.z();
+  const cv::Vec3b got_shade = PixelAt(frame, cam, shade), got_beside = PixelAt(frame, cam, beside);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(got_shade[c], Srgb8(a_shade[2 - c] / kPi * so.sky_irradiance), 1) << c;
+    EXPECT_NEAR(got_beside[c], Srgb8(a_beside[2 - c] / kPi * (so.sky_irradiance + e_sun)), 1) << c;
+  }
+  EXPECT_EQ(cv::norm(frame, renderer.RenderFrameReference(cam, 1, {ball}), cv::NORM_INF), 0);
+  // A swinging capsule (a bat-like body) through a distorting rolling-shutter
+  // lens: its blurred shadow too is the same in both paths, and it changes
+  // the ground beyond the capsule's own box.
+  Camera lens = cam;
+  lens.distortion = {-0.08, 0.02, 0, 0, 0};
+  lens.rolling_shutter_s = 0.01;
+  lens.shutter_s = 0.008;
+  MovingBody bat;
+  bat.segments_at = [centre](double t) {
+    const double a = 40.0 * t;
+    const Eigen::Vector3d pivot = centre + Eigen::Vector3d(0, 0, -0.8);
+    return std::vector<CapsuleSegment>{
+        {pivot, pivot + 0.9 * Eigen::Vector3d(std::cos(a), std::sin(a), 0.2), 0.03, 0.05}};
+  };
+  const cv::Mat swing = renderer.RenderFrame(lens, 3, {}, {bat});
+  EXPECT_EQ(cv::norm(swing, renderer.RenderFrameReference(lens, 3, {}, {bat}), cv::NORM_INF), 0);
+  StadiumOptions off = so;
+  off.mover_shadows = false;
+  {
+    StadiumRenderer plain(off, RenderOptions(), 9);
+    const cv::Mat own = plain.RenderFrame(lens, 3, {}, {bat});
+    cv::Mat d;
+    cv::absdiff(swing, own, d);
+    cv::Mat gray;
+    cv::transform(d, gray, cv::Matx13f(1, 1, 1));
+    EXPECT_GT(cv::countNonZero(gray > 10), 20);  // the shadow's pixels
+  }
+  StadiumRenderer no_shadows(off, RenderOptions(), 9);
+  const cv::Vec3b bg_shade = PixelAt(no_shadows.RenderFrame(cam, 1, {ball}), cam, shade);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(bg_shade[c], Srgb8(a_shade[2 - c] / kPi * (so.sky_irradiance + e_sun)), 1) << c;
+  }
+}
+
 // The texture multiplies the albedo by a bounded, continuous, deterministic
 // factor on grass and dirt only; texture_contrast 0 switches it off.
 TEST(StadiumLighting, TextureIsBoundedContinuousAndVaries) {
