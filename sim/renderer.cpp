@@ -557,7 +557,9 @@ void IntersectTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r
 
 // Occlusion of one ray (to infinity) at n times by `scene`, in packets of 8:
 // out[t] = 1 when something meets it at times[t]. Both render paths cast the
-// movers' shadow rays through this.
+// movers' shadow rays through this, one per spatial sample at its middle time
+// stratum (a shadow moves little within an exposure; the pixel's spatial
+// samples, at different times, still blur it somewhat) — 1/T of the cost.
 void OccludedTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r,
                    const float* times, int n, char* out) {
   for (int base = 0; base < n; base += 8) {
@@ -1086,15 +1088,21 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
               for (int t = 0; t < tn; ++t) hits[t].hit.geomID = RTC_INVALID_GEOMETRY_ID;
             }
             if (sun_hull) {
-              OccludedTimes(fs->scene.get(), &ctx, im.SunRay(field), &times[s * tn], tn,
+              OccludedTimes(fs->scene.get(), &ctx, im.SunRay(field), &times[s * tn + tn / 2], 1,
                             shadowed.data());
             }
+            Eigen::Vector3f dark;  // the background sample in a mover's shadow
+            bool dark_ready = false;
             for (int t = 0; t < tn; ++t) {
               const RTCRayHit& rh = hits[t];
               if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
                 acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
-              } else if (sun_hull && shadowed[t]) {
-                acc.Add(im.ShadowedRadiance(field), true);
+              } else if (sun_hull && shadowed[0]) {
+                if (!dark_ready) {
+                  dark = im.ShadowedRadiance(field);
+                  dark_ready = true;
+                }
+                acc.Add(dark, true);
               } else {
                 acc.Add(bgc, false);
               }
@@ -1146,6 +1154,8 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
           Eigen::Vector3f still = Eigen::Vector3f::Zero();
           bool still_ready = false;
           bool can_shadow = false;
+          Eigen::Vector3f dark;  // the field in a mover's shadow, shaded once too
+          bool dark_ready = false;
           IntersectTimes(fs->scene.get(), &ctx, ray, kInf, &times[s * tn], tn, hits.data());
           for (int t = 0; t < tn; ++t) {
             const RTCRayHit& rh = hits[t];
@@ -1159,12 +1169,16 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
               still = im.StaticRadiance(rh, &can_shadow);
               still_ready = true;
               if (can_shadow) {
-                OccludedTimes(movers->scene.get(), &ctx, im.SunRay(rh), &times[s * tn], tn,
+                OccludedTimes(movers->scene.get(), &ctx, im.SunRay(rh), &times[s * tn + tn / 2], 1,
                               shadowed.data());
               }
             }
-            if (can_shadow && shadowed[t]) {
-              acc.Add(im.ShadowedRadiance(rh), true);
+            if (can_shadow && shadowed[0]) {
+              if (!dark_ready) {
+                dark = im.ShadowedRadiance(rh);
+                dark_ready = true;
+              }
+              acc.Add(dark, true);
             } else {
               acc.Add(still, false);
             }

@@ -204,7 +204,17 @@ TEST(StadiumLighting, MoverShadowOnTheGround) {
     cv::absdiff(swing, own, d);
     cv::Mat gray;
     cv::transform(d, gray, cv::Matx13f(1, 1, 1));
-    EXPECT_GT(cv::countNonZero(gray > 10), 20);  // the shadow's pixels
+    // The shadow darkens pixels outside the capsule's own boxes.
+    cv::Mat outside(lens.height, lens.width, CV_8U, cv::Scalar(255));
+    for (const cv::Rect& r : plain.MoverBoxes(lens, 3, {}, {bat})) outside(r).setTo(0);
+    EXPECT_GT(cv::countNonZero((gray > 10) & outside), 5);
+    // And nothing changes outside the shadowing renderer's boxes.
+    cv::Mat rest(lens.height, lens.width, CV_8U, cv::Scalar(255));
+    for (const cv::Rect& r : renderer.MoverBoxes(lens, 3, {}, {bat})) rest(r).setTo(0);
+    cv::Mat bg_diff;
+    cv::absdiff(swing, renderer.RenderBackground(lens), bg_diff);
+    cv::transform(bg_diff, gray, cv::Matx13f(1, 1, 1));
+    EXPECT_EQ(cv::countNonZero(gray & rest), 0);
   }
   StadiumRenderer no_shadows(off, RenderOptions(), 9);
   const cv::Vec3b bg_shade = PixelAt(no_shadows.RenderFrame(cam, 1, {ball}), cam, shade);
