@@ -121,8 +121,10 @@ class StadiumRenderer {
   // cached (a few cameras); per frame only the pixels of MoverBoxes (the
   // screen boxes swept by each mover primitive) are ray-cast, and of those
   // only the samples whose ray meets a static hull of everything the movers
-  // sweep get time rays; every sample that misses the movers takes the cached
-  // background value, so pixels away from the movers equal the background
+  // sweep get time rays, and with mover shadows those whose ground point's
+  // ray toward the sun meets it get one shadow ray (at the sample's middle
+  // time stratum); every other sample takes the cached background value, so
+  // pixels away from the movers and their shadows equal the background
   // exactly. Equal byte for byte to RenderFrameReference (up to exact ties
   // between two surfaces at the same distance). Throws lego::InputError for an
   // invalid camera (size, focal lengths, fps, shutter) or body (see
