@@ -858,9 +858,14 @@ struct StadiumRenderer::Impl {
   }
 
   // Radiance of a mover hit (geometry `gi`), shaded with Embree's normal.
+  // sun_visibility: the static field's shadow on the sample, < 0 until the
+  // sample's first sunward mover hit (in time order) computes it; later hits
+  // of the same spatial sample reuse it (one shadow ray per sample, in both
+  // render paths alike).
   Eigen::Vector3f MoverRadiance(const GeomInfo& gi, const RTCRayHit& rh,
                                 const std::vector<MovingSphere>& spheres,
-                                const std::vector<MovingBody>& bodies) const {
+                                const std::vector<MovingBody>& bodies,
+                                double* sun_visibility) const {
     Eigen::Vector3d n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
     const double len = n.norm();
     if (len > 0) n /= len;
@@ -874,8 +879,11 @@ struct StadiumRenderer::Impl {
     }
     // ShadeLambert with the sun direction computed once; the static field
     // shadows movers too.
-    const double sun = stadium.sun_irradiance * std::max(0.0, n.dot(sun_direction)) *
-                       (sun_direction.dot(n) > 0 ? SunVisibility(HitPoint(rh), n) : 1.0);
+    double sun = stadium.sun_irradiance * std::max(0.0, n.dot(sun_direction));
+    if (sun > 0) {
+      if (*sun_visibility < 0) *sun_visibility = SunVisibility(HitPoint(rh), n);
+      sun *= *sun_visibility;
+    }
     const double sky = stadium.sky_irradiance * (0.5 + 0.5 * n.z());
     return *albedo * static_cast<float>((sun + sky) / kPi);
   }
@@ -1093,10 +1101,12 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
             }
             Eigen::Vector3f dark;  // the background sample in a mover's shadow
             bool dark_ready = false;
+            double mover_sun = -1;
             for (int t = 0; t < tn; ++t) {
               const RTCRayHit& rh = hits[t];
               if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-                acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
+                acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies, &mover_sun),
+                        true);
               } else if (sun_hull && shadowed[0]) {
                 if (!dark_ready) {
                   dark = im.ShadowedRadiance(field);
@@ -1156,13 +1166,15 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
           bool can_shadow = false;
           Eigen::Vector3f dark;  // the field in a mover's shadow, shaded once too
           bool dark_ready = false;
+          double mover_sun = -1;
           IntersectTimes(fs->scene.get(), &ctx, ray, kInf, &times[s * tn], tn, hits.data());
           for (int t = 0; t < tn; ++t) {
             const RTCRayHit& rh = hits[t];
             const bool mover = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
                                fs->info[rh.hit.geomID].kind != GeomKind::kField;
             if (mover) {
-              acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
+              acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies, &mover_sun),
+                      true);
               continue;
             }
             if (!still_ready) {

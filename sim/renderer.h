@@ -59,8 +59,9 @@ struct CapsuleSegment {
 // segment's end points and radii are sampled at the renderer's kMotionTimeSteps
 // inside each frame's exposure union and linearly interpolated between them.
 // Shaded like the field (sun + sky, the sun hidden where the static field
-// shadows it), with Embree's surface normal; casts a shadow on the
-// ground-level field like a MovingSphere.
+// shadows it: one shadow ray per spatial sample, at its first mover hit),
+// with Embree's surface normal; casts a shadow on the ground-level field like
+// a MovingSphere.
 // The renderer throws lego::InputError naming MovingBody[i] when segments_at
 // is unset, changes its segment count, gives a radius <= 0 or a non-finite
 // value, or when albedo has neither 1 nor one entry per segment.
