@@ -20,6 +20,14 @@
 namespace lego {
 namespace {
 
+// The tests measure a mover's own pixels against the background: without
+// its shadow on the ground.
+StadiumOptions NoMoverShadows() {
+  StadiumOptions o;
+  o.mover_shadows = false;
+  return o;
+}
+
 constexpr double kPi = 3.14159265358979323846;
 
 Camera LevelCamera(const std::string& name, int w = 320, int h = 180) {
@@ -110,7 +118,7 @@ CameraEffects AllEffects() {
 // later, i.e. shifted by u · rolling_shutter_s · y / height pixels. Measured on
 // the rendered image (black-pole coverage) and on the aux coverage.
 TEST(RollingShutter, MovingVerticalEdgeSkewsByTheExpectedPixels) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 31);
+  StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 31);
   Camera cam = LevelCamera("rs");
   cam.shutter_s = 1e-4;  // 0.1 px of blur: the shear alone
   const int frame = 4;
@@ -195,7 +203,7 @@ TEST(CameraEffects, OffOrNeutralGivesTheSameBytes) {
 // Jitter rotates the camera: a still ball appears where the jittered row
 // camera projects it, not where the nominal camera does.
 TEST(CameraEffects, JitterMovesTheImageByTheRowRotation) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 32);
+  StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 32);
   const Camera cam = LevelCamera("shaky");
   CameraEffects fx;
   JitterOptions j;

@@ -31,6 +31,8 @@ constexpr size_t kMaxCachedBackgrounds = 4;
 // (infinity for sky).
 struct BgSample {
   float r, g, b, depth;
+  uint32_t prim;     // triangle hit (RTC_INVALID_GEOMETRY_ID for sky)
+  bool can_shadow;   // lit by the sun past the field: a mover may shadow it
 };
 
 uint8_t LinearToSrgb8(float v) {
@@ -327,12 +329,24 @@ cv::Rect PixelRect(const Camera& camera, const ScreenBounds& b) {
 // points at both steps (radius: the largest), and a pinhole maps hulls to
 // hulls, so those balls bound it; with distortion the interval and the axis
 // are subdivided so the lens's curvature stays inside the margin.
+// With `sun` (unit, toward the sun; nullptr = no mover shadows) each
+// primitive also gets a box around its shadow on the ground: every ball's
+// shadow on the planes z = 0, 0.05, …, kShadowGroundTopM (the mound's top)
+// lies in balls of radius r / sun_z about the points where the sun ray
+// through the ball's centre meets those planes (5 cm apart, the sampled
+// shadows of balls of >= 3.6 cm overlap).
+constexpr double kShadowGroundTopM = 0.3;
+// Below this sun height (sin of the elevation, ≈ 11.5°) movers cast no
+// shadows: they would reach far beyond the movers' boxes.
+constexpr double kMinShadowSunZ = 0.2;
+
 // Calls emit(primitive, box) for every mover primitive (spheres first, then
-// each body's capsules, in order) and time step interval; returns false (and
-// stops) when a primitive comes behind or too close to the camera, where no
-// useful box exists.
+// each body's capsules, in order) and time step interval, and with `sun` for
+// its shadow too; returns false (and stops) when a primitive comes behind or
+// too close to the camera, where no useful box exists.
 template <typename Emit>
-bool ForEachPrimitiveBox(const Camera& camera, const FrameMotion& m, Emit&& emit) {
+bool ForEachPrimitiveBox(const Camera& camera, const FrameMotion& m, const Eigen::Vector3d* sun,
+                         Emit&& emit) {
   bool distorted = false;
   for (double k : camera.distortion) distorted = distorted || k != 0;
   const int sub = distorted ? 4 : 1;
@@ -341,14 +355,38 @@ bool ForEachPrimitiveBox(const Camera& camera, const FrameMotion& m, Emit&& emit
     const cv::Rect r = PixelRect(camera, b);
     if (!r.empty()) emit(primitive, r);
   };
+  // Adds the shadow balls of ball (p, r) to `b`; false like AddBall.
+  auto add_shadow = [&](const Eigen::Vector3d& p, double r, ScreenBounds* b) {
+    const double rs = r / sun->z();
+    for (int q = 0; q <= 6; ++q) {
+      const double h = kShadowGroundTopM * q / 6;
+      if (p.z() + r < h) continue;  // below this plane: no shadow on it
+      if (!AddBall(camera, p - *sun * ((p.z() - h) / sun->z()), rs, b)) return false;
+    }
+    return true;
+  };
   for (const FrameMotion::Sphere& s : m.spheres) {
     for (int k = 0; k + 1 < kSteps; ++k) {
-      ScreenBounds b;
+      ScreenBounds b, shadow;
       for (int q = 0; q <= sub; ++q) {
         const Eigen::Vector3d p = s.centre[k] + (s.centre[k + 1] - s.centre[k]) * (double(q) / sub);
         if (!AddBall(camera, p, s.radius, &b)) return false;
+        // The shadow moves as fast as the ball: sample the step's end points
+        // and (sub-divided) the segment between them.
+        if (sun) {
+          const int n = std::clamp(
+              static_cast<int>(std::ceil((s.centre[k + 1] - s.centre[k]).norm() /
+                                         (sun->z() * s.radius * sub))),
+              1, 64);
+          for (int j = 0; j <= (q < sub ? n : 0); ++j) {
+            const Eigen::Vector3d ps =
+                p + (s.centre[k + 1] - s.centre[k]) * (double(j) / (n * sub));
+            if (!add_shadow(ps, s.radius, &shadow)) return false;
+          }
+        }
       }
       emit_rect(b);
+      if (sun) emit_rect(shadow);
     }
     ++primitive;
   }
@@ -369,6 +407,21 @@ bool ForEachPrimitiveBox(const Camera& camera, const FrameMotion& m, Emit&& emit
           }
         }
         emit_rect(b);
+        if (sun) {
+          // The capsule over the step lies in balls of radius R (the hull's
+          // bound: largest radius + half the end points' displacement) along
+          // its mid axis, spaced <= R so their shadows chain (see HullBalls).
+          const double d =
+              0.5 * std::max((c.a[k + 1] - c.a[k]).norm(), (c.b[k + 1] - c.b[k]).norm());
+          const double R = r + d;
+          const Eigen::Vector3d a = 0.5 * (c.a[k] + c.a[k + 1]), e = 0.5 * (c.b[k] + c.b[k + 1]);
+          const int n = std::clamp(static_cast<int>(std::ceil((e - a).norm() / R)), 1, 64);
+          ScreenBounds shadow;
+          for (int j = 0; j <= n; ++j) {
+            if (!add_shadow(a + (e - a) * (double(j) / n), R * 1.2, &shadow)) return false;
+          }
+          emit_rect(shadow);
+        }
       }
       ++primitive;
     }
@@ -377,27 +430,31 @@ bool ForEachPrimitiveBox(const Camera& camera, const FrameMotion& m, Emit&& emit
 }
 
 // One screen box per mover primitive and time step interval (see
-// StadiumRenderer::MoverBoxes). Without lens distortion a primitive's shape at
-// any time of the interval lies in the convex hull of the balls at its end
-// points at both steps (radius: the largest), and a pinhole maps hulls to
-// hulls, so those balls bound it; with distortion the interval and the axis
-// are subdivided so the lens's curvature stays inside the margin.
+// StadiumRenderer::MoverBoxes), and per shadow with `sun`. Without lens
+// distortion a primitive's shape at any time of the interval lies in the
+// convex hull of the balls at its end points at both steps (radius: the
+// largest), and a pinhole maps hulls to hulls, so those balls bound it; with
+// distortion the interval and the axis are subdivided so the lens's
+// curvature stays inside the margin.
 struct PrimitiveBox {
   int primitive = -1;  // -1: the whole-image fallback
   cv::Rect box;
 };
 
-std::vector<PrimitiveBox> ComputePrimitiveBoxes(const Camera& camera, const FrameMotion& m) {
+std::vector<PrimitiveBox> ComputePrimitiveBoxes(const Camera& camera, const FrameMotion& m,
+                                                const Eigen::Vector3d* sun = nullptr) {
   std::vector<PrimitiveBox> out;
-  if (!ForEachPrimitiveBox(camera, m, [&](int p, const cv::Rect& r) { out.push_back({p, r}); })) {
+  if (!ForEachPrimitiveBox(camera, m, sun,
+                           [&](int p, const cv::Rect& r) { out.push_back({p, r}); })) {
     return {{-1, cv::Rect(0, 0, camera.width, camera.height)}};
   }
   return out;
 }
 
-std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m) {
+std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m,
+                                   const Eigen::Vector3d* sun = nullptr) {
   std::vector<cv::Rect> out;
-  for (const PrimitiveBox& b : ComputePrimitiveBoxes(camera, m)) out.push_back(b.box);
+  for (const PrimitiveBox& b : ComputePrimitiveBoxes(camera, m, sun)) out.push_back(b.box);
   return out;
 }
 
@@ -615,6 +672,37 @@ void IntersectTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r
   }
 }
 
+// Occlusion of one ray (to infinity) at n times by `scene`, in packets of 8:
+// out[t] = 1 when something meets it at times[t]. Both render paths cast the
+// movers' shadow rays through this, one per spatial sample at its middle time
+// stratum (a shadow moves little within an exposure; the pixel's spatial
+// samples, at different times, still blur it somewhat) — 1/T of the cost.
+void OccludedTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r,
+                   const float* times, int n, char* out) {
+  for (int base = 0; base < n; base += 8) {
+    const int m = std::min(8, n - base);
+    alignas(32) int valid[8];
+    alignas(32) RTCRay8 ray;
+    for (int j = 0; j < 8; ++j) {
+      valid[j] = j < m ? -1 : 0;
+      ray.org_x[j] = r.org[0];
+      ray.org_y[j] = r.org[1];
+      ray.org_z[j] = r.org[2];
+      ray.tnear[j] = 0.0f;
+      ray.dir_x[j] = r.dir[0];
+      ray.dir_y[j] = r.dir[1];
+      ray.dir_z[j] = r.dir[2];
+      ray.time[j] = j < m ? times[base + j] : 0.0f;
+      ray.tfar[j] = kInf;
+      ray.mask[j] = 0xFFFFFFFFu;
+      ray.id[j] = 0;
+      ray.flags[j] = 0;
+    }
+    rtcOccluded8(valid, scene, ctx, &ray);
+    for (int j = 0; j < m; ++j) out[base + j] = ray.tfar[j] < 0.0f ? 1 : 0;
+  }
+}
+
 }  // namespace
 
 void CameraEffects::Check() const {
@@ -646,8 +734,6 @@ struct StadiumRenderer::Impl {
   RenderOptions render;
   uint64_t seed;
   StadiumMesh mesh;
-  // Radiance of each triangle seen from the side its normal faces / the other.
-  std::vector<Eigen::Vector3f> radiance_front, radiance_back;
   EmbreeDevice device;
   EmbreeScene static_scene;
   std::unique_ptr<tbb::task_arena> arena;
@@ -655,22 +741,20 @@ struct StadiumRenderer::Impl {
   int s_axis, s2, t_count;
   std::vector<double> sub_offsets;  // sub-pixel offsets per axis
   Eigen::Vector3d sun_direction;
+  // Movers shadow ground-level static surfaces (StadiumOptions::mover_shadows,
+  // a sun above kMinShadowSunZ).
+  bool mover_shadows = false;
 
   Impl(const StadiumOptions& so, const RenderOptions& ro, uint64_t sd)
       : stadium(so), render(ro), seed(sd), mesh(BuildStadiumMesh(so)), static_scene(device) {
     render.Check();
     sun_direction = SunDirection(stadium);
+    mover_shadows = stadium.mover_shadows && stadium.sun_irradiance > 0 &&
+                    sun_direction.z() >= kMinShadowSunZ;
     s_axis = render.spatial_samples_per_axis;
     s2 = s_axis * s_axis;
     t_count = render.time_samples;
     for (int i = 0; i < s_axis; ++i) sub_offsets.push_back((i + 0.5) / s_axis - 0.5);
-    radiance_front.resize(mesh.NumTriangles());
-    radiance_back.resize(mesh.NumTriangles());
-    for (int i = 0; i < mesh.NumTriangles(); ++i) {
-      const Eigen::Vector3d n = mesh.normal[i].cast<double>();
-      radiance_front[i] = ShadeLambert(mesh.albedo[i], n, stadium);
-      radiance_back[i] = ShadeLambert(mesh.albedo[i], -n, stadium);
-    }
     EmbreeGeometry tris = MakeTriangles();
     static_scene.Attach(tris);
     static_scene.Commit();
@@ -829,21 +913,85 @@ struct StadiumRenderer::Impl {
     return r;
   }
 
-  Eigen::Vector3f StaticRadiance(const RTCRayHit& rh) const {
+  Eigen::Vector3f StaticRadiance(const RTCRayHit& rh, bool* can_shadow = nullptr) const {
+    if (can_shadow) *can_shadow = false;
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
       return SkyRadiance(
           Eigen::Vector3d(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z).normalized(), stadium);
     }
     const unsigned prim = rh.hit.primID;
-    const Eigen::Vector3f& n = mesh.normal[prim];
-    const float facing = n.x() * rh.ray.dir_x + n.y() * rh.ray.dir_y + n.z() * rh.ray.dir_z;
-    return facing <= 0 ? radiance_front[prim] : radiance_back[prim];
+    const Eigen::Vector3d n = FacingNormal(rh);
+    const Eigen::Vector3d p = HitPoint(rh);
+    const Eigen::Vector3f albedo = SurfaceAlbedo(mesh, static_cast<int>(prim), p, stadium);
+    const double vis = SunVisibility(p, n);
+    if (can_shadow) {
+      *can_shadow = mover_shadows && vis > 0 && p.z() <= kShadowGroundTopM &&
+                    n.dot(sun_direction) > 0;
+    }
+    return ShadeLambert(albedo, n, stadium, vis);
+  }
+
+  // The same static hit with the sun hidden (by a mover's shadow).
+  Eigen::Vector3f ShadowedRadiance(const RTCRayHit& rh) const {
+    const Eigen::Vector3d p = HitPoint(rh);
+    return ShadeLambert(SurfaceAlbedo(mesh, static_cast<int>(rh.hit.primID), p, stadium),
+                        FacingNormal(rh), stadium, 0.0);
+  }
+
+  // The ray from a static hit toward the sun (the one SunVisibility casts).
+  SampleRay SunRay(const RTCRayHit& rh) const {
+    const Eigen::Vector3d o = HitPoint(rh) + kShadowOffsetM * FacingNormal(rh);
+    SampleRay r;
+    for (int k = 0; k < 3; ++k) {
+      r.org[k] = static_cast<float>(o[k]);
+      r.dir[k] = static_cast<float>(sun_direction[k]);
+    }
+    return r;
+  }
+
+  Eigen::Vector3d FacingNormal(const RTCRayHit& rh) const {
+    const Eigen::Vector3f& nf = mesh.normal[rh.hit.primID];
+    const float facing = nf.x() * rh.ray.dir_x + nf.y() * rh.ray.dir_y + nf.z() * rh.ray.dir_z;
+    return (facing <= 0 ? nf : Eigen::Vector3f(-nf)).cast<double>();
+  }
+
+  static Eigen::Vector3d HitPoint(const RTCRayHit& rh) {
+    return Eigen::Vector3d(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z) +
+           static_cast<double>(rh.ray.tfar) *
+               Eigen::Vector3d(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+  }
+
+  // 1 when the sun is seen from surface point p with facing unit normal n
+  // past the static field, else 0 (also 1 without sun or shadows, and where
+  // the sun term vanishes anyway: n·sun <= 0). The ray starts
+  // kShadowOffsetM off the surface so the surface does not shadow itself.
+  static constexpr double kShadowOffsetM = 2e-3;
+  double SunVisibility(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
+    if (!stadium.sun_shadows || !(stadium.sun_irradiance > 0) || n.dot(sun_direction) <= 0) {
+      return 1.0;
+    }
+    const Eigen::Vector3d o = p + kShadowOffsetM * n;
+    SampleRay r;
+    for (int k = 0; k < 3; ++k) {
+      r.org[k] = static_cast<float>(o[k]);
+      r.dir[k] = static_cast<float>(sun_direction[k]);
+    }
+    RTCRay ray = MakeRayHit(r, kInf, 0.0f).ray;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    rtcOccluded1(static_scene.get(), &ctx, &ray);
+    return ray.tfar >= 0.0f ? 1.0 : 0.0;
   }
 
   // Radiance of a mover hit (geometry `gi`), shaded with Embree's normal.
+  // sun_visibility: the static field's shadow on the sample, < 0 until the
+  // sample's first sunward mover hit (in time order) computes it; later hits
+  // of the same spatial sample reuse it (one shadow ray per sample, in both
+  // render paths alike).
   Eigen::Vector3f MoverRadiance(const GeomInfo& gi, const RTCRayHit& rh,
                                 const std::vector<MovingSphere>& spheres,
-                                const std::vector<MovingBody>& bodies) const {
+                                const std::vector<MovingBody>& bodies,
+                                double* sun_visibility) const {
     Eigen::Vector3d n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
     const double len = n.norm();
     if (len > 0) n /= len;
@@ -855,8 +1003,13 @@ struct StadiumRenderer::Impl {
       const MovingBody& body = bodies[gi.mover];
       albedo = &body.albedo[body.albedo.size() == 1 ? 0 : gi.segment_of_prim[rh.hit.primID]];
     }
-    // ShadeLambert with the sun direction computed once.
-    const double sun = stadium.sun_irradiance * std::max(0.0, n.dot(sun_direction));
+    // ShadeLambert with the sun direction computed once; the static field
+    // shadows movers too.
+    double sun = stadium.sun_irradiance * std::max(0.0, n.dot(sun_direction));
+    if (sun > 0) {
+      if (*sun_visibility < 0) *sun_visibility = SunVisibility(HitPoint(rh), n);
+      sun *= *sun_visibility;
+    }
     const double sky = stadium.sky_irradiance * (0.5 + 0.5 * n.z());
     return *albedo * static_cast<float>((sun + sky) / kPi);
   }
@@ -871,6 +1024,9 @@ struct StadiumRenderer::Impl {
     }
     return -1;
   }
+
+  // The sun direction for ComputeBoxes' shadow boxes, nullptr without mover shadows.
+  const Eigen::Vector3d* ShadowSun() const { return mover_shadows ? &sun_direction : nullptr; }
 
   // Key of the random stream family of (camera, frame).
   uint64_t FrameKey(const Camera& camera, int frame) const {
@@ -935,9 +1091,11 @@ struct StadiumRenderer::Impl {
             bg.rays[first + s] = RayAt(rc, x, y, s);
             RTCRayHit rh = MakeRayHit(bg.rays[first + s], kInf, 0.0f);
             rtcIntersect1(static_scene.get(), &ctx, &rh);
-            const Eigen::Vector3f c = StaticRadiance(rh);
+            bool can_shadow = false;
+            const Eigen::Vector3f c = StaticRadiance(rh, &can_shadow);
             const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-            out[s] = {c.x(), c.y(), c.z(), hit ? rh.ray.tfar : kInf};
+            out[s] = {c.x(), c.y(), c.z(), hit ? rh.ray.tfar : kInf,
+                      hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID, can_shadow};
             colours[s] = c;
           }
           EncodePixel(colours.data(), s2, row + 3 * x);
@@ -1069,7 +1227,7 @@ std::vector<cv::Rect> StadiumRenderer::MoverBoxes(const Camera& camera, int fram
                                                   const std::vector<MovingSphere>& spheres,
                                                   const std::vector<MovingBody>& bodies) const {
   ValidateCamera(camera);
-  return ComputeBoxes(camera, SampleMotion(camera, frame, spheres, bodies));
+  return ComputeBoxes(camera, SampleMotion(camera, frame, spheres, bodies), impl_->ShadowSun());
 }
 
 cv::Rect StadiumRenderer::MoverBox(const Camera& camera, int frame,
@@ -1211,7 +1369,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   } else {
     out = bg.image.clone();
   }
-  std::vector<PrimitiveBox> primitive_boxes = ComputePrimitiveBoxes(camera, motion);
+  std::vector<PrimitiveBox> primitive_boxes = ComputePrimitiveBoxes(camera, motion, im.ShadowSun());
   if (jitter.get()) {
     const cv::Rect full(0, 0, camera.width, camera.height);
     const int p = static_cast<int>(
@@ -1247,13 +1405,17 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   for (const Eigen::Vector4d& b : hull_balls) {
     use_hull = use_hull && (b.head<3>() - eye).norm() > b.w() + 1e-2;
   }
-  EmbreeScene hull(im.device);
-  if (use_hull) {
+  EmbreeScene hull(im.device), sun_hull_scene(im.device);
+  if (use_hull || im.mover_shadows) {
     const EmbreeGeometry balls = im.MakeSpheres(
         static_cast<int>(hull_balls.size()), [&](int i, int) { return hull_balls[i]; }, 1);
-    hull.Attach(balls);
+    if (use_hull) hull.Attach(balls);
+    // Shadow rays start on the ground, outside every mover: the hull serves
+    // them whatever the camera's position.
+    if (im.mover_shadows) sun_hull_scene.Attach(balls);
   }
   hull.Commit();
+  sun_hull_scene.Commit();
   const uint64_t frame_key = im.FrameKey(camera, frame);
   const int s2 = im.s2, tn = im.t_count;
   const float inv_t = 1.0f / static_cast<float>(tn);
@@ -1264,6 +1426,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
     std::vector<float> times(static_cast<size_t>(s2) * tn);
     std::vector<float> chosen(tn);
     std::vector<RTCRayHit> hits(tn);
+    std::vector<char> shadowed(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
       uint8_t* row = sensor ? nullptr : out.ptr<uint8_t>(y);
@@ -1281,13 +1444,24 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
           for (int s = 0; s < s2; ++s) {
             const SampleRay& ray = bg.rays[first + s];
             const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
+            // The background hit as the reference path sees it.
+            RTCRayHit field = MakeRayHit(ray, bgs[s].depth, 0.0f);
+            field.hit.geomID = bgs[s].prim == RTC_INVALID_GEOMETRY_ID ? RTC_INVALID_GEOMETRY_ID : 0;
+            field.hit.primID = bgs[s].prim;
+            bool view_hull = true, sun_hull = bgs[s].can_shadow;
             if (use_hull) {
               RTCRay probe = MakeRayHit(ray, bgs[s].depth, 0.0f).ray;
               rtcOccluded1(hull.get(), &ctx, &probe);
-              if (probe.tfar >= 0.0f) {  // missed the hull: no mover at any time
-                colours[s] = bgc;
-                continue;
-              }
+              view_hull = probe.tfar < 0.0f;
+            }
+            if (sun_hull) {
+              RTCRay probe = MakeRayHit(im.SunRay(field), kInf, 0.0f).ray;
+              rtcOccluded1(sun_hull_scene.get(), &ctx, &probe);
+              sun_hull = probe.tfar < 0.0f;
+            }
+            if (!view_hull && !sun_hull) {  // no mover, nor its shadow, at any time
+              colours[s] = bgc;
+              continue;
             }
             if (!times_ready) {
               im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
@@ -1299,11 +1473,31 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
               sample_times = chosen.data();
             }
             SampleSum acc;
-            IntersectTimes(fs->scene.get(), &ctx, ray, bgs[s].depth, sample_times, nt, hits.data());
+            if (view_hull) {
+              IntersectTimes(fs->scene.get(), &ctx, ray, bgs[s].depth, sample_times, nt,
+                             hits.data());
+            } else {
+              for (int t = 0; t < nt; ++t) hits[t].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            }
+            // One shadow ray, at the middle time stratum of all (as the reference).
+            if (sun_hull) {
+              OccludedTimes(fs->scene.get(), &ctx, im.SunRay(field), &times[s * tn + tn / 2], 1,
+                            shadowed.data());
+            }
+            Eigen::Vector3f dark;  // the background sample in a mover's shadow
+            bool dark_ready = false;
+            double mover_sun = -1;
             for (int t = 0; t < nt; ++t) {
               const RTCRayHit& rh = hits[t];
               if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-                acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
+                acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies, &mover_sun),
+                        true);
+              } else if (sun_hull && shadowed[0]) {
+                if (!dark_ready) {
+                  dark = im.ShadowedRadiance(field);
+                  dark_ready = true;
+                }
+                acc.Add(dark, true);
               } else {
                 acc.Add(bgc, false);
               }
@@ -1336,6 +1530,8 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
   Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/true);
+  // Movers alone, for the shadow rays (the field's shadow is in StaticRadiance).
+  const std::unique_ptr<FrameScene> movers = im.BuildScene(motion, /*with_field=*/false);
   const Impl::FrameJitter jitter = im.JitterOf(camera, frame);
   const SensorOptions* sensor = im.SensorOf(camera);
   cv::Mat out(camera.height, camera.width, sensor ? CV_32FC3 : CV_8UC3);
@@ -1347,6 +1543,7 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
     rtcInitIntersectContext(&ctx);
     std::vector<float> times(static_cast<size_t>(s2) * tn);
     std::vector<RTCRayHit> hits(tn);
+    std::vector<char> shadowed(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     for (int y = y0; y < y1; ++y) {
       const Camera& rc = jitter.get() ? jitter.rows[y] : camera;
@@ -1355,16 +1552,38 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
         for (int s = 0; s < s2; ++s) {
           const SampleRay ray = im.RayAt(rc, x, y, s);
           SampleSum acc;
-          Eigen::Vector3f still = Eigen::Vector3f::Zero();  // field or sky (the same at every time)
+          // Field or sky: the same at every time, so shaded once.
+          Eigen::Vector3f still = Eigen::Vector3f::Zero();
+          bool still_ready = false;
+          bool can_shadow = false;
+          Eigen::Vector3f dark;  // the field in a mover's shadow, shaded once too
+          bool dark_ready = false;
+          double mover_sun = -1;
           IntersectTimes(fs->scene.get(), &ctx, ray, kInf, &times[s * tn], tn, hits.data());
           for (int t = 0; t < tn; ++t) {
             const RTCRayHit& rh = hits[t];
             const bool mover = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
                                fs->info[rh.hit.geomID].kind != GeomKind::kField;
             if (mover) {
-              acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies), true);
+              acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies, &mover_sun),
+                      true);
+              continue;
+            }
+            if (!still_ready) {
+              still = im.StaticRadiance(rh, &can_shadow);
+              still_ready = true;
+              if (can_shadow) {
+                OccludedTimes(movers->scene.get(), &ctx, im.SunRay(rh), &times[s * tn + tn / 2], 1,
+                              shadowed.data());
+              }
+            }
+            if (can_shadow && shadowed[0]) {
+              if (!dark_ready) {
+                dark = im.ShadowedRadiance(rh);
+                dark_ready = true;
+              }
+              acc.Add(dark, true);
             } else {
-              still = im.StaticRadiance(rh);
               acc.Add(still, false);
             }
           }

@@ -81,6 +81,14 @@ int TopTriangleAt(const StadiumMesh& mesh, double x, double y) {
   return best;
 }
 
+// Default stadium whose movers cast no shadows, for tests of the movers' own
+// pixels (sim/stadium_lighting_test.cpp tests the shadows).
+StadiumOptions NoMoverShadows() {
+  StadiumOptions o;
+  o.mover_shadows = false;
+  return o;
+}
+
 double KindArea(const StadiumMesh& mesh, SurfaceKind kind) {
   double area = 0;
   for (int i = 0; i < mesh.NumTriangles(); ++i) {
@@ -100,10 +108,13 @@ double HeightInTriangle(const StadiumMesh& mesh, int tri, double x, double y) {
   return a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z();
 }
 
-TEST(StadiumGeometry, FewThousandValidTriangles) {
+TEST(StadiumGeometry, ValidTrianglesAndAFieldOfFewThousand) {
   const StadiumMesh mesh = BuildStadiumMesh(StadiumOptions());
-  EXPECT_GT(mesh.NumTriangles(), 1000);
-  EXPECT_LT(mesh.NumTriangles(), 10000);
+  const int spectator_tris = static_cast<int>(
+      std::count(mesh.kind.begin(), mesh.kind.end(), SurfaceKind::kSpectator));
+  EXPECT_GT(mesh.NumTriangles() - spectator_tris, 1000);
+  EXPECT_LT(mesh.NumTriangles() - spectator_tris, 20000);
+  EXPECT_GT(spectator_tris, 100000);  // ten thousand seated spectators or more
   ASSERT_EQ(mesh.albedo.size(), mesh.triangles.size());
   ASSERT_EQ(mesh.normal.size(), mesh.triangles.size());
   ASSERT_EQ(mesh.kind.size(), mesh.triangles.size());
@@ -237,7 +248,7 @@ TEST(RenderEmbree, ErrorsBecomeExceptions) {
 // (1) A still ball: the centroid of |frame - background| is the projection of
 // its centre, through a lens with distortion.
 TEST(RenderFrame, StillBallCentroidIsProjectedCentre) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 11);
+  StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 11);  // the mover's own pixels only
   Camera cam = TestCamera("down", {0, 15, 10}, {0, 15, 0}, 50);
   cam.distortion = {-0.25, 0.05, 0.001, -0.001, 0};
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(2.8, 13.2, 1.0), Eigen::Vector3d(-1.3, 16.2, 0.6)}) {
@@ -318,7 +329,7 @@ TEST(RenderFrame, StreakLengthIsSpeedTimesShutter) {
 TEST(RenderFrame, FastPathEqualsReference) {
   RenderOptions exact;
   exact.motion_px_per_time_sample = 0;  // every time sample, as the reference
-  StadiumRenderer renderer(StadiumOptions(), exact, 13);
+  StadiumRenderer renderer(NoMoverShadows(), exact, 13);  // the mover's own pixels only
   Camera cam = TestCamera("behind_home", {0.5, -12, 3}, {0, 18, 1.2}, 30);
   cam.distortion = {-0.05, 0.01, 0, 0, 0};
   cam.rolling_shutter_s = 0.02;
@@ -386,7 +397,10 @@ TEST(RenderFrame, SameBytesForAnyThreadCount) {
 // shows the shaded albedo of the mesh triangle under it, and a point of the
 // foul line shows chalk.
 TEST(RenderFrame, GroundThroughDistortionHasShadedAlbedo) {
-  const StadiumOptions so;
+  // Flat albedos and no shadows: the oracle is the triangle's albedo in the sun.
+  StadiumOptions so;
+  so.texture_contrast = 0;
+  so.sun_shadows = false;
   StadiumRenderer renderer(so, RenderOptions(), 14);
   Camera cam = TestCamera("lens", {-6, -8, 5}, {4, 25, 0}, 70);
   cam.distortion = {-0.22, 0.05, 0, 0, 0};
@@ -562,7 +576,7 @@ TEST(RenderBody, StillCapsuleWidthAndCentroid) {
   // 4 × 4 samples per pixel: a still edge's coverage is exact to 1/4 pixel.
   RenderOptions ro;
   ro.spatial_samples_per_axis = 4;
-  StadiumRenderer renderer(StadiumOptions(), ro, 21);
+  StadiumRenderer renderer(NoMoverShadows(), ro, 21);  // the mover's own pixels only
   const FrontalSetup setup;
   const Camera& cam = setup.cam;
   const std::vector<MovingBody> bodies = {
@@ -686,7 +700,7 @@ BodyScene MakeBodyScene() {
 }
 
 TEST(RenderBody, FastPathEqualsReference) {
-  StadiumRenderer renderer(StadiumOptions(), ExactTimeSampling(), 23);
+  StadiumRenderer renderer(NoMoverShadows(), ExactTimeSampling(), 23);  // the mover's own pixels only
   const BodyScene scene = MakeBodyScene();
   const Camera& cam = scene.cam;
   const int frame = scene.frame;
@@ -784,7 +798,7 @@ double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
 // clear of the projected capsules equals the background byte for byte, and
 // every pixel well inside them differs.
 TEST(RenderBody, RestOfTheImageIsTheBackground) {
-  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 24);
+  StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 24);  // the mover's own pixels only
   const Camera cam = TestCamera("mound", {0.6, -2, 4}, {0, 18.3, 1.0}, 10);
   const MovingBody body = StickFigure({0, 18.3, 0.24}, 0.0, 0.0, Eigen::Vector3d::Zero(), 1);
   const std::vector<CapsuleSegment> segs = body.segments_at(0.0);
