@@ -72,7 +72,9 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
 
   StadiumRenderer renderer(scene.stadium, scene.render, scene.seed);
   const std::vector<MovingSphere> spheres = PlaySpheres(play, scene.flight.ball_radius_m);
-  const std::vector<MovingBody> bodies = PlayBodies(play);
+  // As `render` draws the block: the people, the bat and the moving spectators.
+  const std::vector<MovingBody> bodies =
+      BlockBodies(PlayBodies(play), MovingSpectators(scene.stadium, scene.seed), camera);
 
   std::vector<int> reference_at;
   for (int k = 0; k < r.reference_frames; ++k) {

@@ -190,6 +190,14 @@ std::vector<MovingBody> PlayBodies(const Play& play) {
   return bodies;
 }
 
+std::vector<MovingBody> BlockBodies(const std::vector<MovingBody>& play_bodies,
+                                    const std::vector<MovingSpectator>& crowd, const Camera& camera) {
+  std::vector<MovingBody> bodies = play_bodies;
+  const std::vector<MovingSpectator> in_view = SpectatorsInView(crowd, camera);
+  if (!in_view.empty()) bodies.push_back(CrowdBody(in_view, kCrowdInstanceId));
+  return bodies;
+}
+
 RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, bool brute_force) {
   const auto job_start = Clock::now();
   RenderJobResult result;
@@ -225,14 +233,12 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
     VideoEncodingOptions video = scene.video;
     if (fx.crf) video.crf = *fx.crf;
     const int frames = scene.FrameCount(b);
-    std::vector<MovingBody> block_bodies = bodies;
-    const std::vector<MovingSpectator> in_view = SpectatorsInView(crowd, cam);
-    if (!in_view.empty()) block_bodies.push_back(CrowdBody(in_view, kCrowdInstanceId));
+    const std::vector<MovingBody> block_bodies = BlockBodies(bodies, crowd, cam);
     const std::string video_name = cam.name + ".mp4";
     VideoFileWriter writer(stage.Path(video_name), cam.fps, cv::Size(cam.width, cam.height),
                            video);
     spdlog::info("render {}: {} frames {}x{} at {} fps, {} moving spectators in view", cam.name,
-                 frames, cam.width, cam.height, cam.fps, in_view.size());
+                 frames, cam.width, cam.height, cam.fps, SpectatorsInView(crowd, cam).size());
     for (int i = 0; i < frames; ++i) {
       const auto t0 = Clock::now();
       const cv::Mat image = brute_force
@@ -249,7 +255,7 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
         char name[64];
         std::snprintf(name, sizeof(name), "/aux_%06d.exr", i);
         WriteAuxExr(stage.Path(cam.name + name),
-                    renderer.RenderAux(cam, i, spheres, bodies, kBallInstanceId), cam.name, i);
+                    renderer.RenderAux(cam, i, spheres, block_bodies, kBallInstanceId), cam.name, i);
       }
       ++result.frames_rendered;
       if ((i + 1) % 50 == 0 || i + 1 == frames) {

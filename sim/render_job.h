@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/crowd.h"
 #include "sim/play.h"
 #include "sim/renderer.h"
 #include "sim/scene.h"
@@ -28,6 +29,10 @@ struct RenderJobResult {
 // capsule bodies, for the renderer. They refer to `play`, which must outlive them.
 std::vector<MovingSphere> PlaySpheres(const Play& play, double ball_radius_m);
 std::vector<MovingBody> PlayBodies(const Play& play);
+// What one block renders as bodies: `play_bodies` plus, as one more body, the
+// moving spectators of `crowd` that `camera` may see.
+std::vector<MovingBody> BlockBodies(const std::vector<MovingBody>& play_bodies,
+                                    const std::vector<MovingSpectator>& crowd, const Camera& camera);
 
 // Renders every block of the scene into `out_dir`: <block>.mp4 (and
 // <block>/frame_NNNNNN.png when the scene asks for PNG frames), truth.json and
