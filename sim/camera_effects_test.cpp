@@ -14,19 +14,14 @@
 
 #include "sim/aux_buffers.h"
 #include "sim/calibration_error.h"
+#include "sim/render_test_support.h"
 #include "sim/renderer.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
 namespace {
 
-// The tests measure a mover's own pixels against the background: without
-// its shadow on the ground.
-StadiumOptions NoMoverShadows() {
-  StadiumOptions o;
-  o.mover_shadows = false;
-  return o;
-}
+using test::NoMoverShadows;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -89,14 +84,7 @@ MovingSphere StillBall(const Eigen::Vector3d& p, double r, float albedo, int id)
   return s;
 }
 
-// Every time sample cast (no adaptive time sampling): the fast path then
-// equals the reference byte for byte.
-RenderOptions Exact(int threads = -1) {
-  RenderOptions ro;
-  ro.motion_px_per_time_sample = 0;
-  ro.num_threads = threads;
-  return ro;
-}
+RenderOptions Exact(int threads = -1) { return test::ExactTimeSampling(threads); }
 
 CameraEffects AllEffects() {
   CameraEffects fx;

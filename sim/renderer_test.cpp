@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim/embree_device.h"
+#include "sim/render_test_support.h"
 #include "sim/stadium_geometry.h"
 #include "tracker/core/input_error.h"
 
@@ -59,35 +60,8 @@ MovingSphere Linear(const Eigen::Vector3d& p0, double t0, const Eigen::Vector3d&
   return m;
 }
 
-// Topmost upward-facing triangle of the mesh containing (x, y) (brute force).
-int TopTriangleAt(const StadiumMesh& mesh, double x, double y) {
-  int best = -1;
-  double best_z = -1e9;
-  for (int i = 0; i < mesh.NumTriangles(); ++i) {
-    if (mesh.normal[i].z() < 0.99f) continue;
-    const Eigen::Vector3f& a = mesh.vertices[mesh.triangles[i][0]];
-    const Eigen::Vector3f& b = mesh.vertices[mesh.triangles[i][1]];
-    const Eigen::Vector3f& c = mesh.vertices[mesh.triangles[i][2]];
-    auto edge = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& q) {
-      return (q.x() - p.x()) * (y - p.y()) - (q.y() - p.y()) * (x - p.x());
-    };
-    const double e0 = edge(a, b), e1 = edge(b, c), e2 = edge(c, a);
-    const bool inside = (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
-    if (inside && a.z() > best_z) {
-      best_z = a.z();
-      best = i;
-    }
-  }
-  return best;
-}
-
-// Default stadium whose movers cast no shadows, for tests of the movers' own
-// pixels (sim/stadium_lighting_test.cpp tests the shadows).
-StadiumOptions NoMoverShadows() {
-  StadiumOptions o;
-  o.mover_shadows = false;
-  return o;
-}
+using test::NoMoverShadows;
+using test::TopTriangleAt;
 
 double KindArea(const StadiumMesh& mesh, SurfaceKind kind) {
   double area = 0;
@@ -327,9 +301,7 @@ TEST(RenderFrame, StreakLengthIsSpeedTimesShutter) {
 // with rolling shutter, distortion and a ball close enough for the full-frame
 // fallback.
 TEST(RenderFrame, FastPathEqualsReference) {
-  RenderOptions exact;
-  exact.motion_px_per_time_sample = 0;  // every time sample, as the reference
-  StadiumRenderer renderer(NoMoverShadows(), exact, 13);  // the mover's own pixels only
+  StadiumRenderer renderer(NoMoverShadows(), test::ExactTimeSampling(), 13);  // the mover's own pixels only
   Camera cam = TestCamera("behind_home", {0.5, -12, 3}, {0, 18, 1.2}, 30);
   cam.distortion = {-0.05, 0.01, 0, 0, 0};
   cam.rolling_shutter_s = 0.02;
@@ -662,12 +634,7 @@ TEST(RenderBody, TranslatingCapsuleSmearsBySpeedTimesShutter) {
 // (8) Fast path == brute force with bodies (a walking, arm-swinging figure,
 // a capsule a == b, a fast bat-like capsule and the ball), through a lens with
 // rolling shutter; and with a body so close that the whole frame is ray-cast.
-// Every time sample cast (motion_px_per_time_sample = 0): exactly the reference.
-RenderOptions ExactTimeSampling() {
-  RenderOptions ro;
-  ro.motion_px_per_time_sample = 0;
-  return ro;
-}
+using test::ExactTimeSampling;
 
 // A person, a swung bat and a thrown ball seen close, with distortion and
 // rolling shutter (the scene of the fast-path tests below).

@@ -7,19 +7,14 @@
 #include <opencv2/core.hpp>
 
 #include "sim/crowd.h"
+#include "sim/render_test_support.h"
 #include "sim/renderer.h"
 #include "sim/stadium_geometry.h"
 
 namespace lego {
 namespace {
 
-// Every time sample cast, as the reference does: the fast path then equals
-// it byte for byte (RenderOptions::motion_px_per_time_sample).
-RenderOptions ExactTimeSampling() {
-  RenderOptions ro;
-  ro.motion_px_per_time_sample = 0;
-  return ro;
-}
+using test::ExactTimeSampling;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -40,27 +35,8 @@ Camera SmallCamera(const std::string& name, const Eigen::Vector3d& pos, const Ei
 // Albedo of the topmost upward-facing triangle under (x, y) and whether the
 // albedo is the same within 0.3 m around it (brute force over the mesh).
 bool FlatAlbedoAround(const StadiumMesh& mesh, double x, double y, Eigen::Vector3f* albedo) {
-  auto top = [&](double px, double py) {
-    int best = -1;
-    double best_z = -1e9;
-    for (int i = 0; i < mesh.NumTriangles(); ++i) {
-      if (mesh.normal[i].z() < 0.99f) continue;
-      const Eigen::Vector3f& a = mesh.vertices[mesh.triangles[i][0]];
-      const Eigen::Vector3f& b = mesh.vertices[mesh.triangles[i][1]];
-      const Eigen::Vector3f& c = mesh.vertices[mesh.triangles[i][2]];
-      if (a.z() > 0.5f) continue;  // ground layers only
-      auto edge = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& q) {
-        return (q.x() - p.x()) * (py - p.y()) - (q.y() - p.y()) * (px - p.x());
-      };
-      const double e0 = edge(a, b), e1 = edge(b, c), e2 = edge(c, a);
-      const bool inside = (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
-      if (inside && a.z() > best_z) {
-        best_z = a.z();
-        best = i;
-      }
-    }
-    return best;
-  };
+  // Ground layers only (below 0.5 m).
+  auto top = [&](double px, double py) { return test::TopTriangleAt(mesh, px, py, 0.5); };
   const int t = top(x, y);
   if (t < 0) return false;
   *albedo = mesh.albedo[t];
