@@ -113,7 +113,8 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
   for (size_t k = 0; k < reference_images.size(); ++k) {
     cv::Mat diff;
     cv::absdiff(fast_images[k], reference_images[k], diff);
-    abs_sum += cv::sum(diff)[0] + cv::sum(diff)[1] + cv::sum(diff)[2];
+    const cv::Scalar channel_sums = cv::sum(diff);
+    abs_sum += channel_sums[0] + channel_sums[1] + channel_sums[2];
     values += static_cast<double>(diff.total()) * diff.channels();
     double max_value = 0;
     cv::minMaxLoc(diff.reshape(1), nullptr, &max_value);
