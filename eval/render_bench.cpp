@@ -71,6 +71,10 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
   r.reference_frames = std::min(options.reference_frames, r.fast_frames);
 
   StadiumRenderer renderer(scene.stadium, scene.render, scene.seed);
+  // The block's camera and sensor effects, as `render` applies them.
+  if (index < scene.block_effects.size()) {
+    renderer.SetCameraEffects(camera.name, scene.block_effects[index].camera);
+  }
   const std::vector<MovingSphere> spheres = PlaySpheres(play, scene.flight.ball_radius_m);
   // As `render` draws the block: the people, the bat and the moving spectators.
   const std::vector<MovingBody> bodies =
