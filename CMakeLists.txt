@@ -28,6 +28,9 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio imgcodecs)
 # the Python Imath bindings; pkg-config needs neither.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# The video writer drives FFmpeg's libraries itself (OpenCV's writer cannot
+# pass x264 options such as the CRF or the thread count).
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -59,7 +62,7 @@ target_link_libraries(lego_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_jso
 target_include_directories(lego_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 lego_library(lego_sim sim)
-target_link_libraries(lego_sim PUBLIC lego_core embree)
+target_link_libraries(lego_sim PUBLIC lego_core embree PRIVATE PkgConfig::FFMPEG)
 # scenes/default.json is compiled in, so `legotracker run` works without files.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/default.json)
 file(READ ${CMAKE_SOURCE_DIR}/scenes/default.json LEGO_DEFAULT_SCENE_TEXT)

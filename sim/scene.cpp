@@ -348,6 +348,18 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
       throw InputError(r.Where(), e.what());
     }
   }
+  // H.264 4:2:0 needs even sides; checked here, not when the render is half done.
+  for (size_t i = 0; i < scene.blocks.size(); ++i) {
+    const int crf = scene.block_effects[i].crf.value_or(scene.video.crf);
+    const Camera& cam = scene.blocks[i];
+    if (crf > 0 && (cam.width % 2 != 0 || cam.height % 2 != 0)) {
+      blocks.Element(i).Fail(cam.width % 2 != 0 ? "width_px" : "height_px",
+                             "expected an even width and height for H.264 4:2:0 at crf " +
+                                 std::to_string(crf) + " (got " + std::to_string(cam.width) +
+                                 "x" + std::to_string(cam.height) +
+                                 "); lossless effects.crf 0 allows odd sizes");
+    }
+  }
   if (root.Has("tracker_options")) scene.tracker_options = root.Object("tracker_options").value();
   if (root.Has("detectors")) {
     const JsonView d = root.Object("detectors");

@@ -226,6 +226,17 @@ TEST(Scene, ShutterLongerThanFrameIsRejected) {
   EXPECT_THAT(msg, HasSubstr("expected an exposure no longer than"));
 }
 
+TEST(Scene, OddSizeNeedsLosslessVideo) {
+  nlohmann::json doc = SmallScene();
+  doc["blocks"][0]["width_px"] = 321;
+  const std::string msg = ParseError(doc);
+  EXPECT_THAT(msg, HasSubstr("s.json:/blocks/0/width_px"));
+  EXPECT_THAT(msg, HasSubstr("expected an even width and height"));
+  // Lossless RGB coding takes any size.
+  doc["blocks"][0]["effects"] = {{"crf", 0}};
+  EXPECT_EQ(ParseScene(doc, "s.json").blocks[0].width, 321);
+}
+
 TEST(Scene, NanLiteralInFileIsRejected) {
   const fs::path path =
       fs::temp_directory_path() / ("lego_scene_nan_" + std::to_string(::getpid()) + ".json");

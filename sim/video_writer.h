@@ -1,24 +1,32 @@
 #pragma once
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
+#include <memory>
 #include <string>
 
 namespace lego {
 
 // How the rendered frames are compressed.
 struct VideoEncodingOptions {
-  // H.264 constant rate factor: 0 is lossless, 17-18 visually lossless, 23 is
-  // x264's default. Lower keeps the faint ball streak intact at the cost of size.
+  // H.264 constant rate factor (libx264). 0 is lossless: the frames are then
+  // coded as RGB (libx264rgb, High 4:4:4), so decoding gives back the exact
+  // BGR bytes. 1..51 code 4:2:0 YUV (BT.601, limited range), which every player
+  // reads: 17-18 is visually lossless, 23 is x264's default. Lower keeps the
+  // faint ball streak intact at the cost of size.
   int crf = 16;
   void Check() const;
 };
 
-// Writes an MP4 (H.264 through OpenCV's FFmpeg backend). Destroying the
-// writer without Close() deletes the partial file; write into an OutputStage
-// so that a finished file only appears when the whole job succeeds.
+// Writes an MP4 with H.264 through libavformat/libavcodec (FFmpeg's
+// libraries, in-process). The encoder runs on one thread with bit-exact
+// flags, so the same frames give the same bytes on every run and thread count.
+// Destroying the writer without Close() deletes the partial file; write into
+// an OutputStage so that a finished file only appears when the whole job
+// succeeds.
 class VideoFileWriter {
  public:
+  // Throws InputError naming `path` when the file cannot be created, the size
+  // is odd with a lossy CRF (4:2:0 needs even sides) or the encoder is missing.
   VideoFileWriter(const std::string& path, double fps, cv::Size size,
                   const VideoEncodingOptions& options);
   ~VideoFileWriter();
@@ -27,13 +35,14 @@ class VideoFileWriter {
 
   // Appends one CV_8UC3 BGR frame of the size given at construction.
   void Write(const cv::Mat& bgr);
-  // Finishes the file (the trailer is written here; before it the MP4 is unreadable).
+  // Flushes the encoder and writes the trailer (before it the MP4 is unreadable).
   void Close();
 
  private:
+  struct Encoder;
   std::string path_;
   cv::Size size_;
-  cv::VideoWriter writer_;
+  std::unique_ptr<Encoder> encoder_;
   bool closed_ = false;
 };
 

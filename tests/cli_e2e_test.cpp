@@ -8,8 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "tracker/core/video_reader.h"
 
 namespace {
 
@@ -272,9 +276,9 @@ TEST(CliDeterminism, DefaultSceneRendersToTheSameBytesWithOneAndTwoThreads) {
 }
 
 // Every camera and sensor effect on, aux EXRs and PNG frames: the same bytes
-// with one and two threads for everything but the lossy codec (the PNG
-// frames are the frames the MP4s encode), and cameras.json holds the
-// perturbed calibration while truth keeps its own.
+// with one and two threads for every file, the MP4s included (one block
+// lossless, the other lossy: x264 runs on one thread either way), and
+// cameras.json holds the perturbed calibration while truth keeps its own.
 TEST(CliDeterminism, AllEffectsAndAuxGiveTheSameBytesWithOneAndTwoThreads) {
   nlohmann::json scene;
   std::ifstream(kTinyScene) >> scene;
@@ -299,9 +303,6 @@ TEST(CliDeterminism, AllEffectsAndAuxGiveTheSameBytesWithOneAndTwoThreads) {
   for (auto it = fs::recursive_directory_iterator(a); it != fs::recursive_directory_iterator(); ++it) {
     if (!it->is_regular_file()) continue;
     const fs::path rel = fs::relative(it->path(), a);
-    // x264 through OpenCV's FFmpeg writer: its bytes follow the thread count
-    // (OpenCV 4.6 ignores the writer options; see docs/formats.md).
-    if (rel.extension() == ".mp4") continue;
     ASSERT_TRUE(fs::exists(b / rel)) << rel;
     EXPECT_TRUE(ReadBytes(it->path()) == ReadBytes(b / rel)) << rel;
     ++compared;
@@ -309,6 +310,17 @@ TEST(CliDeterminism, AllEffectsAndAuxGiveTheSameBytesWithOneAndTwoThreads) {
   }
   EXPECT_GT(exr, 6u);
   EXPECT_GT(compared, 2 * exr);
+  // "side" is lossless (crf 0): its MP4 decodes to exactly the PNG frames.
+  lego::VideoInfo info;
+  const std::vector<cv::Mat> side = lego::ReadVideoBgr((a / "side.mp4").string(), &info);
+  ASSERT_GT(side.size(), 2u);
+  for (size_t i = 0; i < side.size(); ++i) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "side/frame_%06zu.png", i);
+    const cv::Mat png = cv::imread((a / name).string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(png.empty()) << name;
+    EXPECT_EQ(cv::norm(side[i], png, cv::NORM_INF), 0.0) << name;
+  }
   // The "side" block's calibration is off; "diag" has none.
   const nlohmann::json cams = ReadJson(a / "cameras.json");
   const double fx_side = cams["blocks"][0]["K"][0][0], cx_side = cams["blocks"][0]["K"][0][2];
