@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
@@ -253,6 +254,63 @@ TEST(CameraEffects, FastPathEqualsReferenceWithAllEffects) {
   StadiumRenderer quiet(StadiumOptions(), Exact(), 33);
   EXPECT_GT(cv::norm(fast, quiet.RenderFrame(cam, frame, spheres, bodies), cv::NORM_L1),
             cam.width * cam.height);
+}
+
+// The default jitter path resamples the cached background through each
+// row's rotation instead of casting it again. Its oracle is a converged
+// render (8 x 8 samples per pixel, cast through the jittered rows): the warp
+// must be at least as close to it as brute force at the same 2 x 2 samples
+// is. (Warp and brute force differ from each other by a few levels on a
+// textured stadium at this size: both are 4-sample estimates of each
+// pixel, taken at different points.) And the warped view sits where the
+// converged one is, to a tenth of a pixel (the jitter moves it by pixels).
+TEST(CameraEffects, WarpedJitterBackgroundIsAsAccurateAsBruteForce) {
+  RenderOptions warp = Exact();
+  warp.exact_jitter_background = false;
+  RenderOptions converged_options = Exact();
+  converged_options.spatial_samples_per_axis = 8;
+  converged_options.time_samples = 1;  // a static scene: time samples change nothing
+  StadiumRenderer renderer(StadiumOptions(), warp, 35);
+  StadiumRenderer converged(StadiumOptions(), converged_options, 35);
+  Camera cam = Camera::LookAt("warp", {0.5, -12, 3}, {0, 18, 1.2}, 240, 136, 40);
+  cam.fps = 250;
+  cam.shutter_s = 1.0 / 500;
+  cam.distortion = {-0.05, 0.01, 0, 0, 0};
+  cam.rolling_shutter_s = 0.003;
+  CameraEffects fx;
+  JitterOptions j;
+  j.std_deg = Eigen::Vector3d(0.3, 0.2, 0.15);
+  j.correlation_time_s = 0.05;
+  fx.jitter = j;
+  renderer.SetCameraEffects(cam.name, fx);
+  converged.SetCameraEffects(cam.name, fx);
+  auto mean_abs = [](const cv::Mat& a, const cv::Mat& b) {
+    cv::Mat d;
+    cv::absdiff(a, b, d);
+    const cv::Scalar m = cv::mean(d);
+    return (m[0] + m[1] + m[2]) / 3;
+  };
+  auto grey64 = [](const cv::Mat& bgr) {
+    cv::Mat g, f;
+    cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
+    g.convertTo(f, CV_64F);
+    return f;
+  };
+  const cv::Mat nominal = renderer.RenderBackground(cam);
+  for (const int frame : {0, 4}) {
+    const cv::Mat fast = renderer.RenderFrame(cam, frame, {}, {});
+    const cv::Mat ref = renderer.RenderFrameReference(cam, frame, {}, {});
+    const cv::Mat truth = converged.RenderFrame(cam, frame, {}, {});
+    const double warp_error = mean_abs(fast, truth), brute_error = mean_abs(ref, truth);
+    EXPECT_LE(warp_error, brute_error) << "frame " << frame;
+    const cv::Point2d shift = cv::phaseCorrelate(grey64(truth), grey64(fast));
+    EXPECT_LT(std::hypot(shift.x, shift.y), 0.1) << "frame " << frame;
+    // The jitter really moved the view: the nominal background is off by pixels.
+    const cv::Point2d moved = cv::phaseCorrelate(grey64(truth), grey64(nominal));
+    EXPECT_GT(std::hypot(moved.x, moved.y), 0.5) << "frame " << frame;
+    RecordProperty("warp_error_frame" + std::to_string(frame), std::to_string(warp_error));
+    RecordProperty("brute_error_frame" + std::to_string(frame), std::to_string(brute_error));
+  }
 }
 
 // Every output with every effect on is independent of the thread count:

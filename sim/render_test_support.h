@@ -4,18 +4,32 @@
 // (renderer_test, camera_effects_test, stadium_lighting_test). Test-only.
 
 #include <limits>
+#include <opencv2/core.hpp>
 
 #include "sim/renderer.h"
 #include "sim/stadium_geometry.h"
 
 namespace lego::test {
 
+// Sum over channels of |a - b| per pixel (CV_32FC1).
+inline cv::Mat AbsDiff(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  cv::Mat f;
+  d.convertTo(f, CV_32FC3);
+  cv::Mat channels[3];
+  cv::split(f, channels);
+  return channels[0] + channels[1] + channels[2];
+}
+
 // Every time sample cast (no adaptive time sampling,
-// RenderOptions::motion_px_per_time_sample = 0): the fast path then equals
-// the reference byte for byte.
+// RenderOptions::motion_px_per_time_sample = 0) and, with jitter, the
+// background cast per frame: the fast path then equals the reference byte
+// for byte.
 inline RenderOptions ExactTimeSampling(int num_threads = -1) {
   RenderOptions ro;
   ro.motion_px_per_time_sample = 0;
+  ro.exact_jitter_background = true;
   ro.num_threads = num_threads;
   return ro;
 }

@@ -26,6 +26,7 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr size_t kMaxCachedBackgrounds = 4;
+constexpr int kMaxSamplesPerAxis = 8;  // RenderOptions::Check's bound
 
 // One background sample: linear radiance and the hit distance along the ray
 // (infinity for sky).
@@ -58,6 +59,20 @@ void EncodePixel(const Eigen::Vector3f* colours, int n, uint8_t* bgr) {
   bgr[0] = LinearToSrgb8(sum.z());
   bgr[1] = LinearToSrgb8(sum.y());
   bgr[2] = LinearToSrgb8(sum.x());
+}
+
+// Rows [y0, y1) of a linear image (CV_32FC3 r, g, b) into *out (CV_8UC3 of
+// its size), each pixel as EncodePixel encodes a pixel's mean.
+void EncodeLinearRows(const cv::Mat& linear, int y0, int y1, cv::Mat* out) {
+  for (int y = y0; y < y1; ++y) {
+    const cv::Vec3f* in = linear.ptr<cv::Vec3f>(y);
+    uint8_t* bgr = out->ptr<uint8_t>(y);
+    for (int x = 0; x < linear.cols; ++x) {
+      bgr[3 * x] = LinearToSrgb8(in[x][2]);
+      bgr[3 * x + 1] = LinearToSrgb8(in[x][1]);
+      bgr[3 * x + 2] = LinearToSrgb8(in[x][0]);
+    }
+  }
 }
 
 void ValidateCamera(const Camera& c) {
@@ -121,7 +136,10 @@ struct Background {
   // a good part of a mover pixel's cost, and the rays never change (with
   // jitter: a frame's own background holds that frame's jittered rays).
   std::vector<SampleRay> rays;
-  cv::Mat linear;  // CV_32FC3 linear RGB, filled on demand (sensor model)
+  cv::Mat linear;  // CV_32FC3 linear RGB, filled on demand (sensor model, jitter warp)
+  // Camera-frame direction (x, y, 1) of each pixel centre's undistorted ray,
+  // filled on demand (jitter warp).
+  std::vector<Eigen::Vector3f> centre_dirs;
 };
 
 RTCRayHit MakeRayHit(const SampleRay& r, float tfar, float time) {
@@ -1070,10 +1088,31 @@ struct StadiumRenderer::Impl {
     return cache.front();
   }
 
+  // Casts the s2 background samples of pixel (x, y) through `rc` into bg's
+  // samples and rays; returns the pixel's linear value (their MeanColour).
+  Eigen::Vector3f CastBackgroundPixel(const Camera& rc, int x, int y, int width,
+                                      RTCIntersectContext* ctx, Eigen::Vector3f* colours,
+                                      Background* bg) const {
+    const size_t first = (static_cast<size_t>(y) * width + x) * s2;
+    BgSample* out = &bg->samples[first];
+    for (int s = 0; s < s2; ++s) {
+      bg->rays[first + s] = RayAt(rc, x, y, s);
+      RTCRayHit rh = MakeRayHit(bg->rays[first + s], kInf, 0.0f);
+      rtcIntersect1(static_scene.get(), ctx, &rh);
+      bool can_shadow = false;
+      const Eigen::Vector3f c = StaticRadiance(rh, &can_shadow);
+      const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      out[s] = {c.x(), c.y(), c.z(), hit ? rh.ray.tfar : kInf,
+                hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID, can_shadow};
+      colours[s] = c;
+    }
+    return MeanColour(colours, s2);
+  }
+
   // The static field through `camera`, or through its jittered rows (one
   // camera per row) when `rows` is given.
   Background CastBackground(const Camera& camera, const std::vector<Camera>* rows) {
-    Background bg{CameraKey(camera), {}, cv::Mat(camera.height, camera.width, CV_8UC3), {}, {}};
+    Background bg{CameraKey(camera), {}, cv::Mat(camera.height, camera.width, CV_8UC3), {}, {}, {}};
     bg.samples.resize(static_cast<size_t>(camera.width) * camera.height * s2);
     bg.rays.resize(bg.samples.size());
     ForRows(0, camera.height, [&](int y0, int y1) {
@@ -1085,25 +1124,215 @@ struct StadiumRenderer::Impl {
         uint8_t* row = bg.image.ptr<uint8_t>(y);
         const Camera& rc = rows ? (*rows)[y] : camera;
         for (int x = 0; x < camera.width; ++x) {
-          const size_t first = (static_cast<size_t>(y) * camera.width + x) * s2;
-          BgSample* out = &bg.samples[first];
-          for (int s = 0; s < s2; ++s) {
-            bg.rays[first + s] = RayAt(rc, x, y, s);
-            RTCRayHit rh = MakeRayHit(bg.rays[first + s], kInf, 0.0f);
-            rtcIntersect1(static_scene.get(), &ctx, &rh);
-            bool can_shadow = false;
-            const Eigen::Vector3f c = StaticRadiance(rh, &can_shadow);
-            const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-            out[s] = {c.x(), c.y(), c.z(), hit ? rh.ray.tfar : kInf,
-                      hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID, can_shadow};
-            colours[s] = c;
-          }
+          CastBackgroundPixel(rc, x, y, camera.width, &ctx, colours.data(), &bg);
           EncodePixel(colours.data(), s2, row + 3 * x);
         }
       }
     });
     device.ThrowIfError("background render");
     return bg;
+  }
+
+  // Per-camera buffers for the jittered frames' exactly cast pixels (only
+  // those a frame marks are written and read).
+  std::map<std::string, Background> jitter_scratch;
+
+  Background& JitterScratch(const Camera& camera) {
+    const CameraKey key(camera);
+    auto it = jitter_scratch.find(camera.name);
+    if (it == jitter_scratch.end() || !(it->second.key == key)) {
+      Background bg{key, {}, {}, {}, {}, {}};
+      bg.samples.resize(static_cast<size_t>(camera.width) * camera.height * s2);
+      bg.rays.resize(bg.samples.size());
+      it = jitter_scratch.insert_or_assign(camera.name, std::move(bg)).first;
+    }
+    return it->second;
+  }
+
+  // Camera-frame direction (x, y, 1) of every pixel centre's undistorted ray.
+  const std::vector<Eigen::Vector3f>& CentreDirections(Background& bg, const Camera& camera) {
+    if (!bg.centre_dirs.empty()) return bg.centre_dirs;
+    bg.centre_dirs.resize(static_cast<size_t>(camera.width) * camera.height);
+    ForRows(0, camera.height, [&](int y0, int y1) {
+      for (int y = y0; y < y1; ++y) {
+        for (int x = 0; x < camera.width; ++x) {
+          const Eigen::Vector2d u =
+              camera.Undistort(Eigen::Vector2d((x - camera.cx) / camera.fx, (y - camera.cy) / camera.fy));
+          bg.centre_dirs[static_cast<size_t>(y) * camera.width + x] =
+              Eigen::Vector3f(static_cast<float>(u.x()), static_cast<float>(u.y()), 1.0f);
+        }
+      }
+    });
+    return bg.centre_dirs;
+  }
+
+  // How a jittered frame's rows see the cached nominal background. A row
+  // camera is the nominal one rotated about its centre, so along any ray it
+  // sees exactly the static scene the nominal camera sees along that ray.
+  struct BackgroundWarp {
+    const Background* nominal = nullptr;
+    const std::vector<Eigen::Vector3f>* centre_dirs = nullptr;
+    std::vector<Eigen::Matrix3f> nominal_from_row;  // per row: row camera frame -> nominal
+    // Per row: a nominal ray's world direction -> the row camera's ray through
+    // the same sub-pixel point.
+    std::vector<Eigen::Matrix3f> row_ray_from_nominal_ray;
+    bool distorted = false;
+  };
+
+  BackgroundWarp MakeBackgroundWarp(const Camera& camera, const std::vector<Camera>& rows) {
+    BackgroundWarp warp;
+    Background& nominal = GetBackground(camera);
+    warp.nominal = &nominal;
+    warp.centre_dirs = &CentreDirections(nominal, camera);
+    warp.distorted = std::any_of(camera.distortion.begin(), camera.distortion.end(),
+                                 [](double k) { return k != 0.0; });
+    warp.nominal_from_row.resize(camera.height);
+    warp.row_ray_from_nominal_ray.resize(camera.height);
+    for (int y = 0; y < camera.height; ++y) {
+      const Eigen::Quaterniond nominal_from_row =
+          camera.cam_from_world.rotation * rows[y].cam_from_world.rotation.inverse();
+      warp.nominal_from_row[y] = nominal_from_row.toRotationMatrix().cast<float>();
+      // world_from_row · nominal_from_world = row rotation conjugated into the world.
+      warp.row_ray_from_nominal_ray[y] =
+          (rows[y].cam_from_world.rotation.inverse() * camera.cam_from_world.rotation)
+              .toRotationMatrix()
+              .cast<float>();
+    }
+    return warp;
+  }
+
+  // The s2 sample colours of jittered pixel (x, y) from the nominal cache:
+  // each the bilinear interpolation, over the nominal sub-pixel sample grid,
+  // at the point where the sample's ray meets the nominal image (the pixel
+  // centre's point plus the sample's offset: the rotation hardly turns a
+  // pixel's footprint). False when that point leaves the grid.
+  bool WarpedSamples(const BackgroundWarp& warp, const Camera& camera, int x, int y,
+                     Eigen::Vector3f* colours) const {
+    const int w = camera.width, a = s_axis;
+    const int gw = w * a, gh = camera.height * a;
+    const Eigen::Vector3f d =
+        warp.nominal_from_row[y] * (*warp.centre_dirs)[static_cast<size_t>(y) * w + x];
+    if (!(d.z() > 1e-6f)) return false;
+    Eigen::Vector2d n(d.x() / d.z(), d.y() / d.z());
+    if (warp.distorted) n = camera.Distort(n);
+    // Sample (sx, sy) of a pixel centred at u sits at grid coordinate u·a + sx.
+    const double gu = (camera.fx * n.x() + camera.cx) * a;
+    const double gv = (camera.fy * n.y() + camera.cy) * a;
+    const double fu = std::floor(gu), fv = std::floor(gv);
+    if (!(fu >= 0 && fv >= 0 && fu + a < gw && fv + a < gh)) return false;
+    const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
+    const float wu = static_cast<float>(gu - fu), wv = static_cast<float>(gv - fv);
+    // Grid point (iu + k, iv + l) is sample (l', k') of pixel (iu/a + .., iv/a + ..):
+    // its index splits into a column part and a row part.
+    size_t column_offset[kMaxSamplesPerAxis + 1], row_offset[kMaxSamplesPerAxis + 1];
+    for (int k = 0; k <= a; ++k) {
+      const int gx = iu + k, gy = iv + k;
+      column_offset[k] = static_cast<size_t>(gx / a) * s2 + gx % a;
+      row_offset[k] = static_cast<size_t>(gy / a) * w * s2 + static_cast<size_t>(gy % a) * a;
+    }
+    const BgSample* samples = warp.nominal->samples.data();
+    auto at = [&](int k, int l) {
+      const BgSample& b = samples[row_offset[l] + column_offset[k]];
+      return Eigen::Vector3f(b.r, b.g, b.b);
+    };
+    for (int sy = 0; sy < a; ++sy) {
+      for (int sx = 0; sx < a; ++sx) {
+        colours[sy * a + sx] = (1 - wv) * ((1 - wu) * at(sx, sy) + wu * at(sx + 1, sy)) +
+                               wv * ((1 - wu) * at(sx, sy + 1) + wu * at(sx + 1, sy + 1));
+      }
+    }
+    return true;
+  }
+
+  // The samples bg[first, first + s2) of a jittered-frame pixel the warp
+  // reaches: rays (the nominal ones turned by the row's rotation), hit
+  // depth, triangle and whether a mover may shadow it, cast exactly; colours
+  // as given (the warped ones). Cheaper than CastBackgroundPixel: no
+  // texture or shading, and a shadow ray only where a mover's shadow could fall.
+  void CastBackgroundGeometry(const BackgroundWarp& warp, int y, size_t first,
+                              RTCIntersectContext* ctx, const Eigen::Vector3f* colours,
+                              Background* bg) const {
+    const Eigen::Matrix3f& turn = warp.row_ray_from_nominal_ray[y];
+    for (int s = 0; s < s2; ++s) {
+      const SampleRay& nominal_ray = warp.nominal->rays[first + s];
+      SampleRay& ray = bg->rays[first + s];
+      const Eigen::Vector3f d =
+          turn * Eigen::Vector3f(nominal_ray.dir[0], nominal_ray.dir[1], nominal_ray.dir[2]);
+      for (int k = 0; k < 3; ++k) {
+        ray.org[k] = nominal_ray.org[k];
+        ray.dir[k] = d[k];
+      }
+      RTCRayHit rh = MakeRayHit(ray, kInf, 0.0f);
+      rtcIntersect1(static_scene.get(), ctx, &rh);
+      const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      bool can_shadow = false;
+      if (hit && mover_shadows) {
+        const Eigen::Vector3d n = FacingNormal(rh);
+        const Eigen::Vector3d p = HitPoint(rh);
+        can_shadow = p.z() <= kShadowGroundTopM && n.dot(sun_direction) > 0 &&
+                     SunVisibility(p, n) > 0;
+      }
+      bg->samples[first + s] = {colours[s].x(), colours[s].y(), colours[s].z(),
+                                hit ? rh.ray.tfar : kInf,
+                                hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID, can_shadow};
+    }
+  }
+
+  // The jittered frame's static background as a linear image (CV_32FC3
+  // r, g, b) from the cache; pixels it cannot reach are set to 1 in *cast
+  // (CV_8UC1) for exact casting.
+  cv::Mat WarpBackground(const BackgroundWarp& warp, const Camera& camera, cv::Mat* cast) {
+    cv::Mat linear(camera.height, camera.width, CV_32FC3);
+    *cast = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+    ForRows(0, camera.height, [&](int y0, int y1) {
+      std::vector<Eigen::Vector3f> colours(s2);
+      for (int y = y0; y < y1; ++y) {
+        cv::Vec3f* out = linear.ptr<cv::Vec3f>(y);
+        uint8_t* flag = cast->ptr<uint8_t>(y);
+        for (int x = 0; x < camera.width; ++x) {
+          if (!WarpedSamples(warp, camera, x, y, colours.data())) {
+            flag[x] = 1;
+            continue;
+          }
+          const Eigen::Vector3f m = MeanColour(colours.data(), s2);
+          out[x] = cv::Vec3f(m.x(), m.y(), m.z());
+        }
+      }
+    });
+    return linear;
+  }
+
+  // Casts the pixels set in `cast` exactly through their row cameras into bg
+  // (samples and rays): the movers need each sample's ray, depth and hit.
+  // Pixels the warp reaches (cast == 2) keep the warped colours, so that a
+  // pixel a mover does not cover is the same with or without movers near it;
+  // the others (cast == 1) take the cast colours, also into `linear`.
+  void CastBackgroundPixels(const BackgroundWarp& warp, const Camera& camera,
+                            const std::vector<Camera>& rows, const cv::Mat& cast, Background* bg,
+                            cv::Mat* linear) {
+    ForRows(0, camera.height, [&](int y0, int y1) {
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      std::vector<Eigen::Vector3f> colours(s2);
+      for (int y = y0; y < y1; ++y) {
+        const uint8_t* flag = cast.ptr<uint8_t>(y);
+        cv::Vec3f* out = linear->ptr<cv::Vec3f>(y);
+        for (int x = 0; x < camera.width; ++x) {
+          if (!flag[x]) continue;
+          if (flag[x] == 1) {
+            const Eigen::Vector3f m =
+                CastBackgroundPixel(rows[y], x, y, camera.width, &ctx, colours.data(), bg);
+            out[x] = cv::Vec3f(m.x(), m.y(), m.z());
+            continue;
+          }
+          WarpedSamples(warp, camera, x, y, colours.data());
+          CastBackgroundGeometry(warp, y, (static_cast<size_t>(y) * camera.width + x) * s2, &ctx,
+                                 colours.data(), bg);
+        }
+      }
+    });
+    device.ThrowIfError("jittered background");
   }
 
   // The linear image of a background (CV_32FC3 r, g, b): each pixel the
@@ -1171,6 +1400,7 @@ struct StadiumRenderer::Impl {
     if (!fx || !fx->jitter) return fj;
     double angle = 0;
     fj.rows = RowCameras(camera, frame, *fx->jitter, &angle);
+    if (angle == 0) return FrameJitter{};  // every row is the nominal camera
     // A rotation by angle a moves the image of a ray at normalized radius ρ by
     // at most f·a·(1 + ρ²) (pan/tilt) and of one at ρ·f by ρ·f·a (roll); the
     // sum bounds both, times 1.5 for the lens and the rotations' order, + 2 px.
@@ -1355,16 +1585,25 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   ValidateCamera(camera);
   Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
-  // Effects: with jitter the background of this frame is cast through the
-  // jittered rows (not cached); with a sensor model the pixels are assembled
-  // as linear values and encoded by ApplySensor at the end.
+  // Effects: with jitter the background of this frame is the cached one
+  // warped through the jittered rows (cast exactly near movers and where the
+  // cache does not reach), or, with exact_jitter_background, cast whole
+  // through the rows; with a sensor model the pixels are assembled as linear
+  // values and encoded by ApplySensor at the end.
   const Impl::FrameJitter jitter = im.JitterOf(camera, frame);
+  const bool warp = jitter.get() && !im.render.exact_jitter_background;
   const SensorOptions* sensor = im.SensorOf(camera);
-  Background jittered_bg{CameraKey(camera), {}, {}, {}, {}};
-  if (jitter.get()) jittered_bg = im.CastBackground(camera, jitter.get());
-  Background& bg = jitter.get() ? jittered_bg : im.GetBackground(camera);
-  cv::Mat out, linear;
-  if (sensor) {
+  Background jittered_bg{CameraKey(camera), {}, {}, {}, {}, {}};
+  if (jitter.get() && !warp) jittered_bg = im.CastBackground(camera, jitter.get());
+  Background& bg = !jitter.get() ? im.GetBackground(camera)
+                   : warp        ? im.JitterScratch(camera)
+                                 : jittered_bg;
+  cv::Mat out, linear, cast_exactly;
+  Impl::BackgroundWarp background_warp;
+  if (warp) {
+    background_warp = im.MakeBackgroundWarp(camera, jitter.rows);
+    linear = im.WarpBackground(background_warp, camera, &cast_exactly);
+  } else if (sensor) {
     linear = im.BackgroundLinear(bg, camera).clone();
   } else {
     out = bg.image.clone();
@@ -1385,6 +1624,20 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
     area = area.empty() ? b.box : (area | b.box);
   }
   const Region region = MakeRegion(boxes);
+  if (warp) {
+    // The mover pixels need their background samples and rays exactly.
+    for (int y = region.y0; y < region.y1; ++y) {
+      uint8_t* flag = cast_exactly.ptr<uint8_t>(y);
+      for (const auto& [xa, xb] : region.spans[y - region.y0]) {
+        for (int x = xa; x < xb; ++x) flag[x] = flag[x] == 1 ? 1 : 2;
+      }
+    }
+    im.CastBackgroundPixels(background_warp, camera, jitter.rows, cast_exactly, &bg, &linear);
+    if (!sensor) {
+      out.create(camera.height, camera.width, CV_8UC3);
+      im.ForRows(0, camera.height, [&](int y0, int y1) { EncodeLinearRows(linear, y0, y1, &out); });
+    }
+  }
   if (region.spans.empty()) {
     return sensor ? im.ApplySensorInArena(*sensor, linear, camera, frame) : out;
   }

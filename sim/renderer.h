@@ -32,6 +32,15 @@ struct RenderOptions {
   // grainier in the blur; 0 casts every sample, and then RenderFrame equals
   // RenderFrameReference byte for byte. RenderFrameReference always casts all.
   double motion_px_per_time_sample = 0.5;
+  // With camera jitter, how RenderFrame gets a frame's static background.
+  // false: the cached nominal background is resampled through each row's
+  // rotation (a rotation about the centre is exactly a homography, so only
+  // the resampling rounds: bilinear over the sub-pixel sample grid); only the
+  // pixels near movers and those whose rays leave the cached view are cast,
+  // ~7x less CPU at 960x540. true: every pixel is cast through its jittered
+  // row each frame, and RenderFrame equals RenderFrameReference byte for
+  // byte (with motion_px_per_time_sample = 0).
+  bool exact_jitter_background = false;
   // Worker threads; -1 = all cores. The image never depends on it.
   int num_threads = -1;
 

@@ -24,16 +24,7 @@ int Srgb8(double linear) {
   return static_cast<int>(std::lround(s * 255));
 }
 
-// Sum over channels of |a - b| per pixel, as doubles.
-cv::Mat AbsDiff(const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat d;
-  cv::absdiff(a, b, d);
-  cv::Mat f;
-  d.convertTo(f, CV_32FC3);
-  cv::Mat channels[3];
-  cv::split(f, channels);
-  return channels[0] + channels[1] + channels[2];
-}
+using test::AbsDiff;
 
 Camera TestCamera(const std::string& name, const Eigen::Vector3d& pos, const Eigen::Vector3d& at,
                   double hfov_deg, int w = 320, int h = 180) {

@@ -337,6 +337,8 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
     scene.render.time_samples = r.Int("time_samples", scene.render.time_samples);
     scene.render.motion_px_per_time_sample =
         r.NonNegativeDouble("motion_px_per_time_sample", scene.render.motion_px_per_time_sample);
+    scene.render.exact_jitter_background =
+        r.Bool("exact_jitter_background", scene.render.exact_jitter_background);
     scene.render.num_threads = r.Int("num_threads", scene.render.num_threads);
     scene.video.crf = r.Int("crf", scene.video.crf);
     scene.png_frames = r.Bool("png_frames", false);
