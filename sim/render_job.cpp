@@ -216,11 +216,18 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
     for (size_t i = 0; i < v.size(); ++i) seen[i] = !v[i].occluded;
     return seen;
   };
-  result.truth = ComputeTruth(scene, play, visibility);
-
   const auto effects_of = [&scene](size_t b) {
     return b < scene.block_effects.size() ? scene.block_effects[b] : BlockEffects{};
   };
+  for (size_t b = 0; b < scene.blocks.size(); ++b) {
+    renderer.SetCameraEffects(scene.blocks[b].name, effects_of(b).camera);
+  }
+  // Truth pixels are where the points appear in the (jittered) frames.
+  const RowCamerasFn row_cameras = [&renderer](const Camera& cam, int frame) {
+    return renderer.JitteredRowCameras(cam, frame);
+  };
+  result.truth = ComputeTruth(scene, play, visibility, row_cameras);
+
   // The moving spectators render with the players, each block with those it
   // may see (their pixels only; they never hide a player from these cameras,
   // so the truth's visibility leaves them out).
@@ -229,7 +236,6 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
   for (size_t b = 0; b < scene.blocks.size(); ++b) {
     const Camera& cam = scene.blocks[b];
     const BlockEffects fx = effects_of(b);
-    renderer.SetCameraEffects(cam.name, fx.camera);
     VideoEncodingOptions video = scene.video;
     if (fx.crf) video.crf = *fx.crf;
     const int frames = scene.FrameCount(b);

@@ -1496,6 +1496,10 @@ Camera StadiumRenderer::JitteredRowCamera(const Camera& camera, int frame, int r
   return jitter.rows[row];
 }
 
+std::vector<Camera> StadiumRenderer::JitteredRowCameras(const Camera& camera, int frame) const {
+  return impl_->JitterOf(camera, frame).rows;
+}
+
 AuxFrame StadiumRenderer::RenderAux(const Camera& camera, int frame,
                                     const std::vector<MovingSphere>& spheres,
                                     const std::vector<MovingBody>& bodies, int coverage_instance_id) {

@@ -204,6 +204,9 @@ class StadiumRenderer {
   // about its centre by its jitter at the row's mid-exposure time (`camera`
   // itself without jitter).
   Camera JitteredRowCamera(const Camera& camera, int frame, int row) const;
+  // All rows' cameras of frame `frame` (JitteredRowCamera of each row), or
+  // empty when `camera` has no jitter (or none in this frame).
+  std::vector<Camera> JitteredRowCameras(const Camera& camera, int frame) const;
 
   // Depth, instance id and the coverage of one instance (the ball) of frame
   // `frame`, with the camera's jitter (see AuxFrame). Throws like RenderFrame.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "tracker/core/json_reader.h"
 #include "tracker/core/units.h"
@@ -48,7 +49,31 @@ Eigen::Vector2d ReadPixel(const JsonView& v, const std::string& key) {
   return {p[0], p[1]};
 }
 
-BallFrameTruth BallTruth(const Camera& cam, const Play& play, int frame, double ball_radius_m) {
+// Projects world points into one frame of one block as they are imaged: by
+// the nominal camera, or with jitter by the camera of the row the point
+// lands on (found by two fixed-point steps: the jitter moves a point by a
+// few pixels, so its row hardly changes).
+class FrameProjector {
+ public:
+  FrameProjector(const Camera& cam, std::vector<Camera> rows) : cam_(cam), rows_(std::move(rows)) {}
+
+  Eigen::Vector2d operator()(const Eigen::Vector3d& p) const {
+    Eigen::Vector2d px = ProjectOrNan(cam_, p);
+    if (rows_.empty()) return px;
+    for (int iter = 0; iter < 2 && std::isfinite(px.y()); ++iter) {
+      const int row = static_cast<int>(std::lround(std::clamp(px.y(), 0.0, cam_.height - 1.0)));
+      px = ProjectOrNan(rows_[row], p);
+    }
+    return px;
+  }
+
+ private:
+  const Camera& cam_;
+  std::vector<Camera> rows_;
+};
+
+BallFrameTruth BallTruth(const Camera& cam, const FrameProjector& project, const Play& play,
+                         int frame, double ball_radius_m) {
   const auto ball = [&play](double t) { return play.BallAt(t); };
   BallFrameTruth f;
   f.frame = frame;
@@ -58,9 +83,9 @@ BallFrameTruth BallTruth(const Camera& cam, const Play& play, int frame, double 
   f.position_m = play.BallAt(f.time_mid_s);
   const Eigen::Vector3d p_in_cam = cam.cam_from_world * f.position_m;
   f.in_front = p_in_cam.z() > ball_radius_m;
-  f.pixel = ProjectOrNan(cam, f.position_m);
-  f.streak_start_px = ProjectOrNan(cam, play.BallAt(t_open));
-  f.streak_end_px = ProjectOrNan(cam, play.BallAt(t_close));
+  f.pixel = project(f.position_m);
+  f.streak_start_px = project(play.BallAt(t_open));
+  f.streak_end_px = project(play.BallAt(t_close));
   f.radius_px = f.in_front ? cam.fx * ball_radius_m / p_in_cam.z() : 0.0;
   f.in_image = f.in_front && Visible(cam, f.pixel);
   f.in_flight = t_open >= play.ReleaseTime() && t_close <= play.BallInFlightUntil();
@@ -90,7 +115,8 @@ std::optional<PitchFx9> FitTruePitchFx(const BallFlight& flight) {
   return FitPitchFxToPositions(times, positions);
 }
 
-Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& visibility) {
+Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& visibility,
+                   const RowCamerasFn& row_cameras) {
   const BallFlight& flight = play.pitch_flight();
   Truth truth;
   truth.scene_file = scene.file;
@@ -126,7 +152,8 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
     if (crossing) bt.plate_crossing_frame = cam.FrameAtTime(*crossing);
     for (int i = 0; i < bt.frame_count; ++i) {
       FrameTruth f;
-      f.ball = BallTruth(cam, play, i, truth.ball_radius_m);
+      const FrameProjector project(cam, row_cameras ? row_cameras(cam, i) : std::vector<Camera>{});
+      f.ball = BallTruth(cam, project, play, i, truth.ball_radius_m);
       const double t_mid = cam.FrameMidTime(i);
       std::vector<Eigen::Vector3d> points;
       std::vector<double> radii;
@@ -138,7 +165,7 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
         double right = -left, bottom = -left;
         for (int j = 0; j < kNumCocoJoints; ++j) {
           p.joints_m[j] = pose[j];
-          p.joints_px[j] = ProjectOrNan(cam, pose[j]);
+          p.joints_px[j] = project(pose[j]);
           p.in_image[j] = Visible(cam, p.joints_px[j]);
           if (std::isfinite(p.joints_px[j].x())) {
             left = std::min(left, p.joints_px[j].x());
@@ -164,8 +191,8 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
         BatFrameTruth bat_truth;
         bat_truth.knob_m = bat->knob_m;
         bat_truth.tip_m = bat->tip_m;
-        bat_truth.knob_px = ProjectOrNan(cam, bat->knob_m);
-        bat_truth.tip_px = ProjectOrNan(cam, bat->tip_m);
+        bat_truth.knob_px = project(bat->knob_m);
+        bat_truth.tip_px = project(bat->tip_m);
         bat_truth.knob_in_image = Visible(cam, bat_truth.knob_px);
         bat_truth.tip_in_image = Visible(cam, bat_truth.tip_px);
         f.bat = bat_truth;
@@ -173,7 +200,7 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
       if (const auto glove = play.GloveAt(t_mid)) {
         GloveFrameTruth g;
         g.position_m = *glove;
-        g.pixel = ProjectOrNan(cam, *glove);
+        g.pixel = project(*glove);
         g.in_image = Visible(cam, g.pixel);
         f.glove = g;
       }

@@ -155,6 +155,57 @@ TEST(Truth, InFlightOnlyWhenTheWholeExposureIsBetweenReleaseAndCatch) {
   for (int i = 0; i <= 12; ++i) EXPECT_FALSE(p.truth.blocks[0].frames[i].ball.in_flight) << i;
 }
 
+// Where a nominal pixel moves when the camera turns by `cam2_from_cam`
+// about its centre: undistort, turn the ray, distort again.
+Eigen::Vector2d TurnedPixel(const Camera& cam, const Eigen::Quaterniond& cam2_from_cam,
+                            const Eigen::Vector2d& px) {
+  const Eigen::Vector2d n = cam.Undistort({(px.x() - cam.cx) / cam.fx, (px.y() - cam.cy) / cam.fy});
+  const Eigen::Vector3d r = cam2_from_cam * Eigen::Vector3d(n.x(), n.y(), 1.0);
+  const Eigen::Vector2d d = cam.Distort(r.head<2>() / r.z());
+  return {cam.fx * d.x() + cam.cx, cam.fy * d.y() + cam.cy};
+}
+
+// With row cameras (jitter), truth pixels are where the points are imaged:
+// here the rows below `split` are turned by 0.3 deg of pan, those above are
+// not, so a pixel in the lower part moves as the turned ray says and one in
+// the upper part stays.
+TEST(Truth, PixelsFollowTheRowCameras) {
+  const Fixture& p = Simulated();
+  const Camera& cam = p.scene.blocks[0];
+  const int split = cam.height / 2;
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(0.3 * M_PI / 180, Eigen::Vector3d::UnitY()));
+  const RowCamerasFn rows = [&](const Camera& c, int) {
+    std::vector<Camera> out(c.height, c);
+    for (int y = split; y < c.height; ++y) {
+      out[y].cam_from_world.rotation = turn * c.cam_from_world.rotation;
+      out[y].cam_from_world.translation = turn * c.cam_from_world.translation;
+    }
+    return out;
+  };
+  const Truth jittered = ComputeTruth(p.scene, Play(p.scene), {}, rows);
+  int moved = 0, kept = 0;
+  for (size_t i = 0; i < p.truth.blocks[0].frames.size(); ++i) {
+    const BallFrameTruth& nominal = p.truth.blocks[0].frames[i].ball;
+    const BallFrameTruth& seen = jittered.blocks[0].frames[i].ball;
+    if (!nominal.in_image) continue;
+    SCOPED_TRACE("frame " + std::to_string(i));
+    // Stay clear of the split, where a point's row could change sides.
+    if (nominal.pixel.y() > split + 8) {
+      const Eigen::Vector2d expected = TurnedPixel(cam, turn, nominal.pixel);
+      EXPECT_NEAR((seen.pixel - expected).norm(), 0.0, 1e-6);
+      // 0.3 deg at fx ~ 500 px is ~2.6 px.
+      EXPECT_GT((seen.pixel - nominal.pixel).norm(), 1.5);
+      ++moved;
+    } else if (nominal.pixel.y() < split - 8) {
+      EXPECT_NEAR((seen.pixel - nominal.pixel).norm(), 0.0, 1e-9);
+      ++kept;
+    }
+    EXPECT_EQ(seen.position_m, nominal.position_m);  // the world does not move
+  }
+  EXPECT_GT(moved, 3);
+  EXPECT_GT(kept, 3);
+}
+
 TEST(Truth, JsonRoundTripPreservesPerFramePixels) {
   const Fixture& p = Simulated();
   const nlohmann::json doc = nlohmann::json::parse(TruthToJson(p.truth).dump(1));

@@ -1,5 +1,7 @@
 #include "tracker/track_result.h"
 
+#include <limits>
+
 #include "tracker/core/json_reader.h"
 #include "tracker/core/units.h"
 
@@ -292,8 +294,13 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       PlaneSpeedResult p;
       p.ok = pv.Bool("ok", false);
       p.reason = pv.String("reason", "");
-      p.release_speed_mps = pv.Double("release_speed_m_s");
-      p.release_time_s = pv.Double("release_time_s", 0);
+      // A failed estimate carries no speed (null), only its reason.
+      p.release_speed_mps =
+          p.ok ? pv.Double("release_speed_m_s") : std::numeric_limits<double>::quiet_NaN();
+      // No release time either when there was no observation at all.
+      p.release_time_s = pv.value().contains("release_time_s") && pv.value()["release_time_s"].is_null()
+                             ? std::numeric_limits<double>::quiet_NaN()
+                             : pv.Double("release_time_s", 0);
       b.plane = p;
     }
     if (bv.Has("timings_ms")) {

@@ -1,0 +1,81 @@
+#include "tracker/track_result.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tracker/core/camera.h"
+#include "tracker/plane_speed.h"
+
+namespace lego {
+namespace {
+
+// A camera 10 m to the side of the mound-plate line, looking at it.
+Camera SideCamera() {
+  Camera c = Camera::LookAt("side", {10, 9, 1.5}, {0, 9, 1.5}, 320, 180, 60);
+  c.fps = 100;
+  return c;
+}
+
+// Through the text of a file, as `track` writes it and `score` reads it
+// (non-finite numbers become null there).
+TrackResult ThroughFile(const TrackResult& result, const std::string& file) {
+  return TrackResultFromJson(nlohmann::json::parse(TrackResultToJson(result).dump()), file);
+}
+
+TrackResult OneBlockWithPlane(const PlaneSpeedResult& plane) {
+  TrackResult result;
+  result.options = nlohmann::json::object();
+  BlockTrack b;
+  b.name = "side";
+  b.video = "side.mp4";
+  b.width = 320;
+  b.height = 180;
+  b.fps = 100;
+  b.frame_count = 10;
+  b.has_camera = true;
+  b.plane = plane;
+  result.blocks.push_back(b);
+  return result;
+}
+
+// A failed plane estimate has no speed (NaN, written as null): track.json
+// must still read back, as `score` reads what `track` wrote.
+TEST(TrackResult, FailedPlaneSpeedRoundTrips) {
+  const Camera cam = SideCamera();
+  // Two observations 1 ms apart and 20 px apart: ~12 m in 1 ms, far above
+  // any pitch speed, so no per-frame speed is kept.
+  const std::vector<TimedPixel> track = {{0.100, {100, 90}}, {0.101, {300, 90}}};
+  const PlaneSpeedResult failed = EstimatePlaneSpeed(track, cam, std::nullopt, PlaneSpeedOptions{});
+  ASSERT_FALSE(failed.ok);
+  ASSERT_TRUE(std::isnan(failed.release_speed_mps));
+  const TrackResult back =
+      ThroughFile(OneBlockWithPlane(failed), "track.json");
+  ASSERT_EQ(back.blocks.size(), 1u);
+  ASSERT_TRUE(back.blocks[0].plane.has_value());
+  EXPECT_FALSE(back.blocks[0].plane->ok);
+  EXPECT_TRUE(std::isnan(back.blocks[0].plane->release_speed_mps));
+  EXPECT_EQ(back.blocks[0].plane->reason, failed.reason);
+  EXPECT_FALSE(failed.reason.empty());
+  EXPECT_DOUBLE_EQ(back.blocks[0].plane->release_time_s, 0.100);
+
+  // No observation at all: no release time either.
+  const PlaneSpeedResult empty = EstimatePlaneSpeed({}, cam, std::nullopt, PlaneSpeedOptions{});
+  const TrackResult back_empty =
+      ThroughFile(OneBlockWithPlane(empty), "track.json");
+  EXPECT_TRUE(std::isnan(back_empty.blocks[0].plane->release_time_s));
+}
+
+TEST(TrackResult, SuccessfulPlaneSpeedRoundTrips) {
+  PlaneSpeedResult ok;
+  ok.ok = true;
+  ok.release_speed_mps = 40.25;
+  ok.release_time_s = 1.5;
+  const TrackResult back = ThroughFile(OneBlockWithPlane(ok), "t.json");
+  ASSERT_TRUE(back.blocks[0].plane->ok);
+  EXPECT_DOUBLE_EQ(back.blocks[0].plane->release_speed_mps, 40.25);
+  EXPECT_DOUBLE_EQ(back.blocks[0].plane->release_time_s, 1.5);
+}
+
+}  // namespace
+}  // namespace lego
