@@ -153,11 +153,18 @@ std::string FormatScoreTable(const PlayScores& s) {
                     l.mean_joint_error_px);
       out += line;
     }
+    std::string first_movement = frames(p.first_movement_error);
+    for (const EventComparison& e : p.events) {
+      if (e.name == "first_movement" && !e.Scorable()) {
+        first_movement = "not scorable (" + e.not_scorable_reason + ")";
+      }
+    }
     std::snprintf(line, sizeof(line),
-                  "%-14s events (frames, estimate - truth): first movement (leg peak) %s (run "
-                  "start vs delivery start %s), release from arm %s, batter leg lift %s, foot "
-                  "down %s, first step %s\n",
-                  b.name.c_str(), frames(p.first_movement_error).c_str(),
+                  "%-14s events (frames, estimate - truth): first movement (image leg peak) %s "
+                  "(world leg peak %s, run start vs delivery start %s), release from arm %s, "
+                  "batter leg lift %s, foot down %s, first step %s\n",
+                  b.name.c_str(), first_movement.c_str(),
+                  frames(p.first_movement_world_error).c_str(),
                   frames(p.first_movement_run_error).c_str(),
                   frames(p.release_from_arm_error).c_str(), frames(p.batter_leg_lift_error).c_str(),
                   frames(p.batter_foot_down_error).c_str(), frames(p.batter_first_step_error).c_str());

@@ -102,7 +102,7 @@ nlohmann::json OrNull(const std::optional<int>& v) {
 }  // namespace
 
 std::optional<int> EventComparison::Error() const {
-  if (!estimate_frame || !truth_frame) return std::nullopt;
+  if (!estimate_frame || !truth_frame || !Scorable()) return std::nullopt;
   return *estimate_frame - *truth_frame;
 }
 
@@ -130,11 +130,14 @@ nlohmann::json PlayerModuleScores::ToJson() const {
   for (const EventComparison& e : this->events) {
     events[e.name] = {{"estimate_frame", OrNull(e.estimate_frame)},
                       {"truth_frame", OrNull(e.truth_frame)},
-                      {"error_frames", OrNull(e.Error())}};
+                      {"error_frames", OrNull(e.Error())},
+                      {"scorable", e.Scorable()}};
+    if (!e.Scorable()) events[e.name]["not_scorable_reason"] = e.not_scorable_reason;
   }
   return {{"localization", loc},
           {"events", events},
           {"first_movement_error_frames", OrNull(first_movement_error)},
+          {"first_movement_world_error_frames", OrNull(first_movement_world_error)},
           {"first_movement_run_error_frames", OrNull(first_movement_run_error)},
           {"batter_leg_lift_error_frames", OrNull(batter_leg_lift_error)},
           {"batter_foot_down_error_frames", OrNull(batter_foot_down_error)},
@@ -160,10 +163,15 @@ PlayerModuleScores ScorePlayers(const Truth& truth, size_t block_index, const Bl
   }
   if (p.batter_events.first_step) first_step = p.batter_events.first_step->frame;
   auto compare = [&](const char* name, std::optional<int> estimate, const char* truth_name) {
-    s.events.push_back({name, estimate, EventFrame(truth, block_index, truth_name)});
+    s.events.push_back({name, estimate, EventFrame(truth, block_index, truth_name), ""});
     return s.events.back().Error();
   };
-  s.first_movement_error = compare("first_movement", p.first_movement.frame, "pitcher_leg_peak");
+  const ImageLegPeakTruth& peak = block.pitcher_leg_peak_image;
+  s.events.push_back({"first_movement", p.first_movement.frame, peak.frame,
+                      peak.Scorable() ? "" : ImageLegPeakStatusName(peak.status)});
+  s.first_movement_error = s.events.back().Error();
+  s.first_movement_world_error =
+      compare("first_movement_world", p.first_movement.frame, "pitcher_leg_peak");
   s.first_movement_run_error =
       compare("first_movement_run", p.first_movement.run_first_frame, "pitcher_first_movement");
   s.release_from_arm_error =

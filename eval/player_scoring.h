@@ -44,24 +44,34 @@ struct LocalizationScore {
 struct EventComparison {
   std::string name;  // "first_movement", "batter_first_step", ...
   std::optional<int> estimate_frame, truth_frame;
+  // Non-empty when the truth cannot judge an estimate in this block (the
+  // pitcher's legs out of view at his image leg peak, ...): the play counts
+  // neither as a hit nor as a miss. truth_frame may still be given.
+  std::string not_scorable_reason;
+  bool Scorable() const { return not_scorable_reason.empty(); }
+  // estimate - truth; nullopt when either is missing or not scorable.
   std::optional<int> Error() const;
 };
 
 struct PlayerModuleScores {
   std::vector<LocalizationScore> localization;
-  // Every event compared, in a fixed order: first_movement (vs the true
-  // pitcher_leg_peak), first_movement_run (vs pitcher_first_movement),
+  // Every event compared, in a fixed order: first_movement (vs the block's
+  // image leg peak, BlockTruth::pitcher_leg_peak_image, the paper's f^h;
+  // not scorable unless that is), first_movement_world (vs the world-height
+  // peak pitcher_leg_peak), first_movement_run (vs pitcher_first_movement),
   // release_from_arm (vs ball_release), batter_leg_lift, batter_foot_down,
   // batter_first_step. The *_error fields below are their errors.
   std::vector<EventComparison> events;
   // Estimate minus truth, frames of this block; nullopt when either is missing.
   // The paper defines the pitcher's first movement as "the moment the leg is
   // raised", refined to the highest leg: first_movement_error compares the
-  // tracker's (refined) first movement with the true pitcher_leg_peak;
+  // tracker's (refined) first movement with the block's image leg peak,
+  // first_movement_world_error with the world-height peak pitcher_leg_peak;
   // first_movement_run_error its unrefined run start with the true start of
   // the delivery (pitcher_first_movement).
-  std::optional<int> first_movement_error, first_movement_run_error, batter_leg_lift_error, batter_foot_down_error,
-      batter_first_step_error, release_from_arm_error;
+  std::optional<int> first_movement_error, first_movement_world_error, first_movement_run_error,
+      batter_leg_lift_error, batter_foot_down_error, batter_first_step_error,
+      release_from_arm_error;
   // Swing frames: swing start to contact (or 0.15 s after the swing start
   // without contact) with the bat's knob or tip in the image; those where the
   // tracker's tip and base are both within bat_max_px of the true tip and knob.

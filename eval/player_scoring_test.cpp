@@ -34,6 +34,10 @@ Case MakeCase() {
     f.people = {Standing("batter", 200), Standing("catcher", 400)};
     block.frames.push_back(f);
   }
+  // The leg is highest in this block's image at frame 4, a frame after the
+  // world-height peak.
+  block.pitcher_leg_peak_image.status = ImageLegPeakTruth::Status::kScorable;
+  block.pitcher_leg_peak_image.frame = 4;
   c.truth.blocks.push_back(block);
   c.truth.events = {{"batter_first_step", 0, {7}}, {"pitcher_leg_peak", 0, {3}}};
 
@@ -96,7 +100,9 @@ TEST(PlayerScoring, EventErrorsAreEstimateMinusTruth) {
   ASSERT_TRUE(s.batter_first_step_error);
   EXPECT_EQ(*s.batter_first_step_error, 2);  // 9 - 7
   ASSERT_TRUE(s.first_movement_error);
-  EXPECT_EQ(*s.first_movement_error, -1);  // 2 - 3 (leg peak)
+  EXPECT_EQ(*s.first_movement_error, -2);  // 2 - 4 (image leg peak)
+  ASSERT_TRUE(s.first_movement_world_error);
+  EXPECT_EQ(*s.first_movement_world_error, -1);  // 2 - 3 (world leg peak)
   EXPECT_FALSE(s.batter_leg_lift_error);   // not estimated
   EXPECT_FALSE(s.release_from_arm_error);  // no truth event either
 }
@@ -139,6 +145,23 @@ TEST(PlayerScoring, EventsListEstimateAndTruthEvenWhenOneIsMissing) {
   const nlohmann::json j = s.ToJson();
   EXPECT_EQ(j["events"]["batter_first_step"]["error_frames"], 2);
   EXPECT_TRUE(j["events"]["batter_leg_lift"]["truth_frame"].is_null());
+}
+
+TEST(PlayerScoring, FirstMovementIsNotScorableWhenTheLegsAreOutOfViewAtTheImagePeak) {
+  Case c = MakeCase();
+  c.truth.blocks[0].pitcher_leg_peak_image.status = ImageLegPeakTruth::Status::kLegsOutOfView;
+  const PlayerModuleScores s = ScorePlayers(c.truth, 0, c.track);
+  // Neither a hit nor a miss: no error, the reason given.
+  EXPECT_FALSE(s.first_movement_error);
+  const nlohmann::json j = s.ToJson();
+  EXPECT_EQ(j["events"]["first_movement"]["scorable"], false);
+  EXPECT_EQ(j["events"]["first_movement"]["not_scorable_reason"], "legs_out_of_view");
+  EXPECT_TRUE(j["events"]["first_movement"]["error_frames"].is_null());
+  EXPECT_TRUE(j["first_movement_error_frames"].is_null());
+  // The world peak is still compared.
+  ASSERT_TRUE(s.first_movement_world_error);
+  EXPECT_EQ(*s.first_movement_world_error, -1);
+  EXPECT_EQ(j["events"]["first_movement_world"]["scorable"], true);
 }
 
 }  // namespace

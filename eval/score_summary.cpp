@@ -25,6 +25,7 @@ constexpr EventKey kEventKeys[] = {
     {"single_camera_release_frame", "single_camera_release_frame_error", false},
     {"release_from_arm", "release_from_arm_error_frames", true},
     {"first_movement", "first_movement_error_frames", true},
+    {"first_movement_world", "first_movement_world_error_frames", true},
     {"first_movement_run", "first_movement_run_error_frames", true},
     {"batter_leg_lift", "batter_leg_lift_error_frames", true},
     {"batter_foot_down", "batter_foot_down_error_frames", true},
@@ -117,8 +118,11 @@ std::optional<int> AsFrame(const std::optional<double>& v) {
   return static_cast<int>(std::lround(*v));
 }
 
-void AddEvent(EventSums& e, std::optional<int> estimate, std::optional<int> truth) {
-  if (truth) {
+void AddEvent(EventSums& e, std::optional<int> estimate, std::optional<int> truth,
+              bool scorable = true) {
+  if (!scorable) {
+    ++e.s.not_scorable;
+  } else if (truth) {
     ++e.s.plays_with_truth;
     if (estimate) {
       ++e.s.estimated;
@@ -176,8 +180,12 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
       if (!events->contains(e.s.name)) continue;
       const std::string epath = ppath + "/events";
       const nlohmann::json& ev = r.Object(*events, e.s.name, epath);
-      AddEvent(e, AsFrame(r.Number(ev, "estimate_frame", epath + "/" + e.s.name)),
-               AsFrame(r.Number(ev, "truth_frame", epath + "/" + e.s.name)));
+      const std::string vpath = epath + "/" + e.s.name;
+      const auto scorable = ev.find("scorable");
+      if (scorable != ev.end() && !scorable->is_boolean()) r.Fail(vpath + "/scorable", "a boolean");
+      AddEvent(e, AsFrame(r.Number(ev, "estimate_frame", vpath)),
+               AsFrame(r.Number(ev, "truth_frame", vpath)),
+               scorable == ev.end() || scorable->get<bool>());
     } else if (const auto err = AsFrame(r.Number(*players, key->legacy_error_key, ppath))) {
       AddEvent(e, *err, 0);
     }
@@ -251,7 +259,7 @@ double CountSummary::Share() const {
 std::map<std::string, int> DefaultEventTolerances() {
   return {{"release_frame", 1},    {"single_camera_release_frame", 1},
           {"release_from_arm", 1}, {"first_movement", 2},
-          {"first_movement_run", 2}, {"batter_leg_lift", 3},
+          {"first_movement_world", 2}, {"first_movement_run", 2}, {"batter_leg_lift", 3},
           {"batter_foot_down", 3}, {"batter_first_step", 3}};
 }
 
@@ -305,7 +313,7 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
     b.plays = s.plays;
     b.plays_with_players = s.plays_with_players;
     for (const EventSums& e : s.events) {
-      if (e.s.plays_with_truth == 0 && e.s.false_estimates == 0) continue;
+      if (e.s.plays_with_truth == 0 && e.s.false_estimates == 0 && e.s.not_scorable == 0) continue;
       EventSummary es = e.s;
       const ValueSummary v = e.errors.Summary(es.name);
       es.mean_error_frames = v.mean;
@@ -332,6 +340,7 @@ nlohmann::json ScoreSummary::ToJson() const {
                         {"within", e.within},
                         {"share_within", NumberOrNull(e.ShareWithin())},
                         {"false_estimates", e.false_estimates},
+                        {"not_scorable", e.not_scorable},
                         {"mean_error_frames", NumberOrNull(e.mean_error_frames)},
                         {"mean_abs_error_frames", NumberOrNull(e.mean_abs_error_frames)}};
     }
@@ -368,17 +377,19 @@ std::string FormatScoreSummary(const ScoreSummary& s) {
     std::snprintf(line, sizeof(line), "block %s: %d plays (%d with players)\n", b.name.c_str(),
                   b.plays, b.plays_with_players);
     out += line;
-    std::snprintf(line, sizeof(line), "  %-28s %4s %9s %7s %8s %8s %6s %6s\n", "event (frames)",
-                  "tol", "within/n", "share", "mean", "mean|e|", "missed", "false");
+    std::snprintf(line, sizeof(line), "  %-28s %4s %9s %7s %8s %8s %6s %6s %6s\n",
+                  "event (frames)", "tol", "within/n", "share", "mean", "mean|e|", "missed", "false",
+                  "n/s");
     out += line;
     for (const EventSummary& e : b.events) {
       char within[32];
       std::snprintf(within, sizeof(within), "%d/%d", e.within, e.plays_with_truth);
-      std::snprintf(line, sizeof(line), "  %-28s %3s%d %9s %7s %8s %8s %6d %6d\n", e.name.c_str(),
+      std::snprintf(line, sizeof(line), "  %-28s %3s%d %9s %7s %8s %8s %6d %6d %6d\n",
+                    e.name.c_str(),
                     "±", e.tolerance_frames, within, Fmt("%.1f%%", 100 * e.ShareWithin()).c_str(),
                     Fmt("%+.2f", e.mean_error_frames).c_str(),
                     Fmt("%.2f", e.mean_abs_error_frames).c_str(),
-                    e.plays_with_truth - e.estimated, e.false_estimates);
+                    e.plays_with_truth - e.estimated, e.false_estimates, e.not_scorable);
       out += line;
     }
     std::snprintf(line, sizeof(line), "  %-36s %17s %7s %6s\n", "share (pooled over plays)",

@@ -25,6 +25,10 @@ struct EventSummary {
   // Plays with an estimate but no true event (e.g. a first step of a batter
   // who never ran).
   int false_estimates = 0;
+  // Plays whose truth cannot judge an estimate (the score file marks the
+  // event "scorable": false, e.g. the pitcher's legs out of view at his image
+  // leg peak): in none of the counts above.
+  int not_scorable = 0;
   // Over the estimated plays with truth (NaN when none).
   double mean_error_frames = 0, mean_abs_error_frames = 0;
   // within / plays_with_truth (NaN when no play has the event): a missed
@@ -67,7 +71,8 @@ struct ScoreSummary {
 // Frame tolerance per event name. The defaults are the acceptance tolerances
 // of the tracker issue: release frames +-1 (release_frame,
 // single_camera_release_frame, release_from_arm), the pitcher's first
-// movement +-2 (first_movement, first_movement_run), the batter's events +-3
+// movement +-2 (first_movement, first_movement_world, first_movement_run),
+// the batter's events +-3
 // (batter_leg_lift, batter_foot_down, batter_first_step).
 std::map<std::string, int> DefaultEventTolerances();
 

@@ -204,6 +204,28 @@ TEST(ScoreSummary, SharesArePooledAndValuesAveraged) {
                    std::sqrt(10.0));
 }
 
+TEST(ScoreSummary, NotScorablePlaysAreNeitherHitsNorMisses) {
+  std::vector<json> docs = ThreePlays();
+  // A's first movement (+2, within) and B's (-3, outside) become not
+  // scorable; B's even without an estimate it would not be a miss.
+  json& a = docs[0]["blocks"][0]["players"]["events"]["first_movement"];
+  a["scorable"] = false;
+  a["not_scorable_reason"] = "legs_out_of_view";
+  json& b = docs[1]["blocks"][0]["players"]["events"]["first_movement"];
+  b = Event(std::nullopt, 50);
+  b["scorable"] = false;
+  const ScoreSummary s = SummarizeScores(docs, {"a", "b", "c"}, DefaultEventTolerances());
+  const EventSummary* fm = FindEvent(s.blocks[0], "first_movement");
+  ASSERT_NE(fm, nullptr);
+  EXPECT_EQ(fm->not_scorable, 2);
+  EXPECT_EQ(fm->plays_with_truth, 1);  // C's legacy 0
+  EXPECT_EQ(fm->within, 1);
+  EXPECT_EQ(fm->false_estimates, 0);
+  EXPECT_EQ(s.ToJson()["blocks"][0]["events"]["first_movement"]["not_scorable"], 2);
+  docs[0]["blocks"][0]["players"]["events"]["first_movement"]["scorable"] = "no";
+  EXPECT_THROW(SummarizeScores(docs, {"a", "b", "c"}, DefaultEventTolerances()), InputError);
+}
+
 TEST(ScoreSummary, ToleranceOverrideChangesWhatIsWithin) {
   std::map<std::string, int> tol = DefaultEventTolerances();
   tol["batter_first_step"] = 10;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/image_leg_peak.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/units.h"
 
@@ -69,6 +70,16 @@ BallFrameTruth BallTruth(const Camera& cam, const Play& play, int frame, double 
 }
 
 }  // namespace
+
+std::string ImageLegPeakStatusName(ImageLegPeakTruth::Status status) {
+  switch (status) {
+    case ImageLegPeakTruth::Status::kScorable: return "scorable";
+    case ImageLegPeakTruth::Status::kLegsOutOfView: return "legs_out_of_view";
+    case ImageLegPeakTruth::Status::kPeakAtWindowEdge: return "peak_at_window_edge";
+    case ImageLegPeakTruth::Status::kNoLegs: return "no_legs";
+  }
+  return "no_legs";
+}
 
 bool MostlyInImage(const PersonFrameTruth& person) {
   int in_image = 0;
@@ -181,6 +192,9 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
     }
     truth.blocks.push_back(std::move(bt));
   }
+  for (size_t b = 0; b < truth.blocks.size(); ++b) {
+    truth.blocks[b].pitcher_leg_peak_image = PitcherImageLegPeak(truth, b);
+  }
   return truth;
 }
 
@@ -250,10 +264,14 @@ nlohmann::json TruthToJson(const Truth& t) {
       }
       frames.push_back(jf);
     }
+    const ImageLegPeakTruth& peak = b.pitcher_leg_peak_image;
     blocks.push_back({{"name", b.name},
                       {"frame_count", b.frame_count},
                       {"release_frame", b.release_frame},
                       {"plate_crossing_frame", b.plate_crossing_frame},
+                      {"pitcher_leg_peak_image",
+                       {{"frame", peak.frame ? nlohmann::json(*peak.frame) : nlohmann::json(nullptr)},
+                        {"status", ImageLegPeakStatusName(peak.status)}}},
                       {"frames", frames}});
   }
   nlohmann::json labels = {{"pitch_type", t.pitch_type},
@@ -404,6 +422,31 @@ Truth TruthFromJson(const nlohmann::json& doc, const std::string& file) {
       b.frames.push_back(std::move(fr));
     }
     t.blocks.push_back(std::move(b));
+  }
+  for (size_t i = 0; i < blocks.Size(); ++i) {
+    const JsonView bv = blocks.Element(i);
+    if (!bv.Has("pitcher_leg_peak_image")) {
+      // Written before the field existed: the same definition on its frames.
+      t.blocks[i].pitcher_leg_peak_image = PitcherImageLegPeak(t, i);
+      continue;
+    }
+    const JsonView peak = bv.Object("pitcher_leg_peak_image");
+    ImageLegPeakTruth& out = t.blocks[i].pitcher_leg_peak_image;
+    if (!peak.value().contains("frame") || !peak.value()["frame"].is_null()) {
+      out.frame = peak.Int("frame");
+    }
+    const std::string status = peak.String("status");
+    bool known = false;
+    for (auto s : {ImageLegPeakTruth::Status::kScorable, ImageLegPeakTruth::Status::kLegsOutOfView,
+                   ImageLegPeakTruth::Status::kPeakAtWindowEdge, ImageLegPeakTruth::Status::kNoLegs}) {
+      if (status == ImageLegPeakStatusName(s)) out.status = s, known = true;
+    }
+    if (!known) {
+      peak.Fail("status", "one of scorable, legs_out_of_view, peak_at_window_edge, no_legs");
+    }
+    if (out.status == ImageLegPeakTruth::Status::kScorable && !out.frame) {
+      peak.Fail("frame", "a frame index when status is scorable");
+    }
   }
   return t;
 }

@@ -70,12 +70,35 @@ struct FrameTruth {
   std::optional<GloveFrameTruth> glove;
 };
 
+// The pitcher's leg peak as this block sees it: the paper's refined first
+// movement f^h (appendix C.3), the frame where the mean image y of both knees
+// and ankles is smallest, on the exact projected joints (see
+// sim/image_leg_peak.h). It differs from the world-height peak of the stride
+// knee (event pitcher_leg_peak) by a few frames, depending on the view.
+struct ImageLegPeakTruth {
+  // Why a tracker can or cannot be scored against `frame`:
+  //  kScorable: the peak lies inside the searched window, all four leg joints
+  //    in the image there;
+  //  kLegsOutOfView: a knee or an ankle is outside the image at the peak;
+  //  kPeakAtWindowEdge: the highest leg is at the first or last frame searched
+  //    (the lift is cut by the video's start or end, or never peaks in view);
+  //  kNoLegs: no pitcher, no lift events or no projected legs in the window.
+  enum class Status { kScorable, kLegsOutOfView, kPeakAtWindowEdge, kNoLegs };
+  Status status = Status::kNoLegs;
+  std::optional<int> frame;  // the argmin, whenever one was found
+  bool Scorable() const { return status == Status::kScorable && frame.has_value(); }
+};
+
+// "scorable", "legs_out_of_view", "peak_at_window_edge", "no_legs".
+std::string ImageLegPeakStatusName(ImageLegPeakTruth::Status status);
+
 struct BlockTruth {
   std::string name;
   int frame_count = 0;
   int release_frame = -1;         // frame whose exposure interval contains the release
   int plate_crossing_frame = -1;  // ... the crossing of y = 0.4318 m
   std::vector<FrameTruth> frames;
+  ImageLegPeakTruth pitcher_leg_peak_image;
 };
 
 struct EventTruth {

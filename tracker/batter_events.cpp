@@ -185,6 +185,8 @@ void BatterEventsOptions::Check() const {
           ">= 0, got " + std::to_string(leg_lift_before_first_step));
   Require(first_step_default_after_release >= 0, "first_step_default_after_release",
           ">= 0, got " + std::to_string(first_step_default_after_release));
+  Require(leg_lift_after_release_max >= 0, "leg_lift_after_release_max",
+          ">= 0, got " + std::to_string(leg_lift_after_release_max));
   Require(rest_before_lift >= 0, "rest_before_lift",
           ">= 0, got " + std::to_string(rest_before_lift));
   Require(foot_down_range >= 1, "foot_down_range", ">= 1, got " + std::to_string(foot_down_range));
@@ -300,7 +302,9 @@ std::optional<BatterLegLift> DetectBatterLegLift(const BodyJointSeries& batter, 
   BatterLegLift out;
   out.window_first_frame =
       release_frame - ScaleFrameCount(options.leg_lift_before_release, fps, ref, 0);
-  out.window_last_frame = s - ScaleFrameCount(options.leg_lift_before_first_step, fps, ref, 0);
+  out.window_last_frame =
+      std::min(s - ScaleFrameCount(options.leg_lift_before_first_step, fps, ref, 0),
+               release_frame + ScaleFrameCount(options.leg_lift_after_release_max, fps, ref, 0));
 
   auto y_at = [&](int frame) -> std::optional<double> {
     const int i = SeriesIndex(batter, frame);

@@ -5,8 +5,9 @@
 //  * first step: the first frame where the x-gradient of the joints (their
 //    median) exceeds a threshold, lowering the threshold until a frame is
 //    found (the paper's gradient method, the labels its LSTM was trained on);
-//  * leg lift l: the frame in [r - 20, s - 10] where the leg is highest
-//    (smallest mean knee/ankle y), r the release frame, s the first step;
+//  * leg lift l: the frame in [r - 20, min(s - 10, r + 7)] where the leg is
+//    highest (smallest mean knee/ankle y), r the release frame, s the first
+//    step (the paper's window, ended before the swing);
 //  * foot down g: the frame in [l, l + foot_down_range] whose leg height is
 //    closest to the resting height m, the mean leg height over the frames up
 //    to l - 10.
@@ -111,6 +112,14 @@ struct BatterEventsOptions {
   int leg_lift_before_release = 20;
   int leg_lift_before_first_step = 10;
   int first_step_default_after_release = 30;
+  // The window also ends at r + leg_lift_after_release_max (>= 0): the lift
+  // comes before the swing, which starts about 0.22-0.3 s after the release
+  // (a 0.4-0.5 s flight less a ~0.15 s swing), while s - 10 is r + 0.4 s or
+  // later (r + 0.67 s without a first step): without the cap the window
+  // spans the swing and its follow-through, whose knees and ankles can rise
+  // higher than the small load. Larger reaches the lift of a batter facing a
+  // slow pitch; smaller cuts it.
+  int leg_lift_after_release_max = 7;
   // The resting leg height m is the mean over frames first_frame .. l -
   // rest_before_lift (paper: 10, >= 0).
   int rest_before_lift = 10;

@@ -288,7 +288,7 @@ TEST(BatterLegLift, HighestLegAndFootDown) {
     ASSERT_TRUE(e.first_step && e.leg_lift);
     const BatterLegLift& l = *e.leg_lift;
     EXPECT_EQ(l.window_first_frame, 70);  // r - 20
-    EXPECT_EQ(l.window_last_frame, 111);  // s - 10
+    EXPECT_EQ(l.window_last_frame, 97);  // r + 7, before s - 10 = 111
     EXPECT_EQ(l.leg_lift_frame, 80);      // the constructed peak
     ASSERT_TRUE(l.rest_leg_y_px && l.foot_down_frame);
     // Rest: the standing leg height (mean of 300 and 380, or that leg alone).
@@ -303,13 +303,39 @@ TEST(BatterLegLift, WindowFollowsTheFirstStep) {
   auto l = DetectBatterLegLift(s, 90, 85, {});
   ASSERT_TRUE(l);
   EXPECT_EQ(l->leg_lift_frame, 75);
-  // Without a first step the window ends at r + 30 - 10.
+  // Without a first step the window would end at r + 30 - 10 = 110; the cap
+  // r + 7 ends it at 97.
   l = DetectBatterLegLift(s, 90, std::nullopt, {});
   ASSERT_TRUE(l);
-  EXPECT_EQ(l->window_last_frame, 110);
+  EXPECT_EQ(l->window_last_frame, 97);
   EXPECT_EQ(l->leg_lift_frame, 80);
   // A window wholly outside the series.
   EXPECT_FALSE(DetectBatterLegLift(s, 400, std::nullopt, {}));
+}
+
+TEST(BatterLegLift, WindowEndsBeforeTheSwing) {
+  // The swing's follow-through raises both knees and ankles by 60 px over
+  // frames [102, 112] (peak at 107), above the 35 px load at 80.
+  BodyJointSeries s = Batter(30, 1, 0);
+  const double kPi = std::acos(-1.0);
+  for (int t = 102; t <= 112; ++t) {
+    const double v = std::sin(kPi * (t - 102) / 10);
+    for (int j : {kLKnee, kLAnkle, BodyJointSlot(CocoJoint::kRightKnee),
+                  BodyJointSlot(CocoJoint::kRightAnkle)}) {
+      s.px[t][j].y() -= 60 * v * v;
+    }
+  }
+  // No run: no first step; the window [70, 97] holds the load only.
+  auto l = DetectBatterLegLift(s, 90, std::nullopt, {});
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->leg_lift_frame, 80);
+  // Without the cap (the paper's window up to 110) the swing is taken.
+  BatterEventsOptions uncapped;
+  uncapped.leg_lift_after_release_max = 30;
+  l = DetectBatterLegLift(s, 90, std::nullopt, uncapped);
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->window_last_frame, 110);
+  EXPECT_EQ(l->leg_lift_frame, 107);
 }
 
 TEST(BatterLegLift, MissingJointsAndNoRestFrames) {
@@ -338,7 +364,7 @@ TEST(BatterLegLift, ScalesWithFrameRate) {
   ASSERT_TRUE(e.first_step && e.leg_lift);
   EXPECT_EQ(e.first_step->frame, 241);
   EXPECT_EQ(e.leg_lift->window_first_frame, 140);
-  EXPECT_EQ(e.leg_lift->window_last_frame, 221);
+  EXPECT_EQ(e.leg_lift->window_last_frame, 194);  // r + 14 (s - 20 = 221)
   EXPECT_EQ(e.leg_lift->leg_lift_frame, 160);
   EXPECT_EQ(e.leg_lift->foot_down_frame, 176);
 }

@@ -1,5 +1,6 @@
 #include "tracker/first_movement.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -46,6 +47,8 @@ void FirstMovementOptions::Check() const {
           ">= theta_min_length (" + std::to_string(theta_min_length) + "), got " +
               std::to_string(theta_max_apart));
   Require(p >= 0, "p", ">= 0, got " + std::to_string(p));
+  Require(peak_fit_half_window >= 0, "peak_fit_half_window",
+          ">= 0, got " + std::to_string(peak_fit_half_window));
   Require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
           "leg_height", "one of kMeanOfBothLegs, kHigherLeg");
   Require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
@@ -61,6 +64,30 @@ FmocOptions FirstMovementFmocOptions(const FirstMovementOptions& options, double
   FmocOptions out = options.fmoc;
   out.k = ScaleFrameCount(options.fmoc.k, fps, options.reference_fps, 1);
   return out;
+}
+
+std::optional<int> ParabolaVertexFrame(const std::vector<int>& frames, const std::vector<double>& y,
+                                       int h, int half_window) {
+  // Normal equations of y = a u^2 + b u + c, u = f - h (centred: well conditioned).
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d aty = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (size_t i = 0; i < frames.size() && i < y.size(); ++i) {
+    const int u = frames[i] - h;
+    if (std::abs(u) > half_window || !std::isfinite(y[i])) continue;
+    const Eigen::Vector3d row(double(u) * u, u, 1.0);
+    ata += row * row.transpose();
+    aty += row * y[i];
+    ++n;
+  }
+  if (n < 3) return std::nullopt;
+  Eigen::FullPivLU<Eigen::Matrix3d> lu(ata);
+  if (lu.rank() < 3) return std::nullopt;
+  const Eigen::Vector3d abc = lu.solve(aty);
+  if (!(abc[0] > 0)) return std::nullopt;
+  const double vertex = -abc[1] / (2 * abc[0]);
+  if (!(std::abs(vertex) <= half_window)) return std::nullopt;
+  return h + static_cast<int>(std::lround(vertex));
 }
 
 bool MotionAtLeg(const std::vector<MotionCandidate>& candidates,
@@ -102,6 +129,7 @@ FirstMovementResult DetectFirstMovement(
   result.max_apart_frames =
       std::max(result.min_length_frames, ScaleFrameCount(options.theta_max_apart, fps, ref, 1));
   result.refine_half_window_frames = ScaleFrameCount(options.p, fps, ref, 0);
+  result.peak_fit_half_window_frames = ScaleFrameCount(options.peak_fit_half_window, fps, ref, 0);
 
   // The series' mean knee-ankle distance, the radius of frames lacking a pair.
   double distance_sum = 0;
@@ -173,6 +201,23 @@ FirstMovementResult DetectFirstMovement(
       result.refined_frame = before;
       edge -= p;
       if (*before != edge) break;
+    }
+  }
+  result.highest_leg_frame = result.refined_frame;
+  const int w = result.peak_fit_half_window_frames;
+  if (result.refined_frame && w > 0) {
+    std::vector<int> frames;
+    std::vector<double> heights;
+    for (int f = *result.refined_frame - w; f <= *result.refined_frame + w; ++f) {
+      const int i = SeriesIndex(pitcher, f);
+      if (i < 0) continue;
+      if (const std::optional<double> y = LegHeightY(pitcher, i, options.leg_height)) {
+        frames.push_back(f);
+        heights.push_back(*y);
+      }
+    }
+    if (const auto vertex = ParabolaVertexFrame(frames, heights, *result.refined_frame, w)) {
+      result.refined_frame = vertex;
     }
   }
   if (result.refined_frame) result.frame = result.refined_frame;

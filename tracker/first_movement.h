@@ -69,12 +69,21 @@ struct FirstMovementOptions {
   // is the leg's peak the paper's refinement means. False keeps the window
   // hard (the authors' code).
   bool follow_rising_leg = true;
+  // peak_fit_half_window >= 0: when > 0, the refined frame is the vertex of
+  // the least-squares parabola through the leg heights of the frames within
+  // this many frames of the highest one (rounded; kept only when the parabola
+  // opens downward in the image's height, i.e. has a minimum of y, and its
+  // vertex lies inside those frames). The leg's peak is flat: pose noise of
+  // a fraction of a pixel moves the single highest frame by several frames
+  // at 120 fps, while the parabola averages the noise over the whole crest.
+  // 0 keeps the single highest frame (the paper).
+  int peak_fit_half_window = 0;
   // How the leg's height is measured for the refinement (the paper: mean y of
   // both knees and ankles).
   LegHeight leg_height = LegHeight::kMeanOfBothLegs;
 
-  // The frame rate (> 0) at which fmoc.k, theta_min_length, theta_max_apart
-  // and p are given (the paper's 30 fps). They are scaled by fps /
+  // The frame rate (> 0) at which fmoc.k, theta_min_length, theta_max_apart,
+  // p and peak_fit_half_window are given (the paper's 30 fps). They are scaled by fps /
   // reference_fps (rounded, at least 1; p at least 0), so they keep their
   // durations at other frame rates. Set it to the video's fps to use the
   // numbers as frames unchanged.
@@ -102,14 +111,25 @@ struct FirstMovementResult {
   std::optional<int> run_first_frame;
   std::optional<int> run_last_frame;
   // Frame of the highest leg within +-p of run_first_frame (ties: earliest),
-  // followed beyond the window's edge with follow_rising_leg; nullopt when
-  // not refining or no leg height was found there.
+  // followed beyond the window's edge with follow_rising_leg, moved to the
+  // fitted parabola's vertex with peak_fit_half_window; nullopt when not
+  // refining or no leg height was found there.
   std::optional<int> refined_frame;
+  // The single highest frame before the parabola fit (= refined_frame without it).
+  std::optional<int> highest_leg_frame;
   // The windows actually used, in frames at the series' fps.
   int min_length_frames = 0;
   int max_apart_frames = 0;
   int refine_half_window_frames = 0;
+  int peak_fit_half_window_frames = 0;
 };
+
+// The vertex of the least-squares parabola y = a (f - h)^2 + b (f - h) + c
+// through the (frame, y) samples with |f - h| <= half_window, rounded to a
+// frame; nullopt when fewer than 3 distinct frames, a <= 0 (no minimum of y)
+// or the vertex lies outside [h - half_window, h + half_window].
+std::optional<int> ParabolaVertexFrame(const std::vector<int>& frames, const std::vector<double>& y,
+                                       int h, int half_window);
 
 // The paper's per-frame condition: true when some candidate's centroid is
 // closer than b * (mean knee-ankle distance) to a found knee or ankle. The

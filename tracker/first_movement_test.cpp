@@ -317,3 +317,54 @@ TEST(FirstMovement, RejectsCandidatesFiledUnderTheWrongFrame) {
 
 }  // namespace
 }  // namespace lego
+
+namespace lego {
+namespace {
+
+TEST(ParabolaVertexFrame, ExactParabolaGivesItsRoundedVertex) {
+  // y = 2 (f - 10.3)^2 + 5 sampled at 0..20: vertex 10.3, frame 10, found
+  // from a window centred off the vertex as well.
+  std::vector<int> frames;
+  std::vector<double> y;
+  for (int f = 0; f <= 20; ++f) {
+    frames.push_back(f);
+    y.push_back(2 * (f - 10.3) * (f - 10.3) + 5);
+  }
+  EXPECT_EQ(ParabolaVertexFrame(frames, y, 10, 4), std::optional<int>(10));
+  EXPECT_EQ(ParabolaVertexFrame(frames, y, 12, 5), std::optional<int>(10));
+  // Only frames 7..17 enter with h = 12, w = 5: moving a sample outside does
+  // nothing.
+  std::vector<double> outlier = y;
+  outlier[2] = -100;
+  EXPECT_EQ(ParabolaVertexFrame(frames, outlier, 12, 5), std::optional<int>(10));
+}
+
+TEST(ParabolaVertexFrame, NoMinimumInsideTheWindowGivesNothing) {
+  std::vector<int> frames;
+  std::vector<double> down, far;
+  for (int f = 0; f <= 20; ++f) {
+    frames.push_back(f);
+    down.push_back(-(f - 10.0) * (f - 10.0));  // a maximum of y: the leg lowest
+    far.push_back((f - 30.0) * (f - 30.0));    // vertex at 30, outside [7, 17]
+  }
+  EXPECT_FALSE(ParabolaVertexFrame(frames, down, 10, 5));
+  EXPECT_FALSE(ParabolaVertexFrame(frames, far, 12, 5));
+  EXPECT_FALSE(ParabolaVertexFrame({9, 10}, {1, 0}, 10, 5));  // two samples
+}
+
+TEST(FirstMovement, PeakFitKeepsASymmetricPeak) {
+  // The sin^2 lift is symmetric about its peak 58: the fitted vertex over
+  // the frames within 5 of it is 58 exactly.
+  Scene scene(Range(50, 66));
+  FirstMovementOptions fit;
+  fit.peak_fit_half_window = 5;
+  const FirstMovementResult r = DetectFirstMovement(scene.frames, scene.pitcher, fit);
+  EXPECT_EQ(r.peak_fit_half_window_frames, 5);
+  EXPECT_EQ(r.highest_leg_frame, std::optional<int>(58));
+  EXPECT_EQ(r.frame, std::optional<int>(58));
+  fit.peak_fit_half_window = -1;
+  EXPECT_THROW(fit.Check(), InputError);
+}
+
+}  // namespace
+}  // namespace lego

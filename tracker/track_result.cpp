@@ -1,5 +1,7 @@
 #include "tracker/track_result.h"
 
+#include <limits>
+
 #include "tracker/core/json_reader.h"
 #include "tracker/core/units.h"
 
@@ -292,7 +294,11 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       PlaneSpeedResult p;
       p.ok = pv.Bool("ok", false);
       p.reason = pv.String("reason", "");
-      p.release_speed_mps = pv.Double("release_speed_m_s");
+      // A failed estimate has no speed (NaN, written as null).
+      const bool no_speed = !p.ok && pv.Has("release_speed_m_s") &&
+                            pv.value()["release_speed_m_s"].is_null();
+      p.release_speed_mps =
+          no_speed ? std::numeric_limits<double>::quiet_NaN() : pv.Double("release_speed_m_s");
       p.release_time_s = pv.Double("release_time_s", 0);
       b.plane = p;
     }

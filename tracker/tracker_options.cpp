@@ -100,6 +100,7 @@ void VisitFields(FirstMovementOptions& o, Visitor& v) {
   v("refine", o.refine);
   v("p", o.p);
   v("follow_rising_leg", o.follow_rising_leg);
+  v("peak_fit_half_window", o.peak_fit_half_window);
   v("reference_fps", o.reference_fps);
 }
 
@@ -118,6 +119,7 @@ void VisitFields(BatterEventsOptions& o, Visitor& v) {
   v("first_step_after_release_max", o.first_step_after_release_max);
   v("leg_lift_before_release", o.leg_lift_before_release);
   v("leg_lift_before_first_step", o.leg_lift_before_first_step);
+  v("leg_lift_after_release_max", o.leg_lift_after_release_max);
   v("foot_down_range", o.foot_down_range);
   v("reference_fps", o.reference_fps);
 }
