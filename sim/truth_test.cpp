@@ -9,6 +9,7 @@
 #include "sim/air_density.h"
 #include "sim/pitch_launch.h"
 #include "sim/scene.h"
+#include "tracker/core/input_error.h"
 
 namespace lego {
 namespace {
@@ -187,6 +188,59 @@ TEST(Truth, JsonRoundTripPreservesPerFramePixels) {
     EXPECT_EQ(b.frames[i].ball.streak_start_px, a.frames[i].ball.streak_start_px);
     EXPECT_EQ(b.frames[i].ball.streak_end_px, a.frames[i].ball.streak_end_px);
     EXPECT_EQ(b.frames[i].ball.radius_px, a.frames[i].ball.radius_px);
+  }
+}
+
+// The simulated truth with a pitcher whose knees and ankles all move on the
+// image parabola y = 300 + (n - 10)^2 (highest in frame 10), lifting between
+// frames 3 and 20.
+Truth WithParabolicPitcherLegs() {
+  Truth t = Simulated().truth;
+  for (size_t n = 0; n < t.blocks[0].frames.size(); ++n) {
+    PersonFrameTruth p;
+    p.role = "pitcher";
+    for (int j = 0; j < kNumCocoJoints; ++j) {
+      const double dn = static_cast<double>(n) - 10;
+      p.joints_m[j] = {0, 18, 1};
+      p.joints_px[j] = {100, 300 + dn * dn};
+      p.in_image[j] = true;
+    }
+    t.blocks[0].frames[n].people = {p};
+  }
+  t.events.push_back({"pitcher_first_movement", 0.0, {3}});
+  t.events.push_back({"pitcher_foot_plant", 0.0, {20}});
+  return t;
+}
+
+TEST(Truth, ImageLegPeakIsWrittenAndReadBack) {
+  Truth t = WithParabolicPitcherLegs();
+  t.blocks[0].pitcher_leg_peak_image = {ImageLegPeakTruth::Status::kLegsOutOfView, 10};
+  const nlohmann::json doc = TruthToJson(t);
+  EXPECT_EQ(doc["blocks"][0]["pitcher_leg_peak_image"]["frame"], 10);
+  EXPECT_EQ(doc["blocks"][0]["pitcher_leg_peak_image"]["status"], "legs_out_of_view");
+  const Truth back = TruthFromJson(doc, "truth.json");
+  EXPECT_EQ(back.blocks[0].pitcher_leg_peak_image.status,
+            ImageLegPeakTruth::Status::kLegsOutOfView);
+  EXPECT_EQ(back.blocks[0].pitcher_leg_peak_image.frame, std::optional<int>(10));
+}
+
+TEST(Truth, ImageLegPeakOfAnOlderFileIsComputedFromItsFrames) {
+  nlohmann::json doc = TruthToJson(WithParabolicPitcherLegs());
+  doc["blocks"][0].erase("pitcher_leg_peak_image");
+  const Truth back = TruthFromJson(doc, "old_truth.json");
+  EXPECT_EQ(back.blocks[0].pitcher_leg_peak_image.status, ImageLegPeakTruth::Status::kScorable);
+  EXPECT_EQ(back.blocks[0].pitcher_leg_peak_image.frame, std::optional<int>(10));
+}
+
+TEST(Truth, BadImageLegPeakNamesTheField) {
+  nlohmann::json doc = TruthToJson(WithParabolicPitcherLegs());
+  doc["blocks"][0]["pitcher_leg_peak_image"]["status"] = "maybe";
+  try {
+    TruthFromJson(doc, "bad_truth.json");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_truth.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("status"), std::string::npos) << e.what();
   }
 }
 
