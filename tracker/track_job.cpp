@@ -110,9 +110,12 @@ void TrackPlayers(const std::vector<cv::Mat>& frames, const TrackerOptions& opti
                p.first_movement.frame ? std::to_string(*p.first_movement.frame) : "none");
 }
 
+// The ball and release of one block; its decoded grey frames go to
+// `frames` for the players, who are tracked once every block's release is
+// known (the multi-block fit's, when there is one).
 BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
                          const std::string& cameras_file, const TrackerOptions& options,
-                         const TrackJobInput& input, size_t index) {
+                         const TrackJobInput& input, size_t index, std::vector<cv::Mat>* frames_out) {
   BlockTrack block;
   block.name = std::filesystem::path(video).stem().string();
   block.video = video;
@@ -121,7 +124,8 @@ BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
   block.hint_file = SideFile(input.hint_files, index, video, ".hint.json");
   auto t0 = Clock::now();
   VideoInfo info;
-  const std::vector<cv::Mat> frames = ReadVideoGrey(video, &info);
+  std::vector<cv::Mat>& frames = *frames_out;
+  frames = ReadVideoGrey(video, &info);
   block.timings.decode_ms = MsSince(t0);
   if (cam) CheckVideoMatchesCamera(video, info, *cam, cameras_file);
   block.width = info.width;
@@ -146,7 +150,6 @@ BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
                block.frame_count, block.ball.points.size(), pitch.method, tracks.size());
   if (block.ball.points.empty()) {
     block.release_method = "none: no ball track";
-    TrackPlayers(frames, options, &block);
     return block;
   }
 
@@ -177,7 +180,6 @@ BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
   block.single_camera_release_frame = block.release_frame;
   block.single_camera_release_method = block.release_method;
   block.timings.speed_ms = MsSince(t0);
-  TrackPlayers(frames, options, &block);
   return block;
 }
 
@@ -192,6 +194,7 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
   TrackResult result;
   result.options = TrackerOptionsToJson(options);
   std::vector<const Camera*> block_cameras;
+  std::vector<std::vector<cv::Mat>> block_frames;
   for (const auto& video : input.videos) {
     const std::string name = std::filesystem::path(video).stem().string();
     const Camera* cam = nullptr;
@@ -207,8 +210,9 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
     for (const auto& b : result.blocks) {
       if (b.name == name) throw InputError(video, "block \"" + name + "\" given twice");
     }
-    result.blocks.push_back(
-        TrackOneBlock(video, cam, input.cameras_file, options, input, result.blocks.size()));
+    block_frames.emplace_back();
+    result.blocks.push_back(TrackOneBlock(video, cam, input.cameras_file, options, input,
+                                          result.blocks.size(), &block_frames.back()));
     block_cameras.push_back(cam);
   }
 
@@ -247,6 +251,13 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
         result.blocks[b].release_method = "multi_block_fit";
       }
     }
+  }
+  // The players last, with each block's final release frame: the batter's
+  // event windows are anchored there, and a block's own estimate can be far
+  // off (from behind home plate the plane extrapolation is useless).
+  for (size_t b = 0; b < result.blocks.size(); ++b) {
+    TrackPlayers(block_frames[b], options, &result.blocks[b]);
+    block_frames[b] = {};
   }
   return result;
 }
