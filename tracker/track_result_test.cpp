@@ -12,6 +12,7 @@ namespace {
 
 TrackResult OneBlockWithPlaneSpeed(bool ok, double speed_mps) {
   TrackResult r;
+  r.options = nlohmann::json::object();
   BlockTrack b;
   b.name = "high_home";
   b.width = 960;
@@ -29,9 +30,10 @@ TrackResult OneBlockWithPlaneSpeed(bool ok, double speed_mps) {
 }
 
 TEST(TrackResult, FailedPlaneSpeedWithoutASpeedReadsBack) {
-  // The estimate failed: its speed is NaN, written as null.
-  const nlohmann::json doc =
-      TrackResultToJson(OneBlockWithPlaneSpeed(false, std::numeric_limits<double>::quiet_NaN()));
+  // The estimate failed: its speed is NaN, written to the file as null.
+  const nlohmann::json doc = nlohmann::json::parse(
+      TrackResultToJson(OneBlockWithPlaneSpeed(false, std::numeric_limits<double>::quiet_NaN()))
+          .dump());
   EXPECT_TRUE(doc["blocks"][0]["plane_speed"]["release_speed_m_s"].is_null());
   const TrackResult back = TrackResultFromJson(doc, "track.json");
   ASSERT_EQ(back.blocks.size(), 1u);
