@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "tracker/core/camera.h"
+#include "tracker/core/input_error.h"
 #include "tracker/plane_speed.h"
 
 namespace lego {
@@ -75,6 +76,21 @@ TEST(TrackResult, SuccessfulPlaneSpeedRoundTrips) {
   ASSERT_TRUE(back.blocks[0].plane->ok);
   EXPECT_DOUBLE_EQ(back.blocks[0].plane->release_speed_mps, 40.25);
   EXPECT_DOUBLE_EQ(back.blocks[0].plane->release_time_s, 1.5);
+}
+
+// An estimate that says it succeeded must carry a speed.
+TEST(TrackResult, SuccessfulPlaneSpeedNeedsANumber) {
+  PlaneSpeedResult ok;
+  ok.ok = true;
+  ok.release_speed_mps = 40.5;
+  nlohmann::json doc = TrackResultToJson(OneBlockWithPlane(ok));
+  doc["blocks"][0]["plane_speed"]["release_speed_m_s"] = nullptr;
+  try {
+    TrackResultFromJson(doc, "track.json");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("release_speed_m_s"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
