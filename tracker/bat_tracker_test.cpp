@@ -255,7 +255,8 @@ TEST(BatTracker, MotionOfTheOuterBatAloneTakesTheBaseAtTheWrists) {
 
 TEST(BatTracker, FmocAreaFromTheBatLength) {
   const Scene scene;
-  const BatTrackerOptions o;
+  BatTrackerOptions o;
+  o.min_area_bat_lengths_sq = 0.02;
   EXPECT_NEAR(BatLengthPx(scene.detections, o), kLength, 1e-9);
   EXPECT_EQ(BatLengthPx({}, o), 0);
   // 0.02 * 150^2 = 450, whatever the image size; without a bat length the
