@@ -15,21 +15,6 @@ std::optional<PixelBox> TrueTorsoLegBox(const PersonFrameTruth& p) {
   return TorsoLegBox(pose);
 }
 
-const PersonFrameTruth* RoleIn(const FrameTruth& f, const std::string& role) {
-  for (const PersonFrameTruth& p : f.people) {
-    if (p.role == role) return &p;
-  }
-  return nullptr;
-}
-
-std::optional<int> EventFrame(const Truth& truth, size_t block, const std::string& name) {
-  for (const EventTruth& e : truth.events) {
-    if (e.name == name && block < e.frames.size()) return e.frames[block];
-  }
-  return std::nullopt;
-}
-
-
 LocalizationScore ScoreRole(const BlockTruth& block, const PlayerTrack& player,
                             const PlayerScoringOptions&) {
   LocalizationScore s;

@@ -10,20 +10,6 @@ namespace {
 constexpr CocoJoint kLegJoints[4] = {CocoJoint::kRightKnee, CocoJoint::kRightAnkle,
                                      CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle};
 
-const PersonFrameTruth* RoleIn(const FrameTruth& frame, const std::string& role) {
-  for (const PersonFrameTruth& p : frame.people) {
-    if (p.role == role) return &p;
-  }
-  return nullptr;
-}
-
-std::optional<int> EventFrame(const Truth& truth, size_t block_index, const std::string& name) {
-  for (const EventTruth& e : truth.events) {
-    if (e.name == name && block_index < e.frames.size()) return e.frames[block_index];
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 std::optional<double> MeanLegImageY(const PersonFrameTruth& person) {

@@ -106,6 +106,20 @@ std::string ImageLegPeakStatusName(ImageLegPeakTruth::Status status) {
   return "no_legs";
 }
 
+const PersonFrameTruth* RoleIn(const FrameTruth& frame, const std::string& role) {
+  for (const PersonFrameTruth& p : frame.people) {
+    if (p.role == role) return &p;
+  }
+  return nullptr;
+}
+
+std::optional<int> EventFrame(const Truth& truth, size_t block_index, const std::string& name) {
+  for (const EventTruth& e : truth.events) {
+    if (e.name == name && block_index < e.frames.size()) return e.frames[block_index];
+  }
+  return std::nullopt;
+}
+
 bool MostlyInImage(const PersonFrameTruth& person) {
   int in_image = 0;
   for (bool v : person.in_image) in_image += v;

@@ -152,6 +152,12 @@ std::optional<PitchFx9> FitTruePitchFx(const BallFlight& flight);
 Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& visibility = {},
                    const RowCamerasFn& row_cameras = {});
 
+// The person of `role` ("pitcher", "batter", ...) in one frame, or null.
+const PersonFrameTruth* RoleIn(const FrameTruth& frame, const std::string& role);
+// The frame of event `name` in block `block_index`, nullopt when the play has
+// no such event.
+std::optional<int> EventFrame(const Truth& truth, size_t block_index, const std::string& name);
+
 nlohmann::json TruthToJson(const Truth& truth);
 Truth TruthFromJson(const nlohmann::json& doc, const std::string& file);
 Truth ReadTruthFile(const std::string& path);
