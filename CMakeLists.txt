@@ -80,17 +80,45 @@ file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/cli/*.cpp)
 add_executable(legotracker ${cli_srcs})
 target_link_libraries(legotracker PRIVATE lego_eval CLI11::CLI11)
 
-# Unit tests: one binary per library, each test case registered with ctest.
+# Registers the test cases of `target` with ctest, each as its own test,
+# except the suites named after SHARED_SUITES: their cases share one
+# expensive fixture (a render, a sampled population of plays) built once per
+# process, so each such suite is one ctest test (named Suite.*) running all
+# its cases in one process. Any failing case fails it, and its output names
+# the case.
+function(lego_register_tests target)
+  cmake_parse_arguments(ARG "" "" "SHARED_SUITES;ENVIRONMENT" ${ARGN})
+  set(exclude "")
+  foreach(suite IN LISTS ARG_SHARED_SUITES)
+    list(APPEND exclude "${suite}.*")
+    add_test(NAME "${suite}.*" COMMAND ${target} "--gtest_filter=${suite}.*")
+    if(ARG_ENVIRONMENT)
+      set_tests_properties("${suite}.*" PROPERTIES ENVIRONMENT "${ARG_ENVIRONMENT}")
+    endif()
+  endforeach()
+  set(filter "*")
+  if(exclude)
+    list(JOIN exclude ":" joined)
+    set(filter "-${joined}")
+  endif()
+  if(ARG_ENVIRONMENT)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
+                         PROPERTIES ENVIRONMENT "${ARG_ENVIRONMENT}")
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}")
+  endif()
+endfunction()
+
+# Unit tests: one binary per library.
 function(lego_test_binary name lib)
   if(${lib}_TESTS)
     add_executable(${name} ${${lib}_TESTS})
     target_link_libraries(${name} PRIVATE ${lib} lego_eval GTest::gtest GTest::gtest_main GTest::gmock)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES ENVIRONMENT "LEGO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+    lego_register_tests(${name} ${ARGN} ENVIRONMENT "LEGO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   endif()
 endfunction()
 lego_test_binary(lego_core_test lego_core)
-lego_test_binary(lego_sim_test lego_sim)
+lego_test_binary(lego_sim_test lego_sim SHARED_SUITES PlayPopulation BatterMotion Truth)
 lego_test_binary(lego_tracker_test lego_tracker)
 lego_test_binary(lego_eval_test lego_eval)
 
@@ -102,7 +130,7 @@ if(e2e_tests)
   target_compile_definitions(lego_e2e_test PRIVATE
       LEGO_CLI_PATH="$<TARGET_FILE:legotracker>" LEGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(lego_e2e_test legotracker)
-  gtest_discover_tests(lego_e2e_test DISCOVERY_TIMEOUT 60)
+  lego_register_tests(lego_e2e_test SHARED_SUITES TinySceneRun TinyPlayRender)
 endif()
 
 if(benchmark_FOUND)

@@ -93,6 +93,7 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
   const auto background_start = Clock::now();
   renderer.RenderBackground(camera);
   r.background_seconds = SecondsSince(background_start);
+  renderer.ResetStageStats();
   const std::clock_t fast_cpu_start = std::clock();
   const auto fast_start = Clock::now();
   for (int i = 0; i < r.fast_frames; ++i) {
@@ -104,6 +105,7 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
   }
   r.fast_seconds = SecondsSince(fast_start);
   r.fast_cpu_seconds = static_cast<double>(std::clock() - fast_cpu_start) / CLOCKS_PER_SEC;
+  r.fast_stages = renderer.stage_stats();
 
   spdlog::info("bench {}: {} brute-force frames", r.block, r.reference_frames);
   double abs_sum = 0;
@@ -147,7 +149,19 @@ std::string FormatRenderBench(const RenderBenchResult& r) {
                 1000 * r.reference_seconds / r.reference_frames, 1000 * r.fast_cpu_seconds / r.fast_frames,
                 r.speedup, r.mean_abs_difference,
                 r.max_abs_difference);
-  return text;
+  const RenderStageStats& st = r.fast_stages;
+  const double per_frame_ms = 1000.0 / std::max(1, r.fast_frames);
+  char stages[512];
+  std::snprintf(stages, sizeof(stages),
+                "  fast path wall time per frame, by stage (ms): motion %.1f, boxes %.1f, "
+                "background %.1f,\n    scene %.1f, rays %.1f, sensor %.1f; per frame %.0f region pixels "
+                "(%.1f %%), %.0f samples with time rays\n",
+                st.motion * per_frame_ms, st.boxes * per_frame_ms, st.background * per_frame_ms,
+                st.scene * per_frame_ms, st.rays * per_frame_ms, st.sensor * per_frame_ms,
+                st.region_pixels / std::max(1, r.fast_frames),
+                100.0 * st.region_pixels / std::max(1, r.fast_frames) / (double(r.width) * r.height),
+                st.hull_samples / std::max(1, r.fast_frames));
+  return std::string(text) + stages;
 }
 
 }  // namespace lego

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "sim/renderer.h"
 #include "sim/scene.h"
 
 namespace lego {
@@ -44,6 +45,8 @@ struct RenderBenchResult {
   double fast_cpu_seconds = 0;
   double fast_frames_per_s = 0, reference_frames_per_s = 0;
   double speedup = 0;  // fast_frames_per_s / reference_frames_per_s
+  // Where the fast frames' wall time went, summed over them.
+  RenderStageStats fast_stages;
   // Fast against reference on the reference frames, 8-bit levels over all
   // channels: the mean absolute difference and the largest one.
   double mean_abs_difference = 0;

@@ -49,6 +49,17 @@ TEST(RenderBench, RendersTheFramesAndBothPathsAgree) {
   EXPECT_NEAR(r.speedup, r.fast_frames_per_s / r.reference_frames_per_s, 1e-9 * r.speedup);
   EXPECT_LT(r.mean_abs_difference, 1.0);
   EXPECT_NE(FormatRenderBench(r).find("speed-up"), std::string::npos);
+  // The stages are parts of the fast frames' wall time: they add up to no
+  // more than it, and every fast frame is counted once. The region lies in
+  // the image, and only its pixels' 2x2 samples can get time rays.
+  const RenderStageStats& st = r.fast_stages;
+  EXPECT_EQ(st.frames, r.fast_frames);
+  EXPECT_GT(st.total(), 0);
+  EXPECT_LE(st.total(), r.fast_seconds);
+  EXPECT_GT(st.region_pixels, 0);
+  EXPECT_LE(st.region_pixels, double(r.fast_frames) * r.width * r.height);
+  EXPECT_LE(st.hull_samples, 4 * st.region_pixels);
+  EXPECT_NE(FormatRenderBench(r).find("by stage"), std::string::npos);
 }
 
 TEST(RenderBench, BadInputNamesWhatIsWrong) {

@@ -8,8 +8,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <list>
 #include <map>
@@ -358,126 +361,208 @@ constexpr double kShadowGroundTopM = 0.3;
 // shadows: they would reach far beyond the movers' boxes.
 constexpr double kMinShadowSunZ = 0.2;
 
-// Calls emit(primitive, box) for every mover primitive (spheres first, then
-// each body's capsules, in order) and time step interval, and with `sun` for
-// its shadow too; returns false (and stops) when a primitive comes behind or
-// too close to the camera, where no useful box exists.
-template <typename Emit>
-bool ForEachPrimitiveBox(const Camera& camera, const FrameMotion& m, const Eigen::Vector3d* sun,
-                         Emit&& emit) {
-  bool distorted = false;
-  for (double k : camera.distortion) distorted = distorted || k != 0;
-  const int sub = distorted ? 4 : 1;
-  int primitive = 0;
-  auto emit_rect = [&](const ScreenBounds& b) {
-    const cv::Rect r = PixelRect(camera, b);
-    if (!r.empty()) emit(primitive, r);
-  };
-  // Adds the shadow balls of ball (p, r) to `b`; false like AddBall.
-  auto add_shadow = [&](const Eigen::Vector3d& p, double r, ScreenBounds* b) {
-    const double rs = r / sun->z();
-    for (int q = 0; q <= 6; ++q) {
-      const double h = kShadowGroundTopM * q / 6;
-      if (p.z() + r < h) continue;  // below this plane: no shadow on it
-      if (!AddBall(camera, p - *sun * ((p.z() - h) / sun->z()), rs, b)) return false;
+// Runs f(begin, end) over chunks covering [0, n), perhaps in parallel; the
+// callers' results do not depend on the chunking.
+using RangeRunner = std::function<void(int n, const std::function<void(int, int)>& f)>;
+void RunInline(int n, const std::function<void(int, int)>& f) {
+  if (n > 0) f(0, n);
+}
+
+// Adds the shadow balls of ball (p, r) on the planes z = 0 … kShadowGroundTopM
+// to `b`; false like AddBall.
+bool AddShadowBalls(const Camera& camera, const Eigen::Vector3d& sun, const Eigen::Vector3d& p,
+                    double r, ScreenBounds* b) {
+  const double rs = r / sun.z();
+  for (int q = 0; q <= 6; ++q) {
+    const double h = kShadowGroundTopM * q / 6;
+    if (p.z() + r < h) continue;  // below this plane: no shadow on it
+    if (!AddBall(camera, p - sun * ((p.z() - h) / sun.z()), rs, b)) return false;
+  }
+  return true;
+}
+
+void AppendRect(const Camera& camera, const ScreenBounds& b, std::vector<cv::Rect>* out) {
+  const cv::Rect r = PixelRect(camera, b);
+  if (!r.empty()) out->push_back(r);
+}
+
+// A primitive whose points stay within this fraction of its radius of where
+// they are at mid-exposure gets one box for the whole exposure instead of one
+// per time step interval. Such a box is at most ~1.5x the area of the union
+// of the per-interval boxes, and costs 1/8 (1/40 with lens distortion) of
+// their projections: most movers (spectators, a batter waiting, a catcher)
+// hardly move within one exposure.
+constexpr double kSlowMoverFraction = 0.5;
+
+// Largest distance of the points of `path` from its mid-exposure point.
+double LargestOffsetFromMid(const std::array<Eigen::Vector3d, kSteps>& path) {
+  double d = 0;
+  for (const Eigen::Vector3d& p : path) d = std::max(d, (p - path[kSteps / 2]).norm());
+  return d;
+}
+
+// Appends a sphere's boxes to `out`: per time step interval, its own and with
+// `sun` its shadow's (one pair for the whole exposure when it is slow, see
+// kSlowMoverFraction). `sub` subdivides each interval (lens curvature). False
+// when the sphere comes behind or too close to the camera.
+bool SphereBoxes(const Camera& camera, const FrameMotion::Sphere& s, const Eigen::Vector3d* sun,
+                 int sub, std::vector<cv::Rect>* out) {
+  const double offset = LargestOffsetFromMid(s.centre);
+  if (offset <= kSlowMoverFraction * s.radius) {
+    // The path between the steps stays in the ball about the mid point that
+    // holds them (a ball is convex), so the sphere stays in one of radius
+    // radius + offset.
+    const Eigen::Vector3d& c = s.centre[kSteps / 2];
+    ScreenBounds b, shadow;
+    if (!AddBall(camera, c, s.radius + offset, &b)) return false;
+    AppendRect(camera, b, out);
+    if (sun) {
+      if (!AddShadowBalls(camera, *sun, c, s.radius + offset, &shadow)) return false;
+      AppendRect(camera, shadow, out);
+    }
+    return true;
+  }
+  for (int k = 0; k + 1 < kSteps; ++k) {
+    ScreenBounds b, shadow;
+    for (int q = 0; q <= sub; ++q) {
+      const Eigen::Vector3d p = s.centre[k] + (s.centre[k + 1] - s.centre[k]) * (double(q) / sub);
+      if (!AddBall(camera, p, s.radius, &b)) return false;
+      // The shadow moves as fast as the ball: sample the step's end points
+      // and (sub-divided) the segment between them.
+      if (sun) {
+        const int n = std::clamp(
+            static_cast<int>(std::ceil((s.centre[k + 1] - s.centre[k]).norm() /
+                                       (sun->z() * s.radius * sub))),
+            1, 64);
+        for (int j = 0; j <= (q < sub ? n : 0); ++j) {
+          const Eigen::Vector3d ps = p + (s.centre[k + 1] - s.centre[k]) * (double(j) / (n * sub));
+          if (!AddShadowBalls(camera, *sun, ps, s.radius, &shadow)) return false;
+        }
+      }
+    }
+    AppendRect(camera, b, out);
+    if (sun) AppendRect(camera, shadow, out);
+  }
+  return true;
+}
+
+// Appends a capsule's boxes to `out` like SphereBoxes; with `distorted` the
+// interval (4 parts) and the axis are subdivided for the lens's curvature.
+bool CapsuleBoxes(const Camera& camera, const FrameMotion::Capsule& c, const Eigen::Vector3d* sun,
+                  bool distorted, std::vector<cv::Rect>* out) {
+  // Balls of radius r along a -> e (na + 1 of them with distortion, else the
+  // end points: a pinhole maps their hull to the hull of their images).
+  auto add_axis = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& e, double r, ScreenBounds* b) {
+    const int na =
+        distorted ? std::clamp(static_cast<int>(std::ceil((e - a).norm() / r)), 1, 8) : 1;
+    for (int j = 0; j <= na; ++j) {
+      if (!AddBall(camera, a + (e - a) * (double(j) / na), r, b)) return false;
+      if (c.as_sphere) break;
     }
     return true;
   };
-  for (const FrameMotion::Sphere& s : m.spheres) {
-    for (int k = 0; k + 1 < kSteps; ++k) {
-      ScreenBounds b, shadow;
-      for (int q = 0; q <= sub; ++q) {
-        const Eigen::Vector3d p = s.centre[k] + (s.centre[k + 1] - s.centre[k]) * (double(q) / sub);
-        if (!AddBall(camera, p, s.radius, &b)) return false;
-        // The shadow moves as fast as the ball: sample the step's end points
-        // and (sub-divided) the segment between them.
-        if (sun) {
-          const int n = std::clamp(
-              static_cast<int>(std::ceil((s.centre[k + 1] - s.centre[k]).norm() /
-                                         (sun->z() * s.radius * sub))),
-              1, 64);
-          for (int j = 0; j <= (q < sub ? n : 0); ++j) {
-            const Eigen::Vector3d ps =
-                p + (s.centre[k + 1] - s.centre[k]) * (double(j) / (n * sub));
-            if (!add_shadow(ps, s.radius, &shadow)) return false;
-          }
-        }
+  // The shadow of the capsule (a, e, R): balls of radius 1.2 R along its axis,
+  // spaced <= R so their shadows chain (see HullBalls).
+  auto add_shadow_axis = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& e, double R) {
+    const int n = std::clamp(static_cast<int>(std::ceil((e - a).norm() / R)), 1, 64);
+    ScreenBounds shadow;
+    for (int j = 0; j <= n; ++j) {
+      if (!AddShadowBalls(camera, *sun, a + (e - a) * (double(j) / n), R * 1.2, &shadow)) {
+        return false;
       }
-      emit_rect(b);
-      if (sun) emit_rect(shadow);
     }
-    ++primitive;
+    AppendRect(camera, shadow, out);
+    return true;
+  };
+  const double largest_radius =
+      std::max(*std::max_element(c.ra.begin(), c.ra.end()), *std::max_element(c.rb.begin(), c.rb.end()));
+  const double offset = std::max(LargestOffsetFromMid(c.a), LargestOffsetFromMid(c.b));
+  if (offset <= kSlowMoverFraction * largest_radius) {
+    // Each end stays in a ball of radius `offset` about its mid-exposure
+    // point, so every axis point (1 - s) a + s b stays within `offset` of the
+    // mid axis's, and the capsule in capsule(mid a, mid b, largest radius +
+    // offset).
+    const double R = largest_radius + offset;
+    const Eigen::Vector3d& a = c.a[kSteps / 2];
+    const Eigen::Vector3d& e = c.b[kSteps / 2];
+    ScreenBounds b;
+    if (!add_axis(a, e, R, &b)) return false;
+    AppendRect(camera, b, out);
+    return !sun || add_shadow_axis(a, e, R);
   }
-  for (const std::vector<FrameMotion::Capsule>& body : m.bodies) {
-    for (const FrameMotion::Capsule& c : body) {
-      for (int k = 0; k + 1 < kSteps; ++k) {
-        const double r = std::max({c.ra[k], c.rb[k], c.ra[k + 1], c.rb[k + 1]});
-        ScreenBounds b;
-        for (int q = 0; q <= sub; ++q) {
-          const double f = double(q) / sub;
-          const Eigen::Vector3d a = c.a[k] + (c.a[k + 1] - c.a[k]) * f;
-          const Eigen::Vector3d e = c.b[k] + (c.b[k + 1] - c.b[k]) * f;
-          const int na =
-              distorted ? std::clamp(static_cast<int>(std::ceil((e - a).norm() / r)), 1, 8) : 1;
-          for (int j = 0; j <= na; ++j) {
-            if (!AddBall(camera, a + (e - a) * (double(j) / na), r, &b)) return false;
-            if (c.as_sphere) break;
-          }
-        }
-        emit_rect(b);
-        if (sun) {
-          // The capsule over the step lies in balls of radius R (the hull's
-          // bound: largest radius + half the end points' displacement) along
-          // its mid axis, spaced <= R so their shadows chain (see HullBalls).
-          const double d =
-              0.5 * std::max((c.a[k + 1] - c.a[k]).norm(), (c.b[k + 1] - c.b[k]).norm());
-          const double R = r + d;
-          const Eigen::Vector3d a = 0.5 * (c.a[k] + c.a[k + 1]), e = 0.5 * (c.b[k] + c.b[k + 1]);
-          const int n = std::clamp(static_cast<int>(std::ceil((e - a).norm() / R)), 1, 64);
-          ScreenBounds shadow;
-          for (int j = 0; j <= n; ++j) {
-            if (!add_shadow(a + (e - a) * (double(j) / n), R * 1.2, &shadow)) return false;
-          }
-          emit_rect(shadow);
-        }
+  const int sub = distorted ? 4 : 1;
+  for (int k = 0; k + 1 < kSteps; ++k) {
+    const double r = std::max({c.ra[k], c.rb[k], c.ra[k + 1], c.rb[k + 1]});
+    ScreenBounds b;
+    for (int q = 0; q <= sub; ++q) {
+      const double f = double(q) / sub;
+      const Eigen::Vector3d a = c.a[k] + (c.a[k + 1] - c.a[k]) * f;
+      const Eigen::Vector3d e = c.b[k] + (c.b[k + 1] - c.b[k]) * f;
+      if (!add_axis(a, e, r, &b)) return false;
+    }
+    AppendRect(camera, b, out);
+    if (sun) {
+      // The capsule over the step lies in the capsule about its mid axis of
+      // radius R: the largest radius + half the end points' displacement.
+      const double d = 0.5 * std::max((c.a[k + 1] - c.a[k]).norm(), (c.b[k + 1] - c.b[k]).norm());
+      if (!add_shadow_axis(0.5 * (c.a[k] + c.a[k + 1]), 0.5 * (c.b[k] + c.b[k + 1]), r + d)) {
+        return false;
       }
-      ++primitive;
     }
   }
   return true;
 }
 
-// One screen box per mover primitive and time step interval (see
-// StadiumRenderer::MoverBoxes), and per shadow with `sun`. Without lens
-// distortion a primitive's shape at any time of the interval lies in the
-// convex hull of the balls at its end points at both steps (radius: the
-// largest), and a pinhole maps hulls to hulls, so those balls bound it; with
-// distortion the interval and the axis are subdivided so the lens's
-// curvature stays inside the margin.
+// A screen box and the primitive whose motion (or shadow) it holds.
 struct PrimitiveBox {
   int primitive = -1;  // -1: the whole-image fallback
   cv::Rect box;
 };
 
+// The boxes of every primitive (spheres first, then each body's capsules, in
+// order; a primitive's boxes in time order, each followed by its shadow's),
+// or the single whole-image fallback when a primitive comes behind or too
+// close to the camera, where no useful box exists. The primitives are
+// bounded independently through `run`; the result is the same however it
+// splits them.
 std::vector<PrimitiveBox> ComputePrimitiveBoxes(const Camera& camera, const FrameMotion& m,
-                                                const Eigen::Vector3d* sun = nullptr) {
+                                                const Eigen::Vector3d* sun = nullptr,
+                                                const RangeRunner& run = RunInline) {
+  bool distorted = false;
+  for (double k : camera.distortion) distorted = distorted || k != 0;
+  std::vector<const FrameMotion::Capsule*> capsules;
+  for (const std::vector<FrameMotion::Capsule>& body : m.bodies) {
+    for (const FrameMotion::Capsule& c : body) capsules.push_back(&c);
+  }
+  const int spheres = static_cast<int>(m.spheres.size());
+  const int n = spheres + static_cast<int>(capsules.size());
+  std::vector<std::vector<cv::Rect>> boxes_of(n);
+  std::vector<char> bounded(n, 0);
+  run(n, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      bounded[i] = i < spheres
+                       ? SphereBoxes(camera, m.spheres[i], sun, distorted ? 4 : 1, &boxes_of[i])
+                       : CapsuleBoxes(camera, *capsules[i - spheres], sun, distorted, &boxes_of[i]);
+    }
+  });
   std::vector<PrimitiveBox> out;
-  if (!ForEachPrimitiveBox(camera, m, sun,
-                           [&](int p, const cv::Rect& r) { out.push_back({p, r}); })) {
-    return {{-1, cv::Rect(0, 0, camera.width, camera.height)}};
+  for (int i = 0; i < n; ++i) {
+    if (!bounded[i]) return {{-1, cv::Rect(0, 0, camera.width, camera.height)}};
+    for (const cv::Rect& r : boxes_of[i]) out.push_back({i, r});
   }
   return out;
 }
 
 std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m,
-                                   const Eigen::Vector3d* sun = nullptr) {
+                                   const Eigen::Vector3d* sun = nullptr,
+                                   const RangeRunner& run = RunInline) {
   std::vector<cv::Rect> out;
-  for (const PrimitiveBox& b : ComputePrimitiveBoxes(camera, m, sun)) out.push_back(b.box);
+  for (const PrimitiveBox& b : ComputePrimitiveBoxes(camera, m, sun, run)) out.push_back(b.box);
   return out;
 }
 
 // Screen path length (px) over the exposure union of each mover primitive, in
-// ForEachPrimitiveBox's order: of a sphere's centre, of a capsule's end point
+// ComputePrimitiveBoxes' order: of a sphere's centre, of a capsule's end point
 // that travels further (a rigid segment's points move no further than its
 // ends, up to the lens's curvature). Infinite when a point leaves the front of
 // the camera.
@@ -721,6 +806,37 @@ void OccludedTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r,
   }
 }
 
+// out[i] = 1 when ray i (from tnear 0 to tfar[i], at time 0) meets `scene`,
+// in 4-wide packets: for the hull probes of a pixel's coherent samples,
+// whose answers only decide which samples get time rays (the hulls carry a
+// margin, so they need not match single-ray traversal to the last ulp).
+void OccludedPackets(RTCScene scene, RTCIntersectContext* ctx, const SampleRay* rays,
+                     const float* tfar, int n, char* out) {
+  for (int base = 0; base < n; base += 4) {
+    const int m = std::min(4, n - base);
+    alignas(16) int valid[4];
+    alignas(16) RTCRay4 ray;
+    for (int j = 0; j < 4; ++j) {
+      const SampleRay& r = rays[base + std::min(j, m - 1)];
+      valid[j] = j < m ? -1 : 0;
+      ray.org_x[j] = r.org[0];
+      ray.org_y[j] = r.org[1];
+      ray.org_z[j] = r.org[2];
+      ray.tnear[j] = 0.0f;
+      ray.dir_x[j] = r.dir[0];
+      ray.dir_y[j] = r.dir[1];
+      ray.dir_z[j] = r.dir[2];
+      ray.time[j] = 0.0f;
+      ray.tfar[j] = tfar[base + std::min(j, m - 1)];
+      ray.mask[j] = 0xFFFFFFFFu;
+      ray.id[j] = 0;
+      ray.flags[j] = 0;
+    }
+    rtcOccluded4(valid, scene, ctx, &ray);
+    for (int j = 0; j < m; ++j) out[base + j] = ray.tfar[j] < 0.0f ? 1 : 0;
+  }
+}
+
 }  // namespace
 
 void CameraEffects::Check() const {
@@ -747,6 +863,26 @@ void RenderOptions::Check() const {
   }
 }
 
+namespace {
+
+// Adds the wall time since the previous lap to a RenderStageStats field.
+class StageClock {
+ public:
+  explicit StageClock(RenderStageStats* sink) : sink_(sink), last_(Clock::now()) {}
+  void Lap(double RenderStageStats::*stage) {
+    const Clock::time_point now = Clock::now();
+    sink_->*stage += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  RenderStageStats* sink_;
+  Clock::time_point last_;
+};
+
+}  // namespace
+
 struct StadiumRenderer::Impl {
   StadiumOptions stadium;
   RenderOptions render;
@@ -762,6 +898,7 @@ struct StadiumRenderer::Impl {
   // Movers shadow ground-level static surfaces (StadiumOptions::mover_shadows,
   // a sun above kMinShadowSunZ).
   bool mover_shadows = false;
+  RenderStageStats stage_stats;
 
   Impl(const StadiumOptions& so, const RenderOptions& ro, uint64_t sd)
       : stadium(so), render(ro), seed(sd), mesh(BuildStadiumMesh(so)), static_scene(device) {
@@ -909,12 +1046,17 @@ struct StadiumRenderer::Impl {
   }
 
   template <typename F>
-  void ForRows(int y0, int y1, const F& f) {
+  void ForRows(int y0, int y1, const F& f) const {
     if (y1 <= y0) return;
     arena->execute([&] {
       tbb::parallel_for(tbb::blocked_range<int>(y0, y1),
                         [&](const tbb::blocked_range<int>& r) { f(r.begin(), r.end()); });
     });
+  }
+
+  // ForRows as a RangeRunner: parallel over this renderer's threads.
+  RangeRunner Runner() const {
+    return [this](int n, const std::function<void(int, int)>& f) { ForRows(0, n, f); };
   }
 
   SampleRay RayAt(const Camera& camera, int x, int y, int s) const {
@@ -1443,6 +1585,8 @@ StadiumRenderer::StadiumRenderer(StadiumRenderer&&) noexcept = default;
 StadiumRenderer& StadiumRenderer::operator=(StadiumRenderer&&) noexcept = default;
 
 const StadiumMesh& StadiumRenderer::mesh() const { return impl_->mesh; }
+const RenderStageStats& StadiumRenderer::stage_stats() const { return impl_->stage_stats; }
+void StadiumRenderer::ResetStageStats() { impl_->stage_stats = RenderStageStats(); }
 const StadiumOptions& StadiumRenderer::stadium_options() const { return impl_->stadium; }
 const RenderOptions& StadiumRenderer::render_options() const { return impl_->render; }
 
@@ -1457,7 +1601,8 @@ std::vector<cv::Rect> StadiumRenderer::MoverBoxes(const Camera& camera, int fram
                                                   const std::vector<MovingSphere>& spheres,
                                                   const std::vector<MovingBody>& bodies) const {
   ValidateCamera(camera);
-  return ComputeBoxes(camera, SampleMotion(camera, frame, spheres, bodies), impl_->ShadowSun());
+  return ComputeBoxes(camera, SampleMotion(camera, frame, spheres, bodies), impl_->ShadowSun(),
+                      impl_->Runner());
 }
 
 cv::Rect StadiumRenderer::MoverBox(const Camera& camera, int frame,
@@ -1511,7 +1656,7 @@ AuxFrame StadiumRenderer::RenderAux(const Camera& camera, int frame,
   aux.depth_m.create(camera.height, camera.width, CV_32FC1);
   aux.instance_id = cv::Mat(camera.height, camera.width, CV_32SC1, cv::Scalar(-1));
   aux.coverage = cv::Mat::zeros(camera.height, camera.width, CV_32FC1);
-  std::vector<cv::Rect> boxes = ComputeBoxes(camera, motion);
+  std::vector<cv::Rect> boxes = ComputeBoxes(camera, motion, nullptr, im.Runner());
   if (jitter.get()) boxes = PadBoxes(camera, std::move(boxes), jitter.pad_px);
   const Region region = MakeRegion(boxes);
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
@@ -1588,7 +1733,9 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
                                      const std::vector<MovingBody>& bodies) {
   ValidateCamera(camera);
   Impl& im = *impl_;
+  StageClock clock(&im.stage_stats);
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
+  clock.Lap(&RenderStageStats::motion);
   // Effects: with jitter the background of this frame is the cached one
   // warped through the jittered rows (cast exactly near movers and where the
   // cache does not reach), or, with exact_jitter_background, cast whole
@@ -1612,7 +1759,9 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   } else {
     out = bg.image.clone();
   }
-  std::vector<PrimitiveBox> primitive_boxes = ComputePrimitiveBoxes(camera, motion, im.ShadowSun());
+  clock.Lap(&RenderStageStats::background);
+  std::vector<PrimitiveBox> primitive_boxes =
+      ComputePrimitiveBoxes(camera, motion, im.ShadowSun(), im.Runner());
   if (jitter.get()) {
     const cv::Rect full(0, 0, camera.width, camera.height);
     const int p = static_cast<int>(
@@ -1628,6 +1777,10 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
     area = area.empty() ? b.box : (area | b.box);
   }
   const Region region = MakeRegion(boxes);
+  for (const auto& row : region.spans) {
+    for (const auto& [xa, xb] : row) im.stage_stats.region_pixels += xb - xa;
+  }
+  clock.Lap(&RenderStageStats::boxes);
   if (warp) {
     // The mover pixels need their background samples and rays exactly.
     for (int y = region.y0; y < region.y1; ++y) {
@@ -1637,13 +1790,23 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
       }
     }
     im.CastBackgroundPixels(background_warp, camera, jitter.rows, cast_exactly, &bg, &linear);
+    clock.Lap(&RenderStageStats::background);
     if (!sensor) {
       out.create(camera.height, camera.width, CV_8UC3);
       im.ForRows(0, camera.height, [&](int y0, int y1) { EncodeLinearRows(linear, y0, y1, &out); });
+      clock.Lap(&RenderStageStats::sensor);
     }
   }
+  // The sensor model (and its encoding) of the assembled linear image.
+  auto finish = [&]() -> cv::Mat {
+    if (!sensor) return out;
+    cv::Mat encoded = im.ApplySensorInArena(*sensor, linear, camera, frame);
+    clock.Lap(&RenderStageStats::sensor);
+    return encoded;
+  };
   if (region.spans.empty()) {
-    return sensor ? im.ApplySensorInArena(*sensor, linear, camera, frame) : out;
+    ++im.stage_stats.frames;
+    return finish();
   }
   // Fewer time rays where the movers hardly move on screen during the
   // exposure.
@@ -1673,10 +1836,13 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   }
   hull.Commit();
   sun_hull_scene.Commit();
+  clock.Lap(&RenderStageStats::scene);
   const uint64_t frame_key = im.FrameKey(camera, frame);
   const int s2 = im.s2, tn = im.t_count;
   const float inv_t = 1.0f / static_cast<float>(tn);
+  std::atomic<int64_t> hull_samples{0};
   im.ForRows(region.y0, region.y1, [&](int y0, int y1) {
+    int64_t chunk_hull_samples = 0;
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -1685,6 +1851,11 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
     std::vector<RTCRayHit> hits(tn);
     std::vector<char> shadowed(tn);
     std::vector<Eigen::Vector3f> colours(s2);
+    // Per pixel: the samples' hull probes (view and sun) and their answers.
+    std::vector<SampleRay> probe_rays(s2);
+    std::vector<float> probe_far(s2);
+    std::vector<int> probe_sample(s2);
+    std::vector<char> probe_hit(s2), view_hull_of(s2), sun_hull_of(s2);
     for (int y = y0; y < y1; ++y) {
       uint8_t* row = sensor ? nullptr : out.ptr<uint8_t>(y);
       cv::Vec3f* lin_row = sensor ? linear.ptr<cv::Vec3f>(y) : nullptr;
@@ -1698,28 +1869,43 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
           const int stride = tn / nt;
           const float inv_nt = 1.0f / static_cast<float>(nt);
           bool times_ready = false;
+          // The background hit of sample s as the reference path sees it.
+          auto field_of = [&](int s) {
+            RTCRayHit field = MakeRayHit(bg.rays[first + s], bgs[s].depth, 0.0f);
+            field.hit.geomID = bgs[s].prim == RTC_INVALID_GEOMETRY_ID ? RTC_INVALID_GEOMETRY_ID : 0;
+            field.hit.primID = bgs[s].prim;
+            return field;
+          };
+          // Which samples' rays meet the hull of the movers, and which
+          // ground points' sun rays do.
+          if (use_hull) {
+            for (int s = 0; s < s2; ++s) probe_far[s] = bgs[s].depth;
+            OccludedPackets(hull.get(), &ctx, &bg.rays[first], probe_far.data(), s2,
+                            view_hull_of.data());
+          } else {
+            std::fill(view_hull_of.begin(), view_hull_of.end(), 1);
+          }
+          int sun_probes = 0;
+          for (int s = 0; s < s2; ++s) {
+            sun_hull_of[s] = 0;
+            if (!bgs[s].can_shadow) continue;
+            probe_rays[sun_probes] = im.SunRay(field_of(s));
+            probe_far[sun_probes] = kInf;
+            probe_sample[sun_probes++] = s;
+          }
+          OccludedPackets(sun_hull_scene.get(), &ctx, probe_rays.data(), probe_far.data(), sun_probes,
+                          probe_hit.data());
+          for (int i = 0; i < sun_probes; ++i) sun_hull_of[probe_sample[i]] = probe_hit[i];
           for (int s = 0; s < s2; ++s) {
             const SampleRay& ray = bg.rays[first + s];
             const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
-            // The background hit as the reference path sees it.
-            RTCRayHit field = MakeRayHit(ray, bgs[s].depth, 0.0f);
-            field.hit.geomID = bgs[s].prim == RTC_INVALID_GEOMETRY_ID ? RTC_INVALID_GEOMETRY_ID : 0;
-            field.hit.primID = bgs[s].prim;
-            bool view_hull = true, sun_hull = bgs[s].can_shadow;
-            if (use_hull) {
-              RTCRay probe = MakeRayHit(ray, bgs[s].depth, 0.0f).ray;
-              rtcOccluded1(hull.get(), &ctx, &probe);
-              view_hull = probe.tfar < 0.0f;
-            }
-            if (sun_hull) {
-              RTCRay probe = MakeRayHit(im.SunRay(field), kInf, 0.0f).ray;
-              rtcOccluded1(sun_hull_scene.get(), &ctx, &probe);
-              sun_hull = probe.tfar < 0.0f;
-            }
+            const RTCRayHit field = field_of(s);
+            const bool view_hull = view_hull_of[s], sun_hull = sun_hull_of[s];
             if (!view_hull && !sun_hull) {  // no mover, nor its shadow, at any time
               colours[s] = bgc;
               continue;
             }
+            ++chunk_hull_samples;
             if (!times_ready) {
               im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
               times_ready = true;
@@ -1770,9 +1956,13 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
         }
       }
     }
+    hull_samples += chunk_hull_samples;
   });
+  im.stage_stats.hull_samples += static_cast<double>(hull_samples);
   im.device.ThrowIfError("RenderFrame");
-  return sensor ? im.ApplySensorInArena(*sensor, linear, camera, frame) : out;
+  clock.Lap(&RenderStageStats::rays);
+  ++im.stage_stats.frames;
+  return finish();
 }
 
 cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
@@ -1867,7 +2057,7 @@ cv::Mat StadiumRenderer::RenderInstanceIds(const Camera& camera, int frame,
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   cv::Mat ids(camera.height, camera.width, CV_32SC1, cv::Scalar(-1));
   const Impl::FrameJitter jitter = im.JitterOf(camera, frame);
-  std::vector<cv::Rect> boxes = ComputeBoxes(camera, motion);
+  std::vector<cv::Rect> boxes = ComputeBoxes(camera, motion, nullptr, im.Runner());
   if (jitter.get()) boxes = PadBoxes(camera, std::move(boxes), jitter.pad_px);
   const Region region = MakeRegion(boxes);
   if (region.spans.empty()) return ids;

@@ -155,6 +155,26 @@ struct PointVisibility {
   bool visible() const { return in_view && !occluded; }
 };
 
+// Wall time RenderFrame spent in each of its stages (seconds) and how much it
+// ray-cast, summed over the frames since construction or ResetStageStats():
+// where a frame's time goes, for `legotracker bench`. Measuring costs a few
+// clock reads and counter updates per frame.
+struct RenderStageStats {
+  int frames = 0;
+  double motion = 0;      // sampling the movers at the motion time steps
+  double boxes = 0;       // screen boxes of the primitives and their shadows, region
+  double background = 0;  // copying (jitter: warping and partly casting) the cached background
+  double scene = 0;       // the movers' Embree scene, hulls and time-sample map
+  double rays = 0;        // ray-casting the mover region
+  double sensor = 0;      // sensor model and 8-bit encoding
+  // Pixels in the mover region (the union of the mover boxes), and of their
+  // spatial samples those whose ray meets the movers' static hull (or whose
+  // ground point's sun ray does) and so get time rays.
+  double region_pixels = 0;
+  double hull_samples = 0;
+  double total() const { return motion + boxes + background + scene + rays + sensor; }
+};
+
 // Renders the stadium with moving spheres and bodies through a Camera, with
 // motion blur over each row's exposure (rolling shutter included) and the
 // camera's lens distortion. Deterministic: the same (options, seed, camera,
@@ -194,10 +214,11 @@ class StadiumRenderer {
   // RenderInstanceIds and RenderAux; RenderBackground stays the nominal
   // camera's noiseless background, MoverBoxes the nominal camera's boxes.
   // Throws lego::InputError for invalid options (CameraEffects::Check).
-  // With jitter, RenderFrame ray-casts the static background per frame
-  // through the jittered rows (exact, so it still equals the reference byte
-  // for byte, but slower) and pads the mover boxes by the jitter's largest
-  // image displacement in that frame.
+  // With jitter, RenderFrame resamples the cached background through each
+  // row's rotation (RenderOptions::exact_jitter_background: ray-casts it per
+  // frame through the jittered rows instead, byte-equal to the reference but
+  // slower) and pads the mover boxes by the jitter's largest image
+  // displacement in that frame.
   void SetCameraEffects(const std::string& camera_name, const CameraEffects& effects);
   const CameraEffects& camera_effects(const std::string& camera_name) const;
   // The camera row `row` of frame `frame` is exposed through: `camera` rotated
@@ -260,7 +281,9 @@ class StadiumRenderer {
   // The pixel boxes [x0, x1) × [y0, y1), clipped to the image and non-empty,
   // whose union RenderFrame ray-casts: one per mover primitive (sphere or
   // capsule) and motion time step interval, each holding everything that
-  // primitive can cover in that interval, and with mover shadows a second one
+  // primitive can cover in that interval (a single one for the whole
+  // exposure when the primitive moves less than half its radius in it), and
+  // with mover shadows a second one
   // holding everything its shadow can cover on the ground-level field. A single whole-image box when a
   // mover comes behind or too close to the camera; none when nothing can be
   // seen.
@@ -270,6 +293,10 @@ class StadiumRenderer {
   // The bounding box of MoverBoxes (empty when there are none).
   cv::Rect MoverBox(const Camera& camera, int frame, const std::vector<MovingSphere>& spheres,
                     const std::vector<MovingBody>& bodies = {}) const;
+
+  // RenderFrame's time per stage since construction or the last reset.
+  const RenderStageStats& stage_stats() const;
+  void ResetStageStats();
 
   const StadiumMesh& mesh() const;
   const StadiumOptions& stadium_options() const;

@@ -694,6 +694,82 @@ TEST(RenderBody, FastPathEqualsReference) {
 // mover's edge sweeps during the exposure. Those pixels are the ones whose
 // content at the shutter's opening and at its closing differ (two still
 // frames of the reference, a microsecond of shutter each, dilated by a pixel).
+// A primitive that moves less than half its radius over the exposure gets a
+// single box (and a single shadow box) for the whole exposure instead of one
+// per time step interval; a faster one keeps one per interval. Either way,
+// everything the brute-force reference draws differently from the
+// background, the mover and its shadow, lies inside the boxes, and the fast
+// path equals the reference. Seen steeply from above through a distorting
+// lens with rolling shutter, the ground shadows in view.
+TEST(RenderBody, SlowMoverGetsOneBoxForTheWholeExposure) {
+  const StadiumOptions with_shadows;  // default: sun and mover shadows on
+  ASSERT_TRUE(with_shadows.mover_shadows);
+  StadiumRenderer renderer(with_shadows, ExactTimeSampling(), 31);
+  Camera cam = TestCamera("above", {0.3, 15.5, 4.0}, {0, 18.0, 0}, 60);
+  cam.distortion = {-0.05, 0.01, 0, 0, 0};
+  cam.rolling_shutter_s = 0.01;
+  cam.shutter_s = 0.004;
+  const int frame = 5;
+  const auto [open, close] = StadiumRenderer::FrameExposureUnion(cam, frame);
+  const double mid = 0.5 * (open + close), half_span = 0.5 * (close - open);
+  // Thick enough that its offset (11 cm, ~8 px) exceeds the boxes' margin.
+  const double radius = 0.25;
+  // Largest offset from the mid-exposure position: 0.45 and 3 radii.
+  const Eigen::Vector3d slow_v(0.45 * radius / half_span, 0, 0);
+  const Eigen::Vector3d fast_v(0, 3.0 * radius / half_span, 0);
+  const CapsuleSegment post{{-0.6, 18.0, 0.3}, {-0.6, 18.0, 1.3}, radius, radius};
+  const CapsuleSegment rail{{0.6, 17.5, 0.4}, {0.6, 18.3, 1.1}, radius, radius};
+  const Eigen::Vector3f dark(0.1f, 0.1f, 0.1f);
+  const std::vector<MovingBody> slow = {TranslatingBody({post}, mid, slow_v, dark, 1)};
+  const std::vector<MovingBody> fast = {TranslatingBody({rail}, mid, fast_v, dark, 2)};
+  const double ball_radius = 0.2;
+  const std::vector<MovingSphere> slow_ball = {Linear(
+      {0.0, 19.0, 0.8}, mid, Eigen::Vector3d(0.45 * ball_radius / half_span, 0, 0), ball_radius, 0.1f)};
+
+  // One own box and one shadow box for a slow primitive, 8 + 8 for a fast one.
+  EXPECT_EQ(renderer.MoverBoxes(cam, frame, {}, slow).size(), 2u);
+  EXPECT_EQ(renderer.MoverBoxes(cam, frame, slow_ball, {}).size(), 2u);
+  EXPECT_EQ(renderer.MoverBoxes(cam, frame, {}, fast).size(),
+            2u * (StadiumRenderer::kMotionTimeSteps - 1));
+
+  StadiumOptions no_shadows = with_shadows;
+  no_shadows.mover_shadows = false;
+  StadiumRenderer unshadowed(no_shadows, ExactTimeSampling(), 31);
+  const cv::Mat bg = renderer.RenderBackground(cam);
+  struct Case {
+    const char* name;
+    std::vector<MovingSphere> spheres;
+    std::vector<MovingBody> bodies;
+  };
+  const std::vector<Case> cases = {{"slow capsule", {}, slow},
+                                   {"slow ball", slow_ball, {}},
+                                   {"all three", slow_ball, {slow[0], fast[0]}}};
+  // Pixels where `image` differs from the background outside `boxes`.
+  auto changed_outside = [&](const cv::Mat& image, const std::vector<cv::Rect>& boxes) {
+    cv::Mat outside(cam.height, cam.width, CV_8U, cv::Scalar(255));
+    for (const cv::Rect& r : boxes) outside(r).setTo(0);
+    return cv::countNonZero((AbsDiff(image, bg) > 0) & outside);
+  };
+  for (const Case& c : cases) {
+    // The mover's own pixels, without shadows (the shadow boxes would hide
+    // a too small own box).
+    const cv::Mat own = unshadowed.RenderFrameReference(cam, frame, c.spheres, c.bodies);
+    EXPECT_GT(cv::countNonZero(AbsDiff(own, bg) > 0), 200) << c.name;
+    EXPECT_EQ(changed_outside(own, unshadowed.MoverBoxes(cam, frame, c.spheres, c.bodies)), 0)
+        << c.name;
+    EXPECT_EQ(cv::norm(unshadowed.RenderFrame(cam, frame, c.spheres, c.bodies), own, cv::NORM_INF), 0)
+        << c.name;
+    // With its shadow, which is in view (it changes pixels the unshadowed
+    // render does not).
+    const cv::Mat ref = renderer.RenderFrameReference(cam, frame, c.spheres, c.bodies);
+    EXPECT_GT(cv::countNonZero(AbsDiff(ref, own) > 0), 50) << c.name;
+    EXPECT_EQ(changed_outside(ref, renderer.MoverBoxes(cam, frame, c.spheres, c.bodies)), 0)
+        << c.name;
+    EXPECT_EQ(cv::norm(renderer.RenderFrame(cam, frame, c.spheres, c.bodies), ref, cv::NORM_INF), 0)
+        << c.name;
+  }
+}
+
 TEST(RenderBody, AdaptiveTimeSamplingAgreesWithReference) {
   const BodyScene scene = MakeBodyScene();
   StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 23);

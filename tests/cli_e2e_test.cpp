@@ -248,10 +248,15 @@ TEST_F(TinySceneRun, MissingVideoAndMismatchedCamerasExitTwo) {
 
 TEST(CliDeterminism, DefaultSceneRendersToTheSameBytesWithOneAndTwoThreads) {
   // The default play, cut to its first 0.6 s (the pitcher starts moving at
-  // 0.2 s), so the test stays short while people, bat and glove are drawn.
+  // 0.2 s) and its blocks to 480x270 (the same views), so the test stays
+  // short while people, bat and glove are drawn.
   nlohmann::json scene;
   std::ifstream(kDefaultScene) >> scene;
   scene["duration_s"] = 0.6;
+  for (nlohmann::json& block : scene["blocks"]) {
+    block["width_px"] = 480;
+    block["height_px"] = 270;
+  }
   const fs::path scene_dir = FreshDir("det_scene");
   const std::string scene_file = (scene_dir / "default_short.json").string();
   std::ofstream(scene_file) << scene.dump(1);
