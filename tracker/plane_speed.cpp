@@ -108,7 +108,18 @@ PlaneSpeedResult EstimatePlaneSpeed(const std::vector<TimedPixel>& track, const 
     return result;
   }
   result.slope_mps2 = stv / stt;
-  result.release_speed_mps = mean_v - result.slope_mps2 * mean_t;
+  const double at_release = mean_v - result.slope_mps2 * mean_t;
+  // The line is extrapolated to the release time; far from the kept speeds
+  // (a short track long after the release) it can leave the physical range.
+  const double at_release_mph = MpsToMph(at_release);
+  if (!(at_release_mph >= options.min_speed_mph && at_release_mph <= options.max_speed_mph)) {
+    result.reason = "the line through the " + std::to_string(n) + " kept speeds gives " +
+                    std::to_string(at_release_mph) + " mph at the release time, outside [" +
+                    std::to_string(options.min_speed_mph) + ", " +
+                    std::to_string(options.max_speed_mph) + "] mph";
+    return result;
+  }
+  result.release_speed_mps = at_release;
   result.ok = true;
   return result;
 }

@@ -56,7 +56,9 @@ struct PlaneSpeedResult {
   double release_speed_mps = 0;
   double slope_mps2 = 0;
   double release_time_s = 0;
-  // True when at least two speeds were kept; otherwise `reason` says why not.
+  // True when at least two speeds were kept and the line's speed at the
+  // release time lies in [min_speed_mph, max_speed_mph] too; otherwise
+  // `reason` says why not.
   bool ok = false;
   std::string reason;
 };

@@ -132,6 +132,30 @@ TEST(PlaneSpeed, OutOfRangeSpeedsAreDropped) {
   EXPECT_TRUE(std::isnan(none.release_speed_mps));
 }
 
+// The line is evaluated at the release time; when that lies far before the
+// kept speeds, a steep line leaves the physical range there and the estimate
+// is refused. Constant deceleration d from v0 at the first observation: the
+// kept speeds (all in range) give, timed at their midpoints, exactly
+// v0 - d t, so at t = -0.5 s the line gives v0 + 0.5 d.
+TEST(PlaneSpeed, FittedSpeedOutsideTheRangeIsRefused) {
+  const double v0 = 44.0, d = 30.0;  // 98.4 mph falling to 76 mph over 20 frames
+  const Camera cam = SideCamera(30.0);
+  const auto track = Observe(
+      cam, kStart, kDir, [&](double t) { return v0 * t - 0.5 * d * t * t; }, 20, 1.0);
+  PlaneSpeedOptions mid;
+  mid.time_speeds_at_midpoint = true;
+  const PlaneSpeedResult near_release = EstimatePlaneSpeed(track, cam, 1.0, mid);
+  ASSERT_TRUE(near_release.ok) << near_release.reason;
+  EXPECT_NEAR(near_release.release_speed_mps, v0, 1e-6 * v0);
+  ASSERT_GT(MpsToMph(v0 + 0.5 * d), 105);  // 132 mph
+  const PlaneSpeedResult far = EstimatePlaneSpeed(track, cam, 0.5, mid);
+  EXPECT_FALSE(far.ok);
+  EXPECT_TRUE(std::isnan(far.release_speed_mps));
+  EXPECT_NE(far.reason.find("outside"), std::string::npos) << far.reason;
+  EXPECT_EQ(far.speeds_mps.size(), 19u);  // every per-frame speed was kept
+  EXPECT_NEAR(far.slope_mps2, -d, 1e-4);
+}
+
 TEST(PlaneSpeed, RotatedPlane) {
   // A ball in the vertical plane through the origin turned by 4 deg: exact with
   // plane_rotation_deg = 4. The plane direction toward the mound is (-sin r, cos r, 0).
