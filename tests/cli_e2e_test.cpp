@@ -120,6 +120,17 @@ TEST_F(TinySceneRun, TrackAgreesWithTruth) {
     ASSERT_FALSE(b["release_frame_error"].is_null()) << b["name"];
     EXPECT_LE(std::abs(b["release_frame_error"].get<int>()), 2) << b["name"];
   }
+  // A plane speed the track calls ok lies in the plausible range of its own
+  // options (it is evaluated at the block's single-camera release).
+  const nlohmann::json track = ReadJson(*dir_ / "track.json");
+  const double min_mph = track["options"]["plane"]["min_speed_mph"].get<double>();
+  const double max_mph = track["options"]["plane"]["max_speed_mph"].get<double>();
+  for (const auto& b : track["blocks"]) {
+    const nlohmann::json& plane = b["plane_speed"];
+    if (!plane["ok"].get<bool>()) continue;
+    EXPECT_GE(plane["release_speed_mph"].get<double>(), min_mph) << b["name"];
+    EXPECT_LE(plane["release_speed_mph"].get<double>(), max_mph) << b["name"];
+  }
 }
 
 TEST_F(TinySceneRun, SeparateVerbsGiveTheSameScores) {

@@ -168,12 +168,9 @@ BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
       block.release_time_s = *release;
       block.release_frame = cam->FrameAtTime(*release);
       block.release_method = "plane_extrapolation";
-      if (plane.ok) {
-        // The linear speed fit is referenced at plane.release_time_s; move the
-        // intercept to the estimated release.
-        plane.release_speed_mps += plane.slope_mps2 * (*release - plane.release_time_s);
-        plane.release_time_s = *release;
-      }
+      // The speed line evaluated at the estimated release, where its speed
+      // must lie in the plausible range too (the same points and fit).
+      plane = EstimatePlaneSpeed(timed, *cam, *release, options.plane);
     }
     block.plane = plane;
   }
