@@ -734,6 +734,24 @@ struct SampleSum {
   }
 };
 
+// Sets lane j of an Embree ray packet (RTCRay4, RTCRay8) to ray r over
+// [0, tfar] at `time`.
+template <typename Packet>
+void SetRayLane(Packet* p, int j, const SampleRay& r, float tfar, float time) {
+  p->org_x[j] = r.org[0];
+  p->org_y[j] = r.org[1];
+  p->org_z[j] = r.org[2];
+  p->tnear[j] = 0.0f;
+  p->dir_x[j] = r.dir[0];
+  p->dir_y[j] = r.dir[1];
+  p->dir_z[j] = r.dir[2];
+  p->time[j] = time;
+  p->tfar[j] = tfar;
+  p->mask[j] = 0xFFFFFFFFu;
+  p->id[j] = 0;
+  p->flags[j] = 0;
+}
+
 // Intersects one spatial sample's rays at n times (same origin, direction and
 // tfar) with `scene`, in packets of 8 (a packet's rays share their path and
 // Embree traces them together, about twice as fast as single rays). Both
@@ -746,18 +764,7 @@ void IntersectTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r
     alignas(32) RTCRayHit8 rh;
     for (int j = 0; j < 8; ++j) {
       valid[j] = j < m ? -1 : 0;
-      rh.ray.org_x[j] = r.org[0];
-      rh.ray.org_y[j] = r.org[1];
-      rh.ray.org_z[j] = r.org[2];
-      rh.ray.tnear[j] = 0.0f;
-      rh.ray.dir_x[j] = r.dir[0];
-      rh.ray.dir_y[j] = r.dir[1];
-      rh.ray.dir_z[j] = r.dir[2];
-      rh.ray.time[j] = j < m ? times[base + j] : 0.0f;
-      rh.ray.tfar[j] = tfar;
-      rh.ray.mask[j] = 0xFFFFFFFFu;
-      rh.ray.id[j] = 0;
-      rh.ray.flags[j] = 0;
+      SetRayLane(&rh.ray, j, r, tfar, j < m ? times[base + j] : 0.0f);
       rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
@@ -788,18 +795,7 @@ void OccludedTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r,
     alignas(32) RTCRay8 ray;
     for (int j = 0; j < 8; ++j) {
       valid[j] = j < m ? -1 : 0;
-      ray.org_x[j] = r.org[0];
-      ray.org_y[j] = r.org[1];
-      ray.org_z[j] = r.org[2];
-      ray.tnear[j] = 0.0f;
-      ray.dir_x[j] = r.dir[0];
-      ray.dir_y[j] = r.dir[1];
-      ray.dir_z[j] = r.dir[2];
-      ray.time[j] = j < m ? times[base + j] : 0.0f;
-      ray.tfar[j] = kInf;
-      ray.mask[j] = 0xFFFFFFFFu;
-      ray.id[j] = 0;
-      ray.flags[j] = 0;
+      SetRayLane(&ray, j, r, kInf, j < m ? times[base + j] : 0.0f);
     }
     rtcOccluded8(valid, scene, ctx, &ray);
     for (int j = 0; j < m; ++j) out[base + j] = ray.tfar[j] < 0.0f ? 1 : 0;
@@ -817,20 +813,9 @@ void OccludedPackets(RTCScene scene, RTCIntersectContext* ctx, const SampleRay* 
     alignas(16) int valid[4];
     alignas(16) RTCRay4 ray;
     for (int j = 0; j < 4; ++j) {
-      const SampleRay& r = rays[base + std::min(j, m - 1)];
+      const int i = base + std::min(j, m - 1);  // idle lanes repeat the last ray
       valid[j] = j < m ? -1 : 0;
-      ray.org_x[j] = r.org[0];
-      ray.org_y[j] = r.org[1];
-      ray.org_z[j] = r.org[2];
-      ray.tnear[j] = 0.0f;
-      ray.dir_x[j] = r.dir[0];
-      ray.dir_y[j] = r.dir[1];
-      ray.dir_z[j] = r.dir[2];
-      ray.time[j] = 0.0f;
-      ray.tfar[j] = tfar[base + std::min(j, m - 1)];
-      ray.mask[j] = 0xFFFFFFFFu;
-      ray.id[j] = 0;
-      ray.flags[j] = 0;
+      SetRayLane(&ray, j, rays[i], tfar[i], 0.0f);
     }
     rtcOccluded4(valid, scene, ctx, &ray);
     for (int j = 0; j < m; ++j) out[base + j] = ray.tfar[j] < 0.0f ? 1 : 0;
