@@ -364,9 +364,6 @@ constexpr double kMinShadowSunZ = 0.2;
 // Runs f(begin, end) over chunks covering [0, n), perhaps in parallel; the
 // callers' results do not depend on the chunking.
 using RangeRunner = std::function<void(int n, const std::function<void(int, int)>& f)>;
-void RunInline(int n, const std::function<void(int, int)>& f) {
-  if (n > 0) f(0, n);
-}
 
 // Adds the shadow balls of ball (p, r) on the planes z = 0 … kShadowGroundTopM
 // to `b`; false like AddBall.
@@ -526,8 +523,7 @@ struct PrimitiveBox {
 // bounded independently through `run`; the result is the same however it
 // splits them.
 std::vector<PrimitiveBox> ComputePrimitiveBoxes(const Camera& camera, const FrameMotion& m,
-                                                const Eigen::Vector3d* sun = nullptr,
-                                                const RangeRunner& run = RunInline) {
+                                                const Eigen::Vector3d* sun, const RangeRunner& run) {
   bool distorted = false;
   for (double k : camera.distortion) distorted = distorted || k != 0;
   std::vector<const FrameMotion::Capsule*> capsules;
@@ -554,8 +550,7 @@ std::vector<PrimitiveBox> ComputePrimitiveBoxes(const Camera& camera, const Fram
 }
 
 std::vector<cv::Rect> ComputeBoxes(const Camera& camera, const FrameMotion& m,
-                                   const Eigen::Vector3d* sun = nullptr,
-                                   const RangeRunner& run = RunInline) {
+                                   const Eigen::Vector3d* sun, const RangeRunner& run) {
   std::vector<cv::Rect> out;
   for (const PrimitiveBox& b : ComputePrimitiveBoxes(camera, m, sun, run)) out.push_back(b.box);
   return out;
@@ -1555,10 +1550,16 @@ struct StadiumRenderer::Impl {
 };
 
 // Grows every box by pad pixels (clipped to the image).
-static std::vector<cv::Rect> PadBoxes(const Camera& camera, std::vector<cv::Rect> boxes, double pad_px) {
+// `box` grown by pad_px (rounded up, at most 4 image perimeters) on every
+// side, clipped to the image: a mover box under the jitter's displacement.
+static cv::Rect PadBox(const Camera& camera, const cv::Rect& box, double pad_px) {
   const int p = static_cast<int>(std::ceil(std::min(pad_px, 4.0 * (camera.width + camera.height))));
-  const cv::Rect full(0, 0, camera.width, camera.height);
-  for (cv::Rect& b : boxes) b = cv::Rect(b.x - p, b.y - p, b.width + 2 * p, b.height + 2 * p) & full;
+  return cv::Rect(box.x - p, box.y - p, box.width + 2 * p, box.height + 2 * p) &
+         cv::Rect(0, 0, camera.width, camera.height);
+}
+
+static std::vector<cv::Rect> PadBoxes(const Camera& camera, std::vector<cv::Rect> boxes, double pad_px) {
+  for (cv::Rect& b : boxes) b = PadBox(camera, b, pad_px);
   return boxes;
 }
 
@@ -1748,12 +1749,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   std::vector<PrimitiveBox> primitive_boxes =
       ComputePrimitiveBoxes(camera, motion, im.ShadowSun(), im.Runner());
   if (jitter.get()) {
-    const cv::Rect full(0, 0, camera.width, camera.height);
-    const int p = static_cast<int>(
-        std::ceil(std::min(jitter.pad_px, 4.0 * (camera.width + camera.height))));
-    for (PrimitiveBox& b : primitive_boxes) {
-      b.box = cv::Rect(b.box.x - p, b.box.y - p, b.box.width + 2 * p, b.box.height + 2 * p) & full;
-    }
+    for (PrimitiveBox& b : primitive_boxes) b.box = PadBox(camera, b.box, jitter.pad_px);
   }
   std::vector<cv::Rect> boxes;
   cv::Rect area;
@@ -1837,7 +1833,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
     std::vector<char> shadowed(tn);
     std::vector<Eigen::Vector3f> colours(s2);
     // Per pixel: the samples' hull probes (view and sun) and their answers.
-    std::vector<SampleRay> probe_rays(s2);
+    std::vector<SampleRay> probe_rays(s2), sun_ray_of(s2);
     std::vector<float> probe_far(s2);
     std::vector<int> probe_sample(s2);
     std::vector<char> probe_hit(s2), view_hull_of(s2), sun_hull_of(s2);
@@ -1874,7 +1870,8 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
           for (int s = 0; s < s2; ++s) {
             sun_hull_of[s] = 0;
             if (!bgs[s].can_shadow) continue;
-            probe_rays[sun_probes] = im.SunRay(field_of(s));
+            sun_ray_of[s] = im.SunRay(field_of(s));
+            probe_rays[sun_probes] = sun_ray_of[s];
             probe_far[sun_probes] = kInf;
             probe_sample[sun_probes++] = s;
           }
@@ -1909,7 +1906,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
             }
             // One shadow ray, at the middle time stratum of all (as the reference).
             if (sun_hull) {
-              OccludedTimes(fs->scene.get(), &ctx, im.SunRay(field), &times[s * tn + tn / 2], 1,
+              OccludedTimes(fs->scene.get(), &ctx, sun_ray_of[s], &times[s * tn + tn / 2], 1,
                             shadowed.data());
             }
             Eigen::Vector3f dark;  // the background sample in a mover's shadow

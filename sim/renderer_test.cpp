@@ -745,28 +745,26 @@ TEST(RenderBody, SlowMoverGetsOneBoxForTheWholeExposure) {
                                    {"slow ball", slow_ball, {}},
                                    {"all three", slow_ball, {slow[0], fast[0]}}};
   // Pixels where `image` differs from the background outside `boxes`.
-  auto changed_outside = [&](const cv::Mat& image, const std::vector<cv::Rect>& boxes) {
+  // `r`'s reference frame of case c differs from the background only inside
+  // r's mover boxes, and r's fast path equals it; returns the reference.
+  auto check_boxes_and_fast_path = [&](StadiumRenderer& r, const Case& c) {
+    const cv::Mat ref = r.RenderFrameReference(cam, frame, c.spheres, c.bodies);
     cv::Mat outside(cam.height, cam.width, CV_8U, cv::Scalar(255));
-    for (const cv::Rect& r : boxes) outside(r).setTo(0);
-    return cv::countNonZero((AbsDiff(image, bg) > 0) & outside);
+    for (const cv::Rect& b : r.MoverBoxes(cam, frame, c.spheres, c.bodies)) outside(b).setTo(0);
+    EXPECT_EQ(cv::countNonZero((AbsDiff(ref, bg) > 0) & outside), 0) << c.name;
+    EXPECT_EQ(cv::norm(r.RenderFrame(cam, frame, c.spheres, c.bodies), ref, cv::NORM_INF), 0)
+        << c.name;
+    return ref;
   };
   for (const Case& c : cases) {
     // The mover's own pixels, without shadows (the shadow boxes would hide
     // a too small own box).
-    const cv::Mat own = unshadowed.RenderFrameReference(cam, frame, c.spheres, c.bodies);
+    const cv::Mat own = check_boxes_and_fast_path(unshadowed, c);
     EXPECT_GT(cv::countNonZero(AbsDiff(own, bg) > 0), 200) << c.name;
-    EXPECT_EQ(changed_outside(own, unshadowed.MoverBoxes(cam, frame, c.spheres, c.bodies)), 0)
-        << c.name;
-    EXPECT_EQ(cv::norm(unshadowed.RenderFrame(cam, frame, c.spheres, c.bodies), own, cv::NORM_INF), 0)
-        << c.name;
     // With its shadow, which is in view (it changes pixels the unshadowed
     // render does not).
-    const cv::Mat ref = renderer.RenderFrameReference(cam, frame, c.spheres, c.bodies);
+    const cv::Mat ref = check_boxes_and_fast_path(renderer, c);
     EXPECT_GT(cv::countNonZero(AbsDiff(ref, own) > 0), 50) << c.name;
-    EXPECT_EQ(changed_outside(ref, renderer.MoverBoxes(cam, frame, c.spheres, c.bodies)), 0)
-        << c.name;
-    EXPECT_EQ(cv::norm(renderer.RenderFrame(cam, frame, c.spheres, c.bodies), ref, cv::NORM_INF), 0)
-        << c.name;
   }
 }
 
