@@ -70,23 +70,25 @@ int InferDirection(const BodyJointSeries& s, int from, const std::vector<int>& j
   return m > 0 ? 1 : (m < 0 ? -1 : 0);
 }
 
-// Median over `joints` of x minus the joint's first found x at or after
-// index `from`, at every index from `from` on; invalid where fewer than half
-// the joints are found (or have no reference yet).
+// Median over `joints` of the joint's displacement from its first found
+// position at or after index `from`, projected on `axis` and times `scale`,
+// at every index from `from` on; invalid where fewer than half the joints are
+// found (or have no reference yet).
 void MedianDisplacement(const BodyJointSeries& s, const std::vector<int>& joints, int from,
-                        std::vector<double>* x, std::vector<bool>* valid) {
+                        const Eigen::Vector2d& axis, double scale, std::vector<double>* x,
+                        std::vector<bool>* valid) {
   const int n = static_cast<int>(s.px.size());
   x->assign(n, 0.0);
   valid->assign(n, false);
-  std::vector<std::optional<double>> ref(12);
+  std::vector<std::optional<Eigen::Vector2d>> ref(12);
   const size_t needed = (joints.size() + 1) / 2;
   std::vector<double> d;
   for (int i = std::max(0, from); i < n; ++i) {
     d.clear();
     for (int j : joints) {
       if (!s.valid[i][j]) continue;
-      if (!ref[j]) ref[j] = s.px[i][j].x();
-      d.push_back(s.px[i][j].x() - *ref[j]);
+      if (!ref[j]) ref[j] = s.px[i][j];
+      d.push_back(scale * axis.dot(s.px[i][j] - *ref[j]));
     }
     if (!d.empty() && d.size() >= needed) {
       (*x)[i] = Median(d);
@@ -171,6 +173,10 @@ void BatterEventsOptions::Check() const {
   for (int j : gradient_joints) {
     Require(j >= 0 && j < 12, "gradient_joints", "slots in [0, 12), got " + std::to_string(j));
   }
+  Require(!displacement_joints.empty(), "displacement_joints", "non-empty");
+  for (int j : displacement_joints) {
+    Require(j >= 0 && j < 12, "displacement_joints", "slots in [0, 12), got " + std::to_string(j));
+  }
   Require(run_direction == RunDirection::kEither || run_direction == RunDirection::kPositiveX ||
               run_direction == RunDirection::kNegativeX || run_direction == RunDirection::kInfer,
           "run_direction", "one of kEither, kPositiveX, kNegativeX, kInfer");
@@ -198,7 +204,8 @@ void BatterEventsOptions::Check() const {
 
 std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batter,
                                                      std::optional<int> release_frame,
-                                                     const BatterEventsOptions& options) {
+                                                     const BatterEventsOptions& options,
+                                                     const BatterRunView* run_view) {
   options.Check();
   CheckBodyJointSeries(batter, "DetectBatterFirstStep(batter)");
   const int n = static_cast<int>(batter.px.size());
@@ -236,9 +243,16 @@ std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batt
     const double leave = options.leave_body_heights * BatterBodyHeightPx(batter);
     if (!(leave > 0)) return std::nullopt;
     const int back = ScaleFrameCount(options.onset_window, fps, ref, 2);
+    Eigen::Vector2d axis = Eigen::Vector2d::UnitX();
+    double scale = 1;
+    if (run_view && options.use_run_view) {
+      axis = run_view->direction;
+      scale = run_view->px_per_m_upright / run_view->px_per_m_along_run;
+      direction = 1;
+    }
     std::vector<double> x;
     std::vector<bool> valid;
-    MedianDisplacement(batter, options.gradient_joints, lo - back, &x, &valid);
+    MedianDisplacement(batter, options.displacement_joints, lo - back, axis, scale, &x, &valid);
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
     for (int e = lo; e <= hi; ++e) {
       if (!valid[e]) continue;
@@ -350,9 +364,10 @@ std::optional<BatterLegLift> DetectBatterLegLift(const BodyJointSeries& batter, 
 }
 
 BatterEvents DetectBatterEvents(const BodyJointSeries& batter, std::optional<int> release_frame,
-                                const BatterEventsOptions& options) {
+                                const BatterEventsOptions& options,
+                                const BatterRunView* run_view) {
   BatterEvents out;
-  out.first_step = DetectBatterFirstStep(batter, release_frame, options);
+  out.first_step = DetectBatterFirstStep(batter, release_frame, options, run_view);
   if (release_frame) {
     out.leg_lift = DetectBatterLegLift(
         batter, *release_frame,

@@ -16,6 +16,7 @@
 #include <optional>
 #include <vector>
 
+#include "tracker/batter_run_view.h"
 #include "tracker/body_joint_series.h"
 
 namespace lego {
@@ -68,13 +69,30 @@ struct BatterEventsOptions {
   // direction from its extreme since the window start. Resolution and
   // distance independent. Lower finds a run sooner but may take a big lunge
   // or stride for one; higher needs more of the run in the clip.
-  double leave_body_heights = 0.4;
+  // Measured over displacement_joints on 35 sampled 30 fps plays (s303):
+  // before the run the median excursion stays below 0.10 body heights from
+  // behind home plate and 0.19 from the first-base side; 0.3 finds the run
+  // 7-11 frames after its first step.
+  double leave_body_heights = 0.3;
+  // kDisplacementOnset: joints whose median displacement is measured (slots
+  // into kBodyJoints). Hips, knees and ankles: the arms' swing and follow-
+  // through move six of the twelve joints and, measured along a foreshortened
+  // run, reach twice as far as the legs before the batter runs.
+  std::vector<int> displacement_joints = {6, 7, 8, 9, 10, 11};
   // kDisplacementOnset: frames (at reference_fps, >= 2) before the detection
   // searched for the onset and fitted. Must reach back to the onset: the run
   // covers leave_body_heights in ~0.3-0.5 s. Longer averages more pose noise
   // but fits the constant-acceleration model over a longer, less quadratic
   // stretch.
   int onset_window = 12;
+  // kDisplacementOnset with a run view (a calibrated block): the displacement
+  // is the median joint motion along the run's image direction, converted to
+  // the image length the same metres would have across the view
+  // (px_per_m_upright / px_per_m_along_run), and the run direction is known.
+  // Without it, or false: image x as the paper (run_direction applies). A
+  // camera near the first-base line sees the runner come toward it, and image
+  // x reaches leave_body_heights only after a long, late stretch of the run.
+  bool use_run_view = true;
   // kGradientThreshold: starting threshold on the median joint x-gradient, pixels per frame at
   // reference_fps (> 0; scaled by reference_fps / fps, so it is a fixed image
   // speed, 120 px/s by default). Not scaled with the image size: the lowering
@@ -174,17 +192,20 @@ std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,
 // r + first_step_after_release_max] (scaled) when `release_frame` is given,
 // else the whole series. nullopt when no level finds a run.
 // kDisplacementOnset: the same window and run direction; the median over the
-// gradient joints of x minus the joint's first found x (from the window start
+// displacement joints of x minus the joint's first found x (from the window start
 // less onset_window) is the batter's displacement; the first window frame e
 // where it lies leave_body_heights * BatterBodyHeightPx beyond its extreme
 // since the window start (beyond the minimum for +x, the maximum for -x;
 // either for kEither, whichever comes first) detects the run, and the first
 // step is FitRestThenAccelerationOnset over [e - onset_window, e]; nullopt
-// when no frame gets that far. threshold_px_per_frame is then 0. Throws
-// lego::InputError on bad options or a bad series.
+// when no frame gets that far. threshold_px_per_frame is then 0. With
+// `run_view` (and options.use_run_view) the displacement is measured along
+// the run's image direction instead of x (see use_run_view) and direction is
+// +1. Throws lego::InputError on bad options or a bad series.
 std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batter,
                                                      std::optional<int> release_frame,
-                                                     const BatterEventsOptions& options);
+                                                     const BatterEventsOptions& options,
+                                                     const BatterRunView* run_view = nullptr);
 
 // Leg lift and foot down.
 struct BatterLegLift {
@@ -218,6 +239,7 @@ struct BatterEvents {
 // release frame is given. Cost: O(frames * joints * threshold levels), well
 // under a millisecond for a play.
 BatterEvents DetectBatterEvents(const BodyJointSeries& batter, std::optional<int> release_frame,
-                                const BatterEventsOptions& options);
+                                const BatterEventsOptions& options,
+                                const BatterRunView* run_view = nullptr);
 
 }  // namespace lego

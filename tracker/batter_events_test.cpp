@@ -231,7 +231,7 @@ TEST(FitRestThenAccelerationOnset, RecoversAPlantedOnset) {
 }
 
 TEST(BatterFirstStep, DisplacementOnsetFindsTheStartOfAnAcceleratingRun) {
-  // Body height: joints from y 100 to 380, 280 px; leave 0.4 * 280 = 112 px.
+  // Body height: joints from y 100 to 380, 280 px; leave 0.3 * 280 = 84 px.
   for (double fps : {30.0, 120.0}) {
     for (int dir : {1, -1}) {
       SCOPED_TRACE(std::to_string(fps) + " fps, dir " + std::to_string(dir));
@@ -267,10 +267,12 @@ TEST(BatterFirstStep, DisplacementOnsetIsIndependentOfImageScale) {
 TEST(BatterFirstStep, DisplacementOnsetIgnoresSwingAndLunge) {
   // No run: the swing moves 4 of 12 joints by 80 px, the median does not move.
   EXPECT_FALSE(DetectBatterFirstStep(Batter(30, 1, 0), 90, {}));
-  // A lunge of every joint by 0.3 body heights (84 px) that stays: not a run.
+  // A lunge of every joint by 0.9 of the detection distance (leave_body_heights
+  // body heights of 280 px) that stays: not a run.
+  const double lunge_px = 0.9 * BatterEventsOptions{}.leave_body_heights * 280;
   BodyJointSeries lunge = Batter(30, 1, 0);
   for (size_t t = 100; t < lunge.px.size(); ++t) {
-    for (auto& p : lunge.px[t]) p.x() += 84 * std::min(1.0, (t - 100) / 10.0);
+    for (auto& p : lunge.px[t]) p.x() += lunge_px * std::min(1.0, (t - 100) / 10.0);
   }
   EXPECT_FALSE(DetectBatterFirstStep(lunge, 90, {}));
   // A run only the other way than asked for.

@@ -19,6 +19,7 @@ void PlayTrackingOptions::Check() const {
   joint_filter.Check();
   first_movement.Check();
   batter_events.Check();
+  batter_run_view.Check();
   release_from_arm.Check();
   bat.Check();
 }
@@ -34,7 +35,8 @@ BodyJointSeries ToBodyJointSeries(const JointTrajectory& joints) {
 
 PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<PoseFrame>& poses,
                     const std::vector<Detection>& detections, const StartHint& hint, double fps,
-                    std::optional<int> ball_release_frame, const PlayTrackingOptions& options) {
+                    std::optional<int> ball_release_frame, const Camera* camera,
+                    const PlayTrackingOptions& options) {
   options.Check();
   PlayTrack out;
   auto t0 = Clock::now();
@@ -79,7 +81,9 @@ PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<P
     const BodyJointSeries batter = ToBodyJointSeries(out.batter->joints);
     std::optional<int> release = ball_release_frame;
     if (!release) release = out.release_from_arm.release_frame;
-    out.batter_events = DetectBatterEvents(batter, release, options.batter_events);
+    if (camera) out.batter_run_view = BatterRunViewFromCamera(*camera, batter, options.batter_run_view);
+    out.batter_events = DetectBatterEvents(batter, release, options.batter_events,
+                                           out.batter_run_view ? &*out.batter_run_view : nullptr);
     out.timings.events_ms += MsSince(t0);
 
     if (!grey_frames.empty()) {

@@ -14,6 +14,7 @@
 
 #include "tracker/bat_tracker.h"
 #include "tracker/batter_events.h"
+#include "tracker/batter_run_view.h"
 #include "tracker/body_joint_series.h"
 #include "tracker/core/pose_types.h"
 #include "tracker/first_movement.h"
@@ -28,6 +29,7 @@ struct PlayTrackingOptions {
   JointFilterOptions joint_filter;
   FirstMovementOptions first_movement;
   BatterEventsOptions batter_events;
+  BatterRunViewOptions batter_run_view;
   ReleaseFromArmOptions release_from_arm;
   BatTrackerOptions bat;
   void Check() const;
@@ -50,6 +52,9 @@ struct PlayTrack {
   std::optional<PlayerTrack> pitcher, batter;
   FirstMovementResult first_movement;
   BatterEvents batter_events;
+  // The batter's run in the image, with a calibrated camera (when it could
+  // be measured): the first step is then measured along it.
+  std::optional<BatterRunView> batter_run_view;
   ReleaseFromArm release_from_arm;
   BatTrack bat;
   std::vector<GloveObservation> glove;
@@ -62,11 +67,13 @@ BodyJointSeries ToBodyJointSeries(const JointTrajectory& joints);
 // Runs the pipeline on one block. `grey_frames` are the decoded video (for
 // FMO-C at the first-movement and bat settings), `poses` indexed by frame
 // (ReadPoses), `fps` the video's rate, `ball_release_frame` the release from
-// the ball track when there is one (anchors the batter's windows). A role
+// the ball track when there is one (anchors the batter's windows), `camera`
+// the block's calibration or null (footage without one). A role
 // without a hint box is not tracked, and what depends on it is left empty.
 // Throws InputError on bad options.
 PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<PoseFrame>& poses,
                     const std::vector<Detection>& detections, const StartHint& hint, double fps,
-                    std::optional<int> ball_release_frame, const PlayTrackingOptions& options);
+                    std::optional<int> ball_release_frame, const Camera* camera,
+                    const PlayTrackingOptions& options);
 
 }  // namespace lego

@@ -88,8 +88,8 @@ std::string SideFile(const std::vector<std::string>& files, size_t index, const 
 
 // Players, events and bat of one block from its pose input (when there is
 // one and a hint), anchored at the block's own release estimate.
-void TrackPlayers(const std::vector<cv::Mat>& frames, const TrackerOptions& options,
-                  BlockTrack* block) {
+void TrackPlayers(const std::vector<cv::Mat>& frames, const Camera* cam,
+                  const TrackerOptions& options, BlockTrack* block) {
   if (block->pose_file.empty()) return;
   if (block->hint_file.empty()) {
     spdlog::warn("track {}: poses in {} but no start hint (<block>.hint.json or --hint): "
@@ -101,7 +101,7 @@ void TrackPlayers(const std::vector<cv::Mat>& frames, const TrackerOptions& opti
   const std::vector<Detection> detections =
       block->detections_file.empty() ? std::vector<Detection>{} : ReadDetections(block->detections_file);
   const StartHint hint = ReadStartHint(block->hint_file);
-  block->players = TrackPlay(frames, poses, detections, hint, block->fps, block->release_frame,
+  block->players = TrackPlay(frames, poses, detections, hint, block->fps, block->release_frame, cam,
                              options.players);
   const PlayTrack& p = *block->players;
   spdlog::info("track {}: pitcher in {} frames, batter in {}, bat in {}, first movement {}",
@@ -253,7 +253,7 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
   // event windows are anchored there, and a block's own estimate can be far
   // off (from behind home plate the plane extrapolation is useless).
   for (size_t b = 0; b < result.blocks.size(); ++b) {
-    TrackPlayers(block_frames[b], options, &result.blocks[b]);
+    TrackPlayers(block_frames[b], block_cameras[b], options, &result.blocks[b]);
     block_frames[b] = {};
   }
   return result;

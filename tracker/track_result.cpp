@@ -86,8 +86,16 @@ nlohmann::json PlayTrackToJson(const PlayTrack& t) {
                      {"centre_px", {g.centre_px.x(), g.centre_px.y()}},
                      {"interpolated", g.interpolated}});
   }
+  nlohmann::json run_view = nullptr;
+  if (const auto& r = t.batter_run_view) {
+    run_view = {{"stance_m", {r->stance_m.x(), r->stance_m.y(), r->stance_m.z()}},
+                {"direction", {r->direction.x(), r->direction.y()}},
+                {"px_per_m_along_run", r->px_per_m_along_run},
+                {"px_per_m_upright", r->px_per_m_upright}};
+  }
   return {{"players", players},
           {"events", events},
+          {"batter_run_view", run_view},
           {"bat", bat},
           {"glove", glove},
           {"timings_ms",
@@ -164,6 +172,16 @@ PlayTrack PlayTrackFromJson(const JsonView& v) {
     t.batter_events.first_step = step;
   }
   t.release_from_arm.release_frame = ReadOptFrame(e, "ball_release_from_arm");
+  if (v.Has("batter_run_view") && !v.value().at("batter_run_view").is_null()) {
+    const JsonView r = v.Object("batter_run_view");
+    BatterRunView view;
+    const auto stance = r.Doubles("stance_m", 3), dir = r.Doubles("direction", 2);
+    view.stance_m = {stance[0], stance[1], stance[2]};
+    view.direction = {dir[0], dir[1]};
+    view.px_per_m_along_run = r.PositiveDouble("px_per_m_along_run");
+    view.px_per_m_upright = r.PositiveDouble("px_per_m_upright");
+    t.batter_run_view = view;
+  }
   const JsonView bat = v.Array("bat");
   for (size_t i = 0; i < bat.Size(); ++i) {
     const JsonView b = bat.Element(i);

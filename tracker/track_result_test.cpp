@@ -93,5 +93,31 @@ TEST(TrackResult, SuccessfulPlaneSpeedNeedsANumber) {
   }
 }
 
+// The batter's run view (a calibrated block's) reads back, and a block
+// without one writes null and reads back without.
+TEST(TrackResult, BatterRunViewRoundTrips) {
+  TrackResult result = OneBlockWithPlane(PlaneSpeedResult{});
+  PlayTrack play;
+  BatterRunView view;
+  view.stance_m = {0.9, 0.2, 0};
+  view.direction = {0.6, 0.8};
+  view.px_per_m_along_run = 27.5;
+  view.px_per_m_upright = 46.25;
+  play.batter_run_view = view;
+  result.blocks[0].players = play;
+  const TrackResult back = ThroughFile(result, "t.json");
+  ASSERT_TRUE(back.blocks[0].players && back.blocks[0].players->batter_run_view);
+  const BatterRunView& r = *back.blocks[0].players->batter_run_view;
+  EXPECT_EQ(r.stance_m, view.stance_m);
+  EXPECT_EQ(r.direction, view.direction);
+  EXPECT_EQ(r.px_per_m_along_run, 27.5);
+  EXPECT_EQ(r.px_per_m_upright, 46.25);
+
+  result.blocks[0].players->batter_run_view.reset();
+  const nlohmann::json j = TrackResultToJson(result);
+  EXPECT_TRUE(j["blocks"][0]["play"]["batter_run_view"].is_null());
+  EXPECT_FALSE(ThroughFile(result, "t.json").blocks[0].players->batter_run_view);
+}
+
 }  // namespace
 }  // namespace lego

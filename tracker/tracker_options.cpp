@@ -111,6 +111,7 @@ void VisitFields(BatterEventsOptions& o, Visitor& v) {
           {"gradient_threshold", FirstStepMethod::kGradientThreshold}});
   v("leave_body_heights", o.leave_body_heights);
   v("onset_window", o.onset_window);
+  v("use_run_view", o.use_run_view);
   v("gradient_threshold_px", o.gradient_threshold_px);
   v("threshold_step_px", o.threshold_step_px);
   v("min_gradient_threshold_px", o.min_gradient_threshold_px);
@@ -122,6 +123,14 @@ void VisitFields(BatterEventsOptions& o, Visitor& v) {
   v("leg_lift_after_release_max", o.leg_lift_after_release_max);
   v("foot_down_range", o.foot_down_range);
   v("reference_fps", o.reference_fps);
+}
+
+template <class Visitor>
+void VisitFields(BatterRunViewOptions& o, Visitor& v) {
+  v("stance_seconds", o.stance_seconds);
+  v("ankle_height_m", o.ankle_height_m);
+  v("measure_height_m", o.measure_height_m);
+  v("min_foreshortening", o.min_foreshortening);
 }
 
 template <class Visitor>
@@ -159,6 +168,7 @@ void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("joint_filter", o.players.joint_filter);
   v.Section("first_movement", o.players.first_movement);
   v.Section("batter_events", o.players.batter_events);
+  v.Section("batter_run_view", o.players.batter_run_view);
   v.Section("release_from_arm", o.players.release_from_arm);
   v.Section("bat", o.players.bat);
 }
