@@ -15,6 +15,23 @@ void Require(bool ok, const std::string& field, const std::string& constraint) {
 
 std::string Str(double v) { return std::to_string(v); }
 
+// `box` widened about its centre to at least min_aspect times its height.
+PixelBox AtLeastAspect(const PixelBox& box, double min_aspect) {
+  const double width = min_aspect * box.Height();
+  if (!(box.Width() < width)) return box;
+  const double cx = 0.5 * (box.left + box.right);
+  PixelBox out = box;
+  out.left = cx - 0.5 * width;
+  out.right = cx + 0.5 * width;
+  return out;
+}
+
+// IoU of the two boxes, each widened to options.iou_min_aspect first.
+double LocalizationIou(const PixelBox& a, const PixelBox& b, const LocalizationOptions& options) {
+  return IntersectionOverUnion(AtLeastAspect(a, options.iou_min_aspect),
+                               AtLeastAspect(b, options.iou_min_aspect));
+}
+
 // The re-acquisition fallback (LocalizationOptions::reacquire_min_cover):
 // fills `out` when exactly one person's box covers enough of `previous` and
 // is enough larger; marks it ambiguous when several do.
@@ -43,7 +60,7 @@ void Reacquire(const PoseFrame& frame, const PixelBox& previous, const Localizat
     out->person_index = found;
     out->pose = frame.people[found];
     out->box = found_box;
-    out->iou = IntersectionOverUnion(found_box, previous);
+    out->iou = LocalizationIou(found_box, previous, options);
   }
 }
 
@@ -67,7 +84,7 @@ LocalizedFrame Decide(const PoseFrame& frame, const PixelBox& previous,
     const Eigen::Vector2d c = box->Centre();
     if (c.x() < roi.left || c.x() > roi.right || c.y() < roi.top || c.y() > roi.bottom) continue;
     ++out.candidates;
-    const double iou = IntersectionOverUnion(*box, previous);
+    const double iou = LocalizationIou(*box, previous, options);
     if (iou > options.theta_max_iou) ++above_max;
     if (iou > best_iou) {
       best = static_cast<int>(i);
@@ -114,6 +131,11 @@ void LocalizationOptions::Check() const {
           "finite and >= 0, got " + Str(roi_padding_fraction));
   Require(std::isfinite(roi_min_padding_px) && roi_min_padding_px >= 0, "roi_min_padding_px",
           "finite and >= 0, got " + Str(roi_min_padding_px));
+  Require(std::isfinite(iou_min_aspect) && iou_min_aspect >= 0 && iou_min_aspect <= 1,
+          "iou_min_aspect", "in [0, 1], got " + Str(iou_min_aspect));
+  Require(std::isfinite(keep_reference_height) && keep_reference_height >= 0 &&
+              keep_reference_height <= 1,
+          "keep_reference_height", "in [0, 1], got " + Str(keep_reference_height));
   Require(std::isfinite(reacquire_min_cover) && reacquire_min_cover >= 0 &&
               reacquire_min_cover <= 1,
           "reacquire_min_cover", "in [0, 1], got " + Str(reacquire_min_cover));
@@ -166,16 +188,22 @@ LocalizedTrack LocalizePlayer(const std::vector<PoseFrame>& poses, const PixelBo
   track.start_box = start_box;
   track.frames.resize(num_frames);
 
+  // The reference for the next frame: the found box unless it is cut short.
+  auto update = [&](const LocalizedFrame& f, PixelBox* previous) {
+    if (f.Found() && f.box.Height() >= options.keep_reference_height * previous->Height()) {
+      *previous = f.box;
+    }
+  };
   PixelBox previous = start_box;
   for (int n = start_frame; n < num_frames; ++n) {
     track.frames[n] = Decide(poses[n], previous, options);
-    if (track.frames[n].Found()) previous = track.frames[n].box;
+    update(track.frames[n], &previous);
   }
-  const LocalizedFrame& start = track.frames[start_frame];
-  previous = start.Found() ? start.box : start_box;
+  previous = start_box;
+  update(track.frames[start_frame], &previous);
   for (int n = start_frame - 1; n >= 0; --n) {
     track.frames[n] = Decide(poses[n], previous, options);
-    if (track.frames[n].Found()) previous = track.frames[n].box;
+    update(track.frames[n], &previous);
   }
   return track;
 }

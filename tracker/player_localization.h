@@ -51,6 +51,24 @@ struct LocalizationOptions {
   double roi_padding_fraction = 0.5;
   double roi_min_padding_px = 0;
 
+  // Before any IoU is taken, a box narrower than iou_min_aspect times its
+  // height is widened about its centre to that width (in [0, 1]; 0 keeps the
+  // boxes). A player cut by the image's edge, or seen edge-on, gives a
+  // sliver a few pixels wide, whose IoU with the next frame's box drops to
+  // zero with a few pixels of motion (a pitcher stepping into view from the
+  // edge is lost for good). A standing player's torso-leg box is wider than
+  // 0.4 of its height seen from the front; seen edge-on, the shoulders and
+  // hips line up and the widened box is what a camera 45 degrees round
+  // would see. Higher makes overlap with a neighbour more likely.
+  double iou_min_aspect = 0.4;
+  // A found target box shorter than keep_reference_height times the
+  // previous target box's height (in [0, 1]; 0: every found box) is the
+  // frame's target but not the next frame's reference: the pose estimator
+  // has found only part of him (his shoulders, his legs missed), and a box
+  // 13 px high would make the next frame's ROI and IoU miss the whole player
+  // for good. A real change of height between frames (a crouch, a stride)
+  // is far smaller than half.
+  double keep_reference_height = 0.5;
   // Re-acquiring a target seen only in part: a player at the image's edge
   // (or half hidden) gives a narrow box, and once he steps fully into view
   // his box overlaps that sliver with IoU below theta_min_iou, so the track
@@ -114,7 +132,8 @@ struct LocalizedTrack {
 // the one whose TorsoLegBox has the highest IoU with the hint, above
 // theta_min_iou and unambiguous), then the track runs forward to the last
 // frame and backward to frame 0. A missing frame keeps the last target box as
-// "previous". Costs O(people) per frame.
+// "previous", and so does a found box cut short (keep_reference_height).
+// Costs O(people) per frame.
 //
 // `poses[n].frame` must equal n (ReadPoses gives that); start_frame must be a
 // frame of `poses` and start_box non-empty, else InputError.

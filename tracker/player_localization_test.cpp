@@ -380,28 +380,114 @@ TEST(LocalizePlayer, ReacquiresATargetThatStepsIntoFullView) {
   const PixelBox sliver{950, 230, 954, 295};
   // IoU of the sliver with the full box: 4 * 65 / (55 * 68) = 0.07 < 0.1.
   EXPECT_LT(IntersectionOverUnion(sliver, {900, 228, 955, 296}), 0.1);
-  const LocalizedTrack t = LocalizePlayer(EdgeScene(false), sliver, 0);
-  for (int n = 0; n < 10; ++n) {
-    SCOPED_TRACE(n);
-    ASSERT_TRUE(t.frames[n].Found());
-    EXPECT_EQ(t.frames[n].person_index, 1);
+  // Either rule alone finds him: the widened sliver's IoU (see
+  // SliverIouIsTakenOnWidenedBoxes), or the re-acquisition.
+  LocalizationOptions reacquire_only;
+  reacquire_only.iou_min_aspect = 0;
+  LocalizationOptions widen_only;
+  widen_only.reacquire_min_cover = 0;
+  for (const LocalizationOptions& o : {LocalizationOptions{}, reacquire_only, widen_only}) {
+    const LocalizedTrack t = LocalizePlayer(EdgeScene(false), sliver, 0, o);
+    for (int n = 0; n < 10; ++n) {
+      SCOPED_TRACE(n);
+      ASSERT_TRUE(t.frames[n].Found());
+      EXPECT_EQ(t.frames[n].person_index, 1);
+    }
+    EXPECT_NEAR(t.frames[5].box.left, 900, 1e-9);
   }
-  EXPECT_NEAR(t.frames[5].box.left, 900, 1e-9);
-  // Disabled, the paper's rule loses him for good.
-  LocalizationOptions paper;
+  // Both disabled, the paper's rule loses him for good.
+  LocalizationOptions paper = reacquire_only;
   paper.reacquire_min_cover = 0;
   const LocalizedTrack lost = LocalizePlayer(EdgeScene(false), sliver, 0, paper);
   for (int n = 5; n < 10; ++n) {
     EXPECT_FALSE(lost.frames[n].Found()) << n;
     EXPECT_EQ(lost.frames[n].miss, LocalizationMiss::kBelowMinIou) << n;
   }
-  // Two large people covering the sliver: ambiguous, no guess.
-  const LocalizedTrack two = LocalizePlayer(EdgeScene(true), sliver, 0);
+  // Two large people covering the sliver: re-acquisition makes no guess.
+  const LocalizedTrack two = LocalizePlayer(EdgeScene(true), sliver, 0, reacquire_only);
   EXPECT_FALSE(two.frames[5].Found());
   EXPECT_EQ(two.frames[5].miss, LocalizationMiss::kAmbiguous);
   LocalizationOptions bad;
   bad.reacquire_min_growth = 0.5;
   EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("reacquire_min_growth"));
+}
+
+TEST(LocalizePlayer, SliverIouIsTakenOnWidenedBoxes) {
+  // A pitcher cut by the image's right edge, 6 x 68 px, then 24 x 68 px as
+  // he steps in. Plain IoU: 3 * 68 / ((6 + 24 - 3) * 68) = 0.11 and, 3 px
+  // further, 0. Widened to 0.4 * 68 = 27.2 px about their centres, the boxes
+  // are [941.4, 968.6] and [929.4, 956.6]: IoU 15.2 / 39.2.
+  const PixelBox sliver{952, 230, 958, 298}, stepping_in{931, 230, 955, 298};
+  std::vector<PoseFrame> poses(2);
+  poses[0].frame = 0;
+  poses[1].frame = 1;
+  poses[0].people.push_back(PersonIn(sliver));
+  poses[1].people.push_back(PersonIn(stepping_in));
+  const LocalizedTrack t = LocalizePlayer(poses, sliver, 0);
+  ASSERT_TRUE(t.frames[1].Found());
+  EXPECT_NEAR(t.frames[1].iou, 15.2 / 39.2, 1e-9);
+  // A sliver 3 px further in: no plain overlap at all, widened 12.2 / 42.2.
+  poses[1].people[0] = PersonIn({928, 230, 952, 298});
+  LocalizationOptions plain;
+  plain.iou_min_aspect = 0;
+  plain.reacquire_min_cover = 0;
+  EXPECT_FALSE(LocalizePlayer(poses, sliver, 0, plain).frames[1].Found());
+  const LocalizedTrack widened = LocalizePlayer(poses, sliver, 0);
+  ASSERT_TRUE(widened.frames[1].Found());
+  EXPECT_NEAR(widened.frames[1].iou, 12.2 / 42.2, 1e-9);
+  // Boxes already wider than 0.4 of their height keep their plain IoU.
+  const PixelBox a{100, 100, 160, 250}, b{110, 100, 170, 250};
+  std::vector<PoseFrame> wide(2);
+  wide[0].frame = 0;
+  wide[1].frame = 1;
+  wide[0].people.push_back(PersonIn(a));
+  wide[1].people.push_back(PersonIn(b));
+  EXPECT_NEAR(LocalizePlayer(wide, a, 0).frames[1].iou, IntersectionOverUnion(a, b), 1e-12);
+  LocalizationOptions bad;
+  bad.iou_min_aspect = 1.5;
+  EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("iou_min_aspect"));
+}
+
+TEST(LocalizePlayer, APoseCutShortIsNotTheNextReference) {
+  // The target (40 x 100 px) moves left 2 px a frame; in frame 2 the pose
+  // estimator finds only his shoulders (a 40 x 12 box at the top, IoU 456 /
+  // 4024 = 0.11 with frame 1's box: found). From that box the ROI (padding
+  // 20 px) ends at y 132 and frame 3's centre (y 150) lies outside: with the
+  // cut-short box as reference he is lost for good; kept at frame 1's box he
+  // is found in every frame. Re-acquisition is off, so that this rule alone
+  // is tested.
+  auto box_at = [](int n) {
+    const double left = 200 - 2.0 * n;
+    return PixelBox{left, 100, left + 40, 200};
+  };
+  std::vector<PoseFrame> poses(6);
+  for (int n = 0; n < 6; ++n) {
+    poses[n].frame = n;
+    PersonPose p = PersonIn(box_at(n));
+    if (n == 2) {
+      p = PersonPose{};
+      Set(p, CocoJoint::kRightShoulder, box_at(2).left, 100);
+      Set(p, CocoJoint::kLeftShoulder, box_at(2).right, 112);
+    }
+    poses[n].people.push_back(p);
+  }
+  LocalizationOptions kept;
+  kept.reacquire_min_cover = 0;
+  const LocalizedTrack t = LocalizePlayer(poses, box_at(0), 0, kept);
+  for (int n = 0; n < 6; ++n) EXPECT_TRUE(t.frames[n].Found()) << n;
+  EXPECT_NEAR(t.frames[2].box.Height(), 12, 1e-9);
+  EXPECT_NEAR(t.frames[2].iou, 456.0 / 4024, 1e-9);
+  LocalizationOptions every_box = kept;
+  every_box.keep_reference_height = 0;
+  const LocalizedTrack lost = LocalizePlayer(poses, box_at(0), 0, every_box);
+  EXPECT_TRUE(lost.frames[2].Found());
+  for (int n = 3; n < 6; ++n) {
+    EXPECT_FALSE(lost.frames[n].Found()) << n;
+    EXPECT_EQ(lost.frames[n].miss, LocalizationMiss::kNoPersonInRoi) << n;
+  }
+  LocalizationOptions bad;
+  bad.keep_reference_height = -0.5;
+  EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("keep_reference_height"));
 }
 
 }  // namespace

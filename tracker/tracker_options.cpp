@@ -80,6 +80,8 @@ void VisitFields(LocalizationOptions& o, Visitor& v) {
   v("theta_max_iou", o.theta_max_iou);
   v("roi_padding_fraction", o.roi_padding_fraction);
   v("roi_min_padding_px", o.roi_min_padding_px);
+  v("iou_min_aspect", o.iou_min_aspect);
+  v("keep_reference_height", o.keep_reference_height);
   v("reacquire_min_cover", o.reacquire_min_cover);
   v("reacquire_min_growth", o.reacquire_min_growth);
 }
