@@ -107,6 +107,13 @@ nlohmann::json PlayTrackToJson(const PlayTrack& t) {
             {"bat", t.timings.bat_ms}}}};
 }
 
+// A number that `track` writes as null when it is NaN (an estimate that
+// failed); absent or null reads as NaN.
+double DoubleOrNaN(const JsonView& v, const std::string& key) {
+  if (!v.Has(key) || v.value().at(key).is_null()) return std::numeric_limits<double>::quiet_NaN();
+  return v.Double(key);
+}
+
 std::optional<int> ReadOptFrame(const JsonView& v, const std::string& key) {
   if (!v.Has(key) || v.value().at(key).is_null()) return std::nullopt;
   return v.Int(key);
@@ -316,9 +323,7 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       p.release_speed_mps =
           p.ok ? pv.Double("release_speed_m_s") : std::numeric_limits<double>::quiet_NaN();
       // No release time either when there was no observation at all.
-      p.release_time_s = pv.value().contains("release_time_s") && pv.value()["release_time_s"].is_null()
-                             ? std::numeric_limits<double>::quiet_NaN()
-                             : pv.Double("release_time_s", 0);
+      p.release_time_s = DoubleOrNaN(pv, "release_time_s");
       b.plane = p;
     }
     if (bv.Has("timings_ms")) {
@@ -337,8 +342,9 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
     m.ok = mv.Bool("ok", false);
     m.reason = mv.String("reason", "");
     m.observations = mv.Int("observations", 0);
-    m.release_time_s = mv.Double("release_time_s", 0);
-    m.release_speed_m_s = mv.Double("release_speed_m_s", 0);
+    // A failed fit writes NaN (null) for what it could not estimate.
+    m.release_time_s = DoubleOrNaN(mv, "release_time_s");
+    m.release_speed_m_s = DoubleOrNaN(mv, "release_speed_m_s");
     if (m.ok) {
       const JsonView fx = mv.Object("pitchfx");
       m.pitchfx = PitchFx9::FromJson(fx);

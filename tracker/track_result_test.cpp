@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "tracker/core/camera.h"
 #include "tracker/core/input_error.h"
@@ -117,6 +118,28 @@ TEST(TrackResult, BatterRunViewRoundTrips) {
   const nlohmann::json j = TrackResultToJson(result);
   EXPECT_TRUE(j["blocks"][0]["play"]["batter_run_view"].is_null());
   EXPECT_FALSE(ThroughFile(result, "t.json").blocks[0].players->batter_run_view);
+}
+
+// A failed multi-block fit has no release time or speed (NaN, written as
+// null): `score` must still read what `track` wrote.
+TEST(TrackResult, FailedMultiBlockFitRoundTrips) {
+  TrackResult result = OneBlockWithPlane(PlaneSpeedResult{});
+  MultiBlockTrack m;
+  m.ok = false;
+  m.reason = "the fitted trajectory never reaches y0";
+  m.observations = 26;
+  m.release_time_s = std::numeric_limits<double>::quiet_NaN();
+  m.release_speed_m_s = std::numeric_limits<double>::quiet_NaN();
+  result.multi_block = m;
+  const nlohmann::json text = nlohmann::json::parse(TrackResultToJson(result).dump());
+  EXPECT_TRUE(text["multi_block"]["release_time_s"].is_null());
+  const TrackResult back = ThroughFile(result, "t.json");
+  ASSERT_TRUE(back.multi_block);
+  EXPECT_FALSE(back.multi_block->ok);
+  EXPECT_EQ(back.multi_block->reason, m.reason);
+  EXPECT_EQ(back.multi_block->observations, 26);
+  EXPECT_TRUE(std::isnan(back.multi_block->release_time_s));
+  EXPECT_TRUE(std::isnan(back.multi_block->release_speed_m_s));
 }
 
 }  // namespace
