@@ -1,6 +1,7 @@
 #include "tracker/pitch_track_selection.h"
 
 #include <cmath>
+#include <vector>
 
 #include "tracker/core/input_error.h"
 
@@ -48,6 +49,9 @@ void PitchSelectionOptions::Check() const {
   if (!(min_inside_share > 0 && min_inside_share <= 1)) {
     throw InputError("pitch_selection.min_inside_share", "expected a value in (0, 1]");
   }
+  if (!(min_length_share_corridor > 0 && min_length_share_corridor <= 1)) {
+    throw InputError("pitch_selection.min_length_share_corridor", "expected a value in (0, 1]");
+  }
   if (!(min_length_share_uncalibrated > 0 && min_length_share_uncalibrated <= 1)) {
     throw InputError("pitch_selection.min_length_share_uncalibrated", "expected a value in (0, 1]");
   }
@@ -73,35 +77,48 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     }
     return tracks[a].confidence > tracks[b].confidence;
   };
-  int longest = 0;
-  for (int i = 1; i < static_cast<int>(tracks.size()); ++i) {
-    if (longer(i, longest)) longest = i;
-  }
+  auto longest_of = [&](const std::vector<int>& candidates) {
+    int longest = -1;
+    for (int i : candidates) {
+      if (longest < 0 || longer(i, longest)) longest = i;
+    }
+    return longest;
+  };
+  // The earliest candidate with at least min_share of the longest one's
+  // points (ties: the longer).
+  auto earliest_long = [&](const std::vector<int>& candidates, double min_share) {
+    const int longest = longest_of(candidates);
+    const double min_points = min_share * static_cast<double>(tracks[longest].points.size());
+    int earliest = -1;
+    for (int i : candidates) {
+      if (tracks[i].points.empty() || static_cast<double>(tracks[i].points.size()) < min_points) {
+        continue;
+      }
+      if (earliest < 0 || tracks[i].points.front().frame < tracks[earliest].points.front().frame ||
+          (tracks[i].points.front().frame == tracks[earliest].points.front().frame &&
+           longer(i, earliest))) {
+        earliest = i;
+      }
+    }
+    return earliest >= 0 ? earliest : longest;
+  };
+  std::vector<int> all(tracks.size());
+  for (size_t i = 0; i < tracks.size(); ++i) all[i] = static_cast<int>(i);
   if (camera) {
     const auto from = camera->ProjectToPixel(options.release_point_m);
     const auto to = camera->ProjectToPixel(options.plate_point_m);
-    int best = -1;
+    std::vector<int> corridor;
     if (from && to) {
-      for (int i = 0; i < static_cast<int>(tracks.size()); ++i) {
-        if (InCorridor(tracks[i], *from, *to, options) && (best < 0 || longer(i, best))) best = i;
+      for (int i : all) {
+        if (InCorridor(tracks[i], *from, *to, options)) corridor.push_back(i);
       }
     }
-    return best >= 0 ? take(best, "corridor") : take(longest, "longest");
-  }
-  const double min_points =
-      options.min_length_share_uncalibrated * static_cast<double>(tracks[longest].points.size());
-  int earliest = -1;
-  for (int i = 0; i < static_cast<int>(tracks.size()); ++i) {
-    if (tracks[i].points.empty() || static_cast<double>(tracks[i].points.size()) < min_points) {
-      continue;
+    if (!corridor.empty()) {
+      return take(earliest_long(corridor, options.min_length_share_corridor), "corridor");
     }
-    if (earliest < 0 || tracks[i].points.front().frame < tracks[earliest].points.front().frame ||
-        (tracks[i].points.front().frame == tracks[earliest].points.front().frame &&
-         longer(i, earliest))) {
-      earliest = i;
-    }
+    return take(longest_of(all), "longest");
   }
-  return take(earliest >= 0 ? earliest : longest, "earliest_long");
+  return take(earliest_long(all, options.min_length_share_uncalibrated), "earliest_long");
 }
 
 }  // namespace lego

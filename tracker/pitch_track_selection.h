@@ -34,6 +34,12 @@ struct PitchSelectionOptions {
   double along_margin = 0.25;
   // Share of a track's points that must lie inside the corridor (0, 1].
   double min_inside_share = 0.8;
+  // With a camera: corridor tracks with at least this share (0, 1] of the
+  // longest corridor track's points compete, and the earliest wins. A ball
+  // hit or rolling on past the plate can follow the corridor's direction
+  // too, and at 30 fps it may stay in view longer than the pitch (14 frames
+  // against 13 on a sampled play); it always comes later. 1 picks the longest.
+  double min_length_share_corridor = 0.5;
   // Without a camera: tracks with at least this share of the longest track's
   // points compete, and the earliest wins (the pitch precedes any batted
   // ball). 1 picks the longest, as the paper's GBCV alone does.
@@ -53,8 +59,8 @@ struct PitchTrackChoice {
 };
 
 // Picks the pitch among `tracks` (as TrackAllBallCandidates returns them,
-// best first). With `camera`: the longest track passing the corridor test,
-// else the longest; without: the earliest of the long tracks. Never throws
+// best first). With `camera`: the earliest of the long tracks passing the
+// corridor test, else the longest; without: the earliest of the long tracks. Never throws
 // for well-formed tracks; throws InputError when options.Check() fails.
 PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const Camera* camera,
                                   const PitchSelectionOptions& options);

@@ -75,6 +75,26 @@ TEST(PitchTrackSelection, MotionAlongTheCorridorDirectionButAwayFromItIsNoPitch)
   }
 }
 
+TEST(PitchTrackSelection, CalibratedTakesTheEarliestOfTheLongCorridorTracks) {
+  const Fixture f;
+  for (const Camera* cam : {&f.home, &f.first}) {
+    // The pitch in 13 frames (30 fps), then a ball going on past the plate
+    // toward the backstop in the pitch's direction, in view for 14 frames.
+    const std::vector<BallTrack2d> tracks = {
+        ProjectedTrack(*cam, {0.0, 3.0, 0.9}, {0.2, 0.0, 0.6}, 52, 14),
+        ProjectedTrack(*cam, {-0.5, 16.5, 1.75}, {0.2, 0.5, 0.6}, 36, 13)};
+    const PitchTrackChoice c = SelectPitchTrack(tracks, cam, PitchSelectionOptions{});
+    EXPECT_EQ(c.index, 1) << cam->name;
+    EXPECT_EQ(c.method, "corridor") << cam->name;
+    // Both pass the corridor test: asked for the longest, the later wins.
+    PitchSelectionOptions longest;
+    longest.min_length_share_corridor = 1;
+    const PitchTrackChoice l = SelectPitchTrack(tracks, cam, longest);
+    EXPECT_EQ(l.index, 0) << cam->name;
+    EXPECT_EQ(l.method, "corridor") << cam->name;
+  }
+}
+
 TEST(PitchTrackSelection, UncalibratedTakesTheEarliestLongTrack) {
   const Fixture f;
   std::vector<BallTrack2d> tracks = f.Tracks(f.home);
@@ -99,6 +119,14 @@ TEST(PitchTrackSelection, OptionsCheckNamesTheField) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("min_inside_share"), std::string::npos);
+  }
+  o = {};
+  o.min_length_share_corridor = 0;
+  try {
+    o.Check();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("min_length_share_corridor"), std::string::npos);
   }
 }
 
