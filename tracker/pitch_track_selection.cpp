@@ -11,7 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 bool InCorridor(const BallTrack2d& track, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                const PitchSelectionOptions& o) {
+                double fps, const PitchSelectionOptions& o) {
   if (track.points.size() < 2) return false;
   const Eigen::Vector2d axis = to - from;
   const double length = axis.norm();
@@ -21,6 +21,13 @@ bool InCorridor(const BallTrack2d& track, const Eigen::Vector2d& from, const Eig
   if (travel.norm() < 1e-9) return false;
   const double cos_angle = travel.normalized().dot(u);
   if (cos_angle < std::cos(o.max_direction_deviation_deg * kPi / 180.0)) return false;
+  const int frames = track.points.back().frame - track.points.front().frame;
+  if (fps > 0 && frames > 0) {
+    const double seconds_per_corridor = (length / travel.dot(u)) * frames / fps;
+    if (seconds_per_corridor > o.max_corridor_seconds) return false;
+  }
+  const double first_along = (track.points.front().pixel - from).dot(u) / length;
+  if (first_along > o.max_first_along) return false;
   int inside = 0;
   for (const BallObservation& p : track.points) {
     const Eigen::Vector2d d = p.pixel - from;
@@ -49,8 +56,11 @@ void PitchSelectionOptions::Check() const {
   if (!(min_inside_share > 0 && min_inside_share <= 1)) {
     throw InputError("pitch_selection.min_inside_share", "expected a value in (0, 1]");
   }
-  if (!(min_length_share_corridor > 0 && min_length_share_corridor <= 1)) {
-    throw InputError("pitch_selection.min_length_share_corridor", "expected a value in (0, 1]");
+  if (!(max_corridor_seconds > 0 && std::isfinite(max_corridor_seconds))) {
+    throw InputError("pitch_selection.max_corridor_seconds", "expected a finite value > 0");
+  }
+  if (!(max_first_along >= 0 && std::isfinite(max_first_along))) {
+    throw InputError("pitch_selection.max_first_along", "expected a finite value >= 0");
   }
   if (!(min_length_share_uncalibrated > 0 && min_length_share_uncalibrated <= 1)) {
     throw InputError("pitch_selection.min_length_share_uncalibrated", "expected a value in (0, 1]");
@@ -110,12 +120,10 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     std::vector<int> corridor;
     if (from && to) {
       for (int i : all) {
-        if (InCorridor(tracks[i], *from, *to, options)) corridor.push_back(i);
+        if (InCorridor(tracks[i], *from, *to, camera->fps, options)) corridor.push_back(i);
       }
     }
-    if (!corridor.empty()) {
-      return take(earliest_long(corridor, options.min_length_share_corridor), "corridor");
-    }
+    if (!corridor.empty()) return take(longest_of(corridor), "corridor");
     return take(longest_of(all), "longest");
   }
   return take(earliest_long(all, options.min_length_share_uncalibrated), "earliest_long");

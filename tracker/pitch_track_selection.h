@@ -34,12 +34,20 @@ struct PitchSelectionOptions {
   double along_margin = 0.25;
   // Share of a track's points that must lie inside the corridor (0, 1].
   double min_inside_share = 0.8;
-  // With a camera: corridor tracks with at least this share (0, 1] of the
-  // longest corridor track's points compete, and the earliest wins. A ball
-  // hit or rolling on past the plate can follow the corridor's direction
-  // too, and at 30 fps it may stay in view longer than the pitch (14 frames
-  // against 13 on a sampled play); it always comes later. 1 picks the longest.
-  double min_length_share_corridor = 0.5;
+  // A corridor track must move along the corridor at least as fast as a
+  // pitch that crosses it in this many seconds (> 0; 0.8 s is a 45 mph
+  // pitch), from its first to its last point at the camera's fps (not
+  // checked when the camera has no fps). The pitcher's stride and arm also
+  // move toward the plate in the image, at a tenth of a pitch's speed, and
+  // before it. Larger admits slower tracks.
+  double max_corridor_seconds = 0.8;
+  // A corridor track must start within this fraction of the corridor from
+  // its release end (position along it in [-along_margin, this]): the pitch
+  // is detected soon after the release, while a ball going on past the plate
+  // in the pitch's direction (a foul tip, a ball hit back) starts near the
+  // plate and can stay in view longer than the pitch. 1 + along_margin
+  // disables the check.
+  double max_first_along = 0.5;
   // Without a camera: tracks with at least this share of the longest track's
   // points compete, and the earliest wins (the pitch precedes any batted
   // ball). 1 picks the longest, as the paper's GBCV alone does.
@@ -59,8 +67,8 @@ struct PitchTrackChoice {
 };
 
 // Picks the pitch among `tracks` (as TrackAllBallCandidates returns them,
-// best first). With `camera`: the earliest of the long tracks passing the
-// corridor test, else the longest; without: the earliest of the long tracks. Never throws
+// best first). With `camera`: the longest track passing the corridor test,
+// else the longest; without: the earliest of the long tracks. Never throws
 // for well-formed tracks; throws InputError when options.Check() fails.
 PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const Camera* camera,
                                   const PitchSelectionOptions& options);

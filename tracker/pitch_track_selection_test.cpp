@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -75,23 +79,44 @@ TEST(PitchTrackSelection, MotionAlongTheCorridorDirectionButAwayFromItIsNoPitch)
   }
 }
 
-TEST(PitchTrackSelection, CalibratedTakesTheEarliestOfTheLongCorridorTracks) {
+TEST(PitchTrackSelection, ABallGoingOnPastThePlateIsNoPitch) {
   const Fixture f;
   for (const Camera* cam : {&f.home, &f.first}) {
     // The pitch in 13 frames (30 fps), then a ball going on past the plate
     // toward the backstop in the pitch's direction, in view for 14 frames.
     const std::vector<BallTrack2d> tracks = {
-        ProjectedTrack(*cam, {0.0, 3.0, 0.9}, {0.2, 0.0, 0.6}, 52, 14),
+        ProjectedTrack(*cam, {0.0, 3.0, 0.9}, {0.2, -2.0, 0.6}, 52, 14),
         ProjectedTrack(*cam, {-0.5, 16.5, 1.75}, {0.2, 0.5, 0.6}, 36, 13)};
     const PitchTrackChoice c = SelectPitchTrack(tracks, cam, PitchSelectionOptions{});
     EXPECT_EQ(c.index, 1) << cam->name;
     EXPECT_EQ(c.method, "corridor") << cam->name;
-    // Both pass the corridor test: asked for the longest, the later wins.
-    PitchSelectionOptions longest;
-    longest.min_length_share_corridor = 1;
-    const PitchTrackChoice l = SelectPitchTrack(tracks, cam, longest);
+    // It follows the corridor otherwise: without the start check, the
+    // longer wins.
+    PitchSelectionOptions anywhere;
+    anywhere.max_first_along = 1 + anywhere.along_margin;
+    const PitchTrackChoice l = SelectPitchTrack(tracks, cam, anywhere);
     EXPECT_EQ(l.index, 0) << cam->name;
     EXPECT_EQ(l.method, "corridor") << cam->name;
+  }
+}
+
+TEST(PitchTrackSelection, ASlowMoverAlongTheCorridorIsNoPitch) {
+  const Fixture f;
+  for (Camera cam : {f.home, f.first}) {
+    cam.fps = 30;
+    // The pitch crosses the corridor in 0.43 s (13 frames). The pitcher's
+    // stride toward the plate, 2 m in 1 s (30 frames): 16.3 m of corridor
+    // would take 8 s, above max_corridor_seconds.
+    const std::vector<BallTrack2d> tracks = {
+        ProjectedTrack(cam, {-0.5, 18.0, 1.0}, {-0.5, 16.0, 1.0}, 0, 30),
+        ProjectedTrack(cam, {-0.5, 16.5, 1.75}, {0.2, 0.5, 0.6}, 36, 13)};
+    EXPECT_EQ(SelectPitchTrack(tracks, &cam, PitchSelectionOptions{}).index, 1) << cam.name;
+    // Admitting a 60 s crossing, the longer stride passes the corridor test.
+    PitchSelectionOptions slow;
+    slow.max_corridor_seconds = 60;
+    const PitchTrackChoice c = SelectPitchTrack(tracks, &cam, slow);
+    EXPECT_EQ(c.index, 0) << cam.name;
+    EXPECT_EQ(c.method, "corridor") << cam.name;
   }
 }
 
@@ -120,13 +145,18 @@ TEST(PitchTrackSelection, OptionsCheckNamesTheField) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("min_inside_share"), std::string::npos);
   }
-  o = {};
-  o.min_length_share_corridor = 0;
-  try {
-    o.Check();
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("min_length_share_corridor"), std::string::npos);
+  for (auto [field, set] :
+       std::vector<std::pair<std::string, void (*)(PitchSelectionOptions&)>>{
+           {"max_corridor_seconds", [](PitchSelectionOptions& p) { p.max_corridor_seconds = 0; }},
+           {"max_first_along", [](PitchSelectionOptions& p) { p.max_first_along = -1; }}}) {
+    o = {};
+    set(o);
+    try {
+      o.Check();
+      ADD_FAILURE() << field;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
   }
 }
 

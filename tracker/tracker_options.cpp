@@ -43,7 +43,8 @@ void VisitFields(PitchSelectionOptions& o, Visitor& v) {
   v("max_offset_fraction", o.max_offset_fraction);
   v("along_margin", o.along_margin);
   v("min_inside_share", o.min_inside_share);
-  v("min_length_share_corridor", o.min_length_share_corridor);
+  v("max_corridor_seconds", o.max_corridor_seconds);
+  v("max_first_along", o.max_first_along);
   v("min_length_share_uncalibrated", o.min_length_share_uncalibrated);
 }
 
