@@ -133,6 +133,8 @@ void LocalizationOptions::Check() const {
           "finite and >= 0, got " + Str(roi_min_padding_px));
   Require(std::isfinite(iou_min_aspect) && iou_min_aspect >= 0 && iou_min_aspect <= 1,
           "iou_min_aspect", "in [0, 1], got " + Str(iou_min_aspect));
+  Require(min_reference_joints >= 2 && min_reference_joints <= 8, "min_reference_joints",
+          "in [2, 8], got " + std::to_string(min_reference_joints));
   Require(std::isfinite(keep_reference_height) && keep_reference_height >= 0 &&
               keep_reference_height <= 1,
           "keep_reference_height", "in [0, 1], got " + Str(keep_reference_height));
@@ -188,11 +190,20 @@ LocalizedTrack LocalizePlayer(const std::vector<PoseFrame>& poses, const PixelBo
   track.start_box = start_box;
   track.frames.resize(num_frames);
 
-  // The reference for the next frame: the found box unless it is cut short.
+  // The reference for the next frame: the found box when its pose is
+  // complete enough; for a partial pose, the previous reference moved
+  // sideways to the found box's centre column (a partial pose's height and
+  // vertical centre say little, its column follows the player).
   auto update = [&](const LocalizedFrame& f, PixelBox* previous) {
-    if (f.Found() && f.box.Height() >= options.keep_reference_height * previous->Height()) {
+    if (!f.Found()) return;
+    if (TorsoLegJointCount(f.pose) >= options.min_reference_joints &&
+        f.box.Height() >= options.keep_reference_height * previous->Height()) {
       *previous = f.box;
+      return;
     }
+    const double shift = f.box.Centre().x() - previous->Centre().x();
+    previous->left += shift;
+    previous->right += shift;
   };
   PixelBox previous = start_box;
   for (int n = start_frame; n < num_frames; ++n) {

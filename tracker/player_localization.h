@@ -61,13 +61,17 @@ struct LocalizationOptions {
   // hips line up and the widened box is what a camera 45 degrees round
   // would see. Higher makes overlap with a neighbour more likely.
   double iou_min_aspect = 0.4;
-  // A found target box shorter than keep_reference_height times the
-  // previous target box's height (in [0, 1]; 0: every found box) is the
-  // frame's target but not the next frame's reference: the pose estimator
-  // has found only part of him (his shoulders, his legs missed), and a box
-  // 13 px high would make the next frame's ROI and IoU miss the whole player
-  // for good. A real change of height between frames (a crouch, a stride)
-  // is far smaller than half.
+  // A found target is the next frame's reference only when its pose is
+  // complete enough: at least min_reference_joints of the 8 torso-leg
+  // joints (in [2, 8]) found, and a box at least keep_reference_height times
+  // the previous reference's height (in [0, 1]; 0: any height). Otherwise
+  // the pose estimator has found only part of him (his shoulders, one leg):
+  // a box 13-17 px high would make the next frame's ROI and IoU miss the
+  // whole player for good, so the previous reference is only moved sideways
+  // to the partial box's centre column, which still follows him. A real
+  // change of height between frames (a crouch, a stride) is far smaller than
+  // half.
+  int min_reference_joints = 4;
   double keep_reference_height = 0.5;
   // Re-acquiring a target seen only in part: a player at the image's edge
   // (or half hidden) gives a narrow box, and once he steps fully into view
@@ -132,7 +136,8 @@ struct LocalizedTrack {
 // the one whose TorsoLegBox has the highest IoU with the hint, above
 // theta_min_iou and unambiguous), then the track runs forward to the last
 // frame and backward to frame 0. A missing frame keeps the last target box as
-// "previous", and so does a found box cut short (keep_reference_height).
+// "previous"; a found pose that is not complete enough (min_reference_joints,
+// keep_reference_height) only moves it sideways.
 // Costs O(people) per frame.
 //
 // `poses[n].frame` must equal n (ReadPoses gives that); start_frame must be a

@@ -473,12 +473,20 @@ TEST(LocalizePlayer, APoseCutShortIsNotTheNextReference) {
   }
   LocalizationOptions kept;
   kept.reacquire_min_cover = 0;
-  const LocalizedTrack t = LocalizePlayer(poses, box_at(0), 0, kept);
-  for (int n = 0; n < 6; ++n) EXPECT_TRUE(t.frames[n].Found()) << n;
-  EXPECT_NEAR(t.frames[2].box.Height(), 12, 1e-9);
-  EXPECT_NEAR(t.frames[2].iou, 456.0 / 4024, 1e-9);
+  // Its 2 joints fail min_reference_joints, its 12 px keep_reference_height:
+  // either rule alone keeps frame 1's box.
+  LocalizationOptions joints_only = kept, height_only = kept;
+  joints_only.keep_reference_height = 0;
+  height_only.min_reference_joints = 2;
+  for (const LocalizationOptions& o : {kept, joints_only, height_only}) {
+    const LocalizedTrack t = LocalizePlayer(poses, box_at(0), 0, o);
+    for (int n = 0; n < 6; ++n) EXPECT_TRUE(t.frames[n].Found()) << n;
+    EXPECT_NEAR(t.frames[2].box.Height(), 12, 1e-9);
+    EXPECT_NEAR(t.frames[2].iou, 456.0 / 4024, 1e-9);
+  }
   LocalizationOptions every_box = kept;
   every_box.keep_reference_height = 0;
+  every_box.min_reference_joints = 2;
   const LocalizedTrack lost = LocalizePlayer(poses, box_at(0), 0, every_box);
   EXPECT_TRUE(lost.frames[2].Found());
   for (int n = 3; n < 6; ++n) {
@@ -488,6 +496,38 @@ TEST(LocalizePlayer, APoseCutShortIsNotTheNextReference) {
   LocalizationOptions bad;
   bad.keep_reference_height = -0.5;
   EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("keep_reference_height"));
+  bad = {};
+  bad.min_reference_joints = 1;
+  EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("min_reference_joints"));
+}
+
+TEST(LocalizePlayer, APartialPoseMovesTheReferenceSideways) {
+  // The target (40 x 100 px) walks right 4 px a frame; in frames 2-13 only
+  // his shoulders are found (40 x 12 px, IoU 432 / 4048 = 0.107 with a
+  // full box 4 px behind). Kept in place, frame 1's box no longer overlaps
+  // him by frame 12 (44 px on); moved sideways with the shoulders it
+  // follows him, and he is found in every frame.
+  auto box_at = [](int n) {
+    const double left = 200 + 4.0 * n;
+    return PixelBox{left, 100, left + 40, 200};
+  };
+  std::vector<PoseFrame> poses(16);
+  for (int n = 0; n < 16; ++n) {
+    poses[n].frame = n;
+    PersonPose p = PersonIn(box_at(n));
+    if (n >= 2 && n <= 13) {
+      p = PersonPose{};
+      Set(p, CocoJoint::kRightShoulder, box_at(n).left, 100);
+      Set(p, CocoJoint::kLeftShoulder, box_at(n).right, 112);
+    }
+    poses[n].people.push_back(p);
+  }
+  LocalizationOptions no_reacquire;
+  no_reacquire.reacquire_min_cover = 0;
+  const LocalizedTrack t = LocalizePlayer(poses, box_at(0), 0, no_reacquire);
+  for (int n = 0; n < 16; ++n) EXPECT_TRUE(t.frames[n].Found()) << n;
+  EXPECT_NEAR(t.frames[14].box.left, box_at(14).left, 1e-9);
+  EXPECT_NEAR(t.frames[14].box.Height(), 100, 1e-9);
 }
 
 }  // namespace

@@ -83,6 +83,7 @@ void VisitFields(LocalizationOptions& o, Visitor& v) {
   v("roi_padding_fraction", o.roi_padding_fraction);
   v("roi_min_padding_px", o.roi_min_padding_px);
   v("iou_min_aspect", o.iou_min_aspect);
+  v("min_reference_joints", o.min_reference_joints);
   v("keep_reference_height", o.keep_reference_height);
   v("reacquire_min_cover", o.reacquire_min_cover);
   v("reacquire_min_growth", o.reacquire_min_growth);

@@ -24,11 +24,22 @@ double IntersectionOverUnion(const PixelBox& a, const PixelBox& b) {
   return inter / (area_a + area_b - inter);
 }
 
+namespace {
+
+constexpr std::array<CocoJoint, 8> kBoxJoints = {
+    CocoJoint::kRightShoulder, CocoJoint::kLeftShoulder, CocoJoint::kRightHip,
+    CocoJoint::kLeftHip,       CocoJoint::kRightKnee,    CocoJoint::kLeftKnee,
+    CocoJoint::kRightAnkle,    CocoJoint::kLeftAnkle};
+
+}  // namespace
+
+int TorsoLegJointCount(const PersonPose& person) {
+  int found = 0;
+  for (const CocoJoint j : kBoxJoints) found += person.joints[static_cast<int>(j)].Found();
+  return found;
+}
+
 std::optional<PixelBox> TorsoLegBox(const PersonPose& person) {
-  static constexpr std::array<CocoJoint, 8> kBoxJoints = {
-      CocoJoint::kRightShoulder, CocoJoint::kLeftShoulder, CocoJoint::kRightHip,
-      CocoJoint::kLeftHip,       CocoJoint::kRightKnee,    CocoJoint::kLeftKnee,
-      CocoJoint::kRightAnkle,    CocoJoint::kLeftAnkle};
   constexpr double kInf = std::numeric_limits<double>::infinity();
   PixelBox box{kInf, kInf, -kInf, -kInf};
   int found = 0;

@@ -66,6 +66,9 @@ inline constexpr std::array<CocoJoint, 12> kBodyJoints = {
 // box is then 0).
 std::optional<PixelBox> TorsoLegBox(const PersonPose& person);
 
+// How many of those 8 joints (shoulders, hips, knees, ankles) are found.
+int TorsoLegJointCount(const PersonPose& person);
+
 // One object detection (COCO results: bbox, category, score, frame).
 struct Detection {
   int frame = 0;
