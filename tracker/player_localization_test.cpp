@@ -412,17 +412,23 @@ TEST(LocalizePlayer, ReacquiresATargetThatStepsIntoFullView) {
   EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("reacquire_min_growth"));
 }
 
+// Frames 0 and 1 with one person each, whose TorsoLegBoxes are `a` and `b`.
+std::vector<PoseFrame> TwoFrames(const PixelBox& a, const PixelBox& b) {
+  std::vector<PoseFrame> poses(2);
+  for (int n = 0; n < 2; ++n) {
+    poses[n].frame = n;
+    poses[n].people.push_back(PersonIn(n == 0 ? a : b));
+  }
+  return poses;
+}
+
 TEST(LocalizePlayer, SliverIouIsTakenOnWidenedBoxes) {
   // A pitcher cut by the image's right edge, 6 x 68 px, then 24 x 68 px as
   // he steps in. Plain IoU: 3 * 68 / ((6 + 24 - 3) * 68) = 0.11 and, 3 px
   // further, 0. Widened to 0.4 * 68 = 27.2 px about their centres, the boxes
   // are [941.4, 968.6] and [929.4, 956.6]: IoU 15.2 / 39.2.
-  const PixelBox sliver{952, 230, 958, 298}, stepping_in{931, 230, 955, 298};
-  std::vector<PoseFrame> poses(2);
-  poses[0].frame = 0;
-  poses[1].frame = 1;
-  poses[0].people.push_back(PersonIn(sliver));
-  poses[1].people.push_back(PersonIn(stepping_in));
+  const PixelBox sliver{952, 230, 958, 298};
+  std::vector<PoseFrame> poses = TwoFrames(sliver, {931, 230, 955, 298});
   const LocalizedTrack t = LocalizePlayer(poses, sliver, 0);
   ASSERT_TRUE(t.frames[1].Found());
   EXPECT_NEAR(t.frames[1].iou, 15.2 / 39.2, 1e-9);
@@ -437,15 +443,30 @@ TEST(LocalizePlayer, SliverIouIsTakenOnWidenedBoxes) {
   EXPECT_NEAR(widened.frames[1].iou, 12.2 / 42.2, 1e-9);
   // Boxes already wider than 0.4 of their height keep their plain IoU.
   const PixelBox a{100, 100, 160, 250}, b{110, 100, 170, 250};
-  std::vector<PoseFrame> wide(2);
-  wide[0].frame = 0;
-  wide[1].frame = 1;
-  wide[0].people.push_back(PersonIn(a));
-  wide[1].people.push_back(PersonIn(b));
-  EXPECT_NEAR(LocalizePlayer(wide, a, 0).frames[1].iou, IntersectionOverUnion(a, b), 1e-12);
+  EXPECT_NEAR(LocalizePlayer(TwoFrames(a, b), a, 0).frames[1].iou, IntersectionOverUnion(a, b), 1e-12);
   LocalizationOptions bad;
   bad.iou_min_aspect = 1.5;
   EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("iou_min_aspect"));
+}
+
+// `frames` frames of one person whose TorsoLegBox is box_at(n), except in
+// frames first..last, where only his shoulders are found: at the box's top
+// corners, 12 px apart in height.
+template <class BoxAt>
+std::vector<PoseFrame> ShouldersOnlyIn(const BoxAt& box_at, int frames, int first, int last) {
+  std::vector<PoseFrame> poses(frames);
+  for (int n = 0; n < frames; ++n) {
+    poses[n].frame = n;
+    const PixelBox box = box_at(n);
+    PersonPose p = PersonIn(box);
+    if (n >= first && n <= last) {
+      p = PersonPose{};
+      Set(p, CocoJoint::kRightShoulder, box.left, box.top);
+      Set(p, CocoJoint::kLeftShoulder, box.right, box.top + 12);
+    }
+    poses[n].people.push_back(p);
+  }
+  return poses;
 }
 
 TEST(LocalizePlayer, APoseCutShortIsNotTheNextReference) {
@@ -460,17 +481,7 @@ TEST(LocalizePlayer, APoseCutShortIsNotTheNextReference) {
     const double left = 200 - 2.0 * n;
     return PixelBox{left, 100, left + 40, 200};
   };
-  std::vector<PoseFrame> poses(6);
-  for (int n = 0; n < 6; ++n) {
-    poses[n].frame = n;
-    PersonPose p = PersonIn(box_at(n));
-    if (n == 2) {
-      p = PersonPose{};
-      Set(p, CocoJoint::kRightShoulder, box_at(2).left, 100);
-      Set(p, CocoJoint::kLeftShoulder, box_at(2).right, 112);
-    }
-    poses[n].people.push_back(p);
-  }
+  const std::vector<PoseFrame> poses = ShouldersOnlyIn(box_at, 6, 2, 2);
   LocalizationOptions kept;
   kept.reacquire_min_cover = 0;
   // Its 2 joints fail min_reference_joints, its 12 px keep_reference_height:
@@ -511,17 +522,7 @@ TEST(LocalizePlayer, APartialPoseMovesTheReferenceSideways) {
     const double left = 200 + 4.0 * n;
     return PixelBox{left, 100, left + 40, 200};
   };
-  std::vector<PoseFrame> poses(16);
-  for (int n = 0; n < 16; ++n) {
-    poses[n].frame = n;
-    PersonPose p = PersonIn(box_at(n));
-    if (n >= 2 && n <= 13) {
-      p = PersonPose{};
-      Set(p, CocoJoint::kRightShoulder, box_at(n).left, 100);
-      Set(p, CocoJoint::kLeftShoulder, box_at(n).right, 112);
-    }
-    poses[n].people.push_back(p);
-  }
+  const std::vector<PoseFrame> poses = ShouldersOnlyIn(box_at, 16, 2, 13);
   LocalizationOptions no_reacquire;
   no_reacquire.reacquire_min_cover = 0;
   const LocalizedTrack t = LocalizePlayer(poses, box_at(0), 0, no_reacquire);
