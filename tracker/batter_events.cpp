@@ -364,8 +364,7 @@ std::optional<BatterLegLift> DetectBatterLegLift(const BodyJointSeries& batter, 
 }
 
 BatterEvents DetectBatterEvents(const BodyJointSeries& batter, std::optional<int> release_frame,
-                                const BatterEventsOptions& options,
-                                const BatterRunView* run_view) {
+                                const BatterEventsOptions& options, const BatterRunView* run_view) {
   BatterEvents out;
   out.first_step = DetectBatterFirstStep(batter, release_frame, options, run_view);
   if (release_frame) {

@@ -43,9 +43,9 @@ std::optional<BatterRunView> BatterRunViewFromCamera(const Camera& camera,
   CheckBodyJointSeries(batter, "BatterRunViewFromCamera(batter)");
   constexpr int kAnkles[] = {BodyJointSlot(CocoJoint::kRightAnkle),
                              BodyJointSlot(CocoJoint::kLeftAnkle)};
-  const int frames = std::min<int>(static_cast<int>(batter.px.size()),
-                                   std::max(1, static_cast<int>(std::lround(
-                                                   options.stance_seconds * batter.fps))));
+  const int frames = std::min<int>(
+      static_cast<int>(batter.px.size()),
+      std::max(1, static_cast<int>(std::lround(options.stance_seconds * batter.fps))));
   std::vector<double> xs, ys;
   for (int i = 0; i < frames; ++i) {
     for (int j : kAnkles) {

@@ -82,8 +82,7 @@ TEST(BatterRunView, HandWorkedFrontoParallelCamera) {
   EXPECT_EQ(view->stance_m.z(), 0);
   const double f = cam.fx;
   EXPECT_NEAR(view->px_per_m_upright, f / 20, 1e-9);
-  const double along =
-      f * 0.25 * h.x() * (1 / (20 - 0.25 * h.y()) + 1 / (20 + 0.25 * h.y())) / 0.5;
+  const double along = f * 0.25 * h.x() * (1 / (20 - 0.25 * h.y()) + 1 / (20 + 0.25 * h.y())) / 0.5;
   EXPECT_NEAR(view->px_per_m_along_run, along, 1e-9);
   EXPECT_NEAR(view->direction.x(), 1, 1e-12);  // first base lies to the right
   EXPECT_NEAR(view->direction.y(), 0, 1e-12);
@@ -102,8 +101,8 @@ TEST(BatterRunView, RefusesWhatCannotBeMeasured) {
                                       stance + Eigen::Vector3d(0, 0, 1.5), 960, 540, 60);
   EXPECT_FALSE(BatterRunViewFromCamera(below, ProjectedRun(below, stance, h, 30, 20, 100, 0)));
   // No ankle found in the stance.
-  const Camera side = Camera::LookAt("side", {23, 8.5, 9.5}, stance + Eigen::Vector3d(0, 0, 0.9),
-                                     960, 540, 44);
+  const Camera side =
+      Camera::LookAt("side", {23, 8.5, 9.5}, stance + Eigen::Vector3d(0, 0, 0.9), 960, 540, 44);
   BodyJointSeries no_ankles = ProjectedRun(side, stance, h, 30, 40, 100, 0);
   for (auto& v : no_ankles.valid) v[kRAnkle] = v[kLAnkle] = false;
   EXPECT_FALSE(BatterRunViewFromCamera(side, no_ankles));
@@ -124,8 +123,8 @@ TEST(BatterRunView, FirstStepTowardTheCameraIsFoundAtItsOnset) {
   // reaches 9) from frame 60 of 90 at 30 fps;
   // release at frame 30, so the first step is searched in [40, 80].
   const Eigen::Vector3d stance(0.9, 0.2, 0);
-  const Camera cam = Camera::LookAt("first", {23, 8.5, 9.5}, stance + Eigen::Vector3d(0, 0, 0.9),
-                                    960, 540, 44);
+  const Camera cam =
+      Camera::LookAt("first", {23, 8.5, 9.5}, stance + Eigen::Vector3d(0, 0, 0.9), 960, 540, 44);
   const int onset = 60;
   const BodyJointSeries batter = ProjectedRun(cam, stance, RunFrom(stance), 30, 90, onset, 6);
   const auto view = BatterRunViewFromCamera(cam, batter);

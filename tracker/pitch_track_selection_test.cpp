@@ -145,8 +145,7 @@ TEST(PitchTrackSelection, OptionsCheckNamesTheField) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("min_inside_share"), std::string::npos);
   }
-  for (auto [field, set] :
-       std::vector<std::pair<std::string, void (*)(PitchSelectionOptions&)>>{
+  for (auto [field, set] : std::vector<std::pair<std::string, void (*)(PitchSelectionOptions&)>>{
            {"max_corridor_seconds", [](PitchSelectionOptions& p) { p.max_corridor_seconds = 0; }},
            {"max_first_along", [](PitchSelectionOptions& p) { p.max_first_along = -1; }}}) {
     o = {};

@@ -81,7 +81,8 @@ PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<P
     const BodyJointSeries batter = ToBodyJointSeries(out.batter->joints);
     std::optional<int> release = ball_release_frame;
     if (!release) release = out.release_from_arm.release_frame;
-    if (camera) out.batter_run_view = BatterRunViewFromCamera(*camera, batter, options.batter_run_view);
+    if (camera)
+      out.batter_run_view = BatterRunViewFromCamera(*camera, batter, options.batter_run_view);
     out.batter_events = DetectBatterEvents(batter, release, options.batter_events,
                                            out.batter_run_view ? &*out.batter_run_view : nullptr);
     out.timings.events_ms += MsSince(t0);

@@ -443,7 +443,8 @@ TEST(LocalizePlayer, SliverIouIsTakenOnWidenedBoxes) {
   EXPECT_NEAR(widened.frames[1].iou, 12.2 / 42.2, 1e-9);
   // Boxes already wider than 0.4 of their height keep their plain IoU.
   const PixelBox a{100, 100, 160, 250}, b{110, 100, 170, 250};
-  EXPECT_NEAR(LocalizePlayer(TwoFrames(a, b), a, 0).frames[1].iou, IntersectionOverUnion(a, b), 1e-12);
+  EXPECT_NEAR(LocalizePlayer(TwoFrames(a, b), a, 0).frames[1].iou, IntersectionOverUnion(a, b),
+              1e-12);
   LocalizationOptions bad;
   bad.iou_min_aspect = 1.5;
   EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("iou_min_aspect"));
