@@ -53,14 +53,14 @@ struct LocalizationOptions {
 
   // Before any IoU is taken, a box narrower than iou_min_aspect times its
   // height is widened about its centre to that width (in [0, 1]; 0 keeps the
-  // boxes). A player cut by the image's edge, or seen edge-on, gives a
-  // sliver a few pixels wide, whose IoU with the next frame's box drops to
-  // zero with a few pixels of motion (a pitcher stepping into view from the
-  // edge is lost for good). A standing player's torso-leg box is wider than
-  // 0.4 of its height seen from the front; seen edge-on, the shoulders and
-  // hips line up and the widened box is what a camera 45 degrees round
-  // would see. Higher makes overlap with a neighbour more likely.
-  double iou_min_aspect = 0.4;
+  // boxes). A player cut by the image's edge gives a sliver a few pixels
+  // wide, whose IoU with the next frame's box drops to zero with a few
+  // pixels of motion (a pitcher stepping into view from the edge is lost for
+  // good). Higher makes overlap with a neighbour, or with the other half of
+  // a pose the estimator split in two, more likely: at 0.4 the upper half of
+  // a split pitcher beside his reference was taken and the pitcher lost for
+  // 32 frames on a sampled play; 0.25 keeps the sliver and not that.
+  double iou_min_aspect = 0.25;
   // A found target is the next frame's reference only when its pose is
   // complete enough: at least min_reference_joints of the 8 torso-leg
   // joints (in [2, 8]) found, and a box at least keep_reference_height times

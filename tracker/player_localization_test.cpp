@@ -425,14 +425,14 @@ std::vector<PoseFrame> TwoFrames(const PixelBox& a, const PixelBox& b) {
 TEST(LocalizePlayer, SliverIouIsTakenOnWidenedBoxes) {
   // A pitcher cut by the image's right edge, 6 x 68 px, then 24 x 68 px as
   // he steps in. Plain IoU: 3 * 68 / ((6 + 24 - 3) * 68) = 0.11 and, 3 px
-  // further, 0. Widened to 0.4 * 68 = 27.2 px about their centres, the boxes
-  // are [941.4, 968.6] and [929.4, 956.6]: IoU 15.2 / 39.2.
+  // further, 0. Widened to 0.25 * 68 = 17 px about its centre, the sliver is
+  // [946.5, 963.5] (the other is wider already): IoU 8.5 / 32.5.
   const PixelBox sliver{952, 230, 958, 298};
   std::vector<PoseFrame> poses = TwoFrames(sliver, {931, 230, 955, 298});
   const LocalizedTrack t = LocalizePlayer(poses, sliver, 0);
   ASSERT_TRUE(t.frames[1].Found());
-  EXPECT_NEAR(t.frames[1].iou, 15.2 / 39.2, 1e-9);
-  // A sliver 3 px further in: no plain overlap at all, widened 12.2 / 42.2.
+  EXPECT_NEAR(t.frames[1].iou, 8.5 / 32.5, 1e-9);
+  // 3 px further in: no plain overlap at all, widened 5.5 / 35.5.
   poses[1].people[0] = PersonIn({928, 230, 952, 298});
   LocalizationOptions plain;
   plain.iou_min_aspect = 0;
@@ -440,8 +440,8 @@ TEST(LocalizePlayer, SliverIouIsTakenOnWidenedBoxes) {
   EXPECT_FALSE(LocalizePlayer(poses, sliver, 0, plain).frames[1].Found());
   const LocalizedTrack widened = LocalizePlayer(poses, sliver, 0);
   ASSERT_TRUE(widened.frames[1].Found());
-  EXPECT_NEAR(widened.frames[1].iou, 12.2 / 42.2, 1e-9);
-  // Boxes already wider than 0.4 of their height keep their plain IoU.
+  EXPECT_NEAR(widened.frames[1].iou, 5.5 / 35.5, 1e-9);
+  // Boxes already wider than 0.25 of their height keep their plain IoU.
   const PixelBox a{100, 100, 160, 250}, b{110, 100, 170, 250};
   EXPECT_NEAR(LocalizePlayer(TwoFrames(a, b), a, 0).frames[1].iou, IntersectionOverUnion(a, b),
               1e-12);
