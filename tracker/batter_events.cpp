@@ -6,6 +6,7 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/median.h"
 
 namespace lego {
 
@@ -16,16 +17,6 @@ void Require(bool ok, const std::string& field, const std::string& constraint) {
 }
 
 std::string Str(double v) { return std::to_string(v); }
-
-// Median of v (non-empty); reorders v.
-double Median(std::vector<double>& v) {
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + h, v.end());
-  const double upper = v[h];
-  if (v.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(v.begin(), v.begin() + h);
-  return 0.5 * (lower + upper);
-}
 
 // The median over `joints` of the x-gradient at each series index; nullopt
 // where fewer than half of them have a gradient.
@@ -49,7 +40,7 @@ std::vector<std::optional<double>> MedianXGradient(const BodyJointSeries& s,
         g.push_back(s.px[i][j].x() - s.px[i - 1][j].x());
       }
     }
-    if (!g.empty() && g.size() >= needed) out[i] = Median(g);
+    if (!g.empty() && g.size() >= needed) out[i] = MedianInPlace(g);
   }
   return out;
 }
@@ -66,7 +57,7 @@ int InferDirection(const BodyJointSeries& s, int from, const std::vector<int>& j
     if (a < b) d.push_back(s.px[b][j].x() - s.px[a][j].x());
   }
   if (d.empty()) return 0;
-  const double m = Median(d);
+  const double m = MedianInPlace(d);
   return m > 0 ? 1 : (m < 0 ? -1 : 0);
 }
 
@@ -91,7 +82,7 @@ void MedianDisplacement(const BodyJointSeries& s, const std::vector<int>& joints
       d.push_back(scale * axis.dot(s.px[i][j] - *ref[j]));
     }
     if (!d.empty() && d.size() >= needed) {
-      (*x)[i] = Median(d);
+      (*x)[i] = MedianInPlace(d);
       (*valid)[i] = true;
     }
   }
@@ -112,7 +103,7 @@ double BatterBodyHeightPx(const BodyJointSeries& batter) {
     }
     if (found >= 6) heights.push_back(hi - lo);
   }
-  return heights.empty() ? 0.0 : Median(heights);
+  return heights.empty() ? 0.0 : MedianInPlace(heights);
 }
 
 std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,

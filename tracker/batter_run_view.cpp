@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/median.h"
 
 namespace lego {
 
@@ -13,14 +14,6 @@ namespace {
 
 void Require(bool ok, const std::string& field, const std::string& constraint) {
   if (!ok) throw InputError("BatterRunViewOptions." + field, "must be " + constraint);
-}
-
-double MedianOf(std::vector<double> v) {
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + h, v.end());
-  const double upper = v[h];
-  if (v.size() % 2 == 1) return upper;
-  return 0.5 * (*std::max_element(v.begin(), v.begin() + h) + upper);
 }
 
 }  // namespace
@@ -55,7 +48,7 @@ std::optional<BatterRunView> BatterRunViewFromCamera(const Camera& camera,
     }
   }
   if (xs.empty()) return std::nullopt;
-  const Ray3d ray = camera.RayThroughPixel({MedianOf(xs), MedianOf(ys)});
+  const Ray3d ray = camera.RayThroughPixel({MedianInPlace(xs), MedianInPlace(ys)});
   // The ray meets z = ankle_height_m ahead of the camera only when it descends
   // toward that plane.
   const double drop = ray.origin.z() - options.ankle_height_m;

@@ -1,7 +1,6 @@
 #include "tracker/pitch_track_selection.h"
 
 #include <cmath>
-#include <vector>
 
 #include "tracker/core/input_error.h"
 
@@ -87,46 +86,38 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     }
     return tracks[a].confidence > tracks[b].confidence;
   };
-  auto longest_of = [&](const std::vector<int>& candidates) {
-    int longest = -1;
-    for (int i : candidates) {
-      if (longest < 0 || longer(i, longest)) longest = i;
-    }
-    return longest;
-  };
-  // The earliest candidate with at least min_share of the longest one's
-  // points (ties: the longer).
-  auto earliest_long = [&](const std::vector<int>& candidates, double min_share) {
-    const int longest = longest_of(candidates);
-    const double min_points = min_share * static_cast<double>(tracks[longest].points.size());
-    int earliest = -1;
-    for (int i : candidates) {
-      if (tracks[i].points.empty() || static_cast<double>(tracks[i].points.size()) < min_points) {
-        continue;
-      }
-      if (earliest < 0 || tracks[i].points.front().frame < tracks[earliest].points.front().frame ||
-          (tracks[i].points.front().frame == tracks[earliest].points.front().frame &&
-           longer(i, earliest))) {
-        earliest = i;
-      }
-    }
-    return earliest >= 0 ? earliest : longest;
-  };
-  std::vector<int> all(tracks.size());
-  for (size_t i = 0; i < tracks.size(); ++i) all[i] = static_cast<int>(i);
+  int longest = 0;
+  for (int i = 1; i < static_cast<int>(tracks.size()); ++i) {
+    if (longer(i, longest)) longest = i;
+  }
   if (camera) {
     const auto from = camera->ProjectToPixel(options.release_point_m);
     const auto to = camera->ProjectToPixel(options.plate_point_m);
-    std::vector<int> corridor;
+    int best = -1;
     if (from && to) {
-      for (int i : all) {
-        if (InCorridor(tracks[i], *from, *to, camera->fps, options)) corridor.push_back(i);
+      for (int i = 0; i < static_cast<int>(tracks.size()); ++i) {
+        if (InCorridor(tracks[i], *from, *to, camera->fps, options) &&
+            (best < 0 || longer(i, best))) {
+          best = i;
+        }
       }
     }
-    if (!corridor.empty()) return take(longest_of(corridor), "corridor");
-    return take(longest_of(all), "longest");
+    return best >= 0 ? take(best, "corridor") : take(longest, "longest");
   }
-  return take(earliest_long(all, options.min_length_share_uncalibrated), "earliest_long");
+  const double min_points =
+      options.min_length_share_uncalibrated * static_cast<double>(tracks[longest].points.size());
+  int earliest = -1;
+  for (int i = 0; i < static_cast<int>(tracks.size()); ++i) {
+    if (tracks[i].points.empty() || static_cast<double>(tracks[i].points.size()) < min_points) {
+      continue;
+    }
+    if (earliest < 0 || tracks[i].points.front().frame < tracks[earliest].points.front().frame ||
+        (tracks[i].points.front().frame == tracks[earliest].points.front().frame &&
+         longer(i, earliest))) {
+      earliest = i;
+    }
+  }
+  return take(earliest >= 0 ? earliest : longest, "earliest_long");
 }
 
 }  // namespace lego
