@@ -1,7 +1,5 @@
 #include "sim/batter_motion.h"
 
-#include "sim/random_streams.h"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -11,6 +9,8 @@
 #include <tuple>
 #include <utility>
 
+#include "sim/random_streams.h"
+#include "tracker/core/field_geometry.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
 
@@ -20,9 +20,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kPlateFrontYM = 0.4318;
-// First base: 90 ft from the plate's rear point along the first-base line
-// (x = y = 27.432 m / sqrt(2)).
-constexpr double kFirstBaseXYM = 27.432 * 0.70710678118654752;
 
 // A planned miss passes at least this far from the ball (surface to surface).
 constexpr double kMissClearanceM = 0.04;
@@ -653,7 +650,7 @@ void BatterMotion::BuildRun(const BodyTargets& finish) {
   const double ankle_z = proportions_.AnkleHeight();
   const double leg = proportions_.Thigh() + proportions_.Shank();
   const Eigen::Vector3d pelvis0 = finish.pelvis_m;
-  Eigen::Vector3d h = Mirror(Eigen::Vector3d(kFirstBaseXYM, kFirstBaseXYM, 0)) - pelvis0;
+  Eigen::Vector3d h = Mirror(kFirstBaseM) - pelvis0;
   h.z() = 0;
   const double path_len = h.norm() - 0.3;
   h.normalize();

@@ -15,14 +15,9 @@
 
 #include "tracker/body_joint_series.h"
 #include "tracker/core/camera.h"
+#include "tracker/core/field_geometry.h"
 
 namespace lego {
-
-// First base in the world frame (metres): 90 ft from the rear point of home
-// plate along the first-base foul line, which runs at 45 degrees between +x
-// and +y.
-inline const Eigen::Vector3d kFirstBaseM(27.432 * 0.70710678118654752, 27.432 * 0.70710678118654752,
-                                         0.0);
 
 // The run's image geometry at the batter's stance.
 struct BatterRunView {
