@@ -61,30 +61,48 @@ int InferDirection(const BodyJointSeries& s, int from, const std::vector<int>& j
   return m > 0 ? 1 : (m < 0 ? -1 : 0);
 }
 
-// Median over `joints` of the joint's displacement from its first found
-// position at or after index `from`, projected on `axis` and times `scale`,
-// at every index from `from` on; invalid where fewer than half the joints are
-// found (or have no reference yet).
-void MedianDisplacement(const BodyJointSeries& s, const std::vector<int>& joints, int from,
-                        const Eigen::Vector2d& axis, double scale, std::vector<double>* x,
-                        std::vector<bool>* valid) {
+// The batter's motion summed frame by frame: 0 at the first index from
+// `from` where at least half of `joints` are found, then at each later such
+// index the previous value plus the median, over the joints found there and
+// at the previous such index, of the joint's motion between them projected
+// on `axis` and times `scale`; invalid elsewhere (fewer than half the joints,
+// or fewer than half found at both ends of the step).
+// Why not each joint's displacement from a reference position: the median of
+// displacements shifts with every joint's reference sample, and one noisy
+// reference offsets that joint for the whole series. The per-step median
+// needs no reference, and a glitch of one joint enters only the steps where it
+// outvotes the others.
+void MedianCumulativeMotion(const BodyJointSeries& s, const std::vector<int>& joints, int from,
+                            const Eigen::Vector2d& axis, double scale, std::vector<double>* x,
+                            std::vector<bool>* valid) {
   const int n = static_cast<int>(s.px.size());
   x->assign(n, 0.0);
   valid->assign(n, false);
-  std::vector<std::optional<Eigen::Vector2d>> ref(12);
   const size_t needed = (joints.size() + 1) / 2;
-  std::vector<double> d;
+  auto found = [&](int i) {
+    size_t count = 0;
+    for (int j : joints) count += s.valid[i][j] ? 1 : 0;
+    return count >= needed;
+  };
+  int prev = -1;
+  std::vector<double> step;
   for (int i = std::max(0, from); i < n; ++i) {
-    d.clear();
-    for (int j : joints) {
-      if (!s.valid[i][j]) continue;
-      if (!ref[j]) ref[j] = s.px[i][j];
-      d.push_back(scale * axis.dot(s.px[i][j] - *ref[j]));
-    }
-    if (!d.empty() && d.size() >= needed) {
-      (*x)[i] = MedianInPlace(d);
+    if (!found(i)) continue;
+    if (prev < 0) {
       (*valid)[i] = true;
+      prev = i;
+      continue;
     }
+    step.clear();
+    for (int j : joints) {
+      if (s.valid[i][j] && s.valid[prev][j]) {
+        step.push_back(scale * axis.dot(s.px[i][j] - s.px[prev][j]));
+      }
+    }
+    if (step.size() < needed) continue;
+    (*x)[i] = (*x)[prev] + MedianInPlace(step);
+    (*valid)[i] = true;
+    prev = i;
   }
 }
 
@@ -243,7 +261,7 @@ std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batt
     }
     std::vector<double> x;
     std::vector<bool> valid;
-    MedianDisplacement(batter, options.displacement_joints, lo - back, axis, scale, &x, &valid);
+    MedianCumulativeMotion(batter, options.displacement_joints, lo - back, axis, scale, &x, &valid);
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
     for (int e = lo; e <= hi; ++e) {
       if (!valid[e]) continue;

@@ -45,12 +45,13 @@ enum class FirstStepMethod {
   // threshold on speed fires only once the runner is fast: an accelerating
   // start (a 0.8 s speed build-up, as a sprinter's) is found 0.3-0.7 s late.
   kGradientThreshold,
-  // The run is found where the batter's median joint x has moved
-  // leave_body_heights body heights from its extreme since the window
-  // start (a swing or a lunge moves him far less); its onset is then the
-  // frame t0 of the least-squares fit of "at rest, then constant
-  // acceleration" (x = c for t < t0, c + a (t - t0)^2 after, a > 0 in the run
-  // direction) to the median joint x over the onset_window frames before.
+  // The run is found where the batter's x motion (the median of his joints'
+  // motion, summed frame by frame) has gone leave_body_heights body heights
+  // from its extreme since the window start (a swing or a lunge moves him
+  // far less); its onset is then the frame t0 of the least-squares fit of
+  // "at rest, then constant acceleration" (x = c for t < t0, c + a (t -
+  // t0)^2 after, a > 0 in the run direction) to that motion over the
+  // onset_window frames before.
   // This is the moment the paper's manually corrected labels mark: the start
   // of the run, not the frame it gets fast.
   kDisplacementOnset,
@@ -69,10 +70,10 @@ struct BatterEventsOptions {
   // direction from its extreme since the window start. Resolution and
   // distance independent. Lower finds a run sooner but may take a big lunge
   // or stride for one; higher needs more of the run in the clip.
-  // Measured over displacement_joints on 35 sampled 30 fps plays (s303):
-  // before the run the median excursion stays below 0.10 body heights from
-  // behind home plate and 0.19 from the first-base side; 0.3 finds the run
-  // 7-11 frames after its first step.
+  // Measured over displacement_joints on 43 runs of three sampled 30 fps
+  // sets (s303, s404, s505): before the run the motion's excursion stays
+  // below 0.08 body heights from behind home plate and 0.18 from the
+  // first-base side (MEASURED2).
   double leave_body_heights = 0.3;
   // kDisplacementOnset: joints whose median displacement is measured (slots
   // into kBodyJoints). Hips, knees and ankles: the arms' swing and follow-
@@ -80,11 +81,18 @@ struct BatterEventsOptions {
   // run, reach twice as far as the legs before the batter runs.
   std::vector<int> displacement_joints = {6, 7, 8, 9, 10, 11};
   // kDisplacementOnset: frames (at reference_fps, >= 2) before the detection
-  // searched for the onset and fitted. Must reach back to the onset: the run
-  // covers leave_body_heights in ~0.3-0.5 s. Longer averages more pose noise
-  // but fits the constant-acceleration model over a longer, less quadratic
-  // stretch.
-  int onset_window = 12;
+  // searched for the onset and fitted; an onset further back is found at the
+  // window's start. Must reach back to the onset: the run covers
+  // leave_body_heights in ~0.3-0.5 s. Longer averages more pose noise, but
+  // reaches into the swing's follow-through, which often ends only a few
+  // frames before the step: the fit then takes the follow-through's motion
+  // for the start of the run and finds it early. Shorter finds an onset
+  // further back than the window late, at the window's start.
+  // Measured on 86 runs of three sampled 30 fps sets (s303, s404, s505),
+  // found 5-11 frames after the first step: with 9 all 86 are within 3
+  // frames, the mean error per block between -0.8 and +0.5; 8 and 10 also
+  // find all 86 (mean errors up to +1.5 and -1.6 frames), 12 finds 78.
+  int onset_window = 9;
   // kDisplacementOnset with a run view (a calibrated block): the displacement
   // is the median joint motion along the run's image direction, converted to
   // the image length the same metres would have across the view
@@ -191,9 +199,11 @@ std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,
 // half the gradient joints. The window is [r + first_step_after_release_min,
 // r + first_step_after_release_max] (scaled) when `release_frame` is given,
 // else the whole series. nullopt when no level finds a run.
-// kDisplacementOnset: the same window and run direction; the median over the
-// displacement joints of x minus the joint's first found x (from the window start
-// less onset_window) is the batter's displacement; the first window frame e
+// kDisplacementOnset: the same window and run direction; the batter's
+// displacement is his motion summed frame by frame from the window start less
+// onset_window, each frame adding the median over the displacement joints of
+// their x motion since the previous frame (no joint's reference position
+// enters, so one joint's noisy first sample cannot offset it); the first window frame e
 // where it lies leave_body_heights * BatterBodyHeightPx beyond its extreme
 // since the window start (beyond the minimum for +x, the maximum for -x;
 // either for kEither, whichever comes first) detects the run, and the first

@@ -13,6 +13,8 @@ namespace {
 
 constexpr int kLKnee = BodyJointSlot(CocoJoint::kLeftKnee);
 constexpr int kLAnkle = BodyJointSlot(CocoJoint::kLeftAnkle);
+constexpr int kRKnee = BodyJointSlot(CocoJoint::kRightKnee);
+constexpr int kRAnkle = BodyJointSlot(CocoJoint::kRightAnkle);
 
 // The paper's gradient method (the default is the displacement onset).
 BatterEventsOptions Gradient() {
@@ -262,6 +264,31 @@ TEST(BatterFirstStep, DisplacementOnsetIsIndependentOfImageScale) {
   const auto step = DetectBatterFirstStep(s, 360, {});
   ASSERT_TRUE(step);
   EXPECT_EQ(step->frame, 480);
+}
+
+TEST(BatterFirstStep, DisplacementOnsetNeedsNoReferencePosition) {
+  // The run moves the hips and the left leg from frame 120; the right knee
+  // and ankle stay planted. In the series' first frame the left knee and
+  // ankle are found 60 px to the right (a pose glitch). Measured from each
+  // joint's first position, those two would lie 60 px behind the other
+  // runners, and the median of the six displacements (the mean of the 3rd
+  // and 4th) would stay with the two planted joints at 0 until the run has
+  // gone 60 px, 5.5 frames in (that measure finds the onset at 124). The
+  // per-frame median motion takes
+  // the glitch's return as one step of two joints out of six, and sums the
+  // run's motion from its first frame.
+  BodyJointSeries s = AcceleratingBatter(30, 1, 2);
+  const BodyJointSeries planted = Batter(30, 1, 0);
+  for (size_t t = 0; t < s.px.size(); ++t) {
+    s.px[t][kRKnee] = planted.px[t][kRKnee];
+    s.px[t][kRAnkle] = planted.px[t][kRAnkle];
+  }
+  s.px[0][kLKnee].x() += 60;
+  s.px[0][kLAnkle].x() += 60;
+  const auto step = DetectBatterFirstStep(s, std::nullopt, {});
+  ASSERT_TRUE(step);
+  EXPECT_EQ(step->frame, 120);
+  EXPECT_EQ(step->direction, 1);
 }
 
 TEST(BatterFirstStep, DisplacementOnsetIgnoresSwingAndLunge) {

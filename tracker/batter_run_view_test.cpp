@@ -133,7 +133,10 @@ TEST(BatterRunView, FirstStepTowardTheCameraIsFoundAtItsOnset) {
   EXPECT_GT(foreshortening, 0.3);
   EXPECT_LT(foreshortening, 0.7);
 
-  const BatterEventsOptions options;
+  // This slow start reaches leave_body_heights along the run 12 frames after
+  // its onset: the window must reach back further than the default 9.
+  BatterEventsOptions options;
+  options.onset_window = 14;
   const auto with_view = DetectBatterFirstStep(batter, 30, options, &*view);
   ASSERT_TRUE(with_view);
   // Noise free, the stretch before the onset is exactly at rest.
