@@ -69,10 +69,15 @@ struct LocalizationOptions {
   // a box 13-17 px high would make the next frame's ROI and IoU miss the
   // whole player for good, so the previous reference is only moved sideways
   // to the partial box's centre column, which still follows him. A real
-  // change of height between frames (a crouch, a stride) is far smaller than
-  // half.
+  // change of height between frames is far smaller: over 39,600 frame pairs
+  // of pitchers and batters on four sampled 30 fps sets, the true torso-leg
+  // box never shrank below 0.85 of the previous frame's. At 0.5 a pitcher's
+  // upper half (0.51 and 0.65 of his height) became the reference on two
+  // fresh plays and he was lost for 58 and 23 frames. Lower takes more
+  // partial poses for the player; higher keeps a stale height through a
+  // fast change of size (at lower fps).
   int min_reference_joints = 4;
-  double keep_reference_height = 0.5;
+  double keep_reference_height = 0.75;
   // Re-acquiring a target seen only in part: a player at the image's edge
   // (or half hidden) gives a narrow box, and once he steps fully into view
   // his box overlaps that sliver with IoU below theta_min_iou, so the track

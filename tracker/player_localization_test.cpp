@@ -513,6 +513,63 @@ TEST(LocalizePlayer, APoseCutShortIsNotTheNextReference) {
   EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("min_reference_joints"));
 }
 
+TEST(LocalizePlayer, HisUpperHalfIsNotTheNextReference) {
+  // A pitcher at the image's top strides toward the camera: his 20 x 50 px
+  // torso-leg box moves down 3 px a frame. In frame 2 the pose estimator
+  // finds his shoulders, a hip and the lifted knee (4 joints; a box 30 px
+  // high, 0.6 of the reference); in frames 3-7 only his hips, knees and
+  // ankles (from 0.45 of his height down: 27.5 px); from frame 8 all of him.
+  // Kept at frame 1's box [23, 73] (keep_reference_height 0.75), frame n's
+  // legs overlap it by 30.5 - 3 n rows: IoU 430 / 1120 = 0.38 at n = 3 down
+  // to 190 / 1360 = 0.14 at n = 7, all found. With the upper half [26, 56]
+  // as reference (0.5), the legs overlap it by 4.5 and 1.5 rows (IoU 0.085,
+  // 0.027) and then lie below its ROI (y 11-71): frames 3-7 are missed, the
+  // case of a sampled play where he was lost for the rest of it.
+  auto box_at = [](int n) {
+    const double top = 20 + 3.0 * n;
+    return PixelBox{470, top, 490, top + 50};
+  };
+  std::vector<PoseFrame> poses;
+  for (int n = 0; n < 10; ++n) {
+    const PixelBox b = box_at(n);
+    const double h = b.Height();
+    PersonPose p;
+    if (n == 2) {
+      Set(p, CocoJoint::kRightShoulder, b.left, b.top);
+      Set(p, CocoJoint::kLeftShoulder, b.right, b.top + 2);
+      Set(p, CocoJoint::kRightHip, b.left + 4, b.top + 0.45 * h);
+      Set(p, CocoJoint::kLeftKnee, b.right - 2, b.top + 0.6 * h);
+    } else if (n >= 3 && n <= 7) {
+      Set(p, CocoJoint::kRightHip, b.left, b.top + 0.45 * h);
+      Set(p, CocoJoint::kLeftHip, b.right, b.top + 0.45 * h);
+      Set(p, CocoJoint::kRightKnee, b.left + 2, b.top + 0.7 * h);
+      Set(p, CocoJoint::kLeftKnee, b.right - 2, b.top + 0.7 * h);
+      Set(p, CocoJoint::kRightAnkle, b.left, b.bottom);
+      Set(p, CocoJoint::kLeftAnkle, b.right, b.bottom);
+    } else {
+      p = PersonIn(b);
+    }
+    PoseFrame f;
+    f.frame = n;
+    f.people.push_back(p);
+    poses.push_back(f);
+  }
+  LocalizationOptions kept;  // the default keep_reference_height
+  kept.reacquire_min_cover = 0;
+  const LocalizedTrack t = LocalizePlayer(poses, box_at(0), 0, kept);
+  for (int n = 0; n < 10; ++n) EXPECT_TRUE(t.frames[n].Found()) << n;
+  EXPECT_NEAR(t.frames[2].box.Height(), 30, 1e-9);
+  EXPECT_NEAR(t.frames[3].iou, 430.0 / 1120, 1e-9);
+  EXPECT_NEAR(t.frames[7].iou, 190.0 / 1360, 1e-9);
+  LocalizationOptions half = kept;
+  half.keep_reference_height = 0.5;
+  const LocalizedTrack lost = LocalizePlayer(poses, box_at(0), 0, half);
+  EXPECT_TRUE(lost.frames[2].Found());
+  for (int n = 3; n <= 7; ++n) EXPECT_FALSE(lost.frames[n].Found()) << n;
+  EXPECT_EQ(lost.frames[3].miss, LocalizationMiss::kBelowMinIou);
+  EXPECT_EQ(lost.frames[5].miss, LocalizationMiss::kNoPersonInRoi);
+}
+
 TEST(LocalizePlayer, APartialPoseMovesTheReferenceSideways) {
   // The target (40 x 100 px) walks right 4 px a frame; in frames 2-13 only
   // his shoulders are found (40 x 12 px, IoU 432 / 4048 = 0.107 with a
