@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "tracker/core/input_error.h"
@@ -194,27 +195,41 @@ LocalizedTrack LocalizePlayer(const std::vector<PoseFrame>& poses, const PixelBo
   // complete enough; for a partial pose, the previous reference moved
   // sideways to the found box's centre column (a partial pose's height and
   // vertical centre say little, its column follows the player).
-  auto update = [&](const LocalizedFrame& f, PixelBox* previous) {
-    if (!f.Found()) return;
+  // Returns the found box when it was such a partial pose.
+  auto update = [&](const LocalizedFrame& f, PixelBox* previous) -> std::optional<PixelBox> {
+    if (!f.Found()) return std::nullopt;
     if (TorsoLegJointCount(f.pose) >= options.min_reference_joints &&
         f.box.Height() >= options.keep_reference_height * previous->Height()) {
       *previous = f.box;
-      return;
+      return std::nullopt;
     }
     const double shift = f.box.Centre().x() - previous->Centre().x();
     previous->left += shift;
     previous->right += shift;
+    return f.box;
+  };
+  // Decides frame n against the reference, then against the previous frame's
+  // partial box when that finds no one (match_partial_pose).
+  auto decide = [&](int n, const PixelBox& previous, const std::optional<PixelBox>& partial) {
+    LocalizedFrame f = Decide(poses[n], previous, options);
+    if (!f.Found() && partial && options.match_partial_pose &&
+        (f.miss == LocalizationMiss::kNoPersonInRoi || f.miss == LocalizationMiss::kBelowMinIou)) {
+      LocalizedFrame g = Decide(poses[n], *partial, options);
+      if (g.Found()) return g;
+    }
+    return f;
   };
   PixelBox previous = start_box;
+  std::optional<PixelBox> partial;
   for (int n = start_frame; n < num_frames; ++n) {
-    track.frames[n] = Decide(poses[n], previous, options);
-    update(track.frames[n], &previous);
+    track.frames[n] = decide(n, previous, partial);
+    partial = update(track.frames[n], &previous);
   }
   previous = start_box;
-  update(track.frames[start_frame], &previous);
+  partial = update(track.frames[start_frame], &previous);
   for (int n = start_frame - 1; n >= 0; --n) {
-    track.frames[n] = Decide(poses[n], previous, options);
-    update(track.frames[n], &previous);
+    track.frames[n] = decide(n, previous, partial);
+    partial = update(track.frames[n], &previous);
   }
   return track;
 }

@@ -78,6 +78,16 @@ struct LocalizationOptions {
   // fast change of size (at lower fps).
   int min_reference_joints = 4;
   double keep_reference_height = 0.75;
+  // When a frame finds no one against the reference (nobody in its ROI, or
+  // no IoU above theta_min_iou) and the previous frame's target was such a
+  // partial pose, the frame is decided once more against that partial box:
+  // a pose estimator that finds only part of a player tends to find the same
+  // part next frame, and a small box inside the full-height reference has
+  // an IoU below theta_min_iou with it. On the default 120 fps play the
+  // striding pitcher seen from the first-base side was missed in 7 frames
+  // without this, 2 with it (as with every partial box as reference). false:
+  // the reference alone.
+  bool match_partial_pose = true;
   // Re-acquiring a target seen only in part: a player at the image's edge
   // (or half hidden) gives a narrow box, and once he steps fully into view
   // his box overlaps that sliver with IoU below theta_min_iou, so the track
@@ -116,7 +126,9 @@ struct LocalizedFrame {
   // The chosen person and its TorsoLegBox (meaningful only when found).
   PersonPose pose;
   PixelBox box;
-  // IoU of `box` with the previous target box (the start box at the start).
+  // IoU of `box` with the box it was matched against: the reference (the
+  // start box at the start), or the previous frame's partial box
+  // (LocalizationOptions::match_partial_pose).
   double iou = 0;
   LocalizationMiss miss = LocalizationMiss::kNoPersonInRoi;
   // How many people of the frame were candidates (box centre in the ROI).

@@ -570,6 +570,45 @@ TEST(LocalizePlayer, HisUpperHalfIsNotTheNextReference) {
   EXPECT_EQ(lost.frames[5].miss, LocalizationMiss::kNoPersonInRoi);
 }
 
+TEST(LocalizePlayer, APartOfHimIsMatchedAgainstTheLastPart) {
+  // The target stands still (40 x 100 px). In frame 2 only his shoulders are
+  // found (40 x 12 at the top: IoU 480 / 4000 = 0.12 with the reference,
+  // found, but partial: not the reference). In frame 3 the shoulders are
+  // found closer together (24 x 10 inside that box): IoU 240 / 4000 = 0.06
+  // with the reference, missed; against frame 2's box 240 / 480 = 0.5.
+  const PixelBox full{200, 100, 240, 200};
+  std::vector<PoseFrame> poses;
+  for (int n = 0; n < 6; ++n) {
+    PersonPose p;
+    if (n == 2) {
+      Set(p, CocoJoint::kRightShoulder, 200, 100);
+      Set(p, CocoJoint::kLeftShoulder, 240, 112);
+    } else if (n == 3) {
+      Set(p, CocoJoint::kRightShoulder, 208, 101);
+      Set(p, CocoJoint::kLeftShoulder, 232, 111);
+    } else {
+      p = PersonIn(full);
+    }
+    PoseFrame f;
+    f.frame = n;
+    f.people.push_back(p);
+    poses.push_back(f);
+  }
+  LocalizationOptions o;
+  o.reacquire_min_cover = 0;
+  const LocalizedTrack t = LocalizePlayer(poses, full, 0, o);
+  for (int n = 0; n < 6; ++n) EXPECT_TRUE(t.frames[n].Found()) << n;
+  EXPECT_NEAR(t.frames[2].iou, 480.0 / 4000, 1e-9);
+  EXPECT_NEAR(t.frames[3].iou, 0.5, 1e-9);
+  EXPECT_NEAR(t.frames[4].iou, 1, 1e-9);  // the reference stayed the full box
+  o.match_partial_pose = false;
+  const LocalizedTrack plain = LocalizePlayer(poses, full, 0, o);
+  EXPECT_FALSE(plain.frames[3].Found());
+  EXPECT_EQ(plain.frames[3].miss, LocalizationMiss::kBelowMinIou);
+  EXPECT_NEAR(plain.frames[3].iou, 240.0 / 4000, 1e-9);
+  for (int n : {0, 1, 2, 4, 5}) EXPECT_TRUE(plain.frames[n].Found()) << n;
+}
+
 TEST(LocalizePlayer, APartialPoseMovesTheReferenceSideways) {
   // The target (40 x 100 px) walks right 4 px a frame; in frames 2-13 only
   // his shoulders are found (40 x 12 px, IoU 432 / 4048 = 0.107 with a

@@ -85,6 +85,7 @@ void VisitFields(LocalizationOptions& o, Visitor& v) {
   v("iou_min_aspect", o.iou_min_aspect);
   v("min_reference_joints", o.min_reference_joints);
   v("keep_reference_height", o.keep_reference_height);
+  v("match_partial_pose", o.match_partial_pose);
   v("reacquire_min_cover", o.reacquire_min_cover);
   v("reacquire_min_growth", o.reacquire_min_growth);
 }
