@@ -73,10 +73,10 @@ struct BatterEventsOptions {
   // Measured over displacement_joints on 43 runs of three sampled 30 fps
   // sets (s303, s404, s505): before the run the motion's excursion stays
   // below 0.08 body heights from behind home plate and 0.18 from the
-  // first-base side (MEASURED2).
+  // first-base side; 0.3 finds the run 5-11 frames after its first step.
   double leave_body_heights = 0.3;
-  // kDisplacementOnset: joints whose median displacement is measured (slots
-  // into kBodyJoints). Hips, knees and ankles: the arms' swing and follow-
+  // kDisplacementOnset: joints whose median motion is summed (slots into
+  // kBodyJoints). Hips, knees and ankles: the arms' swing and follow-
   // through move six of the twelve joints and, measured along a foreshortened
   // run, reach twice as far as the legs before the batter runs.
   std::vector<int> displacement_joints = {6, 7, 8, 9, 10, 11};
@@ -90,7 +90,8 @@ struct BatterEventsOptions {
   // further back than the window late, at the window's start.
   // Measured on 86 runs of three sampled 30 fps sets (s303, s404, s505),
   // found 5-11 frames after the first step: with 9 all 86 are within 3
-  // frames, the mean error per block between -0.8 and +0.5; 8 and 10 also
+  // frames, the mean error per block between -0.8 and +0.5; in an offline
+  // replica of this detector (which gives the same 86 at 9) 8 and 10 also
   // find all 86 (mean errors up to +1.5 and -1.6 frames), 12 finds 78.
   int onset_window = 9;
   // kDisplacementOnset with a run view (a calibrated block): the displacement

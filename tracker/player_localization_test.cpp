@@ -513,6 +513,14 @@ TEST(LocalizePlayer, APoseCutShortIsNotTheNextReference) {
   EXPECT_THAT(InputErrorText([&] { bad.Check(); }), HasSubstr("min_reference_joints"));
 }
 
+// Frame n with the one person p.
+PoseFrame FrameOf(int n, const PersonPose& p) {
+  PoseFrame f;
+  f.frame = n;
+  f.people.push_back(p);
+  return f;
+}
+
 TEST(LocalizePlayer, HisUpperHalfIsNotTheNextReference) {
   // A pitcher at the image's top strides toward the camera: his 20 x 50 px
   // torso-leg box moves down 3 px a frame. In frame 2 the pose estimator
@@ -549,10 +557,7 @@ TEST(LocalizePlayer, HisUpperHalfIsNotTheNextReference) {
     } else {
       p = PersonIn(b);
     }
-    PoseFrame f;
-    f.frame = n;
-    f.people.push_back(p);
-    poses.push_back(f);
+    poses.push_back(FrameOf(n, p));
   }
   LocalizationOptions kept;  // the default keep_reference_height
   kept.reacquire_min_cover = 0;
@@ -589,10 +594,7 @@ TEST(LocalizePlayer, APartOfHimIsMatchedAgainstTheLastPart) {
     } else {
       p = PersonIn(full);
     }
-    PoseFrame f;
-    f.frame = n;
-    f.people.push_back(p);
-    poses.push_back(f);
+    poses.push_back(FrameOf(n, p));
   }
   LocalizationOptions o;
   o.reacquire_min_cover = 0;
