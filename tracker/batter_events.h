@@ -204,9 +204,9 @@ std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,
 // displacement is his motion summed frame by frame from the window start less
 // onset_window, each frame adding the median over the displacement joints of
 // their x motion since the previous frame (no joint's reference position
-// enters, so one joint's noisy first sample cannot offset it); the first window frame e
-// where it lies leave_body_heights * BatterBodyHeightPx beyond its extreme
-// since the window start (beyond the minimum for +x, the maximum for -x;
+// enters, so one joint's noisy first sample cannot offset it); the first
+// window frame e where it lies leave_body_heights * BatterBodyHeightPx beyond
+// its extreme since the window start (beyond the minimum for +x, the maximum for -x;
 // either for kEither, whichever comes first) detects the run, and the first
 // step is FitRestThenAccelerationOnset over [e - onset_window, e]; nullopt
 // when no frame gets that far. threshold_px_per_frame is then 0. With
