@@ -130,7 +130,7 @@ if(e2e_tests)
   target_compile_definitions(lego_e2e_test PRIVATE
       LEGO_CLI_PATH="$<TARGET_FILE:legotracker>" LEGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(lego_e2e_test legotracker)
-  lego_register_tests(lego_e2e_test SHARED_SUITES TinySceneRun TinyPlayRender)
+  lego_register_tests(lego_e2e_test SHARED_SUITES TinySceneRun TinyPlayRender RenderedPlay)
 endif()
 
 if(benchmark_FOUND)

@@ -30,7 +30,7 @@ nlohmann::json PlayScores::ToJson() const {
                   {"track_ms_per_frame", b.track_ms_per_frame}});
     if (b.players) jb.back()["players"] = b.players->ToJson();
   }
-  return {{"format", "legotracker.scores/1"},
+  nlohmann::json out = {{"format", "legotracker.scores/1"},
           {"blocks", jb},
           {"truth_release_speed_mph", truth_release_speed_mph},
           {"truth_start_speed_mph", truth_start_speed_mph},
@@ -39,11 +39,53 @@ nlohmann::json PlayScores::ToJson() const {
             {"release_speed_error_mph", OrNull(multi_release_speed_error_mph)},
             {"start_speed_mph", OrNull(multi_start_speed_mph)},
             {"start_speed_error_mph", OrNull(multi_start_speed_error_mph)}}}};
+  if (!play_id.empty()) out["play_id"] = play_id;
+  return out;
+}
+
+void CheckTrackMatchesTruth(const Truth& truth, const std::string& truth_file,
+                            const TrackResult& track, const std::string& track_file) {
+  if (track.blocks.empty()) {
+    throw InputError(track_file + ":/blocks", "expected at least one tracked block, got none");
+  }
+  if (!truth.play_id.empty() && !track.play_id.empty() && truth.play_id != track.play_id) {
+    throw InputError(track_file + ":/play_id",
+                     "the track is of rendered play " + track.play_id + " but " + truth_file +
+                         " is the truth of play " + truth.play_id + "; expected one play");
+  }
+  for (size_t i = 0; i < track.blocks.size(); ++i) {
+    const BlockTrack& bt = track.blocks[i];
+    const std::string where = track_file + ":/blocks/" + std::to_string(i);
+    const BlockTruth* tb = nullptr;
+    for (const auto& t : truth.blocks) {
+      if (t.name == bt.name) tb = &t;
+    }
+    if (!tb) {
+      throw InputError(where + "/name", "block \"" + bt.name + "\" is not in " + truth_file);
+    }
+    auto mismatch = [&](const std::string& key, const std::string& got, const std::string& want) {
+      throw InputError(where + "/" + key, "is " + got + " but block \"" + bt.name + "\" of " +
+                                              truth_file + " has " + want +
+                                              "; expected a track of the rendered video");
+    };
+    if (tb->width_px > 0 && bt.width > 0 &&
+        (bt.width != tb->width_px || bt.height != tb->height_px)) {
+      mismatch("width_px", std::to_string(bt.width) + "x" + std::to_string(bt.height),
+               std::to_string(tb->width_px) + "x" + std::to_string(tb->height_px));
+    }
+    if (tb->fps > 0 && bt.fps > 0 && std::abs(bt.fps - tb->fps) > 0.01 * tb->fps) {
+      mismatch("fps", std::to_string(bt.fps), std::to_string(tb->fps));
+    }
+    if (bt.frame_count > 0 && bt.frame_count != tb->frame_count) {
+      mismatch("frame_count", std::to_string(bt.frame_count), std::to_string(tb->frame_count));
+    }
+  }
 }
 
 PlayScores ScorePlay(const Truth& truth, const TrackResult& track,
                      const BallScoringOptions& options) {
   PlayScores scores;
+  scores.play_id = truth.play_id;
   scores.truth_release_speed_mph = MpsToMph(truth.release_speed_m_s);
   scores.truth_start_speed_mph = MpsToMph(truth.pitchfx.StartSpeed());
   for (const auto& bt : track.blocks) {

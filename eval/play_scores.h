@@ -29,6 +29,7 @@ struct BlockScores {
 
 // Scores of one play ("legotracker.scores/1").
 struct PlayScores {
+  std::string play_id;  // the truth's; `evaluate` counts each play once
   std::vector<BlockScores> blocks;
   double truth_release_speed_mph = 0;
   double truth_start_speed_mph = 0;  // PITCHf/x start speed (y = 50 ft) of the true flight
@@ -38,6 +39,12 @@ struct PlayScores {
   std::optional<double> multi_start_speed_error_mph;
   nlohmann::json ToJson() const;
 };
+
+// Refuses (InputError naming the files) a track that cannot be of the truth's
+// play: no blocks, another play_id, or a block whose size, fps or frame count
+// differs from the rendered one. `score` calls it before ScorePlay.
+void CheckTrackMatchesTruth(const Truth& truth, const std::string& truth_file,
+                            const TrackResult& track, const std::string& track_file);
 
 // Matches the track to the truth block by block name. Throws InputError when
 // a tracked block is not in the truth.

@@ -112,14 +112,16 @@ void WriteDetectorOutputs(const Scene& scene, const Truth& truth, OutputStage& s
     info.fps = cam.fps;
     info.width_px = cam.width;
     info.height_px = cam.height;
+    info.play_id = scene.play_id;
     WriteOpenPoseFile(stage.Path(cam.name + ".openpose.json"), poses, info);
-    WriteDetectionsFile(stage.Path(cam.name + ".detections.json"), detections, cam.name);
+    WriteDetectionsFile(stage.Path(cam.name + ".detections.json"), detections, cam.name,
+                        scene.play_id);
     result->openpose_files.push_back(stage.FinalPath(cam.name + ".openpose.json"));
     result->detection_files.push_back(stage.FinalPath(cam.name + ".detections.json"));
     // A block that never sees pitcher or batter gets no hint (nothing to track).
     const StartHint hint = HintFromTruth(block);
     if (hint.pitcher || hint.batter) {
-      WriteStartHintFile(stage.Path(cam.name + ".hint.json"), hint);
+      WriteStartHintFile(stage.Path(cam.name + ".hint.json"), hint, {cam.name, scene.play_id});
       result->hint_files.push_back(stage.FinalPath(cam.name + ".hint.json"));
     } else {
       result->hint_files.push_back("");
@@ -282,7 +284,7 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
     calibrated.push_back(
         PerturbCalibration(scene.blocks[b], effects_of(b).calibration_error, scene.seed));
   }
-  WriteJsonFileAtomic(stage.Path("cameras.json"), CamerasToJson(calibrated));
+  WriteJsonFileAtomic(stage.Path("cameras.json"), CamerasToJson(calibrated, scene.play_id));
   result.truth_file = stage.FinalPath("truth.json");
   result.cameras_file = stage.FinalPath("cameras.json");
   stage.Commit();

@@ -10,10 +10,39 @@
 #include "sim/object_detector_model.h"
 #include "sim/pitch_types.h"
 #include "sim/pose_detector_model.h"
+#include "sim/random_streams.h"
 #include "sim/scene_sampling.h"
 #include "tracker/core/json_reader.h"
 
 namespace lego {
+
+bool IsSafeBlockName(const std::string& name) {
+  if (name.empty() || name.size() > kMaxBlockNameLength) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+Rigid3d RollAboutOpticalAxis(const Rigid3d& cam_from_world, double roll_deg) {
+  // The camera turns about its own z (forward) axis, x toward y: clockwise
+  // as seen from behind it, so the world turns counter-clockwise in the image.
+  Rigid3d rolled_from_cam;
+  rolled_from_cam.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(-roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  rolled_from_cam.translation.setZero();
+  return rolled_from_cam * cam_from_world;
+}
+
+std::string PlayIdOf(const nlohmann::json& concrete_scene) {
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx",
+                static_cast<unsigned long long>(Fnv1a64(concrete_scene.dump())));
+  return hex;
+}
+
 namespace {
 
 // A block's camera preset ("preset": name, sim/camera_presets.h), or nullptr.
@@ -28,12 +57,24 @@ const CameraPreset* BlockPreset(const JsonView& v) {
 }
 
 Camera ParseBlock(const JsonView& v) {
+  if (v.Has("cam_from_world")) {
+    v.Fail("cam_from_world",
+           "a block's orientation is given by position_m, look_at_m and roll_deg; a full "
+           "cam_from_world rotation is not accepted in a scene (cameras.json holds one)");
+  }
+  v.RequireOnlyKeys({"name", "preset", "position_m", "look_at_m", "roll_deg", "width_px",
+                     "height_px", "hfov_deg", "K", "distortion", "fps", "shutter_s",
+                     "clock_offset_s", "rolling_shutter_s", "effects", "calibration_error"});
   // With a preset every key below is optional and overrides the preset's value.
   const CameraPreset* preset = BlockPreset(v);
   const bool own = preset == nullptr;
   auto own_or = [&](const char* key) { return own || v.Has(key); };
   const std::string name = own_or("name") ? v.String("name") : preset->name;
-  if (name.empty()) v.Fail("name", "expected a non-empty block name");
+  if (!IsSafeBlockName(name)) {
+    v.Fail("name", "expected a block name of 1 to " + std::to_string(kMaxBlockNameLength) +
+                       " characters of [A-Za-z0-9_-] (it names the block's files), got \"" +
+                       name + "\"");
+  }
   const Eigen::Vector3d position = own_or("position_m") ? v.Vector3("position_m") : preset->position_m;
   const Eigen::Vector3d look_at = own_or("look_at_m") ? v.Vector3("look_at_m") : preset->look_at_m;
   if ((look_at - position).norm() < 1e-6) {
@@ -41,6 +82,17 @@ Camera ParseBlock(const JsonView& v) {
   }
   const int width = own_or("width_px") ? v.PositiveInt("width_px") : preset->width_px;
   const int height = own_or("height_px") ? v.PositiveInt("height_px") : preset->height_px;
+  for (const auto& [key, size] : {std::pair{"width_px", width}, std::pair{"height_px", height}}) {
+    if (size > kMaxImageSidePx) {
+      v.Fail(key, "expected at most " + std::to_string(kMaxImageSidePx) + " px, got " +
+                      std::to_string(size));
+    }
+  }
+  if (static_cast<int64_t>(width) * height > kMaxImagePixels) {
+    v.Fail("width_px", "expected at most " + std::to_string(kMaxImagePixels) +
+                           " pixels per frame (width_px x height_px), got " +
+                           std::to_string(static_cast<int64_t>(width) * height));
+  }
   Camera cam;
   if (v.Has("K")) {
     if (v.Has("hfov_deg")) v.Fail("hfov_deg", "expected either K or hfov_deg, not both");
@@ -55,6 +107,11 @@ Camera ParseBlock(const JsonView& v) {
     const double hfov = own_or("hfov_deg") ? v.PositiveDouble("hfov_deg") : preset->hfov_deg;
     if (hfov >= 179) v.Fail("hfov_deg", "expected a field of view in (0, 179) degrees");
     cam = Camera::LookAt(name, position, look_at, width, height, hfov);
+  }
+  if (v.Has("roll_deg")) {
+    const double roll = v.Double("roll_deg");
+    if (std::abs(roll) > 180) v.Fail("roll_deg", "expected a roll in [-180, 180] degrees");
+    cam.cam_from_world = RollAboutOpticalAxis(cam.cam_from_world, roll);
   }
   if (v.Has("distortion")) {
     const auto d = v.Doubles("distortion", 5);
@@ -177,8 +234,10 @@ E ParseChoice(const JsonView& v, const std::string& key, E default_value,
 }
 
 PlaySpec ParsePlay(const JsonView& v) {
+  v.RequireOnlyKeys({"pitcher", "batter", "catcher", "umpire"});
   PlaySpec spec;
   const JsonView pitcher = v.Object("pitcher");
+  pitcher.RequireOnlyKeys({"id", "hand", "position", "height_m", "first_movement_time_s"});
   spec.pitcher.pitcher_id = pitcher.Int("id", 0);
   spec.pitcher.hand =
       ParseChoice(pitcher, "hand", Hand::kRight, {{"right", Hand::kRight}, {"left", Hand::kLeft}});
@@ -188,6 +247,7 @@ PlaySpec ParsePlay(const JsonView& v) {
   spec.pitcher.height_m = pitcher.Double("height_m", spec.pitcher.height_m);
   spec.pitcher.first_movement_time_s = pitcher.NonNegativeDouble("first_movement_time_s");
   const JsonView batter = v.Object("batter");
+  batter.RequireOnlyKeys({"id", "side", "height_m", "intent", "timing_error_s"});
   spec.batter.batter_id = batter.Int("id", 0);
   spec.batter.side = ParseChoice(batter, "side", BatterSide::kRight,
                                  {{"right", BatterSide::kRight}, {"left", BatterSide::kLeft}});
@@ -198,6 +258,9 @@ PlaySpec ParsePlay(const JsonView& v) {
                                     {"foul", PlayOutcome::kFoul},
                                     {"in_play", PlayOutcome::kInPlay}});
   spec.batter.timing_error_s = batter.Double("timing_error_s", 0.0);
+  for (const char* role : {"catcher", "umpire"}) {
+    if (v.Has(role)) v.Object(role).RequireOnlyKeys({"height_m"});
+  }
   if (v.Has("catcher")) {
     spec.catcher_height_m = v.Object("catcher").Double("height_m", spec.catcher_height_m);
   }
@@ -226,8 +289,11 @@ namespace {
 Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
   const JsonView root(doc, file);
   root.RequireFormat("legotracker.scene/1");
+  root.RequireOnlyKeys({"format", "seed", "duration_s", "weather", "stadium", "pitch", "play",
+                        "blocks", "render", "tracker_options", "detectors"});
   Scene scene;
   scene.file = file;
+  scene.play_id = PlayIdOf(doc);
   const int seed = root.Int("seed", 1);
   if (seed < 0) root.Fail("seed", "expected an integer >= 0");
   scene.seed = static_cast<uint64_t>(seed);
@@ -236,6 +302,7 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
 
   if (root.Has("weather")) {
     const JsonView w = root.Object("weather");
+    w.RequireOnlyKeys({"temperature_c", "pressure_inhg", "relative_humidity_pct", "elevation_m"});
     scene.weather.temperature_c = w.Double("temperature_c", scene.weather.temperature_c);
     scene.weather.pressure_inhg = w.Double("pressure_inhg", scene.weather.pressure_inhg);
     scene.weather.relative_humidity_pct =
@@ -250,6 +317,10 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
 
   if (root.Has("stadium")) {
     const JsonView s = root.Object("stadium");
+    s.RequireOnlyKeys({"lighting", "wall_distance_m", "wall_height_m", "stands",
+                       "stands_height_m", "sun_azimuth_deg", "sun_elevation_deg",
+                       "sun_irradiance", "sky_irradiance", "sun_shadows", "mover_shadows",
+                       "texture_contrast", "crowd_occupancy", "moving_spectators"});
     StadiumOptions& o = scene.stadium;
     // The lighting preset first: explicit irradiances below override it.
     ApplyLightingPreset(ParseChoice(s, "lighting", Lighting::kDay,
@@ -279,6 +350,8 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
 
   {
     const JsonView p = root.Object("pitch");
+    p.RequireOnlyKeys({"type", "release_time_s", "release_m", "release_speed_mph", "spin_rpm",
+                       "spin_tilt_deg", "spin_efficiency", "plate_target_m", "catch_y_m"});
     PitchSpec& o = scene.pitch;
     o.type = p.String("type", o.type);
     const PitchTypeStats& stats = PitchTypeByCode(o.type, p.Where("type"));
@@ -332,6 +405,8 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
 
   if (root.Has("render")) {
     const JsonView r = root.Object("render");
+    r.RequireOnlyKeys({"spatial_samples_per_axis", "time_samples", "motion_px_per_time_sample",
+                       "exact_jitter_background", "num_threads", "crf", "png_frames", "aux"});
     scene.render.spatial_samples_per_axis =
         r.Int("spatial_samples_per_axis", scene.render.spatial_samples_per_axis);
     scene.render.time_samples = r.Int("time_samples", scene.render.time_samples);
@@ -378,6 +453,7 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
 }  // namespace
 
 Scene ParseScene(const nlohmann::json& doc, const std::string& file) {
+  RequireJsonDepthWithinLimit(doc, file);
   if (!ContainsDistribution(doc)) return ParseConcreteScene(doc, file);
   // A scene family: parse its draw 0, the scene `sample` writes first.
   const JsonView root(doc, file);

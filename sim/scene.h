@@ -30,6 +30,11 @@ struct BlockEffects {
 // "legotracker.scene/1" document (see docs/formats.md).
 struct Scene {
   std::string file;      // where it was read from, for messages
+  // The identity of the concrete play: 16 hex digits of a hash of the
+  // concrete scene document (after sampling). Written into truth, cameras and
+  // the side files, carried into track.json, so that files of different plays
+  // are never scored or drawn together.
+  std::string play_id;
   uint64_t seed = 1;     // root of every random stream
   double duration_s = 0; // the scene clock runs over [0, duration_s)
   Weather weather;
@@ -57,6 +62,24 @@ struct Scene {
   // closes before duration_s.
   int FrameCount(size_t block) const;
 };
+
+// Limits of a scene, checked when it is parsed (before anything is
+// allocated for it): a block's name becomes its files' names, so it is 1 to
+// kMaxBlockNameLength characters of [A-Za-z0-9_-]; a frame is at most
+// kMaxImageSidePx on either side and kMaxImagePixels in all (8K UHD fits).
+constexpr size_t kMaxBlockNameLength = 64;
+constexpr int kMaxImageSidePx = 8192;
+constexpr int64_t kMaxImagePixels = 7680 * 4320;
+bool IsSafeBlockName(const std::string& name);
+
+// cam_from_world turned by `roll_deg` about the camera's optical axis
+// (clockwise as seen from behind the camera; the scene appears turned
+// counter-clockwise in the image). A block's "roll_deg".
+Rigid3d RollAboutOpticalAxis(const Rigid3d& cam_from_world, double roll_deg);
+
+// Scene::play_id of a concrete scene document: FNV-1a 64 of its compact dump
+// (keys sorted), so the same play gives the same id on every machine.
+std::string PlayIdOf(const nlohmann::json& concrete_scene);
 
 // Parses a scene document; every error names the file, the JSON path and
 // what was expected (InputError). A document holding distribution nodes

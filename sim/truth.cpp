@@ -145,6 +145,7 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
   const BallFlight& flight = play.pitch_flight();
   Truth truth;
   truth.scene_file = scene.file;
+  truth.play_id = scene.play_id;
   truth.seed = scene.seed;
   truth.pitch_type = play.pitch_type();
   truth.pitching_position = play.pitching_position();
@@ -173,6 +174,9 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
     BlockTruth bt;
     bt.name = cam.name;
     bt.frame_count = scene.FrameCount(b);
+    bt.width_px = cam.width;
+    bt.height_px = cam.height;
+    bt.fps = cam.fps;
     bt.release_frame = cam.FrameAtTime(truth.release_time_s);
     if (crossing) bt.plate_crossing_frame = cam.FrameAtTime(*crossing);
     for (int i = 0; i < bt.frame_count; ++i) {
@@ -308,6 +312,9 @@ nlohmann::json TruthToJson(const Truth& t) {
     const ImageLegPeakTruth& peak = b.pitcher_leg_peak_image;
     blocks.push_back({{"name", b.name},
                       {"frame_count", b.frame_count},
+                      {"width_px", b.width_px},
+                      {"height_px", b.height_px},
+                      {"fps", b.fps},
                       {"release_frame", b.release_frame},
                       {"plate_crossing_frame", b.plate_crossing_frame},
                       {"pitcher_leg_peak_image",
@@ -321,6 +328,7 @@ nlohmann::json TruthToJson(const Truth& t) {
                            {"outcome_class", t.outcome_class}};
   return {{"format", "legotracker.truth/1"},
           {"scene", t.scene_file},
+          {"play_id", t.play_id},
           {"seed", t.seed},
           {"labels", labels},
           {"pitch", pitch},
@@ -334,6 +342,7 @@ Truth TruthFromJson(const nlohmann::json& doc, const std::string& file) {
   root.RequireFormat("legotracker.truth/1");
   Truth t;
   t.scene_file = root.String("scene", "");
+  t.play_id = root.String("play_id", "");
   const int seed = root.Int("seed", 0);
   if (seed < 0) root.Fail("seed", "expected an integer >= 0");
   t.seed = static_cast<uint64_t>(seed);
@@ -372,6 +381,9 @@ Truth TruthFromJson(const nlohmann::json& doc, const std::string& file) {
     BlockTruth b;
     b.name = bv.String("name");
     b.frame_count = bv.Int("frame_count");
+    b.width_px = bv.Int("width_px", 0);
+    b.height_px = bv.Int("height_px", 0);
+    b.fps = bv.NonNegativeDouble("fps", 0.0);
     b.release_frame = bv.Int("release_frame");
     b.plate_crossing_frame = bv.Int("plate_crossing_frame");
     const JsonView frames = bv.Array("frames");

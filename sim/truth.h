@@ -95,6 +95,10 @@ std::string ImageLegPeakStatusName(ImageLegPeakTruth::Status status);
 struct BlockTruth {
   std::string name;
   int frame_count = 0;
+  // The block's image and rate (0 in files written before they were), to
+  // refuse a track of another video.
+  int width_px = 0, height_px = 0;
+  double fps = 0;
   int release_frame = -1;         // frame whose exposure interval contains the release
   int plate_crossing_frame = -1;  // ... the crossing of y = 0.4318 m
   std::vector<FrameTruth> frames;
@@ -110,6 +114,7 @@ struct EventTruth {
 // Ground truth of one rendered play ("legotracker.truth/1").
 struct Truth {
   std::string scene_file;
+  std::string play_id;  // Scene::play_id of the rendered play ("" in files before it)
   uint64_t seed = 0;
   std::string pitch_type;
   std::string pitching_position;  // "windup", "stretch" or "" (no people)

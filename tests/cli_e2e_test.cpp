@@ -13,58 +13,18 @@
 #include <string>
 #include <vector>
 
+#include "tests/cli_test_support.h"
 #include "tracker/core/video_reader.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunCli(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("lego_e2e_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(LEGO_CLI_PATH) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  CommandResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.output = ss.str();
-  fs::remove(log);
-  return r;
-}
-
-nlohmann::json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string ReadBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("lego_e2e_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-size_t CountFiles(const fs::path& dir) {
-  if (!fs::exists(dir)) return 0;
-  size_t n = 0;
-  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
-    if (it->is_regular_file()) ++n;
-  }
-  return n;
-}
+using lego::test::CommandResult;
+using lego::test::CountFiles;
+using lego::test::FreshDir;
+using lego::test::ReadBytes;
+using lego::test::ReadJson;
+using lego::test::RunCli;
 
 const std::string kTinyScene = std::string(LEGO_SOURCE_DIR) + "/tests/data/tiny_scene.json";
 const std::string kDefaultScene = std::string(LEGO_SOURCE_DIR) + "/scenes/default.json";
@@ -198,7 +158,11 @@ TEST_F(TinySceneRun, EvaluateAggregatesRunFolders) {
   // The same run twice: as a run folder and as a folder of run folders.
   const fs::path runs = FreshDir("evaluate_runs");
   fs::create_directories(runs / "a");
-  fs::copy_file(*dir_ / "scores.json", runs / "a" / "scores.json");
+  // A second play with the same scores: evaluate counts each play_id once,
+  // so the copy is named as another play.
+  nlohmann::json copy = ReadJson(*dir_ / "scores.json");
+  copy["play_id"] = "second-play";
+  std::ofstream(runs / "a" / "scores.json") << copy.dump();
   const fs::path summary = runs / "summary.json";
   const CommandResult r =
       RunCli("evaluate " + dir_->string() + " " + runs.string() + " --out " + summary.string());
@@ -362,6 +326,8 @@ TEST(CliHelp, EveryVerbExplainsItself) {
 
 namespace lego {
 namespace {
+
+using namespace ::lego::test;
 
 const std::string kTinyPlayScene =
     std::string(LEGO_SOURCE_DIR) + "/tests/data/tiny_play_scene.json";

@@ -5,15 +5,52 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 #include "tracker/plane_speed.h"
 #include "tracker/triangulation.h"
 
 namespace lego {
 namespace {
+
+std::string Fixed(double v, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*f", digits, v);
+  return text;
+}
+
+// Why a converged fit is no pitch ("" when it is plausible).
+std::string ImplausibleFitReason(const PitchFxFitResult& r, const PitchFxFitOptions& o) {
+  const double mph = MpsToMph(r.release_speed_mps);
+  if (!(mph >= o.min_release_speed_mph && mph <= o.max_release_speed_mph)) {
+    return "implausible fit: release speed " + Fixed(mph, 1) + " mph outside [" +
+           Fixed(o.min_release_speed_mph, 0) + ", " + Fixed(o.max_release_speed_mph, 0) +
+           "] (fit.min_release_speed_mph, fit.max_release_speed_mph)";
+  }
+  for (size_t b = 0; b < r.rms_px.size(); ++b) {
+    if (r.rms_px[b] > o.max_rms_px) {
+      return "implausible fit: block " + std::to_string(b) + " reprojects with RMS " +
+             Fixed(r.rms_px[b], 1) + " px > fit.max_rms_px " + Fixed(o.max_rms_px, 1);
+    }
+  }
+  const Eigen::Vector3d at_release = r.pitchfx.PositionAt(r.release_time_s);
+  if (!(std::abs(at_release.x()) <= o.max_release_side_m)) {
+    return "implausible fit: release " + Fixed(at_release.x(), 2) +
+           " m beside the plate's centre line, beyond fit.max_release_side_m " +
+           Fixed(o.max_release_side_m, 2);
+  }
+  if (!(at_release.z() >= o.min_release_height_m && at_release.z() <= o.max_release_height_m)) {
+    return "implausible fit: release height " + Fixed(at_release.z(), 2) + " m outside [" +
+           Fixed(o.min_release_height_m, 2) + ", " + Fixed(o.max_release_height_m, 2) +
+           "] (fit.min_release_height_m, fit.max_release_height_m)";
+  }
+  return "";
+}
+
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -162,6 +199,22 @@ void PitchFxFitOptions::Check() const {
   }
   if (!(min_triangulation_angle_deg >= 0 && min_triangulation_angle_deg < 90)) {
     throw InputError("PitchFxFitOptions.min_triangulation_angle_deg", "must lie in [0, 90)");
+  }
+  if (!(min_release_speed_mph > 0 && min_release_speed_mph < max_release_speed_mph &&
+        std::isfinite(max_release_speed_mph))) {
+    throw InputError("PitchFxFitOptions.min_release_speed_mph",
+                     "must be > 0 and below a finite max_release_speed_mph");
+  }
+  if (!(std::isfinite(max_rms_px) && max_rms_px > 0)) {
+    throw InputError("PitchFxFitOptions.max_rms_px", "must be finite and > 0");
+  }
+  if (!(std::isfinite(max_release_side_m) && max_release_side_m > 0)) {
+    throw InputError("PitchFxFitOptions.max_release_side_m", "must be finite and > 0");
+  }
+  if (!(std::isfinite(min_release_height_m) && std::isfinite(max_release_height_m) &&
+        min_release_height_m < max_release_height_m)) {
+    throw InputError("PitchFxFitOptions.min_release_height_m",
+                     "must be finite and below a finite max_release_height_m");
   }
 }
 
@@ -363,7 +416,8 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
     result.release_method = "first_observation";
   }
   result.release_speed_mps = result.pitchfx.VelocityAt(result.release_time_s).norm();
-  result.ok = true;
+  result.reason = ImplausibleFitReason(result, options);
+  result.ok = result.reason.empty();
   return result;
 }
 

@@ -42,9 +42,26 @@ struct PitchFxFitOptions {
   // Initial guess: pairs of rays closer to parallel than this are not triangulated.
   double min_triangulation_angle_deg = 1.5;
 
+  // Plausibility of a converged fit; outside these it is refused (ok false,
+  // with the reason) rather than reported. The release speed in [min, max]
+  // mph (the slowest eephus and fastest pitch ever thrown lie inside); the
+  // RMS reprojection error of every block at most max_rms_px (a fit through
+  // a wrong track leaves residuals of tens of pixels); the ball at the
+  // release within max_release_side_m of the plate's centre line and at a
+  // height in [min, max]_release_height_m (every arm slot, sidearm to over
+  // the top). Tighter limits refuse more bad fits and risk refusing good
+  // ones from noisy rigs.
+  double min_release_speed_mph = 35;
+  double max_release_speed_mph = 110;
+  double max_rms_px = 15;
+  double max_release_side_m = 3.0;
+  double min_release_height_m = 0.3;
+  double max_release_height_m = 3.2;
+
   // Throws InputError naming the field: huber_px > 0, max_iterations >= 1,
   // max_pair_gap_s > 0, min_triangulation_angle_deg in [0, 90), y0_m and
-  // release_y_m finite.
+  // release_y_m finite, 0 < min_release_speed_mph < max_release_speed_mph,
+  // max_rms_px > 0, max_release_side_m > 0, min < max release height.
   void Check() const;
 };
 

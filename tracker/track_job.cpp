@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -86,23 +87,124 @@ std::string SideFile(const std::vector<std::string>& files, size_t index, const 
   return std::filesystem::is_regular_file(beside, ec) ? beside.string() : "";
 }
 
+// One block's side files, read and checked against its video before any
+// decoding.
+struct BlockSideInputs {
+  std::optional<std::vector<PoseFrame>> poses;
+  std::vector<Detection> detections;
+  std::optional<StartHint> hint;
+};
+
+// The play every input names must be one: the first non-empty play_id seen
+// is kept with the file that gave it; another one is an error naming both.
+class PlayIdentity {
+ public:
+  void Add(const std::string& play_id, const std::string& file) {
+    if (play_id.empty()) return;
+    if (id_.empty()) {
+      id_ = play_id;
+      file_ = file;
+    } else if (play_id != id_) {
+      throw InputError(file, "belongs to rendered play " + play_id + " but " + file_ +
+                                 " to play " + id_ +
+                                 "; expected every input of one track from the same play");
+    }
+  }
+  const std::string& id() const { return id_; }
+
+ private:
+  std::string id_, file_;
+};
+
+void CheckSideFileBlock(const std::string& file, const std::string& block_in_file,
+                        const std::string& block) {
+  if (!block_in_file.empty() && block_in_file != block) {
+    throw InputError(file + ":/block", "names block \"" + block_in_file + "\" but its video is block \"" +
+                                           block + "\"; expected the side file of this video");
+  }
+}
+
+BlockSideInputs ReadSideInputs(const BlockTrack& block, const VideoInfo& probe,
+                               PlayIdentity* identity) {
+  BlockSideInputs in;
+  VideoExtent extent;
+  extent.width_px = probe.width;
+  extent.height_px = probe.height;
+  extent.frames = probe.declared_frame_count;
+  if (!block.pose_file.empty()) {
+    OpenPoseFileInfo info;
+    in.poses = ReadPoses(block.pose_file, &info, extent);
+    CheckSideFileBlock(block.pose_file, info.block, block.name);
+    if (info.width_px > 0 && (info.width_px != probe.width || info.height_px != probe.height)) {
+      throw InputError(block.pose_file + ":/width_px",
+                       "says " + std::to_string(info.width_px) + "x" +
+                           std::to_string(info.height_px) + " but its video is " +
+                           std::to_string(probe.width) + "x" + std::to_string(probe.height));
+    }
+    if (info.fps > 0 && probe.fps > 0 && std::abs(info.fps - probe.fps) > 0.01 * probe.fps) {
+      throw InputError(block.pose_file + ":/fps", "says " + std::to_string(info.fps) +
+                                                      " fps but its video runs at " +
+                                                      std::to_string(probe.fps));
+    }
+    identity->Add(info.play_id, block.pose_file);
+  }
+  if (!block.detections_file.empty()) {
+    SideFileInfo info;
+    in.detections = ReadDetections(block.detections_file, extent, &info);
+    CheckSideFileBlock(block.detections_file, info.block, block.name);
+    identity->Add(info.play_id, block.detections_file);
+  }
+  if (!block.hint_file.empty()) {
+    SideFileInfo info;
+    in.hint = ReadStartHint(block.hint_file, extent, &info);
+    CheckSideFileBlock(block.hint_file, info.block, block.name);
+    identity->Add(info.play_id, block.hint_file);
+  }
+  return in;
+}
+
+// After decoding: side files must not reach past the frames that decoded (a
+// container that did not declare its length, or an allowed truncation).
+void FitSideInputsToFrames(const BlockTrack& block, int frames, bool allow_truncated,
+                           BlockSideInputs* in) {
+  if (in->poses && static_cast<int>(in->poses->size()) > frames) {
+    if (!allow_truncated) {
+      throw InputError(block.pose_file, "holds poses of frame " +
+                                            std::to_string(in->poses->size() - 1) +
+                                            ", past the video's last frame " +
+                                            std::to_string(frames - 1));
+    }
+    in->poses->resize(frames);
+  }
+  auto past = [frames](const Detection& d) { return d.frame >= frames; };
+  if (std::any_of(in->detections.begin(), in->detections.end(), past)) {
+    if (!allow_truncated) {
+      throw InputError(block.detections_file,
+                       "holds detections past the video's last frame " + std::to_string(frames - 1));
+    }
+    in->detections.erase(std::remove_if(in->detections.begin(), in->detections.end(), past),
+                         in->detections.end());
+  }
+  if (in->hint && in->hint->frame >= frames) {
+    throw InputError(block.hint_file + ":/frame", "hint frame " + std::to_string(in->hint->frame) +
+                                                      " is past the video's last frame " +
+                                                      std::to_string(frames - 1));
+  }
+}
+
 // Players, events and bat of one block from its pose input (when there is
 // one and a hint), anchored at the block's own release estimate.
 void TrackPlayers(const std::vector<cv::Mat>& frames, const Camera* cam,
-                  const TrackerOptions& options, BlockTrack* block) {
-  if (block->pose_file.empty()) return;
-  if (block->hint_file.empty()) {
+                  const TrackerOptions& options, const BlockSideInputs& in, BlockTrack* block) {
+  if (!in.poses) return;
+  if (!in.hint) {
     spdlog::warn("track {}: poses in {} but no start hint (<block>.hint.json or --hint): "
                  "players not tracked",
                  block->name, block->pose_file);
     return;
   }
-  const std::vector<PoseFrame> poses = ReadPoses(block->pose_file);
-  const std::vector<Detection> detections =
-      block->detections_file.empty() ? std::vector<Detection>{} : ReadDetections(block->detections_file);
-  const StartHint hint = ReadStartHint(block->hint_file);
-  block->players = TrackPlay(frames, poses, detections, hint, block->fps, block->release_frame, cam,
-                             options.players);
+  block->players = TrackPlay(frames, *in.poses, in.detections, *in.hint, block->fps,
+                             block->release_frame, cam, options.players);
   const PlayTrack& p = *block->players;
   spdlog::info("track {}: pitcher in {} frames, batter in {}, bat in {}, first movement {}",
                block->name, p.pitcher ? p.pitcher->localized.NumFound() : 0,
@@ -113,19 +215,16 @@ void TrackPlayers(const std::vector<cv::Mat>& frames, const Camera* cam,
 // The ball and release of one block; its decoded grey frames go to
 // `frames` for the players, who are tracked once every block's release is
 // known (the multi-block fit's, when there is one).
-BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
-                         const std::string& cameras_file, const TrackerOptions& options,
-                         const TrackJobInput& input, size_t index, std::vector<cv::Mat>* frames_out) {
-  BlockTrack block;
-  block.name = std::filesystem::path(video).stem().string();
-  block.video = video;
-  block.pose_file = SideFile(input.openpose_files, index, video, ".openpose.json");
-  block.detections_file = SideFile(input.detection_files, index, video, ".detections.json");
-  block.hint_file = SideFile(input.hint_files, index, video, ".hint.json");
+BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string& cameras_file,
+                         const TrackerOptions& options, bool allow_truncated,
+                         std::vector<cv::Mat>* frames_out) {
+  const std::string& video = block.video;
   auto t0 = Clock::now();
   VideoInfo info;
   std::vector<cv::Mat>& frames = *frames_out;
-  frames = ReadVideoGrey(video, &info);
+  VideoReadOptions read_options;
+  read_options.allow_truncated = allow_truncated;
+  frames = ReadVideoGrey(video, &info, read_options);
   block.timings.decode_ms = MsSince(t0);
   if (cam) CheckVideoMatchesCamera(video, info, *cam, cameras_file);
   block.width = info.width;
@@ -164,9 +263,23 @@ BlockTrack TrackOneBlock(const std::string& video, const Camera* cam,
     PlaneSpeedResult plane = EstimatePlaneSpeed(timed, *cam, std::nullopt, options.plane);
     const auto release =
         ReleaseTimeFromPlane(plane, options.fit.release_y_m, options.release.fit_points);
+    const int release_frame = release ? cam->FrameAtTime(*release) : 0;
+    if (release && (release_frame < 0 || release_frame >= block.frame_count)) {
+      // Not an estimate: it never enters a mean (the block keeps the first
+      // detection as its release, for the players).
+      block.release_method = "first_detection (plane extrapolation refused: release at frame " +
+                             std::to_string(release_frame) + ", outside the video [0, " +
+                             std::to_string(block.frame_count - 1) + "])";
+      block.plane = plane;
+      block.single_camera_release_frame.reset();
+      block.single_camera_release_method = "refused: plane extrapolation put the release at frame " +
+                                           std::to_string(release_frame) + ", outside the video";
+      block.timings.speed_ms = MsSince(t0);
+      return block;
+    }
     if (release) {
       block.release_time_s = *release;
-      block.release_frame = cam->FrameAtTime(*release);
+      block.release_frame = release_frame;
       block.release_method = "plane_extrapolation";
       // The speed line evaluated at the estimated release, where its speed
       // must lie in the plausible range too (the same points and fit).
@@ -186,31 +299,55 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
   options.Check();
   if (input.videos.empty()) throw InputError("track", "expected at least one video");
   std::vector<Camera> cameras;
-  if (!input.cameras_file.empty()) cameras = ReadCamerasFile(input.cameras_file);
+  PlayIdentity identity;
+  if (!input.cameras_file.empty()) {
+    std::string play_id;
+    cameras = ReadCamerasFile(input.cameras_file, &play_id);
+    identity.Add(play_id, input.cameras_file);
+  }
 
+  // Every input checked before the long work: cameras, side files, options.
   TrackResult result;
   result.options = TrackerOptionsToJson(options);
   std::vector<const Camera*> block_cameras;
-  std::vector<std::vector<cv::Mat>> block_frames;
-  for (const auto& video : input.videos) {
-    const std::string name = std::filesystem::path(video).stem().string();
+  std::vector<BlockSideInputs> side_inputs;
+  for (size_t index = 0; index < input.videos.size(); ++index) {
+    const std::string& video = input.videos[index];
+    BlockTrack block;
+    block.name = std::filesystem::path(video).stem().string();
+    block.video = video;
+    block.pose_file = SideFile(input.openpose_files, index, video, ".openpose.json");
+    block.detections_file = SideFile(input.detection_files, index, video, ".detections.json");
+    block.hint_file = SideFile(input.hint_files, index, video, ".hint.json");
     const Camera* cam = nullptr;
     if (!cameras.empty()) {
-      cam = FindCamera(cameras, name);
+      cam = FindCamera(cameras, block.name);
       if (!cam) {
         std::string names;
         for (const auto& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
-        throw InputError(video, "no block named \"" + name + "\" in " + input.cameras_file +
+        throw InputError(video, "no block named \"" + block.name + "\" in " + input.cameras_file +
                                     "; expected the video's file stem to be one of: " + names);
       }
     }
     for (const auto& b : result.blocks) {
-      if (b.name == name) throw InputError(video, "block \"" + name + "\" given twice");
+      if (b.name == block.name) throw InputError(video, "block \"" + block.name + "\" given twice");
     }
-    block_frames.emplace_back();
-    result.blocks.push_back(TrackOneBlock(video, cam, input.cameras_file, options, input,
-                                          result.blocks.size(), &block_frames.back()));
+    const VideoInfo probe = ProbeVideo(video);
+    if (cam) CheckVideoMatchesCamera(video, probe, *cam, input.cameras_file);
+    options.CheckForBlock(block.name, cam ? cam->fps : probe.fps);
+    side_inputs.push_back(ReadSideInputs(block, probe, &identity));
+    result.blocks.push_back(std::move(block));
     block_cameras.push_back(cam);
+  }
+  result.play_id = identity.id();
+
+  std::vector<std::vector<cv::Mat>> block_frames(result.blocks.size());
+  for (size_t b = 0; b < result.blocks.size(); ++b) {
+    result.blocks[b] = TrackOneBlock(std::move(result.blocks[b]), block_cameras[b],
+                                     input.cameras_file, options, input.allow_truncated,
+                                     &block_frames[b]);
+    FitSideInputsToFrames(result.blocks[b], static_cast<int>(block_frames[b].size()),
+                          input.allow_truncated, &side_inputs[b]);
   }
 
   // Multi-block fit on the pixels of every calibrated block with a track.
@@ -253,7 +390,7 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
   // event windows are anchored there, and a block's own estimate can be far
   // off (from behind home plate the plane extrapolation is useless).
   for (size_t b = 0; b < result.blocks.size(); ++b) {
-    TrackPlayers(block_frames[b], block_cameras[b], options, &result.blocks[b]);
+    TrackPlayers(block_frames[b], block_cameras[b], options, side_inputs[b], &result.blocks[b]);
     block_frames[b] = {};
   }
   return result;

@@ -261,6 +261,7 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
     blocks.push_back(jb);
   }
   nlohmann::json out = {{"format", "legotracker.track/1"}, {"blocks", blocks}};
+  if (!result.play_id.empty()) out["play_id"] = result.play_id;
   if (result.multi_block) {
     const MultiBlockTrack& m = *result.multi_block;
     nlohmann::json rms = nlohmann::json::object();
@@ -283,6 +284,7 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
   const JsonView root(doc, file);
   root.RequireFormat("legotracker.track/1");
   TrackResult result;
+  result.play_id = root.String("play_id", "");
   const JsonView blocks = root.Array("blocks");
   for (size_t i = 0; i < blocks.Size(); ++i) {
     const JsonView bv = blocks.Element(i);
@@ -290,6 +292,8 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
     b.name = bv.String("name");
     b.video = bv.String("video", "");
     b.frame_count = bv.Int("frame_count", 0);
+    b.width = bv.Int("width_px", 0);
+    b.height = bv.Int("height_px", 0);
     b.fps = bv.Double("fps", 0);
     b.has_camera = bv.Bool("has_camera", false);
     const JsonView ball = bv.Object("ball");

@@ -70,6 +70,10 @@ struct MultiBlockTrack {
 
 // Output of `legotracker track` ("legotracker.track/1").
 struct TrackResult {
+  // The rendered play the inputs came from (cameras.json's and the side
+  // files' "play_id"), "" for real footage; score and overlay refuse a truth
+  // of another play.
+  std::string play_id;
   std::vector<BlockTrack> blocks;
   std::optional<MultiBlockTrack> multi_block;
   nlohmann::json options;  // the TrackerOptions used, as JSON

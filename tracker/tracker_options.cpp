@@ -69,6 +69,12 @@ void VisitFields(PitchFxFitOptions& o, Visitor& v) {
   v("release_y_m", o.release_y_m);
   v("max_pair_gap_s", o.max_pair_gap_s);
   v("min_triangulation_angle_deg", o.min_triangulation_angle_deg);
+  v("min_release_speed_mph", o.min_release_speed_mph);
+  v("max_release_speed_mph", o.max_release_speed_mph);
+  v("max_rms_px", o.max_rms_px);
+  v("max_release_side_m", o.max_release_side_m);
+  v("min_release_height_m", o.min_release_height_m);
+  v("max_release_height_m", o.max_release_height_m);
 }
 
 template <class Visitor>
@@ -280,6 +286,16 @@ void TrackerOptions::Check() const {
   fit.Check();
   release.Check();
   players.Check();
+}
+
+void TrackerOptions::CheckForBlock(const std::string& block, double fps) const {
+  Check();
+  try {
+    players.joint_filter.Check(fps);
+  } catch (const InputError& e) {
+    throw InputError("block \"" + block + "\" (" + std::to_string(fps) + " fps): " + e.where(),
+                     std::string(e.what()).substr(e.where().size() + 2));
+  }
 }
 
 nlohmann::json TrackerOptionsToJson(const TrackerOptions& options) {

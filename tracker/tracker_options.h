@@ -35,6 +35,10 @@ struct TrackerOptions {
   // Players, events and bat (used when a block has pose input).
   PlayTrackingOptions players;
   void Check() const;
+  // Check() and the constraints that depend on a block's frame rate (the
+  // joint filter's cutoff below Nyquist); the error names the block. `run`
+  // and `track` call it for every block before any long work.
+  void CheckForBlock(const std::string& block, double fps) const;
 };
 
 nlohmann::json TrackerOptionsToJson(const TrackerOptions& options);

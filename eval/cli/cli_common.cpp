@@ -30,7 +30,8 @@ void ApplyCommonOptions(const CommonOptions& options, Scene* scene) {
 Scene LoadSceneOrDefault(const std::string& path) {
   if (!path.empty()) return LoadScene(path);
   spdlog::info("no scene given: using the embedded default scene (scenes/default.json)");
-  return ParseScene(nlohmann::json::parse(EmbeddedDefaultSceneText()), "<embedded default.json>");
+  const std::string name = "<embedded default.json>";
+  return ParseScene(ParseJsonText(EmbeddedDefaultSceneText(), name), name);
 }
 
 TrackerOptions LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,

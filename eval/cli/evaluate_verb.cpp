@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -44,7 +45,28 @@ Action AddEvaluateVerb(CLI::App& app) {
     }
     const std::vector<std::string> files = FindScoreFiles(*paths);
     std::vector<nlohmann::json> docs;
-    for (const std::string& f : files) docs.push_back(ReadJsonFile(f));
+    // Each play once: the same file reached twice (given twice, or as a file
+    // and inside a folder) or two scores of one play would count it twice.
+    std::map<std::string, std::string> seen_files, seen_plays;
+    for (const std::string& f : files) {
+      std::error_code ec;
+      const std::string canonical = std::filesystem::weakly_canonical(f, ec).string();
+      const auto [file_it, new_file] = seen_files.emplace(ec ? f : canonical, f);
+      if (!new_file) {
+        throw InputError(f, "given twice (also as " + file_it->second +
+                                "); expected each scores file once");
+      }
+      docs.push_back(ReadJsonFile(f));
+      const nlohmann::json& doc = docs.back();
+      if (doc.is_object() && doc.contains("play_id") && doc["play_id"].is_string()) {
+        const auto [play_it, new_play] = seen_plays.emplace(doc["play_id"].get<std::string>(), f);
+        if (!new_play) {
+          throw InputError(f + ":/play_id", "play " + play_it->first + " is scored in " +
+                                                play_it->second +
+                                                " too; expected each play once");
+        }
+      }
+    }
     const ScoreSummary summary = SummarizeScores(docs, files, tolerances);
     if (!out->empty()) WriteJsonFileAtomic(*out, summary.ToJson());
     std::printf("%s", FormatScoreSummary(summary).c_str());

@@ -13,13 +13,42 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <algorithm>
 #include <exception>
+#include <filesystem>
 #include <map>
 
 #include "eval/cli/verbs.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/json_reader.h"
+#include "tracker/core/signal_cleanup.h"
+
+namespace {
+
+// "unknown verb 'x'; did you mean ..." for a first argument that is neither an
+// option nor a verb (CLI11 alone says "A subcommand is required").
+bool RefuseUnknownVerb(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.empty() || arg[0] == '-') continue;
+    std::vector<std::string> verbs;
+    for (const CLI::App* sub : app.get_subcommands({})) verbs.push_back(sub->get_name());
+    if (std::find(verbs.begin(), verbs.end(), arg) != verbs.end()) return false;
+    std::string list;
+    for (const auto& v : verbs) list += (list.empty() ? "" : ", ") + v;
+    std::fprintf(stderr, "legotracker: error: unknown verb '%s'%s; expected one of: %s (see --help)\n",
+                 arg.c_str(), lego::DidYouMean(arg, verbs).c_str(), list.c_str());
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread: a stopping signal removes staging folders and
+  // half-written files instead of leaving them.
+  lego::InstallSignalCleanup();
   spdlog::set_default_logger(spdlog::stderr_color_st("legotracker"));
   spdlog::set_pattern("[%H:%M:%S.%e] %^%l%$ %v");
 
@@ -51,6 +80,7 @@ int main(int argc, char** argv) {
   add(lego::cli::AddEvaluateVerb);
   add(lego::cli::AddBenchVerb);
 
+  if (RefuseUnknownVerb(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -65,6 +95,10 @@ int main(int argc, char** argv) {
     }
   } catch (const lego::InputError& e) {
     std::fprintf(stderr, "legotracker: error: %s\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave (or a folder under it) that cannot be made or written.
+    std::fprintf(stderr, "legotracker: error: %s: %s\n", e.path1().c_str(), e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "legotracker: internal error: %s\n", e.what());

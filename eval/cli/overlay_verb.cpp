@@ -2,11 +2,30 @@
 
 #include "eval/cli/verbs.h"
 #include "eval/truth_overlay.h"
+#include "tracker/core/cameras_io.h"
 #include "tracker/core/image_io.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/video_reader.h"
 
 namespace lego::cli {
+namespace {
+
+// A rendered video's cameras.json beside it names its play: another play's
+// truth is refused (two draws of one scene family share size and length).
+void CheckSideFilesBesideVideo(const std::string& video, const Truth& truth) {
+  const std::filesystem::path cameras = std::filesystem::path(video).parent_path() / "cameras.json";
+  std::error_code ec;
+  if (truth.play_id.empty() || !std::filesystem::is_regular_file(cameras, ec)) return;
+  std::string play_id;
+  ReadCamerasFile(cameras.string(), &play_id);
+  if (!play_id.empty() && play_id != truth.play_id) {
+    throw InputError(video, "was rendered as play " + play_id + " (" + cameras.string() +
+                                ") but the truth is of play " + truth.play_id +
+                                "; expected the truth of this video's play");
+  }
+}
+
+}  // namespace
 
 Action AddOverlayVerb(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -28,6 +47,22 @@ Action AddOverlayVerb(CLI::App& app) {
       if (b.name == name) block = &b;
     }
     if (!block) throw InputError(*video, "no block \"" + name + "\" in " + *truth);
+    const VideoInfo probe = ProbeVideo(*video);
+    const bool size_differs =
+        block->width_px > 0 && (probe.width != block->width_px || probe.height != block->height_px);
+    const bool frames_differ =
+        probe.declared_frame_count > 0 && probe.declared_frame_count != block->frame_count;
+    if (size_differs || frames_differ) {
+      throw InputError(*video, "is " + std::to_string(probe.width) + "x" +
+                                   std::to_string(probe.height) + " with " +
+                                   std::to_string(probe.declared_frame_count) +
+                                   " frames, but block \"" + name + "\" of " + *truth + " is " +
+                                   std::to_string(block->width_px) + "x" +
+                                   std::to_string(block->height_px) + " with " +
+                                   std::to_string(block->frame_count) +
+                                   "; expected the video this truth was rendered with");
+    }
+    CheckSideFilesBesideVideo(*video, t);
     VideoInfo info;
     const std::vector<cv::Mat> frames = ReadVideoBgr(*video, &info);
     if (*frame < 0 || *frame >= static_cast<int>(frames.size())) {

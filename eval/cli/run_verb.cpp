@@ -37,6 +37,17 @@ Action AddRunVerb(CLI::App& app) {
     ApplyCommonOptions(*common, &scene);
     const TrackerOptions options =
         LoadTrackerOptions(scene.tracker_options, scene.file + " (tracker_options)", *options_file);
+    // Before the render: options that cannot track a block fail now, naming it.
+    for (const Camera& cam : scene.blocks) {
+      try {
+        options.CheckForBlock(cam.name, cam.fps);
+      } catch (const InputError& e) {
+        const std::string source =
+            options_file->empty() ? scene.file + ":/tracker_options" : *options_file;
+        throw InputError(source + " with " + e.where(),
+                         std::string(e.what()).substr(e.where().size() + 2));
+      }
+    }
 
     const RenderJobResult render = RunRenderJob(scene, *out_dir);
     TrackJobInput input;

@@ -20,7 +20,10 @@ Action AddScoreVerb(CLI::App& app) {
                   "Match distance to the true streak, px")
       ->capture_default_str();
   return [=] {
-    const PlayScores scores = ScorePlay(ReadTruthFile(*truth), ReadTrackFile(*track), *scoring);
+    const Truth truth_doc = ReadTruthFile(*truth);
+    const TrackResult track_doc = ReadTrackFile(*track);
+    CheckTrackMatchesTruth(truth_doc, *truth, track_doc, *track);
+    const PlayScores scores = ScorePlay(truth_doc, track_doc, *scoring);
     if (!out->empty()) WriteJsonFileAtomic(*out, scores.ToJson());
     std::printf("%s", FormatScoreTable(scores).c_str());
   };

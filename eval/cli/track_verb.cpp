@@ -4,6 +4,7 @@
 #include "eval/track_overlay.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/output_stage.h"
 #include "tracker/track_job.h"
 
 namespace lego::cli {
@@ -47,6 +48,7 @@ Action AddTrackVerb(CLI::App& app) {
   auto options_file = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto dump = std::make_shared<bool>(false);
+  auto allow_truncated = std::make_shared<bool>(false);
   auto common = std::make_shared<CommonOptions>();
   cmd->add_option("videos", *videos, "Video files (MP4 etc.), one per block")->required();
   cmd->add_option("-c,--cameras", *cameras, "Calibration (legotracker.cameras/1)");
@@ -54,6 +56,10 @@ Action AddTrackVerb(CLI::App& app) {
                   "Tracker options JSON (legotracker.tracker_options/1); any subset of keys");
   cmd->add_option("-o,--out", *out, "Output track file")->required();
   cmd->add_flag("--dump-options", *dump, "Also print the effective options as JSON");
+  cmd->add_flag("--allow-truncated", *allow_truncated,
+                "Track a video that decodes to fewer frames than its container declares (a "
+                "file cut short) instead of refusing it; side-file entries past the decoded "
+                "frames are dropped");
   auto openpose = std::make_shared<std::vector<std::string>>();
   auto detections = std::make_shared<std::vector<std::string>>();
   auto hints = std::make_shared<std::vector<std::string>>();
@@ -79,6 +85,7 @@ Action AddTrackVerb(CLI::App& app) {
     input.openpose_files = *openpose;
     input.detection_files = *detections;
     input.hint_files = *hints;
+    input.allow_truncated = *allow_truncated;
     for (const auto* list : {&input.openpose_files, &input.detection_files, &input.hint_files}) {
       if (list->size() > input.videos.size()) {
         throw InputError("--openpose/--detections/--hint",
@@ -87,18 +94,28 @@ Action AddTrackVerb(CLI::App& app) {
                              std::to_string(list->size()));
       }
     }
-    const TrackResult result = RunTrackJob(input, options);
-    WriteJsonFileAtomic(*out, TrackResultToJson(result));
+    // Every output is staged beside its final path, checked writable before
+    // the tracking, and moved into place only when all are written: a failed
+    // overlay leaves no finished-looking track.json.
+    FileSetStage stage;
+    const std::string track_temp = stage.Path(*out);
+    std::vector<std::string> overlay_paths, overlay_temps;
     if (!overlay->empty()) {
-      for (const BlockTrack& b : result.blocks) {
-        const std::string path =
-            result.blocks.size() == 1
-                ? *overlay
-                : (std::filesystem::path(*overlay) / (b.name + ".overlay.mp4")).string();
-        WriteTrackOverlayVideo(b, path);
-        std::printf("wrote %s\n", path.c_str());
+      for (const std::string& video : input.videos) {
+        const std::string name = std::filesystem::path(video).stem().string();
+        overlay_paths.push_back(input.videos.size() == 1
+                                    ? *overlay
+                                    : PathInside(*overlay, name + ".overlay.mp4").string());
+        overlay_temps.push_back(stage.Path(overlay_paths.back()));
       }
     }
+    const TrackResult result = RunTrackJob(input, options);
+    WriteJsonFileAtomic(track_temp, TrackResultToJson(result));
+    for (size_t b = 0; b < overlay_temps.size(); ++b) {
+      WriteTrackOverlayVideo(result.blocks[b], overlay_temps[b]);
+    }
+    stage.Commit();
+    for (const std::string& path : overlay_paths) std::printf("wrote %s\n", path.c_str());
     PrintTrackTimings(result);
     std::printf("wrote %s\n", out->c_str());
   };

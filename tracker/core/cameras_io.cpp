@@ -8,6 +8,11 @@ namespace lego {
 namespace {
 
 Camera CameraFromJson(const JsonView& v) {
+  if (!v.value().is_object()) {
+    throw InputError(v.Where(), std::string("expected a block object, got ") + v.value().type_name());
+  }
+  v.RequireOnlyKeys({"name", "width_px", "height_px", "K", "distortion", "cam_from_world", "fps",
+                     "shutter_s", "clock_offset_s", "rolling_shutter_s"});
   Camera cam;
   cam.name = v.String("name");
   if (cam.name.empty()) v.Fail("name", "expected a non-empty block name");
@@ -22,6 +27,7 @@ Camera CameraFromJson(const JsonView& v) {
   const auto dist = v.Doubles("distortion", 5);
   for (int i = 0; i < 5; ++i) cam.distortion[i] = dist[i];
   const JsonView pose = v.Object("cam_from_world");
+  pose.RequireOnlyKeys({"rotation_wxyz", "translation_m"});
   const auto q = pose.Doubles("rotation_wxyz", 4);
   Eigen::Quaterniond rotation(q[0], q[1], q[2], q[3]);
   if (std::abs(rotation.norm() - 1.0) > 1e-6) {
@@ -58,15 +64,18 @@ nlohmann::json CameraToJson(const Camera& c) {
           {"rolling_shutter_s", c.rolling_shutter_s}};
 }
 
-nlohmann::json CamerasToJson(const std::vector<Camera>& cameras) {
+nlohmann::json CamerasToJson(const std::vector<Camera>& cameras, const std::string& play_id) {
   nlohmann::json blocks = nlohmann::json::array();
   for (const auto& c : cameras) blocks.push_back(CameraToJson(c));
-  return {{"format", "legotracker.cameras/1"}, {"blocks", blocks}};
+  nlohmann::json doc = {{"format", "legotracker.cameras/1"}, {"blocks", blocks}};
+  if (!play_id.empty()) doc["play_id"] = play_id;
+  return doc;
 }
 
 std::vector<Camera> CamerasFromJson(const nlohmann::json& doc, const std::string& file) {
   const JsonView root(doc, file);
   root.RequireFormat("legotracker.cameras/1");
+  root.RequireOnlyKeys({"format", "play_id", "blocks"});
   const JsonView blocks = root.Array("blocks");
   if (blocks.Size() == 0) root.Fail("blocks", "expected at least one block");
   std::vector<Camera> cameras;
@@ -84,6 +93,13 @@ std::vector<Camera> CamerasFromJson(const nlohmann::json& doc, const std::string
 
 std::vector<Camera> ReadCamerasFile(const std::string& path) {
   return CamerasFromJson(ReadJsonFile(path), path);
+}
+
+std::vector<Camera> ReadCamerasFile(const std::string& path, std::string* play_id) {
+  const nlohmann::json doc = ReadJsonFile(path);
+  std::vector<Camera> cameras = CamerasFromJson(doc, path);
+  if (play_id) *play_id = JsonView(doc, path).String("play_id", "");
+  return cameras;
 }
 
 }  // namespace lego

@@ -17,10 +17,14 @@ namespace lego {
 //                "cam_from_world": {"rotation_wxyz": [w,x,y,z], "translation_m": [x,y,z]},
 //                "fps", "shutter_s", "clock_offset_s", "rolling_shutter_s"}]}
 nlohmann::json CameraToJson(const Camera& camera);
-nlohmann::json CamerasToJson(const std::vector<Camera>& cameras);
+// With a `play_id` (a rendered play's Scene::play_id) it is written as
+// "play_id"; real rigs have none.
+nlohmann::json CamerasToJson(const std::vector<Camera>& cameras, const std::string& play_id = "");
 
 // Parses and validates; errors name the file and JSON path.
 std::vector<Camera> ReadCamerasFile(const std::string& path);
+// The same, also giving the file's "play_id" ("" when absent).
+std::vector<Camera> ReadCamerasFile(const std::string& path, std::string* play_id);
 std::vector<Camera> CamerasFromJson(const nlohmann::json& doc, const std::string& file);
 
 }  // namespace lego

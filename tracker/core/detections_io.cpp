@@ -34,7 +34,27 @@ std::string NormalizeCategory(const std::string& name) {
   return name;
 }
 
-Detection DetectionFromJson(const JsonView& v) {
+// A box lies at least partly inside the video's image (when its size is known).
+void RequireBoxInImage(const JsonView& v, const std::string& key, const PixelBox& b,
+                       const VideoExtent& video) {
+  if (video.width_px <= 0 || video.height_px <= 0) return;
+  if (b.right > 0 && b.left < video.width_px && b.bottom > 0 && b.top < video.height_px) return;
+  v.Fail(key, "expected a box overlapping the " + std::to_string(video.width_px) + "x" +
+                  std::to_string(video.height_px) + " image, got [" + std::to_string(b.left) +
+                  ", " + std::to_string(b.top) + "] - [" + std::to_string(b.right) + ", " +
+                  std::to_string(b.bottom) + "]");
+}
+
+void RequireFrameInVideo(const JsonView& v, const std::string& key, int frame,
+                         const VideoExtent& video) {
+  if (video.frames > 0 && frame >= video.frames) {
+    v.Fail(key, "expected a frame of the video, in [0, " + std::to_string(video.frames - 1) +
+                    "] (it has " + std::to_string(video.frames) + " frames), got " +
+                    std::to_string(frame));
+  }
+}
+
+Detection DetectionFromJson(const JsonView& v, const VideoExtent& video) {
   if (!v.value().is_object()) {
     throw InputError(v.Where(),
                      std::string("expected a detection object, got ") + v.value().type_name());
@@ -44,6 +64,7 @@ Detection DetectionFromJson(const JsonView& v) {
   d.frame = v.Int(frame_key);
   if (d.frame < 0)
     v.Fail(frame_key, "expected a frame number >= 0, got " + std::to_string(d.frame));
+  RequireFrameInVideo(v, frame_key, d.frame, video);
   if (v.Has("category")) {
     d.category = NormalizeCategory(v.String("category"));
     if (d.category.empty()) v.Fail("category", "expected a non-empty category name");
@@ -53,7 +74,15 @@ Detection DetectionFromJson(const JsonView& v) {
   const std::vector<double> bbox = v.Doubles("bbox", 4);
   if (bbox[2] < 0) v.Fail("bbox/2", "expected a width >= 0, got " + std::to_string(bbox[2]));
   if (bbox[3] < 0) v.Fail("bbox/3", "expected a height >= 0, got " + std::to_string(bbox[3]));
+  for (int i = 0; i < 4; ++i) {
+    if (std::abs(bbox[i]) > kMaxBoxCoordinatePx) {
+      v.Fail("bbox/" + std::to_string(i), "expected a pixel coordinate or size within +-" +
+                                               std::to_string(static_cast<int>(kMaxBoxCoordinatePx)) +
+                                               " px, got " + std::to_string(bbox[i]));
+    }
+  }
   d.box = {bbox[0], bbox[1], bbox[0] + bbox[2], bbox[1] + bbox[3]};
+  RequireBoxInImage(v, "bbox", d.box, video);
   d.score = v.Double("score");
   if (d.score < 0 || d.score > 1) {
     v.Fail("score", "expected a score in [0, 1], got " + std::to_string(d.score));
@@ -65,13 +94,19 @@ nlohmann::json BoxToJson(const PixelBox& b) {
   return {{"left", b.left}, {"top", b.top}, {"right", b.right}, {"bottom", b.bottom}};
 }
 
-PixelBox BoxFromJson(const JsonView& v) {
+PixelBox BoxFromJson(const JsonView& v, const VideoExtent& video) {
   for (auto it = v.value().begin(); it != v.value().end(); ++it) {
     if (it.key() != "left" && it.key() != "top" && it.key() != "right" && it.key() != "bottom") {
       v.Fail(it.key(), "unknown key; expected only left, top, right, bottom");
     }
   }
   PixelBox b{v.Double("left"), v.Double("top"), v.Double("right"), v.Double("bottom")};
+  for (const char* key : {"left", "top", "right", "bottom"}) {
+    if (std::abs(v.Double(key)) > kMaxBoxCoordinatePx) {
+      v.Fail(key, "expected a pixel coordinate within +-" +
+                      std::to_string(static_cast<int>(kMaxBoxCoordinatePx)) + " px");
+    }
+  }
   if (!(b.right > b.left)) {
     v.Fail("right", "expected right > left (" + std::to_string(b.left) + "), got " +
                         std::to_string(b.right));
@@ -80,17 +115,28 @@ PixelBox BoxFromJson(const JsonView& v) {
     v.Fail("bottom", "expected bottom > top (" + std::to_string(b.top) + "), got " +
                          std::to_string(b.bottom));
   }
+  RequireBoxInImage(v, "", b, video);
   return b;
 }
 
 }  // namespace
 
 std::vector<Detection> ReadDetections(const std::string& path) {
+  return ReadDetections(path, VideoExtent{}, nullptr);
+}
+
+std::vector<Detection> ReadDetections(const std::string& path, const VideoExtent& video,
+                                      SideFileInfo* info) {
+  if (info) *info = SideFileInfo{};
   const nlohmann::json doc = ReadJsonFile(path);
   const JsonView root(doc, path);
   JsonView list = root;
   if (doc.is_object()) {
     root.RequireFormat("legotracker.detections/1");
+    if (info) {
+      info->block = root.String("block", "");
+      info->play_id = root.String("play_id", "");
+    }
     list = root.Array("detections");
   } else if (!doc.is_array()) {
     throw InputError(root.Where(), std::string("expected a COCO results array or a "
@@ -99,14 +145,14 @@ std::vector<Detection> ReadDetections(const std::string& path) {
   }
   std::vector<Detection> out;
   out.reserve(list.Size());
-  for (size_t i = 0; i < list.Size(); ++i) out.push_back(DetectionFromJson(list.Element(i)));
+  for (size_t i = 0; i < list.Size(); ++i) out.push_back(DetectionFromJson(list.Element(i), video));
   std::stable_sort(out.begin(), out.end(),
                    [](const Detection& a, const Detection& b) { return a.frame < b.frame; });
   return out;
 }
 
 void WriteDetectionsFile(const std::string& path, const std::vector<Detection>& detections,
-                         const std::string& block) {
+                         const std::string& block, const std::string& play_id) {
   nlohmann::json list = nlohmann::json::array();
   for (const Detection& d : detections) {
     list.push_back({{"frame", d.frame},
@@ -114,38 +160,40 @@ void WriteDetectionsFile(const std::string& path, const std::vector<Detection>& 
                     {"bbox", {d.box.left, d.box.top, d.box.Width(), d.box.Height()}},
                     {"score", d.score}});
   }
-  WriteJsonFileAtomic(
-      path,
-      {{"format", "legotracker.detections/1"}, {"block", block}, {"detections", std::move(list)}},
-      -1);
+  nlohmann::json doc = {
+      {"format", "legotracker.detections/1"}, {"block", block}, {"detections", std::move(list)}};
+  if (!play_id.empty()) doc["play_id"] = play_id;
+  WriteJsonFileAtomic(path, doc, -1);
 }
 
-StartHint ReadStartHint(const std::string& path) {
+StartHint ReadStartHint(const std::string& path) { return ReadStartHint(path, VideoExtent{}, nullptr); }
+
+StartHint ReadStartHint(const std::string& path, const VideoExtent& video, SideFileInfo* info) {
+  if (info) *info = SideFileInfo{};
   const nlohmann::json doc = ReadJsonFile(path);
   const JsonView root(doc, path);
   if (!doc.is_object()) {
     throw InputError(root.Where(),
                      std::string("expected a start hint object, got ") + doc.type_name());
   }
-  static const std::set<std::string> kKeys = {"format", "frame",   "pitcher",
-                                              "batter", "Pitcher", "Batter"};
-  for (auto it = doc.begin(); it != doc.end(); ++it) {
-    if (!kKeys.count(it.key())) {
-      root.Fail(it.key(), "unknown key; expected format, frame, pitcher, batter");
-    }
-  }
+  root.RequireOnlyKeys({"format", "block", "play_id", "frame", "pitcher", "batter", "Pitcher", "Batter"});
   if (root.Has("format")) root.RequireFormat("legotracker.hint/1");
+  if (info) {
+    info->block = root.String("block", "");
+    info->play_id = root.String("play_id", "");
+  }
   StartHint hint;
   hint.frame = root.Int("frame", 0);
   if (hint.frame < 0)
     root.Fail("frame", "expected a frame number >= 0, got " + std::to_string(hint.frame));
+  RequireFrameInVideo(root, "frame", hint.frame, video);
   // The paper's metadata capitalizes the roles; either spelling, not both.
   auto role = [&](const std::string& lower, const std::string& upper) -> std::optional<PixelBox> {
     if (root.Has(lower) && root.Has(upper)) {
       root.Fail(upper, "expected either \"" + lower + "\" or \"" + upper + "\", not both");
     }
-    if (root.Has(lower)) return BoxFromJson(root.Object(lower));
-    if (root.Has(upper)) return BoxFromJson(root.Object(upper));
+    if (root.Has(lower)) return BoxFromJson(root.Object(lower), video);
+    if (root.Has(upper)) return BoxFromJson(root.Object(upper), video);
     return std::nullopt;
   };
   hint.pitcher = role("pitcher", "Pitcher");
@@ -157,8 +205,10 @@ StartHint ReadStartHint(const std::string& path) {
   return hint;
 }
 
-void WriteStartHintFile(const std::string& path, const StartHint& hint) {
+void WriteStartHintFile(const std::string& path, const StartHint& hint, const SideFileInfo& info) {
   nlohmann::json doc = {{"format", "legotracker.hint/1"}, {"frame", hint.frame}};
+  if (!info.block.empty()) doc["block"] = info.block;
+  if (!info.play_id.empty()) doc["play_id"] = info.play_id;
   if (hint.pitcher) doc["pitcher"] = BoxToJson(*hint.pitcher);
   if (hint.batter) doc["batter"] = BoxToJson(*hint.batter);
   WriteJsonFileAtomic(path, doc);

@@ -1,8 +1,12 @@
 #include "tracker/core/json_reader.h"
 
+#include "tracker/core/signal_cleanup.h"
+
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -39,32 +43,144 @@ std::string DescribePosition(const std::string& text, size_t offset) {
   return where;
 }
 
+// Builds the document like nlohmann's DOM parser, and keeps the JSON pointer
+// of the value being parsed so that an error (a syntax error, a number no
+// double holds, nesting past kMaxJsonDepth) names where it is. The depth is
+// checked when a container opens, before anything below it is allocated.
+class PathTrackingSax {
+ public:
+  PathTrackingSax(nlohmann::json& root, const std::string& file, const std::string& text)
+      : dom_(root, true), file_(file), text_(text) {}
+
+  bool null() { return Value() && dom_.null(); }
+  bool boolean(bool v) { return Value() && dom_.boolean(v); }
+  bool number_integer(nlohmann::json::number_integer_t v) { return Value() && dom_.number_integer(v); }
+  bool number_unsigned(nlohmann::json::number_unsigned_t v) { return Value() && dom_.number_unsigned(v); }
+  bool number_float(nlohmann::json::number_float_t v, const std::string& s) {
+    return Value() && dom_.number_float(v, s);
+  }
+  bool string(std::string& v) { return Value() && dom_.string(v); }
+  bool binary(nlohmann::json::binary_t& v) { return Value() && dom_.binary(v); }
+  bool start_object(std::size_t n) {
+    Value();
+    Open(false);
+    return dom_.start_object(n);
+  }
+  bool key(std::string& k) {
+    stack_.back().key = k;
+    return dom_.key(k);
+  }
+  bool end_object() {
+    stack_.pop_back();
+    return dom_.end_object();
+  }
+  bool start_array(std::size_t n) {
+    Value();
+    Open(true);
+    return dom_.start_array(n);
+  }
+  bool end_array() {
+    stack_.pop_back();
+    return dom_.end_array();
+  }
+  bool parse_error(std::size_t position, const std::string& token,
+                   const nlohmann::json::exception& e) {
+    const size_t offset = position > 0 ? position - 1 : 0;
+    std::string expected = "expected valid JSON";
+    if (e.id == 406) {
+      expected = "number out of range; expected a finite number";
+    } else {
+      for (const char* bad : {"NaN", "nan", "Infinity", "-Infinity", "inf"}) {
+        if (token.rfind(bad, 0) == 0 || text_.compare(std::min(offset, text_.size()),
+                                                      std::strlen(bad), bad) == 0) {
+          expected = "NaN/Infinity is not a JSON number; expected a finite number";
+        }
+      }
+    }
+    // A value that fails to parse never reaches the handler: in an array the
+    // failing one is the element after the last complete one.
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    throw InputError(file_ + ":" + DescribePosition(text_, offset) + " at " + Pointer(),
+                     expected + " (" + e.what() + ")");
+  }
+
+ private:
+  struct Level {
+    bool array = false;
+    long index = -1;  // of the element being parsed, in an array
+    std::string key;  // of the member being parsed, in an object
+  };
+
+  // A value starts: in an array it is the next element.
+  bool Value() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+
+  void Open(bool array) {
+    if (stack_.size() >= kMaxJsonDepth) {
+      throw InputError(file_ + ":" + Pointer(),
+                       "nested deeper than " + std::to_string(kMaxJsonDepth) +
+                           " levels; expected at most " + std::to_string(kMaxJsonDepth) +
+                           " nested arrays and objects");
+    }
+    stack_.push_back({array, -1, {}});
+  }
+
+  std::string Pointer() const {
+    std::string p;
+    for (const Level& l : stack_) {
+      if (l.array) {
+        if (l.index >= 0) p += "/" + std::to_string(l.index);
+      } else if (!l.key.empty()) {
+        std::string k;
+        for (char c : l.key) k += c == '~' ? "~0" : (c == '/' ? "~1" : std::string(1, c));
+        p += "/" + k;
+      }
+    }
+    return p.empty() ? "/" : p;
+  }
+
+  nlohmann::detail::json_sax_dom_parser<nlohmann::json> dom_;
+  const std::string& file_;
+  const std::string& text_;
+  std::vector<Level> stack_;
+};
+
 }  // namespace
 
+nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
+  nlohmann::json doc;
+  PathTrackingSax sax(doc, file, text);
+  nlohmann::json::sax_parse(text, &sax);
+  return doc;
+}
+
+void RequireJsonDepthWithinLimit(const nlohmann::json& doc, const std::string& file) {
+  std::vector<std::pair<const nlohmann::json*, size_t>> pending{{&doc, 1}};
+  while (!pending.empty()) {
+    const auto [value, depth] = pending.back();
+    pending.pop_back();
+    if (!value->is_structured()) continue;
+    if (depth > kMaxJsonDepth) {
+      throw InputError(file, "nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                 " levels; expected at most " + std::to_string(kMaxJsonDepth) +
+                                 " nested arrays and objects");
+    }
+    for (const auto& child : *value) pending.push_back({&child, depth + 1});
+  }
+}
+
 nlohmann::json ReadJsonFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, "is a directory; expected a JSON file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open file; expected a readable JSON file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    std::string token = text.substr(std::min(offset, text.size()), 9);
-    std::string hint = "expected valid JSON";
-    for (const char* bad : {"NaN", "nan", "Infinity", "-Infinity", "inf"}) {
-      if (token.rfind(bad, 0) == 0 ||
-          (offset > 0 && text.substr(offset - 1, std::string(bad).size()) == bad)) {
-        hint = "NaN/Infinity is not a JSON number; expected a finite number";
-      }
-    }
-    throw InputError(path + ":" + DescribePosition(text, offset), hint + " (" + e.what() + ")");
-  } catch (const nlohmann::json::out_of_range& e) {
-    // e.g. 1e400: valid JSON grammar, but no double holds it.
-    throw InputError(path, std::string("number out of range; expected a finite number (") +
-                               e.what() + ")");
-  }
+  return ParseJsonText(buffer.str(), path);
 }
 
 void WriteTextFileAtomic(const std::string& path, const std::string& text) {
@@ -74,6 +190,7 @@ void WriteTextFileAtomic(const std::string& path, const std::string& text) {
   // A failure here shows up as the open failure below, with the path.
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
   const fs::path temp = target.string() + ".tmp" + std::to_string(::getpid());
+  const SignalCleanupRegistration cleanup(temp.string());
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(path, "cannot write file; expected a writable location");
@@ -245,6 +362,47 @@ Eigen::Matrix3d JsonView::Matrix3(const std::string& key) const {
     }
   }
   return m;
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  // d[i][j]: distance of a's first i and b's first j characters.
+  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    for (size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1,
+                          d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);  // two letters swapped
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+std::string DidYouMean(const std::string& got, const std::vector<std::string>& known) {
+  const std::string* best = nullptr;
+  size_t best_distance = 0;
+  for (const std::string& k : known) {
+    const size_t d = EditDistance(got, k);
+    if (!best || d < best_distance) {
+      best = &k;
+      best_distance = d;
+    }
+  }
+  if (!best || 3 * best_distance > std::max(got.size(), best->size())) return "";
+  return " (did you mean \"" + *best + "\"?)";
+}
+
+void JsonView::RequireOnlyKeys(const std::vector<std::string>& known) const {
+  if (!value_->is_object()) return;
+  for (const auto& item : value_->items()) {
+    if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "\"" : ", \"") + k + "\"";
+    Fail(item.key(), "unknown key" + DidYouMean(item.key(), known) + "; expected one of " + list);
+  }
 }
 
 void JsonView::RequireFormat(const std::string& expected_format) const {

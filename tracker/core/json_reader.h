@@ -10,7 +10,24 @@
 
 namespace lego {
 
-// Parses a JSON file. Throws InputError naming the file (and line:column, and
+// The deepest nesting of arrays and objects any JSON input may have. Deeper
+// documents are refused while parsing, before they are built (a 200 KB file
+// of brackets would otherwise exhaust the stack of any recursive consumer).
+constexpr size_t kMaxJsonDepth = 256;
+
+// Parses JSON text read from `file` (a name for messages). Errors are
+// InputError naming the file, the JSON pointer of the value being parsed, the
+// line:column, and what was expected: a syntax error, NaN/Infinity, a number
+// no double holds (1e400), nesting deeper than kMaxJsonDepth.
+nlohmann::json ParseJsonText(const std::string& text, const std::string& file);
+
+// Throws InputError naming `file` when `doc` (built in memory, not read by
+// ParseJsonText) nests deeper than kMaxJsonDepth; iterative, so any depth is
+// safe to check. For readers that take an already parsed document.
+void RequireJsonDepthWithinLimit(const nlohmann::json& doc, const std::string& file);
+
+// Parses a JSON file (ParseJsonText); a directory or unreadable path is an
+// InputError too. Throws InputError naming the file (and line:column, and
 // the key in front of the error) when it cannot be read or is not JSON; NaN and
 // Infinity literals are reported as such since JSON has no such numbers.
 nlohmann::json ReadJsonFile(const std::string& path);
@@ -21,6 +38,15 @@ void WriteJsonFileAtomic(const std::string& path, const nlohmann::json& doc, int
 
 // Writes bytes atomically (temporary file + rename).
 void WriteTextFileAtomic(const std::string& path, const std::string& text);
+
+// Edit distance counting insertions, deletions, substitutions and swaps of
+// two neighbouring letters (optimal string alignment), for "did you mean"
+// suggestions: a typing slip like "widht" is one edit from "width".
+size_t EditDistance(const std::string& a, const std::string& b);
+
+// `got` and the entry of `known` nearest to it, as " (did you mean \"x\"?)"
+// when that is at most a third of the longer name away, else "".
+std::string DidYouMean(const std::string& got, const std::vector<std::string>& known);
 
 // A read-only view of one JSON value that knows where it sits (file and JSON
 // pointer path), so every error names both and says what was expected.
@@ -59,6 +85,11 @@ class JsonView {
   std::vector<double> Doubles(const std::string& key, size_t expected_size) const;
   // A 3x3 matrix written as three rows of three finite numbers.
   Eigen::Matrix3d Matrix3(const std::string& key) const;
+
+  // Refuses a member whose key is not in `known` (an object only), naming
+  // it, the known keys, and the nearest one when it is a likely misspelling
+  // ("did you mean ...").
+  void RequireOnlyKeys(const std::vector<std::string>& known) const;
 
   // Checks "format" equals `expected_format` (e.g. "legotracker.scene/1").
   void RequireFormat(const std::string& expected_format) const;

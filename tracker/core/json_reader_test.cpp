@@ -71,6 +71,65 @@ TEST(JsonReader, NumberBeyondDoubleRangeNamesTheFile) {
   const std::string msg = InputErrorText([&] { ReadJsonFile(path); });
   EXPECT_THAT(msg, HasSubstr(path));
   EXPECT_THAT(msg, HasSubstr("finite number"));
+  EXPECT_THAT(msg, HasSubstr("at /fps"));
+}
+
+TEST(JsonReader, ErrorsNameTheJsonPointerOfTheBadValue) {
+  const std::string msg = InputErrorText(
+      [&] { ParseJsonText(R"({"blocks": [{"a": 1}, {"fps": 1e999}]})", "s.json"); });
+  EXPECT_THAT(msg, HasSubstr("s.json:"));
+  EXPECT_THAT(msg, HasSubstr("at /blocks/1/fps"));
+  // A key with '/' and '~' is escaped as JSON pointer says (RFC 6901).
+  const std::string escaped =
+      InputErrorText([&] { ParseJsonText(R"({"a/b~c": [1, 2, tru]})", "e.json"); });
+  EXPECT_THAT(escaped, HasSubstr("at /a~1b~0c/2"));
+}
+
+TEST(JsonReader, NestingDeeperThanTheLimitIsRefusedWithoutRecursion) {
+  // kMaxJsonDepth levels parse; one more is refused, and 10^6 levels (2 MB)
+  // are refused as quickly, naming the limit.
+  const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_NO_THROW(ParseJsonText(ok, "ok.json"));
+  const std::string one_more = "[" + ok + "]";
+  EXPECT_THAT(InputErrorText([&] { ParseJsonText(one_more, "deep.json"); }),
+              HasSubstr("nested deeper than 256"));
+  std::string huge;
+  for (int i = 0; i < 1000000; ++i) huge += "{\"a\":";
+  const std::string msg = InputErrorText([&] { ParseJsonText(huge, "huge.json"); });
+  EXPECT_THAT(msg, HasSubstr("huge.json:"));
+  EXPECT_THAT(msg, HasSubstr("/a/a/a"));
+  EXPECT_THAT(msg, HasSubstr("expected at most 256"));
+}
+
+TEST(JsonReader, ADirectoryIsNotAJsonFile) {
+  const TempDir dir;
+  EXPECT_THAT(InputErrorText([&] { ReadJsonFile(dir.File("")); }), HasSubstr("is a directory"));
+}
+
+TEST(JsonView, UnknownKeysAreRefusedWithTheNearestKnownOne) {
+  const nlohmann::json doc = nlohmann::json::parse(R"({"block": {"widht_px": 4, "fps": 30}})");
+  const JsonView block = JsonView(doc, "in.json").Object("block");
+  const std::string msg =
+      InputErrorText([&] { block.RequireOnlyKeys({"width_px", "height_px", "fps"}); });
+  EXPECT_THAT(msg, HasSubstr("in.json:/block/widht_px"));
+  EXPECT_THAT(msg, HasSubstr("unknown key"));
+  EXPECT_THAT(msg, HasSubstr("did you mean \"width_px\""));
+  EXPECT_NO_THROW(block.RequireOnlyKeys({"widht_px", "fps"}));
+  // Nothing near: no suggestion, the known keys listed.
+  const nlohmann::json far = nlohmann::json::parse(R"({"zzzzzzzz": 1})");
+  const std::string msg2 =
+      InputErrorText([&] { JsonView(far, "f.json").RequireOnlyKeys({"fps", "name"}); });
+  EXPECT_THAT(msg2, ::testing::Not(HasSubstr("did you mean")));
+  EXPECT_THAT(msg2, HasSubstr("\"fps\", \"name\""));
+}
+
+TEST(EditDistance, HandWorkedExamples) {
+  EXPECT_EQ(EditDistance("kitten", "sitting"), 3u);
+  EXPECT_EQ(EditDistance("widht_px", "width_px"), 1u);  // one swap
+  EXPECT_EQ(EditDistance("fsp", "fps"), 1u);
+  EXPECT_EQ(EditDistance("ca", "abc"), 3u);  // OSA, not full Damerau (2)
+  EXPECT_EQ(EditDistance("", "abc"), 3u);
+  EXPECT_EQ(EditDistance("fps", "fps"), 0u);
 }
 
 const nlohmann::json& Doc() {

@@ -172,11 +172,22 @@ class FrameCollector {
   std::map<int, std::pair<std::string, PoseFrame>> frames_;
 };
 
-int FrameNumber(const JsonView& v, const std::string& key) {
+// The largest frame number a source may hold: kMaxFrame, or the last frame of
+// the video it belongs to when that is known.
+long long MaxFrame(const VideoExtent& video) {
+  return video.frames > 0 ? std::min<long long>(kMaxFrame, video.frames - 1) : kMaxFrame;
+}
+
+std::string FrameRangeText(const VideoExtent& video) {
+  return video.frames > 0 ? "a frame of the video, in [0, " + std::to_string(video.frames - 1) +
+                                "] (it has " + std::to_string(video.frames) + " frames)"
+                          : "a frame number in [0, " + std::to_string(kMaxFrame) + "]";
+}
+
+int FrameNumber(const JsonView& v, const std::string& key, const VideoExtent& video) {
   const int n = v.Int(key);
-  if (n < 0 || n > kMaxFrame) {
-    v.Fail(key, "expected a frame number in [0, " + std::to_string(kMaxFrame) + "], got " +
-                    std::to_string(n));
+  if (n < 0 || n > MaxFrame(video)) {
+    v.Fail(key, "expected " + FrameRangeText(video) + ", got " + std::to_string(n));
   }
   return n;
 }
@@ -190,15 +201,15 @@ long long FrameFromFileName(const std::string& file_name) {
   return std::stoll(m[1].str());
 }
 
-int CheckedFileFrame(long long n, const std::string& file) {
-  if (n > kMaxFrame) {
-    throw InputError(file, "frame number " + std::to_string(n) +
-                               " in the file name; expected at most " + std::to_string(kMaxFrame));
+int CheckedFileFrame(long long n, const std::string& file, const VideoExtent& video) {
+  if (n > MaxFrame(video)) {
+    throw InputError(file, "frame number " + std::to_string(n) + " in the file name; expected " +
+                               FrameRangeText(video));
   }
   return static_cast<int>(n);
 }
 
-std::vector<PoseFrame> ReadOpenPoseFolder(const std::string& dir) {
+std::vector<PoseFrame> ReadOpenPoseFolder(const std::string& dir, const VideoExtent& video) {
   namespace fs = std::filesystem;
   std::vector<std::pair<std::string, int>> files;
   std::error_code ec;
@@ -206,7 +217,7 @@ std::vector<PoseFrame> ReadOpenPoseFolder(const std::string& dir) {
     if (!it->is_regular_file()) continue;
     const long long n = FrameFromFileName(it->path().filename().string());
     if (n < 0) continue;  // not an OpenPose pose file (a video, a README, ...)
-    files.emplace_back(it->path().string(), CheckedFileFrame(n, it->path().string()));
+    files.emplace_back(it->path().string(), CheckedFileFrame(n, it->path().string(), video));
   }
   if (ec) throw InputError(dir, "cannot list the folder (" + ec.message() + ")");
   if (files.empty()) {
@@ -229,10 +240,12 @@ std::vector<PoseFrame> ReadOpenPoseFolder(const std::string& dir) {
   return frames.Take();
 }
 
-std::vector<PoseFrame> ReadLegoOpenPose(const JsonView& root, OpenPoseFileInfo* info) {
+std::vector<PoseFrame> ReadLegoOpenPose(const JsonView& root, OpenPoseFileInfo* info,
+                                        const VideoExtent& video) {
   root.RequireFormat("legotracker.openpose/1");
   OpenPoseFileInfo file_info;
   file_info.block = root.String("block", "");
+  file_info.play_id = root.String("play_id", "");
   file_info.fps = root.NonNegativeDouble("fps", 0.0);
   file_info.width_px = root.Int("width_px", 0);
   file_info.height_px = root.Int("height_px", 0);
@@ -246,13 +259,13 @@ std::vector<PoseFrame> ReadLegoOpenPose(const JsonView& root, OpenPoseFileInfo* 
       throw InputError(f.Where(),
                        std::string("expected a frame object, got ") + f.value().type_name());
     }
-    frames.Add(FrameFromOpenPose(f, FrameNumber(f, "frame")), f.Where());
+    frames.Add(FrameFromOpenPose(f, FrameNumber(f, "frame", video)), f.Where());
   }
   if (info) *info = file_info;
   return frames.Take();
 }
 
-std::vector<PoseFrame> ReadCoco17Results(const JsonView& root) {
+std::vector<PoseFrame> ReadCoco17Results(const JsonView& root, const VideoExtent& video) {
   FrameCollector frames;
   for (size_t i = 0; i < root.Size(); ++i) {
     const JsonView r = root.Element(i);
@@ -260,7 +273,7 @@ std::vector<PoseFrame> ReadCoco17Results(const JsonView& root) {
       throw InputError(r.Where(), std::string("expected a keypoint result object, got ") +
                                       r.value().type_name());
     }
-    const int frame = FrameNumber(r, r.Has("frame") ? "frame" : "image_id");
+    const int frame = FrameNumber(r, r.Has("frame") ? "frame" : "image_id", video);
     const double score = r.NonNegativeDouble("score", 1.0);
     const JsonView kp = r.Array("keypoints");
     if (kp.Size() != 3 * 17) {
@@ -279,18 +292,23 @@ std::vector<PoseFrame> ReadCoco17Results(const JsonView& root) {
 std::vector<PoseFrame> ReadPoses(const std::string& path) { return ReadPoses(path, nullptr); }
 
 std::vector<PoseFrame> ReadPoses(const std::string& path, OpenPoseFileInfo* info) {
+  return ReadPoses(path, info, VideoExtent{});
+}
+
+std::vector<PoseFrame> ReadPoses(const std::string& path, OpenPoseFileInfo* info,
+                                 const VideoExtent& video) {
   if (info) *info = OpenPoseFileInfo{};
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return ReadOpenPoseFolder(path);
+  if (std::filesystem::is_directory(path, ec)) return ReadOpenPoseFolder(path, video);
   const nlohmann::json doc = ReadJsonFile(path);
   const JsonView root(doc, path);
-  if (doc.is_array()) return ReadCoco17Results(root);
-  if (doc.is_object() && doc.contains("format")) return ReadLegoOpenPose(root, info);
+  if (doc.is_array()) return ReadCoco17Results(root, video);
+  if (doc.is_object() && doc.contains("format")) return ReadLegoOpenPose(root, info, video);
   const long long n = FrameFromFileName(std::filesystem::path(path).filename().string());
   if (doc.is_object() && (doc.contains("people") || n >= 0)) {
     // One OpenPose per-frame file on its own.
     FrameCollector frames;
-    frames.Add(FrameFromOpenPose(root, n < 0 ? 0 : CheckedFileFrame(n, path)), path);
+    frames.Add(FrameFromOpenPose(root, n < 0 ? 0 : CheckedFileFrame(n, path, video)), path);
     return frames.Take();
   }
   throw InputError(
@@ -348,12 +366,13 @@ void WriteOpenPoseFile(const std::string& path, const std::vector<PoseFrame>& fr
     j["frame"] = f.frame;
     list.push_back(std::move(j));
   }
-  const nlohmann::json doc = {{"format", "legotracker.openpose/1"},
-                              {"block", info.block},
-                              {"fps", info.fps},
-                              {"width_px", info.width_px},
-                              {"height_px", info.height_px},
-                              {"frames", std::move(list)}};
+  nlohmann::json doc = {{"format", "legotracker.openpose/1"},
+                        {"block", info.block},
+                        {"fps", info.fps},
+                        {"width_px", info.width_px},
+                        {"height_px", info.height_px},
+                        {"frames", std::move(list)}};
+  if (!info.play_id.empty()) doc["play_id"] = info.play_id;
   WriteJsonFileAtomic(path, doc, -1);
 }
 

@@ -37,6 +37,7 @@ struct OpenPoseFileInfo {
   std::string block;  // block name, "" for real footage
   double fps = 0;     // 0 when unknown
   int width_px = 0, height_px = 0;
+  std::string play_id;  // the rendered play's identity (Scene::play_id), "" when unknown
 };
 
 // Reads poses from a folder or file as above. The result is indexed by frame:
@@ -49,6 +50,10 @@ std::vector<PoseFrame> ReadPoses(const std::string& path);
 // The same, also filling `info` (when not null) from a legotracker.openpose/1
 // file; other sources leave it at its defaults (unknown).
 std::vector<PoseFrame> ReadPoses(const std::string& path, OpenPoseFileInfo* info);
+// The same, checked against the video the poses belong to: a frame number
+// past its last frame is an error naming the file (and JSON path) and frame.
+std::vector<PoseFrame> ReadPoses(const std::string& path, OpenPoseFileInfo* info,
+                                 const VideoExtent& video);
 
 // One OpenPose per-frame object {"people": [...]} as frame `frame`; errors
 // name `where` (the file) and the JSON path.

@@ -71,7 +71,7 @@ void ExpectSamePoses(const std::vector<PoseFrame>& out, const std::vector<PoseFr
 TEST(OpenPoseIo, LegoFileRoundTrip) {
   TempDir dir;
   const std::string path = dir.File("block.openpose.json");
-  const OpenPoseFileInfo info{"high_home", 119.88, 1280, 720};
+  const OpenPoseFileInfo info{"high_home", 119.88, 1280, 720, ""};
   WriteOpenPoseFile(path, TestFrames(), info);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp" + std::to_string(::getpid())));
   OpenPoseFileInfo got;

@@ -79,6 +79,21 @@ struct Detection {
 
 // Who is the pitcher and who the batter at the start, as pixel boxes in frame
 // `frame` of the video (the paper's metadata). Either may be absent.
+// The video a side file (poses, detections, start hint) belongs to, to check
+// the file against: frame numbers below `frames`, boxes overlapping the
+// width_px x height_px image. 0 means unknown, not checked.
+struct VideoExtent {
+  int width_px = 0, height_px = 0;
+  int frames = 0;
+};
+
+// What a side file written by `render` says about where it belongs ("" when
+// it does not say, as real tools' files do not).
+struct SideFileInfo {
+  std::string block;
+  std::string play_id;
+};
+
 struct StartHint {
   int frame = 0;
   std::optional<PixelBox> pitcher;
