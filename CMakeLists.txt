@@ -21,6 +21,15 @@ if(LEGO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The fuzz build (tests/fuzz/, CMakePresets.json "fuzz"): clang's libFuzzer
+# targets for every file reader, and only the sources the readers need.
+option(LEGO_FUZZ "Build only the libFuzzer targets of the file readers (clang)" OFF)
+if(LEGO_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio imgcodecs)

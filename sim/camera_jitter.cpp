@@ -27,7 +27,6 @@ void JitterOptions::Check() const {
 
 CameraJitter::CameraJitter(const JitterOptions& options, uint64_t seed)
     : options_(options),
-      seed_(seed),
       step_(std::max(options.correlation_time_s / 64.0, 1e-4)),
       forward_rng_(SplitMix64(seed ^ Fnv1a64("jitter/forward")), 1),
       backward_rng_(SplitMix64(seed ^ Fnv1a64("jitter/backward")), 2) {

@@ -48,7 +48,6 @@ class CameraJitter {
   // Extends forward_ (k >= 0) or backward_ (k < 0) to hold grid index k; under mu_.
   void GrowTo(long k) const;
   JitterOptions options_;
-  uint64_t seed_;
   double step_;
   mutable std::mutex mu_;
   // forward_[k] = x(k·step), backward_[k] = x(-k·step) (backward_[0] == forward_[0]).
