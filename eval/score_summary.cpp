@@ -105,6 +105,23 @@ class Reader {
     if (!v) Fail(path + "/" + key, "a number");
     return *v;
   }
+  // A count of frames or detections: a number in [0, 1e12] (so sums over
+  // plays cannot overflow), rounded.
+  long RequiredCount(const nlohmann::json& parent, const std::string& key,
+                     const std::string& path) const {
+    const double v = RequiredNumber(parent, key, path);
+    if (!(v >= 0 && v <= 1e12)) Fail(path + "/" + key, "a count in [0, 1e12]");
+    return std::lround(v);
+  }
+  // A frame number or frame error, rounded; nullopt for an absent key or
+  // null. Bounded so that differences of two fit an int.
+  std::optional<int> Frame(const nlohmann::json& parent, const std::string& key,
+                           const std::string& path) const {
+    const std::optional<double> v = Number(parent, key, path);
+    if (!v) return std::nullopt;
+    if (!(std::abs(*v) <= 1e9)) Fail(path + "/" + key, "a frame number in [-1e9, 1e9] or null");
+    return static_cast<int>(std::lround(*v));
+  }
   [[noreturn]] void Fail(const std::string& path, const std::string& expected) const {
     throw InputError(source_ + ": " + path, "expected " + expected);
   }
@@ -112,11 +129,6 @@ class Reader {
  private:
   std::string source_;
 };
-
-std::optional<int> AsFrame(const std::optional<double>& v) {
-  if (!v) return std::nullopt;
-  return static_cast<int>(std::lround(*v));
-}
 
 void AddEvent(EventSums& e, std::optional<int> estimate, std::optional<int> truth,
               bool scorable = true) {
@@ -139,11 +151,11 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
   ++sums.plays;
   const nlohmann::json& ball = r.Object(b, "ball", path);
   sums.Count("ball_true_positives_per_positive",
-             std::lround(r.RequiredNumber(ball, "true_positives", path + "/ball")),
-             std::lround(r.RequiredNumber(ball, "positives", path + "/ball")));
+             r.RequiredCount(ball, "true_positives", path + "/ball"),
+             r.RequiredCount(ball, "positives", path + "/ball"));
   sums.Count("ball_true_positives_per_detection",
-             std::lround(r.RequiredNumber(ball, "true_positives", path + "/ball")),
-             std::lround(r.RequiredNumber(ball, "detections", path + "/ball")));
+             r.RequiredCount(ball, "true_positives", path + "/ball"),
+             r.RequiredCount(ball, "detections", path + "/ball"));
   if (const auto v = r.Number(b, "plane_release_speed_error_mph", path)) {
     sums.Value("plane_release_speed_error_mph", *v);
   }
@@ -165,9 +177,9 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
     if (!key) continue;
     if (!key->in_players) {
       if (e.s.name == "release_frame") {
-        AddEvent(e, AsFrame(r.Number(b, "release_frame_estimate", path)),
-                 AsFrame(r.Number(b, "release_frame_truth", path)));
-      } else if (const auto err = AsFrame(r.Number(b, key->legacy_error_key, path))) {
+        AddEvent(e, r.Frame(b, "release_frame_estimate", path),
+                 r.Frame(b, "release_frame_truth", path));
+      } else if (const auto err = r.Frame(b, key->legacy_error_key, path)) {
         AddEvent(e, *err, 0);  // only the error is stored: truth 0, estimate = error
       } else if (r.Number(b, "release_frame_truth", path)) {
         AddEvent(e, std::nullopt, 0);  // a release to find, no estimate
@@ -183,10 +195,10 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
       const std::string vpath = epath + "/" + e.s.name;
       const auto scorable = ev.find("scorable");
       if (scorable != ev.end() && !scorable->is_boolean()) r.Fail(vpath + "/scorable", "a boolean");
-      AddEvent(e, AsFrame(r.Number(ev, "estimate_frame", vpath)),
-               AsFrame(r.Number(ev, "truth_frame", vpath)),
+      AddEvent(e, r.Frame(ev, "estimate_frame", vpath),
+               r.Frame(ev, "truth_frame", vpath),
                scorable == ev.end() || scorable->get<bool>());
-    } else if (const auto err = AsFrame(r.Number(*players, key->legacy_error_key, ppath))) {
+    } else if (const auto err = r.Frame(*players, key->legacy_error_key, ppath)) {
       AddEvent(e, *err, 0);
     }
   }
@@ -194,11 +206,11 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
   const std::string ppath = path + "/players";
   const nlohmann::json& bat = r.Object(*players, "bat", ppath);
   sums.Count("bat_tip_and_base_within_10px",
-             std::lround(r.RequiredNumber(bat, "tip_and_base_within", ppath + "/bat")),
-             std::lround(r.RequiredNumber(bat, "swing_frames", ppath + "/bat")));
+             r.RequiredCount(bat, "tip_and_base_within", ppath + "/bat"),
+             r.RequiredCount(bat, "swing_frames", ppath + "/bat"));
   const nlohmann::json& glove = r.Object(*players, "glove", ppath);
-  sums.Count("glove_within_10px", std::lround(r.RequiredNumber(glove, "within", ppath + "/glove")),
-             std::lround(r.RequiredNumber(glove, "frames", ppath + "/glove")));
+  sums.Count("glove_within_10px", r.RequiredCount(glove, "within", ppath + "/glove"),
+             r.RequiredCount(glove, "frames", ppath + "/glove"));
   const auto loc = players->find("localization");
   if (loc == players->end() || !loc->is_array()) r.Fail(ppath + "/localization", "an array");
   for (size_t i = 0; i < loc->size(); ++i) {
@@ -209,17 +221,19 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
       r.Fail(lpath + "/role", "a string");
     }
     const std::string prefix = role->get<std::string>() + "_";
-    const long with_target = std::lround(r.RequiredNumber(l, "frames_with_target", lpath));
-    sums.Count(prefix + "right_person", std::lround(r.RequiredNumber(l, "frames_right", lpath)),
+    const long with_target = r.RequiredCount(l, "frames_with_target", lpath);
+    sums.Count(prefix + "right_person", r.RequiredCount(l, "frames_right", lpath),
                with_target);
-    sums.Count(prefix + "wrong_person", std::lround(r.RequiredNumber(l, "frames_wrong", lpath)),
+    sums.Count(prefix + "wrong_person", r.RequiredCount(l, "frames_wrong", lpath),
                with_target);
-    sums.Count(prefix + "missing", std::lround(r.RequiredNumber(l, "frames_missing", lpath)),
+    sums.Count(prefix + "missing", r.RequiredCount(l, "frames_missing", lpath),
                with_target);
-    if (const auto out = r.Number(l, "frames_out_of_view", lpath)) {
+    if (r.Number(l, "frames_out_of_view", lpath)) {
       sums.Count(prefix + "found_while_out_of_view",
-                 std::lround(r.Number(l, "frames_out_of_view_found", lpath).value_or(0)),
-                 std::lround(*out));
+                 r.Number(l, "frames_out_of_view_found", lpath)
+                     ? r.RequiredCount(l, "frames_out_of_view_found", lpath)
+                     : 0,
+                 r.RequiredCount(l, "frames_out_of_view", lpath));
     }
     sums.Value(prefix + "swaps", r.RequiredNumber(l, "swaps", lpath));
     if (const auto e = r.Number(l, "mean_joint_error_px", lpath)) {
