@@ -22,14 +22,19 @@
 
 namespace lego::fuzz {
 
-// A folder of this process's own under the temporary directory, removed at
-// exit (not after a crash: libFuzzer has then saved the input anyway).
+// A folder of this process's own under $TMPDIR, else /dev/shm (memory: an
+// input written to ext4 costs ~1 ms, more than most parses), else /tmp;
+// removed at exit (not after a crash: libFuzzer has then saved the input).
 inline const std::filesystem::path& ScratchDir() {
   struct Dir {
     std::filesystem::path path;
     Dir() {
-      path = std::filesystem::temp_directory_path() /
-             ("lego_fuzz_" + std::to_string(::getpid()));
+      std::error_code ec;
+      std::filesystem::path base = "/dev/shm";
+      if (std::getenv("TMPDIR") || !std::filesystem::is_directory(base, ec)) {
+        base = std::filesystem::temp_directory_path();
+      }
+      path = base / ("lego_fuzz_" + std::to_string(::getpid()));
       std::filesystem::create_directories(path);
     }
     ~Dir() {
