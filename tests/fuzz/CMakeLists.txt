@@ -49,6 +49,7 @@ set(LEGO_FUZZ_READER_SOURCES
     tracker/core/openpose_io.cpp
     tracker/core/pitchfx_model.cpp
     tracker/core/pose_types.cpp
+    tracker/core/signal_cleanup.cpp
     sim/air_density.cpp
     sim/ball_flight.cpp
     sim/batter_motion.cpp
