@@ -326,5 +326,54 @@ TEST(Scene, BadBlockEffectsNameTheJsonPath) {
               HasSubstr("s.json:/blocks/0/calibration_error/K"));
 }
 
+TEST(SceneBlock, RollTurnsTheImageAboutThePrincipalPoint) {
+  // Oracle: a point imaged on the horizontal line through the principal
+  // point, f pixels right of it, appears f pixels straight above it after a
+  // roll of +90 degrees (the camera turns clockwise seen from behind, the
+  // scene counter-clockwise in the image), and below it after -90.
+  nlohmann::json doc = SmallScene();
+  const Camera level = ParseScene(doc, "s.json").blocks[0];
+  const Eigen::Vector3d forward = level.cam_from_world.Inverse().rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d right = level.cam_from_world.Inverse().rotation * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d point = level.CenterInWorld() + 20.0 * (forward + right);
+  const Eigen::Vector2d before = *level.ProjectToPixel(point);
+  ASSERT_NEAR(before.y(), level.cy, 1e-6);
+  for (const double roll : {90.0, -90.0}) {
+    doc["blocks"][0]["roll_deg"] = roll;
+    doc["blocks"][0]["distortion"] = {0, 0, 0, 0, 0};
+    const Camera rolled = ParseScene(doc, "s.json").blocks[0];
+    const Eigen::Vector2d after = *rolled.ProjectToPixel(point);
+    EXPECT_NEAR(after.x(), rolled.cx, 1e-6) << roll;
+    EXPECT_NEAR(after.y(), rolled.cy - (roll > 0 ? 1 : -1) * rolled.fx, 1e-6) << roll;
+    EXPECT_NEAR((rolled.CenterInWorld() - level.CenterInWorld()).norm(), 0.0, 1e-9);
+  }
+  doc["blocks"][0]["roll_deg"] = 0;
+  const Camera zero = ParseScene(doc, "s.json").blocks[0];
+  EXPECT_NEAR((*zero.ProjectToPixel(point) - before).norm(), 0.0, 1e-9);
+}
+
+TEST(SceneBlock, NamesAreSafeFileNames) {
+  for (const std::string& ok :
+       std::vector<std::string>{"a", "high_home", "Cam-2", std::string(64, 'x')}) {
+    EXPECT_TRUE(IsSafeBlockName(ok)) << ok;
+  }
+  for (const std::string& bad : std::vector<std::string>{
+           "", "..", ".", "a/b", "/abs", "a b", "caf\xc3\xa9", std::string(65, 'x'), "a.mp4"}) {
+    EXPECT_FALSE(IsSafeBlockName(bad)) << bad;
+  }
+}
+
+TEST(SceneIdentity, PlayIdIsAHashOfTheConcreteScene) {
+  const nlohmann::json doc = SmallScene();
+  const Scene a = ParseScene(doc, "a.json");
+  EXPECT_EQ(a.play_id.size(), 16u);
+  EXPECT_EQ(a.play_id, ParseScene(doc, "elsewhere.json").play_id);  // not the file name
+  nlohmann::json other = doc;
+  other["seed"] = 2;
+  EXPECT_NE(ParseScene(other, "a.json").play_id, a.play_id);
+  // Hand-worked: FNV-1a 64 of the empty object "{}".
+  EXPECT_EQ(PlayIdOf(nlohmann::json::object()), "08f44b07b5901a25");
+}
+
 }  // namespace
 }  // namespace lego

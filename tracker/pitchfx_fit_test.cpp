@@ -1,5 +1,6 @@
 #include "tracker/pitchfx_fit.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -179,6 +180,43 @@ TEST(PitchFxFit, RejectsBadInput) {
   const PitchFxFitResult few = FitPitchFx({obs[0], obs[1]}, cams);
   EXPECT_FALSE(few.ok);
   EXPECT_FALSE(few.reason.empty());
+}
+
+TEST(PitchFxFit, ImplausibleFitsAreRefusedWithTheReason) {
+  const std::vector<Camera> cams = Rig();
+  // The same flight at 280 m/s (626 mph): fitted exactly, refused by speed.
+  PitchFx9 fast = Truth();
+  fast.v0_m_s = {0.2, -280.0, -0.5};
+  fast.a_m_s2 = {0, 0, -9.8};
+  const PitchFxFitResult too_fast = FitPitchFx(Observe(cams, fast), cams);
+  EXPECT_FALSE(too_fast.ok);
+  EXPECT_THAT(too_fast.reason, ::testing::HasSubstr("release speed 62"));
+  EXPECT_THAT(too_fast.reason, ::testing::HasSubstr("fit.max_release_speed_mph"));
+  // A higher limit accepts it: the refusal is the limit, not the fit.
+  PitchFxFitOptions lenient;
+  lenient.max_release_speed_mph = 700;
+  EXPECT_TRUE(FitPitchFx(Observe(cams, fast), cams, lenient).ok);
+  // Released 3.6 m high (no arm slot reaches it): refused by height.
+  PitchFx9 high = Truth();
+  high.p0_m.z() = 3.5;
+  high.v0_m_s.z() = -6.0;
+  const PitchFxFitResult too_high = FitPitchFx(Observe(cams, high), cams);
+  EXPECT_FALSE(too_high.ok);
+  EXPECT_THAT(too_high.reason, ::testing::HasSubstr("release height"));
+  // A wrong track in one block (the second block's pixels in reverse time
+  // order) leaves tens of pixels of residual: refused by max_rms_px.
+  std::vector<BlockObservation> obs = Observe(cams, Truth());
+  std::vector<Eigen::Vector2d> second;
+  for (const auto& o : obs) {
+    if (o.block == 1) second.push_back(o.pixel);
+  }
+  size_t k = second.size();
+  for (auto& o : obs) {
+    if (o.block == 1) o.pixel = second[--k];
+  }
+  const PitchFxFitResult wrong = FitPitchFx(obs, cams);
+  EXPECT_FALSE(wrong.ok);
+  EXPECT_FALSE(wrong.reason.empty());
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tracker/core/output_stage.h"
 
+#include "tracker/core/input_error.h"
 #include "tracker/core/test_util.h"
 
 #include <gtest/gtest.h>
@@ -96,6 +97,45 @@ TEST(OutputStage, PathRequestedButNeverWrittenIsSkipped) {
   WriteText(stage.Path("written.json"), "x");
   stage.Commit();
   EXPECT_EQ(Listing(tmp.path()), (std::set<std::string>{"written.json"}));
+}
+
+TEST(PathInside, OnlyOrdinaryRelativeNamesResolveInsideTheFolder) {
+  EXPECT_EQ(PathInside("/out", "cam.mp4"), fs::path("/out/cam.mp4"));
+  EXPECT_EQ(PathInside("/out", "cam/frame_000001.png"), fs::path("/out/cam/frame_000001.png"));
+  for (const std::string& bad : std::vector<std::string>{
+           "", ".", "..", "../escape.mp4", "a/../../b", "/abs/x.mp4", "./x", "a//b"}) {
+    EXPECT_THROW(PathInside("/out", bad), InputError) << bad;
+  }
+}
+
+TEST(FileSetStage, FilesAppearTogetherOnCommitAndNotAtAllWithout) {
+  TempDir tmp;
+  const fs::path a = tmp.path() / "track.json", b = tmp.path() / "sub" / "ovl.mp4";
+  {
+    FileSetStage stage;
+    WriteText(stage.Path(a.string()), "a");
+    WriteText(stage.Path(b.string()), "b");
+    // Nothing under the final names before the commit; the temporaries keep
+    // the extension (writers choose the format by it).
+    EXPECT_FALSE(fs::exists(a));
+    EXPECT_FALSE(fs::exists(b));
+  }
+  EXPECT_EQ(Listing(tmp.path()), (std::set<std::string>{"sub"}));
+  {
+    FileSetStage stage;
+    const std::string temp = stage.Path(b.string());
+    EXPECT_EQ(fs::path(temp).extension(), ".mp4");
+    WriteText(stage.Path(a.string()), "a");
+    WriteText(temp, "b");
+    stage.Commit();
+  }
+  EXPECT_EQ(ReadText(a), "a");
+  EXPECT_EQ(ReadText(b), "b");
+  EXPECT_EQ(Listing(tmp.path()), (std::set<std::string>{"sub", "sub/ovl.mp4", "track.json"}));
+  // A folder in the way or a file where a folder should be: InputError now.
+  FileSetStage stage;
+  EXPECT_THROW(stage.Path(tmp.path().string()), InputError);
+  EXPECT_THROW(stage.Path((a / "x.json").string()), InputError);
 }
 
 }  // namespace
