@@ -7,6 +7,7 @@
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
+#include <libavutil/cpu.h>
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
@@ -130,6 +131,18 @@ VideoFileWriter::VideoFileWriter(const std::string& path, double fps, cv::Size s
   }
   AVDictionary* codec_options = nullptr;
   av_dict_set_int(&codec_options, "crf", options.crf, 0);
+  if (av_get_cpu_flags() & AV_CPU_FLAG_AVX512) {
+    // x264's AVX-512 code reads heap memory it never wrote: with the default
+    // macroblock-tree rate control (Debian 12's libx264 0.164.3095, measured:
+    // MALLOC_PERTURB_=165 and =77 give different files from the same frames,
+    // asm without AVX512 or mbtree=0 the same), so the bytes depended on what
+    // the heap held before, e.g. the render threads' earlier allocations: the
+    // second block of a -j 2 render differed from run to run. Every other
+    // instruction set x264 detects on such a CPU stays on (all AVX-512 CPUs
+    // have these).
+    av_dict_set(&codec_options, "x264-params",
+                "asm=MMX2,SSE,SSE2,SSE2Fast,SSE3,SSSE3,SSE4.1,SSE4.2,LZCNT,AVX,FMA3,BMI1,BMI2,AVX2", 0);
+  }
   rc = avcodec_open2(e.codec, codec, &codec_options);
   av_dict_free(&codec_options);
   if (rc < 0) throw InputError(path, std::string("cannot open ") + codec_name + ": " + AvErrorText(rc));

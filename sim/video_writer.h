@@ -19,7 +19,9 @@ struct VideoEncodingOptions {
 
 // Writes an MP4 with H.264 through libavformat/libavcodec (FFmpeg's
 // libraries, in-process). The encoder runs on one thread with bit-exact
-// flags, so the same frames give the same bytes on every run and thread count.
+// flags and without x264's AVX-512 code (which reads heap memory it never
+// wrote), so the same frames give the same bytes on every run and thread
+// count, whatever the process allocated before.
 // Destroying the writer without Close() deletes the partial file; write into
 // an OutputStage so that a finished file only appears when the whole job
 // succeeds.
