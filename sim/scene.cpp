@@ -37,9 +37,12 @@ Rigid3d RollAboutOpticalAxis(const Rigid3d& cam_from_world, double roll_deg) {
 }
 
 std::string PlayIdOf(const nlohmann::json& concrete_scene) {
+  // Where a draw was sampled from (a path) is not part of the play.
+  nlohmann::json play = concrete_scene;
+  if (play.is_object()) play.erase("sampled_from");
   char hex[17];
   std::snprintf(hex, sizeof(hex), "%016llx",
-                static_cast<unsigned long long>(Fnv1a64(concrete_scene.dump())));
+                static_cast<unsigned long long>(Fnv1a64(play.dump())));
   return hex;
 }
 
@@ -290,7 +293,7 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
   const JsonView root(doc, file);
   root.RequireFormat("legotracker.scene/1");
   root.RequireOnlyKeys({"format", "seed", "duration_s", "weather", "stadium", "pitch", "play",
-                        "blocks", "render", "tracker_options", "detectors"});
+                        "blocks", "render", "tracker_options", "detectors", "sampled_from"});
   Scene scene;
   scene.file = file;
   scene.play_id = PlayIdOf(doc);

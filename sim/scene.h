@@ -78,7 +78,8 @@ bool IsSafeBlockName(const std::string& name);
 Rigid3d RollAboutOpticalAxis(const Rigid3d& cam_from_world, double roll_deg);
 
 // Scene::play_id of a concrete scene document: FNV-1a 64 of its compact dump
-// (keys sorted), so the same play gives the same id on every machine.
+// (keys sorted) without "sampled_from", so the same play gives the same id on
+// every machine and from whichever file it was sampled.
 std::string PlayIdOf(const nlohmann::json& concrete_scene);
 
 // Parses a scene document; every error names the file, the JSON path and

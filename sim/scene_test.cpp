@@ -368,6 +368,9 @@ TEST(SceneIdentity, PlayIdIsAHashOfTheConcreteScene) {
   const Scene a = ParseScene(doc, "a.json");
   EXPECT_EQ(a.play_id.size(), 16u);
   EXPECT_EQ(a.play_id, ParseScene(doc, "elsewhere.json").play_id);  // not the file name
+  nlohmann::json sampled = doc;
+  sampled["sampled_from"] = {{"file", "some/family.json"}, {"seed", 3}, {"index", 0}};
+  EXPECT_EQ(ParseScene(sampled, "a.json").play_id, a.play_id);
   nlohmann::json other = doc;
   other["seed"] = 2;
   EXPECT_NE(ParseScene(other, "a.json").play_id, a.play_id);

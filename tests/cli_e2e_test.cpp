@@ -418,6 +418,11 @@ TEST_F(TinyPlayRender, RealFootageLayoutsWithoutCameraFile) {
       hint[role][side] = 1.5 * hint[role][side].get<double>();
     }
   }
+  // A hint written for this footage, not render's for block "cam": without
+  // render's block and play identity (track refuses a side file naming
+  // another block than its video).
+  hint.erase("block");
+  hint.erase("play_id");
   std::ofstream(dir / "hint.json") << hint.dump();
 
   const fs::path track = dir / "track.json";

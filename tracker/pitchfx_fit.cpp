@@ -24,17 +24,21 @@ std::string Fixed(double v, int digits) {
 }
 
 // Why a converged fit is no pitch ("" when it is plausible).
-std::string ImplausibleFitReason(const PitchFxFitResult& r, const PitchFxFitOptions& o) {
+std::string ImplausibleFitReason(const PitchFxFitResult& r, const std::vector<int>& outliers,
+                                 const PitchFxFitOptions& o) {
   const double mph = MpsToMph(r.release_speed_mps);
   if (!(mph >= o.min_release_speed_mph && mph <= o.max_release_speed_mph)) {
     return "implausible fit: release speed " + Fixed(mph, 1) + " mph outside [" +
            Fixed(o.min_release_speed_mph, 0) + ", " + Fixed(o.max_release_speed_mph, 0) +
            "] (fit.min_release_speed_mph, fit.max_release_speed_mph)";
   }
-  for (size_t b = 0; b < r.rms_px.size(); ++b) {
-    if (r.rms_px[b] > o.max_rms_px) {
-      return "implausible fit: block " + std::to_string(b) + " reprojects with RMS " +
-             Fixed(r.rms_px[b], 1) + " px > fit.max_rms_px " + Fixed(o.max_rms_px, 1);
+  for (size_t b = 0; b < outliers.size(); ++b) {
+    const int n = r.observations_per_block[b];
+    if (n > 0 && outliers[b] > o.max_outlier_share * n) {
+      return "implausible fit: " + std::to_string(outliers[b]) + " of block " +
+             std::to_string(b) + "'s " + std::to_string(n) + " observations are outliers (over " +
+             Fixed(3 * o.huber_px, 1) + " px), more than fit.max_outlier_share " +
+             Fixed(o.max_outlier_share, 2);
     }
   }
   const Eigen::Vector3d at_release = r.pitchfx.PositionAt(r.release_time_s);
@@ -205,8 +209,8 @@ void PitchFxFitOptions::Check() const {
     throw InputError("PitchFxFitOptions.min_release_speed_mph",
                      "must be > 0 and below a finite max_release_speed_mph");
   }
-  if (!(std::isfinite(max_rms_px) && max_rms_px > 0)) {
-    throw InputError("PitchFxFitOptions.max_rms_px", "must be finite and > 0");
+  if (!(max_outlier_share > 0 && max_outlier_share <= 1)) {
+    throw InputError("PitchFxFitOptions.max_outlier_share", "must lie in (0, 1]");
   }
   if (!(std::isfinite(max_release_side_m) && max_release_side_m > 0)) {
     throw InputError("PitchFxFitOptions.max_release_side_m", "must be finite and > 0");
@@ -389,6 +393,7 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
 
   // Residual statistics per block at the fit.
   std::vector<double> sum_sq(cameras.size(), 0.0);
+  std::vector<int> outliers_per_block(cameras.size(), 0);
   double first_time = std::numeric_limits<double>::infinity();
   for (const BlockObservation* o : used) {
     first_time = std::min(first_time, o->time_s);
@@ -397,7 +402,10 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
     const double err = px ? (*px - o->pixel).norm() : std::numeric_limits<double>::infinity();
     sum_sq[o->block] += err * err;
     ++result.observations_per_block[o->block];
-    if (err > 3 * options.huber_px) ++result.outliers;
+    if (err > 3 * options.huber_px) {
+      ++result.outliers;
+      ++outliers_per_block[o->block];
+    }
   }
   for (size_t b = 0; b < cameras.size(); ++b) {
     if (result.observations_per_block[b] > 0) {
@@ -416,7 +424,7 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
     result.release_method = "first_observation";
   }
   result.release_speed_mps = result.pitchfx.VelocityAt(result.release_time_s).norm();
-  result.reason = ImplausibleFitReason(result, options);
+  result.reason = ImplausibleFitReason(result, outliers_per_block, options);
   result.ok = result.reason.empty();
   return result;
 }

@@ -45,15 +45,16 @@ struct PitchFxFitOptions {
   // Plausibility of a converged fit; outside these it is refused (ok false,
   // with the reason) rather than reported. The release speed in [min, max]
   // mph (the slowest eephus and fastest pitch ever thrown lie inside); the
-  // RMS reprojection error of every block at most max_rms_px (a fit through
-  // a wrong track leaves residuals of tens of pixels); the ball at the
+  // share of a block's observations that are outliers (residual over
+  // 3 huber_px) at most max_outlier_share (a fit through a wrong track fits
+  // few of them; the robust loss alone tolerates many); the ball at the
   // release within max_release_side_m of the plate's centre line and at a
   // height in [min, max]_release_height_m (every arm slot, sidearm to over
   // the top). Tighter limits refuse more bad fits and risk refusing good
   // ones from noisy rigs.
   double min_release_speed_mph = 35;
   double max_release_speed_mph = 110;
-  double max_rms_px = 15;
+  double max_outlier_share = 0.5;
   double max_release_side_m = 3.0;
   double min_release_height_m = 0.3;
   double max_release_height_m = 3.2;
@@ -61,7 +62,8 @@ struct PitchFxFitOptions {
   // Throws InputError naming the field: huber_px > 0, max_iterations >= 1,
   // max_pair_gap_s > 0, min_triangulation_angle_deg in [0, 90), y0_m and
   // release_y_m finite, 0 < min_release_speed_mph < max_release_speed_mph,
-  // max_rms_px > 0, max_release_side_m > 0, min < max release height.
+  // max_outlier_share in (0, 1], max_release_side_m > 0, min < max release
+  // height.
   void Check() const;
 };
 

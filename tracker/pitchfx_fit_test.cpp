@@ -196,15 +196,23 @@ TEST(PitchFxFit, ImplausibleFitsAreRefusedWithTheReason) {
   PitchFxFitOptions lenient;
   lenient.max_release_speed_mph = 700;
   EXPECT_TRUE(FitPitchFx(Observe(cams, fast), cams, lenient).ok);
-  // Released 3.6 m high (no arm slot reaches it): refused by height.
-  PitchFx9 high = Truth();
-  high.p0_m.z() = 3.5;
-  high.v0_m_s.z() = -6.0;
-  const PitchFxFitResult too_high = FitPitchFx(Observe(cams, high), cams);
+  // The flight releases at z(54 ft) of the truth: a height limit below it
+  // refuses the fit, one above it accepts it; likewise the side limit.
+  const PitchFx9 truth = Truth();
+  const double release_z = truth.PositionAt(*truth.TimeAtY(54 * kMetersPerFoot)).z();
+  PitchFxFitOptions low;
+  low.max_release_height_m = release_z - 0.05;
+  const PitchFxFitResult too_high = FitPitchFx(Observe(cams, truth), cams, low);
   EXPECT_FALSE(too_high.ok);
   EXPECT_THAT(too_high.reason, ::testing::HasSubstr("release height"));
+  low.max_release_height_m = release_z + 0.05;
+  EXPECT_TRUE(FitPitchFx(Observe(cams, truth), cams, low).ok);
+  PitchFxFitOptions narrow;
+  narrow.max_release_side_m = 0.1;  // the truth releases ~0.35 m left of centre
+  EXPECT_THAT(FitPitchFx(Observe(cams, truth), cams, narrow).reason,
+              ::testing::HasSubstr("beside the plate"));
   // A wrong track in one block (the second block's pixels in reverse time
-  // order) leaves tens of pixels of residual: refused by max_rms_px.
+  // order) fits few of its pixels: refused by max_outlier_share.
   std::vector<BlockObservation> obs = Observe(cams, Truth());
   std::vector<Eigen::Vector2d> second;
   for (const auto& o : obs) {
@@ -214,9 +222,15 @@ TEST(PitchFxFit, ImplausibleFitsAreRefusedWithTheReason) {
   for (auto& o : obs) {
     if (o.block == 1) o.pixel = second[--k];
   }
-  const PitchFxFitResult wrong = FitPitchFx(obs, cams);
+  // (The other limits opened, so that this one is what refuses it.)
+  PitchFxFitOptions only_outliers;
+  only_outliers.max_release_speed_mph = 1e4;
+  only_outliers.max_release_side_m = 1e4;
+  only_outliers.min_release_height_m = -1e4;
+  only_outliers.max_release_height_m = 1e4;
+  const PitchFxFitResult wrong = FitPitchFx(obs, cams, only_outliers);
   EXPECT_FALSE(wrong.ok);
-  EXPECT_FALSE(wrong.reason.empty());
+  EXPECT_THAT(wrong.reason, ::testing::HasSubstr("outliers"));
 }
 
 }  // namespace

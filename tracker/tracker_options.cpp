@@ -71,7 +71,7 @@ void VisitFields(PitchFxFitOptions& o, Visitor& v) {
   v("min_triangulation_angle_deg", o.min_triangulation_angle_deg);
   v("min_release_speed_mph", o.min_release_speed_mph);
   v("max_release_speed_mph", o.max_release_speed_mph);
-  v("max_rms_px", o.max_rms_px);
+  v("max_outlier_share", o.max_outlier_share);
   v("max_release_side_m", o.max_release_side_m);
   v("min_release_height_m", o.min_release_height_m);
   v("max_release_height_m", o.max_release_height_m);

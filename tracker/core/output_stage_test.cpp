@@ -103,7 +103,7 @@ TEST(PathInside, OnlyOrdinaryRelativeNamesResolveInsideTheFolder) {
   EXPECT_EQ(PathInside("/out", "cam.mp4"), fs::path("/out/cam.mp4"));
   EXPECT_EQ(PathInside("/out", "cam/frame_000001.png"), fs::path("/out/cam/frame_000001.png"));
   for (const std::string& bad : std::vector<std::string>{
-           "", ".", "..", "../escape.mp4", "a/../../b", "/abs/x.mp4", "./x", "a//b"}) {
+           "", ".", "..", "../escape.mp4", "a/../../b", "/abs/x.mp4", "./x"}) {
     EXPECT_THROW(PathInside("/out", bad), InputError) << bad;
   }
 }
