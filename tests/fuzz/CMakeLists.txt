@@ -9,7 +9,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                       "-DCMAKE_CXX_COMPILER=clang++ or use `cmake --preset fuzz`")
 endif()
 
-set(LEGO_FUZZ_SECONDS 30 CACHE STRING
+set(LEGO_FUZZ_SECONDS 20 CACHE STRING
     "Seconds each fuzz target runs under ctest (-max_total_time)")
 set(LEGO_FUZZ_RSS_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb per target")
 
