@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <string_view>
 #include <utility>
 
@@ -194,11 +193,22 @@ int FrameNumber(const JsonView& v, const std::string& key, const VideoExtent& vi
 
 // `<name>_<frame:012d>_keypoints.json`: the frame number, or -1 when the name
 // does not have that shape.
+// (By hand: GCC 12's std::regex warns under the sanitizers.)
 long long FrameFromFileName(const std::string& file_name) {
-  static const std::regex kPattern(R"(^.*_([0-9]{12})_keypoints\.json$)");
-  std::smatch m;
-  if (!std::regex_match(file_name, m, kPattern)) return -1;
-  return std::stoll(m[1].str());
+  static const std::string kSuffix = "_keypoints.json";
+  constexpr size_t kDigits = 12;
+  if (file_name.size() < kSuffix.size() + kDigits + 1) return -1;
+  if (file_name.compare(file_name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0) {
+    return -1;
+  }
+  const size_t digits_at = file_name.size() - kSuffix.size() - kDigits;
+  if (file_name[digits_at - 1] != '_') return -1;
+  long long n = 0;
+  for (size_t i = digits_at; i < digits_at + kDigits; ++i) {
+    if (file_name[i] < '0' || file_name[i] > '9') return -1;
+    n = 10 * n + (file_name[i] - '0');
+  }
+  return n;
 }
 
 int CheckedFileFrame(long long n, const std::string& file, const VideoExtent& video) {
