@@ -92,6 +92,12 @@ TEST(RenderJobDeterminism, TwoBlocksGiveTheSameBytesWithOneTwoAndFourThreads) {
 // heap held before (glibc's M_PERTURB fills every new allocation with a
 // given byte). The frames are the third_base block's first 8.
 TEST(VideoWriterDeterminism, BytesDoNotDependOnWhatTheHeapHeld) {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan's allocator replaces glibc's (mallopt(M_PERTURB) has no effect and
+  // new blocks are filled with one fixed byte), so the heap cannot be made to
+  // hold different contents here; the release suite runs this check.
+  GTEST_SKIP() << "needs glibc's allocator (M_PERTURB); not under AddressSanitizer";
+#endif
   const Scene scene = TwoBlockScene();
   const Play play(scene);
   RenderOptions render = scene.render;
