@@ -141,12 +141,7 @@ BlockEffects ParseBlockEffects(const JsonView& block) {
   BlockEffects out;
   if (block.Has("calibration_error")) {
     const JsonView c = block.Object("calibration_error");
-    for (const auto& [key, value] : c.value().items()) {
-      if (key != "focal_px" && key != "principal_point_px" && key != "rotation_deg" &&
-          key != "translation_m") {
-        c.Fail(key, "expected only focal_px, principal_point_px, rotation_deg, translation_m");
-      }
-    }
+    c.RequireOnlyKeys({"focal_px", "principal_point_px", "rotation_deg", "translation_m"});
     CalibrationError& e = out.calibration_error;
     e.focal_px = c.NonNegativeDouble("focal_px", 0.0);
     e.principal_point_px = c.NonNegativeDouble("principal_point_px", 0.0);
@@ -155,19 +150,10 @@ BlockEffects ParseBlockEffects(const JsonView& block) {
   }
   if (!block.Has("effects")) return out;
   const JsonView fx = block.Object("effects");
-  for (const auto& [key, value] : fx.value().items()) {
-    if (key != "jitter" && key != "noise" && key != "exposure_gain" && key != "white_balance" &&
-        key != "gamma" && key != "crf") {
-      fx.Fail(key, "expected only jitter, noise, exposure_gain, white_balance, gamma, crf");
-    }
-  }
+  fx.RequireOnlyKeys({"jitter", "noise", "exposure_gain", "white_balance", "gamma", "crf"});
   if (fx.Has("jitter")) {
     const JsonView j = fx.Object("jitter");
-    for (const auto& [key, value] : j.value().items()) {
-      if (key != "std_deg" && key != "correlation_time_s") {
-        j.Fail(key, "expected only std_deg and correlation_time_s");
-      }
-    }
+    j.RequireOnlyKeys({"std_deg", "correlation_time_s"});
     JitterOptions o;
     if (j.value().contains("std_deg") && j.value()["std_deg"].is_number()) {
       o.std_deg = Eigen::Vector3d::Constant(j.NonNegativeDouble("std_deg"));
@@ -185,11 +171,7 @@ BlockEffects ParseBlockEffects(const JsonView& block) {
     o.noise = fx.Has("noise");
     if (o.noise) {
       const JsonView n = fx.Object("noise");
-      for (const auto& [key, value] : n.value().items()) {
-        if (key != "full_well_e" && key != "read_noise_e") {
-          n.Fail(key, "expected only full_well_e and read_noise_e");
-        }
-      }
+      n.RequireOnlyKeys({"full_well_e", "read_noise_e"});
       o.full_well_e = n.Has("full_well_e") ? n.PositiveDouble("full_well_e") : o.full_well_e;
       o.read_noise_e = n.NonNegativeDouble("read_noise_e", o.read_noise_e);
     }
@@ -443,9 +425,7 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
   if (root.Has("tracker_options")) scene.tracker_options = root.Object("tracker_options").value();
   if (root.Has("detectors")) {
     const JsonView d = root.Object("detectors");
-    for (const auto& [key, value] : d.value().items()) {
-      if (key != "pose" && key != "objects") d.Fail(key, "expected only \"pose\" and \"objects\"");
-    }
+    d.RequireOnlyKeys({"pose", "objects"});
     if (d.Has("pose")) PoseDetectorOptionsFromJson(d.Object("pose"));
     if (d.Has("objects")) ObjectDetectorOptionsFromJson(d.Object("objects"));
     scene.detectors = d.value();

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
@@ -95,14 +94,11 @@ nlohmann::json BoxToJson(const PixelBox& b) {
 }
 
 PixelBox BoxFromJson(const JsonView& v, const VideoExtent& video) {
-  for (auto it = v.value().begin(); it != v.value().end(); ++it) {
-    if (it.key() != "left" && it.key() != "top" && it.key() != "right" && it.key() != "bottom") {
-      v.Fail(it.key(), "unknown key; expected only left, top, right, bottom");
-    }
-  }
+  v.RequireOnlyKeys({"left", "top", "right", "bottom"});
   PixelBox b{v.Double("left"), v.Double("top"), v.Double("right"), v.Double("bottom")};
-  for (const char* key : {"left", "top", "right", "bottom"}) {
-    if (std::abs(v.Double(key)) > kMaxBoxCoordinatePx) {
+  for (const auto& [key, value] : {std::pair{"left", b.left}, std::pair{"top", b.top},
+                                   std::pair{"right", b.right}, std::pair{"bottom", b.bottom}}) {
+    if (std::abs(value) > kMaxBoxCoordinatePx) {
       v.Fail(key, "expected a pixel coordinate within +-" +
                       std::to_string(static_cast<int>(kMaxBoxCoordinatePx)) + " px");
     }
