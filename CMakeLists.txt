@@ -20,15 +20,18 @@ if(LEGO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# ThreadSanitizer (the `tsan` preset). TBB's and Embree's own libraries are not
-# instrumented; tests/tsan.supp (passed by the preset through TSAN_OPTIONS)
-# holds the few suppressions for their internals, none for project code.
+# ThreadSanitizer (the `tsan` preset). Debian's TBB is not instrumented, so
+# TSan cannot see its fork and join edges: this build's ParallelRunner
+# (tracker/core/parallel.h) runs on std::thread instead, whose edges TSan sees.
+# tests/tsan.supp (passed by the preset through TSAN_OPTIONS) holds the few
+# suppressions for uninstrumented libraries' internals, none for project code.
 option(LEGO_TSAN "Build with ThreadSanitizer" OFF)
 if(LEGO_TSAN)
   if(LEGO_SANITIZE)
     message(FATAL_ERROR "LEGO_TSAN and LEGO_SANITIZE cannot be combined")
   endif()
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_compile_definitions(LEGO_PARALLEL_STD_THREADS)
   add_link_options(-fsanitize=thread)
 endif()
 

@@ -1,13 +1,13 @@
 #include "sim/camera_jitter.h"
 
 #include <gtest/gtest.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/parallel.h"
 
 namespace lego {
 namespace {
@@ -103,7 +103,9 @@ TEST(CameraJitter, DeterministicWhateverTheQueryOrderAndThread) {
   for (size_t i = 0; i < times.size(); ++i) a[i] = forward.Angles(times[i]);
   for (size_t i = times.size(); i-- > 0;) b[i] = backward.Angles(times[i]);
   const CameraJitter parallel(o, 9);
-  tbb::parallel_for(size_t{0}, times.size(), [&](size_t i) { c[i] = parallel.Angles(times[i]); });
+  ParallelRunner(3).For(0, static_cast<int>(times.size()), [&](int b, int e) {
+    for (int i = b; i < e; ++i) c[i] = parallel.Angles(times[i]);
+  });
   for (size_t i = 0; i < times.size(); ++i) {
     EXPECT_EQ(a[i], b[i]) << times[i];
     EXPECT_EQ(a[i], c[i]) << times[i];

@@ -2,9 +2,6 @@
 
 #include "sim/random_streams.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -23,6 +20,7 @@
 
 #include "sim/embree_device.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/parallel.h"
 
 namespace lego {
 namespace {
@@ -870,7 +868,7 @@ struct StadiumRenderer::Impl {
   StadiumMesh mesh;
   EmbreeDevice device;
   EmbreeScene static_scene;
-  std::unique_ptr<tbb::task_arena> arena;
+  std::unique_ptr<ParallelRunner> runner;
   std::list<Background> cache;  // most recently used first
   int s_axis, s2, t_count;
   std::vector<double> sub_offsets;  // sub-pixel offsets per axis
@@ -893,8 +891,7 @@ struct StadiumRenderer::Impl {
     EmbreeGeometry tris = MakeTriangles();
     static_scene.Attach(tris);
     static_scene.Commit();
-    arena = std::make_unique<tbb::task_arena>(
-        render.num_threads == -1 ? static_cast<int>(tbb::task_arena::automatic) : render.num_threads);
+    runner = std::make_unique<ParallelRunner>(render.num_threads);
   }
 
   EmbreeGeometry MakeTriangles() const {
@@ -1028,10 +1025,7 @@ struct StadiumRenderer::Impl {
   template <typename F>
   void ForRows(int y0, int y1, const F& f) const {
     if (y1 <= y0) return;
-    arena->execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(y0, y1),
-                        [&](const tbb::blocked_range<int>& r) { f(r.begin(), r.end()); });
-    });
+    runner->For(y0, y1, f);
   }
 
   // ForRows as a RangeRunner: parallel over this renderer's threads.
@@ -1540,12 +1534,9 @@ struct StadiumRenderer::Impl {
     return &*fx->effects.sensor;
   }
 
-  cv::Mat ApplySensorInArena(const SensorOptions& sensor, const cv::Mat& linear,
-                             const Camera& camera, int frame) {
-    cv::Mat out;
-    const uint64_t key = SensorNoiseKey(seed, camera.name, frame);
-    arena->execute([&] { out = ApplySensor(sensor, linear, key); });
-    return out;
+  cv::Mat ApplySensorOnRunner(const SensorOptions& sensor, const cv::Mat& linear,
+                              const Camera& camera, int frame) {
+    return ApplySensor(sensor, linear, SensorNoiseKey(seed, camera.name, frame), *runner);
   }
 };
 
@@ -1781,7 +1772,7 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   // The sensor model (and its encoding) of the assembled linear image.
   auto finish = [&]() -> cv::Mat {
     if (!sensor) return out;
-    cv::Mat encoded = im.ApplySensorInArena(*sensor, linear, camera, frame);
+    cv::Mat encoded = im.ApplySensorOnRunner(*sensor, linear, camera, frame);
     clock.Lap(&RenderStageStats::sensor);
     return encoded;
   };
@@ -2028,7 +2019,7 @@ cv::Mat StadiumRenderer::RenderFrameReference(const Camera& camera, int frame,
     }
   });
   im.device.ThrowIfError("RenderFrameReference");
-  return sensor ? im.ApplySensorInArena(*sensor, out, camera, frame) : out;
+  return sensor ? im.ApplySensorOnRunner(*sensor, out, camera, frame) : out;
 }
 
 cv::Mat StadiumRenderer::RenderInstanceIds(const Camera& camera, int frame,

@@ -1,8 +1,5 @@
 #include "sim/sensor_model.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <pcg_random.hpp>
@@ -132,12 +129,13 @@ uint8_t SensorEncode8(const SensorOptions& o, float v) {
   return static_cast<uint8_t>(std::min(255.0f, s * 255.0f + 0.5f));
 }
 
-cv::Mat ApplySensor(const SensorOptions& options, const cv::Mat& linear_rgb, uint64_t rng_key) {
+cv::Mat ApplySensor(const SensorOptions& options, const cv::Mat& linear_rgb, uint64_t rng_key,
+                    const ParallelRunner& runner) {
   CV_Assert(linear_rgb.type() == CV_32FC3);
   cv::Mat out(linear_rgb.size(), CV_8UC3);
   const int w = linear_rgb.cols;
-  tbb::parallel_for(tbb::blocked_range<int>(0, linear_rgb.rows), [&](const tbb::blocked_range<int>& r) {
-    for (int y = r.begin(); y < r.end(); ++y) {
+  runner.For(0, linear_rgb.rows, [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
       const cv::Vec3f* in = linear_rgb.ptr<cv::Vec3f>(y);
       uint8_t* row = out.ptr<uint8_t>(y);
       for (int x = 0; x < w; ++x) {

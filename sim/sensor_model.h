@@ -5,6 +5,8 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "tracker/core/parallel.h"
+
 namespace lego {
 
 // How a camera turns linear scene radiance into 8-bit pixel values (the
@@ -56,8 +58,9 @@ uint8_t SensorEncode8(const SensorOptions& options, float raw);
 uint64_t SensorNoiseKey(uint64_t seed, const std::string& camera_name, int frame);
 
 // The whole image: CV_32FC3 linear RGB (channel order r, g, b) → CV_8UC3 BGR,
-// pixel (x, y) on stream y·width + x. Parallel over rows with TBB in the
-// calling arena; the bytes do not depend on the thread count.
-cv::Mat ApplySensor(const SensorOptions& options, const cv::Mat& linear_rgb, uint64_t rng_key);
+// pixel (x, y) on stream y·width + x. Parallel over rows on `runner`; the
+// bytes do not depend on its thread count.
+cv::Mat ApplySensor(const SensorOptions& options, const cv::Mat& linear_rgb, uint64_t rng_key,
+                    const ParallelRunner& runner);
 
 }  // namespace lego

@@ -1,7 +1,6 @@
 #include "sim/sensor_model.h"
 
 #include <gtest/gtest.h>
-#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <vector>
@@ -85,7 +84,7 @@ TEST(SensorModel, EightBitVarianceOnAFlatImage) {
   o.gamma = 1;
   const float l = 0.5f;
   const cv::Mat linear(300, 300, CV_32FC3, cv::Scalar(l, l, l));
-  const cv::Mat img = ApplySensor(o, linear, 1234);
+  const cv::Mat img = ApplySensor(o, linear, 1234, ParallelRunner(1));
   ASSERT_EQ(img.type(), CV_8UC3);
   const double raw_var = (l * o.full_well_e + o.read_noise_e * o.read_noise_e) /
                          (o.full_well_e * o.full_well_e);
@@ -149,11 +148,11 @@ TEST(SensorModel, SameBytesForAnyThreadCountAndKeyedByFrame) {
   cv::randu(linear, 0.0, 1.2);
   cv::Mat out[2];
   for (int k = 0; k < 2; ++k) {
-    tbb::task_arena arena(k + 1);
-    arena.execute([&] { out[k] = ApplySensor(o, linear, SensorNoiseKey(5, "cam", 3)); });
+    const ParallelRunner runner(k + 1);
+    out[k] = ApplySensor(o, linear, SensorNoiseKey(5, "cam", 3), runner);
   }
   EXPECT_EQ(cv::norm(out[0], out[1], cv::NORM_INF), 0);
-  const cv::Mat next = ApplySensor(o, linear, SensorNoiseKey(5, "cam", 4));
+  const cv::Mat next = ApplySensor(o, linear, SensorNoiseKey(5, "cam", 4), ParallelRunner(2));
   EXPECT_GT(cv::norm(out[0], next, cv::NORM_L1), 0);
   EXPECT_NE(SensorNoiseKey(5, "cam", 3), SensorNoiseKey(5, "cam2", 3));
 }
