@@ -66,26 +66,54 @@ find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 include(CTest)
 include(GoogleTest)
 
-# One library per folder; sources are every .cpp beside the headers except the
-# *_test.cpp unit tests, which go into one test binary per library.
-function(lego_library name dir)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
-  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*_test.cpp)
-  if(tests)
-    list(REMOVE_ITEM srcs ${tests})
-  endif()
+# One library per pipeline stage (docs/architecture.md). A library's
+# sources are every .cpp of its folders except the *_test.cpp unit tests,
+# which are collected in <name>_TESTS for the stage's test binary. Each
+# library links only what it uses, so a test binary pulls in no more than its
+# stage: only sim/render (lego_render) links Embree and FFmpeg.
+function(lego_library name)
+  set(srcs "")
+  set(tests "")
+  foreach(dir IN LISTS ARGN)
+    file(GLOB dir_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
+    file(GLOB dir_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*_test.cpp)
+    file(GLOB dir_benchmarks CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*_benchmark.cpp)
+    list(APPEND srcs ${dir_srcs})
+    list(APPEND tests ${dir_tests})
+    if(dir_tests OR dir_benchmarks)
+      list(REMOVE_ITEM srcs ${dir_tests} ${dir_benchmarks})
+    endif()
+  endforeach()
   add_library(${name} STATIC ${srcs})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR} ${PCG_INCLUDE_DIR})
   set(${name}_TESTS ${tests} PARENT_SCOPE)
 endfunction()
 
+# tracker/core: cameras, transforms, file formats (the contract between the
+# simulator and the tracker), and the shared utilities.
 lego_library(lego_core tracker/core)
 target_link_libraries(lego_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                       spdlog::spdlog ${OpenCV_LIBS} PkgConfig::OIIO TBB::tbb)
 target_include_directories(lego_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-lego_library(lego_sim sim)
-target_link_libraries(lego_sim PUBLIC lego_core embree PRIVATE PkgConfig::FFMPEG)
+# The tracker, stage by stage; lego_tracker is the whole pipeline.
+lego_library(lego_ball tracker/ball)
+target_link_libraries(lego_ball PUBLIC lego_core)
+lego_library(lego_players tracker/players)
+target_link_libraries(lego_players PUBLIC lego_ball)
+lego_library(lego_events tracker/events)
+target_link_libraries(lego_events PUBLIC lego_players)
+lego_library(lego_fit3d tracker/fit3d)
+target_link_libraries(lego_fit3d PUBLIC lego_ball Ceres::ceres)
+lego_library(lego_tracker tracker/pipeline)
+target_link_libraries(lego_tracker PUBLIC lego_events lego_fit3d)
+set(lego_tracker_all_TESTS ${lego_ball_TESTS} ${lego_players_TESTS} ${lego_events_TESTS}
+    ${lego_fit3d_TESTS} ${lego_tracker_TESTS})
+
+# The simulator without rendering: physics, people, the scene and the play,
+# the simulated sensors (pose and object detector models), the truth.
+lego_library(lego_sim sim/physics sim/people sim/scene sim/sensors sim/truth)
+target_link_libraries(lego_sim PUBLIC lego_core)
 # scenes/default.json is compiled in, so `legotracker run` works without files.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/default.json)
 file(READ ${CMAKE_SOURCE_DIR}/scenes/default.json LEGO_DEFAULT_SCENE_TEXT)
@@ -93,15 +121,21 @@ configure_file(cmake/embedded_default_scene.h.in
                ${CMAKE_BINARY_DIR}/generated/sim/embedded_default_scene.h @ONLY)
 target_include_directories(lego_sim PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
-lego_library(lego_tracker tracker)
-target_link_libraries(lego_tracker PUBLIC lego_core Ceres::ceres)
+# Rendering and encoding: the only library that links Embree and FFmpeg.
+lego_library(lego_render sim/render)
+target_link_libraries(lego_render PUBLIC lego_sim embree PRIVATE PkgConfig::FFMPEG)
 
-lego_library(lego_eval eval)
-target_link_libraries(lego_eval PUBLIC lego_sim lego_tracker)
+# Evaluation: scoring needs no renderer; overlays and the render benchmark do.
+lego_library(lego_scoring eval/scoring)
+target_link_libraries(lego_scoring PUBLIC lego_sim lego_tracker)
+lego_library(lego_viz eval/viz)
+target_link_libraries(lego_viz PUBLIC lego_scoring lego_render)
+lego_library(lego_bench_lib eval/bench)
+target_link_libraries(lego_bench_lib PUBLIC lego_render lego_tracker)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/cli/*.cpp)
 add_executable(legotracker ${cli_srcs})
-target_link_libraries(legotracker PRIVATE lego_eval CLI11::CLI11)
+target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib CLI11::CLI11)
 
 # Registers the test cases of `target` with ctest, each as its own test,
 # except the suites named after SHARED_SUITES: their cases share one
@@ -132,34 +166,36 @@ function(lego_register_tests target)
   endif()
 endfunction()
 
-# Unit tests: one binary per library.
-function(lego_test_binary name lib)
-  if(${lib}_TESTS)
-    add_executable(${name} ${${lib}_TESTS})
-    target_link_libraries(${name} PRIVATE ${lib} lego_eval GTest::gtest GTest::gtest_main GTest::gmock)
+# Unit tests: one binary per stage, linking only that stage's library.
+# Tests that render (sim/render, eval/viz, eval/bench) are in lego_e2e_test,
+# the one binary that links Embree.
+function(lego_test_binary name lib tests)
+  if(tests)
+    add_executable(${name} ${tests})
+    target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gtest_main GTest::gmock)
     lego_register_tests(${name} ${ARGN} ENVIRONMENT "LEGO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   endif()
 endfunction()
-lego_test_binary(lego_core_test lego_core)
-lego_test_binary(lego_sim_test lego_sim SHARED_SUITES PlayPopulation BatterMotion Truth)
-lego_test_binary(lego_tracker_test lego_tracker)
-lego_test_binary(lego_eval_test lego_eval)
+lego_test_binary(lego_core_test lego_core "${lego_core_TESTS}")
+lego_test_binary(lego_sim_test lego_sim "${lego_sim_TESTS}" SHARED_SUITES PlayPopulation BatterMotion Truth)
+lego_test_binary(lego_tracker_test lego_tracker "${lego_tracker_all_TESTS}")
+lego_test_binary(lego_eval_test lego_scoring "${lego_scoring_TESTS}")
 
-# Cross-module and end-to-end tests in tests/.
+# Cross-module and end-to-end tests in tests/, and the tests that render.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
-if(e2e_tests)
-  add_executable(lego_e2e_test ${e2e_tests})
-  target_link_libraries(lego_e2e_test PRIVATE lego_eval GTest::gtest GTest::gtest_main)
-  target_compile_definitions(lego_e2e_test PRIVATE
-      LEGO_CLI_PATH="$<TARGET_FILE:legotracker>" LEGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  add_dependencies(lego_e2e_test legotracker)
-  lego_register_tests(lego_e2e_test SHARED_SUITES TinySceneRun TinyPlayRender RenderedPlay)
-endif()
+list(APPEND e2e_tests ${lego_render_TESTS} ${lego_viz_TESTS} ${lego_bench_lib_TESTS})
+add_executable(lego_e2e_test ${e2e_tests})
+target_link_libraries(lego_e2e_test PRIVATE lego_viz lego_bench_lib GTest::gtest GTest::gtest_main GTest::gmock)
+target_compile_definitions(lego_e2e_test PRIVATE
+    LEGO_CLI_PATH="$<TARGET_FILE:legotracker>" LEGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(lego_e2e_test legotracker)
+lego_register_tests(lego_e2e_test SHARED_SUITES TinySceneRun TinyPlayRender RenderedPlay
+                    ENVIRONMENT "LEGO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
 if(benchmark_FOUND)
-  file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/bench/*.cpp)
+  file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/bench/*_benchmark.cpp)
   if(bench_srcs)
     add_executable(lego_bench ${bench_srcs})
-    target_link_libraries(lego_bench PRIVATE lego_eval benchmark::benchmark)
+    target_link_libraries(lego_bench PRIVATE lego_bench_lib benchmark::benchmark)
   endif()
 endif()

@@ -13,7 +13,7 @@
 #include <set>
 #include <thread>
 
-#include "tests/cli_test_support.h"
+#include "tests/support/cli_test_support.h"
 
 namespace lego {
 namespace {

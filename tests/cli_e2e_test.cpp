@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/cli_test_support.h"
+#include "tests/support/cli_test_support.h"
 #include "tracker/core/video_reader.h"
 
 namespace {

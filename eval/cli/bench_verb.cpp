@@ -2,7 +2,7 @@
 
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
-#include "eval/render_bench.h"
+#include "eval/bench/render_bench.h"
 
 namespace lego::cli {
 

@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "sim/scene.h"
-#include "tracker/tracker_options.h"
+#include "sim/scene/scene.h"
+#include "tracker/pipeline/tracker_options.h"
 
 namespace lego::cli {
 

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "eval/cli/verbs.h"
-#include "eval/score_summary.h"
+#include "eval/scoring/score_summary.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 

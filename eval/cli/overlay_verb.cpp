@@ -1,7 +1,7 @@
 #include <filesystem>
 
 #include "eval/cli/verbs.h"
-#include "eval/truth_overlay.h"
+#include "eval/viz/truth_overlay.h"
 #include "tracker/core/cameras_io.h"
 #include "tracker/core/image_io.h"
 #include "tracker/core/input_error.h"

@@ -2,7 +2,7 @@
 
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
-#include "sim/render_job.h"
+#include "sim/render/render_job.h"
 
 namespace lego::cli {
 

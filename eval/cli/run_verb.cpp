@@ -5,10 +5,10 @@
 
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
-#include "eval/play_scores.h"
-#include "sim/render_job.h"
+#include "eval/scoring/play_scores.h"
+#include "sim/render/render_job.h"
 #include "tracker/core/json_reader.h"
-#include "tracker/track_job.h"
+#include "tracker/pipeline/track_job.h"
 
 namespace lego::cli {
 

@@ -6,7 +6,7 @@
 
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
-#include "sim/scene_sampling.h"
+#include "sim/scene/scene_sampling.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"

@@ -1,5 +1,5 @@
 #include "eval/cli/verbs.h"
-#include "eval/play_scores.h"
+#include "eval/scoring/play_scores.h"
 #include "tracker/core/json_reader.h"
 
 namespace lego::cli {

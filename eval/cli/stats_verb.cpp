@@ -9,10 +9,10 @@
 
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
-#include "sim/play.h"
-#include "sim/play_statistics.h"
-#include "sim/scene.h"
-#include "sim/scene_sampling.h"
+#include "sim/scene/play.h"
+#include "sim/scene/play_statistics.h"
+#include "sim/scene/scene.h"
+#include "sim/scene/scene_sampling.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 

@@ -1,11 +1,11 @@
 #include <filesystem>
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
-#include "eval/track_overlay.h"
+#include "eval/viz/track_overlay.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"
-#include "tracker/track_job.h"
+#include "tracker/pipeline/track_job.h"
 
 namespace lego::cli {
 

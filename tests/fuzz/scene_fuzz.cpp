@@ -1,6 +1,6 @@
-// libFuzzer target: scene files (sim/scene.h), distributions included (a
+// libFuzzer target: scene files (sim/scene/scene.h), distributions included (a
 // family parses as its draw 0).
-#include "sim/scene.h"
+#include "sim/scene/scene.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

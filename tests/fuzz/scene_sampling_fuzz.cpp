@@ -1,7 +1,7 @@
-// libFuzzer target: distribution nodes (sim/scene_sampling.h), the expansion
+// libFuzzer target: distribution nodes (sim/scene/scene_sampling.h), the expansion
 // `legotracker sample` does; each draw is then parsed as a scene.
-#include "sim/scene.h"
-#include "sim/scene_sampling.h"
+#include "sim/scene/scene.h"
+#include "sim/scene/scene_sampling.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,7 +1,7 @@
 // libFuzzer target: scores.json as `legotracker evaluate` reads it
-// (eval/score_summary.h): ReadJsonFile, SummarizeScores over the file given
+// (eval/scoring/score_summary.h): ReadJsonFile, SummarizeScores over the file given
 // twice (two plays), the summary's JSON and its table.
-#include "eval/score_summary.h"
+#include "eval/scoring/score_summary.h"
 #include "tests/fuzz/fuzz_util.h"
 #include "tracker/core/json_reader.h"
 

@@ -1,6 +1,6 @@
-// libFuzzer target: track.json (tracker/track_result.h).
+// libFuzzer target: track.json (tracker/pipeline/track_result.h).
 #include "tests/fuzz/fuzz_util.h"
-#include "tracker/track_result.h"
+#include "tracker/pipeline/track_result.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace lego;

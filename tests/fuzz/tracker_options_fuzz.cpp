@@ -1,6 +1,6 @@
-// libFuzzer target: tracker options (tracker/tracker_options.h).
+// libFuzzer target: tracker options (tracker/pipeline/tracker_options.h).
 #include "tests/fuzz/fuzz_util.h"
-#include "tracker/tracker_options.h"
+#include "tracker/pipeline/tracker_options.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace lego;

@@ -1,5 +1,5 @@
-// libFuzzer target: truth.json (sim/truth.h).
-#include "sim/truth.h"
+// libFuzzer target: truth.json (sim/truth/truth.h).
+#include "sim/truth/truth.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,6 +1,6 @@
 #include "tracker/core/json_reader.h"
 
-#include "tracker/core/test_util.h"
+#include "tests/support/test_util.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -11,7 +11,7 @@
 
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
-#include "tracker/core/test_util.h"
+#include "tests/support/test_util.h"
 
 namespace lego {
 namespace {

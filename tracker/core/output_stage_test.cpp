@@ -1,7 +1,7 @@
 #include "tracker/core/output_stage.h"
 
 #include "tracker/core/input_error.h"
-#include "tracker/core/test_util.h"
+#include "tests/support/test_util.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

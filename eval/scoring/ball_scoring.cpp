@@ -1,0 +1,89 @@
+#include "eval/scoring/ball_scoring.h"
+
+#include <cmath>
+#include <set>
+
+#include "tracker/core/input_error.h"
+
+namespace lego {
+
+void BallScoringOptions::Check() const {
+  if (!(max_distance_px > 0)) throw InputError("max_distance_px", "expected a distance > 0 px");
+}
+
+nlohmann::json BallDetectionScore::ToJson() const {
+  return {{"positives", positives},
+          {"detections", detections},
+          {"true_positives", true_positives},
+          {"false_positives_far", false_positives_far},
+          {"false_positives_invisible", false_positives_invisible},
+          {"false_negatives", false_negatives},
+          {"ignored_on_batted_ball", ignored_on_batted_ball},
+          {"precision", precision},
+          {"recall", recall},
+          {"f1", f1},
+          {"rmse_px", rmse_px}};
+}
+
+double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                         const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  if (len2 <= 0) return (p - a).norm();
+  const double s = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
+  return (p - (a + s * ab)).norm();
+}
+
+BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
+                                       const std::vector<FrameDetection>& detections,
+                                       const BallScoringOptions& options) {
+  options.Check();
+  BallDetectionScore score;
+  auto positive = [&](int frame) {
+    if (frame < 0 || frame >= static_cast<int>(truth.frames.size())) return false;
+    const BallFrameTruth& f = truth.frames[frame].ball;
+    return f.in_flight && f.in_image;
+  };
+  for (const auto& f : truth.frames) score.positives += (f.ball.in_flight && f.ball.in_image) ? 1 : 0;
+
+  std::set<int> matched_frames;
+  double squared_error = 0;
+  for (const auto& d : detections) {
+    ++score.detections;
+    if (!positive(d.frame)) {
+      // A batted ball is a real ball, but not the pitch: a detection on it
+      // counts neither way.
+      const bool on_batted_ball =
+          d.frame >= 0 && d.frame < static_cast<int>(truth.frames.size()) &&
+          truth.frames[d.frame].ball.batted && truth.frames[d.frame].ball.in_image &&
+          DistanceToSegment(d.pixel, truth.frames[d.frame].ball.streak_start_px,
+                            truth.frames[d.frame].ball.streak_end_px) <= options.max_distance_px;
+      if (on_batted_ball) {
+        ++score.ignored_on_batted_ball;
+      } else {
+        ++score.false_positives_invisible;
+      }
+      continue;
+    }
+    const BallFrameTruth& f = truth.frames[d.frame].ball;
+    const double dist = DistanceToSegment(d.pixel, f.streak_start_px, f.streak_end_px);
+    if (dist <= options.max_distance_px && !matched_frames.count(d.frame)) {
+      ++score.true_positives;
+      matched_frames.insert(d.frame);
+      squared_error += dist * dist;
+    } else {
+      ++score.false_positives_far;
+    }
+  }
+  score.false_negatives = score.positives - score.true_positives;
+  const int counted = score.detections - score.ignored_on_batted_ball;
+  score.precision = counted ? double(score.true_positives) / counted : 0.0;
+  score.recall = score.positives ? double(score.true_positives) / score.positives : 0.0;
+  score.f1 = (score.precision + score.recall) > 0
+                 ? 2 * score.precision * score.recall / (score.precision + score.recall)
+                 : 0.0;
+  score.rmse_px = score.true_positives ? std::sqrt(squared_error / score.true_positives) : 0.0;
+  return score;
+}
+
+}  // namespace lego

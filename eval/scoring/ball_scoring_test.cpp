@@ -1,0 +1,85 @@
+#include "eval/scoring/ball_scoring.h"
+
+#include <gtest/gtest.h>
+
+namespace lego {
+namespace {
+
+// Ten frames; the ball flies (and is visible) in frames 2..7 along the x axis,
+// its streak in frame i from (10 i, 50) to (10 i + 4, 50).
+BlockTruth MakeTruth() {
+  BlockTruth t;
+  t.name = "b";
+  t.frame_count = 10;
+  for (int i = 0; i < 10; ++i) {
+    FrameTruth fr;
+    BallFrameTruth& f = fr.ball;
+    f.frame = i;
+    f.in_front = true;
+    f.in_image = true;
+    f.in_flight = i >= 2 && i <= 7;
+    f.streak_start_px = {10.0 * i, 50};
+    f.streak_end_px = {10.0 * i + 4, 50};
+    f.pixel = {10.0 * i + 2, 50};
+    t.frames.push_back(fr);
+  }
+  return t;
+}
+
+TEST(BallScoring, DistanceToSegmentHandWorked) {
+  EXPECT_DOUBLE_EQ(DistanceToSegment({2, 3}, {0, 0}, {4, 0}), 3.0);  // above the middle
+  EXPECT_DOUBLE_EQ(DistanceToSegment({7, 4}, {0, 0}, {4, 0}), 5.0);  // past the end: 3-4-5
+  EXPECT_DOUBLE_EQ(DistanceToSegment({1, 1}, {0, 0}, {0, 0}), std::sqrt(2.0));
+}
+
+TEST(BallScoring, CountsHandWorkedCase) {
+  const BlockTruth truth = MakeTruth();
+  std::vector<FrameDetection> dets = {
+      {2, {22, 53.9}},  // 3.9 px above the streak: TP
+      {3, {36, 50}},    // 2 px past the streak end: TP
+      {4, {40, 45.5}},  // 4.5 px away: FP far
+      {5, {52, 50}},    // on the streak: TP
+      {9, {92, 50}},    // ball not in flight: FP invisible
+  };
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(s.positives, 6);
+  EXPECT_EQ(s.detections, 5);
+  EXPECT_EQ(s.true_positives, 3);
+  EXPECT_EQ(s.false_positives_far, 1);
+  EXPECT_EQ(s.false_positives_invisible, 1);
+  EXPECT_EQ(s.false_negatives, 3);
+  EXPECT_DOUBLE_EQ(s.precision, 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(s.recall, 3.0 / 6.0);
+  EXPECT_NEAR(s.f1, 2 * 0.6 * 0.5 / 1.1, 1e-12);
+  EXPECT_NEAR(s.rmse_px, std::sqrt((3.9 * 3.9 + 2.0 * 2.0 + 0.0) / 3.0), 1e-9);
+}
+
+TEST(BallScoring, DuplicateDetectionInOneFrameIsAFalsePositive) {
+  const BlockTruth truth = MakeTruth();
+  const std::vector<FrameDetection> dets = {{2, {22, 50}}, {2, {21, 50}}};
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(s.true_positives, 1);
+  EXPECT_EQ(s.false_positives_far, 1);
+}
+
+TEST(BallScoring, DetectionOnTheBattedBallCountsNeitherWay) {
+  BlockTruth truth = MakeTruth();
+  truth.frames[8].ball.batted = true;  // frame 8: after contact, streak (80,50)-(84,50)
+  const std::vector<FrameDetection> dets = {{8, {82, 51}}, {9, {82, 51}}};
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(s.ignored_on_batted_ball, 1);
+  EXPECT_EQ(s.false_positives_invisible, 1);  // frame 9 holds no ball in flight
+  EXPECT_DOUBLE_EQ(s.precision, 0.0);         // 0 TP of 1 counted detection
+}
+
+TEST(BallScoring, PerfectTrackScoresOne) {
+  const BlockTruth truth = MakeTruth();
+  std::vector<FrameDetection> dets;
+  for (int i = 2; i <= 7; ++i) dets.push_back({i, {10.0 * i + 2, 50}});
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_DOUBLE_EQ(s.f1, 1.0);
+  EXPECT_DOUBLE_EQ(s.rmse_px, 0.0);
+}
+
+}  // namespace
+}  // namespace lego

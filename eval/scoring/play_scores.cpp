@@ -1,0 +1,224 @@
+#include "eval/scoring/play_scores.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
+
+namespace lego {
+namespace {
+
+template <class T>
+nlohmann::json OrNull(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json PlayScores::ToJson() const {
+  nlohmann::json jb = nlohmann::json::array();
+  for (const auto& b : blocks) {
+    jb.push_back({{"name", b.name},
+                  {"ball", b.ball.ToJson()},
+                  {"release_frame_truth", b.release_frame_truth},
+                  {"release_frame_estimate", OrNull(b.release_frame_estimate)},
+                  {"release_frame_error", OrNull(b.release_frame_error)},
+                  {"single_camera_release_frame_error", OrNull(b.single_camera_release_frame_error)},
+                  {"plane_release_speed_mph", OrNull(b.plane_release_speed_mph)},
+                  {"plane_release_speed_error_mph", OrNull(b.plane_release_speed_error_mph)},
+                  {"track_ms_per_frame", b.track_ms_per_frame}});
+    if (b.players) jb.back()["players"] = b.players->ToJson();
+  }
+  nlohmann::json out = {{"format", "legotracker.scores/1"},
+          {"blocks", jb},
+          {"truth_release_speed_mph", truth_release_speed_mph},
+          {"truth_start_speed_mph", truth_start_speed_mph},
+          {"multi_block",
+           {{"release_speed_mph", OrNull(multi_release_speed_mph)},
+            {"release_speed_error_mph", OrNull(multi_release_speed_error_mph)},
+            {"start_speed_mph", OrNull(multi_start_speed_mph)},
+            {"start_speed_error_mph", OrNull(multi_start_speed_error_mph)}}}};
+  if (!play_id.empty()) out["play_id"] = play_id;
+  return out;
+}
+
+void CheckTrackMatchesTruth(const Truth& truth, const std::string& truth_file,
+                            const TrackResult& track, const std::string& track_file) {
+  if (track.blocks.empty()) {
+    throw InputError(track_file + ":/blocks", "expected at least one tracked block, got none");
+  }
+  if (!truth.play_id.empty() && !track.play_id.empty() && truth.play_id != track.play_id) {
+    throw InputError(track_file + ":/play_id",
+                     "the track is of rendered play " + track.play_id + " but " + truth_file +
+                         " is the truth of play " + truth.play_id + "; expected one play");
+  }
+  for (size_t i = 0; i < track.blocks.size(); ++i) {
+    const BlockTrack& bt = track.blocks[i];
+    const std::string where = track_file + ":/blocks/" + std::to_string(i);
+    const BlockTruth* tb = nullptr;
+    for (const auto& t : truth.blocks) {
+      if (t.name == bt.name) tb = &t;
+    }
+    if (!tb) {
+      throw InputError(where + "/name", "block \"" + bt.name + "\" is not in " + truth_file);
+    }
+    auto mismatch = [&](const std::string& key, const std::string& got, const std::string& want) {
+      throw InputError(where + "/" + key, "is " + got + " but block \"" + bt.name + "\" of " +
+                                              truth_file + " has " + want +
+                                              "; expected a track of the rendered video");
+    };
+    if (tb->width_px > 0 && bt.width > 0 &&
+        (bt.width != tb->width_px || bt.height != tb->height_px)) {
+      mismatch("width_px", std::to_string(bt.width) + "x" + std::to_string(bt.height),
+               std::to_string(tb->width_px) + "x" + std::to_string(tb->height_px));
+    }
+    if (tb->fps > 0 && bt.fps > 0 && std::abs(bt.fps - tb->fps) > 0.01 * tb->fps) {
+      mismatch("fps", std::to_string(bt.fps), std::to_string(tb->fps));
+    }
+    if (bt.frame_count > 0 && bt.frame_count != tb->frame_count) {
+      mismatch("frame_count", std::to_string(bt.frame_count), std::to_string(tb->frame_count));
+    }
+  }
+}
+
+PlayScores ScorePlay(const Truth& truth, const TrackResult& track,
+                     const BallScoringOptions& options) {
+  PlayScores scores;
+  scores.play_id = truth.play_id;
+  scores.truth_release_speed_mph = MpsToMph(truth.release_speed_m_s);
+  scores.truth_start_speed_mph = MpsToMph(truth.pitchfx.StartSpeed());
+  for (const auto& bt : track.blocks) {
+    const BlockTruth* truth_block = nullptr;
+    for (const auto& t : truth.blocks) {
+      if (t.name == bt.name) truth_block = &t;
+    }
+    if (!truth_block) {
+      throw InputError(bt.video.empty() ? bt.name : bt.video,
+                       "block \"" + bt.name + "\" of the track is not in the truth file");
+    }
+    BlockScores s;
+    s.name = bt.name;
+    std::vector<FrameDetection> detections;
+    for (const auto& p : bt.ball.points) detections.push_back({p.frame, p.pixel});
+    s.ball = ScoreBallDetections(*truth_block, detections, options);
+    s.release_frame_truth = truth_block->release_frame;
+    if (bt.release_frame) {
+      s.release_frame_estimate = *bt.release_frame;
+      s.release_frame_error = *bt.release_frame - truth_block->release_frame;
+    }
+    if (bt.single_camera_release_frame) {
+      s.single_camera_release_frame_error =
+          *bt.single_camera_release_frame - truth_block->release_frame;
+    }
+    if (bt.plane && bt.plane->ok) {
+      s.plane_release_speed_mph = MpsToMph(bt.plane->release_speed_mps);
+      s.plane_release_speed_error_mph = *s.plane_release_speed_mph - scores.truth_release_speed_mph;
+    }
+    s.track_ms_per_frame = bt.timings.PerFrameMs();
+    if (bt.players) {
+      const size_t index = static_cast<size_t>(truth_block - truth.blocks.data());
+      s.players = ScorePlayers(truth, index, bt);
+    }
+    scores.blocks.push_back(s);
+  }
+  if (track.multi_block && track.multi_block->ok) {
+    scores.multi_release_speed_mph = MpsToMph(track.multi_block->release_speed_m_s);
+    scores.multi_release_speed_error_mph =
+        *scores.multi_release_speed_mph - scores.truth_release_speed_mph;
+    scores.multi_start_speed_mph = MpsToMph(track.multi_block->pitchfx.StartSpeed());
+    scores.multi_start_speed_error_mph =
+        *scores.multi_start_speed_mph - scores.truth_start_speed_mph;
+  }
+  return scores;
+}
+
+std::string FormatScoreTable(const PlayScores& s) {
+  std::string out;
+  char line[320];
+  auto speed = [](const std::optional<double>& v) {
+    char buf[32];
+    if (v) {
+      std::snprintf(buf, sizeof(buf), "%.2f", *v);
+    } else {
+      std::snprintf(buf, sizeof(buf), "-");
+    }
+    return std::string(buf);
+  };
+  std::snprintf(line, sizeof(line), "%-14s %6s %6s %6s %5s  %-14s %-22s\n", "block", "prec",
+                "recall", "F1", "TP/P", "release frame", "plane speed mph (err)");
+  out += line;
+  for (const auto& b : s.blocks) {
+    char rel[32], tp[16];
+    if (b.release_frame_estimate) {
+      std::snprintf(rel, sizeof(rel), "%d vs %d (%+d)", *b.release_frame_estimate,
+                    b.release_frame_truth, *b.release_frame_error);
+    } else {
+      std::snprintf(rel, sizeof(rel), "- vs %d", b.release_frame_truth);
+    }
+    std::snprintf(tp, sizeof(tp), "%d/%d", b.ball.true_positives, b.ball.positives);
+    const std::string plane =
+        b.plane_release_speed_mph ? speed(b.plane_release_speed_mph) + " (" +
+                                        speed(b.plane_release_speed_error_mph) + ")"
+                                  : "-";
+    std::snprintf(line, sizeof(line), "%-14s %6.3f %6.3f %6.3f %5s  %-14s %-22s\n",
+                  b.name.c_str(), b.ball.precision, b.ball.recall, b.ball.f1, tp, rel,
+                  plane.c_str());
+    out += line;
+  }
+  std::snprintf(line, sizeof(line), "truth release speed: %.2f mph (%.2f m/s)\n",
+                s.truth_release_speed_mph, MphToMps(s.truth_release_speed_mph));
+  out += line;
+  if (s.multi_release_speed_mph) {
+    std::snprintf(line, sizeof(line),
+                  "multi-block 3D fit: release %.2f mph (err %+.2f), start speed at 50 ft %.2f "
+                  "mph vs %.2f (err %+.2f)\n",
+                  *s.multi_release_speed_mph, *s.multi_release_speed_error_mph,
+                  *s.multi_start_speed_mph, s.truth_start_speed_mph,
+                  *s.multi_start_speed_error_mph);
+  } else {
+    std::snprintf(line, sizeof(line), "multi-block 3D fit: not available\n");
+  }
+  out += line;
+  for (const auto& b : s.blocks) {
+    if (!b.players) continue;
+    const PlayerModuleScores& p = *b.players;
+    auto frames = [](const std::optional<int>& e) {
+      return e ? (*e >= 0 ? "+" : "") + std::to_string(*e) : std::string("-");
+    };
+    for (const LocalizationScore& l : p.localization) {
+      std::snprintf(line, sizeof(line),
+                    "%-14s %-7s right person %5.1f %% of %d frames (%d wrong, %d missing, %d "
+                    "swaps; %d frames out of view), joint error %.1f px\n",
+                    b.name.c_str(), l.role.c_str(), 100 * l.ShareRight(), l.frames_with_target,
+                    l.frames_wrong, l.frames_missing, l.swaps, l.frames_out_of_view,
+                    l.mean_joint_error_px);
+      out += line;
+    }
+    std::string first_movement = frames(p.first_movement_error);
+    for (const EventComparison& e : p.events) {
+      if (e.name == "first_movement" && !e.Scorable()) {
+        first_movement = "not scorable (" + e.not_scorable_reason + ")";
+      }
+    }
+    std::snprintf(line, sizeof(line),
+                  "%-14s events (frames, estimate - truth): first movement (image leg peak) %s "
+                  "(world leg peak %s, run start vs delivery start %s), release from arm %s, "
+                  "batter leg lift %s, foot down %s, first step %s\n",
+                  b.name.c_str(), first_movement.c_str(),
+                  frames(p.first_movement_world_error).c_str(),
+                  frames(p.first_movement_run_error).c_str(),
+                  frames(p.release_from_arm_error).c_str(), frames(p.batter_leg_lift_error).c_str(),
+                  frames(p.batter_foot_down_error).c_str(), frames(p.batter_first_step_error).c_str());
+    out += line;
+    std::snprintf(line, sizeof(line),
+                  "%-14s bat tip and base within 10 px in %d of %d swing frames; glove within 10 px "
+                  "in %d of %d frames\n",
+                  b.name.c_str(), p.bat_frames_within, p.swing_frames, p.glove_frames_within,
+                  p.glove_frames);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace lego

@@ -1,0 +1,467 @@
+#include "eval/scoring/score_summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "tracker/core/input_error.h"
+
+namespace lego {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Events of a block: name, where the error sits in a block or its players
+// object (for score files without "events"), and whether it lives in players.
+struct EventKey {
+  const char* name;
+  const char* legacy_error_key;
+  bool in_players;
+};
+constexpr EventKey kEventKeys[] = {
+    {"release_frame", "release_frame_error", false},
+    {"single_camera_release_frame", "single_camera_release_frame_error", false},
+    {"release_from_arm", "release_from_arm_error_frames", true},
+    {"first_movement", "first_movement_error_frames", true},
+    {"first_movement_world", "first_movement_world_error_frames", true},
+    {"first_movement_run", "first_movement_run_error_frames", true},
+    {"batter_leg_lift", "batter_leg_lift_error_frames", true},
+    {"batter_foot_down", "batter_foot_down_error_frames", true},
+    {"batter_first_step", "batter_first_step_error_frames", true},
+};
+
+// Running sums of one value.
+struct ValueSums {
+  int n = 0;
+  double sum = 0, abs_sum = 0, sq_sum = 0;
+  void Add(double v) {
+    ++n;
+    sum += v;
+    abs_sum += std::abs(v);
+    sq_sum += v * v;
+  }
+  ValueSummary Summary(const std::string& name) const {
+    ValueSummary s;
+    s.name = name;
+    s.plays = n;
+    s.mean = n ? sum / n : kNaN;
+    s.mean_abs = n ? abs_sum / n : kNaN;
+    s.rms = n ? std::sqrt(sq_sum / n) : kNaN;
+    return s;
+  }
+};
+
+struct EventSums {
+  EventSummary s;
+  ValueSums errors;
+};
+
+struct BlockSums {
+  std::string name;
+  int plays = 0, plays_with_players = 0;
+  std::vector<EventSums> events;
+  std::map<std::string, CountSummary> counts;
+  std::vector<std::string> count_order;
+  std::map<std::string, ValueSums> values;
+  std::vector<std::string> value_order;
+
+  void Count(const std::string& name, long count, long total) {
+    auto [it, inserted] = counts.emplace(name, CountSummary{name, 0, 0, 0});
+    if (inserted) count_order.push_back(name);
+    it->second.count += count;
+    it->second.total += total;
+    ++it->second.plays;
+  }
+  void Value(const std::string& name, double v) {
+    auto [it, inserted] = values.emplace(name, ValueSums{});
+    if (inserted) value_order.push_back(name);
+    it->second.Add(v);
+  }
+};
+
+// Typed access with errors naming the source and the JSON path.
+class Reader {
+ public:
+  explicit Reader(const std::string& source) : source_(source) {}
+  const nlohmann::json& Object(const nlohmann::json& parent, const std::string& key,
+                               const std::string& path) const {
+    const auto it = parent.find(key);
+    if (it == parent.end() || !it->is_object()) Fail(path + "/" + key, "an object");
+    return *it;
+  }
+  // nullopt for an absent key or null.
+  std::optional<double> Number(const nlohmann::json& parent, const std::string& key,
+                               const std::string& path) const {
+    const auto it = parent.find(key);
+    if (it == parent.end() || it->is_null()) return std::nullopt;
+    if (!it->is_number()) Fail(path + "/" + key, "a number or null");
+    return it->get<double>();
+  }
+  double RequiredNumber(const nlohmann::json& parent, const std::string& key,
+                        const std::string& path) const {
+    const std::optional<double> v = Number(parent, key, path);
+    if (!v) Fail(path + "/" + key, "a number");
+    return *v;
+  }
+  // A count of frames or detections: a number in [0, 1e12] (so sums over
+  // plays cannot overflow), rounded.
+  long RequiredCount(const nlohmann::json& parent, const std::string& key,
+                     const std::string& path) const {
+    const double v = RequiredNumber(parent, key, path);
+    if (!(v >= 0 && v <= 1e12)) Fail(path + "/" + key, "a count in [0, 1e12]");
+    return std::lround(v);
+  }
+  // A frame number or frame error, rounded; nullopt for an absent key or
+  // null. Bounded so that differences of two fit an int.
+  std::optional<int> Frame(const nlohmann::json& parent, const std::string& key,
+                           const std::string& path) const {
+    const std::optional<double> v = Number(parent, key, path);
+    if (!v) return std::nullopt;
+    if (!(std::abs(*v) <= 1e9)) Fail(path + "/" + key, "a frame number in [-1e9, 1e9] or null");
+    return static_cast<int>(std::lround(*v));
+  }
+  [[noreturn]] void Fail(const std::string& path, const std::string& expected) const {
+    throw InputError(source_ + ": " + path, "expected " + expected);
+  }
+
+ private:
+  std::string source_;
+};
+
+void AddEvent(EventSums& e, std::optional<int> estimate, std::optional<int> truth,
+              bool scorable = true) {
+  if (!scorable) {
+    ++e.s.not_scorable;
+  } else if (truth) {
+    ++e.s.plays_with_truth;
+    if (estimate) {
+      ++e.s.estimated;
+      const int error = *estimate - *truth;
+      e.errors.Add(error);
+      if (std::abs(error) <= e.s.tolerance_frames) ++e.s.within;
+    }
+  } else if (estimate) {
+    ++e.s.false_estimates;
+  }
+}
+
+void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path, BlockSums& sums) {
+  ++sums.plays;
+  const nlohmann::json& ball = r.Object(b, "ball", path);
+  sums.Count("ball_true_positives_per_positive",
+             r.RequiredCount(ball, "true_positives", path + "/ball"),
+             r.RequiredCount(ball, "positives", path + "/ball"));
+  sums.Count("ball_true_positives_per_detection",
+             r.RequiredCount(ball, "true_positives", path + "/ball"),
+             r.RequiredCount(ball, "detections", path + "/ball"));
+  if (const auto v = r.Number(b, "plane_release_speed_error_mph", path)) {
+    sums.Value("plane_release_speed_error_mph", *v);
+  }
+
+  const nlohmann::json* players = nullptr;
+  if (b.contains("players") && !b["players"].is_null()) {
+    players = &r.Object(b, "players", path);
+    ++sums.plays_with_players;
+  }
+  const nlohmann::json* events = nullptr;
+  if (players && players->contains("events")) {
+    events = &r.Object(*players, "events", path + "/players");
+  }
+  for (EventSums& e : sums.events) {
+    const EventKey* key = nullptr;
+    for (const EventKey& k : kEventKeys) {
+      if (e.s.name == k.name) key = &k;
+    }
+    if (!key) continue;
+    if (!key->in_players) {
+      if (e.s.name == "release_frame") {
+        AddEvent(e, r.Frame(b, "release_frame_estimate", path),
+                 r.Frame(b, "release_frame_truth", path));
+      } else if (const auto err = r.Frame(b, key->legacy_error_key, path)) {
+        AddEvent(e, *err, 0);  // only the error is stored: truth 0, estimate = error
+      } else if (r.Number(b, "release_frame_truth", path)) {
+        AddEvent(e, std::nullopt, 0);  // a release to find, no estimate
+      }
+      continue;
+    }
+    if (!players) continue;
+    const std::string ppath = path + "/players";
+    if (events) {
+      if (!events->contains(e.s.name)) continue;
+      const std::string epath = ppath + "/events";
+      const nlohmann::json& ev = r.Object(*events, e.s.name, epath);
+      const std::string vpath = epath + "/" + e.s.name;
+      const auto scorable = ev.find("scorable");
+      if (scorable != ev.end() && !scorable->is_boolean()) r.Fail(vpath + "/scorable", "a boolean");
+      AddEvent(e, r.Frame(ev, "estimate_frame", vpath),
+               r.Frame(ev, "truth_frame", vpath),
+               scorable == ev.end() || scorable->get<bool>());
+    } else if (const auto err = r.Frame(*players, key->legacy_error_key, ppath)) {
+      AddEvent(e, *err, 0);
+    }
+  }
+  if (!players) return;
+  const std::string ppath = path + "/players";
+  const nlohmann::json& bat = r.Object(*players, "bat", ppath);
+  sums.Count("bat_tip_and_base_within_10px",
+             r.RequiredCount(bat, "tip_and_base_within", ppath + "/bat"),
+             r.RequiredCount(bat, "swing_frames", ppath + "/bat"));
+  const nlohmann::json& glove = r.Object(*players, "glove", ppath);
+  sums.Count("glove_within_10px", r.RequiredCount(glove, "within", ppath + "/glove"),
+             r.RequiredCount(glove, "frames", ppath + "/glove"));
+  const auto loc = players->find("localization");
+  if (loc == players->end() || !loc->is_array()) r.Fail(ppath + "/localization", "an array");
+  for (size_t i = 0; i < loc->size(); ++i) {
+    const nlohmann::json& l = (*loc)[i];
+    const std::string lpath = ppath + "/localization/" + std::to_string(i);
+    const auto role = l.find("role");
+    if (!l.is_object() || role == l.end() || !role->is_string()) {
+      r.Fail(lpath + "/role", "a string");
+    }
+    const std::string prefix = role->get<std::string>() + "_";
+    const long with_target = r.RequiredCount(l, "frames_with_target", lpath);
+    sums.Count(prefix + "right_person", r.RequiredCount(l, "frames_right", lpath),
+               with_target);
+    sums.Count(prefix + "wrong_person", r.RequiredCount(l, "frames_wrong", lpath),
+               with_target);
+    sums.Count(prefix + "missing", r.RequiredCount(l, "frames_missing", lpath),
+               with_target);
+    if (r.Number(l, "frames_out_of_view", lpath)) {
+      sums.Count(prefix + "found_while_out_of_view",
+                 r.Number(l, "frames_out_of_view_found", lpath)
+                     ? r.RequiredCount(l, "frames_out_of_view_found", lpath)
+                     : 0,
+                 r.RequiredCount(l, "frames_out_of_view", lpath));
+    }
+    sums.Value(prefix + "swaps", r.RequiredNumber(l, "swaps", lpath));
+    if (const auto e = r.Number(l, "mean_joint_error_px", lpath)) {
+      sums.Value(prefix + "mean_joint_error_px", *e);
+    }
+  }
+}
+
+std::string Fmt(const char* format, double v) {
+  if (std::isnan(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+nlohmann::json NumberOrNull(double v) {
+  return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+}
+
+nlohmann::json ValueJson(const ValueSummary& v) {
+  return {{"plays", v.plays},
+          {"mean", NumberOrNull(v.mean)},
+          {"mean_abs", NumberOrNull(v.mean_abs)},
+          {"rms", NumberOrNull(v.rms)}};
+}
+
+}  // namespace
+
+double EventSummary::ShareWithin() const {
+  return plays_with_truth ? static_cast<double>(within) / plays_with_truth : kNaN;
+}
+
+double CountSummary::Share() const {
+  return total ? static_cast<double>(count) / total : kNaN;
+}
+
+std::map<std::string, int> DefaultEventTolerances() {
+  return {{"release_frame", 1},    {"single_camera_release_frame", 1},
+          {"release_from_arm", 1}, {"first_movement", 2},
+          {"first_movement_world", 2}, {"first_movement_run", 2}, {"batter_leg_lift", 3},
+          {"batter_foot_down", 3}, {"batter_first_step", 3}};
+}
+
+ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
+                             const std::vector<std::string>& sources,
+                             const std::map<std::string, int>& tolerances) {
+  ScoreSummary out;
+  out.sources = sources;
+  std::vector<BlockSums> blocks;
+  ValueSums multi_release, multi_start;
+  for (size_t i = 0; i < scores.size(); ++i) {
+    const std::string source = i < sources.size() ? sources[i] : "scores[" + std::to_string(i) + "]";
+    const Reader r(source);
+    const nlohmann::json& doc = scores[i];
+    if (!doc.is_object() || !doc.contains("format") || doc["format"] != "legotracker.scores/1") {
+      r.Fail("/format", "\"legotracker.scores/1\"");
+    }
+    const auto jb = doc.find("blocks");
+    if (jb == doc.end() || !jb->is_array()) r.Fail("/blocks", "an array");
+    for (size_t k = 0; k < jb->size(); ++k) {
+      const nlohmann::json& b = (*jb)[k];
+      const std::string path = "/blocks/" + std::to_string(k);
+      const auto name = b.is_object() ? b.find("name") : b.end();
+      if (!b.is_object() || name == b.end() || !name->is_string()) r.Fail(path + "/name", "a string");
+      auto it = std::find_if(blocks.begin(), blocks.end(),
+                             [&](const BlockSums& s) { return s.name == *name; });
+      if (it == blocks.end()) {
+        BlockSums s;
+        s.name = name->get<std::string>();
+        for (const EventKey& key : kEventKeys) {
+          EventSums e;
+          e.s.name = key.name;
+          const auto t = tolerances.find(key.name);
+          e.s.tolerance_frames = t != tolerances.end() ? t->second : 0;
+          s.events.push_back(e);
+        }
+        blocks.push_back(s);
+        it = blocks.end() - 1;
+      }
+      AddBlock(r, b, path, *it);
+    }
+    if (doc.contains("multi_block") && doc["multi_block"].is_object()) {
+      const nlohmann::json& m = doc["multi_block"];
+      if (const auto v = r.Number(m, "release_speed_error_mph", "/multi_block")) multi_release.Add(*v);
+      if (const auto v = r.Number(m, "start_speed_error_mph", "/multi_block")) multi_start.Add(*v);
+    }
+  }
+  for (const BlockSums& s : blocks) {
+    BlockSummary b;
+    b.name = s.name;
+    b.plays = s.plays;
+    b.plays_with_players = s.plays_with_players;
+    for (const EventSums& e : s.events) {
+      if (e.s.plays_with_truth == 0 && e.s.false_estimates == 0 && e.s.not_scorable == 0) continue;
+      EventSummary es = e.s;
+      const ValueSummary v = e.errors.Summary(es.name);
+      es.mean_error_frames = v.mean;
+      es.mean_abs_error_frames = v.mean_abs;
+      b.events.push_back(es);
+    }
+    for (const std::string& name : s.count_order) b.counts.push_back(s.counts.at(name));
+    for (const std::string& name : s.value_order) b.values.push_back(s.values.at(name).Summary(name));
+    out.blocks.push_back(b);
+  }
+  out.multi_release_speed_error_mph = multi_release.Summary("multi_release_speed_error_mph");
+  out.multi_start_speed_error_mph = multi_start.Summary("multi_start_speed_error_mph");
+  return out;
+}
+
+nlohmann::json ScoreSummary::ToJson() const {
+  nlohmann::json jb = nlohmann::json::array();
+  for (const BlockSummary& b : blocks) {
+    nlohmann::json events = nlohmann::json::object();
+    for (const EventSummary& e : b.events) {
+      events[e.name] = {{"tolerance_frames", e.tolerance_frames},
+                        {"plays_with_truth", e.plays_with_truth},
+                        {"estimated", e.estimated},
+                        {"within", e.within},
+                        {"share_within", NumberOrNull(e.ShareWithin())},
+                        {"false_estimates", e.false_estimates},
+                        {"not_scorable", e.not_scorable},
+                        {"mean_error_frames", NumberOrNull(e.mean_error_frames)},
+                        {"mean_abs_error_frames", NumberOrNull(e.mean_abs_error_frames)}};
+    }
+    nlohmann::json counts = nlohmann::json::object();
+    for (const CountSummary& c : b.counts) {
+      counts[c.name] = {{"count", c.count},
+                        {"total", c.total},
+                        {"plays", c.plays},
+                        {"share", NumberOrNull(c.Share())}};
+    }
+    nlohmann::json values = nlohmann::json::object();
+    for (const ValueSummary& v : b.values) values[v.name] = ValueJson(v);
+    jb.push_back({{"name", b.name},
+                  {"plays", b.plays},
+                  {"plays_with_players", b.plays_with_players},
+                  {"events", events},
+                  {"counts", counts},
+                  {"values", values}});
+  }
+  return {{"format", "legotracker.score_summary/1"},
+          {"sources", sources},
+          {"blocks", jb},
+          {"multi_block",
+           {{"release_speed_error_mph", ValueJson(multi_release_speed_error_mph)},
+            {"start_speed_error_mph", ValueJson(multi_start_speed_error_mph)}}}};
+}
+
+std::string FormatScoreSummary(const ScoreSummary& s) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof(line), "%zu score files\n", s.sources.size());
+  out += line;
+  for (const BlockSummary& b : s.blocks) {
+    std::snprintf(line, sizeof(line), "block %s: %d plays (%d with players)\n", b.name.c_str(),
+                  b.plays, b.plays_with_players);
+    out += line;
+    std::snprintf(line, sizeof(line), "  %-28s %4s %9s %7s %8s %8s %6s %6s %6s\n",
+                  "event (frames)", "tol", "within/n", "share", "mean", "mean|e|", "missed", "false",
+                  "n/s");
+    out += line;
+    for (const EventSummary& e : b.events) {
+      char within[32];
+      std::snprintf(within, sizeof(within), "%d/%d", e.within, e.plays_with_truth);
+      std::snprintf(line, sizeof(line), "  %-28s %3s%d %9s %7s %8s %8s %6d %6d %6d\n",
+                    e.name.c_str(),
+                    "±", e.tolerance_frames, within, Fmt("%.1f%%", 100 * e.ShareWithin()).c_str(),
+                    Fmt("%+.2f", e.mean_error_frames).c_str(),
+                    Fmt("%.2f", e.mean_abs_error_frames).c_str(),
+                    e.plays_with_truth - e.estimated, e.false_estimates, e.not_scorable);
+      out += line;
+    }
+    std::snprintf(line, sizeof(line), "  %-36s %17s %7s %6s\n", "share (pooled over plays)",
+                  "count/total", "share", "plays");
+    out += line;
+    for (const CountSummary& c : b.counts) {
+      char ratio[48];
+      std::snprintf(ratio, sizeof(ratio), "%ld/%ld", c.count, c.total);
+      std::snprintf(line, sizeof(line), "  %-36s %17s %7s %6d\n", c.name.c_str(), ratio,
+                    Fmt("%.1f%%", 100 * c.Share()).c_str(), c.plays);
+      out += line;
+    }
+    std::snprintf(line, sizeof(line), "  %-36s %9s %9s %9s %6s\n", "value (per play)", "mean",
+                  "mean|v|", "rms", "plays");
+    out += line;
+    for (const ValueSummary& v : b.values) {
+      std::snprintf(line, sizeof(line), "  %-36s %9s %9s %9s %6d\n", v.name.c_str(),
+                    Fmt("%+.3f", v.mean).c_str(), Fmt("%.3f", v.mean_abs).c_str(),
+                    Fmt("%.3f", v.rms).c_str(), v.plays);
+      out += line;
+    }
+  }
+  for (const ValueSummary* v : {&s.multi_release_speed_error_mph, &s.multi_start_speed_error_mph}) {
+    if (v->plays == 0) continue;
+    std::snprintf(line, sizeof(line), "%s: mean %+.3f, mean|v| %.3f, rms %.3f over %d plays\n",
+                  v->name.c_str(), v->mean, v->mean_abs, v->rms, v->plays);
+    out += line;
+  }
+  return out;
+}
+
+std::vector<std::string> FindScoreFiles(const std::vector<std::string>& paths) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) {
+      out.push_back(p);
+      continue;
+    }
+    if (!fs::is_directory(p, ec)) throw InputError(p, "no such file or directory");
+    const fs::path own = fs::path(p) / "scores.json";
+    if (fs::is_regular_file(own, ec)) {
+      out.push_back(own.string());
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const fs::directory_entry& e : fs::directory_iterator(p, ec)) {
+      const fs::path f = e.path() / "scores.json";
+      if (e.is_directory(ec) && fs::is_regular_file(f, ec)) found.push_back(f.string());
+    }
+    if (found.empty()) {
+      throw InputError(p, "holds no scores.json, nor do its immediate subdirectories");
+    }
+    std::sort(found.begin(), found.end());
+    out.insert(out.end(), found.begin(), found.end());
+  }
+  return out;
+}
+
+}  // namespace lego

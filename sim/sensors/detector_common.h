@@ -1,0 +1,130 @@
+#pragma once
+
+// Shared pieces of the simulated detectors (sim/sensors/pose_detector_model.h,
+// sim/sensors/object_detector_model.h): their reproducible random streams, the
+// platform-independent draws taken from them, the blur length of a tracked
+// image point, and range checks for their options. Internal to lego_sim.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
+#include <pcg_random.hpp>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include "tracker/core/random_streams.h"
+#include "tracker/core/input_error.h"
+#include "tracker/core/json_reader.h"
+
+namespace lego {
+namespace detector_internal {
+
+using ::lego::StandardNormal;
+using ::lego::Uniform01;
+
+// The stream of one (seed, purpose, block, frame, entity) key: its draws
+// depend on that key alone, so the result does not depend on which other
+// frames or entities are simulated, in which order or on which thread.
+inline pcg32 Stream(uint64_t seed, uint64_t purpose, std::string_view block, int64_t frame,
+                    uint64_t entity) {
+  uint64_t key = SplitMix64(seed ^ purpose);
+  key = SplitMix64(key ^ Fnv1a64(block));
+  key = SplitMix64(key ^ static_cast<uint64_t>(frame));
+  key = SplitMix64(key ^ entity);
+  return pcg32(key, SplitMix64(key ^ purpose));
+}
+
+inline double Uniform(pcg32& rng, double a, double b) { return a + (b - a) * Uniform01(rng); }
+
+// Uniform integer in [0, n), n >= 1 (pcg's unbiased bounded draw).
+inline uint32_t UniformIndex(pcg32& rng, uint32_t n) { return rng(n); }
+
+// Length of the streak a moving image point draws during the exposure, px:
+// its image speed (central difference of the neighbouring frames, one-sided
+// at a gap or an end; 0 when neither neighbour is known) times the shutter.
+// Positions that are nullopt or not finite count as unknown.
+inline double BlurLengthPx(const std::optional<Eigen::Vector2d>& prev,
+                           const std::optional<Eigen::Vector2d>& cur,
+                           const std::optional<Eigen::Vector2d>& next, double fps,
+                           double shutter_s) {
+  auto known = [](const std::optional<Eigen::Vector2d>& p) { return p && p->allFinite(); };
+  double speed_px_s = 0;
+  if (known(prev) && known(next)) {
+    speed_px_s = (*next - *prev).norm() * fps / 2;
+  } else if (known(cur) && known(next)) {
+    speed_px_s = (*next - *cur).norm() * fps;
+  } else if (known(cur) && known(prev)) {
+    speed_px_s = (*cur - *prev).norm() * fps;
+  }
+  return speed_px_s * shutter_s;
+}
+
+// exp(-length / scale), with scale == 0 meaning "no effect" (1).
+inline double BlurFactor(double length_px, double scale_px) {
+  return scale_px > 0 ? std::exp(-length_px / scale_px) : 1.0;
+}
+
+inline void RequireRange(const std::string& where, double v, double lo, double hi) {
+  if (!(std::isfinite(v) && v >= lo && v <= hi)) {
+    std::ostringstream msg;
+    msg << "must be finite and in [" << lo << ", " << hi << "] (got " << v << ")";
+    throw InputError(where, msg.str());
+  }
+}
+
+inline void RequireAbove(const std::string& where, double v, double lo, double hi) {
+  if (!(std::isfinite(v) && v > lo && v <= hi)) {
+    std::ostringstream msg;
+    msg << "must be finite and in (" << lo << ", " << hi << "] (got " << v << ")";
+    throw InputError(where, msg.str());
+  }
+}
+
+inline void RequireNonNegative(const std::string& where, double v) {
+  if (!(std::isfinite(v) && v >= 0)) {
+    std::ostringstream msg;
+    msg << "must be finite and >= 0 (got " << v << ")";
+    throw InputError(where, msg.str());
+  }
+}
+
+// Throws InputError at the member's JSON path for the first member of the
+// object `view` whose key is not in `known` (a misspelt option must not be
+// silently ignored).
+inline void RejectUnknownKeys(const JsonView& view, std::initializer_list<std::string_view> known) {
+  if (!view.value().is_object()) throw InputError(view.Where(), "expected an object");
+  for (const auto& item : view.value().items()) {
+    bool ok = false;
+    for (std::string_view k : known) ok = ok || item.key() == k;
+    if (!ok) {
+      std::string list;
+      for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+      view.Fail(item.key(), "unknown key; expected one of: " + list);
+    }
+  }
+}
+
+// Runs `check` (an options Check()); an InputError it throws whose where() is
+// "<type_prefix>.<field>[.<sub>...]" is rethrown at the JSON path of that field
+// below `view` ("file:/detectors/pose/<field>/<sub>"), any other at `view`.
+template <class CheckFn>
+void CheckAtJsonPath(const JsonView& view, const std::string& type_prefix, CheckFn&& check) {
+  try {
+    check();
+  } catch (const InputError& e) {
+    const std::string& where = e.where();
+    const std::string what = std::string(e.what()).substr(where.size() + 2);
+    if (where.rfind(type_prefix + ".", 0) == 0) {
+      std::string field = where.substr(type_prefix.size() + 1);
+      for (char& c : field) c = c == '.' ? '/' : c;
+      throw InputError(view.Where(field), what);
+    }
+    throw InputError(view.Where(), e.what());
+  }
+}
+
+}  // namespace detector_internal
+}  // namespace lego

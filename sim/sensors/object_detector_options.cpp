@@ -1,0 +1,85 @@
+#include "sim/sensors/object_detector_options.h"
+
+#include <cmath>
+#include <string>
+
+#include "sim/sensors/detector_common.h"
+#include "tracker/core/input_error.h"
+
+namespace lego {
+
+ObjectDetectorOptions ObjectDetectorOptions::Perfect() {
+  ObjectDetectorOptions o;
+  o.bat_sharp_probability = 1;
+  o.bat_blur_scale_diameters = 0;
+  o.glove_sharp_probability = 1;
+  o.glove_blur_scale_diameters = 0;
+  o.box_noise_fraction = 0;
+  o.score_sharp = 1;
+  o.score_blur_scale_diameters = 0;
+  o.score_sigma = 0;
+  o.false_bat_probability = 0;
+  o.false_glove_probability = 0;
+  return o;
+}
+
+void ObjectDetectorOptions::Check() const {
+  using detector_internal::RequireAbove;
+  using detector_internal::RequireNonNegative;
+  using detector_internal::RequireRange;
+  const std::string t = "ObjectDetectorOptions.";
+  RequireRange(t + "bat_sharp_probability", bat_sharp_probability, 0, 1);
+  RequireNonNegative(t + "bat_blur_scale_diameters", bat_blur_scale_diameters);
+  RequireAbove(t + "bat_radius_m", bat_radius_m, 0, 1);
+  RequireRange(t + "glove_sharp_probability", glove_sharp_probability, 0, 1);
+  RequireNonNegative(t + "glove_blur_scale_diameters", glove_blur_scale_diameters);
+  RequireAbove(t + "glove_radius_m", glove_radius_m, 0, 1);
+  RequireNonNegative(t + "box_noise_fraction", box_noise_fraction);
+  RequireAbove(t + "score_sharp", score_sharp, 0, 1);
+  RequireNonNegative(t + "score_blur_scale_diameters", score_blur_scale_diameters);
+  RequireNonNegative(t + "score_sigma", score_sigma);
+  RequireAbove(t + "score_min", score_min, 0, 1);
+  RequireRange(t + "false_bat_probability", false_bat_probability, 0, 1);
+  RequireRange(t + "false_glove_probability", false_glove_probability, 0, 1);
+  RequireAbove(t + "false_min_size", false_min_size, 0, 1);
+  RequireRange(t + "false_max_size", false_max_size, false_min_size, 1);
+  RequireRange(t + "false_score_max", false_score_max, score_min, 1);
+}
+
+ObjectDetectorOptions ObjectDetectorOptionsFromJson(const JsonView& view) {
+  detector_internal::RejectUnknownKeys(
+      view, {"preset", "bat_sharp_probability", "bat_blur_scale_diameters", "bat_radius_m",
+             "glove_sharp_probability", "glove_blur_scale_diameters", "glove_radius_m",
+             "box_noise_fraction", "score_sharp", "score_blur_scale_diameters", "score_sigma",
+             "score_min", "false_bat_probability", "false_glove_probability", "false_min_size",
+             "false_max_size", "false_score_max"});
+  ObjectDetectorOptions o;
+  const std::string preset = view.String("preset", "default");
+  if (preset == "perfect") {
+    o = ObjectDetectorOptions::Perfect();
+  } else if (preset != "default") {
+    view.Fail("preset", "expected \"default\" or \"perfect\", got \"" + preset + "\"");
+  }
+  o.bat_sharp_probability = view.Double("bat_sharp_probability", o.bat_sharp_probability);
+  o.bat_blur_scale_diameters = view.Double("bat_blur_scale_diameters", o.bat_blur_scale_diameters);
+  o.bat_radius_m = view.Double("bat_radius_m", o.bat_radius_m);
+  o.glove_sharp_probability = view.Double("glove_sharp_probability", o.glove_sharp_probability);
+  o.glove_blur_scale_diameters =
+      view.Double("glove_blur_scale_diameters", o.glove_blur_scale_diameters);
+  o.glove_radius_m = view.Double("glove_radius_m", o.glove_radius_m);
+  o.box_noise_fraction = view.Double("box_noise_fraction", o.box_noise_fraction);
+  o.score_sharp = view.Double("score_sharp", o.score_sharp);
+  o.score_blur_scale_diameters =
+      view.Double("score_blur_scale_diameters", o.score_blur_scale_diameters);
+  o.score_sigma = view.Double("score_sigma", o.score_sigma);
+  o.score_min = view.Double("score_min", o.score_min);
+  o.false_bat_probability = view.Double("false_bat_probability", o.false_bat_probability);
+  o.false_glove_probability = view.Double("false_glove_probability", o.false_glove_probability);
+  o.false_min_size = view.Double("false_min_size", o.false_min_size);
+  o.false_max_size = view.Double("false_max_size", o.false_max_size);
+  o.false_score_max = view.Double("false_score_max", o.false_score_max);
+  detector_internal::CheckAtJsonPath(view, "ObjectDetectorOptions", [&] { o.Check(); });
+  return o;
+}
+
+}  // namespace lego

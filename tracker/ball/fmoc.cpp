@@ -1,0 +1,146 @@
+#include "tracker/ball/fmoc.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <utility>
+
+#include "tracker/core/input_error.h"
+
+namespace lego {
+
+namespace {
+
+void Require(bool ok, const std::string& field, const std::string& constraint) {
+  if (!ok) throw InputError("FmocOptions." + field, "must be " + constraint);
+}
+
+}  // namespace
+
+void FmocOptions::Check() const {
+  Require(k >= 1, "k", ">= 1, got " + std::to_string(k));
+  Require(threshold == Threshold::kMeanPlusSqrtStd || threshold == Threshold::kMeanPlusStd ||
+              threshold == Threshold::kFixed,
+          "threshold", "one of kMeanPlusSqrtStd, kMeanPlusStd, kFixed");
+  Require(std::isfinite(threshold_n) && threshold_n > 0, "threshold_n",
+          "finite and > 0, got " + std::to_string(threshold_n));
+  Require(std::isfinite(fixed_level) && fixed_level >= 0 && fixed_level < 255, "fixed_level",
+          "in [0, 255), got " + std::to_string(fixed_level));
+  Require(std::isfinite(min_level) && min_level >= 0 && min_level < 255, "min_level",
+          "in [0, 255), got " + std::to_string(min_level));
+  Require(jitter_frames >= 0, "jitter_frames", ">= 0, got " + std::to_string(jitter_frames));
+  Require(jitter_dilation_px >= 0, "jitter_dilation_px",
+          ">= 0, got " + std::to_string(jitter_dilation_px));
+  Require(min_area_px >= 1, "min_area_px", ">= 1, got " + std::to_string(min_area_px));
+}
+
+FmocDetector::FmocDetector(const FmocOptions& options) : options_(options) { options_.Check(); }
+
+cv::Mat FmocDetector::ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) const {
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  double level = options_.fixed_level;
+  if (options_.threshold != FmocOptions::Threshold::kFixed) {
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(diff, mean, stddev);
+    const double spread = options_.threshold == FmocOptions::Threshold::kMeanPlusSqrtStd
+                              ? std::sqrt(stddev[0])
+                              : stddev[0];
+    level = mean[0] + options_.threshold_n * spread;
+  }
+  level = std::max(level, options_.min_level);
+  // THRESH_BINARY sets diff > level; on 8-bit input OpenCV compares against
+  // floor(level), which is the same test for integer differences.
+  cv::Mat mask;
+  cv::threshold(diff, mask, level, 255, cv::THRESH_BINARY);
+  return mask;
+}
+
+std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
+  const std::string where = "FmocDetector::Push(frame " + std::to_string(frames_pushed_) + ")";
+  if (grey_u8.empty()) throw InputError(where, "expected a non-empty frame");
+  if (grey_u8.type() != CV_8UC1) {
+    throw InputError(where, "expected a single-channel 8-bit (CV_8UC1) frame, got type " +
+                                std::to_string(grey_u8.type()));
+  }
+  if (frames_pushed_ == 0) {
+    size_ = grey_u8.size();
+  } else if (grey_u8.size() != size_) {
+    throw InputError(where, "expected a " + std::to_string(size_.width) + "x" +
+                                std::to_string(size_.height) + " frame like the first, got " +
+                                std::to_string(grey_u8.cols) + "x" + std::to_string(grey_u8.rows));
+  }
+
+  const int k = options_.k;
+  const int n = frames_pushed_++;
+  frames_.push_back(grey_u8.clone());
+  if (static_cast<int>(frames_.size()) > 2 * k + 1) frames_.pop_front();
+  if (n < k) return std::nullopt;
+
+  // d(n - k, n); frames_ holds frames n - size + 1 .. n.
+  const int size = static_cast<int>(frames_.size());
+  pair_masks_.push_back(ThresholdedDifference(frames_[size - 1 - k], frames_.back()));
+  // Keep d(s, s + k) for s = n - 2k .. n - k: k + 1 masks.
+  if (static_cast<int>(pair_masks_.size()) > k + 1) pair_masks_.pop_front();
+
+  FmocFrame out;
+  out.frame = n - k;
+  if (out.frame < k) return out;
+
+  // Frame t = n - k has t - k = n - 2k (frames_.front()) and t + k = n.
+  const cv::Mat& d_before = pair_masks_.front();  // d(t - k, t)
+  const cv::Mat& d_after = pair_masks_.back();    // d(t, t + k)
+  const cv::Mat d_outer = ThresholdedDifference(frames_.front(), frames_.back());
+  cv::Mat d;
+  cv::bitwise_and(d_before, d_after, d);
+  cv::subtract(d, d_outer, d);  // AND NOT on 0/255 masks (saturating).
+
+  cv::Mat f;  // F^t, a buffer of its own when any D is removed
+  if (past_d_.empty()) {
+    f = d;
+  } else {
+    cv::Mat recent = past_d_.front().clone();
+    for (size_t i = 1; i < past_d_.size(); ++i) cv::bitwise_or(recent, past_d_[i], recent);
+    if (options_.jitter_dilation_px > 0) {
+      const int side = 2 * options_.jitter_dilation_px + 1;
+      cv::dilate(recent, recent, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
+    }
+    cv::subtract(d, recent, f);
+  }
+  if (options_.jitter_frames > 0) {
+    past_d_.push_back(d);
+    if (static_cast<int>(past_d_.size()) > options_.jitter_frames) past_d_.pop_front();
+  }
+
+  cv::Mat labels, stats, centroids;
+  const int num = cv::connectedComponentsWithStats(f, labels, stats, centroids, 8, CV_32S);
+  for (int label = 1; label < num; ++label) {
+    const int area = stats.at<int>(label, cv::CC_STAT_AREA);
+    if (area < options_.min_area_px) continue;
+    MotionCandidate c;
+    c.frame = out.frame;
+    c.box =
+        cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                 stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    c.centroid = Eigen::Vector2d(centroids.at<double>(label, 0), centroids.at<double>(label, 1));
+    c.area_px = area;
+    out.candidates.push_back(c);
+  }
+  last_motion_mask_ = f;
+  return out;
+}
+
+std::vector<std::vector<MotionCandidate>> DetectMotionCandidates(
+    const std::vector<cv::Mat>& grey_frames, const FmocOptions& options) {
+  FmocDetector detector(options);
+  std::vector<std::vector<MotionCandidate>> result(grey_frames.size());
+  for (const cv::Mat& frame : grey_frames) {
+    if (std::optional<FmocFrame> emitted = detector.Push(frame)) {
+      result[emitted->frame] = std::move(emitted->candidates);
+    }
+  }
+  return result;
+}
+
+}  // namespace lego

@@ -1,0 +1,331 @@
+#include "tracker/ball/fmoc.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <vector>
+
+#include "tracker/core/input_error.h"
+
+namespace lego {
+namespace {
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 180;
+
+// Mid-grey background plus i.i.d. Gaussian noise (sigma grey levels), as float.
+cv::Mat NoisyBackground(std::mt19937& rng, double sigma, int width = kWidth, int height = kHeight) {
+  cv::Mat img(height, width, CV_32F, cv::Scalar(128));
+  std::normal_distribution<float> noise(0.0f, static_cast<float>(sigma));
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) img.at<float>(y, x) += noise(rng);
+  }
+  return img;
+}
+
+// Adds a disc of the given radius and contrast centred at `center` (pixel
+// coordinates, origin at the top-left pixel centre), anti-aliased by 8x8
+// supersampling of each pixel's area.
+void AddDisc(cv::Mat& img, const Eigen::Vector2d& center, double radius, double contrast) {
+  const int x0 = static_cast<int>(std::floor(center.x() - radius - 1));
+  const int x1 = static_cast<int>(std::ceil(center.x() + radius + 1));
+  const int y0 = static_cast<int>(std::floor(center.y() - radius - 1));
+  const int y1 = static_cast<int>(std::ceil(center.y() + radius + 1));
+  constexpr int kSub = 8;
+  for (int y = std::max(0, y0); y <= std::min(img.rows - 1, y1); ++y) {
+    for (int x = std::max(0, x0); x <= std::min(img.cols - 1, x1); ++x) {
+      int inside = 0;
+      for (int sy = 0; sy < kSub; ++sy) {
+        for (int sx = 0; sx < kSub; ++sx) {
+          const double px = x - 0.5 + (sx + 0.5) / kSub;
+          const double py = y - 0.5 + (sy + 0.5) / kSub;
+          const double dx = px - center.x(), dy = py - center.y();
+          if (dx * dx + dy * dy <= radius * radius) ++inside;
+        }
+      }
+      img.at<float>(y, x) += static_cast<float>(contrast * inside / (kSub * kSub));
+    }
+  }
+}
+
+cv::Mat ToU8(const cv::Mat& f) {
+  cv::Mat out;
+  f.convertTo(out, CV_8U);  // rounds and saturates
+  return out;
+}
+
+// A disc of radius 3 moving with constant velocity over fresh noise each frame.
+std::vector<cv::Mat> MovingDiscClip(int frames, const Eigen::Vector2d& start,
+                                    const Eigen::Vector2d& velocity, unsigned seed,
+                                    std::vector<Eigen::Vector2d>* centers) {
+  std::mt19937 rng(seed);
+  std::vector<cv::Mat> clip;
+  for (int t = 0; t < frames; ++t) {
+    cv::Mat img = NoisyBackground(rng, 2.0);
+    const Eigen::Vector2d c = start + t * velocity;
+    AddDisc(img, c, 3.0, 90.0);
+    if (centers) centers->push_back(c);
+    clip.push_back(ToU8(img));
+  }
+  return clip;
+}
+
+TEST(FmocOptions, DefaultsAreValidAndBadFieldsAreNamed) {
+  EXPECT_NO_THROW(FmocOptions().Check());
+  auto expect_field = [](FmocOptions o, const std::string& field) {
+    try {
+      o.Check();
+      ADD_FAILURE() << "no throw for " << field;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  FmocOptions o;
+  o.k = 0;
+  expect_field(o, "k");
+  o = FmocOptions();
+  o.threshold_n = 0;
+  expect_field(o, "threshold_n");
+  o = FmocOptions();
+  o.fixed_level = 255;
+  expect_field(o, "fixed_level");
+  o = FmocOptions();
+  o.min_level = -1;
+  expect_field(o, "min_level");
+  o = FmocOptions();
+  o.jitter_frames = -1;
+  expect_field(o, "jitter_frames");
+  o = FmocOptions();
+  o.min_area_px = 0;
+  expect_field(o, "min_area_px");
+  EXPECT_THROW(FmocDetector{o}, InputError);
+}
+
+TEST(Fmoc, MovingDiscIsFoundInEveryInteriorFrameAtItsCentre) {
+  std::vector<Eigen::Vector2d> centers;
+  const int n = 24;
+  const auto clip = MovingDiscClip(n, {15.3, 40.6}, {12.0, 3.7}, 1, &centers);
+  const FmocOptions options;  // k = 1
+  const auto result = DetectMotionCandidates(clip, options);
+  ASSERT_EQ(result.size(), clip.size());
+  EXPECT_TRUE(result.front().empty());
+  EXPECT_TRUE(result.back().empty());
+  for (int t = 1; t + 1 < n; ++t) {
+    // Exactly one candidate: the disc; noise never forms a 20-pixel component.
+    ASSERT_EQ(result[t].size(), 1u) << "frame " << t;
+    const MotionCandidate& c = result[t][0];
+    EXPECT_EQ(c.frame, t);
+    EXPECT_LT((c.centroid - centers[t]).norm(), 1.5) << "frame " << t;
+    EXPECT_GE(c.area_px, options.min_area_px);
+    EXPECT_TRUE(c.box.contains(cv::Point(static_cast<int>(std::lround(centers[t].x())),
+                                         static_cast<int>(std::lround(centers[t].y())))));
+  }
+}
+
+TEST(Fmoc, StaticDiscIsNeverACandidate) {
+  std::mt19937 rng(2);
+  std::vector<cv::Mat> clip;
+  for (int t = 0; t < 20; ++t) {
+    cv::Mat img = NoisyBackground(rng, 2.0);
+    AddDisc(img, {160.2, 90.7}, 3.0, 90.0);
+    clip.push_back(ToU8(img));
+  }
+  for (int jitter : {0, 3}) {
+    FmocOptions options;
+    options.jitter_frames = jitter;
+    const auto result = DetectMotionCandidates(clip, options);
+    for (size_t t = 0; t < result.size(); ++t) {
+      EXPECT_TRUE(result[t].empty()) << "frame " << t << " jitter " << jitter;
+    }
+  }
+}
+
+TEST(Fmoc, NoiselessStaticVideoHasNoCandidatesThanksToTheLevelFloor) {
+  // A perfectly static frame with one-level flicker in a block: std is tiny,
+  // so without the floor the level would sit near 0 and flag the flicker.
+  std::vector<cv::Mat> clip;
+  for (int t = 0; t < 8; ++t) {
+    cv::Mat img(kHeight, kWidth, CV_8U, cv::Scalar(100));
+    img(cv::Rect(50, 50, 10, 10)).setTo(t % 2 == 0 ? 100 : 101);
+    clip.push_back(img);
+  }
+  FmocOptions options;
+  options.jitter_frames = 0;
+  for (const auto& frame : DetectMotionCandidates(clip, options)) EXPECT_TRUE(frame.empty());
+  options.min_level = 0;  // without the floor, the flicker is motion
+  int with_zero_floor = 0;
+  for (const auto& frame : DetectMotionCandidates(clip, options)) {
+    with_zero_floor += static_cast<int>(frame.size());
+  }
+  EXPECT_GT(with_zero_floor, 0);
+}
+
+// A textured scene seen by a camera shaking randomly by whole pixels: every
+// frame is shifted by an independent (dx, dy) in {-1, 0, 1}^2, plus sensor
+// noise. Optionally a disc (radius 3) moves across it at 12 px/frame.
+std::vector<cv::Mat> ShakingClip(unsigned seed, int frames, std::vector<Eigen::Vector2d>* disc) {
+  std::mt19937 rng(seed);
+  const int margin = 4;
+  cv::Mat texture(kHeight + 2 * margin, kWidth + 2 * margin, CV_32F);
+  std::normal_distribution<float> tex(0.0f, 1.0f);
+  for (int y = 0; y < texture.rows; ++y) {
+    for (int x = 0; x < texture.cols; ++x) texture.at<float>(y, x) = tex(rng);
+  }
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.5);
+  cv::normalize(texture, texture, 40, 220, cv::NORM_MINMAX);
+  std::uniform_int_distribution<int> shift(-1, 1);
+  std::normal_distribution<float> noise(0.0f, 2.0f);
+  std::vector<cv::Mat> clip;
+  for (int t = 0; t < frames; ++t) {
+    const int dx = shift(rng), dy = shift(rng);
+    cv::Mat img = texture(cv::Rect(margin + dx, margin + dy, kWidth, kHeight)).clone();
+    for (int y = 0; y < img.rows; ++y) {
+      for (int x = 0; x < img.cols; ++x) img.at<float>(y, x) += noise(rng);
+    }
+    if (disc) {
+      disc->push_back(Eigen::Vector2d(12.3 + 12 * t, 100.6 - 2 * t));
+      AddDisc(img, disc->back(), 3.0, 120.0);
+    }
+    clip.push_back(ToU8(img));
+  }
+  return clip;
+}
+
+int CountCandidates(const std::vector<cv::Mat>& clip, int jitter_frames, int dilation_px) {
+  FmocOptions options;
+  options.jitter_frames = jitter_frames;
+  options.jitter_dilation_px = dilation_px;
+  int total = 0;
+  for (const auto& frame : DetectMotionCandidates(clip, options)) {
+    total += static_cast<int>(frame.size());
+  }
+  return total;
+}
+
+TEST(Fmoc, JitterSuppressionRemovesCameraShake) {
+  int off = 0, on = 0, dilated = 0;
+  for (unsigned seed : {3u, 4u, 5u}) {
+    const auto clip = ShakingClip(seed, 40, nullptr);
+    off += CountCandidates(clip, 0, 0);
+    on += CountCandidates(clip, 3, 0);
+    dilated += CountCandidates(clip, 3, 1);
+  }
+  std::cout << "camera shake candidates over 3 x 40 frames: jitter off " << off << ", m = 3 " << on
+            << ", m = 3 dilated by 1 px " << dilated << "\n";
+  EXPECT_GT(off, 300);  // the shake really produces motion candidates
+  EXPECT_LT(on * 4, off);
+  // Growing the removed set by the shake amplitude removes more of it.
+  EXPECT_LT(dilated * 2, on);
+}
+
+TEST(Fmoc, BallIsMostlyFoundUnderCameraShakeWithJitterSuppression) {
+  // Shake differences also fall on the ball (through NOT d(t-k, t+k) and the
+  // removed union), eroding it toward min_area_px, so a few frames are lost;
+  // with the paper's defaults the ball must survive in at least 80% of them.
+  std::vector<Eigen::Vector2d> disc;
+  const int n = 25;
+  const auto clip = ShakingClip(7, n, &disc);
+  for (int dilation : {0, 1}) {
+    FmocOptions options;
+    options.jitter_dilation_px = dilation;
+    const auto result = DetectMotionCandidates(clip, options);
+    int found = 0;
+    for (int t = 1; t + 1 < n; ++t) {
+      for (const MotionCandidate& c : result[t]) {
+        if ((c.centroid - disc[t]).norm() < 1.5) {
+          ++found;
+          break;
+        }
+      }
+    }
+    std::cout << "ball under shake, jitter_dilation_px " << dilation << ": found in " << found
+              << " of " << n - 2 << " frames\n";
+    if (dilation == 0) {
+      EXPECT_GE(found * 5, (n - 2) * 4);
+    }
+  }
+}
+
+TEST(Fmoc, LargerKFindsSlowerMotion) {
+  // A disc moving 4 px/frame overlaps itself from frame to frame (diameter 6),
+  // so with k = 1 D^t keeps only slivers of it; with k = 2 it moves 8 px
+  // between the compared frames and D^t is the whole disc. Jitter suppression
+  // is off: it removes, by design, anything that moves less than its size.
+  std::vector<Eigen::Vector2d> centers;
+  const int n = 30;
+  const auto clip = MovingDiscClip(n, {30.4, 60.2}, {4.0, 1.0}, 4, &centers);
+  FmocOptions k1;
+  k1.jitter_frames = 0;
+  FmocOptions k2 = k1;
+  k2.k = 2;
+  const auto r1 = DetectMotionCandidates(clip, k1);
+  const auto r2 = DetectMotionCandidates(clip, k2);
+  for (int t = 0; t < n; ++t) EXPECT_TRUE(r1[t].empty()) << "k=1 frame " << t;
+  for (int t = 0; t < n; ++t) {
+    if (t < 2 || t + 2 >= n) {
+      EXPECT_TRUE(r2[t].empty());
+      continue;
+    }
+    ASSERT_EQ(r2[t].size(), 1u) << "k=2 frame " << t;
+    EXPECT_LT((r2[t][0].centroid - centers[t]).norm(), 1.5) << "k=2 frame " << t;
+  }
+}
+
+TEST(Fmoc, StreamingEmitsEachFrameOnceInOrderAndMatchesBatch) {
+  std::vector<Eigen::Vector2d> centers;
+  const auto clip = MovingDiscClip(12, {20, 30}, {15, 5}, 5, &centers);
+  FmocOptions options;
+  options.k = 2;
+  const auto batch = DetectMotionCandidates(clip, options);
+  FmocDetector detector(options);
+  cv::Mat buffer;  // reused, as a video reader would
+  for (size_t n = 0; n < clip.size(); ++n) {
+    clip[n].copyTo(buffer);
+    const auto out = detector.Push(buffer);
+    buffer.setTo(0);
+    if (n < 2) {
+      EXPECT_FALSE(out.has_value());
+      continue;
+    }
+    ASSERT_TRUE(out.has_value());
+    EXPECT_EQ(out->frame, static_cast<int>(n) - 2);
+    ASSERT_EQ(out->candidates.size(), batch[out->frame].size());
+    for (size_t i = 0; i < out->candidates.size(); ++i) {
+      EXPECT_EQ(out->candidates[i].centroid, batch[out->frame][i].centroid);
+    }
+  }
+  EXPECT_EQ(detector.frames_pushed(), 12);
+}
+
+TEST(Fmoc, RejectsBadFrames) {
+  FmocDetector detector{FmocOptions()};
+  EXPECT_THROW(detector.Push(cv::Mat()), InputError);
+  EXPECT_THROW(detector.Push(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0))), InputError);
+  detector.Push(cv::Mat(10, 10, CV_8U, cv::Scalar(0)));
+  EXPECT_THROW(detector.Push(cv::Mat(10, 12, CV_8U, cv::Scalar(0))), InputError);
+}
+
+// Full-size frames: one candidate per frame where t-1 and t+1 exist (the
+// speed of this path is measured by the fmoc benchmark, not here).
+TEST(Fmoc, FindsTheDiscInEveryFrameAt960x540) {
+  std::mt19937 rng(6);
+  std::vector<cv::Mat> clip;
+  for (int t = 0; t < 30; ++t) {
+    cv::Mat img = NoisyBackground(rng, 2.0, 960, 540);
+    AddDisc(img, {100.0 + 20 * t, 200.0}, 3.0, 90.0);
+    clip.push_back(ToU8(img));
+  }
+  FmocDetector detector{FmocOptions()};
+  int found = 0;
+  for (const cv::Mat& frame : clip) {
+    if (const auto out = detector.Push(frame)) found += static_cast<int>(out->candidates.size());
+  }
+  EXPECT_EQ(found, 28);
+}
+
+}  // namespace
+}  // namespace lego

@@ -1,0 +1,309 @@
+#include "tracker/ball/gbcv.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "tracker/core/input_error.h"
+
+namespace lego {
+
+namespace {
+
+void Require(bool ok, const std::string& field, const std::string& constraint) {
+  if (!ok) throw InputError("GbcvOptions." + field, "must be " + constraint);
+}
+
+std::string Str(double v) { return std::to_string(v); }
+
+// A graph edge: candidate `from` of frame t to candidate `to` of frame t+1
+// (flat node indices).
+struct Edge {
+  int from;
+  int to;
+};
+
+// A ball triple as a transition between two edges sharing the middle node.
+struct Transition {
+  int next_edge;
+  double confidence;
+};
+
+// A chain of ball triples: nodes in consecutive frames, triple_confidence[i]
+// is C of (nodes[i], nodes[i+1], nodes[i+2]).
+struct Segment {
+  std::vector<int> nodes;
+  std::vector<double> triple_confidence;
+};
+
+// Longest-then-most-confident ordering of chain scores.
+bool Better(int len_a, double sum_a, int len_b, double sum_b) {
+  return len_a > len_b || (len_a == len_b && sum_a > sum_b);
+}
+
+}  // namespace
+
+void GbcvOptions::Check() const {
+  Require(std::isfinite(min_dist_px) && min_dist_px >= 0, "min_dist_px",
+          "finite and >= 0, got " + Str(min_dist_px));
+  Require(std::isfinite(max_dist_px) && max_dist_px > min_dist_px, "max_dist_px",
+          "finite and > min_dist_px (" + Str(min_dist_px) + "), got " + Str(max_dist_px));
+  Require(std::isfinite(slope_weight) && slope_weight >= 0, "slope_weight",
+          "finite and >= 0, got " + Str(slope_weight));
+  Require(std::isfinite(distance_weight) && distance_weight >= 0, "distance_weight",
+          "finite and >= 0, got " + Str(distance_weight));
+  Require(std::isfinite(confidence_threshold) && confidence_threshold >= 0 &&
+              confidence_threshold < slope_weight + distance_weight,
+          "confidence_threshold",
+          "finite, >= 0 and < slope_weight + distance_weight (" +
+              Str(slope_weight + distance_weight) + ", the largest confidence), got " +
+              Str(confidence_threshold));
+  Require(std::isfinite(merge_slope_tolerance) && merge_slope_tolerance > 0 &&
+              merge_slope_tolerance <= 2,
+          "merge_slope_tolerance", "in (0, 2], got " + Str(merge_slope_tolerance));
+  Require(
+      std::isfinite(merge_min_step_ratio) && merge_min_step_ratio >= 0 && merge_min_step_ratio <= 1,
+      "merge_min_step_ratio", "in [0, 1], got " + Str(merge_min_step_ratio));
+  Require(max_gap_frames >= 0, "max_gap_frames", ">= 0, got " + std::to_string(max_gap_frames));
+  Require(min_track_length >= 3, "min_track_length",
+          ">= 3 (one ball triple), got " + std::to_string(min_track_length));
+}
+
+double SlopeSimilarity(const Eigen::Vector2d& step1, const Eigen::Vector2d& step2) {
+  const double n1 = step1.norm(), n2 = step2.norm();
+  if (!(n1 > 0) || !(n2 > 0)) return 0;
+  return 1.0 - 0.5 * (step1 / n1 - step2 / n2).norm();
+}
+
+double DistanceSimilarity(double d1, double d2) {
+  if (!(d1 > 0) || !(d2 > 0)) return 0;
+  return std::min(d1 / d2, d2 / d1);
+}
+
+double TripleConfidence(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
+                        const Eigen::Vector2d& p2, const GbcvOptions& options) {
+  const Eigen::Vector2d s1 = p1 - p0, s2 = p2 - p1;
+  return options.slope_weight * SlopeSimilarity(s1, s2) +
+         options.distance_weight * DistanceSimilarity(s1.norm(), s2.norm());
+}
+
+std::vector<BallTrack2d> TrackAllBallCandidates(
+    const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
+    const GbcvOptions& options) {
+  options.Check();
+  const int num_frames = static_cast<int>(candidates_per_frame.size());
+
+  // Flat node list.
+  std::vector<const MotionCandidate*> nodes;
+  std::vector<int> node_frame;
+  std::vector<int> frame_begin(num_frames + 1, 0);
+  for (int t = 0; t < num_frames; ++t) {
+    frame_begin[t] = static_cast<int>(nodes.size());
+    for (size_t j = 0; j < candidates_per_frame[t].size(); ++j) {
+      const MotionCandidate& c = candidates_per_frame[t][j];
+      if (c.frame != t) {
+        throw InputError(
+            "TrackBall: candidates_per_frame[" + std::to_string(t) + "][" + std::to_string(j) +
+                "].frame",
+            "must equal its list index " + std::to_string(t) + ", got " + std::to_string(c.frame));
+      }
+      nodes.push_back(&c);
+      node_frame.push_back(t);
+    }
+  }
+  frame_begin[num_frames] = static_cast<int>(nodes.size());
+  const int num_nodes = static_cast<int>(nodes.size());
+
+  // Edges between consecutive frames, in order of the source frame.
+  std::vector<Edge> edges;
+  std::vector<std::vector<int>> in_edges(num_nodes), out_edges(num_nodes);
+  for (int t = 0; t + 1 < num_frames; ++t) {
+    for (int a = frame_begin[t]; a < frame_begin[t + 1]; ++a) {
+      for (int b = frame_begin[t + 1]; b < frame_begin[t + 2]; ++b) {
+        const double d = (nodes[b]->centroid - nodes[a]->centroid).norm();
+        if (d > options.min_dist_px && d <= options.max_dist_px) {
+          in_edges[b].push_back(static_cast<int>(edges.size()));
+          out_edges[a].push_back(static_cast<int>(edges.size()));
+          edges.push_back({a, b});
+        }
+      }
+    }
+  }
+
+  // Ball triples, as transitions from the incoming to the outgoing edge.
+  const int num_edges = static_cast<int>(edges.size());
+  std::vector<std::vector<Transition>> transitions(num_edges);
+  std::vector<bool> in_triple(num_edges, false);
+  for (int b = 0; b < num_nodes; ++b) {
+    for (int e1 : in_edges[b]) {
+      for (int e2 : out_edges[b]) {
+        const double c = TripleConfidence(nodes[edges[e1].from]->centroid, nodes[b]->centroid,
+                                          nodes[edges[e2].to]->centroid, options);
+        if (c > options.confidence_threshold) {
+          transitions[e1].push_back({e2, c});
+          in_triple[e1] = in_triple[e2] = true;
+        }
+      }
+    }
+  }
+
+  // Segments: repeatedly take the longest, then most confident, chain of ball
+  // triples over unused nodes (dynamic programming over edges, which are
+  // ordered by frame, so every edge is final before its transitions are read).
+  std::vector<bool> used(num_nodes, false);
+  std::vector<Segment> segments;
+  std::vector<int> len(num_edges), prev(num_edges);
+  std::vector<double> sum(num_edges), prev_conf(num_edges);
+  while (true) {
+    for (int e = 0; e < num_edges; ++e) {
+      len[e] = 2;
+      sum[e] = 0;
+      prev[e] = -1;
+      prev_conf[e] = 0;
+    }
+    int best = -1;
+    for (int e1 = 0; e1 < num_edges; ++e1) {
+      if (!in_triple[e1] || used[edges[e1].from] || used[edges[e1].to]) continue;
+      if (len[e1] >= 3 && (best < 0 || Better(len[e1], sum[e1], len[best], sum[best]))) {
+        best = e1;
+      }
+      for (const Transition& tr : transitions[e1]) {
+        const int e2 = tr.next_edge;
+        if (used[edges[e2].to]) continue;
+        if (Better(len[e1] + 1, sum[e1] + tr.confidence, len[e2], sum[e2])) {
+          len[e2] = len[e1] + 1;
+          sum[e2] = sum[e1] + tr.confidence;
+          prev[e2] = e1;
+          prev_conf[e2] = tr.confidence;
+        }
+      }
+    }
+    if (best < 0) break;
+    Segment seg;
+    for (int e = best; e >= 0; e = prev[e]) {
+      seg.nodes.push_back(edges[e].to);
+      if (prev[e] >= 0) seg.triple_confidence.push_back(prev_conf[e]);
+      if (prev[e] < 0) seg.nodes.push_back(edges[e].from);
+    }
+    std::reverse(seg.nodes.begin(), seg.nodes.end());
+    std::reverse(seg.triple_confidence.begin(), seg.triple_confidence.end());
+    for (int n : seg.nodes) used[n] = true;
+    segments.push_back(std::move(seg));
+  }
+
+  // Per-segment summary for gap merging.
+  struct SegmentStats {
+    int start, end;               // frames of the first and last node
+    Eigen::Vector2d first, last;  // their centroids
+    Eigen::Vector2d direction;    // normalized mean of the unit step directions
+    double step;                  // mean step length per frame
+  };
+  std::vector<SegmentStats> stats;
+  for (const Segment& seg : segments) {
+    SegmentStats s;
+    s.start = node_frame[seg.nodes.front()];
+    s.end = node_frame[seg.nodes.back()];
+    s.first = nodes[seg.nodes.front()]->centroid;
+    s.last = nodes[seg.nodes.back()]->centroid;
+    Eigen::Vector2d dir_sum = Eigen::Vector2d::Zero();
+    double step_sum = 0;
+    for (size_t i = 1; i < seg.nodes.size(); ++i) {
+      const Eigen::Vector2d step =
+          nodes[seg.nodes[i]]->centroid - nodes[seg.nodes[i - 1]]->centroid;
+      dir_sum += step.normalized();  // steps exceed min_dist_px >= 0, so are non-zero
+      step_sum += step.norm();
+    }
+    s.direction =
+        dir_sum.norm() > 0 ? Eigen::Vector2d(dir_sum.normalized()) : Eigen::Vector2d::Zero();
+    s.step = step_sum / static_cast<double>(seg.nodes.size() - 1);
+    stats.push_back(s);
+  }
+
+  // Gap merging in time order: each segment joins the best compatible track
+  // whose last segment ends at most max_gap_frames missing frames before it.
+  std::vector<int> order(segments.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return stats[a].start < stats[b].start; });
+  std::vector<std::vector<int>> tracks;  // segment indices, in time order
+  for (int b : order) {
+    const SegmentStats& sb = stats[b];
+    int best_track = -1;
+    double best_score = -1;
+    for (size_t ti = 0; ti < tracks.size(); ++ti) {
+      const SegmentStats& sa = stats[tracks[ti].back()];
+      const int missing = sb.start - sa.end - 1;
+      if (missing < 0 || missing > options.max_gap_frames) continue;
+      if ((sa.direction - sb.direction).norm() >= options.merge_slope_tolerance) continue;
+      const Eigen::Vector2d jump = sb.first - sa.last;
+      if (!(jump.norm() > 0)) continue;
+      if ((jump.normalized() - sa.direction).norm() >= options.merge_slope_tolerance) continue;
+      const double jump_step = jump.norm() / (missing + 1);
+      const double step_new = DistanceSimilarity(sa.step, sb.step);
+      const double step_jump = DistanceSimilarity(sa.step, jump_step);
+      if (std::min(step_new, step_jump) < options.merge_min_step_ratio) continue;
+      // The paper's confidence on the segments' mean slopes and steps.
+      const double score = options.slope_weight * SlopeSimilarity(sa.direction, sb.direction) +
+                           options.distance_weight * step_new;
+      if (score > best_score) {
+        best_score = score;
+        best_track = static_cast<int>(ti);
+      }
+    }
+    if (best_track >= 0) {
+      tracks[best_track].push_back(b);
+    } else {
+      tracks.push_back({b});
+    }
+  }
+
+  // Assemble, filter and rank.
+  std::vector<BallTrack2d> result;
+  for (const std::vector<int>& track : tracks) {
+    BallTrack2d out;
+    double conf_sum = 0;
+    int conf_count = 0;
+    for (int si : track) {
+      const Segment& seg = segments[si];
+      const int n = static_cast<int>(seg.nodes.size());
+      for (int i = 0; i < n; ++i) {
+        // Triples containing node i: those starting at i - 2, i - 1 and i.
+        double c = 0;
+        int count = 0;
+        for (int j = std::max(0, i - 2); j <= std::min(i, n - 3); ++j) {
+          c += seg.triple_confidence[j];
+          ++count;
+        }
+        const MotionCandidate& cand = *nodes[seg.nodes[i]];
+        BallObservation obs;
+        obs.frame = node_frame[seg.nodes[i]];
+        obs.pixel = cand.centroid;
+        obs.confidence = count > 0 ? c / count : 0;
+        obs.box = cand.box;
+        obs.area_px = cand.area_px;
+        out.points.push_back(obs);
+      }
+      for (double c : seg.triple_confidence) conf_sum += c;
+      conf_count += static_cast<int>(seg.triple_confidence.size());
+    }
+    out.confidence = conf_count > 0 ? conf_sum / conf_count : 0;
+    if (static_cast<int>(out.points.size()) >= options.min_track_length) {
+      result.push_back(std::move(out));
+    }
+  }
+  std::stable_sort(result.begin(), result.end(), [](const BallTrack2d& a, const BallTrack2d& b) {
+    if (a.points.size() != b.points.size()) return a.points.size() > b.points.size();
+    return a.confidence > b.confidence;
+  });
+  return result;
+}
+
+BallTrack2d TrackBall(const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
+                      const GbcvOptions& options) {
+  std::vector<BallTrack2d> all = TrackAllBallCandidates(candidates_per_frame, options);
+  if (all.empty()) return BallTrack2d();
+  return std::move(all.front());
+}
+
+}  // namespace lego

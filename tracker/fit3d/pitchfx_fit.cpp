@@ -1,0 +1,432 @@
+#include "tracker/fit3d/pitchfx_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+#include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
+#include "tracker/ball/plane_speed.h"
+#include "tracker/fit3d/triangulation.h"
+
+namespace lego {
+namespace {
+
+std::string Fixed(double v, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*f", digits, v);
+  return text;
+}
+
+// Why a converged fit is no pitch ("" when it is plausible).
+std::string ImplausibleFitReason(const PitchFxFitResult& r, const std::vector<int>& outliers,
+                                 const PitchFxFitOptions& o) {
+  const double mph = MpsToMph(r.release_speed_mps);
+  if (!(mph >= o.min_release_speed_mph && mph <= o.max_release_speed_mph)) {
+    return "implausible fit: release speed " + Fixed(mph, 1) + " mph outside [" +
+           Fixed(o.min_release_speed_mph, 0) + ", " + Fixed(o.max_release_speed_mph, 0) +
+           "] (fit.min_release_speed_mph, fit.max_release_speed_mph)";
+  }
+  for (size_t b = 0; b < outliers.size(); ++b) {
+    const int n = r.observations_per_block[b];
+    if (n > 0 && outliers[b] > o.max_outlier_share * n) {
+      return "implausible fit: " + std::to_string(outliers[b]) + " of block " +
+             std::to_string(b) + "'s " + std::to_string(n) + " observations are outliers (over " +
+             Fixed(3 * o.huber_px, 1) + " px), more than fit.max_outlier_share " +
+             Fixed(o.max_outlier_share, 2);
+    }
+  }
+  const Eigen::Vector3d at_release = r.pitchfx.PositionAt(r.release_time_s);
+  if (!(std::abs(at_release.x()) <= o.max_release_side_m)) {
+    return "implausible fit: release " + Fixed(at_release.x(), 2) +
+           " m beside the plate's centre line, beyond fit.max_release_side_m " +
+           Fixed(o.max_release_side_m, 2);
+  }
+  if (!(at_release.z() >= o.min_release_height_m && at_release.z() <= o.max_release_height_m)) {
+    return "implausible fit: release height " + Fixed(at_release.z(), 2) + " m outside [" +
+           Fixed(o.min_release_height_m, 2) + ", " + Fixed(o.max_release_height_m, 2) +
+           "] (fit.min_release_height_m, fit.max_release_height_m)";
+  }
+  return "";
+}
+
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Pixel residual of the polynomial trajectory c (p, v, a at t_ref) at time
+// offset tau through one camera, distortion included.
+class ReprojectionCost {
+ public:
+  ReprojectionCost(const Camera& camera, double tau, const Eigen::Vector2d& pixel)
+      : rotation_(camera.cam_from_world.RotationMatrix()),
+        translation_(camera.cam_from_world.translation),
+        fx_(camera.fx),
+        fy_(camera.fy),
+        cx_(camera.cx),
+        cy_(camera.cy),
+        distortion_(camera.distortion),
+        tau_(tau),
+        pixel_(pixel) {}
+
+  template <typename T>
+  bool operator()(const T* const c, T* residual) const {
+    T p[3];
+    for (int k = 0; k < 3; ++k) p[k] = c[k] + c[3 + k] * tau_ + 0.5 * c[6 + k] * tau_ * tau_;
+    T pc[3];
+    for (int r = 0; r < 3; ++r) {
+      pc[r] = rotation_(r, 0) * p[0] + rotation_(r, 1) * p[1] + rotation_(r, 2) * p[2] +
+              translation_(r);
+    }
+    if (!(pc[2] > T(1e-6))) return false;
+    const T x = pc[0] / pc[2], y = pc[1] / pc[2];
+    const double k1 = distortion_[0], k2 = distortion_[1], p1 = distortion_[2], p2 = distortion_[3],
+                 k3 = distortion_[4];
+    const T r2 = x * x + y * y;
+    const T radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const T xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
+    const T yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+    residual[0] = fx_ * xd + cx_ - pixel_.x();
+    residual[1] = fy_ * yd + cy_ - pixel_.y();
+    return true;
+  }
+
+ private:
+  Eigen::Matrix3d rotation_;
+  Eigen::Vector3d translation_;
+  double fx_, fy_, cx_, cy_;
+  std::array<double, 5> distortion_;
+  double tau_;
+  Eigen::Vector2d pixel_;
+};
+
+void ValidateObservations(const std::vector<BlockObservation>& observations,
+                          const std::vector<Camera>& cameras) {
+  for (size_t i = 0; i < observations.size(); ++i) {
+    const BlockObservation& o = observations[i];
+    const std::string where = "observations[" + std::to_string(i) + "]";
+    if (o.block < 0 || o.block >= static_cast<int>(cameras.size())) {
+      throw InputError(where + ".block", "expected a camera index in [0, " +
+                                             std::to_string(cameras.size()) + "), got " +
+                                             std::to_string(o.block));
+    }
+    if (!std::isfinite(o.time_s) || !o.pixel.allFinite()) {
+      throw InputError(where, "time_s and pixel must be finite");
+    }
+  }
+}
+
+// Observations of each block, sorted by time.
+std::vector<std::vector<BlockObservation>> ByBlock(
+    const std::vector<BlockObservation>& observations, size_t num_blocks) {
+  std::vector<std::vector<BlockObservation>> by_block(num_blocks);
+  for (const BlockObservation& o : observations) by_block[o.block].push_back(o);
+  for (auto& list : by_block) {
+    std::stable_sort(
+        list.begin(), list.end(),
+        [](const BlockObservation& a, const BlockObservation& b) { return a.time_s < b.time_s; });
+  }
+  return by_block;
+}
+
+// Pixel of a time-sorted track linearly interpolated at t between the two
+// observations bracketing it, if they are at most max_gap_s apart.
+std::optional<Eigen::Vector2d> InterpolatePixel(const std::vector<BlockObservation>& track,
+                                                double t, double max_gap_s) {
+  const auto upper =
+      std::lower_bound(track.begin(), track.end(), t,
+                       [](const BlockObservation& o, double time) { return o.time_s < time; });
+  if (upper == track.end()) return std::nullopt;
+  if (upper->time_s == t) return upper->pixel;
+  if (upper == track.begin()) return std::nullopt;
+  const BlockObservation& hi = *upper;
+  const BlockObservation& lo = *(upper - 1);
+  const double gap = hi.time_s - lo.time_s;
+  if (!(gap > 0) || gap > max_gap_s) return std::nullopt;
+  const double w = (t - lo.time_s) / gap;
+  return ((1 - w) * lo.pixel + w * hi.pixel).eval();
+}
+
+// Least-squares fit with up to two rounds of trimming points whose distance to
+// the fit exceeds max(5 x median distance, 5 cm). nullopt when fewer than 3
+// points at distinct times remain.
+std::optional<PitchFx9> RobustPositionFit(std::vector<double> times,
+                                          std::vector<Eigen::Vector3d> points, double y0,
+                                          int* used) {
+  std::optional<PitchFx9> fit;
+  for (int round = 0; round < 3; ++round) {
+    try {
+      fit = FitPitchFxToPositions(times, points, y0);
+    } catch (const InputError&) {
+      return fit;  // too few points left: keep the previous round's fit
+    }
+    *used = static_cast<int>(points.size());
+    if (round == 2) break;
+    std::vector<double> dist(points.size());
+    for (size_t i = 0; i < points.size(); ++i)
+      dist[i] = (fit->PositionAt(times[i]) - points[i]).norm();
+    std::vector<double> sorted = dist;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double limit = std::max(5 * sorted[sorted.size() / 2], 0.05);
+    std::vector<double> kept_t;
+    std::vector<Eigen::Vector3d> kept_p;
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (dist[i] <= limit) {
+        kept_t.push_back(times[i]);
+        kept_p.push_back(points[i]);
+      }
+    }
+    if (kept_t.size() == times.size()) break;
+    times.swap(kept_t);
+    points.swap(kept_p);
+  }
+  return fit;
+}
+
+}  // namespace
+
+void PitchFxFitOptions::Check() const {
+  if (!(std::isfinite(huber_px) && huber_px > 0)) {
+    throw InputError("PitchFxFitOptions.huber_px", "must be finite and > 0");
+  }
+  if (max_iterations < 1) throw InputError("PitchFxFitOptions.max_iterations", "must be >= 1");
+  if (!std::isfinite(y0_m)) throw InputError("PitchFxFitOptions.y0_m", "must be finite");
+  if (!std::isfinite(release_y_m)) {
+    throw InputError("PitchFxFitOptions.release_y_m", "must be finite");
+  }
+  if (!(std::isfinite(max_pair_gap_s) && max_pair_gap_s > 0)) {
+    throw InputError("PitchFxFitOptions.max_pair_gap_s", "must be finite and > 0");
+  }
+  if (!(min_triangulation_angle_deg >= 0 && min_triangulation_angle_deg < 90)) {
+    throw InputError("PitchFxFitOptions.min_triangulation_angle_deg", "must lie in [0, 90)");
+  }
+  if (!(min_release_speed_mph > 0 && min_release_speed_mph < max_release_speed_mph &&
+        std::isfinite(max_release_speed_mph))) {
+    throw InputError("PitchFxFitOptions.min_release_speed_mph",
+                     "must be > 0 and below a finite max_release_speed_mph");
+  }
+  if (!(max_outlier_share > 0 && max_outlier_share <= 1)) {
+    throw InputError("PitchFxFitOptions.max_outlier_share", "must lie in (0, 1]");
+  }
+  if (!(std::isfinite(max_release_side_m) && max_release_side_m > 0)) {
+    throw InputError("PitchFxFitOptions.max_release_side_m", "must be finite and > 0");
+  }
+  if (!(std::isfinite(min_release_height_m) && std::isfinite(max_release_height_m) &&
+        min_release_height_m < max_release_height_m)) {
+    throw InputError("PitchFxFitOptions.min_release_height_m",
+                     "must be finite and below a finite max_release_height_m");
+  }
+}
+
+const char* PitchFxInitialSourceName(PitchFxInitialSource source) {
+  switch (source) {
+    case PitchFxInitialSource::kGiven:
+      return "given";
+    case PitchFxInitialSource::kTriangulation:
+      return "triangulation";
+    case PitchFxInitialSource::kPlane:
+      return "plane";
+  }
+  return "unknown";
+}
+
+std::optional<PitchFxInitialGuess> InitialPitchFxGuess(
+    const std::vector<BlockObservation>& observations, const std::vector<Camera>& cameras,
+    const PitchFxFitOptions& options) {
+  options.Check();
+  ValidateObservations(observations, cameras);
+  const auto by_block = ByBlock(observations, cameras.size());
+  TriangulationOptions tri_options;
+  tri_options.min_angle_deg = options.min_triangulation_angle_deg;
+
+  std::vector<double> times;
+  std::vector<Eigen::Vector3d> points;
+  for (size_t a = 0; a < cameras.size(); ++a) {
+    for (size_t b = a + 1; b < cameras.size(); ++b) {
+      for (const BlockObservation& oa : by_block[a]) {
+        const std::optional<Eigen::Vector2d> pb =
+            InterpolatePixel(by_block[b], oa.time_s, options.max_pair_gap_s);
+        if (!pb) continue;
+        const TriangulatedPoint tp = TriangulateRays(
+            {cameras[a].RayThroughPixel(oa.pixel), cameras[b].RayThroughPixel(*pb)}, tri_options);
+        if (!tp.ok || tp.near_parallel || !tp.in_front) continue;
+        times.push_back(oa.time_s);
+        points.push_back(tp.point_m);
+      }
+    }
+  }
+  PitchFxInitialGuess guess;
+  int used = 0;
+  std::optional<PitchFx9> fit;
+  if (times.size() >= 3) fit = RobustPositionFit(times, points, options.y0_m, &used);
+  if (fit) {
+    guess.source = PitchFxInitialSource::kTriangulation;
+  } else {
+    // One usable block: the paper's vertical plane through the plate and the mound.
+    times.clear();
+    points.clear();
+    const Eigen::Vector3d normal = PlaneSpeedNormal(PlaneSpeedOptions{});
+    for (const BlockObservation& o : observations) {
+      const Ray3d ray = cameras[o.block].RayThroughPixel(o.pixel);
+      const double denom = normal.dot(ray.direction);
+      if (std::abs(denom) < 1e-12) continue;
+      const double s = -normal.dot(ray.origin) / denom;
+      if (!(s > 0)) continue;
+      times.push_back(o.time_s);
+      points.push_back(ray.origin + s * ray.direction);
+    }
+    if (times.size() >= 3) fit = RobustPositionFit(times, points, options.y0_m, &used);
+    if (!fit) return std::nullopt;
+    guess.source = PitchFxInitialSource::kPlane;
+  }
+  guess.pitchfx = *fit;
+  guess.points = used;
+  return guess;
+}
+
+PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
+                            const std::vector<Camera>& cameras, const PitchFxFitOptions& options,
+                            std::optional<double> release_time_s,
+                            const std::optional<PitchFx9>& initial_guess) {
+  options.Check();
+  ValidateObservations(observations, cameras);
+  if (release_time_s && !std::isfinite(*release_time_s)) {
+    throw InputError("FitPitchFx: release_time_s", "must be finite");
+  }
+  PitchFxFitResult result;
+  result.rms_px.assign(cameras.size(), kNaN);
+  result.observations_per_block.assign(cameras.size(), 0);
+  result.release_time_s = kNaN;
+  result.release_speed_mps = kNaN;
+  if (observations.size() < 5) {
+    result.reason =
+        "need at least 5 observations for 9 parameters, got " + std::to_string(observations.size());
+    return result;
+  }
+  if (initial_guess) {
+    if (!initial_guess->p0_m.allFinite() || !initial_guess->v0_m_s.allFinite() ||
+        !initial_guess->a_m_s2.allFinite() || !std::isfinite(initial_guess->t0_s)) {
+      throw InputError("FitPitchFx: initial_guess", "must be finite");
+    }
+    result.initial.pitchfx = *initial_guess;
+    result.initial.source = PitchFxInitialSource::kGiven;
+  } else {
+    const std::optional<PitchFxInitialGuess> guess =
+        InitialPitchFxGuess(observations, cameras, options);
+    if (!guess) {
+      result.reason = "no initial guess: fewer than 3 triangulated or plane points";
+      return result;
+    }
+    result.initial = *guess;
+  }
+
+  double t_ref = 0;
+  for (const BlockObservation& o : observations) t_ref += o.time_s;
+  t_ref /= observations.size();
+  const PitchFx9& start = result.initial.pitchfx;
+  double c[9];
+  Eigen::Map<Eigen::Vector3d> c_p(c), c_v(c + 3), c_a(c + 6);
+  c_p = start.PositionAt(t_ref);
+  c_v = start.VelocityAt(t_ref);
+  c_a = start.a_m_s2;
+
+  ceres::Problem problem;
+  std::vector<const BlockObservation*> used;
+  for (const BlockObservation& o : observations) {
+    if (!cameras[o.block].ProjectToPixel(start.PositionAt(o.time_s))) continue;  // behind
+    auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 9>(
+        new ReprojectionCost(cameras[o.block], o.time_s - t_ref, o.pixel));
+    ceres::LossFunction* loss = nullptr;
+    switch (options.loss) {
+      case PitchFxLoss::kSquared:
+        break;
+      case PitchFxLoss::kHuber:
+        loss = new ceres::HuberLoss(options.huber_px);
+        break;
+      case PitchFxLoss::kCauchy:
+        loss = new ceres::CauchyLoss(options.huber_px);
+        break;
+    }
+    problem.AddResidualBlock(cost, loss, c);
+    used.push_back(&o);
+  }
+  if (used.size() < 5) {
+    result.reason = "fewer than 5 observations in front of their cameras at the initial guess";
+    return result;
+  }
+
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = 1e-14;
+  solver_options.gradient_tolerance = 1e-14;
+  solver_options.parameter_tolerance = 1e-14;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result.final_cost = summary.final_cost;
+  if (!summary.IsSolutionUsable()) {
+    result.reason = "Ceres: " + summary.message;
+    return result;
+  }
+
+  PitchFx9 fit;
+  fit.t0_s = t_ref;
+  fit.p0_m = c_p;
+  fit.v0_m_s = c_v;
+  fit.a_m_s2 = c_a;
+  const std::optional<PitchFx9> at_y0 = fit.ReferencedAtY(options.y0_m);
+  if (!at_y0) {
+    result.pitchfx = fit;
+    result.reason =
+        "the fitted trajectory never reaches y0 = " + std::to_string(options.y0_m) + " m";
+    return result;
+  }
+  result.pitchfx = *at_y0;
+
+  // Residual statistics per block at the fit.
+  std::vector<double> sum_sq(cameras.size(), 0.0);
+  std::vector<int> outliers_per_block(cameras.size(), 0);
+  double first_time = std::numeric_limits<double>::infinity();
+  for (const BlockObservation* o : used) {
+    first_time = std::min(first_time, o->time_s);
+    const std::optional<Eigen::Vector2d> px =
+        cameras[o->block].ProjectToPixel(result.pitchfx.PositionAt(o->time_s));
+    const double err = px ? (*px - o->pixel).norm() : std::numeric_limits<double>::infinity();
+    sum_sq[o->block] += err * err;
+    ++result.observations_per_block[o->block];
+    if (err > 3 * options.huber_px) {
+      ++result.outliers;
+      ++outliers_per_block[o->block];
+    }
+  }
+  for (size_t b = 0; b < cameras.size(); ++b) {
+    if (result.observations_per_block[b] > 0) {
+      result.rms_px[b] = std::sqrt(sum_sq[b] / result.observations_per_block[b]);
+    }
+  }
+
+  if (release_time_s) {
+    result.release_time_s = *release_time_s;
+    result.release_method = "given";
+  } else if (const std::optional<double> t = result.pitchfx.TimeAtY(options.release_y_m)) {
+    result.release_time_s = *t;
+    result.release_method = "release_y";
+  } else {
+    result.release_time_s = first_time;
+    result.release_method = "first_observation";
+  }
+  result.release_speed_mps = result.pitchfx.VelocityAt(result.release_time_s).norm();
+  result.reason = ImplausibleFitReason(result, outliers_per_block, options);
+  result.ok = result.reason.empty();
+  return result;
+}
+
+}  // namespace lego

@@ -1,0 +1,105 @@
+#include "tracker/pipeline/play_tracking.h"
+
+#include <chrono>
+
+#include "tracker/ball/fmoc.h"
+
+namespace lego {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+void PlayTrackingOptions::Check() const {
+  localization.Check();
+  joint_filter.Check();
+  first_movement.Check();
+  batter_events.Check();
+  batter_run_view.Check();
+  release_from_arm.Check();
+  bat.Check();
+}
+
+BodyJointSeries ToBodyJointSeries(const JointTrajectory& joints) {
+  BodyJointSeries s;
+  s.fps = joints.fps;
+  s.first_frame = joints.first_frame;
+  s.px = joints.px;
+  s.valid = joints.valid;
+  return s;
+}
+
+PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<PoseFrame>& poses,
+                    const std::vector<Detection>& detections, const StartHint& hint, double fps,
+                    std::optional<int> ball_release_frame, const Camera* camera,
+                    const PlayTrackingOptions& options) {
+  options.Check();
+  PlayTrack out;
+  auto t0 = Clock::now();
+  auto localize = [&](const std::optional<PixelBox>& box,
+                      const char* role) -> std::optional<PlayerTrack> {
+    if (!box || poses.empty() || hint.frame >= static_cast<int>(poses.size())) return std::nullopt;
+    PlayerTrack p;
+    p.role = role;
+    p.localized = LocalizePlayer(poses, *box, hint.frame, options.localization);
+    return p;
+  };
+  out.pitcher = localize(hint.pitcher, "pitcher");
+  out.batter = localize(hint.batter, "batter");
+  out.timings.localization_ms = MsSince(t0);
+
+  t0 = Clock::now();
+  for (std::optional<PlayerTrack>* p : {&out.pitcher, &out.batter}) {
+    if (*p) (*p)->joints = BuildJointTrajectory((*p)->localized, fps, options.joint_filter);
+  }
+  out.timings.filter_ms = MsSince(t0);
+
+  if (out.pitcher) {
+    t0 = Clock::now();
+    const auto candidates = DetectMotionCandidates(
+        grey_frames, FirstMovementFmocOptions(options.first_movement, fps));
+    out.timings.first_movement_fmoc_ms = MsSince(t0);
+    t0 = Clock::now();
+    const BodyJointSeries pitcher = ToBodyJointSeries(out.pitcher->joints);
+    out.first_movement = DetectFirstMovement(candidates, pitcher, options.first_movement);
+    // The release lies within 2 s after the first movement (a slow windup is
+    // 1.6 s); without a first movement, anywhere.
+    std::optional<int> first, last;
+    if (out.first_movement.frame) {
+      first = *out.first_movement.frame;
+      last = *out.first_movement.frame + static_cast<int>(2.0 * fps);
+    }
+    out.release_from_arm = EstimateReleaseFromArm(pitcher, options.release_from_arm, first, last);
+    out.timings.events_ms += MsSince(t0);
+  }
+  if (out.batter) {
+    t0 = Clock::now();
+    const BodyJointSeries batter = ToBodyJointSeries(out.batter->joints);
+    std::optional<int> release = ball_release_frame;
+    if (!release) release = out.release_from_arm.release_frame;
+    if (camera)
+      out.batter_run_view = BatterRunViewFromCamera(*camera, batter, options.batter_run_view);
+    out.batter_events = DetectBatterEvents(batter, release, options.batter_events,
+                                           out.batter_run_view ? &*out.batter_run_view : nullptr);
+    out.timings.events_ms += MsSince(t0);
+
+    if (!grey_frames.empty()) {
+      t0 = Clock::now();
+      const auto bat_candidates = DetectMotionCandidates(
+          grey_frames, BatFmocOptions(options.bat, grey_frames.front().size(),
+                                      BatLengthPx(detections, options.bat)));
+      out.timings.bat_fmoc_ms = MsSince(t0);
+      t0 = Clock::now();
+      out.bat = TrackBat(bat_candidates, detections, batter, options.bat);
+      out.timings.bat_ms = MsSince(t0);
+    }
+  }
+  out.glove = TrackGlove(detections, options.bat);
+  return out;
+}
+
+}  // namespace lego

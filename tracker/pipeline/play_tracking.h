@@ -1,0 +1,79 @@
+#pragma once
+
+// The paper's player, event and bat pipeline for one block's video, on top of
+// the ball track: pitcher and batter localization in the pose estimator's
+// output, their filtered joint trajectories, the pitcher's first movement,
+// the batter's leg lift, foot down and first step, the release frame from the
+// throwing arm, the bat's tip and base and the catcher's glove. Reads only
+// the video frames, pose and detection lists and the start hint: never truth.
+
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tracker/players/bat_tracker.h"
+#include "tracker/events/batter_events.h"
+#include "tracker/players/batter_run_view.h"
+#include "tracker/players/body_joint_series.h"
+#include "tracker/core/pose_types.h"
+#include "tracker/events/first_movement.h"
+#include "tracker/players/joint_trajectory.h"
+#include "tracker/players/player_localization.h"
+#include "tracker/events/release_from_arm.h"
+
+namespace lego {
+
+struct PlayTrackingOptions {
+  LocalizationOptions localization;
+  JointFilterOptions joint_filter;
+  FirstMovementOptions first_movement;
+  BatterEventsOptions batter_events;
+  BatterRunViewOptions batter_run_view;
+  ReleaseFromArmOptions release_from_arm;
+  BatTrackerOptions bat;
+  void Check() const;
+};
+
+// One localized player and the 12 body joints after interpolation and
+// filtering.
+struct PlayerTrack {
+  std::string role;  // "pitcher", "batter"
+  LocalizedTrack localized;
+  JointTrajectory joints;
+};
+
+struct PlayTrackingTimings {
+  double localization_ms = 0, filter_ms = 0, first_movement_fmoc_ms = 0, events_ms = 0,
+         bat_fmoc_ms = 0, bat_ms = 0;
+};
+
+struct PlayTrack {
+  std::optional<PlayerTrack> pitcher, batter;
+  FirstMovementResult first_movement;
+  BatterEvents batter_events;
+  // The batter's run in the image, with a calibrated camera (when it could
+  // be measured): the first step is then measured along it.
+  std::optional<BatterRunView> batter_run_view;
+  ReleaseFromArm release_from_arm;
+  BatTrack bat;
+  std::vector<GloveObservation> glove;
+  PlayTrackingTimings timings;
+};
+
+// The joints of a trajectory as the event detectors take them.
+BodyJointSeries ToBodyJointSeries(const JointTrajectory& joints);
+
+// Runs the pipeline on one block. `grey_frames` are the decoded video (for
+// FMO-C at the first-movement and bat settings), `poses` indexed by frame
+// (ReadPoses), `fps` the video's rate, `ball_release_frame` the release from
+// the ball track when there is one (anchors the batter's windows), `camera`
+// the block's calibration or null (footage without one). A role
+// without a hint box is not tracked, and what depends on it is left empty.
+// Throws InputError on bad options.
+PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<PoseFrame>& poses,
+                    const std::vector<Detection>& detections, const StartHint& hint, double fps,
+                    std::optional<int> ball_release_frame, const Camera* camera,
+                    const PlayTrackingOptions& options);
+
+}  // namespace lego

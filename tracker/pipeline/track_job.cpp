@@ -1,0 +1,399 @@
+#include "tracker/pipeline/track_job.h"
+
+#include "tracker/ball/pitch_track_selection.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "tracker/core/cameras_io.h"
+#include "tracker/core/detections_io.h"
+#include "tracker/core/openpose_io.h"
+#include "tracker/core/input_error.h"
+#include "tracker/core/video_reader.h"
+
+namespace lego {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Scene time at which a pixel of frame `frame` was exposed (mid-exposure of
+// its row, which the rolling shutter delays by rolling_shutter_s * row / h).
+double ObservationTime(const Camera& cam, int frame, const Eigen::Vector2d& pixel) {
+  const double row = std::clamp(pixel.y(), 0.0, double(cam.height - 1));
+  return cam.FrameOpenTime(frame) + cam.rolling_shutter_s * row / cam.height +
+         0.5 * cam.shutter_s;
+}
+
+const Camera* FindCamera(const std::vector<Camera>& cameras, const std::string& name) {
+  for (const auto& c : cameras) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+void CheckVideoMatchesCamera(const std::string& video, const VideoInfo& info, const Camera& cam,
+                             const std::string& cameras_file) {
+  if (info.width != cam.width || info.height != cam.height) {
+    throw InputError(video, "video is " + std::to_string(info.width) + "x" +
+                                std::to_string(info.height) + " but block \"" + cam.name +
+                                "\" in " + cameras_file + " expects " +
+                                std::to_string(cam.width) + "x" + std::to_string(cam.height));
+  }
+  if (info.fps > 0 && std::abs(info.fps - cam.fps) > 0.01 * cam.fps) {
+    throw InputError(video, "video runs at " + std::to_string(info.fps) + " fps but block \"" +
+                                cam.name + "\" in " + cameras_file + " says fps = " +
+                                std::to_string(cam.fps));
+  }
+}
+
+// Extrapolates the first track points, placed on the vertical plane, back to
+// y = release_y: a straight-line fit of y over time, solved for the release.
+std::optional<double> ReleaseTimeFromPlane(const PlaneSpeedResult& plane, double release_y,
+                                           int fit_points) {
+  const int n = std::min<int>(fit_points, plane.points_m.size());
+  if (n < 3) return std::nullopt;
+  double st = 0, sy = 0, stt = 0, sty = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = plane.times_s[i], y = plane.points_m[i].y();
+    st += t;
+    sy += y;
+    stt += t * t;
+    sty += t * y;
+  }
+  const double denom = n * stt - st * st;
+  if (std::abs(denom) < 1e-15) return std::nullopt;
+  const double slope = (n * sty - st * sy) / denom;
+  const double intercept = (sy - slope * st) / n;
+  if (slope > -1.0) return std::nullopt;  // not a pitch toward the plate
+  return (release_y - intercept) / slope;
+}
+
+// The file given for video `index` in `files`, else the one beside the video
+// with `suffix` when it exists, else "".
+std::string SideFile(const std::vector<std::string>& files, size_t index, const std::string& video,
+                     const std::string& suffix) {
+  if (index < files.size() && !files[index].empty()) return files[index];
+  const std::filesystem::path p(video);
+  const std::filesystem::path beside = p.parent_path() / (p.stem().string() + suffix);
+  std::error_code ec;
+  return std::filesystem::is_regular_file(beside, ec) ? beside.string() : "";
+}
+
+// One block's side files, read and checked against its video before any
+// decoding.
+struct BlockSideInputs {
+  std::optional<std::vector<PoseFrame>> poses;
+  std::vector<Detection> detections;
+  std::optional<StartHint> hint;
+};
+
+// The play every input names must be one: the first non-empty play_id seen
+// is kept with the file that gave it; another one is an error naming both.
+class PlayIdentity {
+ public:
+  void Add(const std::string& play_id, const std::string& file) {
+    if (play_id.empty()) return;
+    if (id_.empty()) {
+      id_ = play_id;
+      file_ = file;
+    } else if (play_id != id_) {
+      throw InputError(file, "belongs to rendered play " + play_id + " but " + file_ +
+                                 " to play " + id_ +
+                                 "; expected every input of one track from the same play");
+    }
+  }
+  const std::string& id() const { return id_; }
+
+ private:
+  std::string id_, file_;
+};
+
+void CheckSideFileBlock(const std::string& file, const std::string& block_in_file,
+                        const std::string& block) {
+  if (!block_in_file.empty() && block_in_file != block) {
+    throw InputError(file + ":/block", "names block \"" + block_in_file + "\" but its video is block \"" +
+                                           block + "\"; expected the side file of this video");
+  }
+}
+
+BlockSideInputs ReadSideInputs(const BlockTrack& block, const VideoInfo& probe,
+                               PlayIdentity* identity) {
+  BlockSideInputs in;
+  VideoExtent extent;
+  extent.width_px = probe.width;
+  extent.height_px = probe.height;
+  extent.frames = probe.declared_frame_count;
+  if (!block.pose_file.empty()) {
+    OpenPoseFileInfo info;
+    in.poses = ReadPoses(block.pose_file, &info, extent);
+    CheckSideFileBlock(block.pose_file, info.block, block.name);
+    if (info.width_px > 0 && (info.width_px != probe.width || info.height_px != probe.height)) {
+      throw InputError(block.pose_file + ":/width_px",
+                       "says " + std::to_string(info.width_px) + "x" +
+                           std::to_string(info.height_px) + " but its video is " +
+                           std::to_string(probe.width) + "x" + std::to_string(probe.height));
+    }
+    if (info.fps > 0 && probe.fps > 0 && std::abs(info.fps - probe.fps) > 0.01 * probe.fps) {
+      throw InputError(block.pose_file + ":/fps", "says " + std::to_string(info.fps) +
+                                                      " fps but its video runs at " +
+                                                      std::to_string(probe.fps));
+    }
+    identity->Add(info.play_id, block.pose_file);
+  }
+  if (!block.detections_file.empty()) {
+    SideFileInfo info;
+    in.detections = ReadDetections(block.detections_file, extent, &info);
+    CheckSideFileBlock(block.detections_file, info.block, block.name);
+    identity->Add(info.play_id, block.detections_file);
+  }
+  if (!block.hint_file.empty()) {
+    SideFileInfo info;
+    in.hint = ReadStartHint(block.hint_file, extent, &info);
+    CheckSideFileBlock(block.hint_file, info.block, block.name);
+    identity->Add(info.play_id, block.hint_file);
+  }
+  return in;
+}
+
+// After decoding: side files must not reach past the frames that decoded (a
+// container that did not declare its length, or an allowed truncation).
+void FitSideInputsToFrames(const BlockTrack& block, int frames, bool allow_truncated,
+                           BlockSideInputs* in) {
+  if (in->poses && static_cast<int>(in->poses->size()) > frames) {
+    if (!allow_truncated) {
+      throw InputError(block.pose_file, "holds poses of frame " +
+                                            std::to_string(in->poses->size() - 1) +
+                                            ", past the video's last frame " +
+                                            std::to_string(frames - 1));
+    }
+    in->poses->resize(frames);
+  }
+  auto past = [frames](const Detection& d) { return d.frame >= frames; };
+  if (std::any_of(in->detections.begin(), in->detections.end(), past)) {
+    if (!allow_truncated) {
+      throw InputError(block.detections_file,
+                       "holds detections past the video's last frame " + std::to_string(frames - 1));
+    }
+    in->detections.erase(std::remove_if(in->detections.begin(), in->detections.end(), past),
+                         in->detections.end());
+  }
+  if (in->hint && in->hint->frame >= frames) {
+    throw InputError(block.hint_file + ":/frame", "hint frame " + std::to_string(in->hint->frame) +
+                                                      " is past the video's last frame " +
+                                                      std::to_string(frames - 1));
+  }
+}
+
+// Players, events and bat of one block from its pose input (when there is
+// one and a hint), anchored at the block's own release estimate.
+void TrackPlayers(const std::vector<cv::Mat>& frames, const Camera* cam,
+                  const TrackerOptions& options, const BlockSideInputs& in, BlockTrack* block) {
+  if (!in.poses) return;
+  if (!in.hint) {
+    spdlog::warn("track {}: poses in {} but no start hint (<block>.hint.json or --hint): "
+                 "players not tracked",
+                 block->name, block->pose_file);
+    return;
+  }
+  block->players = TrackPlay(frames, *in.poses, in.detections, *in.hint, block->fps,
+                             block->release_frame, cam, options.players);
+  const PlayTrack& p = *block->players;
+  spdlog::info("track {}: pitcher in {} frames, batter in {}, bat in {}, first movement {}",
+               block->name, p.pitcher ? p.pitcher->localized.NumFound() : 0,
+               p.batter ? p.batter->localized.NumFound() : 0, p.bat.points.size(),
+               p.first_movement.frame ? std::to_string(*p.first_movement.frame) : "none");
+}
+
+// The ball and release of one block; its decoded grey frames go to
+// `frames` for the players, who are tracked once every block's release is
+// known (the multi-block fit's, when there is one).
+BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string& cameras_file,
+                         const TrackerOptions& options, bool allow_truncated,
+                         std::vector<cv::Mat>* frames_out) {
+  const std::string& video = block.video;
+  auto t0 = Clock::now();
+  VideoInfo info;
+  std::vector<cv::Mat>& frames = *frames_out;
+  VideoReadOptions read_options;
+  read_options.allow_truncated = allow_truncated;
+  frames = ReadVideoGrey(video, &info, read_options);
+  block.timings.decode_ms = MsSince(t0);
+  if (cam) CheckVideoMatchesCamera(video, info, *cam, cameras_file);
+  block.width = info.width;
+  block.height = info.height;
+  block.fps = cam ? cam->fps : info.fps;
+  block.frame_count = info.frame_count;
+  block.timings.frames = info.frame_count;
+  block.has_camera = cam != nullptr;
+
+  t0 = Clock::now();
+  const auto candidates = DetectMotionCandidates(frames, options.fmoc);
+  block.timings.fmoc_ms = MsSince(t0);
+
+  t0 = Clock::now();
+  const std::vector<BallTrack2d> tracks = TrackAllBallCandidates(candidates, options.gbcv);
+  const PitchTrackChoice pitch = SelectPitchTrack(tracks, cam, options.pitch_selection);
+  block.ball = pitch.track;
+  block.ball_selection = pitch.method;
+  block.ball_tracks_found = static_cast<int>(tracks.size());
+  block.timings.gbcv_ms = MsSince(t0);
+  spdlog::info("track {}: {} frames, ball in {} frames ({} of {} tracks)", block.name,
+               block.frame_count, block.ball.points.size(), pitch.method, tracks.size());
+  if (block.ball.points.empty()) {
+    block.release_method = "none: no ball track";
+    return block;
+  }
+
+  t0 = Clock::now();
+  block.release_frame = block.ball.points.front().frame;
+  block.release_method = "first_detection";
+  if (cam) {
+    std::vector<TimedPixel> timed;
+    for (const auto& p : block.ball.points) {
+      timed.push_back({ObservationTime(*cam, p.frame, p.pixel), p.pixel});
+    }
+    PlaneSpeedResult plane = EstimatePlaneSpeed(timed, *cam, std::nullopt, options.plane);
+    const auto release =
+        ReleaseTimeFromPlane(plane, options.fit.release_y_m, options.release.fit_points);
+    const int release_frame = release ? cam->FrameAtTime(*release) : 0;
+    if (release && (release_frame < 0 || release_frame >= block.frame_count)) {
+      // Not an estimate: it never enters a mean (the block keeps the first
+      // detection as its release, for the players).
+      block.release_method = "first_detection (plane extrapolation refused: release at frame " +
+                             std::to_string(release_frame) + ", outside the video [0, " +
+                             std::to_string(block.frame_count - 1) + "])";
+      block.plane = plane;
+      block.single_camera_release_frame.reset();
+      block.single_camera_release_method = "refused: plane extrapolation put the release at frame " +
+                                           std::to_string(release_frame) + ", outside the video";
+      block.timings.speed_ms = MsSince(t0);
+      return block;
+    }
+    if (release) {
+      block.release_time_s = *release;
+      block.release_frame = release_frame;
+      block.release_method = "plane_extrapolation";
+      // The speed line evaluated at the estimated release, where its speed
+      // must lie in the plausible range too (the same points and fit).
+      plane = EstimatePlaneSpeed(timed, *cam, *release, options.plane);
+    }
+    block.plane = plane;
+  }
+  block.single_camera_release_frame = block.release_frame;
+  block.single_camera_release_method = block.release_method;
+  block.timings.speed_ms = MsSince(t0);
+  return block;
+}
+
+}  // namespace
+
+TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& options) {
+  options.Check();
+  if (input.videos.empty()) throw InputError("track", "expected at least one video");
+  std::vector<Camera> cameras;
+  PlayIdentity identity;
+  if (!input.cameras_file.empty()) {
+    std::string play_id;
+    cameras = ReadCamerasFile(input.cameras_file, &play_id);
+    identity.Add(play_id, input.cameras_file);
+  }
+
+  // Every input checked before the long work: cameras, side files, options.
+  TrackResult result;
+  result.options = TrackerOptionsToJson(options);
+  std::vector<const Camera*> block_cameras;
+  std::vector<BlockSideInputs> side_inputs;
+  for (size_t index = 0; index < input.videos.size(); ++index) {
+    const std::string& video = input.videos[index];
+    BlockTrack block;
+    block.name = std::filesystem::path(video).stem().string();
+    block.video = video;
+    block.pose_file = SideFile(input.openpose_files, index, video, ".openpose.json");
+    block.detections_file = SideFile(input.detection_files, index, video, ".detections.json");
+    block.hint_file = SideFile(input.hint_files, index, video, ".hint.json");
+    const Camera* cam = nullptr;
+    if (!cameras.empty()) {
+      cam = FindCamera(cameras, block.name);
+      if (!cam) {
+        std::string names;
+        for (const auto& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
+        throw InputError(video, "no block named \"" + block.name + "\" in " + input.cameras_file +
+                                    "; expected the video's file stem to be one of: " + names);
+      }
+    }
+    for (const auto& b : result.blocks) {
+      if (b.name == block.name) throw InputError(video, "block \"" + block.name + "\" given twice");
+    }
+    const VideoInfo probe = ProbeVideo(video);
+    if (cam) CheckVideoMatchesCamera(video, probe, *cam, input.cameras_file);
+    options.CheckForBlock(block.name, cam ? cam->fps : probe.fps);
+    side_inputs.push_back(ReadSideInputs(block, probe, &identity));
+    result.blocks.push_back(std::move(block));
+    block_cameras.push_back(cam);
+  }
+  result.play_id = identity.id();
+
+  std::vector<std::vector<cv::Mat>> block_frames(result.blocks.size());
+  for (size_t b = 0; b < result.blocks.size(); ++b) {
+    result.blocks[b] = TrackOneBlock(std::move(result.blocks[b]), block_cameras[b],
+                                     input.cameras_file, options, input.allow_truncated,
+                                     &block_frames[b]);
+    FitSideInputsToFrames(result.blocks[b], static_cast<int>(block_frames[b].size()),
+                          input.allow_truncated, &side_inputs[b]);
+  }
+
+  // Multi-block fit on the pixels of every calibrated block with a track.
+  std::vector<Camera> fit_cameras;
+  std::vector<BlockObservation> observations;
+  std::vector<std::string> fit_names;
+  for (size_t b = 0; b < result.blocks.size(); ++b) {
+    if (!block_cameras[b] || result.blocks[b].ball.points.empty()) continue;
+    const int index = static_cast<int>(fit_cameras.size());
+    fit_cameras.push_back(*block_cameras[b]);
+    fit_names.push_back(result.blocks[b].name);
+    for (const auto& p : result.blocks[b].ball.points) {
+      observations.push_back({index, ObservationTime(*block_cameras[b], p.frame, p.pixel), p.pixel});
+    }
+  }
+  if (fit_cameras.size() >= 2) {
+    const auto t0 = Clock::now();
+    const PitchFxFitResult fit = FitPitchFx(observations, fit_cameras, options.fit);
+    MultiBlockTrack m;
+    m.ok = fit.ok;
+    m.reason = fit.reason;
+    m.pitchfx = fit.pitchfx;
+    m.observations = static_cast<int>(observations.size());
+    m.blocks = fit_names;
+    m.rms_px = fit.rms_px;
+    m.release_time_s = fit.release_time_s;
+    m.release_speed_m_s = fit.release_speed_mps;
+    m.fit_ms = MsSince(t0);
+    result.multi_block = m;
+    if (fit.ok) {
+      for (size_t b = 0; b < result.blocks.size(); ++b) {
+        if (!block_cameras[b] || result.blocks[b].ball.points.empty()) continue;
+        result.blocks[b].release_time_s = fit.release_time_s;
+        result.blocks[b].release_frame = block_cameras[b]->FrameAtTime(fit.release_time_s);
+        result.blocks[b].release_method = "multi_block_fit";
+      }
+    }
+  }
+  // The players last, with each block's final release frame: the batter's
+  // event windows are anchored there, and a block's own estimate can be far
+  // off (from behind home plate the plane extrapolation is useless).
+  for (size_t b = 0; b < result.blocks.size(); ++b) {
+    TrackPlayers(block_frames[b], block_cameras[b], options, side_inputs[b], &result.blocks[b]);
+    block_frames[b] = {};
+  }
+  return result;
+}
+
+}  // namespace lego

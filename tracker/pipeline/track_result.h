@@ -1,0 +1,87 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tracker/core/pitchfx_model.h"
+#include "tracker/pipeline/play_tracking.h"
+#include "tracker/ball/gbcv.h"
+#include "tracker/ball/plane_speed.h"
+
+namespace lego {
+
+// Wall-clock cost of each tracker stage on one block, milliseconds.
+struct StageTimings {
+  double decode_ms = 0;
+  double fmoc_ms = 0;
+  double gbcv_ms = 0;
+  double speed_ms = 0;
+  int frames = 0;
+  double PerFrameMs() const {
+    return frames ? (decode_ms + fmoc_ms + gbcv_ms + speed_ms) / frames : 0.0;
+  }
+};
+
+// What the tracker found in one block's video.
+struct BlockTrack {
+  std::string name;   // block name (the video's file stem)
+  std::string video;  // path as given
+  int width = 0;
+  int height = 0;
+  double fps = 0;
+  int frame_count = 0;
+  bool has_camera = false;  // calibrated: metric results below are present
+  BallTrack2d ball;
+  // How `ball` was chosen among GBCV's tracks (PitchTrackChoice::method) and
+  // how many tracks there were.
+  std::string ball_selection;
+  int ball_tracks_found = 0;
+  // Best release estimate: from the multi-block fit when this block took part
+  // in one, else this block's own estimate below.
+  std::optional<int> release_frame;
+  std::optional<double> release_time_s;
+  std::string release_method;
+  // This block alone: the ball track on the vertical plane extrapolated back
+  // to the release distance (with a camera), else the first detection.
+  std::optional<int> single_camera_release_frame;
+  std::string single_camera_release_method;
+  // Single-camera vertical-plane speed (the paper's approximation).
+  std::optional<PlaneSpeedResult> plane;
+  // Players, events, bat and glove, when the block had pose input and a hint.
+  std::string pose_file, detections_file, hint_file;
+  std::optional<PlayTrack> players;
+  StageTimings timings;
+};
+
+// The multi-block 3D fit (PITCHf/x nine parameters on all blocks' pixels).
+struct MultiBlockTrack {
+  bool ok = false;
+  std::string reason;  // why not, when !ok
+  PitchFx9 pitchfx;
+  int observations = 0;
+  std::vector<std::string> blocks;
+  std::vector<double> rms_px;  // per block, same order as `blocks`
+  double release_time_s = 0;
+  double release_speed_m_s = 0;
+  double fit_ms = 0;
+};
+
+// Output of `legotracker track` ("legotracker.track/1").
+struct TrackResult {
+  // The rendered play the inputs came from (cameras.json's and the side
+  // files' "play_id"), "" for real footage; score and overlay refuse a truth
+  // of another play.
+  std::string play_id;
+  std::vector<BlockTrack> blocks;
+  std::optional<MultiBlockTrack> multi_block;
+  nlohmann::json options;  // the TrackerOptions used, as JSON
+};
+
+nlohmann::json TrackResultToJson(const TrackResult& result);
+// Reads what scoring needs back (tracks, release, speeds); errors name the path.
+TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& file);
+TrackResult ReadTrackFile(const std::string& path);
+
+}  // namespace lego

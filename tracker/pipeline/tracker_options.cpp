@@ -1,0 +1,325 @@
+#include "tracker/pipeline/tracker_options.h"
+
+#include <set>
+
+#include "tracker/core/json_reader.h"
+
+namespace lego {
+namespace {
+
+// One list of fields per options struct drives both directions of the JSON
+// mapping, so the writer and the reader cannot drift apart.
+template <class Visitor>
+void VisitFields(FmocOptions& o, Visitor& v) {
+  v("k", o.k);
+  v.Enum("threshold", o.threshold,
+         {{"mean_plus_sqrt_std", FmocOptions::Threshold::kMeanPlusSqrtStd},
+          {"mean_plus_std", FmocOptions::Threshold::kMeanPlusStd},
+          {"fixed", FmocOptions::Threshold::kFixed}});
+  v("threshold_n", o.threshold_n);
+  v("fixed_level", o.fixed_level);
+  v("min_level", o.min_level);
+  v("jitter_frames", o.jitter_frames);
+  v("jitter_dilation_px", o.jitter_dilation_px);
+  v("min_area_px", o.min_area_px);
+}
+
+template <class Visitor>
+void VisitFields(GbcvOptions& o, Visitor& v) {
+  v("min_dist_px", o.min_dist_px);
+  v("max_dist_px", o.max_dist_px);
+  v("slope_weight", o.slope_weight);
+  v("distance_weight", o.distance_weight);
+  v("confidence_threshold", o.confidence_threshold);
+  v("merge_slope_tolerance", o.merge_slope_tolerance);
+  v("merge_min_step_ratio", o.merge_min_step_ratio);
+  v("max_gap_frames", o.max_gap_frames);
+  v("min_track_length", o.min_track_length);
+}
+
+template <class Visitor>
+void VisitFields(PitchSelectionOptions& o, Visitor& v) {
+  v("max_direction_deviation_deg", o.max_direction_deviation_deg);
+  v("max_offset_fraction", o.max_offset_fraction);
+  v("along_margin", o.along_margin);
+  v("min_inside_share", o.min_inside_share);
+  v("max_corridor_seconds", o.max_corridor_seconds);
+  v("max_first_along", o.max_first_along);
+  v("min_length_share_uncalibrated", o.min_length_share_uncalibrated);
+}
+
+template <class Visitor>
+void VisitFields(PlaneSpeedOptions& o, Visitor& v) {
+  v("min_speed_mph", o.min_speed_mph);
+  v("max_speed_mph", o.max_speed_mph);
+  v("plane_rotation_deg", o.plane_rotation_deg);
+  v("plane_offset_m", o.plane_offset_m);
+  v("time_speeds_at_midpoint", o.time_speeds_at_midpoint);
+}
+
+template <class Visitor>
+void VisitFields(PitchFxFitOptions& o, Visitor& v) {
+  v("huber_px", o.huber_px);
+  v.Enum("loss", o.loss,
+         {{"squared", PitchFxLoss::kSquared},
+          {"huber", PitchFxLoss::kHuber},
+          {"cauchy", PitchFxLoss::kCauchy}});
+  v("max_iterations", o.max_iterations);
+  v("y0_m", o.y0_m);
+  v("release_y_m", o.release_y_m);
+  v("max_pair_gap_s", o.max_pair_gap_s);
+  v("min_triangulation_angle_deg", o.min_triangulation_angle_deg);
+  v("min_release_speed_mph", o.min_release_speed_mph);
+  v("max_release_speed_mph", o.max_release_speed_mph);
+  v("max_outlier_share", o.max_outlier_share);
+  v("max_release_side_m", o.max_release_side_m);
+  v("min_release_height_m", o.min_release_height_m);
+  v("max_release_height_m", o.max_release_height_m);
+}
+
+template <class Visitor>
+void VisitFields(ReleaseOptions& o, Visitor& v) {
+  v("fit_points", o.fit_points);
+}
+
+template <class Visitor>
+void VisitFields(LocalizationOptions& o, Visitor& v) {
+  v("theta_min_iou", o.theta_min_iou);
+  v("theta_max_iou", o.theta_max_iou);
+  v("roi_padding_fraction", o.roi_padding_fraction);
+  v("roi_min_padding_px", o.roi_min_padding_px);
+  v("iou_min_aspect", o.iou_min_aspect);
+  v("min_reference_joints", o.min_reference_joints);
+  v("keep_reference_height", o.keep_reference_height);
+  v("match_partial_pose", o.match_partial_pose);
+  v("reacquire_min_cover", o.reacquire_min_cover);
+  v("reacquire_min_growth", o.reacquire_min_growth);
+}
+
+template <class Visitor>
+void VisitFields(JointFilterOptions& o, Visitor& v) {
+  v("order", o.order);
+  v("cutoff_hz", o.cutoff_hz);
+}
+
+template <class Visitor>
+void VisitFields(FirstMovementOptions& o, Visitor& v) {
+  v("fmoc_k", o.fmoc.k);
+  v("fmoc_min_area_px", o.fmoc.min_area_px);
+  v("b", o.b);
+  v("theta_min_length", o.theta_min_length);
+  v("theta_max_apart", o.theta_max_apart);
+  v("refine", o.refine);
+  v("p", o.p);
+  v("follow_rising_leg", o.follow_rising_leg);
+  v("peak_fit_half_window", o.peak_fit_half_window);
+  v("reference_fps", o.reference_fps);
+}
+
+template <class Visitor>
+void VisitFields(BatterEventsOptions& o, Visitor& v) {
+  v.Enum("first_step_method", o.first_step_method,
+         {{"displacement_onset", FirstStepMethod::kDisplacementOnset},
+          {"gradient_threshold", FirstStepMethod::kGradientThreshold}});
+  v("leave_body_heights", o.leave_body_heights);
+  v("onset_window", o.onset_window);
+  v("use_run_view", o.use_run_view);
+  v("gradient_threshold_px", o.gradient_threshold_px);
+  v("threshold_step_px", o.threshold_step_px);
+  v("min_gradient_threshold_px", o.min_gradient_threshold_px);
+  v("min_run_frames", o.min_run_frames);
+  v("first_step_after_release_min", o.first_step_after_release_min);
+  v("first_step_after_release_max", o.first_step_after_release_max);
+  v("leg_lift_before_release", o.leg_lift_before_release);
+  v("leg_lift_before_first_step", o.leg_lift_before_first_step);
+  v("leg_lift_after_release_max", o.leg_lift_after_release_max);
+  v("foot_down_range", o.foot_down_range);
+  v("reference_fps", o.reference_fps);
+}
+
+template <class Visitor>
+void VisitFields(BatterRunViewOptions& o, Visitor& v) {
+  v("stance_seconds", o.stance_seconds);
+  v("ankle_height_m", o.ankle_height_m);
+  v("measure_height_m", o.measure_height_m);
+  v("min_foreshortening", o.min_foreshortening);
+}
+
+template <class Visitor>
+void VisitFields(ReleaseFromArmOptions& o, Visitor& v) {
+  v("reliability_half_window", o.reliability_half_window);
+  v("min_found_fraction", o.min_found_fraction);
+  v("min_peak_speed_forearms_per_s", o.min_peak_speed_forearms_per_s);
+  v("reference_fps", o.reference_fps);
+}
+
+template <class Visitor>
+void VisitFields(BatTrackerOptions& o, Visitor& v) {
+  v("min_score", o.min_score);
+  v("max_dist_bat_lengths", o.max_dist_bat_lengths);
+  v("merge_gap_bat_lengths", o.merge_gap_bat_lengths);
+  v("prefer_detections", o.prefer_detections);
+  v("max_lost_frames", o.max_lost_frames);
+  v("glove_max_gap_frames", o.glove_max_gap_frames);
+  v("min_area_px", o.min_area_px);
+  v("reference_width_px", o.reference_width_px);
+  v("reference_height_px", o.reference_height_px);
+  v("min_area_bat_lengths_sq", o.min_area_bat_lengths_sq);
+  v("motion_base_at_wrists", o.motion_base_at_wrists);
+}
+
+template <class Visitor>
+void VisitSections(TrackerOptions& o, Visitor& v) {
+  v.Section("fmoc", o.fmoc);
+  v.Section("gbcv", o.gbcv);
+  v.Section("pitch_selection", o.pitch_selection);
+  v.Section("plane", o.plane);
+  v.Section("fit", o.fit);
+  v.Section("release", o.release);
+  v.Section("localization", o.players.localization);
+  v.Section("joint_filter", o.players.joint_filter);
+  v.Section("first_movement", o.players.first_movement);
+  v.Section("batter_events", o.players.batter_events);
+  v.Section("batter_run_view", o.players.batter_run_view);
+  v.Section("release_from_arm", o.players.release_from_arm);
+  v.Section("bat", o.players.bat);
+}
+
+class JsonWriterVisitor {
+ public:
+  explicit JsonWriterVisitor(nlohmann::json* out) : out_(out) {}
+  template <class T>
+  void operator()(const char* key, T& value) {
+    (*out_)[key] = value;
+  }
+  template <class E>
+  void Enum(const char* key, E& value, const std::vector<std::pair<std::string, E>>& names) {
+    for (const auto& [name, e] : names) {
+      if (e == value) (*out_)[key] = name;
+    }
+  }
+  template <class S>
+  void Section(const char* key, S& section) {
+    nlohmann::json j = nlohmann::json::object();
+    JsonWriterVisitor inner(&j);
+    VisitFields(section, inner);
+    (*out_)[key] = j;
+  }
+
+ private:
+  nlohmann::json* out_;
+};
+
+class JsonReaderVisitor {
+ public:
+  explicit JsonReaderVisitor(const JsonView& view) : view_(view) {}
+  ~JsonReaderVisitor() = default;
+
+  void operator()(const char* key, int& value) {
+    known_.insert(key);
+    value = view_.Int(key, value);
+  }
+  void operator()(const char* key, double& value) {
+    known_.insert(key);
+    value = view_.Double(key, value);
+  }
+  void operator()(const char* key, bool& value) {
+    known_.insert(key);
+    value = view_.Bool(key, value);
+  }
+  template <class E>
+  void Enum(const char* key, E& value, const std::vector<std::pair<std::string, E>>& names) {
+    known_.insert(key);
+    if (!view_.Has(key)) return;
+    const std::string name = view_.String(key);
+    std::string choices;
+    for (const auto& [n, e] : names) {
+      if (n == name) {
+        value = e;
+        return;
+      }
+      choices += (choices.empty() ? "" : ", ") + ("\"" + n + "\"");
+    }
+    view_.Fail(key, "expected one of " + choices + ", got \"" + name + "\"");
+  }
+  template <class S>
+  void Section(const char* key, S& section) {
+    known_.insert(key);
+    if (!view_.Has(key)) return;
+    const JsonView inner_view = view_.Object(key);
+    JsonReaderVisitor inner(inner_view);
+    VisitFields(section, inner);
+    inner.RejectUnknownKeys();
+    try {
+      section.Check();
+    } catch (const InputError& e) {
+      throw InputError(inner_view.Where(), e.what());
+    }
+  }
+  void Allow(const char* key) { known_.insert(key); }
+  void RejectUnknownKeys() const {
+    for (auto it = view_.value().begin(); it != view_.value().end(); ++it) {
+      if (!known_.count(it.key())) {
+        std::string keys;
+        for (const auto& k : known_) keys += (keys.empty() ? "" : ", ") + k;
+        view_.Fail(it.key(), "unknown option; expected one of: " + keys);
+      }
+    }
+  }
+
+ private:
+  const JsonView& view_;
+  std::set<std::string> known_;
+};
+
+}  // namespace
+
+void ReleaseOptions::Check() const {
+  if (fit_points < 3) throw InputError("release.fit_points", "expected at least 3 points");
+}
+
+void TrackerOptions::Check() const {
+  fmoc.Check();
+  gbcv.Check();
+  pitch_selection.Check();
+  plane.Check();
+  fit.Check();
+  release.Check();
+  players.Check();
+}
+
+void TrackerOptions::CheckForBlock(const std::string& block, double fps) const {
+  Check();
+  try {
+    players.joint_filter.Check(fps);
+  } catch (const InputError& e) {
+    throw InputError("block \"" + block + "\" (" + std::to_string(fps) + " fps): " + e.where(),
+                     std::string(e.what()).substr(e.where().size() + 2));
+  }
+}
+
+nlohmann::json TrackerOptionsToJson(const TrackerOptions& options) {
+  nlohmann::json out = {{"format", "legotracker.tracker_options/1"}};
+  TrackerOptions copy = options;
+  JsonWriterVisitor writer(&out);
+  VisitSections(copy, writer);
+  return out;
+}
+
+TrackerOptions TrackerOptionsFromJson(const nlohmann::json& doc, const std::string& file,
+                                      TrackerOptions defaults) {
+  const JsonView root(doc, file);
+  if (!doc.is_object()) root.Fail("", "expected a JSON object of tracker options");
+  if (root.Has("format")) root.RequireFormat("legotracker.tracker_options/1");
+  JsonReaderVisitor reader(root);
+  reader.Allow("format");
+  VisitSections(defaults, reader);
+  reader.RejectUnknownKeys();
+  return defaults;
+}
+
+TrackerOptions ReadTrackerOptionsFile(const std::string& path, TrackerOptions defaults) {
+  return TrackerOptionsFromJson(ReadJsonFile(path), path, defaults);
+}
+
+}  // namespace lego
