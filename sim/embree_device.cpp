@@ -51,7 +51,15 @@ void CheckState(RTCDevice device, internal::EmbreeErrorState* state, const std::
 
 EmbreeDevice::EmbreeDevice(const std::string& config)
     : errors_(std::make_shared<internal::EmbreeErrorState>()) {
-  device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+#ifdef LEGO_PARALLEL_STD_THREADS
+  // The ThreadSanitizer build: Embree builds its BVHs on the calling thread,
+  // so no uninstrumented TBB worker touches the memory the project hands it
+  // (tests/tsan.supp). Hits do not depend on the build's thread count.
+  const std::string effective = config.empty() ? "threads=1" : config + ",threads=1";
+#else
+  const std::string& effective = config;
+#endif
+  device_ = rtcNewDevice(effective.empty() ? nullptr : effective.c_str());
   if (device_ == nullptr) {
     throw EmbreeError("Embree error in rtcNewDevice(\"" + config +
                       "\"): " + ErrorName(rtcGetDeviceError(nullptr)));
