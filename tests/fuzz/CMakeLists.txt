@@ -49,11 +49,11 @@ set(LEGO_FUZZ_READER_SOURCES
     tracker/core/openpose_io.cpp
     tracker/core/pitchfx_model.cpp
     tracker/core/pose_types.cpp
+    tracker/core/parallel.cpp
     tracker/core/signal_cleanup.cpp
     sim/physics/air_density.cpp
     sim/physics/ball_flight.cpp
     sim/people/batter_motion.cpp
-    sim/render/camera_jitter.cpp
     sim/scene/camera_presets.cpp
     sim/truth/image_leg_peak.cpp
     sim/sensors/object_detector_model.cpp
@@ -61,15 +61,16 @@ set(LEGO_FUZZ_READER_SOURCES
     sim/physics/pitch_types.cpp
     sim/people/pitcher_delivery.cpp
     sim/scene/play.cpp
+    sim/scene/play_spec.cpp
+    sim/scene/render_options.cpp
+    sim/sensors/object_detector_options.cpp
+    sim/sensors/pose_detector_options.cpp
     sim/sensors/pose_detector_model.cpp
-    sim/render/renderer.cpp
     sim/scene/scene.cpp
     sim/scene/scene_sampling.cpp
-    sim/render/sensor_model.cpp
     sim/people/skeleton.cpp
     sim/scene/stadium_geometry.cpp
     sim/truth/truth.cpp
-    sim/render/video_writer.cpp
     tracker/players/bat_tracker.cpp
     tracker/events/batter_events.cpp
     tracker/players/batter_run_view.cpp
