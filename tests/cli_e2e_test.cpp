@@ -15,6 +15,7 @@
 
 #include "tests/support/cli_test_support.h"
 #include "tracker/core/video_reader.h"
+#include "tracker/core/units.h"
 
 namespace {
 
@@ -305,8 +306,8 @@ TEST(CliDeterminism, AllEffectsAndAuxGiveTheSameBytesWithOneAndTwoThreads) {
   const nlohmann::json cams = ReadJson(a / "cameras.json");
   const double fx_side = cams["blocks"][0]["K"][0][0], cx_side = cams["blocks"][0]["K"][0][2];
   EXPECT_NE(cx_side, 159.5);
-  EXPECT_NEAR(fx_side, 160.0 / std::tan(30.0 * M_PI / 180.0), 30.0);
-  EXPECT_NE(fx_side, 160.0 / std::tan(30.0 * M_PI / 180.0));
+  EXPECT_NEAR(fx_side, 160.0 / std::tan(30.0 * lego::kPi / 180.0), 30.0);
+  EXPECT_NE(fx_side, 160.0 / std::tan(30.0 * lego::kPi / 180.0));
   EXPECT_DOUBLE_EQ(static_cast<double>(cams["blocks"][1]["K"][0][2]), 159.5);
   fs::remove_all(a);
   fs::remove_all(b);

@@ -11,7 +11,7 @@
 
 #include "tests/support/include_graph.h"
 
-namespace lego::testing {
+namespace lego::test {
 namespace {
 
 const std::vector<std::string> kSourceFolders = {"sim", "tracker", "eval", "tests"};
@@ -82,4 +82,4 @@ TEST(Layering, NoFileIncludesAcrossAForbiddenArrow) {
 }
 
 }  // namespace
-}  // namespace lego::testing
+}  // namespace lego::test

@@ -1,6 +1,7 @@
 #include "eval/scoring/score_summary.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -258,7 +259,7 @@ TEST(ScoreSummary, BadDocumentsNameTheSourceAndPath) {
 
 TEST(ScoreSummary, FindsScoreFilesInRunFoldersAndFoldersOfThem) {
   namespace fs = std::filesystem;
-  const fs::path root = fs::temp_directory_path() / "score_summary_test_find";
+  const fs::path root = fs::temp_directory_path() / ("score_summary_test_find_" + std::to_string(::getpid()));
   fs::remove_all(root);
   fs::create_directories(root / "runs" / "b");
   fs::create_directories(root / "runs" / "a");

@@ -15,8 +15,8 @@ TEST(TruthOverlay, DrawsAtTheTrueJointsAndLeavesTheRestAlone) {
   for (int j = 0; j < kNumCocoJoints; ++j) {
     p.joints_px[j] = {std::nan(""), std::nan("")};  // behind the camera: not drawn
   }
-  p.joints_px[static_cast<int>(CocoJoint::kNeck)] = {20, 20};
-  p.joints_px[static_cast<int>(CocoJoint::kRightShoulder)] = {40, 20};
+  p.joints_px[CocoIndex(CocoJoint::kNeck)] = {20, 20};
+  p.joints_px[CocoIndex(CocoJoint::kRightShoulder)] = {40, 20};
   p.box_px = {20, 20, 40, 20};
   f.people.push_back(p);
   BatFrameTruth bat;

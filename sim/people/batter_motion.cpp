@@ -17,7 +17,6 @@
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kPlateFrontYM = 0.4318;
 

@@ -11,16 +11,14 @@
 
 #include "sim/physics/pitch_launch.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
 constexpr double kMph = 0.44704;  // m/s, exact
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRho = 1.194;
 constexpr uint64_t kSeed = 20240611;
-
-int J(CocoJoint j) { return static_cast<int>(j); }
 
 // A few pitches: a 94 mph four-seamer down the middle, an 85 mph changeup low
 // and away from a right-handed batter, a 79 mph curveball up and in.
@@ -265,10 +263,10 @@ TEST(BatterMotion, BodyStaysRigidHandsOnBatFeetPlanted) {
     const BodyProportions& body = m.proportions();
     const double ankle_z = body.AnkleHeight();
     const bool left_handed = c.spec.side == BatterSide::kLeft;
-    const int front_ankle = J(left_handed ? CocoJoint::kRightAnkle : CocoJoint::kLeftAnkle);
-    const int rear_ankle = J(left_handed ? CocoJoint::kLeftAnkle : CocoJoint::kRightAnkle);
-    const int bottom_wrist = J(left_handed ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
-    const int top_wrist = J(left_handed ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist);
+    const int front_ankle = CocoIndex(left_handed ? CocoJoint::kRightAnkle : CocoJoint::kLeftAnkle);
+    const int rear_ankle = CocoIndex(left_handed ? CocoJoint::kLeftAnkle : CocoJoint::kRightAnkle);
+    const int bottom_wrist = CocoIndex(left_handed ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
+    const int top_wrist = CocoIndex(left_handed ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist);
     const double lift_begin = *m.LegLiftTime() - m.style().lift_duration_s;
     const double t_end = m.pitch().StartTime() + 4.0;
     const double run_start = m.FirstStepTime().value_or(1e9);
@@ -294,7 +292,7 @@ TEST(BatterMotion, BodyStaysRigidHandsOnBatFeetPlanted) {
       const Pose3d p = m.PoseAt(t);
       for (const auto& [a, b] : bones) {
         worst_bone = std::max(
-            worst_bone, std::abs((p[J(a)] - p[J(b)]).norm() - (first[J(a)] - first[J(b)]).norm()));
+            worst_bone, std::abs((p[CocoIndex(a)] - p[CocoIndex(b)]).norm() - (first[CocoIndex(a)] - first[CocoIndex(b)]).norm()));
       }
       const bool swinging = t >= swing_begin - 0.01 && t <= hold_end + 0.3;
       for (int q = 0; q < kNumCocoJoints; ++q) {
@@ -336,10 +334,10 @@ TEST(BatterMotion, StandsInTheBoxOnHisSide) {
     const double sign = c.spec.side == BatterSide::kRight ? -1 : 1;
     for (CocoJoint a : {CocoJoint::kLeftAnkle, CocoJoint::kRightAnkle}) {
       // Batter's box: 4 ft wide from 6 in off the plate's side (17 in wide).
-      const double x = sign * p[J(a)].x();
+      const double x = sign * p[CocoIndex(a)].x();
       EXPECT_GT(x, 8.5 * 0.0254 + 6 * 0.0254) << Name(c);
       EXPECT_LT(x, 8.5 * 0.0254 + 6 * 0.0254 + 4 * 0.3048) << Name(c);
-      EXPECT_LT(std::abs(p[J(a)].y() - 8.5 * 0.0254), 3 * 0.3048) << Name(c);
+      EXPECT_LT(std::abs(p[CocoIndex(a)].y() - 8.5 * 0.0254), 3 * 0.3048) << Name(c);
     }
   }
 }
@@ -351,7 +349,7 @@ TEST(BatterMotion, RunsToFirstAfterABallInPlayElseStays) {
     const BatterMotion& m = *c.motion;
     auto pelvis = [&](double t) {
       const Pose3d p = m.PoseAt(t);
-      const Eigen::Vector3d mid = 0.5 * (p[J(CocoJoint::kLeftHip)] + p[J(CocoJoint::kRightHip)]);
+      const Eigen::Vector3d mid = 0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]);
       return Eigen::Vector2d(mid.x(), mid.y());
     };
     if (m.Outcome() == PlayOutcome::kInPlay) {
@@ -413,7 +411,7 @@ TEST(BatterMotion, DeterministicAndMirrored) {
   spec.batter_id = 11;
   const BatterMotion a(spec, pitch, pitch.StartTime(), 5), b(spec, pitch, pitch.StartTime(), 5);
   for (double t : {0.0, 0.3, 0.55, 0.69, 0.72, 1.0, 2.0}) {
-    EXPECT_EQ(a.PoseAt(t)[J(CocoJoint::kRightWrist)], b.PoseAt(t)[J(CocoJoint::kRightWrist)]);
+    EXPECT_EQ(a.PoseAt(t)[CocoIndex(CocoJoint::kRightWrist)], b.PoseAt(t)[CocoIndex(CocoJoint::kRightWrist)]);
     EXPECT_EQ(a.BatAt(t).tip_m, b.BatAt(t).tip_m);
   }
   EXPECT_EQ(a.ContactTime(), b.ContactTime());

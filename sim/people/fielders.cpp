@@ -10,13 +10,11 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-int J(CocoJoint j) { return static_cast<int>(j); }
 
 // A PCG stream keyed by (seed, purpose).
 pcg32 Stream(uint64_t seed, uint64_t purpose) {
@@ -102,7 +100,7 @@ CatcherMotion::CatcherMotion(double height_m, const Eigen::Vector3d& glove_targe
       std::clamp(0.25 * (glove_target_m.z() - 1.0), 0.0, 0.12));
   {
     const double reach = 0.85 * (p.UpperArm() + p.Forearm() + GloveHoldDistance());
-    const int shoulder = J(glove_left_ ? CocoJoint::kLeftShoulder : CocoJoint::kRightShoulder);
+    const int shoulder = CocoIndex(glove_left_ ? CocoJoint::kLeftShoulder : CocoJoint::kRightShoulder);
     double best = 1e18;
     for (int i = 0; i <= 16; ++i) {
       for (int k = 0; k <= 16; ++k) {
@@ -157,8 +155,8 @@ BodyTargets CatcherMotion::TargetsAt(double t) const {
   const Eigen::Vector3d g = GloveCentreTarget(t);
   const double c = GloveHoldDistance();
   Eigen::Vector3d& wrist = glove_left_ ? b.left_wrist_m : b.right_wrist_m;
-  const int shoulder = J(glove_left_ ? CocoJoint::kLeftShoulder : CocoJoint::kRightShoulder);
-  const int elbow = J(glove_left_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow);
+  const int shoulder = CocoIndex(glove_left_ ? CocoJoint::kLeftShoulder : CocoJoint::kRightShoulder);
+  const int elbow = CocoIndex(glove_left_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow);
   wrist = b.pelvis_m;  // placeholder for the first solve (only the shoulder is used)
   Eigen::Vector3d s = SolvePose(proportions_, b)[shoulder];
   Eigen::Vector3d u = (g - s).normalized();
@@ -177,8 +175,8 @@ Pose3d CatcherMotion::PoseAt(double t) const { return SolvePose(proportions_, Ta
 
 Eigen::Vector3d CatcherMotion::GloveAt(double t) const {
   const Pose3d pose = PoseAt(t);
-  const Eigen::Vector3d w = pose[J(glove_left_ ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist)];
-  const Eigen::Vector3d e = pose[J(glove_left_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow)];
+  const Eigen::Vector3d w = pose[CocoIndex(glove_left_ ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist)];
+  const Eigen::Vector3d e = pose[CocoIndex(glove_left_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow)];
   return w + GloveHoldDistance() * (w - e).normalized();
 }
 
@@ -212,8 +210,8 @@ UmpireMotion::UmpireMotion(double height_m, bool batter_right_handed, double set
   {
     const Pose3d pose = SolvePose(p, stand);
     const double arm = 0.93 * (p.UpperArm() + p.Forearm());
-    stand.left_wrist_m = pose[J(CocoJoint::kLeftShoulder)] + Eigen::Vector3d(-0.06, 0.05, -arm);
-    stand.right_wrist_m = pose[J(CocoJoint::kRightShoulder)] + Eigen::Vector3d(0.06, 0.05, -arm);
+    stand.left_wrist_m = pose[CocoIndex(CocoJoint::kLeftShoulder)] + Eigen::Vector3d(-0.06, 0.05, -arm);
+    stand.right_wrist_m = pose[CocoIndex(CocoJoint::kRightShoulder)] + Eigen::Vector3d(0.06, 0.05, -arm);
     stand.left_elbow_pole = Eigen::Vector3d(-0.3, -1, 0);
     stand.right_elbow_pole = Eigen::Vector3d(0.3, -1, 0);
   }
@@ -230,8 +228,8 @@ UmpireMotion::UmpireMotion(double height_m, bool batter_right_handed, double set
   set.right_knee_pole = Eigen::Vector3d(0.6, 1, 0.2);
   {
     const Pose3d pose = SolvePose(p, set);
-    set.left_wrist_m = pose[J(CocoJoint::kLeftKnee)] + Eigen::Vector3d(0.03, -0.02, 0.07);
-    set.right_wrist_m = pose[J(CocoJoint::kRightKnee)] + Eigen::Vector3d(-0.03, -0.02, 0.07);
+    set.left_wrist_m = pose[CocoIndex(CocoJoint::kLeftKnee)] + Eigen::Vector3d(0.03, -0.02, 0.07);
+    set.right_wrist_m = pose[CocoIndex(CocoJoint::kRightKnee)] + Eigen::Vector3d(-0.03, -0.02, 0.07);
     set.left_elbow_pole = Eigen::Vector3d(-1, -0.2, 0);
     set.right_elbow_pole = Eigen::Vector3d(1, -0.2, 0);
   }

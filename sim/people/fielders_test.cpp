@@ -10,8 +10,6 @@
 namespace lego {
 namespace {
 
-int J(CocoJoint j) { return static_cast<int>(j); }
-
 const std::vector<std::pair<CocoJoint, CocoJoint>>& Bones() {
   static const std::vector<std::pair<CocoJoint, CocoJoint>> bones = {
       {CocoJoint::kRightShoulder, CocoJoint::kRightElbow}, {CocoJoint::kRightElbow, CocoJoint::kRightWrist},
@@ -30,10 +28,10 @@ void ExpectRigidPlantedAndCalm(const Motion& m, double t0, double t1, double max
   for (double t = t0 + 1e-3; t < t1; t += 1e-3) {
     const Pose3d p = m.PoseAt(t);
     for (const auto& [a, b] : Bones()) {
-      ASSERT_NEAR((p[J(a)] - p[J(b)]).norm(), (ref[J(a)] - ref[J(b)]).norm(), 1e-6) << t;
+      ASSERT_NEAR((p[CocoIndex(a)] - p[CocoIndex(b)]).norm(), (ref[CocoIndex(a)] - ref[CocoIndex(b)]).norm(), 1e-6) << t;
     }
     for (CocoJoint a : {CocoJoint::kLeftAnkle, CocoJoint::kRightAnkle}) {
-      ASSERT_LT((p[J(a)] - ref[J(a)]).norm(), 1e-3) << "foot moved at t=" << t;
+      ASSERT_LT((p[CocoIndex(a)] - ref[CocoIndex(a)]).norm(), 1e-3) << "foot moved at t=" << t;
     }
     for (int j = 0; j < kNumCocoJoints; ++j) {
       ASSERT_LT((p[j] - prev[j]).norm() / 1e-3, max_speed) << "joint " << j << " t=" << t;
@@ -46,17 +44,17 @@ TEST(CatcherMotion, CrouchesBehindThePlateFacingThePitcher) {
   const CatcherMotion c(1.85, Eigen::Vector3d(0.1, CatcherMotion::kGlovePlaneYM, 0.7), 2.0,
                         Hand::kLeft, 3);
   const Pose3d p = c.PoseAt(0.5);
-  const Eigen::Vector3d hips = 0.5 * (p[J(CocoJoint::kLeftHip)] + p[J(CocoJoint::kRightHip)]);
+  const Eigen::Vector3d hips = 0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]);
   EXPECT_NEAR(hips.z(), 0.55, 0.05);
   EXPECT_GE(hips.y(), -1.0);
   EXPECT_LE(hips.y(), -0.9);
   EXPECT_LT(std::abs(hips.x()), 0.1);
   // Facing +y: his right is +x; the nose is toward the pitcher.
-  EXPECT_GT(p[J(CocoJoint::kRightHip)].x(), p[J(CocoJoint::kLeftHip)].x());
-  EXPECT_GT(p[J(CocoJoint::kNose)].y(), p[J(CocoJoint::kNeck)].y());
+  EXPECT_GT(p[CocoIndex(CocoJoint::kRightHip)].x(), p[CocoIndex(CocoJoint::kLeftHip)].x());
+  EXPECT_GT(p[CocoIndex(CocoJoint::kNose)].y(), p[CocoIndex(CocoJoint::kNeck)].y());
   // Knees forward of the hips and well above the ankles (a crouch).
-  EXPECT_GT(p[J(CocoJoint::kLeftKnee)].y(), hips.y() + 0.15);
-  EXPECT_GT(p[J(CocoJoint::kLeftKnee)].z(), hips.z() - 0.1);
+  EXPECT_GT(p[CocoIndex(CocoJoint::kLeftKnee)].y(), hips.y() + 0.15);
+  EXPECT_GT(p[CocoIndex(CocoJoint::kLeftKnee)].z(), hips.z() - 0.1);
   // The whole body is behind the plate's rear point and below 1.3 m.
   for (int j = 0; j < kNumCocoJoints; ++j) {
     EXPECT_LT(p[j].y(), 0.0) << j;
@@ -83,7 +81,7 @@ TEST(CatcherMotion, GloveArrivesAtTheCatchPointOnTime) {
       }
       // The glove is on the gloved hand.
       const Pose3d p = c.PoseAt(catch_time);
-      const int wrist = J(glove == Hand::kLeft ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist);
+      const int wrist = CocoIndex(glove == Hand::kLeft ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist);
       EXPECT_NEAR((c.GloveAt(catch_time) - p[wrist]).norm(), c.GloveHoldDistance(), 1e-9);
     }
   }
@@ -104,7 +102,7 @@ TEST(UmpireMotion, SetsBehindTheCatcherInTheSlot) {
     const UmpireMotion u(1.85, rhb, 2.0, 4);
     const Pose3d stand = u.PoseAt(0.5), set = u.PoseAt(2.0);
     auto hips = [](const Pose3d& p) {
-      return Eigen::Vector3d(0.5 * (p[J(CocoJoint::kLeftHip)] + p[J(CocoJoint::kRightHip)]));
+      return Eigen::Vector3d(0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]));
     };
     EXPECT_NEAR(hips(stand).y(), -1.8, 0.1);
     EXPECT_NEAR(hips(set).y(), -1.8, 0.15);
@@ -112,16 +110,16 @@ TEST(UmpireMotion, SetsBehindTheCatcherInTheSlot) {
     EXPECT_LT(rhb ? hips(set).x() : -hips(set).x(), -0.15);
     // Dropped: hips at least 15 cm lower, trunk leaning, hands on the knees.
     EXPECT_LT(hips(set).z(), hips(stand).z() - 0.15);
-    EXPECT_GT(set[J(CocoJoint::kNeck)].y(), hips(set).y() + 0.2);
-    EXPECT_LT((set[J(CocoJoint::kLeftWrist)] - set[J(CocoJoint::kLeftKnee)]).norm(), 0.15);
-    EXPECT_LT((set[J(CocoJoint::kRightWrist)] - set[J(CocoJoint::kRightKnee)]).norm(), 0.15);
+    EXPECT_GT(set[CocoIndex(CocoJoint::kNeck)].y(), hips(set).y() + 0.2);
+    EXPECT_LT((set[CocoIndex(CocoJoint::kLeftWrist)] - set[CocoIndex(CocoJoint::kLeftKnee)]).norm(), 0.15);
+    EXPECT_LT((set[CocoIndex(CocoJoint::kRightWrist)] - set[CocoIndex(CocoJoint::kRightKnee)]).norm(), 0.15);
     // Head above the catcher's (the catcher's head is below 1.2 m).
-    EXPECT_GT(set[J(CocoJoint::kNose)].z(), 1.2);
+    EXPECT_GT(set[CocoIndex(CocoJoint::kNose)].z(), 1.2);
     EXPECT_LT(u.SetStartTime(), u.SetTime());
     // Slight sway while set.
     double moved = 0;
     for (double t = 2.0; t < 3.4; t += 0.05) {
-      moved = std::max(moved, (u.PoseAt(t)[J(CocoJoint::kNeck)] - set[J(CocoJoint::kNeck)]).norm());
+      moved = std::max(moved, (u.PoseAt(t)[CocoIndex(CocoJoint::kNeck)] - set[CocoIndex(CocoJoint::kNeck)]).norm());
     }
     EXPECT_GT(moved, 0.002);
     EXPECT_LT(moved, 0.05);

@@ -9,15 +9,13 @@
 #include <sstream>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kMph = 0.44704;
-
-int J(CocoJoint j) { return static_cast<int>(j); }
 
 // A PCG stream keyed by (seed, purpose, entity).
 pcg32 Stream(uint64_t seed, uint64_t purpose, int entity) {
@@ -76,9 +74,9 @@ struct TrunkFrame {
 };
 TrunkFrame FrameOf(const Pose3d& pose, const Eigen::Vector3d& pelvis) {
   TrunkFrame f;
-  f.shoulder_r = pose[J(CocoJoint::kRightShoulder)];
-  f.shoulder_l = pose[J(CocoJoint::kLeftShoulder)];
-  f.neck = pose[J(CocoJoint::kNeck)];
+  f.shoulder_r = pose[CocoIndex(CocoJoint::kRightShoulder)];
+  f.shoulder_l = pose[CocoIndex(CocoJoint::kLeftShoulder)];
+  f.neck = pose[CocoIndex(CocoJoint::kNeck)];
   f.right = (f.shoulder_r - f.shoulder_l).normalized();
   f.up = (f.neck - pelvis).normalized();
   f.forward = f.up.cross(f.right);
@@ -313,7 +311,7 @@ PitcherDelivery::PitcherDelivery(const PitcherSpec& spec, const PitcherStyle& st
   release_rates_ = rates;
 
   // The leg peak is where the stride knee is highest (as a tracker sees it).
-  const int knee = J(mirror_ ? CocoJoint::kRightKnee : CocoJoint::kLeftKnee);
+  const int knee = CocoIndex(mirror_ ? CocoJoint::kRightKnee : CocoJoint::kLeftKnee);
   auto knee_z = [&](double t) { return PoseAt(t)[knee].z(); };
   double best_z = -1e9;
   for (double t = first_movement_s_; t <= foot_plant_s_; t += 2e-3) {
@@ -407,7 +405,7 @@ void PitcherDelivery::Build() {
   // Eyes on the plate.
   auto look_home = [&](BodyTargets* t) {
     const Pose3d pose = solve(*t);
-    const Eigen::Vector3d neck = pose[J(CocoJoint::kNeck)];
+    const Eigen::Vector3d neck = pose[CocoIndex(CocoJoint::kNeck)];
     const Eigen::Vector3d d = Eigen::Vector3d(0, 0.3, 0.9) - neck;
     const double yaw_world = std::atan2(d.x(), d.y());
     double rel = std::remainder(yaw_world - t->trunk_yaw_rad, 2 * kPi);
@@ -935,8 +933,8 @@ Pose3d PitcherDelivery::PoseAt(double t) const {
   {
     const Pose3d trunk = SolvePose(proportions_, targets);
     const double arm = proportions_.UpperArm() + proportions_.Forearm();
-    SoftReach(trunk[J(CocoJoint::kRightShoulder)], arm, &targets.right_wrist_m);
-    SoftReach(trunk[J(CocoJoint::kLeftShoulder)], arm, &targets.left_wrist_m);
+    SoftReach(trunk[CocoIndex(CocoJoint::kRightShoulder)], arm, &targets.right_wrist_m);
+    SoftReach(trunk[CocoIndex(CocoJoint::kLeftShoulder)], arm, &targets.left_wrist_m);
   }
   return SolvePose(proportions_, mirror_ ? MirrorTargetsAcrossX0(targets) : targets);
 }
@@ -945,8 +943,8 @@ double PitcherDelivery::BallHoldDistance() const { return 0.045 * proportions_.h
 
 Eigen::Vector3d PitcherDelivery::BallInHand(double t) const {
   const Pose3d pose = PoseAt(t);
-  const Eigen::Vector3d wrist = pose[J(mirror_ ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist)];
-  const Eigen::Vector3d elbow = pose[J(mirror_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow)];
+  const Eigen::Vector3d wrist = pose[CocoIndex(mirror_ ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist)];
+  const Eigen::Vector3d elbow = pose[CocoIndex(mirror_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow)];
   return wrist + BallHoldDistance() * (wrist - elbow).normalized();
 }
 

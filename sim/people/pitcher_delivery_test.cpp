@@ -12,8 +12,6 @@
 namespace lego {
 namespace {
 
-int J(CocoJoint j) { return static_cast<int>(j); }
-
 // Independent facts (official rules / Statcast, see shared/REFERENCE.md).
 constexpr double kRubberY = 18.44;     // 60 ft 6 in
 constexpr double kRubberTopZ = 0.254;  // 10 in
@@ -105,14 +103,14 @@ TEST(PitcherDelivery, BoneLengthsConstantEveryMillisecond) {
     for (double t = d.FirstMovementTime() - 0.2; t < d.ReleaseTime() + 1.2; t += 1e-3) {
       const Pose3d p = d.PoseAt(t);
       for (const auto& [a, b] : Bones()) {
-        ASSERT_NEAR((p[J(a)] - p[J(b)]).norm(), (ref[J(a)] - ref[J(b)]).norm(), 1e-6)
-            << "t=" << t << " bone " << J(a) << "-" << J(b);
+        ASSERT_NEAR((p[CocoIndex(a)] - p[CocoIndex(b)]).norm(), (ref[CocoIndex(a)] - ref[CocoIndex(b)]).norm(), 1e-6)
+            << "t=" << t << " bone " << CocoIndex(a) << "-" << CocoIndex(b);
       }
     }
     // And those lengths are the proportions'.
     const BodyProportions& bp = d.proportions();
-    EXPECT_NEAR((ref[J(CocoJoint::kLeftHip)] - ref[J(CocoJoint::kLeftKnee)]).norm(), bp.Thigh(), 1e-9);
-    EXPECT_NEAR((ref[J(CocoJoint::kRightElbow)] - ref[J(CocoJoint::kRightWrist)]).norm(), bp.Forearm(), 1e-9);
+    EXPECT_NEAR((ref[CocoIndex(CocoJoint::kLeftHip)] - ref[CocoIndex(CocoJoint::kLeftKnee)]).norm(), bp.Thigh(), 1e-9);
+    EXPECT_NEAR((ref[CocoIndex(CocoJoint::kRightElbow)] - ref[CocoIndex(CocoJoint::kRightWrist)]).norm(), bp.Forearm(), 1e-9);
   }
 }
 
@@ -191,8 +189,8 @@ TEST(PitcherDelivery, OnlyTheThrowingArmExceeds40MetresPerSecondDuringAccelerati
     const Hand hand = id % 2 ? Hand::kLeft : Hand::kRight;
     const PitchingPosition pos = id % 3 ? PitchingPosition::kWindup : PitchingPosition::kStretch;
     const PitcherDelivery d(Spec(id, pos, hand, id % 2 ? "SL" : "FF"), DrawPitcherStyle(5, id), id);
-    const int wrist = J(hand == Hand::kRight ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
-    const int elbow = J(hand == Hand::kRight ? CocoJoint::kRightElbow : CocoJoint::kLeftElbow);
+    const int wrist = CocoIndex(hand == Hand::kRight ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
+    const int elbow = CocoIndex(hand == Hand::kRight ? CocoJoint::kRightElbow : CocoJoint::kLeftElbow);
     const double dt = 1e-3;
     Pose3d prev = d.PoseAt(d.FirstMovementTime() - 0.1);
     double arm_peak = 0;
@@ -226,7 +224,7 @@ TEST(PitcherDelivery, BallInHandIsContinuousAndFastAtRelease) {
     }
     // The ball stays within a hand's length of the wrist.
     const Pose3d pose = d.PoseAt(d.ReleaseTime());
-    const int wrist = J(hand == Hand::kRight ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
+    const int wrist = CocoIndex(hand == Hand::kRight ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
     EXPECT_NEAR((d.ReleasePoint() - pose[wrist]).norm(), d.BallHoldDistance(), 1e-9);
     EXPECT_GT(d.BallHoldDistance(), 0.04);
     EXPECT_LT(d.BallHoldDistance(), 0.12);
@@ -247,8 +245,8 @@ TEST(PitcherDelivery, PivotFootOnRubberThenStrideFootPlanted) {
     const PitchingPosition pos = id % 4 < 2 ? PitchingPosition::kWindup : PitchingPosition::kStretch;
     const PitcherDelivery d(Spec(id, pos, hand), DrawPitcherStyle(11, id), id);
     const double ankle_h = d.proportions().AnkleHeight();
-    const int pivot = J(hand == Hand::kRight ? CocoJoint::kRightAnkle : CocoJoint::kLeftAnkle);
-    const int stride = J(hand == Hand::kRight ? CocoJoint::kLeftAnkle : CocoJoint::kRightAnkle);
+    const int pivot = CocoIndex(hand == Hand::kRight ? CocoJoint::kRightAnkle : CocoJoint::kLeftAnkle);
+    const int stride = CocoIndex(hand == Hand::kRight ? CocoJoint::kLeftAnkle : CocoJoint::kRightAnkle);
     // Pivot foot on the rubber (its front edge within a foot length, at the
     // rubber's height) from the set until well into the stride.
     const double stride_mid = 0.5 * (d.LegPeakTime() + d.FootPlantTime());
@@ -278,7 +276,7 @@ TEST(PitcherDelivery, FeetNeverGoBelowTheMound) {
     for (double t = d.FirstMovementTime(); t < d.ReleaseTime() + 1.5; t += 2e-3) {
       const Pose3d p = d.PoseAt(t);
       for (CocoJoint a : {CocoJoint::kLeftAnkle, CocoJoint::kRightAnkle}) {
-        const Eigen::Vector3d v = p[J(a)];
+        const Eigen::Vector3d v = p[CocoIndex(a)];
         // Rules: flat at 10 in to 6 in in front of the rubber, then 1 in/ft down.
         const double surface = std::clamp(kRubberTopZ - std::max(0.0, (kRubberY - 0.1524 - v.y()) / 12.0), 0.0, kRubberTopZ);
         ASSERT_GE(v.z(), surface + d.proportions().AnkleHeight() - 1e-6) << t;
@@ -302,7 +300,7 @@ TEST(PitcherDelivery, StillInTheSetAndLegHighestAtLegPeak) {
     for (int j = 0; j < kNumCocoJoints; ++j) moved = std::max(moved, (after[j] - set[j]).norm());
     EXPECT_GT(moved, 0.01);
     // The stride knee is highest at the leg peak.
-    const int knee = J(CocoJoint::kLeftKnee);
+    const int knee = CocoIndex(CocoJoint::kLeftKnee);
     const double peak_z = d.PoseAt(d.LegPeakTime())[knee].z();
     for (double t = d.FirstMovementTime(); t < d.ReleaseTime() + 1; t += 1e-3) {
       ASSERT_LE(d.PoseAt(t)[knee].z(), peak_z + 1e-9) << t;
@@ -350,7 +348,7 @@ TEST(PitcherDelivery, DeterministicAndVariesWithSeedAndPitchType) {
   const PitcherDelivery b(Spec(2, PitchingPosition::kStretch, Hand::kRight), style, 31);
   const PitcherDelivery c(Spec(2, PitchingPosition::kStretch, Hand::kRight), style, 32);
   EXPECT_EQ(a.ReleaseTime(), b.ReleaseTime());
-  EXPECT_EQ(a.PoseAt(0.9)[J(CocoJoint::kRightWrist)], b.PoseAt(0.9)[J(CocoJoint::kRightWrist)]);
+  EXPECT_EQ(a.PoseAt(0.9)[CocoIndex(CocoJoint::kRightWrist)], b.PoseAt(0.9)[CocoIndex(CocoJoint::kRightWrist)]);
   EXPECT_NE(a.ReleasePoint(), c.ReleasePoint());
   // Pitch-to-pitch variation is small.
   EXPECT_LT((a.ReleasePoint() - c.ReleasePoint()).norm(), 0.15);
@@ -367,7 +365,7 @@ TEST(PitcherDelivery, DeterministicAndVariesWithSeedAndPitchType) {
   // Curveballs come from a slightly higher slot, sliders from a lower one:
   // the angle of shoulder -> ball above horizontal at release.
   auto slot = [](const PitcherDelivery& d) {
-    const Eigen::Vector3d v = d.ReleasePoint() - d.PoseAt(d.ReleaseTime())[J(CocoJoint::kRightShoulder)];
+    const Eigen::Vector3d v = d.ReleasePoint() - d.PoseAt(d.ReleaseTime())[CocoIndex(CocoJoint::kRightShoulder)];
     return std::atan2(v.z(), std::abs(v.x()));
   };
   const PitcherDelivery cu(Spec(2, PitchingPosition::kStretch, Hand::kRight, "CU"), style, 31);

@@ -6,11 +6,11 @@
 #include <sstream>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Segment fractions of standing height. Lengths after Winter (2009), Fig. 4.1
 // (Drillis & Contini): shoulder height 0.818 H, hip joint 0.530 H, knee 0.285 H,
@@ -51,8 +51,6 @@ constexpr double kShankRadius = 0.030;
 constexpr double kFootRadius = 0.020;
 constexpr double kFootBack = 0.035;     // ankle to heel end point
 constexpr double kFootForward = 0.077;  // ankle to toe end point
-
-int J(CocoJoint j) { return static_cast<int>(j); }
 
 double WrapAngle(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
@@ -163,15 +161,15 @@ Pose3d SolvePose(const BodyProportions& p, const BodyTargets& t) {
   const double h = p.height_m;
   const Eigen::Matrix3d pelvis = PartFrame(t.pelvis_yaw_rad, 0, 0);
   const Eigen::Vector3d hip_offset = 0.5 * p.HipWidth() * pelvis.col(0);
-  pose[J(CocoJoint::kRightHip)] = t.pelvis_m + hip_offset;
-  pose[J(CocoJoint::kLeftHip)] = t.pelvis_m - hip_offset;
+  pose[CocoIndex(CocoJoint::kRightHip)] = t.pelvis_m + hip_offset;
+  pose[CocoIndex(CocoJoint::kLeftHip)] = t.pelvis_m - hip_offset;
 
   const Eigen::Matrix3d trunk = PartFrame(t.trunk_yaw_rad, t.trunk_pitch_rad, t.trunk_roll_rad);
   const Eigen::Vector3d neck = t.pelvis_m + p.TrunkLength() * trunk.col(2);
-  pose[J(CocoJoint::kNeck)] = neck;
+  pose[CocoIndex(CocoJoint::kNeck)] = neck;
   const Eigen::Vector3d shoulder_offset = 0.5 * p.ShoulderWidth() * trunk.col(0);
-  pose[J(CocoJoint::kRightShoulder)] = neck + shoulder_offset;
-  pose[J(CocoJoint::kLeftShoulder)] = neck - shoulder_offset;
+  pose[CocoIndex(CocoJoint::kRightShoulder)] = neck + shoulder_offset;
+  pose[CocoIndex(CocoJoint::kLeftShoulder)] = neck - shoulder_offset;
 
   // Head: yaw about the trunk's axis, then nod about the head's right axis.
   const Eigen::Matrix3d head =
@@ -180,23 +178,23 @@ Pose3d SolvePose(const BodyProportions& p, const BodyTargets& t) {
   auto head_point = [&](double right, double forward, double up) -> Eigen::Vector3d {
     return neck + h * (right * head.col(0) + forward * head.col(1) + up * head.col(2));
   };
-  pose[J(CocoJoint::kNose)] = head_point(0, kNoseForward, kNoseUp);
-  pose[J(CocoJoint::kRightEye)] = head_point(kEyeHalfSpacing, kEyeForward, kEyeUp);
-  pose[J(CocoJoint::kLeftEye)] = head_point(-kEyeHalfSpacing, kEyeForward, kEyeUp);
-  pose[J(CocoJoint::kRightEar)] = head_point(kEarHalfSpacing, kEarForward, kEarUp);
-  pose[J(CocoJoint::kLeftEar)] = head_point(-kEarHalfSpacing, kEarForward, kEarUp);
+  pose[CocoIndex(CocoJoint::kNose)] = head_point(0, kNoseForward, kNoseUp);
+  pose[CocoIndex(CocoJoint::kRightEye)] = head_point(kEyeHalfSpacing, kEyeForward, kEyeUp);
+  pose[CocoIndex(CocoJoint::kLeftEye)] = head_point(-kEyeHalfSpacing, kEyeForward, kEyeUp);
+  pose[CocoIndex(CocoJoint::kRightEar)] = head_point(kEarHalfSpacing, kEarForward, kEarUp);
+  pose[CocoIndex(CocoJoint::kLeftEar)] = head_point(-kEarHalfSpacing, kEarForward, kEarUp);
 
-  SolveTwoBone(pose[J(CocoJoint::kRightHip)], t.right_ankle_m, p.Thigh(), p.Shank(),
-               t.right_knee_pole, &pose[J(CocoJoint::kRightKnee)],
-               &pose[J(CocoJoint::kRightAnkle)]);
-  SolveTwoBone(pose[J(CocoJoint::kLeftHip)], t.left_ankle_m, p.Thigh(), p.Shank(),
-               t.left_knee_pole, &pose[J(CocoJoint::kLeftKnee)], &pose[J(CocoJoint::kLeftAnkle)]);
-  SolveTwoBone(pose[J(CocoJoint::kRightShoulder)], t.right_wrist_m, p.UpperArm(), p.Forearm(),
-               t.right_elbow_pole, &pose[J(CocoJoint::kRightElbow)],
-               &pose[J(CocoJoint::kRightWrist)]);
-  SolveTwoBone(pose[J(CocoJoint::kLeftShoulder)], t.left_wrist_m, p.UpperArm(), p.Forearm(),
-               t.left_elbow_pole, &pose[J(CocoJoint::kLeftElbow)],
-               &pose[J(CocoJoint::kLeftWrist)]);
+  SolveTwoBone(pose[CocoIndex(CocoJoint::kRightHip)], t.right_ankle_m, p.Thigh(), p.Shank(),
+               t.right_knee_pole, &pose[CocoIndex(CocoJoint::kRightKnee)],
+               &pose[CocoIndex(CocoJoint::kRightAnkle)]);
+  SolveTwoBone(pose[CocoIndex(CocoJoint::kLeftHip)], t.left_ankle_m, p.Thigh(), p.Shank(),
+               t.left_knee_pole, &pose[CocoIndex(CocoJoint::kLeftKnee)], &pose[CocoIndex(CocoJoint::kLeftAnkle)]);
+  SolveTwoBone(pose[CocoIndex(CocoJoint::kRightShoulder)], t.right_wrist_m, p.UpperArm(), p.Forearm(),
+               t.right_elbow_pole, &pose[CocoIndex(CocoJoint::kRightElbow)],
+               &pose[CocoIndex(CocoJoint::kRightWrist)]);
+  SolveTwoBone(pose[CocoIndex(CocoJoint::kLeftShoulder)], t.left_wrist_m, p.UpperArm(), p.Forearm(),
+               t.left_elbow_pole, &pose[CocoIndex(CocoJoint::kLeftElbow)],
+               &pose[CocoIndex(CocoJoint::kLeftWrist)]);
   return pose;
 }
 
@@ -354,37 +352,37 @@ std::vector<BodyCapsule> BodyCapsules(const BodyProportions& p, const Pose3d& po
   std::vector<BodyCapsule> out;
   out.reserve(std::size(kLimbCapsules) + 6);
   for (const CapsuleDef& d : kLimbCapsules) {
-    out.push_back({J(d.a), J(d.b), d.radius * h, pose[J(d.a)], pose[J(d.b)]});
+    out.push_back({CocoIndex(d.a), CocoIndex(d.b), d.radius * h, pose[CocoIndex(d.a)], pose[CocoIndex(d.b)]});
   }
   const Eigen::Vector3d pelvis =
-      0.5 * (pose[J(CocoJoint::kRightHip)] + pose[J(CocoJoint::kLeftHip)]);
-  const Eigen::Vector3d neck = pose[J(CocoJoint::kNeck)];
+      0.5 * (pose[CocoIndex(CocoJoint::kRightHip)] + pose[CocoIndex(CocoJoint::kLeftHip)]);
+  const Eigen::Vector3d neck = pose[CocoIndex(CocoJoint::kNeck)];
   // Trunk core (chest and belly depth): mid-hip is not a COCO joint, so the
   // capsule is tagged with the neck at both ends.
-  out.push_back({J(CocoJoint::kNeck), J(CocoJoint::kNeck), kTorsoCoreRadius * h,
+  out.push_back({CocoIndex(CocoJoint::kNeck), CocoIndex(CocoJoint::kNeck), kTorsoCoreRadius * h,
                  pelvis + (neck - pelvis) * 0.15, neck - (neck - pelvis) * 0.12});
   // Head sphere: centre between the ears, nudged toward the nose.
   const Eigen::Vector3d ear_mid =
-      0.5 * (pose[J(CocoJoint::kRightEar)] + pose[J(CocoJoint::kLeftEar)]);
-  Eigen::Vector3d head_forward = pose[J(CocoJoint::kNose)] - ear_mid;
+      0.5 * (pose[CocoIndex(CocoJoint::kRightEar)] + pose[CocoIndex(CocoJoint::kLeftEar)]);
+  Eigen::Vector3d head_forward = pose[CocoIndex(CocoJoint::kNose)] - ear_mid;
   head_forward.normalize();
   const Eigen::Vector3d head_centre =
       ear_mid + kHeadCentreForward * h * head_forward +
       (kHeadCentreUp - kEarUp) * h * (ear_mid - neck).normalized();
   out.push_back(
-      {J(CocoJoint::kNeck), J(CocoJoint::kNose), kNeckRadius * h, neck, head_centre});
-  out.push_back({J(CocoJoint::kNose), J(CocoJoint::kNose), kHeadRadius * h, head_centre,
+      {CocoIndex(CocoJoint::kNeck), CocoIndex(CocoJoint::kNose), kNeckRadius * h, neck, head_centre});
+  out.push_back({CocoIndex(CocoJoint::kNose), CocoIndex(CocoJoint::kNose), kHeadRadius * h, head_centre,
                  head_centre});
   // Feet: flat, pointing where the knee points (horizontally), falling back on
   // the pelvis's facing when the leg is straight.
-  const Eigen::Vector3d right = pose[J(CocoJoint::kRightHip)] - pose[J(CocoJoint::kLeftHip)];
+  const Eigen::Vector3d right = pose[CocoIndex(CocoJoint::kRightHip)] - pose[CocoIndex(CocoJoint::kLeftHip)];
   Eigen::Vector3d pelvis_forward = Eigen::Vector3d::UnitZ().cross(right);
   pelvis_forward.z() = 0;
   if (pelvis_forward.norm() > 1e-12) pelvis_forward.normalize();
   const CocoJoint legs[2][3] = {{CocoJoint::kRightHip, CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
                                 {CocoJoint::kLeftHip, CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle}};
   for (const auto& leg : legs) {
-    const Eigen::Vector3d hip = pose[J(leg[0])], knee = pose[J(leg[1])], ankle = pose[J(leg[2])];
+    const Eigen::Vector3d hip = pose[CocoIndex(leg[0])], knee = pose[CocoIndex(leg[1])], ankle = pose[CocoIndex(leg[2])];
     Eigen::Vector3d axis = ankle - hip;
     if (axis.norm() > 1e-12) axis.normalize();
     Eigen::Vector3d bend = (knee - hip) - (knee - hip).dot(axis) * axis;
@@ -394,7 +392,7 @@ std::vector<BodyCapsule> BodyCapsules(const BodyProportions& p, const Pose3d& po
     dir.normalize();
     const Eigen::Vector3d sole =
         ankle - (p.AnkleHeight() - kFootRadius * h) * Eigen::Vector3d::UnitZ();
-    out.push_back({J(leg[2]), J(leg[2]), kFootRadius * h, sole - kFootBack * h * dir,
+    out.push_back({CocoIndex(leg[2]), CocoIndex(leg[2]), kFootRadius * h, sole - kFootBack * h * dir,
                    sole + kFootForward * h * dir});
   }
   return out;

@@ -8,13 +8,11 @@
 #include <set>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-int J(CocoJoint j) { return static_cast<int>(j); }
 
 double U(pcg32& rng, double a, double b) { return a + (b - a) * (rng() / 4294967296.0); }
 
@@ -38,7 +36,7 @@ BodyTargets Standing(const BodyProportions& p) {
 }
 
 void ExpectBonesExact(const BodyProportions& p, const Pose3d& pose, double tol) {
-  auto len = [&](CocoJoint a, CocoJoint b) { return (pose[J(a)] - pose[J(b)]).norm(); };
+  auto len = [&](CocoJoint a, CocoJoint b) { return (pose[CocoIndex(a)] - pose[CocoIndex(b)]).norm(); };
   EXPECT_NEAR(len(CocoJoint::kRightShoulder, CocoJoint::kRightElbow), p.UpperArm(), tol);
   EXPECT_NEAR(len(CocoJoint::kLeftShoulder, CocoJoint::kLeftElbow), p.UpperArm(), tol);
   EXPECT_NEAR(len(CocoJoint::kRightElbow, CocoJoint::kRightWrist), p.Forearm(), tol);
@@ -96,26 +94,26 @@ TEST(Skeleton, SolvePoseHitsReachableTargetsExactly) {
     const Pose3d trunk = SolvePose(p, t);
     const double arm = p.UpperArm() + p.Forearm(), leg = p.Thigh() + p.Shank();
     const double arm_min = std::abs(p.UpperArm() - p.Forearm()), leg_min = std::abs(p.Thigh() - p.Shank());
-    t.left_wrist_m = trunk[J(CocoJoint::kLeftShoulder)] + U(rng, arm_min + 0.01, arm * 0.999) * RandomUnit(rng);
-    t.right_wrist_m = trunk[J(CocoJoint::kRightShoulder)] + U(rng, arm_min + 0.01, arm * 0.999) * RandomUnit(rng);
-    t.left_ankle_m = trunk[J(CocoJoint::kLeftHip)] + U(rng, leg_min + 0.01, leg * 0.999) * RandomUnit(rng);
-    t.right_ankle_m = trunk[J(CocoJoint::kRightHip)] + U(rng, leg_min + 0.01, leg * 0.999) * RandomUnit(rng);
+    t.left_wrist_m = trunk[CocoIndex(CocoJoint::kLeftShoulder)] + U(rng, arm_min + 0.01, arm * 0.999) * RandomUnit(rng);
+    t.right_wrist_m = trunk[CocoIndex(CocoJoint::kRightShoulder)] + U(rng, arm_min + 0.01, arm * 0.999) * RandomUnit(rng);
+    t.left_ankle_m = trunk[CocoIndex(CocoJoint::kLeftHip)] + U(rng, leg_min + 0.01, leg * 0.999) * RandomUnit(rng);
+    t.right_ankle_m = trunk[CocoIndex(CocoJoint::kRightHip)] + U(rng, leg_min + 0.01, leg * 0.999) * RandomUnit(rng);
     t.left_knee_pole = RandomUnit(rng);
     t.right_knee_pole = RandomUnit(rng);
     t.left_elbow_pole = RandomUnit(rng);
     t.right_elbow_pole = RandomUnit(rng);
     const Pose3d pose = SolvePose(p, t);
-    EXPECT_LT((pose[J(CocoJoint::kLeftWrist)] - t.left_wrist_m).norm(), 1e-9);
-    EXPECT_LT((pose[J(CocoJoint::kRightWrist)] - t.right_wrist_m).norm(), 1e-9);
-    EXPECT_LT((pose[J(CocoJoint::kLeftAnkle)] - t.left_ankle_m).norm(), 1e-9);
-    EXPECT_LT((pose[J(CocoJoint::kRightAnkle)] - t.right_ankle_m).norm(), 1e-9);
+    EXPECT_LT((pose[CocoIndex(CocoJoint::kLeftWrist)] - t.left_wrist_m).norm(), 1e-9);
+    EXPECT_LT((pose[CocoIndex(CocoJoint::kRightWrist)] - t.right_wrist_m).norm(), 1e-9);
+    EXPECT_LT((pose[CocoIndex(CocoJoint::kLeftAnkle)] - t.left_ankle_m).norm(), 1e-9);
+    EXPECT_LT((pose[CocoIndex(CocoJoint::kRightAnkle)] - t.right_ankle_m).norm(), 1e-9);
     ExpectBonesExact(p, pose, 1e-9);
     // The knee bends toward its pole: its offset from the hip-ankle line has
     // a non-negative component along the pole.
-    const Eigen::Vector3d hip = pose[J(CocoJoint::kLeftHip)], ankle = pose[J(CocoJoint::kLeftAnkle)];
+    const Eigen::Vector3d hip = pose[CocoIndex(CocoJoint::kLeftHip)], ankle = pose[CocoIndex(CocoJoint::kLeftAnkle)];
     const Eigen::Vector3d d = (ankle - hip).normalized();
-    const Eigen::Vector3d off = (pose[J(CocoJoint::kLeftKnee)] - hip) -
-                                (pose[J(CocoJoint::kLeftKnee)] - hip).dot(d) * d;
+    const Eigen::Vector3d off = (pose[CocoIndex(CocoJoint::kLeftKnee)] - hip) -
+                                (pose[CocoIndex(CocoJoint::kLeftKnee)] - hip).dot(d) * d;
     EXPECT_GE(off.dot(t.left_knee_pole), -1e-9);
   }
 }
@@ -126,28 +124,28 @@ TEST(Skeleton, SolvePoseClampsUnreachableTargetsAlongTheirDirection) {
   for (int trial = 0; trial < 200; ++trial) {
     BodyTargets t = Standing(p);
     const Pose3d trunk = SolvePose(p, t);
-    const Eigen::Vector3d s = trunk[J(CocoJoint::kRightShoulder)];
+    const Eigen::Vector3d s = trunk[CocoIndex(CocoJoint::kRightShoulder)];
     const Eigen::Vector3d dir = RandomUnit(rng);
     const double arm = p.UpperArm() + p.Forearm();
     t.right_wrist_m = s + U(rng, 1.01, 5.0) * arm * dir;
-    const Eigen::Vector3d h = trunk[J(CocoJoint::kLeftHip)];
+    const Eigen::Vector3d h = trunk[CocoIndex(CocoJoint::kLeftHip)];
     const Eigen::Vector3d dir2 = RandomUnit(rng);
     t.left_ankle_m = h + U(rng, 1.01, 5.0) * (p.Thigh() + p.Shank()) * dir2;
     const Pose3d pose = SolvePose(p, t);
-    const Eigen::Vector3d w = pose[J(CocoJoint::kRightWrist)] - s;
+    const Eigen::Vector3d w = pose[CocoIndex(CocoJoint::kRightWrist)] - s;
     EXPECT_NEAR(w.norm(), arm, 1e-9);
     EXPECT_GT(w.normalized().dot(dir), 1 - 1e-12);
-    const Eigen::Vector3d a = pose[J(CocoJoint::kLeftAnkle)] - h;
+    const Eigen::Vector3d a = pose[CocoIndex(CocoJoint::kLeftAnkle)] - h;
     EXPECT_NEAR(a.norm(), p.Thigh() + p.Shank(), 1e-9);
     EXPECT_GT(a.normalized().dot(dir2), 1 - 1e-12);
     ExpectBonesExact(p, pose, 1e-9);
   }
   // Too close to the root: the limb folds as far as it can, along the direction.
   BodyTargets t = Standing(p);
-  const Eigen::Vector3d s = SolvePose(p, t)[J(CocoJoint::kRightShoulder)];
+  const Eigen::Vector3d s = SolvePose(p, t)[CocoIndex(CocoJoint::kRightShoulder)];
   t.right_wrist_m = s + Eigen::Vector3d(0, 0.01, 0);
   const Pose3d pose = SolvePose(p, t);
-  const Eigen::Vector3d w = pose[J(CocoJoint::kRightWrist)] - s;
+  const Eigen::Vector3d w = pose[CocoIndex(CocoJoint::kRightWrist)] - s;
   EXPECT_NEAR(w.norm(), p.UpperArm() - p.Forearm(), 1e-9);
   EXPECT_GT(w.normalized().y(), 1 - 1e-9);
 }
@@ -158,35 +156,35 @@ TEST(Skeleton, TrunkHipsAndFaceFollowTheAngles) {
   t.pelvis_yaw_rad = t.trunk_yaw_rad = kPi;  // facing home (-y)
   Pose3d pose = SolvePose(p, t);
   // Facing -y, the right side is -x.
-  EXPECT_LT(pose[J(CocoJoint::kRightHip)].x(), pose[J(CocoJoint::kLeftHip)].x());
-  EXPECT_LT(pose[J(CocoJoint::kRightShoulder)].x(), pose[J(CocoJoint::kLeftShoulder)].x());
-  EXPECT_LT(pose[J(CocoJoint::kRightEye)].x(), pose[J(CocoJoint::kLeftEye)].x());
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kRightHip)].x(), pose[CocoIndex(CocoJoint::kLeftHip)].x());
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kRightShoulder)].x(), pose[CocoIndex(CocoJoint::kLeftShoulder)].x());
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kRightEye)].x(), pose[CocoIndex(CocoJoint::kLeftEye)].x());
   // Nose in front of the neck and ears, eyes above the nose.
-  EXPECT_LT(pose[J(CocoJoint::kNose)].y(), pose[J(CocoJoint::kNeck)].y() - 0.05);
-  EXPECT_LT(pose[J(CocoJoint::kNose)].y(), pose[J(CocoJoint::kRightEar)].y());
-  EXPECT_GT(pose[J(CocoJoint::kRightEye)].z(), pose[J(CocoJoint::kNose)].z());
-  EXPECT_NEAR((pose[J(CocoJoint::kNeck)] - t.pelvis_m).norm(), p.TrunkLength(), 1e-12);
-  EXPECT_NEAR(pose[J(CocoJoint::kNeck)].z() - t.pelvis_m.z(), p.TrunkLength(), 1e-12);
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kNose)].y(), pose[CocoIndex(CocoJoint::kNeck)].y() - 0.05);
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kNose)].y(), pose[CocoIndex(CocoJoint::kRightEar)].y());
+  EXPECT_GT(pose[CocoIndex(CocoJoint::kRightEye)].z(), pose[CocoIndex(CocoJoint::kNose)].z());
+  EXPECT_NEAR((pose[CocoIndex(CocoJoint::kNeck)] - t.pelvis_m).norm(), p.TrunkLength(), 1e-12);
+  EXPECT_NEAR(pose[CocoIndex(CocoJoint::kNeck)].z() - t.pelvis_m.z(), p.TrunkLength(), 1e-12);
 
   // Leaning forward moves the neck toward the facing direction.
   t.trunk_pitch_rad = 0.5;
   pose = SolvePose(p, t);
-  EXPECT_NEAR(pose[J(CocoJoint::kNeck)].y() - t.pelvis_m.y(), -p.TrunkLength() * std::sin(0.5), 1e-12);
+  EXPECT_NEAR(pose[CocoIndex(CocoJoint::kNeck)].y() - t.pelvis_m.y(), -p.TrunkLength() * std::sin(0.5), 1e-12);
   // Positive roll lowers the right shoulder.
   t.trunk_pitch_rad = 0;
   t.trunk_roll_rad = 0.3;
   pose = SolvePose(p, t);
-  EXPECT_LT(pose[J(CocoJoint::kRightShoulder)].z(), pose[J(CocoJoint::kLeftShoulder)].z() - 0.05);
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kRightShoulder)].z(), pose[CocoIndex(CocoJoint::kLeftShoulder)].z() - 0.05);
   // Head yaw toward the right shoulder turns the nose toward -x here.
   t.trunk_roll_rad = 0;
   t.head_yaw_rad = 1.0;
   pose = SolvePose(p, t);
-  EXPECT_LT(pose[J(CocoJoint::kNose)].x(), pose[J(CocoJoint::kNeck)].x() - 0.05);
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kNose)].x(), pose[CocoIndex(CocoJoint::kNeck)].x() - 0.05);
   // Head pitch down lowers the nose.
   t.head_yaw_rad = 0;
-  const double nose_z = SolvePose(p, t)[J(CocoJoint::kNose)].z();
+  const double nose_z = SolvePose(p, t)[CocoIndex(CocoJoint::kNose)].z();
   t.head_pitch_rad = 0.5;
-  EXPECT_LT(SolvePose(p, t)[J(CocoJoint::kNose)].z(), nose_z - 0.02);
+  EXPECT_LT(SolvePose(p, t)[CocoIndex(CocoJoint::kNose)].z(), nose_z - 0.02);
 }
 
 TEST(Skeleton, BlendUsesShortestArcForAngles) {
@@ -268,14 +266,14 @@ TEST(Skeleton, CapsulesSpanTheirJointsAndRadiiMatchJointRadius) {
   for (int j = 0; j < kNumCocoJoints; ++j) EXPECT_GT(JointRadius(p, j), 0) << j;
   for (CocoJoint j : {CocoJoint::kNeck, CocoJoint::kRightWrist, CocoJoint::kLeftAnkle,
                       CocoJoint::kRightKnee, CocoJoint::kLeftShoulder, CocoJoint::kNose}) {
-    EXPECT_TRUE(covered.count(J(j))) << J(j);
+    EXPECT_TRUE(covered.count(CocoIndex(j))) << CocoIndex(j);
   }
   EXPECT_EQ(JointRadius(p, -1), 0);
   EXPECT_EQ(JointRadius(p, kNumCocoJoints), 0);
   // Limb capsules end at the joints they name; feet reach down to the sole.
   double lowest = 1e9;
   for (const BodyCapsule& c : caps) {
-    if (c.joint_a != c.joint_b && c.joint_a != J(CocoJoint::kNeck)) {
+    if (c.joint_a != c.joint_b && c.joint_a != CocoIndex(CocoJoint::kNeck)) {
       EXPECT_LT((c.a_m - pose[c.joint_a]).norm(), 1e-12);
       EXPECT_LT((c.b_m - pose[c.joint_b]).norm(), 1e-12);
     }
@@ -284,16 +282,16 @@ TEST(Skeleton, CapsulesSpanTheirJointsAndRadiiMatchJointRadius) {
   EXPECT_NEAR(lowest, 0.0, 1e-9);  // standing on z = 0
   // The head sphere encloses the face points.
   for (const BodyCapsule& c : caps) {
-    if (c.joint_a == J(CocoJoint::kNose) && c.joint_b == J(CocoJoint::kNose)) {
+    if (c.joint_a == CocoIndex(CocoJoint::kNose) && c.joint_b == CocoIndex(CocoJoint::kNose)) {
       for (CocoJoint f : {CocoJoint::kNose, CocoJoint::kRightEye, CocoJoint::kLeftEar}) {
-        EXPECT_LT((pose[J(f)] - c.a_m).norm(), c.radius_m + 0.01);
+        EXPECT_LT((pose[CocoIndex(f)] - c.a_m).norm(), c.radius_m + 0.01);
       }
     }
   }
   // Scaling the body scales the radii.
   BodyProportions q;
   q.height_m = 2.16;
-  EXPECT_NEAR(JointRadius(q, J(CocoJoint::kRightKnee)) / JointRadius(p, J(CocoJoint::kRightKnee)),
+  EXPECT_NEAR(JointRadius(q, CocoIndex(CocoJoint::kRightKnee)) / JointRadius(p, CocoIndex(CocoJoint::kRightKnee)),
               1.2, 1e-12);
 }
 

@@ -7,11 +7,11 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 void RequirePositive(const char* field, double value) {
   if (!(std::isfinite(value) && value > 0.0)) {

@@ -17,7 +17,7 @@ struct BallFlightOptions {
   bool drag = true;              // aerodynamic drag, Cd = 0.3008 + 0.0292·rpm/1000.
   bool magnus = true;            // Magnus lift, CL = 1.120·S/(0.583 + 2.333·S).
   double ball_mass_kg = 5.125 * 0.028349523125;                          // 5.125 oz
-  double ball_radius_m = 9.125 * 0.0254 / (2 * 3.14159265358979323846);  // 9.125 in around
+  double ball_radius_m = 9.125 * 0.0254 / (2 * kPi);  // 9.125 in around
 
   // Throws InputError naming the field when a value is not finite or breaks:
   // time_step_s > 0, max_duration_s > 0, max_duration_s / time_step_s <= 1e7

@@ -9,6 +9,7 @@
 
 #include "sim/physics/air_density.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -115,7 +116,7 @@ TEST(BallFlight, MagnusDoesNoWork) {
 TEST(BallFlight, AccelerationMatchesNathanCoefficients) {
   // Hand-computed oracle from REFERENCE.md's c0 in feet: 90 mph, 2200 rpm pure
   // backspin at 1.194 kg/m³.
-  const double v = 90 * kMph, omega = 2200 * 2 * M_PI / 60;
+  const double v = 90 * kMph, omega = 2200 * 2 * kPi / 60;
   BallFlightOptions o;
   const Eigen::Vector3d a = BallFlight::Acceleration({0, -v, 0}, {-omega, 0, 0}, 1.194, o);
   // c0 = 0.07182 ρ[lb/ft³] per ft (5.125 oz, 9.125 in ball).
@@ -139,10 +140,10 @@ TEST(BallFlight, AccelerationMatchesNathanCoefficients) {
 TEST(BallFlight, NathanSanityNumbers) {
   const double rho = AirDensityKgPerM3(Weather{});
   const Eigen::Vector3d p0(0, 54 * kFt, 5.8 * kFt);
-  const Eigen::Vector3d backspin(-2200 * 2 * M_PI / 60, 0, 0);
+  const Eigen::Vector3d backspin(-2200 * 2 * kPi / 60, 0, 0);
   const double plate_y = 17.0 / 12.0 * kFt;
   for (double angle_deg : {0.0, -2.0}) {
-    const double a = angle_deg * M_PI / 180;
+    const double a = angle_deg * kPi / 180;
     const Eigen::Vector3d v0 = 90 * kMph * Eigen::Vector3d(0, -std::cos(a), std::sin(a));
     BallFlightOptions o;
     const BallFlight f = BallFlight::Integrate(0, p0, v0, backspin, rho, o);

@@ -12,7 +12,6 @@
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kSweetSpotFromKnobM = BatState::kLengthM - BatState::kSweetSpotFromTipM;
 

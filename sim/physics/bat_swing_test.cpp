@@ -7,12 +7,12 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
 constexpr double kMph = 0.44704;  // m/s, exact
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInch = 0.0254;
 
 // Velocity of the bat point at fraction s, by our own central difference.

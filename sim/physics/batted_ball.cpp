@@ -46,7 +46,6 @@ GoldenProbes GoldenSectionMinimum(const F& f, double a, double b, double toleran
 }
 
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
 
 [[noreturn]] void Fail(const std::string& where, const std::string& what, double got) {

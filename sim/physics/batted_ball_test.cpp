@@ -8,12 +8,12 @@
 
 #include "sim/physics/pitch_launch.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
 constexpr double kMph = 0.44704;  // m/s, exact
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRho = 1.194;
 const double kBallRadius = BallFlightOptions{}.ball_radius_m;
 

@@ -12,7 +12,6 @@
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 [[noreturn]] void Fail(const std::string& field, const std::string& what) {
   throw InputError("PitchSpec." + field, what);

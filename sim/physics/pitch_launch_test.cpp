@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -33,7 +34,7 @@ void ExpectHitsTarget(const PitchSpec& spec, const BallFlightOptions& options = 
   EXPECT_NEAR(p.z(), spec.plate_target_m.y(), 1e-3) << spec.type;
   // Spin: requested magnitude, gyro share along the launch direction.
   const Eigen::Vector3d v_hat = f.VelocityAt(spec.release_time_s).normalized();
-  const double omega = spec.spin_rpm * 2 * M_PI / 60;
+  const double omega = spec.spin_rpm * 2 * kPi / 60;
   EXPECT_NEAR(f.spin_rad_s().norm(), omega, 1e-9 * omega);
   EXPECT_NEAR(f.spin_rad_s().dot(v_hat),
               omega * std::sqrt(1 - spec.spin_efficiency * spec.spin_efficiency), 1e-9 * omega);
@@ -79,7 +80,7 @@ TEST(PitchLaunch, SpinVectorConvention) {
   // Toward the catcher (−y), pure backspin: the right-hand spin axis is −x (the
   // top of the ball moves back toward the pitcher) and ω × v points up.
   const Eigen::Vector3d v(0, -40, 0);
-  const double omega = 2400 * 2 * M_PI / 60;
+  const double omega = 2400 * 2 * kPi / 60;
   const Eigen::Vector3d back = PitchSpinVector(v, 2400, 0, 1.0);
   EXPECT_LT((back - Eigen::Vector3d(-omega, 0, 0)).norm(), 1e-9);
   // Tilt 90: movement toward +x; tilt 180: topspin, movement down.

@@ -3,6 +3,7 @@
 // aux depth vs the analytic ray-plane distance) and byte equalities
 // (effects off, fast path vs reference, thread counts).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -18,13 +19,13 @@
 #include "tests/support/render_test_support.h"
 #include "sim/render/renderer.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
 using test::NoMoverShadows;
 
-constexpr double kPi = 3.14159265358979323846;
 
 Camera LevelCamera(const std::string& name, int w = 320, int h = 180) {
   // At (0, 8, 1.5) looking along +y: image right = world +x, 30° wide.
@@ -321,7 +322,8 @@ TEST(CameraEffects, SameBytesForAnyThreadCountWithAllEffects) {
   const double t = cam.FrameMidTime(3);
   const std::vector<MovingSphere> spheres = {StillBall({0.2, 13, 1.4}, 0.1, 0.9f, 1)};
   const std::vector<MovingBody> bodies = {MovingPole(8, t, 0.2, 9)};
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lego_effects_threads";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                        ("lego_effects_threads_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   cv::Mat frames[2], refs[2];
   std::string exr[2];
@@ -355,7 +357,8 @@ TEST(AuxBuffers, DepthOfGroundPixelsIsTheRayPlaneDistance) {
   cam.distortion = {-0.08, 0.01, 0, 0, 0};
   const std::vector<MovingSphere> spheres = {StillBall({0, 70, 1.0}, 1.0, 0.9f, 1)};
   const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "lego_aux_depth_test.exr";
+      std::filesystem::temp_directory_path() /
+      ("lego_aux_depth_test_" + std::to_string(::getpid()) + ".exr");
   for (bool jitter : {false, true}) {
     if (jitter) {
       CameraEffects fx;

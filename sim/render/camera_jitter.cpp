@@ -5,11 +5,12 @@
 
 #include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 
 namespace {
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = kPi / 180.0;
 constexpr long kMaxGridPoints = 50'000'000;
 }  // namespace
 

@@ -8,11 +8,12 @@
 
 #include "tracker/core/input_error.h"
 #include "tracker/core/parallel.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / kPi;
 
 struct SeriesStats {
   double mean = 0, var = 0;

@@ -20,6 +20,7 @@
 #include "sim/render/embree_device.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/parallel.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -164,7 +165,6 @@ RTCRayHit MakeRayHit(const SampleRay& r, float tfar, float time) {
 
 constexpr int kSteps = StadiumRenderer::kMotionTimeSteps;
 constexpr double kDInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 // A capsule shorter than this fraction of its radius at every time step is
 // drawn as a sphere alone (an Embree cone curve has no surface when its end
 // points coincide).

@@ -11,11 +11,11 @@
 #include "tests/support/render_test_support.h"
 #include "sim/scene/stadium_geometry.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Independent sRGB encoder for oracles.
 int Srgb8(double linear) {

@@ -7,6 +7,7 @@
 
 #include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -26,7 +27,7 @@ class NormalPairs {
     const double u1 = 1.0 - Uniform01(rng_);  // (0, 1]
     const double u2 = Uniform01(rng_);
     const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * M_PI * u2;
+    const double a = 2.0 * kPi * u2;
     spare_ = r * std::sin(a);
     has_spare_ = true;
     return r * std::cos(a);

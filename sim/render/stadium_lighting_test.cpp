@@ -10,13 +10,13 @@
 #include "tests/support/render_test_support.h"
 #include "sim/render/renderer.h"
 #include "sim/scene/stadium_geometry.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
 using test::ExactTimeSampling;
 
-constexpr double kPi = 3.14159265358979323846;
 
 int Srgb8(double linear) {
   const double v = std::clamp(linear, 0.0, 1.0);

@@ -9,6 +9,7 @@
 #include "sim/scene/scene.h"
 #include "tracker/core/input_error.h"
 #include "tests/support/test_util.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -116,7 +117,7 @@ TEST(CameraPresets, KeysOverrideThePreset) {
   EXPECT_DOUBLE_EQ(plain.shutter_s, p->shutter_s);
   EXPECT_NEAR((plain.CenterInWorld() - p->position_m).norm(), 0, 1e-9);
   // hfov from the focal length: fx = (w/2) / tan(hfov/2).
-  EXPECT_NEAR(plain.fx, 0.5 * p->width_px / std::tan(0.5 * p->hfov_deg * M_PI / 180), 1e-6);
+  EXPECT_NEAR(plain.fx, 0.5 * p->width_px / std::tan(0.5 * p->hfov_deg * kPi / 180), 1e-6);
   EXPECT_EQ(plain.distortion, p->distortion);
 
   const Camera c = ParseScene(PresetScene("high_home", {{"name", "hh2"},

@@ -26,8 +26,6 @@ namespace {
 constexpr int kPlays = 120;
 constexpr double kDt = 2e-3;
 
-int J(CocoJoint j) { return static_cast<int>(j); }
-
 // Every rigid pair of COCO joints: the limb bones, the hip and shoulder
 // girdles, and the head points against the neck.
 const std::vector<std::pair<CocoJoint, CocoJoint>>& Bones() {
@@ -102,7 +100,7 @@ const PopulationResult& Population() {
       }
 
       const bool right_hander = scene.play->pitcher.hand == Hand::kRight;
-      const int throwing_wrist = J(right_hander ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
+      const int throwing_wrist = CocoIndex(right_hander ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
       const auto swing = play.EventTime("swing_start");
       if (swing) {
         const PlayPerson& batter = play.people()[1];
@@ -110,7 +108,7 @@ const PopulationResult& Population() {
           const Pose3d p = batter.pose_at(t);
           for (const auto& [s, w] : {std::pair{CocoJoint::kLeftShoulder, CocoJoint::kLeftWrist},
                                      std::pair{CocoJoint::kRightShoulder, CocoJoint::kRightWrist}}) {
-            const double d = (p[J(w)] - p[J(s)]).norm() * 1.85 / batter.proportions.height_m;
+            const double d = (p[CocoIndex(w)] - p[CocoIndex(s)]).norm() * 1.85 / batter.proportions.height_m;
             if (d < r.closest_wrist_to_shoulder_m) {
               r.closest_wrist_to_shoulder_m = d;
               r.closest_wrist_where = name + " t=" + std::to_string(t);
@@ -126,13 +124,13 @@ const PopulationResult& Population() {
           const Pose3d p = person.pose_at(t);
           for (const auto& [a, b] : Bones()) {
             r.worst_bone_change_m =
-                std::max(r.worst_bone_change_m, std::abs((p[J(a)] - p[J(b)]).norm() -
-                                                         (rest[J(a)] - rest[J(b)]).norm()));
+                std::max(r.worst_bone_change_m, std::abs((p[CocoIndex(a)] - p[CocoIndex(b)]).norm() -
+                                                         (rest[CocoIndex(a)] - rest[CocoIndex(b)]).norm()));
           }
           for (int q = 0; q < kNumCocoJoints; ++q) {
             // Exempt: the pitcher's throwing wrist around the release, the
             // batter's wrists from the swing on.
-            const bool wrist = q == J(CocoJoint::kLeftWrist) || q == J(CocoJoint::kRightWrist);
+            const bool wrist = q == CocoIndex(CocoJoint::kLeftWrist) || q == CocoIndex(CocoJoint::kRightWrist);
             if (person.role == "pitcher" && q == throwing_wrist && std::abs(t - release) < 0.3) {
               continue;
             }
@@ -145,7 +143,7 @@ const PopulationResult& Population() {
             }
           }
           for (CocoJoint a : {CocoJoint::kLeftAnkle, CocoJoint::kRightAnkle}) {
-            const Eigen::Vector3d& v = p[J(a)];
+            const Eigen::Vector3d& v = p[CocoIndex(a)];
             const double ground = MoundGeometry::HeightAt(v.x(), v.y());
             r.worst_foot_below_ground_m =
                 std::max(r.worst_foot_below_ground_m, ground + ankle - v.z());

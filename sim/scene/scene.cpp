@@ -13,6 +13,7 @@
 #include "tracker/core/random_streams.h"
 #include "sim/scene/scene_sampling.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 
@@ -31,7 +32,7 @@ Rigid3d RollAboutOpticalAxis(const Rigid3d& cam_from_world, double roll_deg) {
   // as seen from behind it, so the world turns counter-clockwise in the image.
   Rigid3d rolled_from_cam;
   rolled_from_cam.rotation =
-      Eigen::Quaterniond(Eigen::AngleAxisd(-roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+      Eigen::Quaterniond(Eigen::AngleAxisd(-roll_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()));
   rolled_from_cam.translation.setZero();
   return rolled_from_cam * cam_from_world;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -118,8 +119,8 @@ TEST(SceneSamplingTest, TruncatedNormalStaysInBoundsAndMatchesHalfNormal) {
   const auto half =
       Numbers(DrawsOf(SceneWith({{"h", {{"normal", {0, 1}}, {"min", 0}, {"max", 40}}}}), "h"));
   for (double v : half) EXPECT_GE(v, 0);
-  const double var = 1 - 2 / M_PI;
-  EXPECT_NEAR(Mean(half), std::sqrt(2 / M_PI), 3 * std::sqrt(var / kDraws));
+  const double var = 1 - 2 / kPi;
+  EXPECT_NEAR(Mean(half), std::sqrt(2 / kPi), 3 * std::sqrt(var / kDraws));
   EXPECT_NEAR(Variance(half), var, 0.02);
 }
 

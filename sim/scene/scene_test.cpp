@@ -17,6 +17,7 @@
 #include "sim/scene/scene_sampling.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -148,7 +149,7 @@ TEST(Scene, OptionalSectionsKeepDefaults) {
   EXPECT_EQ(s.pitch.type, PitchSpec().type);
   EXPECT_EQ(s.flight.stop_below_y_m, -1.0);  // documented default catch_y_m
   // hfov 30 deg on 320 px: fx = 160 / tan(15 deg).
-  EXPECT_NEAR(s.blocks[0].fx, 160.0 / std::tan(15.0 * M_PI / 180.0), 1e-9);
+  EXPECT_NEAR(s.blocks[0].fx, 160.0 / std::tan(15.0 * kPi / 180.0), 1e-9);
 }
 
 TEST(Scene, MissingPitchIsRejected) {

@@ -8,13 +8,14 @@
 #include "sim/scene/mound_geometry.h"
 #include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
 constexpr double kFt = 0.3048;
 constexpr double kIn = 0.0254;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 // Heights of the stacked flat layers (see StadiumMesh).
@@ -55,10 +56,6 @@ constexpr double kRakeDeg = 33;
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
-
-void Require(bool ok, const std::string& field, const std::string& what) {
-  if (!ok) throw InputError("StadiumOptions." + field, what);
-}
 
 class MeshBuilder {
  public:
@@ -286,28 +283,29 @@ StandsLayout MakeStandsLayout(const StadiumOptions& options) {
 }  // namespace
 
 void StadiumOptions::Check() const {
+  const OptionCheck require("StadiumOptions");
   auto finite = [](double v) { return std::isfinite(v); };
-  Require(finite(wall_distance_m) && wall_distance_m >= 60 && wall_distance_m <= 250,
+  require.Expect(finite(wall_distance_m) && wall_distance_m >= 60 && wall_distance_m <= 250,
           "wall_distance_m", "must be in [60, 250] m, got " + std::to_string(wall_distance_m));
-  Require(finite(wall_height_m) && wall_height_m > 0 && wall_height_m <= 20, "wall_height_m",
+  require.Expect(finite(wall_height_m) && wall_height_m > 0 && wall_height_m <= 20, "wall_height_m",
           "must be in (0, 20] m, got " + std::to_string(wall_height_m));
-  Require(finite(stands_height_m) && (!stands || stands_height_m > wall_height_m),
+  require.Expect(finite(stands_height_m) && (!stands || stands_height_m > wall_height_m),
           "stands_height_m",
           "must exceed wall_height_m when stands is true, got " + std::to_string(stands_height_m));
-  Require(finite(stands_height_m) && stands_height_m <= 100, "stands_height_m",
+  require.Expect(finite(stands_height_m) && stands_height_m <= 100, "stands_height_m",
           "must be at most 100 m, got " + std::to_string(stands_height_m));
-  Require(finite(sun_azimuth_deg), "sun_azimuth_deg", "must be finite");
-  Require(finite(sun_elevation_deg) && sun_elevation_deg >= -90 && sun_elevation_deg <= 90,
+  require.Expect(finite(sun_azimuth_deg), "sun_azimuth_deg", "must be finite");
+  require.Expect(finite(sun_elevation_deg) && sun_elevation_deg >= -90 && sun_elevation_deg <= 90,
           "sun_elevation_deg", "must be in [-90, 90], got " + std::to_string(sun_elevation_deg));
-  Require(finite(sun_irradiance) && sun_irradiance >= 0, "sun_irradiance",
+  require.Expect(finite(sun_irradiance) && sun_irradiance >= 0, "sun_irradiance",
           "must be >= 0, got " + std::to_string(sun_irradiance));
-  Require(finite(sky_irradiance) && sky_irradiance >= 0, "sky_irradiance",
+  require.Expect(finite(sky_irradiance) && sky_irradiance >= 0, "sky_irradiance",
           "must be >= 0, got " + std::to_string(sky_irradiance));
-  Require(finite(texture_contrast) && texture_contrast >= 0 && texture_contrast <= 4,
+  require.Expect(finite(texture_contrast) && texture_contrast >= 0 && texture_contrast <= 4,
           "texture_contrast", "must be in [0, 4], got " + std::to_string(texture_contrast));
-  Require(finite(crowd_occupancy) && crowd_occupancy >= 0 && crowd_occupancy <= 1,
+  require.Expect(finite(crowd_occupancy) && crowd_occupancy >= 0 && crowd_occupancy <= 1,
           "crowd_occupancy", "must be in [0, 1], got " + std::to_string(crowd_occupancy));
-  Require(moving_spectators >= 0 && moving_spectators <= 2000, "moving_spectators",
+  require.Expect(moving_spectators >= 0 && moving_spectators <= 2000, "moving_spectators",
           "must be in [0, 2000], got " + std::to_string(moving_spectators));
 }
 

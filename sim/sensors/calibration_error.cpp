@@ -6,6 +6,7 @@
 
 #include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 
@@ -38,7 +39,7 @@ Camera PerturbCalibration(const Camera& camera, const CalibrationError& error, u
   c.cx = camera.cx + error.principal_point_px * dcx;
   c.cy = camera.cy + error.principal_point_px * dcy;
   const Eigen::Vector3d centre = camera.CenterInWorld() + error.translation_m * dt;
-  const Eigen::Vector3d omega = w * (error.rotation_deg * M_PI / 180.0);
+  const Eigen::Vector3d omega = w * (error.rotation_deg * kPi / 180.0);
   Eigen::Quaterniond dq = Eigen::Quaterniond::Identity();
   if (omega.norm() > 0) dq = Eigen::Quaterniond(Eigen::AngleAxisd(omega.norm(), omega.normalized()));
   c.cam_from_world.rotation = (dq * camera.cam_from_world.rotation).normalized();

@@ -131,8 +131,8 @@ TEST(PoseDetectorModel, PerJointMissRateMatchesConfiguredRate) {
     ExpectBinomial(missed[j], n, kDefaultJointMissProbability[j], std::string(kCocoJointNames[j]));
   }
   // The defaults follow the paper: wrists miss most among the body joints.
-  EXPECT_NEAR(kDefaultJointMissProbability[static_cast<int>(CocoJoint::kRightWrist)], 0.28, 0.05);
-  EXPECT_NEAR(kDefaultJointMissProbability[static_cast<int>(CocoJoint::kLeftElbow)], 0.10, 0.03);
+  EXPECT_NEAR(kDefaultJointMissProbability[CocoIndex(CocoJoint::kRightWrist)], 0.28, 0.05);
+  EXPECT_NEAR(kDefaultJointMissProbability[CocoIndex(CocoJoint::kLeftElbow)], 0.10, 0.03);
 }
 
 // Sample variance of n draws with true variance s2: (n-1) S²/s2 ~ χ²(n-1),
@@ -224,16 +224,16 @@ TEST(PoseDetectorModel, ConfidenceFallsWithBlur) {
 
 TEST(PoseDetectorModel, OccludedJointsMissAtTheirRateAndOutOfImageJointsAlways) {
   PersonFrameTruth p = StandingPerson("catcher", 300, 300);
-  const int kOccluded = static_cast<int>(CocoJoint::kLeftWrist);
-  const int kOutside = static_cast<int>(CocoJoint::kRightAnkle);
-  const int kBehind = static_cast<int>(CocoJoint::kLeftAnkle);
+  const int kOccluded = CocoIndex(CocoJoint::kLeftWrist);
+  const int kOutside = CocoIndex(CocoJoint::kRightAnkle);
+  const int kBehind = CocoIndex(CocoJoint::kLeftAnkle);
   p.occluded[kOccluded] = true;
   p.joints_px[kOutside] = {-40, 500};
   p.in_image[kOutside] = false;
   p.joints_px[kBehind] = {std::nan(""), std::nan("")};
   p.in_image[kBehind] = false;
   // A flag wins over a plausible pixel: in_image false is never found.
-  const int kFlagged = static_cast<int>(CocoJoint::kNeck);
+  const int kFlagged = CocoIndex(CocoJoint::kNeck);
   p.in_image[kFlagged] = false;
   const int n = 4000;
   const BlockTruth block = StaticBlock({p}, n);
@@ -475,11 +475,11 @@ TEST(PoseDetectorModel, OptionsFromJson) {
   const PoseDetectorOptions o = PoseDetectorOptionsFromJson(JsonView(doc, "scene.json"));
   EXPECT_EQ(o.noise_sigma_px, 4.5);
   EXPECT_EQ(o.blur_scale_px, 0);
-  EXPECT_EQ(o.miss_probability[static_cast<int>(CocoJoint::kRightWrist)], 0.5);
-  EXPECT_EQ(o.miss_probability[static_cast<int>(CocoJoint::kNose)], 0.9);
+  EXPECT_EQ(o.miss_probability[CocoIndex(CocoJoint::kRightWrist)], 0.5);
+  EXPECT_EQ(o.miss_probability[CocoIndex(CocoJoint::kNose)], 0.9);
   // Joints not named keep their defaults.
-  EXPECT_EQ(o.miss_probability[static_cast<int>(CocoJoint::kLeftWrist)],
-            kDefaultJointMissProbability[static_cast<int>(CocoJoint::kLeftWrist)]);
+  EXPECT_EQ(o.miss_probability[CocoIndex(CocoJoint::kLeftWrist)],
+            kDefaultJointMissProbability[CocoIndex(CocoJoint::kLeftWrist)]);
   EXPECT_EQ(o.merge_probability, 0.1);
   EXPECT_FALSE(o.shuffle_people);
   EXPECT_EQ(o.spectator_count, 2);

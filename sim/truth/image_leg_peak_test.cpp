@@ -44,13 +44,13 @@ BlockTruth ParabolicLegs() {
 TEST(ImageLegPeak, MeanLegYIsTheMeanOfKneesAndAnkles) {
   PersonFrameTruth p;
   for (int j = 0; j < kNumCocoJoints; ++j) p.joints_px[j] = {0, 1000};
-  p.joints_px[static_cast<int>(CocoJoint::kRightKnee)].y() = 10;
-  p.joints_px[static_cast<int>(CocoJoint::kRightAnkle)].y() = 20;
-  p.joints_px[static_cast<int>(CocoJoint::kLeftKnee)].y() = 30;
-  p.joints_px[static_cast<int>(CocoJoint::kLeftAnkle)].y() = 60;
+  p.joints_px[CocoIndex(CocoJoint::kRightKnee)].y() = 10;
+  p.joints_px[CocoIndex(CocoJoint::kRightAnkle)].y() = 20;
+  p.joints_px[CocoIndex(CocoJoint::kLeftKnee)].y() = 30;
+  p.joints_px[CocoIndex(CocoJoint::kLeftAnkle)].y() = 60;
   ASSERT_TRUE(MeanLegImageY(p));
   EXPECT_DOUBLE_EQ(*MeanLegImageY(p), 30.0);
-  p.joints_px[static_cast<int>(CocoJoint::kLeftAnkle)].y() = std::nan("");
+  p.joints_px[CocoIndex(CocoJoint::kLeftAnkle)].y() = std::nan("");
   EXPECT_FALSE(MeanLegImageY(p));
 }
 
@@ -79,7 +79,7 @@ TEST(ImageLegPeak, PeakOnTheWindowEdgeIsNotScorable) {
 
 TEST(ImageLegPeak, LegOutOfTheImageAtThePeakIsNotScorable) {
   BlockTruth block = ParabolicLegs();
-  block.frames[8].people[1].in_image[static_cast<int>(CocoJoint::kLeftAnkle)] = false;
+  block.frames[8].people[1].in_image[CocoIndex(CocoJoint::kLeftAnkle)] = false;
   const ImageLegPeakTruth peak = FindImageLegPeak(block, "pitcher", 0, 19);
   ASSERT_TRUE(peak.frame);
   EXPECT_EQ(*peak.frame, 8);
@@ -87,7 +87,7 @@ TEST(ImageLegPeak, LegOutOfTheImageAtThePeakIsNotScorable) {
   EXPECT_FALSE(peak.Scorable());
   // Out of view at another frame does not matter.
   block = ParabolicLegs();
-  block.frames[3].people[1].in_image[static_cast<int>(CocoJoint::kLeftAnkle)] = false;
+  block.frames[3].people[1].in_image[CocoIndex(CocoJoint::kLeftAnkle)] = false;
   EXPECT_TRUE(FindImageLegPeak(block, "pitcher", 0, 19).Scorable());
 }
 

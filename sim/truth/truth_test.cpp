@@ -10,6 +10,7 @@
 #include "sim/physics/pitch_launch.h"
 #include "sim/scene/scene.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -174,7 +175,7 @@ TEST(Truth, PixelsFollowTheRowCameras) {
   const Fixture& p = Simulated();
   const Camera& cam = p.scene.blocks[0];
   const int split = cam.height / 2;
-  const Eigen::Quaterniond turn(Eigen::AngleAxisd(0.3 * M_PI / 180, Eigen::Vector3d::UnitY()));
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(0.3 * kPi / 180, Eigen::Vector3d::UnitY()));
   const RowCamerasFn rows = [&](const Camera& c, int) {
     std::vector<Camera> out(c.height, c);
     for (int y = split; y < c.height; ++y) {

@@ -12,7 +12,7 @@
 #include "tracker/core/field_geometry.h"
 #include "tracker/players/body_joint_series.h"
 
-namespace lego::testing {
+namespace lego::test {
 
 // A batter's 12 joints in the world (metres) around a stance point, in
 // kBodyJoints order (right shoulder, elbow, wrist, left shoulder, elbow,
@@ -63,4 +63,4 @@ inline Eigen::Vector3d RunFrom(const Eigen::Vector3d& stance) {
   return run.normalized();
 }
 
-}  // namespace lego::testing
+}  // namespace lego::test

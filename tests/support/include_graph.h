@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace lego::testing {
+namespace lego::test {
 
 struct IncludeGraph {
   // file (relative to the source root) -> the project files it includes
@@ -156,4 +156,4 @@ inline std::vector<std::string> ForbiddenIncludes(const IncludeGraph& graph,
   return bad;
 }
 
-}  // namespace lego::testing
+}  // namespace lego::test

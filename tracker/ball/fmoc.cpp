@@ -7,32 +7,26 @@
 #include <utility>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 
-namespace {
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("FmocOptions." + field, "must be " + constraint);
-}
-
-}  // namespace
-
 void FmocOptions::Check() const {
-  Require(k >= 1, "k", ">= 1, got " + std::to_string(k));
-  Require(threshold == Threshold::kMeanPlusSqrtStd || threshold == Threshold::kMeanPlusStd ||
+  const OptionCheck require("FmocOptions");
+  require(k >= 1, "k", ">= 1, got " + std::to_string(k));
+  require(threshold == Threshold::kMeanPlusSqrtStd || threshold == Threshold::kMeanPlusStd ||
               threshold == Threshold::kFixed,
           "threshold", "one of kMeanPlusSqrtStd, kMeanPlusStd, kFixed");
-  Require(std::isfinite(threshold_n) && threshold_n > 0, "threshold_n",
+  require(std::isfinite(threshold_n) && threshold_n > 0, "threshold_n",
           "finite and > 0, got " + std::to_string(threshold_n));
-  Require(std::isfinite(fixed_level) && fixed_level >= 0 && fixed_level < 255, "fixed_level",
+  require(std::isfinite(fixed_level) && fixed_level >= 0 && fixed_level < 255, "fixed_level",
           "in [0, 255), got " + std::to_string(fixed_level));
-  Require(std::isfinite(min_level) && min_level >= 0 && min_level < 255, "min_level",
+  require(std::isfinite(min_level) && min_level >= 0 && min_level < 255, "min_level",
           "in [0, 255), got " + std::to_string(min_level));
-  Require(jitter_frames >= 0, "jitter_frames", ">= 0, got " + std::to_string(jitter_frames));
-  Require(jitter_dilation_px >= 0, "jitter_dilation_px",
+  require(jitter_frames >= 0, "jitter_frames", ">= 0, got " + std::to_string(jitter_frames));
+  require(jitter_dilation_px >= 0, "jitter_dilation_px",
           ">= 0, got " + std::to_string(jitter_dilation_px));
-  Require(min_area_px >= 1, "min_area_px", ">= 1, got " + std::to_string(min_area_px));
+  require(min_area_px >= 1, "min_area_px", ">= 1, got " + std::to_string(min_area_px));
 }
 
 FmocDetector::FmocDetector(const FmocOptions& options) : options_(options) { options_.Check(); }

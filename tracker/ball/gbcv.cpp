@@ -6,14 +6,11 @@
 #include <utility>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 
 namespace {
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("GbcvOptions." + field, "must be " + constraint);
-}
 
 std::string Str(double v) { return std::to_string(v); }
 
@@ -45,28 +42,29 @@ bool Better(int len_a, double sum_a, int len_b, double sum_b) {
 }  // namespace
 
 void GbcvOptions::Check() const {
-  Require(std::isfinite(min_dist_px) && min_dist_px >= 0, "min_dist_px",
+  const OptionCheck require("GbcvOptions");
+  require(std::isfinite(min_dist_px) && min_dist_px >= 0, "min_dist_px",
           "finite and >= 0, got " + Str(min_dist_px));
-  Require(std::isfinite(max_dist_px) && max_dist_px > min_dist_px, "max_dist_px",
+  require(std::isfinite(max_dist_px) && max_dist_px > min_dist_px, "max_dist_px",
           "finite and > min_dist_px (" + Str(min_dist_px) + "), got " + Str(max_dist_px));
-  Require(std::isfinite(slope_weight) && slope_weight >= 0, "slope_weight",
+  require(std::isfinite(slope_weight) && slope_weight >= 0, "slope_weight",
           "finite and >= 0, got " + Str(slope_weight));
-  Require(std::isfinite(distance_weight) && distance_weight >= 0, "distance_weight",
+  require(std::isfinite(distance_weight) && distance_weight >= 0, "distance_weight",
           "finite and >= 0, got " + Str(distance_weight));
-  Require(std::isfinite(confidence_threshold) && confidence_threshold >= 0 &&
+  require(std::isfinite(confidence_threshold) && confidence_threshold >= 0 &&
               confidence_threshold < slope_weight + distance_weight,
           "confidence_threshold",
           "finite, >= 0 and < slope_weight + distance_weight (" +
               Str(slope_weight + distance_weight) + ", the largest confidence), got " +
               Str(confidence_threshold));
-  Require(std::isfinite(merge_slope_tolerance) && merge_slope_tolerance > 0 &&
+  require(std::isfinite(merge_slope_tolerance) && merge_slope_tolerance > 0 &&
               merge_slope_tolerance <= 2,
           "merge_slope_tolerance", "in (0, 2], got " + Str(merge_slope_tolerance));
-  Require(
+  require(
       std::isfinite(merge_min_step_ratio) && merge_min_step_ratio >= 0 && merge_min_step_ratio <= 1,
       "merge_min_step_ratio", "in [0, 1], got " + Str(merge_min_step_ratio));
-  Require(max_gap_frames >= 0, "max_gap_frames", ">= 0, got " + std::to_string(max_gap_frames));
-  Require(min_track_length >= 3, "min_track_length",
+  require(max_gap_frames >= 0, "max_gap_frames", ">= 0, got " + std::to_string(max_gap_frames));
+  require(min_track_length >= 3, "min_track_length",
           ">= 3 (one ball triple), got " + std::to_string(min_track_length));
 }
 

@@ -3,11 +3,11 @@
 #include <cmath>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 bool InCorridor(const BallTrack2d& track, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                 double fps, const PitchSelectionOptions& o) {

@@ -25,7 +25,7 @@ void PlaneSpeedOptions::Check() const {
 }
 
 Eigen::Vector3d PlaneSpeedNormal(const PlaneSpeedOptions& options) {
-  const double r = options.plane_rotation_deg * M_PI / 180.0;
+  const double r = options.plane_rotation_deg * kPi / 180.0;
   return {std::cos(r), std::sin(r), 0.0};
 }
 

@@ -159,7 +159,7 @@ TEST(PlaneSpeed, FittedSpeedOutsideTheRangeIsRefused) {
 TEST(PlaneSpeed, RotatedPlane) {
   // A ball in the vertical plane through the origin turned by 4 deg: exact with
   // plane_rotation_deg = 4. The plane direction toward the mound is (-sin r, cos r, 0).
-  const double r = 4.0 * M_PI / 180.0, v = 38.0;
+  const double r = 4.0 * kPi / 180.0, v = 38.0;
   const Eigen::Vector3d along(-std::sin(r), std::cos(r), 0.0);
   const Eigen::Vector3d start = 16.8 * along + Eigen::Vector3d(0, 0, 1.9);
   const Eigen::Vector3d end = 0.4318 * along + Eigen::Vector3d(0, 0, 0.7);

@@ -1,4 +1,5 @@
 #include "tracker/core/camera.h"
+#include "tracker/core/units.h"
 
 #include <cmath>
 
@@ -63,7 +64,7 @@ Camera Camera::LookAt(const std::string& name, const Eigen::Vector3d& position,
   cam.name = name;
   cam.width = width;
   cam.height = height;
-  cam.fx = cam.fy = 0.5 * width / std::tan(0.5 * hfov_deg * M_PI / 180.0);
+  cam.fx = cam.fy = 0.5 * width / std::tan(0.5 * hfov_deg * kPi / 180.0);
   cam.cx = 0.5 * (width - 1);
   cam.cy = 0.5 * (height - 1);
   const Eigen::Vector3d forward = (target - position).normalized();

@@ -1,4 +1,5 @@
 #include "tracker/core/camera.h"
+#include "tracker/core/units.h"
 
 #include <gtest/gtest.h>
 
@@ -22,7 +23,7 @@ TEST(Camera, LookAtPutsTargetAtPrincipalPoint) {
   // World up is image up: a point above the target lands at a smaller row.
   EXPECT_LT(cam.ProjectToPixel({0, 18, 2})->y(), cam.cy);
   // Horizontal field of view: a point at half the hfov off-axis hits the image edge.
-  const double half = 25.0 * M_PI / 180.0;
+  const double half = 25.0 * kPi / 180.0;
   const Camera straight = Camera::LookAt("s", {0, 0, 0}, {0, 1, 0}, 640, 360, 50);
   const auto edge = straight.ProjectToPixel({std::tan(half), 1.0, 0.0});
   EXPECT_NEAR(edge->x(), straight.cx + 320.0, 1e-9);

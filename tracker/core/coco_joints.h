@@ -31,6 +31,9 @@ enum class CocoJoint : int {
 
 inline constexpr int kNumCocoJoints = 18;
 
+// The joint's index in COCO-18 order (a pose's array slot).
+inline constexpr int CocoIndex(CocoJoint j) { return static_cast<int>(j); }
+
 // OpenPose's names, in COCO-18 order.
 inline constexpr std::array<std::string_view, kNumCocoJoints> kCocoJointNames = {
     "nose",       "neck",       "right_shoulder", "right_elbow", "right_wrist", "left_shoulder",

@@ -21,7 +21,7 @@ using ::lego::testing::TempDir;
 using ::lego::testing::WriteText;
 using ::testing::HasSubstr;
 
-constexpr int kRHip = static_cast<int>(CocoJoint::kRightHip);
+constexpr int kRHip = CocoIndex(CocoJoint::kRightHip);
 
 // Frames 0, 1, 3 with a few people; frame 2 absent, some joints not found.
 std::vector<PoseFrame> TestFrames() {
@@ -163,8 +163,8 @@ TEST(OpenPoseIo, Body25FolderMappedByName) {
       EXPECT_EQ(p.joints[j].confidence, 0.5);
     }
   }
-  EXPECT_EQ(p.joints[static_cast<int>(CocoJoint::kLeftAnkle)].px, Eigen::Vector2d(1014, 2014));
-  EXPECT_EQ(p.joints[static_cast<int>(CocoJoint::kLeftEar)].px, Eigen::Vector2d(1018, 2018));
+  EXPECT_EQ(p.joints[CocoIndex(CocoJoint::kLeftAnkle)].px, Eigen::Vector2d(1014, 2014));
+  EXPECT_EQ(p.joints[CocoIndex(CocoJoint::kLeftEar)].px, Eigen::Vector2d(1018, 2018));
 }
 
 TEST(OpenPoseIo, SingleCoco18FrameFileTakesFrameFromName) {
@@ -201,8 +201,8 @@ TEST(OpenPoseIo, Coco17ResultsMappedByName) {
   const PersonPose& a = poses[1].people[0];
   EXPECT_EQ(a.joints[kRHip].px, Eigen::Vector2d(10, 20));
   EXPECT_EQ(a.joints[kRHip].confidence, 0.8);  // the person's score
-  EXPECT_FALSE(a.joints[static_cast<int>(CocoJoint::kLeftEar)].Found());
-  EXPECT_FALSE(a.joints[static_cast<int>(CocoJoint::kNeck)].Found());  // COCO-17 has none
+  EXPECT_FALSE(a.joints[CocoIndex(CocoJoint::kLeftEar)].Found());
+  EXPECT_FALSE(a.joints[CocoIndex(CocoJoint::kNeck)].Found());  // COCO-17 has none
   EXPECT_EQ(poses[1].people[1].joints[kRHip].px, Eigen::Vector2d(11, 21));
   EXPECT_EQ(poses[1].people[1].joints[kRHip].confidence, 0.6);
   EXPECT_EQ(poses[0].people[0].joints[kRHip].confidence, 1.0);  // no score

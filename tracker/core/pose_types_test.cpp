@@ -79,7 +79,7 @@ TEST(TorsoLegBox, SpansShouldersHipsKneesAnklesOnly) {
                              {CocoJoint::kRightWrist, {60, 120}},
                              {CocoJoint::kLeftEar, {200, 30}}});
   // A joint not found (confidence 0) does not count wherever its pixel is.
-  p.joints[static_cast<int>(CocoJoint::kLeftKnee)].px = {0, 0};
+  p.joints[CocoIndex(CocoJoint::kLeftKnee)].px = {0, 0};
   const auto box = TorsoLegBox(p);
   ASSERT_TRUE(box);
   EXPECT_EQ(box->left, 100);

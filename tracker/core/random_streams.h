@@ -11,6 +11,8 @@
 #include <pcg_random.hpp>
 #include <string_view>
 
+#include "tracker/core/units.h"
+
 namespace lego {
 
 // SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
@@ -44,7 +46,7 @@ inline double Uniform01(pcg32& rng) {
 inline double StandardNormal(pcg32& rng) {
   const double u1 = 1.0 - Uniform01(rng);  // (0, 1]
   const double u2 = Uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
 }
 
 }  // namespace lego

@@ -1,10 +1,14 @@
 #pragma once
 
-// Baseball units beside SI. Code works in SI (m, s, m/s); these convert at the
-// edges (reports, file keys with _mph, _ft, _in). All factors are exact by the
-// international definitions (1 ft = 0.3048 m, 1 in = 0.0254 m, 1 mile = 1609.344 m).
+// The project's constants, and baseball units beside SI. Code works in SI (m,
+// s, m/s, rad); these convert at the edges (reports, file keys with _mph, _ft,
+// _in, _deg). All unit factors are exact by the international definitions
+// (1 ft = 0.3048 m, 1 in = 0.0254 m, 1 mile = 1609.344 m).
 
 namespace lego {
+
+// π to double precision (the same double as M_PI and std::acos(-1.0)).
+inline constexpr double kPi = 3.14159265358979323846;
 
 // Exact: one international foot in metres.
 inline constexpr double kMetersPerFoot = 0.3048;

@@ -6,15 +6,12 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/median.h"
 
 namespace lego {
 
 namespace {
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("BatterEventsOptions." + field, "must be " + constraint);
-}
 
 std::string Str(double v) { return std::to_string(v); }
 
@@ -163,51 +160,52 @@ std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,
 }
 
 void BatterEventsOptions::Check() const {
-  Require(std::isfinite(gradient_threshold_px) && gradient_threshold_px > 0,
+  const OptionCheck require("BatterEventsOptions");
+  require(std::isfinite(gradient_threshold_px) && gradient_threshold_px > 0,
           "gradient_threshold_px", "finite and > 0, got " + Str(gradient_threshold_px));
-  Require(std::isfinite(threshold_step_px) && threshold_step_px > 0, "threshold_step_px",
+  require(std::isfinite(threshold_step_px) && threshold_step_px > 0, "threshold_step_px",
           "finite and > 0, got " + Str(threshold_step_px));
-  Require(std::isfinite(min_gradient_threshold_px) && min_gradient_threshold_px > 0 &&
+  require(std::isfinite(min_gradient_threshold_px) && min_gradient_threshold_px > 0 &&
               min_gradient_threshold_px <= gradient_threshold_px,
           "min_gradient_threshold_px",
           "finite, > 0 and <= gradient_threshold_px, got " + Str(min_gradient_threshold_px));
-  Require(first_step_method == FirstStepMethod::kGradientThreshold ||
+  require(first_step_method == FirstStepMethod::kGradientThreshold ||
               first_step_method == FirstStepMethod::kDisplacementOnset,
           "first_step_method", "one of kGradientThreshold, kDisplacementOnset");
-  Require(std::isfinite(leave_body_heights) && leave_body_heights > 0, "leave_body_heights",
+  require(std::isfinite(leave_body_heights) && leave_body_heights > 0, "leave_body_heights",
           "finite and > 0, got " + Str(leave_body_heights));
-  Require(onset_window >= 2, "onset_window", ">= 2, got " + std::to_string(onset_window));
-  Require(min_run_frames >= 1, "min_run_frames", ">= 1, got " + std::to_string(min_run_frames));
-  Require(!gradient_joints.empty(), "gradient_joints", "non-empty");
+  require(onset_window >= 2, "onset_window", ">= 2, got " + std::to_string(onset_window));
+  require(min_run_frames >= 1, "min_run_frames", ">= 1, got " + std::to_string(min_run_frames));
+  require(!gradient_joints.empty(), "gradient_joints", "non-empty");
   for (int j : gradient_joints) {
-    Require(j >= 0 && j < 12, "gradient_joints", "slots in [0, 12), got " + std::to_string(j));
+    require(j >= 0 && j < 12, "gradient_joints", "slots in [0, 12), got " + std::to_string(j));
   }
-  Require(!displacement_joints.empty(), "displacement_joints", "non-empty");
+  require(!displacement_joints.empty(), "displacement_joints", "non-empty");
   for (int j : displacement_joints) {
-    Require(j >= 0 && j < 12, "displacement_joints", "slots in [0, 12), got " + std::to_string(j));
+    require(j >= 0 && j < 12, "displacement_joints", "slots in [0, 12), got " + std::to_string(j));
   }
-  Require(run_direction == RunDirection::kEither || run_direction == RunDirection::kPositiveX ||
+  require(run_direction == RunDirection::kEither || run_direction == RunDirection::kPositiveX ||
               run_direction == RunDirection::kNegativeX || run_direction == RunDirection::kInfer,
           "run_direction", "one of kEither, kPositiveX, kNegativeX, kInfer");
-  Require(first_step_after_release_min >= 0, "first_step_after_release_min",
+  require(first_step_after_release_min >= 0, "first_step_after_release_min",
           ">= 0, got " + std::to_string(first_step_after_release_min));
-  Require(first_step_after_release_max >= first_step_after_release_min,
+  require(first_step_after_release_max >= first_step_after_release_min,
           "first_step_after_release_max",
           ">= first_step_after_release_min, got " + std::to_string(first_step_after_release_max));
-  Require(leg_lift_before_release >= 0, "leg_lift_before_release",
+  require(leg_lift_before_release >= 0, "leg_lift_before_release",
           ">= 0, got " + std::to_string(leg_lift_before_release));
-  Require(leg_lift_before_first_step >= 0, "leg_lift_before_first_step",
+  require(leg_lift_before_first_step >= 0, "leg_lift_before_first_step",
           ">= 0, got " + std::to_string(leg_lift_before_first_step));
-  Require(first_step_default_after_release >= 0, "first_step_default_after_release",
+  require(first_step_default_after_release >= 0, "first_step_default_after_release",
           ">= 0, got " + std::to_string(first_step_default_after_release));
-  Require(leg_lift_after_release_max >= 0, "leg_lift_after_release_max",
+  require(leg_lift_after_release_max >= 0, "leg_lift_after_release_max",
           ">= 0, got " + std::to_string(leg_lift_after_release_max));
-  Require(rest_before_lift >= 0, "rest_before_lift",
+  require(rest_before_lift >= 0, "rest_before_lift",
           ">= 0, got " + std::to_string(rest_before_lift));
-  Require(foot_down_range >= 1, "foot_down_range", ">= 1, got " + std::to_string(foot_down_range));
-  Require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
+  require(foot_down_range >= 1, "foot_down_range", ">= 1, got " + std::to_string(foot_down_range));
+  require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
           "leg_height", "one of kMeanOfBothLegs, kHigherLeg");
-  Require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
+  require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
           "finite and > 0, got " + Str(reference_fps));
 }
 

@@ -70,10 +70,7 @@ struct BatterEventsOptions {
   // direction from its extreme since the window start. Resolution and
   // distance independent. Lower finds a run sooner but may take a big lunge
   // or stride for one; higher needs more of the run in the clip.
-  // Measured over displacement_joints on 43 runs of three sampled 30 fps
-  // sets (s303, s404, s505): before the run the motion's excursion stays
-  // below 0.08 body heights from behind home plate and 0.18 from the
-  // first-base side; 0.3 finds the run 5-11 frames after its first step.
+  // How this default was chosen: docs/measurements.md, "leave_body_heights".
   double leave_body_heights = 0.3;
   // kDisplacementOnset: joints whose median motion is summed (slots into
   // kBodyJoints). Hips, knees and ankles: the arms' swing and follow-
@@ -88,11 +85,7 @@ struct BatterEventsOptions {
   // frames before the step: the fit then takes the follow-through's motion
   // for the start of the run and finds it early. Shorter finds an onset
   // further back than the window late, at the window's start.
-  // Measured on 86 runs of three sampled 30 fps sets (s303, s404, s505),
-  // found 5-11 frames after the first step: with 9 all 86 are within 3
-  // frames, the mean error per block between -0.8 and +0.5; in an offline
-  // replica of this detector (which gives the same 86 at 9) 8 and 10 also
-  // find all 86 (mean errors up to +1.5 and -1.6 frames), 12 finds 78.
+  // How this default was chosen: docs/measurements.md, "onset_window".
   int onset_window = 9;
   // kDisplacementOnset with a run view (a calibrated block): the displacement
   // is the median joint motion along the run's image direction, converted to

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -37,7 +38,6 @@ BatterEventsOptions Gradient() {
 BodyJointSeries Batter(double fps, int dir, double speed_30, uint64_t seed = 1) {
   const double c = fps / 30;
   const int frames = static_cast<int>(std::lround(150 * c));
-  const double kPi = std::acos(-1.0);
   pcg32 rng(seed, 11);
   auto noise = [&] { return 0.1 * (rng() / 4294967296.0 - 0.5); };
   const double base_x[12] = {380, 370, 380, 420, 430, 420, 390, 390, 390, 410, 410, 410};
@@ -346,7 +346,6 @@ TEST(BatterLegLift, WindowEndsBeforeTheSwing) {
   // The swing's follow-through raises both knees and ankles by 60 px over
   // frames [102, 112] (peak at 107), above the 35 px load at 80.
   BodyJointSeries s = Batter(30, 1, 0);
-  const double kPi = std::acos(-1.0);
   for (int t = 102; t <= 112; ++t) {
     const double v = std::sin(kPi * (t - 102) / 10);
     for (int j : {kLKnee, kLAnkle, BodyJointSlot(CocoJoint::kRightKnee),

@@ -10,8 +10,8 @@
 namespace lego {
 namespace {
 
-using testing::ProjectedRun;
-using testing::RunFrom;
+using test::ProjectedRun;
+using test::RunFrom;
 
 TEST(BatterFirstStepView, FirstStepTowardTheCameraIsFoundAtItsOnset) {
   // A camera high on the first-base side (the high_first preset's place):

@@ -6,14 +6,11 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 
 namespace {
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("FirstMovementOptions." + field, "must be " + constraint);
-}
 
 constexpr int kKnees[2] = {BodyJointSlot(CocoJoint::kRightKnee),
                            BodyJointSlot(CocoJoint::kLeftKnee)};
@@ -39,19 +36,20 @@ std::optional<double> KneeAnkleDistance(const std::array<Eigen::Vector2d, 12>& p
 }  // namespace
 
 void FirstMovementOptions::Check() const {
+  const OptionCheck require("FirstMovementOptions");
   fmoc.Check();
-  Require(std::isfinite(b) && b > 0, "b", "finite and > 0, got " + std::to_string(b));
-  Require(theta_min_length >= 1, "theta_min_length",
+  require(std::isfinite(b) && b > 0, "b", "finite and > 0, got " + std::to_string(b));
+  require(theta_min_length >= 1, "theta_min_length",
           ">= 1, got " + std::to_string(theta_min_length));
-  Require(theta_max_apart >= theta_min_length, "theta_max_apart",
+  require(theta_max_apart >= theta_min_length, "theta_max_apart",
           ">= theta_min_length (" + std::to_string(theta_min_length) + "), got " +
               std::to_string(theta_max_apart));
-  Require(p >= 0, "p", ">= 0, got " + std::to_string(p));
-  Require(peak_fit_half_window >= 0, "peak_fit_half_window",
+  require(p >= 0, "p", ">= 0, got " + std::to_string(p));
+  require(peak_fit_half_window >= 0, "peak_fit_half_window",
           ">= 0, got " + std::to_string(peak_fit_half_window));
-  Require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
+  require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
           "leg_height", "one of kMeanOfBothLegs, kHigherLeg");
-  Require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
+  require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
           "finite and > 0, got " + std::to_string(reference_fps));
 }
 

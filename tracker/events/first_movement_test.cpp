@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -30,7 +31,6 @@ BodyJointSeries Pitcher(double fps, int frames, int lift_start, int lift_frames,
   BodyJointSeries s;
   s.fps = fps;
   s.first_frame = first_frame;
-  const double kPi = std::acos(-1.0);
   for (int t = first_frame; t < first_frame + frames; ++t) {
     std::array<Eigen::Vector2d, 12> px;
     px[BodyJointSlot(CocoJoint::kRightShoulder)] = {480, 100};

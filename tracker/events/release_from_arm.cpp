@@ -6,14 +6,11 @@
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 
 namespace {
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("ReleaseFromArmOptions." + field, "must be " + constraint);
-}
 
 // Median elbow-wrist distance over the frames with both found; 0 if none.
 double MedianForearm(const BodyJointSeries& s, int elbow, int wrist) {
@@ -75,14 +72,15 @@ std::optional<WristSpeedPeak> FindPeak(const BodyJointSeries& s, int slot, int e
 }  // namespace
 
 void ReleaseFromArmOptions::Check() const {
-  Require(reliability_half_window >= 1, "reliability_half_window",
+  const OptionCheck require("ReleaseFromArmOptions");
+  require(reliability_half_window >= 1, "reliability_half_window",
           ">= 1, got " + std::to_string(reliability_half_window));
-  Require(std::isfinite(min_found_fraction) && min_found_fraction > 0 && min_found_fraction <= 1,
+  require(std::isfinite(min_found_fraction) && min_found_fraction > 0 && min_found_fraction <= 1,
           "min_found_fraction", "in (0, 1], got " + std::to_string(min_found_fraction));
-  Require(std::isfinite(min_peak_speed_forearms_per_s) && min_peak_speed_forearms_per_s >= 0,
+  require(std::isfinite(min_peak_speed_forearms_per_s) && min_peak_speed_forearms_per_s >= 0,
           "min_peak_speed_forearms_per_s",
           "finite and >= 0, got " + std::to_string(min_peak_speed_forearms_per_s));
-  Require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
+  require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
           "finite and > 0, got " + std::to_string(reference_fps));
 }
 

@@ -114,7 +114,7 @@ TEST(PitchFxFit, RobustLossSurvivesTenPercentOutliers) {
   std::vector<BlockObservation> obs = Observe(cams, truth);
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 0.5);
-  std::uniform_real_distribution<double> angle(0.0, 2 * M_PI);
+  std::uniform_real_distribution<double> angle(0.0, 2 * kPi);
   int outliers = 0;
   for (size_t i = 0; i < obs.size(); ++i) {
     obs[i].pixel += Eigen::Vector2d(noise(rng), noise(rng));

@@ -7,11 +7,12 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kRadToDeg = 180.0 / kPi;
 
 // Fills the ray-derived diagnostics for `p` (angle, flags, distances).
 void Diagnose(const std::vector<Ray3d>& unit_rays, const TriangulationOptions& options,

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -74,7 +75,7 @@ TEST(Triangulation, AngleFlagsAndDegenerateRays) {
   const std::vector<Ray3d> narrow = {{{b, 0, 0}, {-b, 10, 0}}, {{-b, 0, 0}, {b, 10, 0}}};
   const TriangulatedPoint tp = TriangulateRays(narrow);
   ASSERT_TRUE(tp.ok);
-  EXPECT_NEAR(tp.angle_deg, 2 * std::atan(0.01) * 180 / M_PI, 1e-10);
+  EXPECT_NEAR(tp.angle_deg, 2 * std::atan(0.01) * 180 / kPi, 1e-10);
   EXPECT_TRUE(tp.near_parallel);
   EXPECT_LT((tp.point_m - Eigen::Vector3d(0, 10, 0)).norm(), 1e-9);
   // Opposite directions on one line are parallel as lines.

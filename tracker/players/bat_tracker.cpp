@@ -6,14 +6,11 @@
 #include <numeric>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 
 namespace {
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("BatTrackerOptions." + field, "must be " + constraint);
-}
 
 // The highest-scoring detection of `category` with score >= min_score per
 // frame.
@@ -88,25 +85,26 @@ double Diagonal(const PixelBox& b) { return std::hypot(b.Width(), b.Height()); }
 }  // namespace
 
 void BatTrackerOptions::Check() const {
-  Require(std::isfinite(min_score) && min_score >= 0 && min_score <= 1, "min_score",
+  const OptionCheck require("BatTrackerOptions");
+  require(std::isfinite(min_score) && min_score >= 0 && min_score <= 1, "min_score",
           "in [0, 1], got " + std::to_string(min_score));
-  Require(!bat_category.empty(), "bat_category", "non-empty");
-  Require(!glove_category.empty(), "glove_category", "non-empty");
-  Require(std::isfinite(max_dist_bat_lengths) && max_dist_bat_lengths > 0, "max_dist_bat_lengths",
+  require(!bat_category.empty(), "bat_category", "non-empty");
+  require(!glove_category.empty(), "glove_category", "non-empty");
+  require(std::isfinite(max_dist_bat_lengths) && max_dist_bat_lengths > 0, "max_dist_bat_lengths",
           "finite and > 0, got " + std::to_string(max_dist_bat_lengths));
-  Require(std::isfinite(merge_gap_bat_lengths) && merge_gap_bat_lengths >= 0,
+  require(std::isfinite(merge_gap_bat_lengths) && merge_gap_bat_lengths >= 0,
           "merge_gap_bat_lengths", "finite and >= 0, got " + std::to_string(merge_gap_bat_lengths));
-  Require(max_lost_frames >= -1, "max_lost_frames",
+  require(max_lost_frames >= -1, "max_lost_frames",
           ">= -1, got " + std::to_string(max_lost_frames));
-  Require(glove_max_gap_frames >= -1, "glove_max_gap_frames",
+  require(glove_max_gap_frames >= -1, "glove_max_gap_frames",
           ">= -1, got " + std::to_string(glove_max_gap_frames));
-  Require(min_area_px >= 1, "min_area_px", ">= 1, got " + std::to_string(min_area_px));
-  Require(reference_width_px >= 1, "reference_width_px",
+  require(min_area_px >= 1, "min_area_px", ">= 1, got " + std::to_string(min_area_px));
+  require(reference_width_px >= 1, "reference_width_px",
           ">= 1, got " + std::to_string(reference_width_px));
-  Require(std::isfinite(min_area_bat_lengths_sq) && min_area_bat_lengths_sq >= 0,
+  require(std::isfinite(min_area_bat_lengths_sq) && min_area_bat_lengths_sq >= 0,
           "min_area_bat_lengths_sq",
           "finite and >= 0, got " + std::to_string(min_area_bat_lengths_sq));
-  Require(reference_height_px >= 1, "reference_height_px",
+  require(reference_height_px >= 1, "reference_height_px",
           ">= 1, got " + std::to_string(reference_height_px));
 }
 

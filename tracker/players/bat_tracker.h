@@ -71,8 +71,7 @@ struct BatTrackerOptions {
   // only when the bat is large in the frame. 0 uses min_area_px scaled by
   // image area. Larger drops small bat regions, smaller admits arm and
   // body motion (the nearest candidate to the last bat is still taken).
-  // 0.01 beat 0.02 on a fresh set of 20 sampled plays from both default
-  // blocks (tip and base within 10 px: 81.0 / 83.9 % against 77.0 / 81.0 %).
+  // How this default was chosen: docs/measurements.md, "min_area_bat_lengths_sq".
   double min_area_bat_lengths_sq = 0.01;
   // For a bat found by FMO-C, the base is the batter's wrists (the knob is
   // in the hands) rather than the box corner nearest them: the knob barely

@@ -6,26 +6,20 @@
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/median.h"
 
 namespace lego {
 
-namespace {
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("BatterRunViewOptions." + field, "must be " + constraint);
-}
-
-}  // namespace
-
 void BatterRunViewOptions::Check() const {
-  Require(std::isfinite(stance_seconds) && stance_seconds > 0, "stance_seconds",
+  const OptionCheck require("BatterRunViewOptions");
+  require(std::isfinite(stance_seconds) && stance_seconds > 0, "stance_seconds",
           "finite and > 0, got " + std::to_string(stance_seconds));
-  Require(std::isfinite(ankle_height_m) && ankle_height_m >= 0, "ankle_height_m",
+  require(std::isfinite(ankle_height_m) && ankle_height_m >= 0, "ankle_height_m",
           "finite and >= 0, got " + std::to_string(ankle_height_m));
-  Require(std::isfinite(measure_height_m) && measure_height_m > 0, "measure_height_m",
+  require(std::isfinite(measure_height_m) && measure_height_m > 0, "measure_height_m",
           "finite and > 0, got " + std::to_string(measure_height_m));
-  Require(std::isfinite(min_foreshortening) && min_foreshortening > 0 && min_foreshortening <= 1,
+  require(std::isfinite(min_foreshortening) && min_foreshortening > 0 && min_foreshortening <= 1,
           "min_foreshortening", "in (0, 1], got " + std::to_string(min_foreshortening));
 }
 

@@ -11,8 +11,8 @@
 namespace lego {
 namespace {
 
-using testing::ProjectedRun;
-using testing::RunFrom;
+using test::ProjectedRun;
+using test::RunFrom;
 
 constexpr int kRAnkle = BodyJointSlot(CocoJoint::kRightAnkle);
 constexpr int kLAnkle = BodyJointSlot(CocoJoint::kLeftAnkle);

@@ -6,17 +6,15 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
 constexpr int kMaxOrder = 10;
 constexpr int kNumBody = static_cast<int>(kBodyJoints.size());
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("JointFilterOptions." + field, "must be " + constraint);
-}
 
 std::string Str(double v) { return std::to_string(v); }
 
@@ -54,19 +52,21 @@ void RunCascadeSteady(const std::vector<SecondOrderSection>& sections, double x0
 }  // namespace
 
 void JointFilterOptions::Check() const {
-  Require(
+  const OptionCheck require("JointFilterOptions");
+  require(
       order >= 0 && order <= kMaxOrder, "order",
       "in [0, " + std::to_string(kMaxOrder) + "] (0: no filtering), got " + std::to_string(order));
-  Require(std::isfinite(cutoff_hz) && cutoff_hz > 0, "cutoff_hz",
+  require(std::isfinite(cutoff_hz) && cutoff_hz > 0, "cutoff_hz",
           "finite and > 0, got " + Str(cutoff_hz));
 }
 
 void JointFilterOptions::Check(double fps) const {
   Check();
+  const OptionCheck require("JointFilterOptions");
   if (!(std::isfinite(fps) && fps > 0)) {
     throw InputError("JointFilterOptions: fps", "must be finite and > 0, got " + Str(fps));
   }
-  Require(order == 0 || cutoff_hz < 0.5 * fps, "cutoff_hz",
+  require(order == 0 || cutoff_hz < 0.5 * fps, "cutoff_hz",
           "below the Nyquist frequency fps / 2 = " + Str(0.5 * fps) + " Hz (fps " + Str(fps) +
               "), got " + Str(cutoff_hz) + " Hz; lower cutoff_hz (e.g. to " + Str(0.3 * fps) + ")");
 }
@@ -85,13 +85,13 @@ std::vector<SecondOrderSection> DesignButterworthLowPass(int order, double cutof
   // s / (2 fps) of the prewarped analog cutoff: the bilinear transform maps
   // the analog frequency 2 fps tan(pi f / fps) onto the digital f, so the
   // digital filter is -3 dB exactly at cutoff_hz.
-  const double k = std::tan(M_PI * cutoff_hz / fps);
+  const double k = std::tan(kPi * cutoff_hz / fps);
   std::vector<SecondOrderSection> sections;
   // Analog prototype poles exp(i pi (2m + order + 1) / (2 order)), m = 0 ..
   // order - 1, in conjugate pairs (m, order - 1 - m); the real pole -1 when
   // the order is odd.
   for (int m = 0; m < order / 2; ++m) {
-    const std::complex<double> p = std::polar(1.0, M_PI * (2.0 * m + order + 1) / (2.0 * order));
+    const std::complex<double> p = std::polar(1.0, kPi * (2.0 * m + order + 1) / (2.0 * order));
     const std::complex<double> z = (1.0 + k * p) / (1.0 - k * p);  // bilinear
     SecondOrderSection s;
     s.a = {1.0, -2.0 * z.real(), std::norm(z)};
@@ -112,7 +112,7 @@ std::vector<SecondOrderSection> DesignButterworthLowPass(int order, double cutof
 
 std::complex<double> FrequencyResponse(const std::vector<SecondOrderSection>& sections, double f_hz,
                                        double fps) {
-  const std::complex<double> zinv = std::polar(1.0, -2.0 * M_PI * f_hz / fps);
+  const std::complex<double> zinv = std::polar(1.0, -2.0 * kPi * f_hz / fps);
   std::complex<double> h = 1.0;
   for (const SecondOrderSection& s : sections) {
     h *= (s.b[0] + zinv * (s.b[1] + zinv * s.b[2])) / (s.a[0] + zinv * (s.a[1] + zinv * s.a[2]));

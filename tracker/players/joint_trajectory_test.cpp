@@ -11,6 +11,7 @@
 
 #include "tracker/core/input_error.h"
 #include "tests/support/test_util.h"
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {
@@ -29,7 +30,7 @@ struct Tone {
 Tone MeasureTone(const std::vector<double>& y, double f_hz, double fps, int from, int to) {
   double ss = 0, sc = 0;
   for (int i = from; i < to; ++i) {
-    const double w = 2 * M_PI * f_hz * i / fps;
+    const double w = 2 * kPi * f_hz * i / fps;
     ss += y[i] * std::sin(w);
     sc += y[i] * std::cos(w);
   }
@@ -40,14 +41,14 @@ Tone MeasureTone(const std::vector<double>& y, double f_hz, double fps, int from
 
 std::vector<double> Sine(double f_hz, double fps, int n) {
   std::vector<double> x(n);
-  for (int i = 0; i < n; ++i) x[i] = std::sin(2 * M_PI * f_hz * i / fps);
+  for (int i = 0; i < n; ++i) x[i] = std::sin(2 * kPi * f_hz * i / fps);
   return x;
 }
 
 // |H(f)| of the digital Butterworth: the analog magnitude at the prewarped
 // frequency, 1 / sqrt(1 + (tan(pi f / fps) / tan(pi fc / fps))^(2n)).
 double ButterworthGain(int order, double f, double fc, double fps) {
-  const double r = std::tan(M_PI * f / fps) / std::tan(M_PI * fc / fps);
+  const double r = std::tan(kPi * f / fps) / std::tan(kPi * fc / fps);
   return 1 / std::sqrt(1 + std::pow(r, 2 * order));
 }
 
@@ -125,7 +126,7 @@ TEST(Butterworth, MeasuredGainAtCutoffIsMinus3dBPerPass) {
     EXPECT_NEAR(once.amplitude, 1 / std::sqrt(2.0), 1e-3);
     // A causal pass lags, by order * 45 deg at fc (that of the analog
     // prototype at its cutoff).
-    EXPECT_NEAR(std::remainder(once.phase + order * M_PI / 4, 2 * M_PI), 0, 1e-3);
+    EXPECT_NEAR(std::remainder(once.phase + order * kPi / 4, 2 * kPi), 0, 1e-3);
     const Tone both = MeasureTone(FilterForwardBackward(sos, x), fc, fps, 1200, 22800);
     EXPECT_NEAR(both.amplitude, 0.5, 1e-3);
     EXPECT_NEAR(both.phase, 0, 1e-3);
@@ -345,7 +346,7 @@ LocalizedTrack HandTrack() {
     if (f == 3) SetJoint(lf, CocoJoint::kLeftAnkle, 77, 88);
     // Joints of a missing frame would not count; neither do these pixels of
     // a not-found joint.
-    lf.pose.joints[static_cast<int>(CocoJoint::kLeftKnee)].px = {1, 1};
+    lf.pose.joints[CocoIndex(CocoJoint::kLeftKnee)].px = {1, 1};
   }
   // A frame the localization rejected keeps whatever pose it had: ignored.
   SetJoint(t.frames[4], CocoJoint::kRightHip, -999, -999);
@@ -415,7 +416,7 @@ TEST(BuildJointTrajectory, FilterRemovesJitterAndKeepsTheLine) {
     ASSERT_TRUE(t.valid[f][kRHip]);
     filtered += (t.px[f][kRHip] - line(f)).squaredNorm();
     if (!track.frames[f].Found()) continue;
-    raw += (track.frames[f].pose.joints[static_cast<int>(CocoJoint::kRightHip)].px - line(f))
+    raw += (track.frames[f].pose.joints[CocoIndex(CocoJoint::kRightHip)].px - line(f))
                .squaredNorm();
   }
   // White jitter keeps ~ 2 * cutoff / fps = 1/6 of its power below 10 Hz.

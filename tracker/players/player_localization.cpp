@@ -6,13 +6,10 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 namespace {
-
-void Require(bool ok, const std::string& field, const std::string& constraint) {
-  if (!ok) throw InputError("LocalizationOptions." + field, "must be " + constraint);
-}
 
 std::string Str(double v) { return std::to_string(v); }
 
@@ -123,26 +120,27 @@ LocalizedFrame Decide(const PoseFrame& frame, const PixelBox& previous,
 }  // namespace
 
 void LocalizationOptions::Check() const {
-  Require(std::isfinite(theta_min_iou) && theta_min_iou >= 0 && theta_min_iou < 1, "theta_min_iou",
+  const OptionCheck require("LocalizationOptions");
+  require(std::isfinite(theta_min_iou) && theta_min_iou >= 0 && theta_min_iou < 1, "theta_min_iou",
           "in [0, 1), got " + Str(theta_min_iou));
-  Require(std::isfinite(theta_max_iou) && theta_max_iou >= theta_min_iou && theta_max_iou <= 1,
+  require(std::isfinite(theta_max_iou) && theta_max_iou >= theta_min_iou && theta_max_iou <= 1,
           "theta_max_iou",
           "in [theta_min_iou (" + Str(theta_min_iou) + "), 1], got " + Str(theta_max_iou));
-  Require(std::isfinite(roi_padding_fraction) && roi_padding_fraction >= 0, "roi_padding_fraction",
+  require(std::isfinite(roi_padding_fraction) && roi_padding_fraction >= 0, "roi_padding_fraction",
           "finite and >= 0, got " + Str(roi_padding_fraction));
-  Require(std::isfinite(roi_min_padding_px) && roi_min_padding_px >= 0, "roi_min_padding_px",
+  require(std::isfinite(roi_min_padding_px) && roi_min_padding_px >= 0, "roi_min_padding_px",
           "finite and >= 0, got " + Str(roi_min_padding_px));
-  Require(std::isfinite(iou_min_aspect) && iou_min_aspect >= 0 && iou_min_aspect <= 1,
+  require(std::isfinite(iou_min_aspect) && iou_min_aspect >= 0 && iou_min_aspect <= 1,
           "iou_min_aspect", "in [0, 1], got " + Str(iou_min_aspect));
-  Require(min_reference_joints >= 2 && min_reference_joints <= 8, "min_reference_joints",
+  require(min_reference_joints >= 2 && min_reference_joints <= 8, "min_reference_joints",
           "in [2, 8], got " + std::to_string(min_reference_joints));
-  Require(std::isfinite(keep_reference_height) && keep_reference_height >= 0 &&
+  require(std::isfinite(keep_reference_height) && keep_reference_height >= 0 &&
               keep_reference_height <= 1,
           "keep_reference_height", "in [0, 1], got " + Str(keep_reference_height));
-  Require(std::isfinite(reacquire_min_cover) && reacquire_min_cover >= 0 &&
+  require(std::isfinite(reacquire_min_cover) && reacquire_min_cover >= 0 &&
               reacquire_min_cover <= 1,
           "reacquire_min_cover", "in [0, 1], got " + Str(reacquire_min_cover));
-  Require(std::isfinite(reacquire_min_growth) && reacquire_min_growth >= 1, "reacquire_min_growth",
+  require(std::isfinite(reacquire_min_growth) && reacquire_min_growth >= 1, "reacquire_min_growth",
           ">= 1, got " + Str(reacquire_min_growth));
 }
 

@@ -130,7 +130,7 @@ TEST(LocalizePlayer, FollowsTargetPastNearbyUmpire) {
     EXPECT_EQ(f.miss, LocalizationMiss::kNone);
     EXPECT_EQ(f.box.left, TargetBox(n).left);
     EXPECT_EQ(f.box.bottom, TargetBox(n).bottom);
-    EXPECT_EQ(f.pose.joints[static_cast<int>(CocoJoint::kRightAnkle)].px,
+    EXPECT_EQ(f.pose.joints[CocoIndex(CocoJoint::kRightAnkle)].px,
               Eigen::Vector2d(TargetBox(n).left, 250));
     // IoU with the box 4 px back: 56 * 150 / (2 * 9000 - 56 * 150).
     if (n != start) {
