@@ -337,6 +337,183 @@ nlohmann::json TruthToJson(const Truth& t) {
           {"blocks", blocks}};
 }
 
+namespace {
+
+// The pitch record: type, release, speed and spin, plate crossing, catch, the
+// PITCHf/x fit; throws on the first missing or malformed field, in file order.
+void ReadPitchTruth(const JsonView& pitch, Truth* t) {
+  t->pitch_type = pitch.String("type");
+  t->release_time_s = pitch.Double("release_time_s");
+  t->release_m = pitch.Vector3("release_m");
+  t->release_velocity_m_s = pitch.Vector3("release_velocity_m_s");
+  t->release_speed_m_s = pitch.PositiveDouble("release_speed_m_s");
+  t->spin_rpm = pitch.Double("spin_rpm");
+  t->plate_crossing_time_s = pitch.Double("plate_crossing_time_s");
+  t->catch_time_s = pitch.Double("catch_time_s");
+  t->ball_radius_m = pitch.PositiveDouble("ball_radius_m");
+  t->pitchfx = PitchFx9::FromJson(pitch.Object("pitchfx"));
+}
+
+// The events (optional array): name, time and one frame index per block, in
+// the order of `blocks`.
+void ReadEventsTruth(const JsonView& root, const JsonView& blocks, Truth* t) {
+  if (!root.Has("events")) return;
+  const JsonView events = root.Array("events");
+  for (size_t i = 0; i < events.Size(); ++i) {
+    const JsonView ev = events.Element(i);
+    EventTruth e{ev.String("name"), ev.Double("time_s"), {}};
+    const JsonView frames = ev.Object("frames");
+    for (size_t b = 0; b < blocks.Size(); ++b) {
+      e.frames.push_back(frames.Int(blocks.Element(b).String("name")));
+    }
+    t->events.push_back(e);
+  }
+}
+
+// One end of a ball streak: [x, y], or NaNs for null.
+Eigen::Vector2d ReadStreakEnd(const JsonView& s) {
+  if (s.value().is_null()) return {std::nan(""), std::nan("")};
+  if (!s.value().is_array() || s.value().size() != 2 || !s.value()[0].is_number() ||
+      !s.value()[1].is_number()) {
+    s.Fail("", "expected [x, y] or null");
+  }
+  return {s.value()[0].get<double>(), s.value()[1].get<double>()};
+}
+
+// The ball of one frame (`ball` is fv's "ball" object); pixel, streak and
+// radius only when it is in front of the camera.
+void ReadBallFrameTruth(const JsonView& fv, const JsonView& ball, const std::string& file,
+                        BallFrameTruth* f) {
+  f->frame = fv.Int("frame");
+  f->time_mid_s = fv.Double("time_mid_s");
+  f->position_m = ball.Vector3("position_m");
+  f->in_front = ball.Bool("in_front", false);
+  f->in_image = ball.Bool("in_image", false);
+  f->in_flight = ball.Bool("in_flight", false);
+  f->batted = ball.Bool("batted", false);
+  if (f->in_front) {
+    f->pixel = ReadPixel(ball, "pixel");
+    const JsonView streak = ball.Array("streak_px");
+    if (streak.Size() != 2) ball.Fail("streak_px", "expected two end points [[x,y],[x,y]]");
+    const JsonView s0(streak.value()[0], file, streak.path() + "/0");
+    const JsonView s1(streak.value()[1], file, streak.path() + "/1");
+    f->streak_start_px = ReadStreakEnd(s0);
+    f->streak_end_px = ReadStreakEnd(s1);
+    f->radius_px = ball.Double("radius_px");
+  }
+}
+
+// One person of a frame: role, the 18 COCO joints (world, pixel or null,
+// in-image and occluded flags) and the box.
+PersonFrameTruth ReadPersonFrameTruth(const JsonView& pv) {
+  PersonFrameTruth p;
+  p.role = pv.String("role");
+  const JsonView jm = pv.Array("joints_m");
+  const JsonView jp = pv.Array("joints_px");
+  const JsonView ii = pv.Array("in_image");
+  const JsonView oc = pv.Array("occluded");
+  if (jm.Size() != kNumCocoJoints || jp.Size() != kNumCocoJoints ||
+      ii.Size() != kNumCocoJoints || oc.Size() != kNumCocoJoints) {
+    pv.Fail("joints_m", "expected 18 joints (COCO-18) in joints_m, joints_px, in_image, occluded");
+  }
+  for (int jj = 0; jj < kNumCocoJoints; ++jj) {
+    const auto& m = jm.value()[jj];
+    const auto& px = jp.value()[jj];
+    if (!m.is_array() || m.size() != 3) jm.Fail(std::to_string(jj), "expected [x, y, z]");
+    p.joints_m[jj] = {m[0].get<double>(), m[1].get<double>(), m[2].get<double>()};
+    if (px.is_null()) {
+      p.joints_px[jj] = {std::nan(""), std::nan("")};
+    } else {
+      if (!px.is_array() || px.size() != 2) jp.Fail(std::to_string(jj), "expected [x, y] or null");
+      p.joints_px[jj] = {px[0].get<double>(), px[1].get<double>()};
+    }
+    if (!ii.value()[jj].is_boolean() || !oc.value()[jj].is_boolean()) {
+      pv.Fail("in_image", "expected booleans in in_image and occluded");
+    }
+    p.in_image[jj] = ii.value()[jj].get<bool>();
+    p.occluded[jj] = oc.value()[jj].get<bool>();
+  }
+  const auto box = pv.Doubles("box_px", 4);
+  p.box_px = {box[0], box[1], box[2], box[3]};
+  return p;
+}
+
+// The bat of one frame: knob and tip in the world and in the image.
+BatFrameTruth ReadBatFrameTruth(const JsonView& bat) {
+  BatFrameTruth bt;
+  bt.knob_m = bat.Vector3("knob_m");
+  bt.tip_m = bat.Vector3("tip_m");
+  bt.knob_px = ReadPixel(bat, "knob_px");
+  bt.tip_px = ReadPixel(bat, "tip_px");
+  bt.knob_in_image = bat.Bool("knob_in_image", false);
+  bt.tip_in_image = bat.Bool("tip_in_image", false);
+  return bt;
+}
+
+// The catcher's glove of one frame.
+GloveFrameTruth ReadGloveFrameTruth(const JsonView& glove) {
+  GloveFrameTruth g;
+  g.position_m = glove.Vector3("position_m");
+  g.pixel = ReadPixel(glove, "pixel");
+  g.in_image = glove.Bool("in_image", false);
+  return g;
+}
+
+// One frame: the ball, then the optional people, bat and glove.
+FrameTruth ReadFrameTruth(const JsonView& fv, const std::string& file) {
+  const JsonView ball = fv.Object("ball");
+  FrameTruth fr;
+  ReadBallFrameTruth(fv, ball, file, &fr.ball);
+  if (fv.Has("people")) {
+    const JsonView people = fv.Array("people");
+    for (size_t k = 0; k < people.Size(); ++k) {
+      fr.people.push_back(ReadPersonFrameTruth(people.Element(k)));
+    }
+  }
+  if (fv.Has("bat")) fr.bat = ReadBatFrameTruth(fv.Object("bat"));
+  if (fv.Has("glove")) fr.glove = ReadGloveFrameTruth(fv.Object("glove"));
+  return fr;
+}
+
+// One block without its leg peak: name, size, rate, key frames and frames.
+BlockTruth ReadBlockTruth(const JsonView& bv, const std::string& file) {
+  BlockTruth b;
+  b.name = bv.String("name");
+  b.frame_count = bv.Int("frame_count");
+  b.width_px = bv.Int("width_px", 0);
+  b.height_px = bv.Int("height_px", 0);
+  b.fps = bv.NonNegativeDouble("fps", 0.0);
+  b.release_frame = bv.Int("release_frame");
+  b.plate_crossing_frame = bv.Int("plate_crossing_frame");
+  const JsonView frames = bv.Array("frames");
+  for (size_t j = 0; j < frames.Size(); ++j) {
+    b.frames.push_back(ReadFrameTruth(frames.Element(j), file));
+  }
+  return b;
+}
+
+// A block's pitcher_leg_peak_image record: a frame (or null) and a known
+// status; a scorable status needs a frame.
+void ReadLegPeakTruth(const JsonView& peak, ImageLegPeakTruth* out) {
+  if (!peak.value().contains("frame") || !peak.value()["frame"].is_null()) {
+    out->frame = peak.Int("frame");
+  }
+  const std::string status = peak.String("status");
+  bool known = false;
+  for (auto s : {ImageLegPeakTruth::Status::kScorable, ImageLegPeakTruth::Status::kLegsOutOfView,
+                 ImageLegPeakTruth::Status::kPeakAtWindowEdge, ImageLegPeakTruth::Status::kNoLegs}) {
+    if (status == ImageLegPeakStatusName(s)) out->status = s, known = true;
+  }
+  if (!known) {
+    peak.Fail("status", "one of scorable, legs_out_of_view, peak_at_window_edge, no_legs");
+  }
+  if (out->status == ImageLegPeakTruth::Status::kScorable && !out->frame) {
+    peak.Fail("frame", "a frame index when status is scorable");
+  }
+}
+
+}  // namespace
+
 Truth TruthFromJson(const nlohmann::json& doc, const std::string& file) {
   const JsonView root(doc, file);
   root.RequireFormat("legotracker.truth/1");
@@ -352,129 +529,11 @@ Truth TruthFromJson(const nlohmann::json& doc, const std::string& file) {
     t.outcome = labels.String("outcome", "");
     t.outcome_class = labels.String("outcome_class", "");
   }
-  const JsonView pitch = root.Object("pitch");
-  t.pitch_type = pitch.String("type");
-  t.release_time_s = pitch.Double("release_time_s");
-  t.release_m = pitch.Vector3("release_m");
-  t.release_velocity_m_s = pitch.Vector3("release_velocity_m_s");
-  t.release_speed_m_s = pitch.PositiveDouble("release_speed_m_s");
-  t.spin_rpm = pitch.Double("spin_rpm");
-  t.plate_crossing_time_s = pitch.Double("plate_crossing_time_s");
-  t.catch_time_s = pitch.Double("catch_time_s");
-  t.ball_radius_m = pitch.PositiveDouble("ball_radius_m");
-  t.pitchfx = PitchFx9::FromJson(pitch.Object("pitchfx"));
+  ReadPitchTruth(root.Object("pitch"), &t);
   const JsonView blocks = root.Array("blocks");
-  if (root.Has("events")) {
-    const JsonView events = root.Array("events");
-    for (size_t i = 0; i < events.Size(); ++i) {
-      const JsonView ev = events.Element(i);
-      EventTruth e{ev.String("name"), ev.Double("time_s"), {}};
-      const JsonView frames = ev.Object("frames");
-      for (size_t b = 0; b < blocks.Size(); ++b) {
-        e.frames.push_back(frames.Int(blocks.Element(b).String("name")));
-      }
-      t.events.push_back(e);
-    }
-  }
+  ReadEventsTruth(root, blocks, &t);
   for (size_t i = 0; i < blocks.Size(); ++i) {
-    const JsonView bv = blocks.Element(i);
-    BlockTruth b;
-    b.name = bv.String("name");
-    b.frame_count = bv.Int("frame_count");
-    b.width_px = bv.Int("width_px", 0);
-    b.height_px = bv.Int("height_px", 0);
-    b.fps = bv.NonNegativeDouble("fps", 0.0);
-    b.release_frame = bv.Int("release_frame");
-    b.plate_crossing_frame = bv.Int("plate_crossing_frame");
-    const JsonView frames = bv.Array("frames");
-    for (size_t j = 0; j < frames.Size(); ++j) {
-      const JsonView fv = frames.Element(j);
-      const JsonView ball = fv.Object("ball");
-      FrameTruth fr;
-      BallFrameTruth& f = fr.ball;
-      f.frame = fv.Int("frame");
-      f.time_mid_s = fv.Double("time_mid_s");
-      f.position_m = ball.Vector3("position_m");
-      f.in_front = ball.Bool("in_front", false);
-      f.in_image = ball.Bool("in_image", false);
-      f.in_flight = ball.Bool("in_flight", false);
-      f.batted = ball.Bool("batted", false);
-      if (f.in_front) {
-        f.pixel = ReadPixel(ball, "pixel");
-        const JsonView streak = ball.Array("streak_px");
-        if (streak.Size() != 2) ball.Fail("streak_px", "expected two end points [[x,y],[x,y]]");
-        const JsonView s0(streak.value()[0], file, streak.path() + "/0");
-        const JsonView s1(streak.value()[1], file, streak.path() + "/1");
-        auto point = [&](const JsonView& s) -> Eigen::Vector2d {
-          if (s.value().is_null()) return {std::nan(""), std::nan("")};
-          if (!s.value().is_array() || s.value().size() != 2 || !s.value()[0].is_number() ||
-              !s.value()[1].is_number()) {
-            s.Fail("", "expected [x, y] or null");
-          }
-          return {s.value()[0].get<double>(), s.value()[1].get<double>()};
-        };
-        f.streak_start_px = point(s0);
-        f.streak_end_px = point(s1);
-        f.radius_px = ball.Double("radius_px");
-      }
-      if (fv.Has("people")) {
-        const JsonView people = fv.Array("people");
-        for (size_t k = 0; k < people.Size(); ++k) {
-          const JsonView pv = people.Element(k);
-          PersonFrameTruth p;
-          p.role = pv.String("role");
-          const JsonView jm = pv.Array("joints_m");
-          const JsonView jp = pv.Array("joints_px");
-          const JsonView ii = pv.Array("in_image");
-          const JsonView oc = pv.Array("occluded");
-          if (jm.Size() != kNumCocoJoints || jp.Size() != kNumCocoJoints ||
-              ii.Size() != kNumCocoJoints || oc.Size() != kNumCocoJoints) {
-            pv.Fail("joints_m", "expected 18 joints (COCO-18) in joints_m, joints_px, in_image, occluded");
-          }
-          for (int jj = 0; jj < kNumCocoJoints; ++jj) {
-            const auto& m = jm.value()[jj];
-            const auto& px = jp.value()[jj];
-            if (!m.is_array() || m.size() != 3) jm.Fail(std::to_string(jj), "expected [x, y, z]");
-            p.joints_m[jj] = {m[0].get<double>(), m[1].get<double>(), m[2].get<double>()};
-            if (px.is_null()) {
-              p.joints_px[jj] = {std::nan(""), std::nan("")};
-            } else {
-              if (!px.is_array() || px.size() != 2) jp.Fail(std::to_string(jj), "expected [x, y] or null");
-              p.joints_px[jj] = {px[0].get<double>(), px[1].get<double>()};
-            }
-            if (!ii.value()[jj].is_boolean() || !oc.value()[jj].is_boolean()) {
-              pv.Fail("in_image", "expected booleans in in_image and occluded");
-            }
-            p.in_image[jj] = ii.value()[jj].get<bool>();
-            p.occluded[jj] = oc.value()[jj].get<bool>();
-          }
-          const auto box = pv.Doubles("box_px", 4);
-          p.box_px = {box[0], box[1], box[2], box[3]};
-          fr.people.push_back(p);
-        }
-      }
-      if (fv.Has("bat")) {
-        const JsonView bat = fv.Object("bat");
-        BatFrameTruth bt;
-        bt.knob_m = bat.Vector3("knob_m");
-        bt.tip_m = bat.Vector3("tip_m");
-        bt.knob_px = ReadPixel(bat, "knob_px");
-        bt.tip_px = ReadPixel(bat, "tip_px");
-        bt.knob_in_image = bat.Bool("knob_in_image", false);
-        bt.tip_in_image = bat.Bool("tip_in_image", false);
-        fr.bat = bt;
-      }
-      if (fv.Has("glove")) {
-        const JsonView glove = fv.Object("glove");
-        GloveFrameTruth g;
-        g.position_m = glove.Vector3("position_m");
-        g.pixel = ReadPixel(glove, "pixel");
-        g.in_image = glove.Bool("in_image", false);
-        fr.glove = g;
-      }
-      b.frames.push_back(std::move(fr));
-    }
-    t.blocks.push_back(std::move(b));
+    t.blocks.push_back(ReadBlockTruth(blocks.Element(i), file));
   }
   for (size_t i = 0; i < blocks.Size(); ++i) {
     const JsonView bv = blocks.Element(i);
@@ -483,23 +542,7 @@ Truth TruthFromJson(const nlohmann::json& doc, const std::string& file) {
       t.blocks[i].pitcher_leg_peak_image = PitcherImageLegPeak(t, i);
       continue;
     }
-    const JsonView peak = bv.Object("pitcher_leg_peak_image");
-    ImageLegPeakTruth& out = t.blocks[i].pitcher_leg_peak_image;
-    if (!peak.value().contains("frame") || !peak.value()["frame"].is_null()) {
-      out.frame = peak.Int("frame");
-    }
-    const std::string status = peak.String("status");
-    bool known = false;
-    for (auto s : {ImageLegPeakTruth::Status::kScorable, ImageLegPeakTruth::Status::kLegsOutOfView,
-                   ImageLegPeakTruth::Status::kPeakAtWindowEdge, ImageLegPeakTruth::Status::kNoLegs}) {
-      if (status == ImageLegPeakStatusName(s)) out.status = s, known = true;
-    }
-    if (!known) {
-      peak.Fail("status", "one of scorable, legs_out_of_view, peak_at_window_edge, no_legs");
-    }
-    if (out.status == ImageLegPeakTruth::Status::kScorable && !out.frame) {
-      peak.Fail("frame", "a frame index when status is scorable");
-    }
+    ReadLegPeakTruth(bv.Object("pitcher_leg_peak_image"), &t.blocks[i].pitcher_leg_peak_image);
   }
   return t;
 }
