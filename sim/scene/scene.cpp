@@ -271,6 +271,162 @@ int Scene::FrameCount(size_t block) const {
 
 namespace {
 
+// The "weather" object over the defaults; throws (at the object) unless the
+// weather passes Check().
+void ParseWeather(const JsonView& w, Scene* scene) {
+  w.RequireOnlyKeys({"temperature_c", "pressure_inhg", "relative_humidity_pct", "elevation_m"});
+  scene->weather.temperature_c = w.Double("temperature_c", scene->weather.temperature_c);
+  scene->weather.pressure_inhg = w.Double("pressure_inhg", scene->weather.pressure_inhg);
+  scene->weather.relative_humidity_pct =
+      w.Double("relative_humidity_pct", scene->weather.relative_humidity_pct);
+  scene->weather.elevation_m = w.Double("elevation_m", scene->weather.elevation_m);
+  try {
+    scene->weather.Check();
+  } catch (const InputError& e) {
+    throw InputError(w.Where(), e.what());
+  }
+}
+
+// The "stadium" object: the lighting preset first, then the explicit fields
+// over it; throws (at the object) unless the options pass Check().
+void ParseStadium(const JsonView& s, StadiumOptions* out) {
+  s.RequireOnlyKeys({"lighting", "wall_distance_m", "wall_height_m", "stands",
+                     "stands_height_m", "sun_azimuth_deg", "sun_elevation_deg",
+                     "sun_irradiance", "sky_irradiance", "sun_shadows", "mover_shadows",
+                     "texture_contrast", "crowd_occupancy", "moving_spectators"});
+  StadiumOptions& o = *out;
+  // The lighting preset first: explicit irradiances below override it.
+  ApplyLightingPreset(ParseChoice(s, "lighting", Lighting::kDay,
+                                  {{"day", Lighting::kDay}, {"night", Lighting::kNight}}),
+                      &o);
+  o.wall_distance_m = s.Double("wall_distance_m", o.wall_distance_m);
+  o.wall_height_m = s.Double("wall_height_m", o.wall_height_m);
+  o.stands = s.Bool("stands", o.stands);
+  o.stands_height_m = s.Double("stands_height_m", o.stands_height_m);
+  o.sun_azimuth_deg = s.Double("sun_azimuth_deg", o.sun_azimuth_deg);
+  o.sun_elevation_deg = s.Double("sun_elevation_deg", o.sun_elevation_deg);
+  o.sun_irradiance = s.Double("sun_irradiance", o.sun_irradiance);
+  o.sky_irradiance = s.Double("sky_irradiance", o.sky_irradiance);
+  o.sun_shadows = s.Bool("sun_shadows", o.sun_shadows);
+  o.mover_shadows = s.Bool("mover_shadows", o.mover_shadows);
+  o.texture_contrast = s.Double("texture_contrast", o.texture_contrast);
+  o.crowd_occupancy = s.Double("crowd_occupancy", o.crowd_occupancy);
+  o.moving_spectators = s.Int("moving_spectators", o.moving_spectators);
+  try {
+    o.Check();
+  } catch (const InputError& e) {
+    throw InputError(s.Where(), e.what());
+  }
+}
+
+// The "pitch" object: fields not given come from the pitch type's draw for
+// the scene's seed; a scene with a play must not give the release (the
+// delivery decides it), one without must give it inside the scene. Throws (at
+// the object) unless the pitch and the flight pass Check().
+void ParsePitch(const JsonView& p, Scene* scene) {
+  p.RequireOnlyKeys({"type", "release_time_s", "release_m", "release_speed_mph", "spin_rpm",
+                     "spin_tilt_deg", "spin_efficiency", "plate_target_m", "catch_y_m"});
+  PitchSpec& o = scene->pitch;
+  o.type = p.String("type", o.type);
+  const PitchTypeStats& stats = PitchTypeByCode(o.type, p.Where("type"));
+  const bool left_handed = scene->play && scene->play->pitcher.hand == Hand::kLeft;
+  const PitchDraw draw = DrawPitch(stats, left_handed, scene->seed);
+  if (scene->play) {
+    // The delivery decides where and when the ball leaves the hand.
+    for (const char* key : {"release_time_s", "release_m"}) {
+      if (p.Has(key)) {
+        p.Fail(key, "expected no release point or time when the scene has a \"play\": the "
+                    "pitcher's delivery decides them");
+      }
+    }
+  } else {
+    o.release_time_s = p.NonNegativeDouble("release_time_s");
+    o.release_m = p.Vector3("release_m");
+    if (o.release_time_s >= scene->duration_s) {
+      p.Fail("release_time_s", "expected a release inside the scene (< duration_s)");
+    }
+  }
+  o.release_speed_mph = p.Has("release_speed_mph") ? p.PositiveDouble("release_speed_mph")
+                                                   : draw.release_speed_mph;
+  o.spin_rpm = p.NonNegativeDouble("spin_rpm", draw.spin_rpm);
+  o.spin_tilt_deg = p.Double("spin_tilt_deg", draw.spin_tilt_deg);
+  o.spin_efficiency = p.Double("spin_efficiency", draw.spin_efficiency);
+  const auto target = p.Doubles("plate_target_m", 2);
+  o.plate_target_m = Eigen::Vector2d(target[0], target[1]);
+  scene->flight.stop_below_y_m = p.Double("catch_y_m", -1.0);
+  try {
+    o.Check();
+    scene->flight.Check();
+  } catch (const InputError& e) {
+    throw InputError(p.Where(), e.what());
+  }
+}
+
+// The camera blocks and their effects, in file order: at least one, unique
+// names, at least 3 frames each within the scene's duration.
+void ParseBlocks(const JsonView& root, const JsonView& blocks, Scene* scene) {
+  if (blocks.Size() == 0) root.Fail("blocks", "expected at least one camera block");
+  for (size_t i = 0; i < blocks.Size(); ++i) {
+    scene->blocks.push_back(ParseBlock(blocks.Element(i)));
+    scene->block_effects.push_back(ParseBlockEffects(blocks.Element(i)));
+    for (size_t j = 0; j + 1 < scene->blocks.size(); ++j) {
+      if (scene->blocks[j].name == scene->blocks.back().name) {
+        blocks.Element(i).Fail("name", "expected a unique block name");
+      }
+    }
+    if (scene->FrameCount(i) < 3) {
+      blocks.Element(i).Fail("fps", "expected at least 3 frames within duration_s");
+    }
+  }
+}
+
+// The "render" object (render and video options, PNG and aux frames);
+// throws (at the object) unless both option sets pass Check().
+void ParseRender(const JsonView& r, Scene* scene) {
+  r.RequireOnlyKeys({"spatial_samples_per_axis", "time_samples", "motion_px_per_time_sample",
+                     "exact_jitter_background", "num_threads", "crf", "png_frames", "aux"});
+  scene->render.spatial_samples_per_axis =
+      r.Int("spatial_samples_per_axis", scene->render.spatial_samples_per_axis);
+  scene->render.time_samples = r.Int("time_samples", scene->render.time_samples);
+  scene->render.motion_px_per_time_sample =
+      r.NonNegativeDouble("motion_px_per_time_sample", scene->render.motion_px_per_time_sample);
+  scene->render.exact_jitter_background =
+      r.Bool("exact_jitter_background", scene->render.exact_jitter_background);
+  scene->render.num_threads = r.Int("num_threads", scene->render.num_threads);
+  scene->video.crf = r.Int("crf", scene->video.crf);
+  scene->png_frames = r.Bool("png_frames", false);
+  scene->aux_frames = r.Bool("aux", false);
+  try {
+    scene->render.Check();
+    scene->video.Check();
+  } catch (const InputError& e) {
+    throw InputError(r.Where(), e.what());
+  }
+}
+
+// H.264 4:2:0 needs even sides: throws at the first lossy block (crf > 0,
+// its own or the scene's) with an odd width or height.
+void CheckEvenSides(const JsonView& blocks, const Scene& scene) {
+  for (size_t i = 0; i < scene.blocks.size(); ++i) {
+    const int crf = scene.block_effects[i].crf.value_or(scene.video.crf);
+    const Camera& cam = scene.blocks[i];
+    if (crf > 0 && (cam.width % 2 != 0 || cam.height % 2 != 0)) {
+      blocks.Element(i).Fail(cam.width % 2 != 0 ? "width_px" : "height_px",
+                             "expected an even width and height for H.264 4:2:0 at crf " +
+                                 std::to_string(crf) + " (got " + std::to_string(cam.width) +
+                                 "x" + std::to_string(cam.height) +
+                                 "); lossless effects.crf 0 allows odd sizes");
+    }
+  }
+}
+
+// The "detectors" object: pose and object detector options, each optional.
+void ParseDetectors(const JsonView& d, Scene* scene) {
+  d.RequireOnlyKeys({"pose", "objects"});
+  if (d.Has("pose")) scene->pose_detector = PoseDetectorOptionsFromJson(d.Object("pose"));
+  if (d.Has("objects")) scene->object_detector = ObjectDetectorOptionsFromJson(d.Object("objects"));
+}
+
 Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
   const JsonView root(doc, file);
   root.RequireFormat("legotracker.scene/1");
@@ -285,150 +441,16 @@ Scene ParseConcreteScene(const nlohmann::json& doc, const std::string& file) {
   scene.duration_s = root.PositiveDouble("duration_s");
   if (scene.duration_s > 60) root.Fail("duration_s", "expected at most 60 s for one play");
 
-  if (root.Has("weather")) {
-    const JsonView w = root.Object("weather");
-    w.RequireOnlyKeys({"temperature_c", "pressure_inhg", "relative_humidity_pct", "elevation_m"});
-    scene.weather.temperature_c = w.Double("temperature_c", scene.weather.temperature_c);
-    scene.weather.pressure_inhg = w.Double("pressure_inhg", scene.weather.pressure_inhg);
-    scene.weather.relative_humidity_pct =
-        w.Double("relative_humidity_pct", scene.weather.relative_humidity_pct);
-    scene.weather.elevation_m = w.Double("elevation_m", scene.weather.elevation_m);
-    try {
-      scene.weather.Check();
-    } catch (const InputError& e) {
-      throw InputError(w.Where(), e.what());
-    }
-  }
-
-  if (root.Has("stadium")) {
-    const JsonView s = root.Object("stadium");
-    s.RequireOnlyKeys({"lighting", "wall_distance_m", "wall_height_m", "stands",
-                       "stands_height_m", "sun_azimuth_deg", "sun_elevation_deg",
-                       "sun_irradiance", "sky_irradiance", "sun_shadows", "mover_shadows",
-                       "texture_contrast", "crowd_occupancy", "moving_spectators"});
-    StadiumOptions& o = scene.stadium;
-    // The lighting preset first: explicit irradiances below override it.
-    ApplyLightingPreset(ParseChoice(s, "lighting", Lighting::kDay,
-                                    {{"day", Lighting::kDay}, {"night", Lighting::kNight}}),
-                        &o);
-    o.wall_distance_m = s.Double("wall_distance_m", o.wall_distance_m);
-    o.wall_height_m = s.Double("wall_height_m", o.wall_height_m);
-    o.stands = s.Bool("stands", o.stands);
-    o.stands_height_m = s.Double("stands_height_m", o.stands_height_m);
-    o.sun_azimuth_deg = s.Double("sun_azimuth_deg", o.sun_azimuth_deg);
-    o.sun_elevation_deg = s.Double("sun_elevation_deg", o.sun_elevation_deg);
-    o.sun_irradiance = s.Double("sun_irradiance", o.sun_irradiance);
-    o.sky_irradiance = s.Double("sky_irradiance", o.sky_irradiance);
-    o.sun_shadows = s.Bool("sun_shadows", o.sun_shadows);
-    o.mover_shadows = s.Bool("mover_shadows", o.mover_shadows);
-    o.texture_contrast = s.Double("texture_contrast", o.texture_contrast);
-    o.crowd_occupancy = s.Double("crowd_occupancy", o.crowd_occupancy);
-    o.moving_spectators = s.Int("moving_spectators", o.moving_spectators);
-    try {
-      o.Check();
-    } catch (const InputError& e) {
-      throw InputError(s.Where(), e.what());
-    }
-  }
-
+  if (root.Has("weather")) ParseWeather(root.Object("weather"), &scene);
+  if (root.Has("stadium")) ParseStadium(root.Object("stadium"), &scene.stadium);
   if (root.Has("play")) scene.play = ParsePlay(root.Object("play"));
-
-  {
-    const JsonView p = root.Object("pitch");
-    p.RequireOnlyKeys({"type", "release_time_s", "release_m", "release_speed_mph", "spin_rpm",
-                       "spin_tilt_deg", "spin_efficiency", "plate_target_m", "catch_y_m"});
-    PitchSpec& o = scene.pitch;
-    o.type = p.String("type", o.type);
-    const PitchTypeStats& stats = PitchTypeByCode(o.type, p.Where("type"));
-    const bool left_handed = scene.play && scene.play->pitcher.hand == Hand::kLeft;
-    const PitchDraw draw = DrawPitch(stats, left_handed, scene.seed);
-    if (scene.play) {
-      // The delivery decides where and when the ball leaves the hand.
-      for (const char* key : {"release_time_s", "release_m"}) {
-        if (p.Has(key)) {
-          p.Fail(key, "expected no release point or time when the scene has a \"play\": the "
-                      "pitcher's delivery decides them");
-        }
-      }
-    } else {
-      o.release_time_s = p.NonNegativeDouble("release_time_s");
-      o.release_m = p.Vector3("release_m");
-      if (o.release_time_s >= scene.duration_s) {
-        p.Fail("release_time_s", "expected a release inside the scene (< duration_s)");
-      }
-    }
-    o.release_speed_mph = p.Has("release_speed_mph") ? p.PositiveDouble("release_speed_mph")
-                                                     : draw.release_speed_mph;
-    o.spin_rpm = p.NonNegativeDouble("spin_rpm", draw.spin_rpm);
-    o.spin_tilt_deg = p.Double("spin_tilt_deg", draw.spin_tilt_deg);
-    o.spin_efficiency = p.Double("spin_efficiency", draw.spin_efficiency);
-    const auto target = p.Doubles("plate_target_m", 2);
-    o.plate_target_m = Eigen::Vector2d(target[0], target[1]);
-    scene.flight.stop_below_y_m = p.Double("catch_y_m", -1.0);
-    try {
-      o.Check();
-      scene.flight.Check();
-    } catch (const InputError& e) {
-      throw InputError(p.Where(), e.what());
-    }
-  }
-
+  ParsePitch(root.Object("pitch"), &scene);
   const JsonView blocks = root.Array("blocks");
-  if (blocks.Size() == 0) root.Fail("blocks", "expected at least one camera block");
-  for (size_t i = 0; i < blocks.Size(); ++i) {
-    scene.blocks.push_back(ParseBlock(blocks.Element(i)));
-    scene.block_effects.push_back(ParseBlockEffects(blocks.Element(i)));
-    for (size_t j = 0; j + 1 < scene.blocks.size(); ++j) {
-      if (scene.blocks[j].name == scene.blocks.back().name) {
-        blocks.Element(i).Fail("name", "expected a unique block name");
-      }
-    }
-    if (scene.FrameCount(i) < 3) {
-      blocks.Element(i).Fail("fps", "expected at least 3 frames within duration_s");
-    }
-  }
-
-  if (root.Has("render")) {
-    const JsonView r = root.Object("render");
-    r.RequireOnlyKeys({"spatial_samples_per_axis", "time_samples", "motion_px_per_time_sample",
-                       "exact_jitter_background", "num_threads", "crf", "png_frames", "aux"});
-    scene.render.spatial_samples_per_axis =
-        r.Int("spatial_samples_per_axis", scene.render.spatial_samples_per_axis);
-    scene.render.time_samples = r.Int("time_samples", scene.render.time_samples);
-    scene.render.motion_px_per_time_sample =
-        r.NonNegativeDouble("motion_px_per_time_sample", scene.render.motion_px_per_time_sample);
-    scene.render.exact_jitter_background =
-        r.Bool("exact_jitter_background", scene.render.exact_jitter_background);
-    scene.render.num_threads = r.Int("num_threads", scene.render.num_threads);
-    scene.video.crf = r.Int("crf", scene.video.crf);
-    scene.png_frames = r.Bool("png_frames", false);
-    scene.aux_frames = r.Bool("aux", false);
-    try {
-      scene.render.Check();
-      scene.video.Check();
-    } catch (const InputError& e) {
-      throw InputError(r.Where(), e.what());
-    }
-  }
-  // H.264 4:2:0 needs even sides; checked here, not when the render is half done.
-  for (size_t i = 0; i < scene.blocks.size(); ++i) {
-    const int crf = scene.block_effects[i].crf.value_or(scene.video.crf);
-    const Camera& cam = scene.blocks[i];
-    if (crf > 0 && (cam.width % 2 != 0 || cam.height % 2 != 0)) {
-      blocks.Element(i).Fail(cam.width % 2 != 0 ? "width_px" : "height_px",
-                             "expected an even width and height for H.264 4:2:0 at crf " +
-                                 std::to_string(crf) + " (got " + std::to_string(cam.width) +
-                                 "x" + std::to_string(cam.height) +
-                                 "); lossless effects.crf 0 allows odd sizes");
-    }
-  }
+  ParseBlocks(root, blocks, &scene);
+  if (root.Has("render")) ParseRender(root.Object("render"), &scene);
+  CheckEvenSides(blocks, scene);
   if (root.Has("tracker_options")) scene.tracker_options = root.Object("tracker_options").value();
-  if (root.Has("detectors")) {
-    const JsonView d = root.Object("detectors");
-    d.RequireOnlyKeys({"pose", "objects"});
-    if (d.Has("pose")) scene.pose_detector = PoseDetectorOptionsFromJson(d.Object("pose"));
-    if (d.Has("objects")) scene.object_detector = ObjectDetectorOptionsFromJson(d.Object("objects"));
-  }
+  if (root.Has("detectors")) ParseDetectors(root.Object("detectors"), &scene);
   return scene;
 }
 
