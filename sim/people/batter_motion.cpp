@@ -239,24 +239,130 @@ void BatterMotion::PlaceStance() {
                                  pelvis_height(fd_pelvis_y, front_down_, right_rest_));
 }
 
-SwingPlan BatterMotion::PlanSwing(uint64_t seed) const {
-  Stream play(seed, spec_.batter_id, kPlayStream);
-  const double k = spec_.height_m / 1.85;
-  const double r_ball = pitch_.options().ball_radius_m;
-  const double r_sum = r_ball + BatState::kBarrelRadiusM;
-  const double sweet_from_knob = BatState::kLengthM - BatState::kSweetSpotFromTipM;
-  // Centre of the hands' circle: in front of the chest.
-  const Eigen::Vector3d swing_centre = Mirror(pelvis_down_ + k * Eigen::Vector3d(0.10, 0.02, 0.36));
-  const double pull_sign = spec_.side == BatterSide::kRight ? -1.0 : 1.0;
-  auto make_plan = [&](double t_c, const Eigen::Vector3d& target) {
+namespace {
+
+// Solves f(x) = 0 on [lo, hi] by a scan and bisection; `f` returns nullopt
+// where undefined. Returns the root or the scanned point of smallest |f|.
+template <typename F>
+double SolveScan(const F& f, double lo, double hi) {
+  constexpr int kScan = 12;
+  double best_x = 0.5 * (lo + hi), best_abs = 1e300;
+  double prev_x = 0;
+  std::optional<double> prev_f;
+  for (int i = 0; i <= kScan; ++i) {
+    const double x = lo + (hi - lo) * i / kScan;
+    const std::optional<double> fx = f(x);
+    if (!fx) {
+      prev_f.reset();
+      continue;
+    }
+    if (std::abs(*fx) < best_abs) best_abs = std::abs(*fx), best_x = x;
+    if (prev_f && ((*prev_f <= 0) != (*fx <= 0))) {
+      double a = prev_x, b = x, fa = *prev_f;
+      for (int j = 0; j < 22; ++j) {
+        const double m = 0.5 * (a + b);
+        const std::optional<double> fm = f(m);
+        if (!fm) break;
+        if ((*fm <= 0) == (fa <= 0)) {
+          a = m;
+          fa = *fm;
+        } else {
+          b = m;
+        }
+      }
+      return 0.5 * (a + b);
+    }
+    prev_x = x;
+    prev_f = fx;
+  }
+  return best_x;
+}
+
+// The swing plans of one batter against one pitch: trial swings at a contact
+// depth and undercut, aimed at a spray and launch angle, and the plan for
+// each intent. Draws come from the play stream in a fixed order.
+class SwingPlanner {
+ public:
+  // `k` is the batter's height over 1.85 m, `swing_centre` (world) the
+  // centre of the hands' circle.
+  SwingPlanner(const BatterSpec& spec, const BatterStyle& style, const BallFlight& pitch, double k,
+               const Eigen::Vector3d& swing_centre)
+      : spec_(spec), style_(style), pitch_(pitch), k_(k), swing_centre_(swing_centre) {}
+
+  // A ball put in play (fair) or fouled off: up to 6 drawn aims, the first
+  // with the wanted fairness, else the first tried.
+  SwingPlan Batted(Stream* play_stream, bool want_fair) const {
+    Stream& play = *play_stream;
+    std::optional<Trial> best;
+    for (int attempt = 0; attempt < 6; ++attempt) {
+      Trial t;
+      if (want_fair) {
+        const double spray = pull_sign_ * play.ClampedNormal(8, 16, -36, 36);
+        const double launch = play.ClampedNormal(14, 16, -15, 48);
+        t = Aim(spray, launch);
+      } else {
+        const double mode = play.Uniform();
+        if (mode < 0.45) {
+          // Off the top or the bottom of the bat: popped up or chopped back.
+          const double sign = play.Chance(0.65) ? 1.0 : -1.0;
+          t = Try(kPlateFrontYM + play.Uniform(0.05, 0.4),
+                  sign * play.Uniform(0.80, 0.93) * r_sum_, true);
+        } else if (mode < 0.75) {
+          t = Aim(pull_sign_ * play.Uniform(50, 65), play.ClampedNormal(12, 14, -10, 40));
+        } else {
+          t = Aim(-pull_sign_ * play.Uniform(48, 58), play.ClampedNormal(12, 14, -10, 40));
+        }
+      }
+      if (!best) best = t;
+      if (t.exit && t.exit->fair == want_fair) {
+        best = t;
+        break;
+      }
+    }
+    return best->plan;
+  }
+
+  // A swing and miss, over the top of the ball more often than under it,
+  // clear of it by at least kMissClearanceM over the whole pitch (up to 8
+  // widenings).
+  SwingPlan Miss(Stream* play_stream) const {
+    Stream& play = *play_stream;
+    SwingPlan plan;
+    const double sign = play.Chance(0.6) ? -1.0 : 1.0;
+    double miss = r_sum_ + play.Uniform(0.05, 0.12);
+    const double y_c = kPlateFrontYM + play.Uniform(0.15, 0.5);
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      const Trial t = Try(y_c, sign * miss, false);
+      plan = t.plan;
+      const BatSwing s(plan);
+      // Clear of the ball by at least kMissClearanceM over the whole pitch.
+      if (MinimumBallBatGap(
+              pitch_, [&s](double tt) { return s.BatAt(tt); }, pitch_.StartTime(),
+              pitch_.EndTime()) >= kMissClearanceM) {
+        break;
+      }
+      miss += 0.05;
+    }
+    return plan;
+  }
+
+  // A take: the plan of a swing through the middle (it is never started).
+  SwingPlan Take() const { return Try(kPlateFrontYM + 0.3, 0.0, false).plan; }
+
+ private:
+  // The plan whose sweet spot reaches `target` at t_c: the hands' pivot on
+  // the ray from the swing centre (reach clamped), attack angle by height,
+  // the load timed back from the swing start.
+  SwingPlan MakePlan(double t_c, const Eigen::Vector3d& target) const {
+    const double k = k_;
     SwingPlan p;
     p.side = spec_.side;
     p.contact_time_s = t_c;
     p.duration_s = style_.swing_duration_s;
     p.target_m = target;
-    const Eigen::Vector3d ray = target - swing_centre;
+    const Eigen::Vector3d ray = target - swing_centre_;
     const double reach =
-        std::clamp(ray.norm(), sweet_from_knob + 0.18 * k, sweet_from_knob + 0.42 * k);
+        std::clamp(ray.norm(), sweet_from_knob_ + 0.18 * k, sweet_from_knob_ + 0.42 * k);
     p.pivot_m = target - reach * ray.normalized();
     p.bat_speed_mph = style_.bat_speed_mph;
     // Low pitches get a steeper upward swing, high ones a flatter one.
@@ -274,146 +380,88 @@ SwingPlan BatterMotion::PlanSwing(uint64_t seed) const {
     p.load_begin_s = t_ll - style_.lift_duration_s;
     p.load_end_s = t_fd;
     return p;
-  };
+  }
+
   // A trial: the sweet spot at contact depth y_c, `undercut` below the ball's
-  // centre (perpendicular to the bat and to the relative velocity).
-  auto trial = [&](double y_c, double undercut, bool search_contact) {
+  // centre (perpendicular to the bat and to the relative velocity); with
+  // `search_contact`, the contact and exit it gives. Empty if the ball never
+  // reaches y_c.
+  Trial Try(double y_c, double undercut, bool search_contact) const {
     Trial tr;
     const std::optional<double> t_c = pitch_.TimeAtY(y_c);
     if (!t_c) return tr;
     const Eigen::Vector3d ball = pitch_.PositionAt(*t_c);
     Eigen::Vector3d target = ball;
     for (int it = 0; it < 2; ++it) {
-      const BatSwing probe(make_plan(*t_c, target));
+      const BatSwing probe(MakePlan(*t_c, target));
       const Eigen::Vector3d u = pitch_.VelocityAt(*t_c) -
                                 MphToMps(style_.bat_speed_mph) * probe.ContactVelocityDirection();
       Eigen::Vector3d up = probe.ContactBatDirection().cross(u).normalized();
       if (up.z() < 0) up = -up;
       target = ball - undercut * up;
     }
-    tr.plan = make_plan(*t_c, target);
+    tr.plan = MakePlan(*t_c, target);
     if (!search_contact) return tr;
     const BatSwing swing(tr.plan);
     tr.contact = FindBatBallContact(
         pitch_, [&swing](double t) { return swing.BatAt(t); }, *t_c - 0.03, *t_c + 0.01);
     if (tr.contact) {
-      tr.exit = ComputeBatBallExit(*tr.contact, pitch_.spin_rad_s(), r_ball, BattedBallOptions{});
+      tr.exit = ComputeBatBallExit(*tr.contact, pitch_.spin_rad_s(), r_ball_, BattedBallOptions{});
     }
     return tr;
-  };
-  // Contact depths searched: from behind the plate's front to 0.6 m in front of
-  // it (further out the hands would leave the batter's reach).
-  const double y_lo = kPlateFrontYM - 0.35, y_hi = kPlateFrontYM + 0.6;
-  // Solves f(x) = 0 on [lo, hi] by a scan and bisection; `f` returns nullopt
-  // where undefined. Returns the root or the scanned point of smallest |f|.
-  auto solve = [](const auto& f, double lo, double hi) {
-    constexpr int kScan = 12;
-    double best_x = 0.5 * (lo + hi), best_abs = 1e300;
-    double prev_x = 0;
-    std::optional<double> prev_f;
-    for (int i = 0; i <= kScan; ++i) {
-      const double x = lo + (hi - lo) * i / kScan;
-      const std::optional<double> fx = f(x);
-      if (!fx) {
-        prev_f.reset();
-        continue;
-      }
-      if (std::abs(*fx) < best_abs) best_abs = std::abs(*fx), best_x = x;
-      if (prev_f && ((*prev_f <= 0) != (*fx <= 0))) {
-        double a = prev_x, b = x, fa = *prev_f;
-        for (int j = 0; j < 22; ++j) {
-          const double m = 0.5 * (a + b);
-          const std::optional<double> fm = f(m);
-          if (!fm) break;
-          if ((*fm <= 0) == (fa <= 0)) {
-            a = m;
-            fa = *fm;
-          } else {
-            b = m;
-          }
-        }
-        return 0.5 * (a + b);
-      }
-      prev_x = x;
-      prev_f = fx;
-    }
-    return best_x;
-  };
-
-  const PlayOutcome intent = spec_.intent;
-  SwingPlan plan;
-  if (intent == PlayOutcome::kInPlay || intent == PlayOutcome::kFoul) {
-    const bool want_fair = intent == PlayOutcome::kInPlay;
-    // Aims the contact depth at a spray angle and the undercut at a launch
-    // angle (two rounds of alternating 1D solves).
-    auto aim = [&](double spray, double launch) {
-      double y_c = kPlateFrontYM + 0.3, undercut = 0.0;
-      for (int round = 0; round < 2; ++round) {
-        y_c = solve(
-            [&](double y) -> std::optional<double> {
-              const Trial t = trial(y, undercut, true);
-              if (!t.exit) return std::nullopt;
-              return Wrap((t.exit->spray_angle_deg - spray) * kDegToRad);
-            },
-            y_lo, y_hi);
-        undercut = solve(
-            [&](double d) -> std::optional<double> {
-              const Trial t = trial(y_c, d, true);
-              if (!t.exit) return std::nullopt;
-              return t.exit->launch_angle_deg - launch;
-            },
-            -0.85 * r_sum, 0.85 * r_sum);
-      }
-      return trial(y_c, undercut, true);
-    };
-    std::optional<Trial> best;
-    for (int attempt = 0; attempt < 6; ++attempt) {
-      Trial t;
-      if (want_fair) {
-        const double spray = pull_sign * play.ClampedNormal(8, 16, -36, 36);
-        const double launch = play.ClampedNormal(14, 16, -15, 48);
-        t = aim(spray, launch);
-      } else {
-        const double mode = play.Uniform();
-        if (mode < 0.45) {
-          // Off the top or the bottom of the bat: popped up or chopped back.
-          const double sign = play.Chance(0.65) ? 1.0 : -1.0;
-          t = trial(kPlateFrontYM + play.Uniform(0.05, 0.4),
-                    sign * play.Uniform(0.80, 0.93) * r_sum, true);
-        } else if (mode < 0.75) {
-          t = aim(pull_sign * play.Uniform(50, 65), play.ClampedNormal(12, 14, -10, 40));
-        } else {
-          t = aim(-pull_sign * play.Uniform(48, 58), play.ClampedNormal(12, 14, -10, 40));
-        }
-      }
-      if (!best) best = t;
-      if (t.exit && t.exit->fair == want_fair) {
-        best = t;
-        break;
-      }
-    }
-    plan = best->plan;
-  } else if (intent == PlayOutcome::kSwingMiss) {
-    // Over the top of the ball more often than under it.
-    const double sign = play.Chance(0.6) ? -1.0 : 1.0;
-    double miss = r_sum + play.Uniform(0.05, 0.12);
-    const double y_c = kPlateFrontYM + play.Uniform(0.15, 0.5);
-    for (int attempt = 0; attempt < 8; ++attempt) {
-      const Trial t = trial(y_c, sign * miss, false);
-      plan = t.plan;
-      const BatSwing s(plan);
-      // Clear of the ball by at least kMissClearanceM over the whole pitch.
-      if (MinimumBallBatGap(
-              pitch_, [&s](double tt) { return s.BatAt(tt); }, pitch_.StartTime(),
-              pitch_.EndTime()) >= kMissClearanceM) {
-        break;
-      }
-      miss += 0.05;
-    }
-  } else {
-    plan = trial(kPlateFrontYM + 0.3, 0.0, false).plan;
   }
-  return plan;
+
+  // Aims the contact depth at a spray angle and the undercut at a launch
+  // angle (two rounds of alternating 1D solves).
+  Trial Aim(double spray, double launch) const {
+    double y_c = kPlateFrontYM + 0.3, undercut = 0.0;
+    for (int round = 0; round < 2; ++round) {
+      y_c = SolveScan(
+          [&](double y) -> std::optional<double> {
+            const Trial t = Try(y, undercut, true);
+            if (!t.exit) return std::nullopt;
+            return Wrap((t.exit->spray_angle_deg - spray) * kDegToRad);
+          },
+          y_lo_, y_hi_);
+      undercut = SolveScan(
+          [&](double d) -> std::optional<double> {
+            const Trial t = Try(y_c, d, true);
+            if (!t.exit) return std::nullopt;
+            return t.exit->launch_angle_deg - launch;
+          },
+          -0.85 * r_sum_, 0.85 * r_sum_);
+    }
+    return Try(y_c, undercut, true);
+  }
+
+  const BatterSpec& spec_;
+  const BatterStyle& style_;
+  const BallFlight& pitch_;
+  const double k_;
+  const Eigen::Vector3d swing_centre_;
+  const double r_ball_ = pitch_.options().ball_radius_m;
+  const double r_sum_ = r_ball_ + BatState::kBarrelRadiusM;
+  const double sweet_from_knob_ = BatState::kLengthM - BatState::kSweetSpotFromTipM;
+  const double pull_sign_ = spec_.side == BatterSide::kRight ? -1.0 : 1.0;
+  // Contact depths searched: from behind the plate's front to 0.6 m in front
+  // of it (further out the hands would leave the batter's reach).
+  const double y_lo_ = kPlateFrontYM - 0.35, y_hi_ = kPlateFrontYM + 0.6;
+};
+
+}  // namespace
+
+SwingPlan BatterMotion::PlanSwing(uint64_t seed) const {
+  Stream play(seed, spec_.batter_id, kPlayStream);
+  const double k = spec_.height_m / 1.85;
+  // Centre of the hands' circle: in front of the chest.
+  const Eigen::Vector3d swing_centre = Mirror(pelvis_down_ + k * Eigen::Vector3d(0.10, 0.02, 0.36));
+  const SwingPlanner planner(spec_, style_, pitch_, k, swing_centre);
+  const PlayOutcome intent = spec_.intent;
+  if (intent == PlayOutcome::kInPlay || intent == PlayOutcome::kFoul) {
+    return planner.Batted(&play, intent == PlayOutcome::kInPlay);
+  }
+  if (intent == PlayOutcome::kSwingMiss) return planner.Miss(&play);
+  return planner.Take();
 }
 
 std::optional<double> BatterMotion::ContactTime() const {
@@ -441,6 +489,177 @@ Eigen::Vector3d BatterMotion::BallPositionAt(double t) const {
   return pitch_.PositionAt(t);
 }
 
+namespace {
+
+// Turns b's head toward `look` (local) from a neck trunk_len above the
+// pelvis, within the neck's range.
+void AimHead(BodyTargets* b, const Eigen::Vector3d& look, double trunk_len) {
+  const Eigen::Vector3d neck = b->pelvis_m + Eigen::Vector3d(0, 0, trunk_len);
+  const Eigen::Vector3d d = look - neck;
+  b->head_yaw_rad = std::clamp(Wrap(YawOf(d) - b->trunk_yaw_rad), -1.45, 1.45);
+  const double down = std::atan2(-d.z(), std::hypot(d.x(), d.y()));
+  b->head_pitch_rad = std::clamp(down - 0.5 * b->trunk_pitch_rad, -0.5, 0.8);
+}
+
+// A key's pelvis and trunk, knees pointing toward the plate.
+BodyTargets KeyPose(const Eigen::Vector3d& pelvis, double pelvis_yaw, double trunk_yaw,
+                    double pitch, double roll) {
+  BodyTargets b;
+  b.pelvis_m = pelvis;
+  b.pelvis_yaw_rad = pelvis_yaw;
+  b.trunk_yaw_rad = trunk_yaw;
+  b.trunk_pitch_rad = pitch;
+  b.trunk_roll_rad = roll;
+  b.left_knee_pole = Eigen::Vector3d(1, 0.25, 0);
+  b.right_knee_pole = Eigen::Vector3d(1, -0.25, 0);
+  return b;
+}
+
+// One anchor of the body's schedule through the swing: pelvis offset (dy, dz,
+// scaled), pelvis and trunk yaw, trunk pitch and roll, rear knee pole.
+struct SwingKey {
+  double t, dy, dz, pelvis_yaw, trunk_yaw, pitch, roll;
+  Eigen::Vector3d rear_knee;
+};
+
+// The schedule at t: linear between the anchors around t, held outside.
+SwingKey NominalSwingKey(const SwingKey (&anchors)[5], double t) {
+  size_t i = 0;
+  while (i + 2 < std::size(anchors) && t > anchors[i + 1].t) ++i;
+  const SwingKey& a0 = anchors[i];
+  const SwingKey& a1 = anchors[i + 1];
+  const double x = std::clamp((t - a0.t) / (a1.t - a0.t), 0.0, 1.0);
+  auto mix = [x](double u, double v) { return u + x * (v - u); };
+  SwingKey out{t,
+               mix(a0.dy, a1.dy),
+               mix(a0.dz, a1.dz),
+               mix(a0.pelvis_yaw, a1.pelvis_yaw),
+               mix(a0.trunk_yaw, a1.trunk_yaw),
+               mix(a0.pitch, a1.pitch),
+               mix(a0.roll, a1.roll),
+               a0.rear_knee + x * (a1.rear_knee - a0.rear_knee)};
+  return out;
+}
+
+}  // namespace
+
+Eigen::Vector3d BatterMotion::BallLocal(double t) const {
+  Eigen::Vector3d p = Mirror(BallPositionAt(t));
+  p.y() = std::max(p.y(), 0.0);
+  return p;
+}
+
+double BatterMotion::TrunkNudgeCost(BodyTargets b, const TrunkNudge& n,
+                                    const BodyKeying& keying) const {
+  const double near = keying.near, far = keying.far;
+  b.trunk_yaw_rad += n.yaw;
+  b.trunk_pitch_rad += n.pitch;
+  b.pelvis_m += Eigen::Vector3d(n.x, n.y, 0);
+  const BodyTargets w = MirrorTargets(b);
+  const Pose3d pose = SolvePose(proportions_, w);
+  double c = 0.02 * (n.yaw * n.yaw + 4 * n.pitch * n.pitch) + 0.5 * (n.x * n.x + n.y * n.y);
+  for (const auto& [shoulder, wrist] : {std::pair{CocoJoint::kLeftShoulder, w.left_wrist_m},
+                                        std::pair{CocoJoint::kRightShoulder, w.right_wrist_m}}) {
+    const double d = (wrist - pose[static_cast<int>(shoulder)]).norm();
+    c += 100 * std::pow(std::max(0.0, near - d), 2) + 100 * std::pow(std::max(0.0, d - far), 2);
+  }
+  return c;
+}
+
+void BatterMotion::NudgeTrunk(BodyTargets* b, BodyKeying* keying) const {
+  TrunkNudge& last = keying->last;
+  // Coordinate descent from the previous key's nudge, within ±0.08 rad and
+  // ±0.02 m of it (the nudge is smooth from key to key) and within ±0.8 rad
+  // yaw, ±0.3 rad pitch and ±0.15 m shift in all.
+  const TrunkNudge prev = last;
+  double best = TrunkNudgeCost(*b, last, *keying);
+  for (double h : {0.04, 0.02, 0.01, 0.005}) {
+    for (int it = 0; it < 4; ++it) {
+      bool moved = false;
+      for (int axis = 0; axis < 4; ++axis) {
+        for (double sign : {1.0, -1.0}) {
+          TrunkNudge n = last;
+          double* v[4] = {&n.yaw, &n.pitch, &n.x, &n.y};
+          const double* p0[4] = {&prev.yaw, &prev.pitch, &prev.x, &prev.y};
+          const bool shift = axis >= 2;
+          *v[axis] += sign * (shift ? 0.25 * h : h);
+          if (std::abs(*v[axis] - *p0[axis]) > (shift ? 0.02 : 0.08) + 1e-12) continue;
+          if (std::abs(n.yaw) > 0.8 || std::abs(n.pitch) > 0.3 || std::abs(n.x) > 0.15 ||
+              std::abs(n.y) > 0.15) {
+            continue;
+          }
+          const double c = TrunkNudgeCost(*b, n, *keying);
+          if (c < best - 1e-12) {
+            best = c;
+            last = n;
+            moved = true;
+          }
+        }
+      }
+      if (!moved) break;
+    }
+  }
+  b->trunk_yaw_rad += last.yaw;
+  b->trunk_pitch_rad += last.pitch;
+  b->pelvis_m += Eigen::Vector3d(last.x, last.y, 0);
+}
+
+void BatterMotion::AddBodyKey(double t, BodyTargets& b, const Eigen::Vector3d& look,
+                              BodyKeying* keying) {
+  HandsOnBat(HeldBatAt(t), &b.left_wrist_m, &b.right_wrist_m);
+  NudgeTrunk(&b, keying);
+  AimHead(&b, look, keying->trunk_len);
+  body_.AddKey(t, b);
+}
+
+void BatterMotion::BuildSwingKeys(BodyKeying* keying) {
+  const double k = spec_.height_m / 1.85;
+  const double yaw0 = kPi / 2;  // facing +x (the plate) in the local frame
+  const double t_s = swing_->SwingStart();
+  const double t_c = swing_->PlannedContactTime();
+  const double T = t_c - t_s;
+  const Eigen::Vector3d contact_look = Mirror(swing_->plan().target_m);
+  // Turn the shoulders toward where the hands are at contact (hands further
+  // out front turn them more); 0.22 rad is the typical offset between the
+  // trunk's facing and the pelvis-to-knob direction then.
+  const Eigen::Vector3d knob_c = Mirror(swing_->BatAt(t_c).knob_m);
+  const double turn =
+      std::clamp(Wrap(YawOf(knob_c - pelvis_down_) + 0.22 - (yaw0 - 0.50)), -0.6, 0.3);
+  // The body's schedule through the swing (anchors; linear in between).
+  const SwingKey anchors[] = {
+      {t_s, 0.0, 0.0, yaw0 + 0.05, yaw0 + 0.30, 0.32, 0.04, {1, -0.25, 0}},
+      {t_s + 0.35 * T, 0.02, -0.01, yaw0 - 0.20, yaw0 + 0.15, 0.31, 0.10, {1, 0.0, 0}},
+      {t_s + 0.70 * T,
+       0.035,
+       -0.02,
+       yaw0 - 0.50,
+       yaw0 - 0.15 + 0.5 * turn,
+       0.30,
+       0.20,
+       {0.9, 0.5, 0}},
+      {t_c, 0.05, -0.02, yaw0 - 0.75, yaw0 - 0.50 + turn, 0.28, 0.25, {0.6, 0.8, 0}},
+      {t_c + 0.12, 0.06, -0.01, yaw0 - 0.95, yaw0 - 1.05 + 0.5 * turn, 0.22, 0.15, {0.4, 1, 0}},
+  };
+  // Keys every T/10 from the swing start through the follow-through.
+  const double step = T / 10;
+  for (double t = t_s + step; t < t_c + 0.12 + 1e-9; t += step) {
+    const SwingKey sk = NominalSwingKey(anchors, t);
+    BodyTargets b = KeyPose(pelvis_down_ + k * Eigen::Vector3d(0, sk.dy, sk.dz), sk.pelvis_yaw,
+                            sk.trunk_yaw, sk.pitch, sk.roll);
+    b.right_knee_pole = sk.rear_knee;
+    AddBodyKey(t, b, t <= t_c ? BallLocal(t) : contact_look, keying);
+  }
+  double t_finish = t_c + 0.28;
+  if (first_step_s_) t_finish = std::min(t_finish, *first_step_s_ - 0.03);
+  BodyTargets finish = KeyPose(pelvis_down_ + k * Eigen::Vector3d(0, 0.06, 0.0), yaw0 - 1.05,
+                               yaw0 - 1.35, 0.18, 0.05);
+  finish.right_knee_pole = Eigen::Vector3d(0.3, 1, 0);
+  const Eigen::Vector3d finish_look =
+      batted_ ? BallLocal(t_finish) : Eigen::Vector3d(contact_look + Eigen::Vector3d(0, -1, 0));
+  AddBodyKey(t_finish, finish, finish_look, keying);
+  if (first_step_s_) BuildRun(finish);
+}
+
 void BatterMotion::BuildBody(double release_time_s) {
   const double k = spec_.height_m / 1.85;
   const double yaw0 = kPi / 2;  // facing +x (the plate) in the local frame
@@ -451,196 +670,42 @@ void BatterMotion::BuildBody(double release_time_s) {
   const double t_lb = t_ll - style_.lift_duration_s;
   const double t_first = std::min(t_lb - 0.4, release_time_s - 0.5);
   const Eigen::Vector3d release_point = Mirror(pitch_.PositionAt(pitch_.StartTime()));
-  const double trunk_len = proportions_.TrunkLength();
 
-  // Head turned toward `look` (local), within the neck's range.
-  auto aim_head = [&](BodyTargets* b, const Eigen::Vector3d& look) {
-    const Eigen::Vector3d neck = b->pelvis_m + Eigen::Vector3d(0, 0, trunk_len);
-    const Eigen::Vector3d d = look - neck;
-    b->head_yaw_rad = std::clamp(Wrap(YawOf(d) - b->trunk_yaw_rad), -1.45, 1.45);
-    const double down = std::atan2(-d.z(), std::hypot(d.x(), d.y()));
-    b->head_pitch_rad = std::clamp(down - 0.5 * b->trunk_pitch_rad, -0.5, 0.8);
-  };
-  auto ball_local = [&](double t) {
-    Eigen::Vector3d p = Mirror(BallPositionAt(t));
-    p.y() = std::max(p.y(), 0.0);
-    return p;
-  };
-  auto hold_wrists = [&](BodyTargets* b, double t) {
-    HandsOnBat(HeldBatAt(t), &b->left_wrist_m, &b->right_wrist_m);
-  };
-  auto pose = [&](const Eigen::Vector3d& pelvis, double pelvis_yaw, double trunk_yaw, double pitch,
-                  double roll) {
-    BodyTargets b;
-    b.pelvis_m = pelvis;
-    b.pelvis_yaw_rad = pelvis_yaw;
-    b.trunk_yaw_rad = trunk_yaw;
-    b.trunk_pitch_rad = pitch;
-    b.trunk_roll_rad = roll;
-    b.left_knee_pole = Eigen::Vector3d(1, 0.25, 0);
-    b.right_knee_pole = Eigen::Vector3d(1, -0.25, 0);
-    return b;
-  };
   // At each key the trunk's yaw and pitch and the pelvis's place are nudged
   // (rate-limited from key to key, least change first) so that each wrist
   // stays at least 0.2 m (scaled) from its shoulder and within reach: the
   // hands' path never brushes a shoulder (over 600 sampled plays the closest
   // is 0.10 m, slowly) and the arms are never straight.
+  BodyKeying keying;
+  keying.trunk_len = proportions_.TrunkLength();
   const double reach = proportions_.UpperArm() + proportions_.Forearm();
-  const double near = 0.20 * k, far = reach - 0.03;
-  // A nudge of the trunk at a key: yaw and pitch (rad) and a horizontal shift
-  // of the pelvis (local x toward the plate, y toward the pitcher; m). The
-  // shift lets the body make room where turning alone cannot, e.g. for hands
-  // pulled in high and tight: the rear hand must not pass by the rear
-  // shoulder, where the elbow would whip around it.
-  struct Nudge {
-    double yaw = 0, pitch = 0, x = 0, y = 0;
-  };
-  auto cost = [&](BodyTargets b, const Nudge& n) {
-    b.trunk_yaw_rad += n.yaw;
-    b.trunk_pitch_rad += n.pitch;
-    b.pelvis_m += Eigen::Vector3d(n.x, n.y, 0);
-    const BodyTargets w = MirrorTargets(b);
-    const Pose3d pose = SolvePose(proportions_, w);
-    double c = 0.02 * (n.yaw * n.yaw + 4 * n.pitch * n.pitch) + 0.5 * (n.x * n.x + n.y * n.y);
-    for (const auto& [shoulder, wrist] : {std::pair{CocoJoint::kLeftShoulder, w.left_wrist_m},
-                                          std::pair{CocoJoint::kRightShoulder, w.right_wrist_m}}) {
-      const double d = (wrist - pose[static_cast<int>(shoulder)]).norm();
-      c += 100 * std::pow(std::max(0.0, near - d), 2) + 100 * std::pow(std::max(0.0, d - far), 2);
-    }
-    return c;
-  };
-  Nudge last;  // the last key's nudge
-  auto nudge = [&](BodyTargets* b) {
-    // Coordinate descent from the previous key's nudge, within ±0.08 rad and
-    // ±0.02 m of it (the nudge is smooth from key to key) and within ±0.8 rad
-    // yaw, ±0.3 rad pitch and ±0.15 m shift in all.
-    const Nudge prev = last;
-    double best = cost(*b, last);
-    for (double h : {0.04, 0.02, 0.01, 0.005}) {
-      for (int it = 0; it < 4; ++it) {
-        bool moved = false;
-        for (int axis = 0; axis < 4; ++axis) {
-          for (double sign : {1.0, -1.0}) {
-            Nudge n = last;
-            double* v[4] = {&n.yaw, &n.pitch, &n.x, &n.y};
-            const double* p0[4] = {&prev.yaw, &prev.pitch, &prev.x, &prev.y};
-            const bool shift = axis >= 2;
-            *v[axis] += sign * (shift ? 0.25 * h : h);
-            if (std::abs(*v[axis] - *p0[axis]) > (shift ? 0.02 : 0.08) + 1e-12) continue;
-            if (std::abs(n.yaw) > 0.8 || std::abs(n.pitch) > 0.3 || std::abs(n.x) > 0.15 ||
-                std::abs(n.y) > 0.15) {
-              continue;
-            }
-            const double c = cost(*b, n);
-            if (c < best - 1e-12) {
-              best = c;
-              last = n;
-              moved = true;
-            }
-          }
-        }
-        if (!moved) break;
-      }
-    }
-    b->trunk_yaw_rad += last.yaw;
-    b->trunk_pitch_rad += last.pitch;
-    b->pelvis_m += Eigen::Vector3d(last.x, last.y, 0);
-  };
-  // Completes `b` (wrists on the held bat, trunk nudged, head aimed) and adds
-  // it as a key.
-  auto add = [&](double t, BodyTargets& b, const Eigen::Vector3d& look) {
-    hold_wrists(&b, t);
-    nudge(&b);
-    aim_head(&b, look);
-    body_.AddKey(t, b);
-  };
+  keying.near = 0.20 * k;
+  keying.far = reach - 0.03;
 
   // Stance, load (leg lift), stride to foot down.
-  BodyTargets stance = pose(pelvis_stance_, yaw0 + 0.10, yaw0 + 0.20, 0.30, 0.0);
-  add(t_first, stance, release_point);
-  add(t_lb, stance, release_point);
+  BodyTargets stance = KeyPose(pelvis_stance_, yaw0 + 0.10, yaw0 + 0.20, 0.30, 0.0);
+  AddBodyKey(t_first, stance, release_point, &keying);
+  AddBodyKey(t_lb, stance, release_point, &keying);
   // The lead foot: up to the lift peak (drawn back a little), then the stride.
   const Eigen::Vector3d peak = left_rest_ + Eigen::Vector3d(0, -0.05 * k, style_.lift_height_m);
   left_moves_.push_back({t_lb, t_ll, left_rest_, peak, 0.0});
   left_moves_.push_back({t_ll, t_fd, peak, front_down_, 0.0});
-  BodyTargets lift = pose(pelvis_stance_ + k * Eigen::Vector3d(0, -0.04, 0.01), yaw0 + 0.22,
-                          yaw0 + 0.35, 0.32, 0.02);
+  BodyTargets lift = KeyPose(pelvis_stance_ + k * Eigen::Vector3d(0, -0.04, 0.01), yaw0 + 0.22,
+                             yaw0 + 0.35, 0.32, 0.02);
   lift.left_knee_pole = Eigen::Vector3d(1, 0.3, 0.4);
-  add(t_ll, lift, ball_local(t_ll));
-  BodyTargets down = pose(pelvis_down_, yaw0 + 0.12, yaw0 + 0.32, 0.32, 0.03);
-  add(t_fd, down, ball_local(t_fd));
-  BodyTargets loaded = pose(pelvis_down_, yaw0 + 0.05, yaw0 + 0.30, 0.32, 0.04);
-  add(t_s, loaded, ball_local(t_s));
+  AddBodyKey(t_ll, lift, BallLocal(t_ll), &keying);
+  BodyTargets down = KeyPose(pelvis_down_, yaw0 + 0.12, yaw0 + 0.32, 0.32, 0.03);
+  AddBodyKey(t_fd, down, BallLocal(t_fd), &keying);
+  BodyTargets loaded = KeyPose(pelvis_down_, yaw0 + 0.05, yaw0 + 0.30, 0.32, 0.04);
+  AddBodyKey(t_s, loaded, BallLocal(t_s), &keying);
   if (!swings_) {
     // A take: stays loaded, then relaxes a little after the pitch has gone by.
     BodyTargets relax = loaded;
     relax.trunk_pitch_rad = 0.22;
     relax.pelvis_m.z() += 0.02 * k;
-    add(t_c + 0.45, relax, release_point);
+    AddBodyKey(t_c + 0.45, relax, release_point, &keying);
   } else {
-    const double T = t_c - t_s;
-    struct SwingKey {
-      double t, dy, dz, pelvis_yaw, trunk_yaw, pitch, roll;
-      Eigen::Vector3d rear_knee;
-    };
-    const Eigen::Vector3d contact_look = Mirror(swing_->plan().target_m);
-    // Turn the shoulders toward where the hands are at contact (hands further
-    // out front turn them more); 0.22 rad is the typical offset between the
-    // trunk's facing and the pelvis-to-knob direction then.
-    const Eigen::Vector3d knob_c = Mirror(swing_->BatAt(t_c).knob_m);
-    const double turn =
-        std::clamp(Wrap(YawOf(knob_c - pelvis_down_) + 0.22 - (yaw0 - 0.50)), -0.6, 0.3);
-    // The body's schedule through the swing (anchors; linear in between).
-    const SwingKey anchors[] = {
-        {t_s, 0.0, 0.0, yaw0 + 0.05, yaw0 + 0.30, 0.32, 0.04, {1, -0.25, 0}},
-        {t_s + 0.35 * T, 0.02, -0.01, yaw0 - 0.20, yaw0 + 0.15, 0.31, 0.10, {1, 0.0, 0}},
-        {t_s + 0.70 * T,
-         0.035,
-         -0.02,
-         yaw0 - 0.50,
-         yaw0 - 0.15 + 0.5 * turn,
-         0.30,
-         0.20,
-         {0.9, 0.5, 0}},
-        {t_c, 0.05, -0.02, yaw0 - 0.75, yaw0 - 0.50 + turn, 0.28, 0.25, {0.6, 0.8, 0}},
-        {t_c + 0.12, 0.06, -0.01, yaw0 - 0.95, yaw0 - 1.05 + 0.5 * turn, 0.22, 0.15, {0.4, 1, 0}},
-    };
-    auto nominal = [&](double t) {
-      size_t i = 0;
-      while (i + 2 < std::size(anchors) && t > anchors[i + 1].t) ++i;
-      const SwingKey& a0 = anchors[i];
-      const SwingKey& a1 = anchors[i + 1];
-      const double x = std::clamp((t - a0.t) / (a1.t - a0.t), 0.0, 1.0);
-      auto mix = [x](double u, double v) { return u + x * (v - u); };
-      SwingKey out{t,
-                   mix(a0.dy, a1.dy),
-                   mix(a0.dz, a1.dz),
-                   mix(a0.pelvis_yaw, a1.pelvis_yaw),
-                   mix(a0.trunk_yaw, a1.trunk_yaw),
-                   mix(a0.pitch, a1.pitch),
-                   mix(a0.roll, a1.roll),
-                   a0.rear_knee + x * (a1.rear_knee - a0.rear_knee)};
-      return out;
-    };
-    // Keys every T/10 from the swing start through the follow-through.
-    const double step = T / 10;
-    for (double t = t_s + step; t < t_c + 0.12 + 1e-9; t += step) {
-      const SwingKey sk = nominal(t);
-      BodyTargets b = pose(pelvis_down_ + k * Eigen::Vector3d(0, sk.dy, sk.dz), sk.pelvis_yaw,
-                           sk.trunk_yaw, sk.pitch, sk.roll);
-      b.right_knee_pole = sk.rear_knee;
-      add(t, b, t <= t_c ? ball_local(t) : contact_look);
-    }
-    double t_finish = t_c + 0.28;
-    if (first_step_s_) t_finish = std::min(t_finish, *first_step_s_ - 0.03);
-    BodyTargets finish = pose(pelvis_down_ + k * Eigen::Vector3d(0, 0.06, 0.0), yaw0 - 1.05,
-                              yaw0 - 1.35, 0.18, 0.05);
-    finish.right_knee_pole = Eigen::Vector3d(0.3, 1, 0);
-    const Eigen::Vector3d finish_look =
-        batted_ ? ball_local(t_finish) : Eigen::Vector3d(contact_look + Eigen::Vector3d(0, -1, 0));
-    add(t_finish, finish, finish_look);
-    if (first_step_s_) BuildRun(finish);
+    BuildSwingKeys(&keying);
   }
 }
 

@@ -133,6 +133,32 @@ class BatterMotion {
   SwingPlan PlanSwing(uint64_t seed) const;
   // Keys of the stance, load, stride, swing and follow-through (and the run).
   void BuildBody(double release_time_s);
+  // BuildBody's keying state: the trunk length, the wrist-to-shoulder
+  // distances the trunk nudge keeps to (near, far; m), and the last key's
+  // nudge (trunk yaw and pitch, rad; horizontal pelvis shift, local x toward
+  // the plate and y toward the pitcher, m).
+  struct TrunkNudge {
+    double yaw = 0, pitch = 0, x = 0, y = 0;
+  };
+  struct BodyKeying {
+    double trunk_len = 0, near = 0, far = 0;
+    TrunkNudge last;
+  };
+  // The ball at t in the local frame, never behind y = 0.
+  Eigen::Vector3d BallLocal(double t) const;
+  // The cost of nudging key `b` by `n`: the change itself plus a steep
+  // penalty for a wrist nearer than `near` to its shoulder or beyond `far`.
+  double TrunkNudgeCost(BodyTargets b, const TrunkNudge& n, const BodyKeying& keying) const;
+  // Nudges b's trunk by a coordinate descent of TrunkNudgeCost from the last
+  // key's nudge (within ±0.08 rad and ±0.02 m of it, ±0.8 rad yaw, ±0.3 rad
+  // pitch and ±0.15 m shift in all); keying->last becomes b's nudge.
+  void NudgeTrunk(BodyTargets* b, BodyKeying* keying) const;
+  // Completes `b` (wrists on the bat held at t, trunk nudged, head toward
+  // `look`) and adds it as a key.
+  void AddBodyKey(double t, BodyTargets& b, const Eigen::Vector3d& look, BodyKeying* keying);
+  // Keys of the swing every T/10 through the follow-through, the finish and
+  // (ball in play) the run.
+  void BuildSwingKeys(BodyKeying* keying);
   // The targets at t in the world frame, reach-assisted, all but the elbow
   // poles; `hands_free` is the share of the keyed (free) wrists, `pose` the
   // pose solved from them (shoulders and wrists final).
