@@ -174,6 +174,632 @@ constexpr double kReleaseFlexionRate = -4.0;
 // Nominal hand (ball-in-hand) speed at release: 0.9 × a 94 mph fastball.
 constexpr double kHandSpeedMps = 0.9 * 94.0 * kMph;
 
+// Per-pitcher and per-pitch draws the delivery's keys depend on: rubber
+// position and stride direction (m), tempo factor, release jitter (m).
+struct DeliveryDraws {
+  double rubber_x_m, stride_x_m, tempo_jitter, extension_jitter_m, height_jitter_m;
+};
+
+// A release lean's result: cost (height miss, then distance from a 31° lean),
+// pelvis, throwing-arm abduction and rotation, ball.
+struct ReleaseCandidate {
+  double cost;
+  Eigen::Vector3d pelvis;
+  double abd, rot;
+  Eigen::Vector3d ball;
+};
+
+// The body keys of one right-handed delivery, phase by phase (set, windup
+// rocker and pivot, leg peak, release, foot plant, stride, arm acceleration,
+// release, follow-through), and the throwing arm's angles at release. The
+// constructor fixes the timeline and the places; each phase appends its keys
+// in time order within the phase.
+class DeliveryKeyer {
+ public:
+  DeliveryKeyer(const PitcherSpec& spec, const PitcherStyle& style, const BodyProportions& p,
+                const DeliveryDraws& draws, double hold)
+      : spec_(spec), style_(style), p_(p), d_(draws), hold_(hold) {}
+
+  // All keys, unsorted, in the order the phases add them.
+  std::vector<std::pair<double, BodyTargets>> BuildKeys() {
+    const BodyTargets set = SetKey();
+    if (windup_) WindupKeys(set);
+    Eigen::Vector3d peak_knee;
+    const BodyTargets peak = PeakKey(&peak_knee);
+    BodyTargets rel = SolveRelease();
+    BodyTargets plant = PlantTargets(rel);
+    GloveTowardPlate(&plant, 0.80, 0.15);
+    EarlyStrideKey(peak, peak_knee, plant);
+    LateStrideKey(peak, plant);
+    LookHome(&plant);
+    keys_.push_back({foot_plant_s_, plant});
+    AccelerationKeys(plant, rel);
+    ReleaseKey(&rel);
+    FollowThroughKeys(rel);
+    return keys_;
+  }
+
+  // The timeline (scene clock) and the release arm angles.
+  double FirstMovementTime() const { return t0_; }
+  double FootPlantTime() const { return foot_plant_s_; }
+  double ReleaseTime() const { return release_s_; }
+  double MerTime() const { return mer_s_; }
+  double HandBreakTime() const { return hand_break_; }
+  double Tempo() const { return te_; }
+  std::array<double, 4> ArmRelease() const { return {abd_r_, hor_r_, flex_r_, rot_r_}; }
+
+ private:
+  // Ankle position on the mound at (x, y).
+  Eigen::Vector3d AtGround(double x, double y) const {
+    return Eigen::Vector3d(x, y, MoundGeometry::HeightAt(x, y) + ankle_);
+  }
+  // Highest pelvis z (at pelvis xy and yaw) with each listed ankle within
+  // frac·leg of its hip; side +1 = right leg, -1 = left leg.
+  double PelvisZFor(const Eigen::Vector2d& xy, double yaw,
+                    std::initializer_list<std::pair<int, Eigen::Vector3d>> legs,
+                    double frac) const {
+    double z = 1e9;
+    for (const auto& [side, a] : legs) {
+      const Eigen::Vector3d hip =
+          Eigen::Vector3d(xy.x(), xy.y(), 0) + side * half_hip_ * RightOf(yaw);
+      const double horiz = std::hypot(hip.x() - a.x(), hip.y() - a.y());
+      const double reach = frac * leg_;
+      z = std::min(z, a.z() + std::sqrt(std::max(0.0, reach * reach - horiz * horiz)));
+    }
+    return z;
+  }
+  // An ankle target moved toward its hip until within frac·leg.
+  Eigen::Vector3d Reachable(const BodyTargets& t, int side, const Eigen::Vector3d& a,
+                            double frac) const {
+    const Eigen::Vector3d hip = t.pelvis_m + side * half_hip_ * RightOf(t.pelvis_yaw_rad);
+    const Eigen::Vector3d d = a - hip;
+    if (d.norm() <= frac * leg_) return a;
+    return Eigen::Vector3d(hip + frac * leg_ * d.normalized());
+  }
+  Pose3d Solve(const BodyTargets& t) const { return SolvePose(p_, t); }
+  // Hands together in front of the chest (the set), glove hand left.
+  void HandsAtChest(BodyTargets* t, bool right_too) const {
+    const TrunkFrame fr = FrameOf(Solve(*t), t->pelvis_m);
+    Eigen::Vector3d fwd = fr.forward;
+    fwd.z() = 0;
+    fwd.normalize();
+    const Eigen::Vector3d chest = fr.neck + 0.12 * h_ * fwd - 0.13 * h_ * Eigen::Vector3d::UnitZ();
+    t->left_wrist_m = chest - 0.015 * h_ * fr.right;
+    t->left_elbow_pole = -Eigen::Vector3d::UnitZ() - 0.8 * fr.right;
+    if (right_too) {
+      t->right_wrist_m = chest + 0.025 * h_ * fr.right;
+      t->right_elbow_pole = -Eigen::Vector3d::UnitZ() + 0.8 * fr.right;
+    }
+  }
+  // Eyes on the plate.
+  void LookHome(BodyTargets* t) const {
+    const Pose3d pose = Solve(*t);
+    const Eigen::Vector3d neck = pose[J(CocoJoint::kNeck)];
+    const Eigen::Vector3d d = Eigen::Vector3d(0, 0.3, 0.9) - neck;
+    const double yaw_world = std::atan2(d.x(), d.y());
+    double rel = std::remainder(yaw_world - t->trunk_yaw_rad, 2 * kPi);
+    t->head_yaw_rad = std::clamp(rel, -1.45, 1.45);
+    const double down = std::atan2(-d.z(), std::hypot(d.x(), d.y()));
+    t->head_pitch_rad = std::clamp(down - t->trunk_pitch_rad * std::cos(rel), -0.7, 0.5);
+  }
+  // Knees pointing along the pelvis's facing, a little apart.
+  static void KneesForward(BodyTargets* t) {
+    const Eigen::Vector3d f = Facing(t->pelvis_yaw_rad), r = RightOf(t->pelvis_yaw_rad);
+    t->left_knee_pole = f - 0.25 * r;
+    t->right_knee_pole = f + 0.25 * r;
+  }
+  // Glove arm reaching toward the plate; the throwing wrist keyed in front of
+  // the neck (unused after the hand break).
+  void GloveTowardPlate(BodyTargets* t, double reach, double up) const {
+    const TrunkFrame fr = FrameOf(Solve(*t), t->pelvis_m);
+    const Eigen::Vector3d dir = Eigen::Vector3d(0.12, -1, up).normalized();
+    t->left_wrist_m = fr.shoulder_l + reach * (p_.UpperArm() + p_.Forearm()) * dir;
+    t->left_elbow_pole = Eigen::Vector3d(0.3, 0, 1);
+    t->right_wrist_m = fr.neck + 0.1 * h_ * fr.forward;  // unused after the hand break
+    t->right_elbow_pole = -Eigen::Vector3d::UnitZ();
+  }
+  // Glove tucked in front of the glove shoulder (forward f, down d, out, in
+  // heights).
+  void GloveTucked(BodyTargets* t, double f, double d, double out) const {
+    const TrunkFrame fr = FrameOf(Solve(*t), t->pelvis_m);
+    t->left_wrist_m = fr.shoulder_l + f * h_ * fr.forward - d * h_ * fr.up - out * h_ * fr.right;
+    t->left_elbow_pole = -fr.right - 0.3 * fr.up;
+    t->right_wrist_m = fr.neck + 0.1 * h_ * fr.forward;
+    t->right_elbow_pole = -Eigen::Vector3d::UnitZ();
+  }
+
+  // ---- Set: feet on the rubber (windup: facing home; stretch: side-on),
+  // hands together at the chest.
+  BodyTargets SetKey() {
+    BodyTargets set;
+    if (windup_) {
+      set.pelvis_yaw_rad = set.trunk_yaw_rad = kPi;
+      set.right_ankle_m = Eigen::Vector3d(d_.rubber_x_m - 0.10, rubber_y_ + 0.03, top_z_ + ankle_);
+      set.left_ankle_m = Eigen::Vector3d(d_.rubber_x_m + 0.14, rubber_y_ + 0.10, top_z_ + ankle_);
+    } else {
+      set.pelvis_yaw_rad = set.trunk_yaw_rad = kSideOn;
+      set.right_ankle_m = pivot_;
+      set.left_ankle_m = AtGround(d_.rubber_x_m - 0.03, pivot_.y() - 0.24 * h_);
+    }
+    {
+      Eigen::Vector2d xy = 0.5 * (set.right_ankle_m + set.left_ankle_m).head<2>();
+      set.pelvis_m << xy, PelvisZFor(xy, set.pelvis_yaw_rad,
+                                     {{1, set.right_ankle_m}, {-1, set.left_ankle_m}}, 0.975);
+      set.trunk_pitch_rad = 0.10;
+      KneesForward(&set);
+      HandsAtChest(&set, true);
+      LookHome(&set);
+    }
+    keys_.push_back({t0_, set});
+    return set;
+  }
+
+  // ---- Windup only: the rocker step (stride foot back behind the rubber,
+  // hands rise) and the pivot (pivot foot in front of the rubber, hips
+  // side-on, stride leg starting to rise).
+  void WindupKeys(const BodyTargets& set) {
+    // Rocker: the stride foot steps back behind the rubber, hands rise.
+    BodyTargets rock = set;
+    rock.left_ankle_m = Eigen::Vector3d(d_.rubber_x_m + 0.22, rubber_y_ + 0.34, top_z_ + ankle_);
+    Eigen::Vector2d xy = set.pelvis_m.head<2>() + Eigen::Vector2d(0.04, 0.09);
+    rock.pelvis_m << xy, PelvisZFor(xy, rock.pelvis_yaw_rad,
+                                    {{1, rock.right_ankle_m}, {-1, rock.left_ankle_m}}, 0.97);
+    rock.trunk_pitch_rad = 0.03;
+    KneesForward(&rock);
+    HandsAtChest(&rock, true);
+    rock.left_wrist_m.z() += 0.12 * h_ * 0.5;
+    rock.right_wrist_m.z() += 0.12 * h_ * 0.5;
+    LookHome(&rock);
+    BodyTargets mid = Blend(set, rock, 0.5);
+    mid.left_ankle_m.z() += 0.05;
+    keys_.push_back({t0_ + 0.11 * te_, mid});
+    keys_.push_back({t0_ + 0.22 * te_, rock});
+
+    // Pivot: the pivot foot slides into place in front of the rubber, the
+    // hips turn side-on and the stride leg starts to rise.
+    BodyTargets piv = rock;
+    piv.pelvis_yaw_rad = kSideOn + 0.05;
+    piv.trunk_yaw_rad = kSideOn + 0.05;
+    piv.right_ankle_m = pivot_;
+    piv.left_ankle_m =
+        Eigen::Vector3d(d_.rubber_x_m + 0.02, rubber_y_ + 0.12, top_z_ + ankle_ + 0.16);
+    xy = pivot_.head<2>() - 0.6 * half_hip_ * RightOf(piv.pelvis_yaw_rad).head<2>();
+    piv.pelvis_m << xy, PelvisZFor(xy, piv.pelvis_yaw_rad, {{1, pivot_}}, 0.965);
+    KneesForward(&piv);
+    HandsAtChest(&piv, true);
+    LookHome(&piv);
+    keys_.push_back({t0_ + 0.42 * te_, piv});
+  }
+
+  // ---- Leg peak: balanced on the pivot leg, stride knee high (its place in
+  // *peak_knee), slight coil.
+  BodyTargets PeakKey(Eigen::Vector3d* peak_knee) {
+    BodyTargets peak;
+    peak.pelvis_yaw_rad = kSideOn + 0.15;
+    peak.trunk_yaw_rad = kSideOn + 0.22;
+    peak.trunk_pitch_rad = -0.04;
+    peak.trunk_roll_rad = 0.04;
+    peak.right_ankle_m = pivot_;
+    const Eigen::Vector2d xy =
+        pivot_.head<2>() - 0.6 * half_hip_ * RightOf(peak.pelvis_yaw_rad).head<2>();
+    peak.pelvis_m << xy, PelvisZFor(xy, peak.pelvis_yaw_rad, {{1, pivot_}}, 0.955);
+    const double lift = style_.leg_lift_height * (windup_ ? 1.0 : 0.8);
+    const Eigen::Vector3d hip = peak.pelvis_m - half_hip_ * RightOf(peak.pelvis_yaw_rad);
+    const double knee_z = top_z_ + lift * h_;
+    const double s_el = std::clamp((knee_z - hip.z()) / p_.Thigh(), -0.6, 0.85);
+    Eigen::Vector3d dir_h =
+        (Facing(peak.pelvis_yaw_rad) + 0.35 * RightOf(peak.pelvis_yaw_rad)).normalized();
+    const Eigen::Vector3d knee =
+        hip + p_.Thigh() * (std::sqrt(1 - s_el * s_el) * dir_h + s_el * Eigen::Vector3d::UnitZ());
+    *peak_knee = knee;
+    const Eigen::Vector3d shank = (-Eigen::Vector3d::UnitZ() - 0.2 * dir_h).normalized();
+    peak.left_ankle_m = knee + p_.Shank() * shank;
+    const Eigen::Vector3d d = (peak.left_ankle_m - hip).normalized();
+    peak.left_knee_pole = (knee - hip) - (knee - hip).dot(d) * d;
+    peak.right_knee_pole = Facing(peak.pelvis_yaw_rad) + 0.25 * RightOf(peak.pelvis_yaw_rad);
+    HandsAtChest(&peak, true);
+    LookHome(&peak);
+    keys_.push_back({peak_nominal_, peak});
+    return peak;
+  }
+
+  // Forearm rotation at release: internal rotation sweeps the ball
+  // horizontally toward the plate (the bent forearm points up in the world),
+  // plus the pitch type's change.
+  double RotationFor(const TrunkFrame& fr, double abd) const {
+    const Eigen::Vector3d r1 = std::cos(hor_r_) * fr.right - std::sin(hor_r_) * fr.forward;
+    const Eigen::Vector3d f1 = std::sin(hor_r_) * fr.right + std::cos(hor_r_) * fr.forward;
+    const Eigen::Vector3d a = std::sin(abd) * r1 - std::cos(abd) * fr.up;
+    const Eigen::Vector3d c = a.cross(f1);
+    double rot = std::atan2(c.z(), f1.z());
+    // dw/drot must point away from the plate (rates are negative).
+    if (-std::sin(rot) * f1.y() + std::cos(rot) * c.y() < 0) rot += kPi;
+    rot = std::remainder(rot, 2 * kPi);
+    if (rot < 0) rot += 2 * kPi;
+    return rot + type_.rotation_deg * kDeg;
+  }
+  // Ball offset from the pelvis of `rel` leaned by `pitch` (abduction solved
+  // for the slot by bisection, three passes with the rotation).
+  Eigen::Vector3d ReleaseOffset(const BodyTargets& rel, double pitch, double* abd_out,
+                                double* rot_out) const {
+    BodyTargets t = rel;
+    t.pelvis_m.setZero();
+    t.trunk_pitch_rad = pitch;
+    const TrunkFrame fr = FrameOf(Solve(t), t.pelvis_m);
+    double abd = 95 * kDeg, rot = RotationFor(fr, abd);
+    for (int pass = 0; pass < 3; ++pass) {
+      double lo = 30 * kDeg, hi = 160 * kDeg;
+      for (int i = 0; i < 28; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        const ArmPoint a =
+            ArmFromAngles(fr, p_.UpperArm(), p_.Forearm(), hold_, mid, hor_r_, flex_r_, rot);
+        const Eigen::Vector3d d = a.ball - fr.shoulder_r;
+        const double s = std::atan2(d.z(), std::max(1e-9, -d.x()));
+        (s < slot_ ? lo : hi) = mid;
+      }
+      abd = 0.5 * (lo + hi);
+      rot = RotationFor(fr, abd);
+    }
+    *abd_out = abd;
+    *rot_out = rot;
+    return ArmFromAngles(fr, p_.UpperArm(), p_.Forearm(), hold_, abd, hor_r_, flex_r_, rot).ball;
+  }
+  // For a lean, the pelvis puts the ball at (ball_y, ball_z) if the braced
+  // front leg allows (hip-ankle distance in [0.72, 0.96] leg), else as close
+  // as it does. Cost: the height miss, then the distance from a 31° lean.
+  ReleaseCandidate CandidateFor(const BodyTargets& rel, double pitch) const {
+    ReleaseCandidate c;
+    const Eigen::Vector3d o = ReleaseOffset(rel, pitch, &c.abd, &c.rot);
+    // The pelvis stays at least 0.1 m behind the stride ankle.
+    c.pelvis.y() = std::max(ball_y_ - o.y(), front_.y() + 0.10);
+    c.pelvis.x() = front_.x() + half_hip_ * RightOf(rel.pelvis_yaw_rad).x();
+    const double z_hi = PelvisZFor(c.pelvis.head<2>(), rel.pelvis_yaw_rad, {{-1, front_}}, 0.96);
+    const double z_lo = PelvisZFor(c.pelvis.head<2>(), rel.pelvis_yaw_rad, {{-1, front_}}, 0.72);
+    c.pelvis.z() = std::clamp(ball_z_ - o.z(), std::min(z_lo, z_hi), z_hi);
+    c.ball = c.pelvis + o;
+    const double miss_z = c.pelvis.z() + o.z() - ball_z_;
+    const double miss_y = c.pelvis.y() + o.y() - ball_y_;
+    c.cost = 100 * (miss_z * miss_z + miss_y * miss_y) + 0.01 * (pitch - 0.55) * (pitch - 0.55);
+    return c;
+  }
+
+  // ---- Release pose: the trunk lean (a scan, then a golden-section search)
+  // that puts the ball at the style's extension and height with the front
+  // leg braced. When the ball cannot reach the extension (low slots, short
+  // strides), the stride lengthens by the shortfall (up to 0.88 of height)
+  // and the solve repeats. Sets the release arm angles and pitch_r_.
+  BodyTargets SolveRelease() {
+    BodyTargets rel;
+    rel.pelvis_yaw_rad = kPi - 0.10;
+    rel.trunk_yaw_rad = yaw_r_;
+    rel.trunk_roll_rad = roll_r_;
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      double best_pitch = 0.55, best_cost = 1e18;
+      for (int i = 0; i <= 25; ++i) {
+        const double pitch = 0.15 + 0.70 * i / 25.0;
+        const double cost = CandidateFor(rel, pitch).cost;
+        if (cost < best_cost) best_cost = cost, best_pitch = pitch;
+      }
+      double lo = std::max(0.15, best_pitch - 0.028), hi = std::min(0.85, best_pitch + 0.028);
+      for (int i = 0; i < 24; ++i) {
+        const double m1 = hi - 0.618034 * (hi - lo), m2 = lo + 0.618034 * (hi - lo);
+        if (CandidateFor(rel, m1).cost < CandidateFor(rel, m2).cost) {
+          hi = m2;
+        } else {
+          lo = m1;
+        }
+      }
+      rel.trunk_pitch_rad = 0.5 * (lo + hi);
+      const ReleaseCandidate c = CandidateFor(rel, rel.trunk_pitch_rad);
+      rel.pelvis_m = c.pelvis;
+      abd_r_ = c.abd;
+      rot_r_ = c.rot;
+      const double short_by = c.ball.y() - ball_y_;
+      const double longest_y = pivot_.y() - 0.88 * h_;
+      if (short_by < 0.003 || front_.y() <= longest_y + 1e-6) break;
+      front_.y() = std::max(longest_y, front_.y() - short_by - 0.01);
+      front_.z() = MoundGeometry::HeightAt(front_.x(), front_.y()) + ankle_;
+    }
+    rel.left_ankle_m = front_;
+    KneesForward(&rel);
+    rel.left_knee_pole = Facing(rel.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
+    pitch_r_ = rel.trunk_pitch_rad;
+    return rel;
+  }
+
+  // ---- Foot plant: hips open ~30°, shoulders still closed, pelvis lower and
+  // further back than at release (arms and head not yet keyed).
+  BodyTargets PlantTargets(const BodyTargets& rel) const {
+    BodyTargets plant;
+    plant.pelvis_yaw_rad = kSideOn - 0.55;
+    plant.trunk_yaw_rad = kSideOn - 0.08;
+    plant.trunk_pitch_rad = 0.06;
+    plant.trunk_roll_rad = 0.03;
+    plant.left_ankle_m = front_;
+    // The pelvis is 0.25 m short of its release position (most of the travel
+    // happens in the stride), as high as the front leg allows; the pivot heel
+    // has lifted and the back ankle trails at the leg's reach.
+    const Eigen::Vector3d heel_up = pivot_ + Eigen::Vector3d(0.0, -0.04, 0.04);
+    const Eigen::Vector2d back = (heel_up.head<2>() - rel.pelvis_m.head<2>()).normalized();
+    const Eigen::Vector2d xy = rel.pelvis_m.head<2>() + 0.25 * back;
+    const double z = std::min(rel.pelvis_m.z() - 0.03,
+                              PelvisZFor(xy, plant.pelvis_yaw_rad, {{-1, front_}}, 0.95));
+    plant.pelvis_m << xy, z;
+    plant.right_ankle_m = Reachable(plant, 1, heel_up, 0.975);
+    KneesForward(&plant);
+    plant.left_knee_pole = Facing(plant.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
+    plant.right_knee_pole = Facing(plant.pelvis_yaw_rad) - 0.3 * Eigen::Vector3d::UnitZ();
+    return plant;
+  }
+
+  // The pelvis of stride key t travels from over the pivot toward its plant
+  // position (the share `along` of the way) as far as the planted pivot leg
+  // reaches (frac·leg from the right hip), at most at height z.
+  void OverPivot(const BodyTargets& peak, const BodyTargets& plant, BodyTargets* t, double along,
+                 double z, double frac) const {
+    auto fits = [&](double lambda) {
+      const Eigen::Vector2d xy =
+          peak.pelvis_m.head<2>() + lambda * (plant.pelvis_m.head<2>() - peak.pelvis_m.head<2>());
+      return PelvisZFor(xy, t->pelvis_yaw_rad, {{1, pivot_}}, frac) >= z;
+    };
+    double lo = 0, hi = along;
+    if (!fits(hi)) {
+      for (int i = 0; i < 40; ++i) (fits(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+    } else {
+      lo = hi;
+    }
+    const Eigen::Vector2d xy =
+        peak.pelvis_m.head<2>() + lo * (plant.pelvis_m.head<2>() - peak.pelvis_m.head<2>());
+    t->pelvis_m << xy,
+        std::min(z, PelvisZFor(xy, t->pelvis_yaw_rad, {{1, pivot_}}, frac));
+  }
+
+  // ---- Early stride (0.45 of the way from the peak to the heel lift): the
+  // pelvis drifts toward the plate, the stride knee drops and turns toward
+  // it, the hands separate.
+  void EarlyStrideKey(const BodyTargets& peak, const Eigen::Vector3d& peak_knee,
+                      const BodyTargets& plant) {
+    BodyTargets s1 = Blend(peak, plant, 0.3);
+    s1.pelvis_yaw_rad = kSideOn + 0.10;
+    s1.trunk_yaw_rad = kSideOn + 0.18;
+    s1.trunk_pitch_rad = -0.02;
+    s1.right_ankle_m = pivot_;
+    OverPivot(peak, plant, &s1, 0.35, peak.pelvis_m.z() - 0.05, 0.955);
+    {
+      // Stride leg starting down and out: the knee drops a little and turns
+      // toward the plate, the shin hangs nearly vertical.
+      const Eigen::Vector3d hip = s1.pelvis_m - half_hip_ * RightOf(s1.pelvis_yaw_rad);
+      const Eigen::Vector3d peak_hip = peak.pelvis_m - half_hip_ * RightOf(peak.pelvis_yaw_rad);
+      const Eigen::Vector3d peak_knee_dir = (peak_knee - peak_hip).normalized();
+      Eigen::Vector3d dir_h = peak_knee_dir;
+      dir_h.z() = 0;
+      dir_h = (dir_h.normalized() + 0.8 * Eigen::Vector3d(0, -1, 0)).normalized();
+      const double el = std::asin(std::clamp(peak_knee_dir.z(), -0.9, 0.9)) - 0.30;
+      const Eigen::Vector3d knee =
+          hip + p_.Thigh() * (std::cos(el) * dir_h + std::sin(el) * Eigen::Vector3d::UnitZ());
+      s1.left_ankle_m =
+          knee + p_.Shank() * (-Eigen::Vector3d::UnitZ() + 0.25 * dir_h).normalized();
+      const Eigen::Vector3d d = (s1.left_ankle_m - hip).normalized();
+      s1.left_knee_pole = (knee - hip) - (knee - hip).dot(d) * d;
+    }
+    s1.right_knee_pole = Facing(s1.pelvis_yaw_rad);
+    HandsAtChest(&s1, true);
+    {
+      // Hands separating: the glove starts toward the plate.
+      const Eigen::Vector3d chest_glove = s1.left_wrist_m;
+      BodyTargets g = s1;
+      GloveTowardPlate(&g, 0.55, 0.10);
+      s1.left_wrist_m = 0.5 * (chest_glove + g.left_wrist_m);
+      // Elbow out to the side: halfway between hanging (set) and up (plant).
+      s1.left_elbow_pole = -RightOf(s1.trunk_yaw_rad) + 0.2 * Eigen::Vector3d::UnitZ();
+    }
+    LookHome(&s1);
+    keys_.push_back({peak_nominal_ + 0.45 * (heel_lift_ - peak_nominal_), s1});
+  }
+
+  // ---- Late stride (at the heel lift): the stride leg reaches out low just
+  // short of its landing, the pivot ankle still on the rubber.
+  void LateStrideKey(const BodyTargets& peak, const BodyTargets& plant) {
+    BodyTargets s2 = Blend(peak, plant, 0.75);
+    s2.pelvis_yaw_rad = kSideOn;
+    s2.trunk_yaw_rad = kSideOn + 0.10;
+    s2.trunk_pitch_rad = 0.0;
+    s2.right_ankle_m = pivot_;
+    OverPivot(peak, plant, &s2, 0.8,
+              peak.pelvis_m.z() + 0.85 * (plant.pelvis_m.z() - peak.pelvis_m.z()), 0.97);
+    s2.left_ankle_m = Eigen::Vector3d(front_.x() + 0.03, front_.y() + 0.16, front_.z() + 0.06);
+    s2.left_ankle_m = Reachable(s2, -1, s2.left_ankle_m, 0.985);
+    s2.left_knee_pole = Facing(s2.pelvis_yaw_rad) + 0.4 * Eigen::Vector3d::UnitZ();
+    s2.right_knee_pole = Facing(s2.pelvis_yaw_rad);
+    GloveTowardPlate(&s2, 0.75, 0.12);
+    LookHome(&s2);
+    keys_.push_back({heel_lift_, s2});
+  }
+
+  // ---- Arm acceleration: maximum external rotation (hips square, shoulders
+  // turning hard), then the early rotation between the plant and MER (hips
+  // fire first, shoulders follow; added after MER's key).
+  void AccelerationKeys(const BodyTargets& plant, const BodyTargets& rel) {
+    BodyTargets mer = Blend(plant, rel, 0.85);
+    {
+      mer.pelvis_yaw_rad = kPi + 0.12;
+      mer.trunk_yaw_rad = kPi + 0.28;
+      mer.trunk_pitch_rad = 0.75 * pitch_r_;
+      mer.trunk_roll_rad = 0.6 * roll_r_;
+      mer.left_ankle_m = front_;
+      const Eigen::Vector2d xy = mer.pelvis_m.head<2>();
+      mer.pelvis_m.z() = std::min(mer.pelvis_m.z(),
+                                  PelvisZFor(xy, mer.pelvis_yaw_rad, {{-1, front_}}, 0.95));
+      mer.right_ankle_m =
+          Reachable(mer, 1, pivot_ + Eigen::Vector3d(0.02, -0.12, 0.07), 0.975);
+      KneesForward(&mer);
+      mer.left_knee_pole = Facing(mer.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
+      mer.right_knee_pole = Facing(mer.pelvis_yaw_rad) - 0.4 * Eigen::Vector3d::UnitZ();
+      GloveTucked(&mer, 0.13, 0.04, -0.02);
+      LookHome(&mer);
+    }
+    keys_.push_back({mer_s_, mer});
+    {
+      // Early rotation after the plant: hips fire first, shoulders follow.
+      BodyTargets e = Blend(plant, mer, 0.6);
+      e.pelvis_yaw_rad = plant.pelvis_yaw_rad - 0.45;
+      e.trunk_yaw_rad = plant.trunk_yaw_rad - 0.45;
+      e.left_ankle_m = front_;
+      const Eigen::Vector2d xy = e.pelvis_m.head<2>();
+      e.pelvis_m.z() = std::min(e.pelvis_m.z(),
+                                PelvisZFor(xy, e.pelvis_yaw_rad, {{-1, front_}}, 0.95));
+      e.right_ankle_m = Reachable(e, 1, 0.5 * (plant.right_ankle_m + mer.right_ankle_m), 0.975);
+      LookHome(&e);
+      keys_.push_back({foot_plant_s_ + 0.5 * (mer_s_ - foot_plant_s_), e});
+    }
+  }
+
+  // ---- Release key: the back ankle dragged off the rubber, glove tucked.
+  void ReleaseKey(BodyTargets* rel_key) {
+    BodyTargets& rel = *rel_key;
+    rel.right_ankle_m = Reachable(rel, 1, Eigen::Vector3d(pivot_.x() + 0.06, pivot_.y() - 0.30,
+                                                          top_z_ + ankle_ + 0.10),
+                                  0.975);
+    rel.right_knee_pole = Facing(rel.pelvis_yaw_rad) - 0.3 * Eigen::Vector3d::UnitZ();
+    GloveTucked(&rel, 0.10, 0.12, 0.02);
+    LookHome(&rel);
+    keys_.push_back({release_s_, rel});
+  }
+
+  // The right (back) leg from hip flexion (thigh from straight down toward the
+  // pelvis's facing, radians), knee flexion and outward abduction, folded
+  // further until the foot clears the mound by 6 cm.
+  void SwingLeg(BodyTargets* t, double hip_flex, double knee_flex, double abduct) const {
+    const Eigen::Vector3d f = Facing(t->pelvis_yaw_rad), r = RightOf(t->pelvis_yaw_rad);
+    const Eigen::Vector3d hip = t->pelvis_m + half_hip_ * r;
+    auto dir = [&](double th) {
+      return Eigen::Vector3d(std::cos(th) * std::cos(abduct) * -Eigen::Vector3d::UnitZ() +
+                             std::sin(th) * f + std::cos(th) * std::sin(abduct) * r)
+          .normalized();
+    };
+    // Fold the leg further until the foot clears the mound by 6 cm.
+    Eigen::Vector3d knee, foot;
+    for (int i = 0; i < 30; ++i) {
+      knee = hip + p_.Thigh() * dir(hip_flex);
+      foot = knee + p_.Shank() * dir(hip_flex - knee_flex);
+      if (foot.z() >= MoundGeometry::HeightAt(foot.x(), foot.y()) + ankle_ + 0.06) break;
+      hip_flex += 2 * kDeg;
+      knee_flex += 4 * kDeg;
+    }
+    t->right_ankle_m = foot;
+    const Eigen::Vector3d d = (foot - hip).normalized();
+    t->right_knee_pole = (knee - hip) - (knee - hip).dot(d) * d;
+  }
+
+  // ---- Follow-through: the trunk keeps flexing over the braced front leg, the
+  // back leg comes off the rubber and swings through to land beside the stride
+  // foot, on the throwing-arm side, a little closer to the plate.
+  void FollowThroughKeys(const BodyTargets& rel) {
+    const Eigen::Vector3d landing = AtGround(front_.x() - 0.20 * h_, front_.y() - 0.08);
+    BodyTargets f1 = rel;
+    f1.pelvis_yaw_rad = kPi - 0.45;
+    f1.trunk_yaw_rad = kPi - 0.60;
+    f1.trunk_pitch_rad = std::min(pitch_r_ + 0.2, 0.95);
+    f1.trunk_roll_rad = 0.5 * roll_r_;
+    Eigen::Vector2d xy = rel.pelvis_m.head<2>() + Eigen::Vector2d(0.06, -0.16);
+    f1.pelvis_m << xy, std::min(rel.pelvis_m.z() - 0.05,
+                                PelvisZFor(xy, f1.pelvis_yaw_rad, {{-1, front_}}, 0.95));
+    // Back leg off the rubber: thigh 35° behind, knee bent 80°, foot up behind.
+    SwingLeg(&f1, -35 * kDeg, 80 * kDeg, 0.0);
+    f1.left_knee_pole = Facing(f1.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
+    GloveTucked(&f1, 0.08, 0.22, 0.04);
+    LookHome(&f1);
+    keys_.push_back({release_s_ + 0.14, f1});
+
+    BodyTargets f2 = f1;
+    f2.pelvis_yaw_rad = kPi - 0.40;
+    f2.trunk_yaw_rad = kPi - 0.45;
+    f2.trunk_pitch_rad = std::min(pitch_r_ + 0.1, 0.85);
+    f2.trunk_roll_rad = 0;
+    xy = f1.pelvis_m.head<2>() + Eigen::Vector2d(0.10, -0.06);
+    f2.pelvis_m << xy, std::min(f1.pelvis_m.z(),
+                                PelvisZFor(xy, f2.pelvis_yaw_rad, {{-1, front_}}, 0.94));
+    // Swinging through: thigh 40° forward, knee bent 65°, drifting outward.
+    SwingLeg(&f2, 40 * kDeg, 65 * kDeg, 12 * kDeg);
+    GloveTucked(&f2, 0.12, 0.18, 0.02);
+    LookHome(&f2);
+    keys_.push_back({release_s_ + 0.34, f2});
+
+    // Landing and finish: both feet down, squared up to the plate.
+    BodyTargets f3 = f2;
+    f3.pelvis_yaw_rad = kPi - 0.20;
+    f3.trunk_yaw_rad = kPi - 0.15;
+    f3.trunk_pitch_rad = 0.45;
+    f3.right_ankle_m = landing;
+    xy = 0.5 * (front_ + landing).head<2>() + Eigen::Vector2d(0, 0.06);
+    f3.pelvis_m << xy, PelvisZFor(xy, f3.pelvis_yaw_rad, {{-1, front_}, {1, landing}}, 0.90);
+    KneesForward(&f3);
+    GloveTucked(&f3, 0.20, 0.10, 0.02);
+    LookHome(&f3);
+    keys_.push_back({release_s_ + 0.52, f3});
+
+    BodyTargets f4 = f3;
+    f4.trunk_pitch_rad = 0.30;
+    f4.pelvis_m.z() = PelvisZFor(xy, f4.pelvis_yaw_rad, {{-1, front_}, {1, landing}}, 0.92);
+    GloveTucked(&f4, 0.22, 0.06, 0.0);
+    LookHome(&f4);
+    keys_.push_back({release_s_ + 0.90, f4});
+  }
+
+  static constexpr double kSideOn = 1.5 * kPi;  // facing -x: glove shoulder toward home
+
+  const PitcherSpec& spec_;
+  const PitcherStyle& style_;
+  const BodyProportions& p_;
+  const DeliveryDraws d_;
+  const double hold_;
+  // Body sizes.
+  const double h_ = p_.height_m;
+  const double leg_ = p_.Thigh() + p_.Shank();
+  const double ankle_ = p_.AnkleHeight();
+  const double half_hip_ = 0.5 * p_.HipWidth();
+  const bool windup_ = spec_.position == PitchingPosition::kWindup;
+  const TypeArm type_ = TypeArmFor(spec_.pitch_type);
+  // Timeline (right-handed frame; tempo scales the pre-plant phases).
+  const double te_ = style_.tempo * d_.tempo_jitter;
+  const double t0_ = spec_.first_movement_time_s;
+  const double peak_nominal_ = t0_ + (windup_ ? 0.68 : 0.40) * te_;
+  const double foot_plant_s_ = t0_ + (windup_ ? 1.05 : 0.74) * te_;
+  const double arm_te_ = std::pow(style_.tempo, 0.3);
+  const double release_s_ = foot_plant_s_ + 0.15 * arm_te_ + type_.release_shift_s;
+  const double mer_s_ = release_s_ - kAccelerationS / type_.arm_speed;
+  const double heel_lift_ = foot_plant_s_ - 0.14 * te_;
+  const double hand_break_ = peak_nominal_ + 0.05 * te_;
+  // Places.
+  const double rubber_y_ = MoundGeometry::kRubberFrontYM;
+  const double top_z_ = MoundGeometry::kRubberTopZM;
+  const Eigen::Vector3d pivot_{d_.rubber_x_m, rubber_y_ - 0.05, top_z_ + ankle_};
+  const double ball_y_ = rubber_y_ - (style_.release_extension_m + type_.extension_m +
+                                      d_.extension_jitter_m);
+  // The ball leaves 0.05–0.45 m in front of the stride ankle: a stride that
+  // disagrees with the extension is moved into that range.
+  const double stride_y_ =
+      std::clamp(pivot_.y() - style_.stride_length * h_, ball_y_ + 0.05, ball_y_ + 0.45);
+  // The stride ankle at the plant; the release solve may lengthen the stride.
+  Eigen::Vector3d front_{d_.rubber_x_m + d_.stride_x_m, stride_y_,
+                         MoundGeometry::HeightAt(d_.rubber_x_m + d_.stride_x_m, stride_y_) +
+                             ankle_};
+  // Release arm: slot, trunk roll and yaw; shoulders ~10° short of square at
+  // release; the upper arm ~10° behind their plane for high slots, up to 20°
+  // in front of it for sidearm (a low arm reaches forward by horizontal
+  // adduction).
+  const double slot_ = (style_.arm_slot_deg + type_.slot_deg) * kDeg;
+  const double roll_r_ = -(0.10 + 0.45 * slot_);
+  const double yaw_r_ = kPi + 0.18;
+  const double slot01_ = std::clamp((slot_ / kDeg - 25) / 50, 0.0, 1.0);
+  const double hor_r_ = (-20 + 30 * slot01_) * kDeg, flex_r_ = (32 + type_.flexion_deg) * kDeg;
+  const double ball_z_ = style_.release_height_m + d_.height_jitter_m;
+  // Set by SolveRelease.
+  double abd_r_ = 95 * kDeg, rot_r_ = 120 * kDeg, pitch_r_ = 0;
+
+  std::vector<std::pair<double, BodyTargets>> keys_;
+};
+
 }  // namespace
 
 void PitcherStyle::Check() const {
@@ -326,552 +952,25 @@ PitcherDelivery::PitcherDelivery(const PitcherSpec& spec, const PitcherStyle& st
 }
 
 void PitcherDelivery::Build() {
-  const BodyProportions& p = proportions_;
-  const double h = p.height_m;
-  const double leg = p.Thigh() + p.Shank();
-  const double ankle = p.AnkleHeight();
-  const double half_hip = 0.5 * p.HipWidth();
-  const bool windup = spec_.position == PitchingPosition::kWindup;
-  const TypeArm type = TypeArmFor(spec_.pitch_type);
-  const double hold = BallHoldDistance();
+  DeliveryKeyer keyer(spec_, style_, proportions_,
+                      {rubber_x_m_, stride_x_m_, tempo_jitter_, extension_jitter_m_,
+                       height_jitter_m_},
+                      BallHoldDistance());
+  first_movement_s_ = keyer.FirstMovementTime();
+  foot_plant_s_ = keyer.FootPlantTime();
+  release_s_ = keyer.ReleaseTime();
+  mer_s_ = keyer.MerTime();
 
-  body_ = KeyframedBody();
-
-  // ---- Timeline (right-handed frame; tempo scales the pre-plant phases).
-  const double te = style_.tempo * tempo_jitter_;
-  const double t0 = spec_.first_movement_time_s;
-  first_movement_s_ = t0;
-  const double peak_nominal = t0 + (windup ? 0.68 : 0.40) * te;
-  foot_plant_s_ = t0 + (windup ? 1.05 : 0.74) * te;
-  const double arm_te = std::pow(style_.tempo, 0.3);
-  release_s_ = foot_plant_s_ + 0.15 * arm_te + type.release_shift_s;
-  mer_s_ = release_s_ - kAccelerationS / type.arm_speed;
-  const double heel_lift = foot_plant_s_ - 0.14 * te;
-  const double hand_break = peak_nominal + 0.05 * te;
-
-  // ---- Places.
-  const double rubber_y = MoundGeometry::kRubberFrontYM;
-  const double top_z = MoundGeometry::kRubberTopZM;
-  const Eigen::Vector3d pivot(rubber_x_m_, rubber_y - 0.05, top_z + ankle);
-  const TypeArm type_arm = TypeArmFor(spec_.pitch_type);
-  const double ball_y = rubber_y - (style_.release_extension_m + type_arm.extension_m +
-                                    extension_jitter_m_);
-  // The ball leaves 0.05–0.45 m in front of the stride ankle: a stride that
-  // disagrees with the extension is moved into that range.
-  const double stride_y =
-      std::clamp(pivot.y() - style_.stride_length * h, ball_y + 0.05, ball_y + 0.45);
-  // Set by the release solve, which may lengthen the stride (see there).
-  Eigen::Vector3d front(rubber_x_m_ + stride_x_m_, stride_y,
-                        MoundGeometry::HeightAt(rubber_x_m_ + stride_x_m_, stride_y) + ankle);
-
-  auto at_ground = [&](double x, double y) {
-    return Eigen::Vector3d(x, y, MoundGeometry::HeightAt(x, y) + ankle);
-  };
-  // Highest pelvis z (at pelvis xy and yaw) with each listed ankle within
-  // frac·leg of its hip; side +1 = right leg, -1 = left leg.
-  auto pelvis_z_for = [&](const Eigen::Vector2d& xy, double yaw,
-                          std::initializer_list<std::pair<int, Eigen::Vector3d>> legs,
-                          double frac) {
-    double z = 1e9;
-    for (const auto& [side, a] : legs) {
-      const Eigen::Vector3d hip =
-          Eigen::Vector3d(xy.x(), xy.y(), 0) + side * half_hip * RightOf(yaw);
-      const double horiz = std::hypot(hip.x() - a.x(), hip.y() - a.y());
-      const double reach = frac * leg;
-      z = std::min(z, a.z() + std::sqrt(std::max(0.0, reach * reach - horiz * horiz)));
-    }
-    return z;
-  };
-  // Moves an ankle target toward its hip until within frac·leg.
-  auto reachable = [&](const BodyTargets& t, int side, const Eigen::Vector3d& a, double frac) {
-    const Eigen::Vector3d hip = t.pelvis_m + side * half_hip * RightOf(t.pelvis_yaw_rad);
-    const Eigen::Vector3d d = a - hip;
-    if (d.norm() <= frac * leg) return a;
-    return Eigen::Vector3d(hip + frac * leg * d.normalized());
-  };
-  auto solve = [&](const BodyTargets& t) { return SolvePose(p, t); };
-  // Hands together in front of the chest (the set), glove hand left.
-  auto hands_at_chest = [&](BodyTargets* t, bool right_too) {
-    const TrunkFrame fr = FrameOf(solve(*t), t->pelvis_m);
-    Eigen::Vector3d fwd = fr.forward;
-    fwd.z() = 0;
-    fwd.normalize();
-    const Eigen::Vector3d chest = fr.neck + 0.12 * h * fwd - 0.13 * h * Eigen::Vector3d::UnitZ();
-    t->left_wrist_m = chest - 0.015 * h * fr.right;
-    t->left_elbow_pole = -Eigen::Vector3d::UnitZ() - 0.8 * fr.right;
-    if (right_too) {
-      t->right_wrist_m = chest + 0.025 * h * fr.right;
-      t->right_elbow_pole = -Eigen::Vector3d::UnitZ() + 0.8 * fr.right;
-    }
-  };
-  // Eyes on the plate.
-  auto look_home = [&](BodyTargets* t) {
-    const Pose3d pose = solve(*t);
-    const Eigen::Vector3d neck = pose[J(CocoJoint::kNeck)];
-    const Eigen::Vector3d d = Eigen::Vector3d(0, 0.3, 0.9) - neck;
-    const double yaw_world = std::atan2(d.x(), d.y());
-    double rel = std::remainder(yaw_world - t->trunk_yaw_rad, 2 * kPi);
-    t->head_yaw_rad = std::clamp(rel, -1.45, 1.45);
-    const double down = std::atan2(-d.z(), std::hypot(d.x(), d.y()));
-    t->head_pitch_rad = std::clamp(down - t->trunk_pitch_rad * std::cos(rel), -0.7, 0.5);
-  };
-  auto knees_forward = [&](BodyTargets* t) {
-    const Eigen::Vector3d f = Facing(t->pelvis_yaw_rad), r = RightOf(t->pelvis_yaw_rad);
-    t->left_knee_pole = f - 0.25 * r;
-    t->right_knee_pole = f + 0.25 * r;
-  };
-
-  std::vector<std::pair<double, BodyTargets>> keys;
-
-  // ---- Set and (windup) rocker step and pivot.
-  const double side_on = 1.5 * kPi;  // facing -x: glove shoulder toward home
-  BodyTargets set;
-  if (windup) {
-    set.pelvis_yaw_rad = set.trunk_yaw_rad = kPi;
-    set.right_ankle_m = Eigen::Vector3d(rubber_x_m_ - 0.10, rubber_y + 0.03, top_z + ankle);
-    set.left_ankle_m = Eigen::Vector3d(rubber_x_m_ + 0.14, rubber_y + 0.10, top_z + ankle);
-  } else {
-    set.pelvis_yaw_rad = set.trunk_yaw_rad = side_on;
-    set.right_ankle_m = pivot;
-    set.left_ankle_m = at_ground(rubber_x_m_ - 0.03, pivot.y() - 0.24 * h);
-  }
-  {
-    Eigen::Vector2d xy = 0.5 * (set.right_ankle_m + set.left_ankle_m).head<2>();
-    set.pelvis_m << xy, pelvis_z_for(xy, set.pelvis_yaw_rad,
-                                     {{1, set.right_ankle_m}, {-1, set.left_ankle_m}}, 0.975);
-    set.trunk_pitch_rad = 0.10;
-    knees_forward(&set);
-    hands_at_chest(&set, true);
-    look_home(&set);
-  }
-  keys.push_back({t0, set});
-
-  if (windup) {
-    // Rocker: the stride foot steps back behind the rubber, hands rise.
-    BodyTargets rock = set;
-    rock.left_ankle_m = Eigen::Vector3d(rubber_x_m_ + 0.22, rubber_y + 0.34, top_z + ankle);
-    Eigen::Vector2d xy = set.pelvis_m.head<2>() + Eigen::Vector2d(0.04, 0.09);
-    rock.pelvis_m << xy, pelvis_z_for(xy, rock.pelvis_yaw_rad,
-                                      {{1, rock.right_ankle_m}, {-1, rock.left_ankle_m}}, 0.97);
-    rock.trunk_pitch_rad = 0.03;
-    knees_forward(&rock);
-    hands_at_chest(&rock, true);
-    rock.left_wrist_m.z() += 0.12 * h * 0.5;
-    rock.right_wrist_m.z() += 0.12 * h * 0.5;
-    look_home(&rock);
-    BodyTargets mid = Blend(set, rock, 0.5);
-    mid.left_ankle_m.z() += 0.05;
-    keys.push_back({t0 + 0.11 * te, mid});
-    keys.push_back({t0 + 0.22 * te, rock});
-
-    // Pivot: the pivot foot slides into place in front of the rubber, the
-    // hips turn side-on and the stride leg starts to rise.
-    BodyTargets piv = rock;
-    piv.pelvis_yaw_rad = side_on + 0.05;
-    piv.trunk_yaw_rad = side_on + 0.05;
-    piv.right_ankle_m = pivot;
-    piv.left_ankle_m = Eigen::Vector3d(rubber_x_m_ + 0.02, rubber_y + 0.12, top_z + ankle + 0.16);
-    xy = pivot.head<2>() - 0.6 * half_hip * RightOf(piv.pelvis_yaw_rad).head<2>();
-    piv.pelvis_m << xy, pelvis_z_for(xy, piv.pelvis_yaw_rad, {{1, pivot}}, 0.965);
-    knees_forward(&piv);
-    hands_at_chest(&piv, true);
-    look_home(&piv);
-    keys.push_back({t0 + 0.42 * te, piv});
-  }
-
-  // ---- Leg peak: balanced on the pivot leg, stride knee high, slight coil.
-  BodyTargets peak;
-  Eigen::Vector3d peak_knee;
-  {
-    peak.pelvis_yaw_rad = side_on + 0.15;
-    peak.trunk_yaw_rad = side_on + 0.22;
-    peak.trunk_pitch_rad = -0.04;
-    peak.trunk_roll_rad = 0.04;
-    peak.right_ankle_m = pivot;
-    const Eigen::Vector2d xy =
-        pivot.head<2>() - 0.6 * half_hip * RightOf(peak.pelvis_yaw_rad).head<2>();
-    peak.pelvis_m << xy, pelvis_z_for(xy, peak.pelvis_yaw_rad, {{1, pivot}}, 0.955);
-    const double lift = style_.leg_lift_height * (windup ? 1.0 : 0.8);
-    const Eigen::Vector3d hip = peak.pelvis_m - half_hip * RightOf(peak.pelvis_yaw_rad);
-    const double knee_z = top_z + lift * h;
-    const double s_el = std::clamp((knee_z - hip.z()) / p.Thigh(), -0.6, 0.85);
-    Eigen::Vector3d dir_h =
-        (Facing(peak.pelvis_yaw_rad) + 0.35 * RightOf(peak.pelvis_yaw_rad)).normalized();
-    const Eigen::Vector3d knee =
-        hip + p.Thigh() * (std::sqrt(1 - s_el * s_el) * dir_h + s_el * Eigen::Vector3d::UnitZ());
-    peak_knee = knee;
-    const Eigen::Vector3d shank = (-Eigen::Vector3d::UnitZ() - 0.2 * dir_h).normalized();
-    peak.left_ankle_m = knee + p.Shank() * shank;
-    const Eigen::Vector3d d = (peak.left_ankle_m - hip).normalized();
-    peak.left_knee_pole = (knee - hip) - (knee - hip).dot(d) * d;
-    peak.right_knee_pole = Facing(peak.pelvis_yaw_rad) + 0.25 * RightOf(peak.pelvis_yaw_rad);
-    hands_at_chest(&peak, true);
-    look_home(&peak);
-  }
-  keys.push_back({peak_nominal, peak});
-
-  // ---- Release pose: solve trunk lean so that the ball lands at the style's
-  // extension and height with the front leg braced.
-  const double slot = (style_.arm_slot_deg + type.slot_deg) * kDeg;
-  const double roll_r = -(0.10 + 0.45 * slot);
-  // Shoulders ~10° short of square at release; the upper arm ~10° behind
-  // their plane for high slots, up to 20° in front of it for sidearm (a low
-  // arm reaches forward by horizontal adduction).
-  const double yaw_r = kPi + 0.18;
-  const double slot01 = std::clamp((slot / kDeg - 25) / 50, 0.0, 1.0);
-  const double hor_r = (-20 + 30 * slot01) * kDeg, flex_r = (32 + type.flexion_deg) * kDeg;
-  // Forearm rotation at release: internal rotation sweeps the ball
-  // horizontally toward the plate (the bent forearm points up in the world),
-  // plus the pitch type's change.
-  auto rotation_for = [&](const TrunkFrame& fr, double abd) {
-    const Eigen::Vector3d r1 = std::cos(hor_r) * fr.right - std::sin(hor_r) * fr.forward;
-    const Eigen::Vector3d f1 = std::sin(hor_r) * fr.right + std::cos(hor_r) * fr.forward;
-    const Eigen::Vector3d a = std::sin(abd) * r1 - std::cos(abd) * fr.up;
-    const Eigen::Vector3d c = a.cross(f1);
-    double rot = std::atan2(c.z(), f1.z());
-    // dw/drot must point away from the plate (rates are negative).
-    if (-std::sin(rot) * f1.y() + std::cos(rot) * c.y() < 0) rot += kPi;
-    rot = std::remainder(rot, 2 * kPi);
-    if (rot < 0) rot += 2 * kPi;
-    return rot + type.rotation_deg * kDeg;
-  };
-  const double ball_z = style_.release_height_m + height_jitter_m_;
-  BodyTargets rel;
-  rel.pelvis_yaw_rad = kPi - 0.10;
-  rel.trunk_yaw_rad = yaw_r;
-  rel.trunk_roll_rad = roll_r;
-  double abd_r = 95 * kDeg, rot_r = 120 * kDeg;
-  // When the ball cannot reach the extension (low slots, short strides), the
-  // stride lengthens by the shortfall (up to 0.88 of height) and the solve
-  // repeats.
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    // Ball offset from the pelvis for lean `pitch` (abduction solved for the slot).
-    auto offset = [&](double pitch, double* abd_out, double* rot_out) {
-      BodyTargets t = rel;
-      t.pelvis_m.setZero();
-      t.trunk_pitch_rad = pitch;
-      const TrunkFrame fr = FrameOf(solve(t), t.pelvis_m);
-      double abd = 95 * kDeg, rot = rotation_for(fr, abd);
-      for (int pass = 0; pass < 3; ++pass) {
-        double lo = 30 * kDeg, hi = 160 * kDeg;
-        for (int i = 0; i < 28; ++i) {
-          const double mid = 0.5 * (lo + hi);
-          const ArmPoint a =
-              ArmFromAngles(fr, p.UpperArm(), p.Forearm(), hold, mid, hor_r, flex_r, rot);
-          const Eigen::Vector3d d = a.ball - fr.shoulder_r;
-          const double s = std::atan2(d.z(), std::max(1e-9, -d.x()));
-          (s < slot ? lo : hi) = mid;
-        }
-        abd = 0.5 * (lo + hi);
-        rot = rotation_for(fr, abd);
-      }
-      *abd_out = abd;
-      *rot_out = rot;
-      return ArmFromAngles(fr, p.UpperArm(), p.Forearm(), hold, abd, hor_r, flex_r, rot).ball;
-    };
-    // For a lean, the pelvis puts the ball at (ball_y, ball_z) if the braced
-    // front leg allows (hip-ankle distance in [0.72, 0.96] leg), else as close
-    // as it does. Cost: the height miss, then the distance from a 31° lean.
-    struct Candidate {
-      double cost;
-      Eigen::Vector3d pelvis;
-      double abd, rot;
-      Eigen::Vector3d ball;
-    };
-    auto candidate = [&](double pitch) {
-      Candidate c;
-      const Eigen::Vector3d o = offset(pitch, &c.abd, &c.rot);
-      // The pelvis stays at least 0.1 m behind the stride ankle.
-      c.pelvis.y() = std::max(ball_y - o.y(), front.y() + 0.10);
-      c.pelvis.x() = front.x() + half_hip * RightOf(rel.pelvis_yaw_rad).x();
-      const double z_hi = pelvis_z_for(c.pelvis.head<2>(), rel.pelvis_yaw_rad, {{-1, front}}, 0.96);
-      const double z_lo = pelvis_z_for(c.pelvis.head<2>(), rel.pelvis_yaw_rad, {{-1, front}}, 0.72);
-      c.pelvis.z() = std::clamp(ball_z - o.z(), std::min(z_lo, z_hi), z_hi);
-      c.ball = c.pelvis + o;
-      const double miss_z = c.pelvis.z() + o.z() - ball_z;
-      const double miss_y = c.pelvis.y() + o.y() - ball_y;
-      c.cost = 100 * (miss_z * miss_z + miss_y * miss_y) + 0.01 * (pitch - 0.55) * (pitch - 0.55);
-      return c;
-    };
-    double best_pitch = 0.55, best_cost = 1e18;
-    for (int i = 0; i <= 25; ++i) {
-      const double pitch = 0.15 + 0.70 * i / 25.0;
-      const double cost = candidate(pitch).cost;
-      if (cost < best_cost) best_cost = cost, best_pitch = pitch;
-    }
-    double lo = std::max(0.15, best_pitch - 0.028), hi = std::min(0.85, best_pitch + 0.028);
-    for (int i = 0; i < 24; ++i) {
-      const double m1 = hi - 0.618034 * (hi - lo), m2 = lo + 0.618034 * (hi - lo);
-      if (candidate(m1).cost < candidate(m2).cost) {
-        hi = m2;
-      } else {
-        lo = m1;
-      }
-    }
-    rel.trunk_pitch_rad = 0.5 * (lo + hi);
-    const Candidate c = candidate(rel.trunk_pitch_rad);
-    rel.pelvis_m = c.pelvis;
-    abd_r = c.abd;
-    rot_r = c.rot;
-    const double short_by = c.ball.y() - ball_y;
-    const double longest_y = pivot.y() - 0.88 * h;
-    if (short_by < 0.003 || front.y() <= longest_y + 1e-6) break;
-    front.y() = std::max(longest_y, front.y() - short_by - 0.01);
-    front.z() = MoundGeometry::HeightAt(front.x(), front.y()) + ankle;
-  }
-  rel.left_ankle_m = front;
-  knees_forward(&rel);
-  rel.left_knee_pole = Facing(rel.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
-  const double pitch_r = rel.trunk_pitch_rad;
-
-  // ---- Foot plant: hips open ~30°, shoulders still closed, pelvis lower and
-  // further back than at release.
-  BodyTargets plant;
-  {
-    plant.pelvis_yaw_rad = side_on - 0.55;
-    plant.trunk_yaw_rad = side_on - 0.08;
-    plant.trunk_pitch_rad = 0.06;
-    plant.trunk_roll_rad = 0.03;
-    plant.left_ankle_m = front;
-    // The pelvis is 0.25 m short of its release position (most of the travel
-    // happens in the stride), as high as the front leg allows; the pivot heel
-    // has lifted and the back ankle trails at the leg's reach.
-    const Eigen::Vector3d heel_up = pivot + Eigen::Vector3d(0.0, -0.04, 0.04);
-    const Eigen::Vector2d back = (heel_up.head<2>() - rel.pelvis_m.head<2>()).normalized();
-    const Eigen::Vector2d xy = rel.pelvis_m.head<2>() + 0.25 * back;
-    const double z = std::min(rel.pelvis_m.z() - 0.03,
-                              pelvis_z_for(xy, plant.pelvis_yaw_rad, {{-1, front}}, 0.95));
-    plant.pelvis_m << xy, z;
-    plant.right_ankle_m = reachable(plant, 1, heel_up, 0.975);
-    knees_forward(&plant);
-    plant.left_knee_pole = Facing(plant.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
-    plant.right_knee_pole = Facing(plant.pelvis_yaw_rad) - 0.3 * Eigen::Vector3d::UnitZ();
-  }
-
-  // ---- Glove arm (left) and the keyframed (pre-break) throwing hand.
-  auto glove_toward_plate = [&](BodyTargets* t, double reach, double up) {
-    const TrunkFrame fr = FrameOf(solve(*t), t->pelvis_m);
-    const Eigen::Vector3d dir = Eigen::Vector3d(0.12, -1, up).normalized();
-    t->left_wrist_m = fr.shoulder_l + reach * (p.UpperArm() + p.Forearm()) * dir;
-    t->left_elbow_pole = Eigen::Vector3d(0.3, 0, 1);
-    t->right_wrist_m = fr.neck + 0.1 * h * fr.forward;  // unused after the hand break
-    t->right_elbow_pole = -Eigen::Vector3d::UnitZ();
-  };
-  auto glove_tucked = [&](BodyTargets* t, double f, double d, double out) {
-    const TrunkFrame fr = FrameOf(solve(*t), t->pelvis_m);
-    t->left_wrist_m = fr.shoulder_l + f * h * fr.forward - d * h * fr.up - out * h * fr.right;
-    t->left_elbow_pole = -fr.right - 0.3 * fr.up;
-    t->right_wrist_m = fr.neck + 0.1 * h * fr.forward;
-    t->right_elbow_pole = -Eigen::Vector3d::UnitZ();
-  };
-  glove_toward_plate(&plant, 0.80, 0.15);
-  // ---- Stride (between the peak and the plant): the pelvis drifts toward the
-  // plate, the stride leg reaches out low, the pivot ankle stays put until the
-  // heel lifts.
-  {
-    // The pelvis travels from over the pivot toward its plant position as far
-    // as the planted pivot leg reaches (frac·leg from the right hip).
-    auto over_pivot = [&](BodyTargets* t, double along, double z, double frac) {
-      auto fits = [&](double lambda) {
-        const Eigen::Vector2d xy =
-            peak.pelvis_m.head<2>() + lambda * (plant.pelvis_m.head<2>() - peak.pelvis_m.head<2>());
-        return pelvis_z_for(xy, t->pelvis_yaw_rad, {{1, pivot}}, frac) >= z;
-      };
-      double lo = 0, hi = along;
-      if (!fits(hi)) {
-        for (int i = 0; i < 40; ++i) (fits(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
-      } else {
-        lo = hi;
-      }
-      const Eigen::Vector2d xy =
-          peak.pelvis_m.head<2>() + lo * (plant.pelvis_m.head<2>() - peak.pelvis_m.head<2>());
-      t->pelvis_m << xy,
-          std::min(z, pelvis_z_for(xy, t->pelvis_yaw_rad, {{1, pivot}}, frac));
-    };
-    BodyTargets s1 = Blend(peak, plant, 0.3);
-    s1.pelvis_yaw_rad = side_on + 0.10;
-    s1.trunk_yaw_rad = side_on + 0.18;
-    s1.trunk_pitch_rad = -0.02;
-    s1.right_ankle_m = pivot;
-    over_pivot(&s1, 0.35, peak.pelvis_m.z() - 0.05, 0.955);
-    {
-      // Stride leg starting down and out: the knee drops a little and turns
-      // toward the plate, the shin hangs nearly vertical.
-      const Eigen::Vector3d hip = s1.pelvis_m - half_hip * RightOf(s1.pelvis_yaw_rad);
-      const Eigen::Vector3d peak_hip = peak.pelvis_m - half_hip * RightOf(peak.pelvis_yaw_rad);
-      const Eigen::Vector3d peak_knee_dir = (peak_knee - peak_hip).normalized();
-      Eigen::Vector3d dir_h = peak_knee_dir;
-      dir_h.z() = 0;
-      dir_h = (dir_h.normalized() + 0.8 * Eigen::Vector3d(0, -1, 0)).normalized();
-      const double el = std::asin(std::clamp(peak_knee_dir.z(), -0.9, 0.9)) - 0.30;
-      const Eigen::Vector3d knee =
-          hip + p.Thigh() * (std::cos(el) * dir_h + std::sin(el) * Eigen::Vector3d::UnitZ());
-      s1.left_ankle_m =
-          knee + p.Shank() * (-Eigen::Vector3d::UnitZ() + 0.25 * dir_h).normalized();
-      const Eigen::Vector3d d = (s1.left_ankle_m - hip).normalized();
-      s1.left_knee_pole = (knee - hip) - (knee - hip).dot(d) * d;
-    }
-    s1.right_knee_pole = Facing(s1.pelvis_yaw_rad);
-    hands_at_chest(&s1, true);
-    {
-      // Hands separating: the glove starts toward the plate.
-      const Eigen::Vector3d chest_glove = s1.left_wrist_m;
-      BodyTargets g = s1;
-      glove_toward_plate(&g, 0.55, 0.10);
-      s1.left_wrist_m = 0.5 * (chest_glove + g.left_wrist_m);
-      // Elbow out to the side: halfway between hanging (set) and up (plant).
-      s1.left_elbow_pole = -RightOf(s1.trunk_yaw_rad) + 0.2 * Eigen::Vector3d::UnitZ();
-    }
-    look_home(&s1);
-    keys.push_back({peak_nominal + 0.45 * (heel_lift - peak_nominal), s1});
-
-    BodyTargets s2 = Blend(peak, plant, 0.75);
-    s2.pelvis_yaw_rad = side_on;
-    s2.trunk_yaw_rad = side_on + 0.10;
-    s2.trunk_pitch_rad = 0.0;
-    s2.right_ankle_m = pivot;
-    over_pivot(&s2, 0.8, peak.pelvis_m.z() + 0.85 * (plant.pelvis_m.z() - peak.pelvis_m.z()),
-               0.97);
-    s2.left_ankle_m = Eigen::Vector3d(front.x() + 0.03, front.y() + 0.16, front.z() + 0.06);
-    s2.left_ankle_m = reachable(s2, -1, s2.left_ankle_m, 0.985);
-    s2.left_knee_pole = Facing(s2.pelvis_yaw_rad) + 0.4 * Eigen::Vector3d::UnitZ();
-    s2.right_knee_pole = Facing(s2.pelvis_yaw_rad);
-    glove_toward_plate(&s2, 0.75, 0.12);
-    look_home(&s2);
-    keys.push_back({heel_lift, s2});
-  }
-
-  look_home(&plant);
-  keys.push_back({foot_plant_s_, plant});
-
-  // ---- Maximum external rotation: hips square, shoulders turning hard.
-  BodyTargets mer = Blend(plant, rel, 0.85);
-  {
-    mer.pelvis_yaw_rad = kPi + 0.12;
-    mer.trunk_yaw_rad = kPi + 0.28;
-    mer.trunk_pitch_rad = 0.75 * pitch_r;
-    mer.trunk_roll_rad = 0.6 * roll_r;
-    mer.left_ankle_m = front;
-    const Eigen::Vector2d xy = mer.pelvis_m.head<2>();
-    mer.pelvis_m.z() = std::min(mer.pelvis_m.z(),
-                                pelvis_z_for(xy, mer.pelvis_yaw_rad, {{-1, front}}, 0.95));
-    mer.right_ankle_m =
-        reachable(mer, 1, pivot + Eigen::Vector3d(0.02, -0.12, 0.07), 0.975);
-    knees_forward(&mer);
-    mer.left_knee_pole = Facing(mer.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
-    mer.right_knee_pole = Facing(mer.pelvis_yaw_rad) - 0.4 * Eigen::Vector3d::UnitZ();
-    glove_tucked(&mer, 0.13, 0.04, -0.02);
-    look_home(&mer);
-  }
-  keys.push_back({mer_s_, mer});
-  {
-    // Early rotation after the plant: hips fire first, shoulders follow.
-    BodyTargets e = Blend(plant, mer, 0.6);
-    e.pelvis_yaw_rad = plant.pelvis_yaw_rad - 0.45;
-    e.trunk_yaw_rad = plant.trunk_yaw_rad - 0.45;
-    e.left_ankle_m = front;
-    const Eigen::Vector2d xy = e.pelvis_m.head<2>();
-    e.pelvis_m.z() = std::min(e.pelvis_m.z(),
-                              pelvis_z_for(xy, e.pelvis_yaw_rad, {{-1, front}}, 0.95));
-    e.right_ankle_m = reachable(e, 1, 0.5 * (plant.right_ankle_m + mer.right_ankle_m), 0.975);
-    look_home(&e);
-    keys.push_back({foot_plant_s_ + 0.5 * (mer_s_ - foot_plant_s_), e});
-  }
-
-  rel.right_ankle_m = reachable(rel, 1, Eigen::Vector3d(pivot.x() + 0.06, pivot.y() - 0.30,
-                                                        top_z + ankle + 0.10),
-                                0.975);
-  rel.right_knee_pole = Facing(rel.pelvis_yaw_rad) - 0.3 * Eigen::Vector3d::UnitZ();
-  glove_tucked(&rel, 0.10, 0.12, 0.02);
-  look_home(&rel);
-  keys.push_back({release_s_, rel});
-
-  // ---- Follow-through: the trunk keeps flexing over the braced front leg, the
-  // back leg comes off the rubber and swings through to land beside the stride
-  // foot, on the throwing-arm side, a little closer to the plate.
-  // The right (back) leg from hip flexion (thigh from straight down toward the
-  // pelvis's facing, radians), knee flexion and outward abduction.
-  auto swing_leg = [&](BodyTargets* t, double hip_flex, double knee_flex, double abduct) {
-    const Eigen::Vector3d f = Facing(t->pelvis_yaw_rad), r = RightOf(t->pelvis_yaw_rad);
-    const Eigen::Vector3d hip = t->pelvis_m + half_hip * r;
-    auto dir = [&](double th) {
-      return Eigen::Vector3d(std::cos(th) * std::cos(abduct) * -Eigen::Vector3d::UnitZ() +
-                             std::sin(th) * f + std::cos(th) * std::sin(abduct) * r)
-          .normalized();
-    };
-    // Fold the leg further until the foot clears the mound by 6 cm.
-    Eigen::Vector3d knee, foot;
-    for (int i = 0; i < 30; ++i) {
-      knee = hip + p.Thigh() * dir(hip_flex);
-      foot = knee + p.Shank() * dir(hip_flex - knee_flex);
-      if (foot.z() >= MoundGeometry::HeightAt(foot.x(), foot.y()) + ankle + 0.06) break;
-      hip_flex += 2 * kDeg;
-      knee_flex += 4 * kDeg;
-    }
-    t->right_ankle_m = foot;
-    const Eigen::Vector3d d = (foot - hip).normalized();
-    t->right_knee_pole = (knee - hip) - (knee - hip).dot(d) * d;
-  };
-  const Eigen::Vector3d landing = at_ground(front.x() - 0.20 * h, front.y() - 0.08);
-  {
-    BodyTargets f1 = rel;
-    f1.pelvis_yaw_rad = kPi - 0.45;
-    f1.trunk_yaw_rad = kPi - 0.60;
-    f1.trunk_pitch_rad = std::min(pitch_r + 0.2, 0.95);
-    f1.trunk_roll_rad = 0.5 * roll_r;
-    Eigen::Vector2d xy = rel.pelvis_m.head<2>() + Eigen::Vector2d(0.06, -0.16);
-    f1.pelvis_m << xy, std::min(rel.pelvis_m.z() - 0.05,
-                                pelvis_z_for(xy, f1.pelvis_yaw_rad, {{-1, front}}, 0.95));
-    // Back leg off the rubber: thigh 35° behind, knee bent 80°, foot up behind.
-    swing_leg(&f1, -35 * kDeg, 80 * kDeg, 0.0);
-    f1.left_knee_pole = Facing(f1.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
-    glove_tucked(&f1, 0.08, 0.22, 0.04);
-    look_home(&f1);
-    keys.push_back({release_s_ + 0.14, f1});
-
-    BodyTargets f2 = f1;
-    f2.pelvis_yaw_rad = kPi - 0.40;
-    f2.trunk_yaw_rad = kPi - 0.45;
-    f2.trunk_pitch_rad = std::min(pitch_r + 0.1, 0.85);
-    f2.trunk_roll_rad = 0;
-    xy = f1.pelvis_m.head<2>() + Eigen::Vector2d(0.10, -0.06);
-    f2.pelvis_m << xy, std::min(f1.pelvis_m.z(),
-                                pelvis_z_for(xy, f2.pelvis_yaw_rad, {{-1, front}}, 0.94));
-    // Swinging through: thigh 40° forward, knee bent 65°, drifting outward.
-    swing_leg(&f2, 40 * kDeg, 65 * kDeg, 12 * kDeg);
-    glove_tucked(&f2, 0.12, 0.18, 0.02);
-    look_home(&f2);
-    keys.push_back({release_s_ + 0.34, f2});
-
-    // Landing and finish: both feet down, squared up to the plate.
-    BodyTargets f3 = f2;
-    f3.pelvis_yaw_rad = kPi - 0.20;
-    f3.trunk_yaw_rad = kPi - 0.15;
-    f3.trunk_pitch_rad = 0.45;
-    f3.right_ankle_m = landing;
-    xy = 0.5 * (front + landing).head<2>() + Eigen::Vector2d(0, 0.06);
-    f3.pelvis_m << xy, pelvis_z_for(xy, f3.pelvis_yaw_rad, {{-1, front}, {1, landing}}, 0.90);
-    knees_forward(&f3);
-    glove_tucked(&f3, 0.20, 0.10, 0.02);
-    look_home(&f3);
-    keys.push_back({release_s_ + 0.52, f3});
-
-    BodyTargets f4 = f3;
-    f4.trunk_pitch_rad = 0.30;
-    f4.pelvis_m.z() = pelvis_z_for(xy, f4.pelvis_yaw_rad, {{-1, front}, {1, landing}}, 0.92);
-    glove_tucked(&f4, 0.22, 0.06, 0.0);
-    look_home(&f4);
-    keys.push_back({release_s_ + 0.90, f4});
-  }
-
+  std::vector<std::pair<double, BodyTargets>> keys = keyer.BuildKeys();
   std::sort(keys.begin(), keys.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
+  body_ = KeyframedBody();
   for (const auto& [t, k] : keys) body_.AddKey(t, k);
 
   // ---- Throwing arm angles (relative to the trunk) from the hand break on.
-  arm_blend_start_s_ = hand_break;
-  arm_blend_end_s_ = hand_break + 0.12 * te;
-  arm_release_ = {abd_r, hor_r, flex_r, rot_r};
+  arm_blend_start_s_ = keyer.HandBreakTime();
+  arm_blend_end_s_ = keyer.HandBreakTime() + 0.12 * keyer.Tempo();
+  arm_release_ = keyer.ArmRelease();
 }
 
 void PitcherDelivery::BuildArm(double rot_rate, double abd_rate, double hor_rate) {
