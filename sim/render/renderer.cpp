@@ -1512,6 +1512,95 @@ struct StadiumRenderer::Impl {
                               const Camera& camera, int frame) {
     return ApplySensor(sensor, linear, SensorNoiseKey(seed, camera.name, frame), *runner);
   }
+
+  // ---- RenderFrame's steps (defined after it in this file's order of use).
+
+  // The Embree scenes of the movers' static hull: `view` for the camera's
+  // rays (used only when the camera is outside every hull ball, else every
+  // ray would "hit" it anyway), `sun` for the shadow rays (empty without
+  // mover shadows).
+  struct MoverHulls {
+    explicit MoverHulls(const EmbreeDevice& device) : view(device), sun(device) {}
+    bool use_view = true;
+    EmbreeScene view, sun;
+  };
+  // What every mover pixel of one frame reads.
+  struct PixelJob {
+    const Camera& camera;
+    int frame;
+    uint64_t frame_key;
+    const FrameMotion& motion;
+    const Background& bg;
+    const FrameScene& fs;
+    const MoverHulls& hulls;
+    bool adaptive;  // time strata per pixel from time_map, else all t_count
+    const TimeSampleMap& time_map;
+    const std::vector<MovingSphere>& spheres;
+    const std::vector<MovingBody>& bodies;
+  };
+  // One row chunk's buffers for ShadePixel (s2 samples, tn time strata) and
+  // its count of samples that met a hull.
+  struct PixelScratch {
+    PixelScratch(int s2, int tn)
+        : times(static_cast<size_t>(s2) * tn), chosen(tn), hits(tn), shadowed(tn), colours(s2),
+          probe_rays(s2), sun_ray_of(s2), probe_far(s2), probe_sample(s2), probe_hit(s2),
+          view_hull_of(s2), sun_hull_of(s2) {}
+    std::vector<float> times;
+    std::vector<float> chosen;
+    std::vector<RTCRayHit> hits;
+    std::vector<char> shadowed;
+    std::vector<Eigen::Vector3f> colours;
+    // Per pixel: the samples' hull probes (view and sun) and their answers.
+    std::vector<SampleRay> probe_rays, sun_ray_of;
+    std::vector<float> probe_far;
+    std::vector<int> probe_sample;
+    std::vector<char> probe_hit, view_hull_of, sun_hull_of;
+    int64_t hull_samples = 0;
+  };
+
+  // The frame's starting image: with `warp` the background warped through
+  // the jittered rows (linear; `cast_exactly` flags what the cache does not
+  // reach), with a sensor model the background's linear values, else its
+  // bytes in `out`.
+  void StartImage(const Camera& camera, const FrameJitter& jitter, bool warp,
+                  const SensorOptions* sensor, Background& bg, BackgroundWarp* background_warp,
+                  cv::Mat* out, cv::Mat* linear, cv::Mat* cast_exactly);
+  // The movers' pixel region: their primitives' boxes (padded by the
+  // jitter's bound), the union of the boxes, the spans; counts the region's
+  // pixels in stage_stats.
+  Region MoverRegion(const Camera& camera, const FrameMotion& motion, const FrameJitter& jitter,
+                     std::vector<PrimitiveBox>* primitive_boxes, cv::Rect* area);
+  // With the warp: casts the background samples and rays of the region's
+  // pixels (and those already flagged) exactly into bg and linear.
+  void CastMoverBackground(const Camera& camera, const FrameJitter& jitter, const Region& region,
+                           const BackgroundWarp& background_warp, cv::Mat* cast_exactly,
+                           Background* bg, cv::Mat* linear);
+  // The movers' static hull scenes for this camera (committed).
+  void BuildMoverHulls(const Camera& camera, const FrameMotion& motion, MoverHulls* hulls) const;
+  // Shades every region pixel into `linear` (sensor model) or `out`, rows in
+  // parallel; returns how many samples met a hull.
+  int64_t ShadeRegion(const PixelJob& job, const Region& region, const SensorOptions* sensor,
+                      cv::Mat* out, cv::Mat* linear) const;
+  // The background hit of sample s of the pixel whose samples start at
+  // `first`, as the reference path sees it.
+  static RTCRayHit FieldHit(const Background& bg, size_t first, int s);
+  // The hull probes of the pixel whose samples start at `first`: which
+  // samples' view rays meet the view hull before the background (all without
+  // it) and which ground points' sun rays (sc->sun_ray_of) meet the sun hull.
+  void ProbeHulls(const PixelJob& job, size_t first, RTCIntersectContext* ctx,
+                  PixelScratch* sc) const;
+  // Pixel (x, y)'s sample colours into sc->colours: the background where
+  // neither hull is met, else SampleColour over the pixel's nt time strata
+  // (of t_count, from the time-sample map, evenly spread and centred).
+  void ShadePixel(const PixelJob& job, int x, int y, RTCIntersectContext* ctx,
+                  PixelScratch* sc) const;
+  // Sample s's colour (a hull met): per chosen time the mover its ray hits,
+  // else the background in a mover's shadow (one shadow ray, at the middle
+  // time stratum of all, as the reference), else the background; resolved
+  // by SampleSum. Fills sc->times on the pixel's first such sample.
+  Eigen::Vector3f SampleColour(const PixelJob& job, int x, int y, size_t first, int s, int nt,
+                               bool* times_ready, RTCIntersectContext* ctx,
+                               PixelScratch* sc) const;
 };
 
 // Grows every box by pad pixels (clipped to the image).
@@ -1679,6 +1768,213 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   return RenderFrame(camera, frame, spheres, {});
 }
 
+void StadiumRenderer::Impl::StartImage(const Camera& camera, const FrameJitter& jitter, bool warp,
+                                       const SensorOptions* sensor, Background& bg,
+                                       BackgroundWarp* background_warp, cv::Mat* out,
+                                       cv::Mat* linear, cv::Mat* cast_exactly) {
+  if (warp) {
+    *background_warp = MakeBackgroundWarp(camera, jitter.rows);
+    *linear = WarpBackground(*background_warp, camera, cast_exactly);
+  } else if (sensor) {
+    *linear = BackgroundLinear(bg, camera).clone();
+  } else {
+    *out = bg.image.clone();
+  }
+}
+
+Region StadiumRenderer::Impl::MoverRegion(const Camera& camera, const FrameMotion& motion,
+                                          const FrameJitter& jitter,
+                                          std::vector<PrimitiveBox>* primitive_boxes,
+                                          cv::Rect* area) {
+  *primitive_boxes = ComputePrimitiveBoxes(camera, motion, ShadowSun(), Runner());
+  if (jitter.get()) {
+    for (PrimitiveBox& b : *primitive_boxes) b.box = PadBox(camera, b.box, jitter.pad_px);
+  }
+  std::vector<cv::Rect> boxes;
+  for (const PrimitiveBox& b : *primitive_boxes) {
+    boxes.push_back(b.box);
+    *area = area->empty() ? b.box : (*area | b.box);
+  }
+  Region region = MakeRegion(boxes);
+  for (const auto& row : region.spans) {
+    for (const auto& [xa, xb] : row) stage_stats.region_pixels += xb - xa;
+  }
+  return region;
+}
+
+void StadiumRenderer::Impl::CastMoverBackground(const Camera& camera, const FrameJitter& jitter,
+                                                const Region& region,
+                                                const BackgroundWarp& background_warp,
+                                                cv::Mat* cast_exactly, Background* bg,
+                                                cv::Mat* linear) {
+  // The mover pixels need their background samples and rays exactly.
+  for (int y = region.y0; y < region.y1; ++y) {
+    uint8_t* flag = cast_exactly->ptr<uint8_t>(y);
+    for (const auto& [xa, xb] : region.spans[y - region.y0]) {
+      for (int x = xa; x < xb; ++x) flag[x] = flag[x] == 1 ? 1 : 2;
+    }
+  }
+  CastBackgroundPixels(background_warp, camera, jitter.rows, *cast_exactly, bg, linear);
+}
+
+void StadiumRenderer::Impl::BuildMoverHulls(const Camera& camera, const FrameMotion& motion,
+                                            MoverHulls* hulls) const {
+  const std::vector<Eigen::Vector4d> hull_balls = HullBalls(motion);
+  const Eigen::Vector3d eye = camera.CenterInWorld();
+  bool use_hull = true;
+  for (const Eigen::Vector4d& b : hull_balls) {
+    use_hull = use_hull && (b.head<3>() - eye).norm() > b.w() + 1e-2;
+  }
+  hulls->use_view = use_hull;
+  if (use_hull || mover_shadows) {
+    const EmbreeGeometry balls = MakeSpheres(
+        static_cast<int>(hull_balls.size()), [&](int i, int) { return hull_balls[i]; }, 1);
+    if (use_hull) hulls->view.Attach(balls);
+    // Shadow rays start on the ground, outside every mover: the hull serves
+    // them whatever the camera's position.
+    if (mover_shadows) hulls->sun.Attach(balls);
+  }
+  hulls->view.Commit();
+  hulls->sun.Commit();
+}
+
+int64_t StadiumRenderer::Impl::ShadeRegion(const PixelJob& job, const Region& region,
+                                           const SensorOptions* sensor, cv::Mat* out,
+                                           cv::Mat* linear) const {
+  std::atomic<int64_t> hull_samples{0};
+  ForRows(region.y0, region.y1, [&](int y0, int y1) {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    PixelScratch scratch(s2, t_count);
+    for (int y = y0; y < y1; ++y) {
+      uint8_t* row = sensor ? nullptr : out->ptr<uint8_t>(y);
+      cv::Vec3f* lin_row = sensor ? linear->ptr<cv::Vec3f>(y) : nullptr;
+      for (const auto& [xa, xb] : region.spans[y - region.y0]) {
+        for (int x = xa; x < xb; ++x) {
+          ShadePixel(job, x, y, &ctx, &scratch);
+          if (sensor) {
+            const Eigen::Vector3f m = MeanColour(scratch.colours.data(), s2);
+            lin_row[x] = cv::Vec3f(m.x(), m.y(), m.z());
+          } else {
+            EncodePixel(scratch.colours.data(), s2, row + 3 * x);
+          }
+        }
+      }
+    }
+    hull_samples += scratch.hull_samples;
+  });
+  return hull_samples;
+}
+
+RTCRayHit StadiumRenderer::Impl::FieldHit(const Background& bg, size_t first, int s) {
+  const BgSample* bgs = &bg.samples[first];
+  RTCRayHit field = MakeRayHit(bg.rays[first + s], bgs[s].depth, 0.0f);
+  field.hit.geomID = bgs[s].prim == RTC_INVALID_GEOMETRY_ID ? RTC_INVALID_GEOMETRY_ID : 0;
+  field.hit.primID = bgs[s].prim;
+  return field;
+}
+
+void StadiumRenderer::Impl::ProbeHulls(const PixelJob& job, size_t first,
+                                       RTCIntersectContext* ctx, PixelScratch* sc) const {
+  const BgSample* bgs = &job.bg.samples[first];
+  if (job.hulls.use_view) {
+    for (int s = 0; s < s2; ++s) sc->probe_far[s] = bgs[s].depth;
+    OccludedPackets(job.hulls.view.get(), ctx, &job.bg.rays[first], sc->probe_far.data(), s2,
+                    sc->view_hull_of.data());
+  } else {
+    std::fill(sc->view_hull_of.begin(), sc->view_hull_of.end(), 1);
+  }
+  int sun_probes = 0;
+  for (int s = 0; s < s2; ++s) {
+    sc->sun_hull_of[s] = 0;
+    if (!bgs[s].can_shadow) continue;
+    sc->sun_ray_of[s] = SunRay(FieldHit(job.bg, first, s));
+    sc->probe_rays[sun_probes] = sc->sun_ray_of[s];
+    sc->probe_far[sun_probes] = kInf;
+    sc->probe_sample[sun_probes++] = s;
+  }
+  OccludedPackets(job.hulls.sun.get(), ctx, sc->probe_rays.data(), sc->probe_far.data(),
+                  sun_probes, sc->probe_hit.data());
+  for (int i = 0; i < sun_probes; ++i) sc->sun_hull_of[sc->probe_sample[i]] = sc->probe_hit[i];
+}
+
+void StadiumRenderer::Impl::ShadePixel(const PixelJob& job, int x, int y,
+                                       RTCIntersectContext* ctx, PixelScratch* sc) const {
+  const size_t first = (static_cast<size_t>(y) * job.camera.width + x) * s2;
+  const BgSample* bgs = &job.bg.samples[first];
+  // nt of the tn time strata, evenly spread and centred: strata
+  // j·(tn/nt) + (tn/nt)/2.
+  const int nt = job.adaptive ? job.time_map.At(x, y) : t_count;
+  bool times_ready = false;
+  // Which samples' rays meet the hull of the movers, and which ground
+  // points' sun rays do.
+  ProbeHulls(job, first, ctx, sc);
+  for (int s = 0; s < s2; ++s) {
+    if (!sc->view_hull_of[s] && !sc->sun_hull_of[s]) {  // no mover, nor its shadow, at any time
+      sc->colours[s] = Eigen::Vector3f(bgs[s].r, bgs[s].g, bgs[s].b);
+      continue;
+    }
+    ++sc->hull_samples;
+    sc->colours[s] = SampleColour(job, x, y, first, s, nt, &times_ready, ctx, sc);
+  }
+}
+
+Eigen::Vector3f StadiumRenderer::Impl::SampleColour(const PixelJob& job, int x, int y,
+                                                    size_t first, int s, int nt,
+                                                    bool* times_ready, RTCIntersectContext* ctx,
+                                                    PixelScratch* sc) const {
+  const int tn = t_count;
+  const float inv_t = 1.0f / static_cast<float>(tn);
+  const int stride = tn / nt;
+  const float inv_nt = 1.0f / static_cast<float>(nt);
+  const BgSample* bgs = &job.bg.samples[first];
+  const SampleRay& ray = job.bg.rays[first + s];
+  const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
+  const RTCRayHit field = FieldHit(job.bg, first, s);
+  const bool view_hull = sc->view_hull_of[s], sun_hull = sc->sun_hull_of[s];
+  if (!*times_ready) {
+    PixelTimes(job.camera, job.frame, job.frame_key, x, y, job.motion.t0, job.motion.span,
+               sc->times.data());
+    *times_ready = true;
+  }
+  const float* sample_times = &sc->times[s * tn];
+  if (nt < tn) {
+    for (int j = 0; j < nt; ++j) sc->chosen[j] = sample_times[j * stride + stride / 2];
+    sample_times = sc->chosen.data();
+  }
+  SampleSum acc;
+  if (view_hull) {
+    IntersectTimes(job.fs.scene.get(), ctx, ray, bgs[s].depth, sample_times, nt, sc->hits.data());
+  } else {
+    for (int t = 0; t < nt; ++t) sc->hits[t].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  }
+  // One shadow ray, at the middle time stratum of all (as the reference).
+  if (sun_hull) {
+    OccludedTimes(job.fs.scene.get(), ctx, sc->sun_ray_of[s], &sc->times[s * tn + tn / 2], 1,
+                  sc->shadowed.data());
+  }
+  Eigen::Vector3f dark;  // the background sample in a mover's shadow
+  bool dark_ready = false;
+  double mover_sun = -1;
+  for (int t = 0; t < nt; ++t) {
+    const RTCRayHit& rh = sc->hits[t];
+    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+      acc.Add(MoverRadiance(job.fs.info[rh.hit.geomID], rh, job.spheres, job.bodies, &mover_sun),
+              true);
+    } else if (sun_hull && sc->shadowed[0]) {
+      if (!dark_ready) {
+        dark = ShadowedRadiance(field);
+        dark_ready = true;
+      }
+      acc.Add(dark, true);
+    } else {
+      acc.Add(bgc, false);
+    }
+  }
+  return acc.Resolve(bgc, nt == tn ? inv_t : inv_nt);
+}
+
 cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
                                      const std::vector<MovingSphere>& spheres,
                                      const std::vector<MovingBody>& bodies) {
@@ -1702,40 +1998,14 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
                                  : jittered_bg;
   cv::Mat out, linear, cast_exactly;
   Impl::BackgroundWarp background_warp;
-  if (warp) {
-    background_warp = im.MakeBackgroundWarp(camera, jitter.rows);
-    linear = im.WarpBackground(background_warp, camera, &cast_exactly);
-  } else if (sensor) {
-    linear = im.BackgroundLinear(bg, camera).clone();
-  } else {
-    out = bg.image.clone();
-  }
+  im.StartImage(camera, jitter, warp, sensor, bg, &background_warp, &out, &linear, &cast_exactly);
   clock.Lap(&RenderStageStats::background);
-  std::vector<PrimitiveBox> primitive_boxes =
-      ComputePrimitiveBoxes(camera, motion, im.ShadowSun(), im.Runner());
-  if (jitter.get()) {
-    for (PrimitiveBox& b : primitive_boxes) b.box = PadBox(camera, b.box, jitter.pad_px);
-  }
-  std::vector<cv::Rect> boxes;
+  std::vector<PrimitiveBox> primitive_boxes;
   cv::Rect area;
-  for (const PrimitiveBox& b : primitive_boxes) {
-    boxes.push_back(b.box);
-    area = area.empty() ? b.box : (area | b.box);
-  }
-  const Region region = MakeRegion(boxes);
-  for (const auto& row : region.spans) {
-    for (const auto& [xa, xb] : row) im.stage_stats.region_pixels += xb - xa;
-  }
+  const Region region = im.MoverRegion(camera, motion, jitter, &primitive_boxes, &area);
   clock.Lap(&RenderStageStats::boxes);
   if (warp) {
-    // The mover pixels need their background samples and rays exactly.
-    for (int y = region.y0; y < region.y1; ++y) {
-      uint8_t* flag = cast_exactly.ptr<uint8_t>(y);
-      for (const auto& [xa, xb] : region.spans[y - region.y0]) {
-        for (int x = xa; x < xb; ++x) flag[x] = flag[x] == 1 ? 1 : 2;
-      }
-    }
-    im.CastBackgroundPixels(background_warp, camera, jitter.rows, cast_exactly, &bg, &linear);
+    im.CastMoverBackground(camera, jitter, region, background_warp, &cast_exactly, &bg, &linear);
     clock.Lap(&RenderStageStats::background);
     if (!sensor) {
       out.create(camera.height, camera.width, CV_8UC3);
@@ -1763,148 +2033,12 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
                : TimeSampleMap{};
 
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
-  // The static hull of the movers, unless the camera is inside it (then every
-  // ray would "hit" it anyway).
-  const std::vector<Eigen::Vector4d> hull_balls = HullBalls(motion);
-  const Eigen::Vector3d eye = camera.CenterInWorld();
-  bool use_hull = true;
-  for (const Eigen::Vector4d& b : hull_balls) {
-    use_hull = use_hull && (b.head<3>() - eye).norm() > b.w() + 1e-2;
-  }
-  EmbreeScene hull(im.device), sun_hull_scene(im.device);
-  if (use_hull || im.mover_shadows) {
-    const EmbreeGeometry balls = im.MakeSpheres(
-        static_cast<int>(hull_balls.size()), [&](int i, int) { return hull_balls[i]; }, 1);
-    if (use_hull) hull.Attach(balls);
-    // Shadow rays start on the ground, outside every mover: the hull serves
-    // them whatever the camera's position.
-    if (im.mover_shadows) sun_hull_scene.Attach(balls);
-  }
-  hull.Commit();
-  sun_hull_scene.Commit();
+  Impl::MoverHulls hulls(im.device);
+  im.BuildMoverHulls(camera, motion, &hulls);
   clock.Lap(&RenderStageStats::scene);
-  const uint64_t frame_key = im.FrameKey(camera, frame);
-  const int s2 = im.s2, tn = im.t_count;
-  const float inv_t = 1.0f / static_cast<float>(tn);
-  std::atomic<int64_t> hull_samples{0};
-  im.ForRows(region.y0, region.y1, [&](int y0, int y1) {
-    int64_t chunk_hull_samples = 0;
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    std::vector<float> times(static_cast<size_t>(s2) * tn);
-    std::vector<float> chosen(tn);
-    std::vector<RTCRayHit> hits(tn);
-    std::vector<char> shadowed(tn);
-    std::vector<Eigen::Vector3f> colours(s2);
-    // Per pixel: the samples' hull probes (view and sun) and their answers.
-    std::vector<SampleRay> probe_rays(s2), sun_ray_of(s2);
-    std::vector<float> probe_far(s2);
-    std::vector<int> probe_sample(s2);
-    std::vector<char> probe_hit(s2), view_hull_of(s2), sun_hull_of(s2);
-    for (int y = y0; y < y1; ++y) {
-      uint8_t* row = sensor ? nullptr : out.ptr<uint8_t>(y);
-      cv::Vec3f* lin_row = sensor ? linear.ptr<cv::Vec3f>(y) : nullptr;
-      for (const auto& [xa, xb] : region.spans[y - region.y0]) {
-        for (int x = xa; x < xb; ++x) {
-          const size_t first = (static_cast<size_t>(y) * camera.width + x) * s2;
-          const BgSample* bgs = &bg.samples[first];
-          // nt of the tn time strata, evenly spread and centred: strata
-          // j·(tn/nt) + (tn/nt)/2.
-          const int nt = adaptive ? time_map.At(x, y) : tn;
-          const int stride = tn / nt;
-          const float inv_nt = 1.0f / static_cast<float>(nt);
-          bool times_ready = false;
-          // The background hit of sample s as the reference path sees it.
-          auto field_of = [&](int s) {
-            RTCRayHit field = MakeRayHit(bg.rays[first + s], bgs[s].depth, 0.0f);
-            field.hit.geomID = bgs[s].prim == RTC_INVALID_GEOMETRY_ID ? RTC_INVALID_GEOMETRY_ID : 0;
-            field.hit.primID = bgs[s].prim;
-            return field;
-          };
-          // Which samples' rays meet the hull of the movers, and which
-          // ground points' sun rays do.
-          if (use_hull) {
-            for (int s = 0; s < s2; ++s) probe_far[s] = bgs[s].depth;
-            OccludedPackets(hull.get(), &ctx, &bg.rays[first], probe_far.data(), s2,
-                            view_hull_of.data());
-          } else {
-            std::fill(view_hull_of.begin(), view_hull_of.end(), 1);
-          }
-          int sun_probes = 0;
-          for (int s = 0; s < s2; ++s) {
-            sun_hull_of[s] = 0;
-            if (!bgs[s].can_shadow) continue;
-            sun_ray_of[s] = im.SunRay(field_of(s));
-            probe_rays[sun_probes] = sun_ray_of[s];
-            probe_far[sun_probes] = kInf;
-            probe_sample[sun_probes++] = s;
-          }
-          OccludedPackets(sun_hull_scene.get(), &ctx, probe_rays.data(), probe_far.data(), sun_probes,
-                          probe_hit.data());
-          for (int i = 0; i < sun_probes; ++i) sun_hull_of[probe_sample[i]] = probe_hit[i];
-          for (int s = 0; s < s2; ++s) {
-            const SampleRay& ray = bg.rays[first + s];
-            const Eigen::Vector3f bgc(bgs[s].r, bgs[s].g, bgs[s].b);
-            const RTCRayHit field = field_of(s);
-            const bool view_hull = view_hull_of[s], sun_hull = sun_hull_of[s];
-            if (!view_hull && !sun_hull) {  // no mover, nor its shadow, at any time
-              colours[s] = bgc;
-              continue;
-            }
-            ++chunk_hull_samples;
-            if (!times_ready) {
-              im.PixelTimes(camera, frame, frame_key, x, y, motion.t0, motion.span, times.data());
-              times_ready = true;
-            }
-            const float* sample_times = &times[s * tn];
-            if (nt < tn) {
-              for (int j = 0; j < nt; ++j) chosen[j] = sample_times[j * stride + stride / 2];
-              sample_times = chosen.data();
-            }
-            SampleSum acc;
-            if (view_hull) {
-              IntersectTimes(fs->scene.get(), &ctx, ray, bgs[s].depth, sample_times, nt,
-                             hits.data());
-            } else {
-              for (int t = 0; t < nt; ++t) hits[t].hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            }
-            // One shadow ray, at the middle time stratum of all (as the reference).
-            if (sun_hull) {
-              OccludedTimes(fs->scene.get(), &ctx, sun_ray_of[s], &times[s * tn + tn / 2], 1,
-                            shadowed.data());
-            }
-            Eigen::Vector3f dark;  // the background sample in a mover's shadow
-            bool dark_ready = false;
-            double mover_sun = -1;
-            for (int t = 0; t < nt; ++t) {
-              const RTCRayHit& rh = hits[t];
-              if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-                acc.Add(im.MoverRadiance(fs->info[rh.hit.geomID], rh, spheres, bodies, &mover_sun),
-                        true);
-              } else if (sun_hull && shadowed[0]) {
-                if (!dark_ready) {
-                  dark = im.ShadowedRadiance(field);
-                  dark_ready = true;
-                }
-                acc.Add(dark, true);
-              } else {
-                acc.Add(bgc, false);
-              }
-            }
-            colours[s] = acc.Resolve(bgc, nt == tn ? inv_t : inv_nt);
-          }
-          if (sensor) {
-            const Eigen::Vector3f m = MeanColour(colours.data(), s2);
-            lin_row[x] = cv::Vec3f(m.x(), m.y(), m.z());
-          } else {
-            EncodePixel(colours.data(), s2, row + 3 * x);
-          }
-        }
-      }
-    }
-    hull_samples += chunk_hull_samples;
-  });
+  const Impl::PixelJob job{camera, frame,    im.FrameKey(camera, frame), motion, bg,     *fs,
+                           hulls,  adaptive, time_map,                   spheres, bodies};
+  const int64_t hull_samples = im.ShadeRegion(job, region, sensor, &out, &linear);
   im.stage_stats.hull_samples += static_cast<double>(hull_samples);
   im.device.ThrowIfError("RenderFrame");
   clock.Lap(&RenderStageStats::rays);
