@@ -549,6 +549,9 @@ Eigen::Vector3d BatterMotion::BallLocal(double t) const {
   return p;
 }
 
+// A nudge's pelvis shift lets the body make room where turning alone cannot,
+// e.g. for hands pulled in high and tight: the rear hand must not pass by the
+// rear shoulder, where the elbow would whip around it.
 double BatterMotion::TrunkNudgeCost(BodyTargets b, const TrunkNudge& n,
                                     const BodyKeying& keying) const {
   const double near = keying.near, far = keying.far;
