@@ -88,69 +88,112 @@ double TripleConfidence(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
          options.distance_weight * DistanceSimilarity(s1.norm(), s2.norm());
 }
 
-std::vector<BallTrack2d> TrackAllBallCandidates(
-    const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
-    const GbcvOptions& options) {
-  options.Check();
-  const int num_frames = static_cast<int>(candidates_per_frame.size());
+namespace {
 
-  // Flat node list.
+// The candidates as one flat node list, frame by frame.
+struct Nodes {
   std::vector<const MotionCandidate*> nodes;
-  std::vector<int> node_frame;
-  std::vector<int> frame_begin(num_frames + 1, 0);
+  std::vector<int> node_frame;   // frame of each node
+  std::vector<int> frame_begin;  // nodes of frame t: [frame_begin[t], frame_begin[t + 1])
+  int size() const { return static_cast<int>(nodes.size()); }
+};
+
+// Nodes stage. Guarantees: every candidate is a node, in frame order and in
+// list order within a frame; frame_begin has num_frames + 1 entries. Throws
+// InputError for a candidate whose frame field is not its list index.
+Nodes CollectNodes(const std::vector<std::vector<MotionCandidate>>& candidates_per_frame) {
+  const int num_frames = static_cast<int>(candidates_per_frame.size());
+  Nodes n;
+  n.frame_begin.assign(num_frames + 1, 0);
   for (int t = 0; t < num_frames; ++t) {
-    frame_begin[t] = static_cast<int>(nodes.size());
+    n.frame_begin[t] = n.size();
     for (size_t j = 0; j < candidates_per_frame[t].size(); ++j) {
       const MotionCandidate& c = candidates_per_frame[t][j];
       if (c.frame != t) {
         throw InputError(
-            "TrackBall: candidates_per_frame[" + std::to_string(t) + "][" + std::to_string(j) +
-                "].frame",
+            "TrackAllBallCandidates: candidates_per_frame[" + std::to_string(t) + "][" +
+                std::to_string(j) + "].frame",
             "must equal its list index " + std::to_string(t) + ", got " + std::to_string(c.frame));
       }
-      nodes.push_back(&c);
-      node_frame.push_back(t);
+      n.nodes.push_back(&c);
+      n.node_frame.push_back(t);
     }
   }
-  frame_begin[num_frames] = static_cast<int>(nodes.size());
-  const int num_nodes = static_cast<int>(nodes.size());
+  n.frame_begin[num_frames] = n.size();
+  return n;
+}
 
-  // Edges between consecutive frames, in order of the source frame.
+// The edges between consecutive frames and, per node, its incoming and
+// outgoing edges (indices into edges).
+struct EdgeGraph {
   std::vector<Edge> edges;
-  std::vector<std::vector<int>> in_edges(num_nodes), out_edges(num_nodes);
+  std::vector<std::vector<int>> in_edges, out_edges;
+  int size() const { return static_cast<int>(edges.size()); }
+};
+
+// Edges stage. Guarantees: an edge joins every pair of nodes in frames t and
+// t + 1 whose centroids are more than min_dist_px and at most max_dist_px
+// apart; edges are ordered by their source frame (then source, then target
+// node), so in_edges and out_edges are increasing.
+EdgeGraph BuildEdges(const Nodes& n, const GbcvOptions& options) {
+  const int num_frames = static_cast<int>(n.frame_begin.size()) - 1;
+  EdgeGraph g;
+  g.in_edges.resize(n.size());
+  g.out_edges.resize(n.size());
   for (int t = 0; t + 1 < num_frames; ++t) {
-    for (int a = frame_begin[t]; a < frame_begin[t + 1]; ++a) {
-      for (int b = frame_begin[t + 1]; b < frame_begin[t + 2]; ++b) {
-        const double d = (nodes[b]->centroid - nodes[a]->centroid).norm();
+    for (int a = n.frame_begin[t]; a < n.frame_begin[t + 1]; ++a) {
+      for (int b = n.frame_begin[t + 1]; b < n.frame_begin[t + 2]; ++b) {
+        const double d = (n.nodes[b]->centroid - n.nodes[a]->centroid).norm();
         if (d > options.min_dist_px && d <= options.max_dist_px) {
-          in_edges[b].push_back(static_cast<int>(edges.size()));
-          out_edges[a].push_back(static_cast<int>(edges.size()));
-          edges.push_back({a, b});
+          g.in_edges[b].push_back(g.size());
+          g.out_edges[a].push_back(g.size());
+          g.edges.push_back({a, b});
         }
       }
     }
   }
+  return g;
+}
 
-  // Ball triples, as transitions from the incoming to the outgoing edge.
-  const int num_edges = static_cast<int>(edges.size());
-  std::vector<std::vector<Transition>> transitions(num_edges);
-  std::vector<bool> in_triple(num_edges, false);
-  for (int b = 0; b < num_nodes; ++b) {
-    for (int e1 : in_edges[b]) {
-      for (int e2 : out_edges[b]) {
-        const double c = TripleConfidence(nodes[edges[e1].from]->centroid, nodes[b]->centroid,
-                                          nodes[edges[e2].to]->centroid, options);
+// The ball triples: transitions[e1] holds each edge e2 continuing e1 through
+// their shared node with its confidence; in_triple marks the edges of some
+// triple.
+struct Triples {
+  std::vector<std::vector<Transition>> transitions;
+  std::vector<bool> in_triple;
+};
+
+// Triples stage. Guarantees: a transition e1 -> e2 exists exactly when the
+// triple's confidence C exceeds confidence_threshold; transitions[e1] is in
+// increasing e2 order.
+Triples FindTriples(const Nodes& n, const EdgeGraph& g, const GbcvOptions& options) {
+  Triples tr;
+  tr.transitions.resize(g.size());
+  tr.in_triple.assign(g.size(), false);
+  for (int b = 0; b < n.size(); ++b) {
+    for (int e1 : g.in_edges[b]) {
+      for (int e2 : g.out_edges[b]) {
+        const double c = TripleConfidence(n.nodes[g.edges[e1].from]->centroid, n.nodes[b]->centroid,
+                                          n.nodes[g.edges[e2].to]->centroid, options);
         if (c > options.confidence_threshold) {
-          transitions[e1].push_back({e2, c});
-          in_triple[e1] = in_triple[e2] = true;
+          tr.transitions[e1].push_back({e2, c});
+          tr.in_triple[e1] = tr.in_triple[e2] = true;
         }
       }
     }
   }
+  return tr;
+}
 
-  // Segments: repeatedly take the longest, then most confident, chain of ball
-  // triples over unused nodes (dynamic programming over edges, which are
-  // ordered by frame, so every edge is final before its transitions are read).
+// DP segments stage: repeatedly takes the longest, then most confident, chain
+// of ball triples over unused nodes (dynamic programming over edges, which are
+// ordered by frame, so every edge is final before its transitions are read).
+// Guarantees: segments are disjoint in nodes, each has >= 3 nodes in
+// consecutive frames and one triple confidence per inner node, and they come
+// out in the order they were taken (best first).
+std::vector<Segment> ChainSegments(const EdgeGraph& g, const Triples& tr, int num_nodes) {
+  const int num_edges = g.size();
+  const std::vector<Edge>& edges = g.edges;
   std::vector<bool> used(num_nodes, false);
   std::vector<Segment> segments;
   std::vector<int> len(num_edges), prev(num_edges);
@@ -164,18 +207,18 @@ std::vector<BallTrack2d> TrackAllBallCandidates(
     }
     int best = -1;
     for (int e1 = 0; e1 < num_edges; ++e1) {
-      if (!in_triple[e1] || used[edges[e1].from] || used[edges[e1].to]) continue;
+      if (!tr.in_triple[e1] || used[edges[e1].from] || used[edges[e1].to]) continue;
       if (len[e1] >= 3 && (best < 0 || Better(len[e1], sum[e1], len[best], sum[best]))) {
         best = e1;
       }
-      for (const Transition& tr : transitions[e1]) {
-        const int e2 = tr.next_edge;
+      for (const Transition& t : tr.transitions[e1]) {
+        const int e2 = t.next_edge;
         if (used[edges[e2].to]) continue;
-        if (Better(len[e1] + 1, sum[e1] + tr.confidence, len[e2], sum[e2])) {
+        if (Better(len[e1] + 1, sum[e1] + t.confidence, len[e2], sum[e2])) {
           len[e2] = len[e1] + 1;
-          sum[e2] = sum[e1] + tr.confidence;
+          sum[e2] = sum[e1] + t.confidence;
           prev[e2] = e1;
-          prev_conf[e2] = tr.confidence;
+          prev_conf[e2] = t.confidence;
         }
       }
     }
@@ -188,29 +231,35 @@ std::vector<BallTrack2d> TrackAllBallCandidates(
     }
     std::reverse(seg.nodes.begin(), seg.nodes.end());
     std::reverse(seg.triple_confidence.begin(), seg.triple_confidence.end());
-    for (int n : seg.nodes) used[n] = true;
+    for (int node : seg.nodes) used[node] = true;
     segments.push_back(std::move(seg));
   }
+  return segments;
+}
 
-  // Per-segment summary for gap merging.
-  struct SegmentStats {
-    int start, end;               // frames of the first and last node
-    Eigen::Vector2d first, last;  // their centroids
-    Eigen::Vector2d direction;    // normalized mean of the unit step directions
-    double step;                  // mean step length per frame
-  };
+// Per-segment summary for gap merging.
+struct SegmentStats {
+  int start, end;               // frames of the first and last node
+  Eigen::Vector2d first, last;  // their centroids
+  Eigen::Vector2d direction;    // normalized mean of the unit step directions
+  double step;                  // mean step length per frame
+};
+
+// Guarantees: one summary per segment, in the same order; direction is a unit
+// vector (or zero when the unit steps cancel out).
+std::vector<SegmentStats> SummarizeSegments(const Nodes& n, const std::vector<Segment>& segments) {
   std::vector<SegmentStats> stats;
   for (const Segment& seg : segments) {
     SegmentStats s;
-    s.start = node_frame[seg.nodes.front()];
-    s.end = node_frame[seg.nodes.back()];
-    s.first = nodes[seg.nodes.front()]->centroid;
-    s.last = nodes[seg.nodes.back()]->centroid;
+    s.start = n.node_frame[seg.nodes.front()];
+    s.end = n.node_frame[seg.nodes.back()];
+    s.first = n.nodes[seg.nodes.front()]->centroid;
+    s.last = n.nodes[seg.nodes.back()]->centroid;
     Eigen::Vector2d dir_sum = Eigen::Vector2d::Zero();
     double step_sum = 0;
     for (size_t i = 1; i < seg.nodes.size(); ++i) {
       const Eigen::Vector2d step =
-          nodes[seg.nodes[i]]->centroid - nodes[seg.nodes[i - 1]]->centroid;
+          n.nodes[seg.nodes[i]]->centroid - n.nodes[seg.nodes[i - 1]]->centroid;
       dir_sum += step.normalized();  // steps exceed min_dist_px >= 0, so are non-zero
       step_sum += step.norm();
     }
@@ -219,10 +268,16 @@ std::vector<BallTrack2d> TrackAllBallCandidates(
     s.step = step_sum / static_cast<double>(seg.nodes.size() - 1);
     stats.push_back(s);
   }
+  return stats;
+}
 
-  // Gap merging in time order: each segment joins the best compatible track
-  // whose last segment ends at most max_gap_frames missing frames before it.
-  std::vector<int> order(segments.size());
+// Gap merge stage, in time order: each segment joins the best compatible track
+// whose last segment ends at most max_gap_frames missing frames before it.
+// Guarantees: every segment is in exactly one track; a track's segment indices
+// are in time order and never overlap in frames.
+std::vector<std::vector<int>> MergeGaps(const std::vector<SegmentStats>& stats,
+                                        const GbcvOptions& options) {
+  std::vector<int> order(stats.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return stats[a].start < stats[b].start; });
@@ -257,8 +312,17 @@ std::vector<BallTrack2d> TrackAllBallCandidates(
       tracks.push_back({b});
     }
   }
+  return tracks;
+}
 
-  // Assemble, filter and rank.
+// Ranking stage: assembles each track's observations (a node's confidence is
+// the mean C of the triples containing it; the track's, the mean C of all its
+// triples), drops tracks shorter than min_track_length and sorts the rest.
+// Guarantees: best first (most points, then highest confidence), ties kept in
+// track order.
+std::vector<BallTrack2d> AssembleAndRank(const Nodes& n, const std::vector<Segment>& segments,
+                                         const std::vector<std::vector<int>>& tracks,
+                                         const GbcvOptions& options) {
   std::vector<BallTrack2d> result;
   for (const std::vector<int>& track : tracks) {
     BallTrack2d out;
@@ -266,18 +330,18 @@ std::vector<BallTrack2d> TrackAllBallCandidates(
     int conf_count = 0;
     for (int si : track) {
       const Segment& seg = segments[si];
-      const int n = static_cast<int>(seg.nodes.size());
-      for (int i = 0; i < n; ++i) {
+      const int num = static_cast<int>(seg.nodes.size());
+      for (int i = 0; i < num; ++i) {
         // Triples containing node i: those starting at i - 2, i - 1 and i.
         double c = 0;
         int count = 0;
-        for (int j = std::max(0, i - 2); j <= std::min(i, n - 3); ++j) {
+        for (int j = std::max(0, i - 2); j <= std::min(i, num - 3); ++j) {
           c += seg.triple_confidence[j];
           ++count;
         }
-        const MotionCandidate& cand = *nodes[seg.nodes[i]];
+        const MotionCandidate& cand = *n.nodes[seg.nodes[i]];
         BallObservation obs;
-        obs.frame = node_frame[seg.nodes[i]];
+        obs.frame = n.node_frame[seg.nodes[i]];
         obs.pixel = cand.centroid;
         obs.confidence = count > 0 ? c / count : 0;
         obs.box = cand.box;
@@ -297,6 +361,21 @@ std::vector<BallTrack2d> TrackAllBallCandidates(
     return a.confidence > b.confidence;
   });
   return result;
+}
+
+}  // namespace
+
+std::vector<BallTrack2d> TrackAllBallCandidates(
+    const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
+    const GbcvOptions& options) {
+  options.Check();
+  const Nodes nodes = CollectNodes(candidates_per_frame);
+  const EdgeGraph graph = BuildEdges(nodes, options);
+  const Triples triples = FindTriples(nodes, graph, options);
+  const std::vector<Segment> segments = ChainSegments(graph, triples, nodes.size());
+  const std::vector<SegmentStats> stats = SummarizeSegments(nodes, segments);
+  const std::vector<std::vector<int>> tracks = MergeGaps(stats, options);
+  return AssembleAndRank(nodes, segments, tracks, options);
 }
 
 BallTrack2d TrackBall(const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,

@@ -70,6 +70,20 @@ TEST(GbcvOptions, DefaultsAreValidAndBadFieldsAreNamed) {
   EXPECT_THROW(TrackBall(Frames(3), o), InputError);
 }
 
+TEST(Gbcv, MisplacedCandidateIsNamedByFunctionAndIndex) {
+  Frames frames(3);
+  frames[1].push_back(Candidate(1, 10, 10));
+  frames[1].push_back(Candidate(2, 30, 10));  // says frame 2, listed under frame 1
+  try {
+    TrackAllBallCandidates(frames, GbcvOptions());
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "TrackAllBallCandidates: candidates_per_frame[1][1].frame");
+    EXPECT_NE(std::string(e.what()).find("must equal its list index 1, got 2"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Gbcv, HandWorkedSimilarities) {
   // Unit directions (1,0) and (0,1) are sqrt(2) apart: 1 - sqrt(2)/2.
   EXPECT_NEAR(SlopeSimilarity({1, 0}, {0, 1}), 1 - std::sqrt(2.0) / 2, 1e-12);
