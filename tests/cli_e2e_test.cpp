@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -313,11 +316,137 @@ TEST(CliDeterminism, AllEffectsAndAuxGiveTheSameBytesWithOneAndTwoThreads) {
   fs::remove_all(scene_dir);
 }
 
+// The synopses docs/cli.md gives for each verb: the "legotracker VERB ..."
+// lines (with their indented continuation lines) of the code blocks under the
+// "## VERB" heading.
+std::map<std::string, std::vector<std::string>> DocumentedSynopses() {
+  std::ifstream in(std::string(LEGO_SOURCE_DIR) + "/docs/cli.md");
+  std::map<std::string, std::vector<std::string>> out;
+  std::string line, section;
+  bool in_code = false, continues = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("```", 0) == 0) {
+      in_code = !in_code;
+      continues = false;
+      continue;
+    }
+    if (!in_code) {
+      if (line.rfind("## ", 0) == 0) section = line.substr(3);
+      continue;
+    }
+    const std::string prefix = "legotracker " + section + " ";
+    if (!section.empty() && line.rfind(prefix, 0) == 0) {
+      out[section].push_back(line.substr(prefix.size()));
+      continues = true;
+    } else if (continues && !line.empty() && line[0] == ' ') {
+      out[section].back() += line;
+    } else {
+      continues = false;
+    }
+  }
+  return out;
+}
+
+// The options (-x, --name) of a synopsis, each with whether it stands outside
+// every [...] (required).
+std::vector<std::pair<std::string, bool>> SynopsisOptions(const std::string& synopsis) {
+  std::vector<std::pair<std::string, bool>> out;
+  std::istringstream words(synopsis);
+  std::string w;
+  int depth = 0;
+  while (words >> w) {
+    size_t i = 0;
+    for (; i < w.size() && w[i] == '['; ++i) ++depth;
+    const std::string name = w.substr(i, w.find(']', i) - i);
+    if (name.size() > 1 && name[0] == '-') out.emplace_back(name, depth == 0);
+    depth -= static_cast<int>(std::count(w.begin(), w.end(), ']'));
+  }
+  return out;
+}
+
+// The option lines of a --help ("  -o,--out TEXT REQUIRED  Output directory"),
+// keyed by each of the option's names.
+std::map<std::string, std::string> HelpOptionLines(const std::string& help) {
+  std::map<std::string, std::string> out;
+  std::istringstream lines(help);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("  -", 0) != 0) continue;
+    std::istringstream first(line);
+    std::string names, name;
+    first >> names;
+    std::istringstream split(names);
+    while (std::getline(split, name, ',')) out[name] = line;
+  }
+  return out;
+}
+
 TEST(CliHelp, EveryVerbExplainsItself) {
-  for (const char* verb : {"render", "track", "score", "run"}) {
-    const CommandResult r = RunCli(std::string(verb) + " --help");
-    EXPECT_EQ(r.exit_code, 0) << verb;
-    EXPECT_NE(r.output.find("--out"), std::string::npos) << verb << r.output;
+  // The verbs eval/cli/main.cpp registers, listed by hand: the top-level help
+  // must list exactly these, so a verb added or dropped fails here.
+  const std::vector<std::string> verbs = {"render", "track", "score",   "evaluate", "run",
+                                          "sample", "stats", "overlay", "bench"};
+  const CommandResult top = RunCli("--help");
+  ASSERT_EQ(top.exit_code, 0) << top.output;
+  std::set<std::string> listed;
+  {
+    std::istringstream lines(top.output.substr(top.output.find("Subcommands:")));
+    std::string line;
+    std::getline(lines, line);
+    while (std::getline(lines, line)) {
+      if (line.size() > 2 && line.rfind("  ", 0) == 0 && line[2] != ' ') {
+        listed.insert(line.substr(2, line.find(' ', 2) - 2));
+      }
+    }
+  }
+  EXPECT_EQ(listed, std::set<std::string>(verbs.begin(), verbs.end())) << top.output;
+
+  // Each verb's --help is held against its synopsis in docs/cli.md: every
+  // documented option is offered, marked REQUIRED exactly when every synopsis
+  // of the verb has it outside [...], and every offered option is documented.
+  const auto docs = DocumentedSynopses();
+  for (const std::string& verb : verbs) {
+    SCOPED_TRACE(verb);
+    ASSERT_TRUE(docs.count(verb)) << "docs/cli.md has no synopsis of " << verb;
+    std::map<std::string, int> unbracketed;  // option -> synopses that require it
+    for (const std::string& synopsis : docs.at(verb)) {
+      for (const auto& [name, required] : SynopsisOptions(synopsis)) {
+        unbracketed[name] += required ? 1 : 0;
+      }
+    }
+    const CommandResult r = RunCli(verb + " --help");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const size_t usage = r.output.find("Usage: ");
+    ASSERT_NE(usage, std::string::npos) << r.output;
+    const std::string usage_line = r.output.substr(usage, r.output.find('\n', usage) - usage);
+    EXPECT_NE(usage_line.find(" " + verb + " "), std::string::npos) << usage_line;
+    const std::map<std::string, std::string> help = HelpOptionLines(r.output);
+    bool has_required = false;
+    for (const auto& [name, count] : unbracketed) {
+      const bool required = count == static_cast<int>(docs.at(verb).size());
+      has_required = has_required || required;
+      const auto it = help.find(name);
+      if (it == help.end()) {
+        ADD_FAILURE() << name << " is documented but not in --help:\n" << r.output;
+        continue;
+      }
+      EXPECT_EQ(it->second.find(" REQUIRED") != std::string::npos, required) << it->second;
+    }
+    for (const auto& [name, line] : help) {
+      if (name == "-h" || name == "--help") continue;
+      // An option is documented under one of its names (-o,--out as --out).
+      bool documented = false;
+      std::istringstream split(line.substr(2, line.find(' ', 2) - 2));
+      std::string alias;
+      while (std::getline(split, alias, ',')) documented = documented || unbracketed.count(alias);
+      EXPECT_TRUE(documented) << line << " is not in docs/cli.md's synopsis of " << verb;
+    }
+    // Without its required options the verb refuses to start (exit 2, bad input).
+    if (has_required) {
+      const CommandResult bare = RunCli(verb);
+      EXPECT_EQ(bare.exit_code, 2) << bare.output;
+      EXPECT_NE(bare.output.find("required"), std::string::npos) << bare.output;
+    }
   }
   EXPECT_EQ(RunCli("no-such-verb").exit_code, 2);
 }
