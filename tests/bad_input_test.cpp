@@ -215,6 +215,11 @@ std::vector<BadInputCase> SceneCases() {
                     }
                     s["tracker_options"]["joint_filter"] = {{"cutoff_hz", 10}};
                   }, {"block \"side\"", "cutoff_hz", "Nyquist"}, "run"));
+  // A renamed tracker option is refused, pointing to its new key.
+  cases.push_back(SceneCase("run_options_renamed_key", [](json& s) {
+                    s["tracker_options"]["first_movement"] = {{"b", 1.5}};
+                  }, {"(tracker_options):/first_movement/b", "renamed", "\"leg_radius_factor\""},
+                  "run"));
   // Paths.
   {
     BadInputCase c;

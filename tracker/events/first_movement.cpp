@@ -40,13 +40,15 @@ std::optional<double> KneeAnkleDistance(const std::array<Eigen::Vector2d, 12>& p
 
 void FirstMovementOptions::Check() const {
   fmoc.Check();
-  Require(std::isfinite(b) && b > 0, "b", "finite and > 0, got " + std::to_string(b));
+  Require(std::isfinite(leg_radius_factor) && leg_radius_factor > 0, "leg_radius_factor",
+          "finite and > 0, got " + std::to_string(leg_radius_factor));
   Require(theta_min_length >= 1, "theta_min_length",
           ">= 1, got " + std::to_string(theta_min_length));
   Require(theta_max_apart >= theta_min_length, "theta_max_apart",
           ">= theta_min_length (" + std::to_string(theta_min_length) + "), got " +
               std::to_string(theta_max_apart));
-  Require(p >= 0, "p", ">= 0, got " + std::to_string(p));
+  Require(refine_half_window >= 0, "refine_half_window",
+          ">= 0, got " + std::to_string(refine_half_window));
   Require(peak_fit_half_window >= 0, "peak_fit_half_window",
           ">= 0, got " + std::to_string(peak_fit_half_window));
   Require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
@@ -128,7 +130,7 @@ FirstMovementResult DetectFirstMovement(
   result.min_length_frames = ScaleFrameCount(options.theta_min_length, fps, ref, 1);
   result.max_apart_frames =
       std::max(result.min_length_frames, ScaleFrameCount(options.theta_max_apart, fps, ref, 1));
-  result.refine_half_window_frames = ScaleFrameCount(options.p, fps, ref, 0);
+  result.refine_half_window_frames = ScaleFrameCount(options.refine_half_window, fps, ref, 0);
   result.peak_fit_half_window_frames = ScaleFrameCount(options.peak_fit_half_window, fps, ref, 0);
 
   // The series' mean knee-ankle distance, the radius of frames lacking a pair.
@@ -145,8 +147,8 @@ FirstMovementResult DetectFirstMovement(
   for (size_t t = 0; t < candidates_per_frame.size(); ++t) {
     const int i = SeriesIndex(pitcher, static_cast<int>(t));
     if (i < 0) continue;
-    if (MotionAtLeg(candidates_per_frame[t], pitcher.px[i], pitcher.valid[i], options.b,
-                    fallback)) {
+    if (MotionAtLeg(candidates_per_frame[t], pitcher.px[i], pitcher.valid[i],
+                    options.leg_radius_factor, fallback)) {
       result.hit_frames.push_back(static_cast<int>(t));
     }
   }

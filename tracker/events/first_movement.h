@@ -4,8 +4,8 @@
 // movement"): FMO-C motion candidates are matched to the pitcher's knees and
 // ankles frame by frame; the first movement is the first hit of the earliest
 // run of at least theta_min_length hits whose first and last hits are less
-// than theta_max_apart frames apart, refined to the frame within +-p where the
-// leg is highest.
+// than theta_max_apart frames apart, refined to the frame within +-p
+// (refine_half_window) where the leg is highest.
 
 #include <Eigen/Core>
 #include <array>
@@ -31,19 +31,21 @@ inline FmocOptions DefaultFirstMovementFmocOptions() {
 }
 
 // Parameters of the first-movement detector. Defaults are the paper's
-// (b = 1, theta_min_length = 5, theta_max_apart = 10, p = 10 at 30 fps).
+// (b = leg_radius_factor = 1, theta_min_length = 5, theta_max_apart = 10,
+// p = refine_half_window = 10 at 30 fps).
 struct FirstMovementOptions {
   // How the candidates passed to DetectFirstMovement should be computed (use
   // FirstMovementFmocOptions() to get them at the video's frame rate). The
   // detector itself only checks these.
   FmocOptions fmoc = DefaultFirstMovementFmocOptions();
 
-  // b > 0: a candidate is "at the leg" when its centroid is closer than b times
-  // the mean knee-ankle distance (both legs, this frame) to a knee or ankle.
-  // The radius scales with the player's image size, so it is resolution
-  // independent. Larger accepts motion farther from the joints (noisy pose,
-  // blurry leg) but also the arms' and the glove's motion near the knees.
-  double b = 1;
+  // leg_radius_factor > 0 (the paper's b): a candidate is "at the leg" when
+  // its centroid is closer than leg_radius_factor times the mean knee-ankle
+  // distance (both legs, this frame) to a knee or ankle. The radius scales
+  // with the player's image size, so it is resolution independent. Larger
+  // accepts motion farther from the joints (noisy pose, blurry leg) but also
+  // the arms' and the glove's motion near the knees.
+  double leg_radius_factor = 1;
 
   // theta_min_length >= 1: hits needed in a run. Larger ignores short leg
   // twitches before the delivery (the paper's frame 56 example) but misses a
@@ -59,9 +61,10 @@ struct FirstMovementOptions {
   // Refine the run's first hit n to the frame in [n - p, n + p] where the leg
   // is highest (the paper's "refined" output, its most stable definition).
   bool refine = true;
-  // p >= 0: half-width of the refinement window. Too small stops short of the
-  // leg's peak; too large can reach the leg's peak of a later phase.
-  int p = 10;
+  // refine_half_window >= 0 (the paper's p): half-width of the refinement
+  // window, in frames at reference_fps. Too small stops short of the leg's
+  // peak; too large can reach the leg's peak of a later phase.
+  int refine_half_window = 10;
   // When the highest leg of [n - p, n + p] is at the window's edge, the leg
   // is still rising there (the run started early, at the first stir of the
   // delivery, or late): follow it, repeating the search over the next p
@@ -83,10 +86,10 @@ struct FirstMovementOptions {
   LegHeight leg_height = LegHeight::kMeanOfBothLegs;
 
   // The frame rate (> 0) at which fmoc.k, theta_min_length, theta_max_apart,
-  // p and peak_fit_half_window are given (the paper's 30 fps). They are scaled by fps /
-  // reference_fps (rounded, at least 1; p at least 0), so they keep their
-  // durations at other frame rates. Set it to the video's fps to use the
-  // numbers as frames unchanged.
+  // refine_half_window and peak_fit_half_window are given (the paper's 30 fps).
+  // They are scaled by fps / reference_fps (rounded, at least 1; the half
+  // windows at least 0), so they keep their durations at other frame rates.
+  // Set it to the video's fps to use the numbers as frames unchanged.
   double reference_fps = kPaperFps;
 
   // Throws lego::InputError naming the field and the broken constraint
@@ -132,10 +135,10 @@ std::optional<int> ParabolaVertexFrame(const std::vector<int>& frames, const std
                                        int h, int half_window);
 
 // The paper's per-frame condition: true when some candidate's centroid is
-// closer than b * (mean knee-ankle distance) to a found knee or ankle. The
-// mean is over the legs whose knee and ankle are both found; when neither is,
-// fallback_radius_px is used (<= 0: no hit). False when no knee or ankle is
-// found.
+// closer than b * (mean knee-ankle distance) to a found knee or ankle (b is
+// FirstMovementOptions::leg_radius_factor). The mean is over the legs whose
+// knee and ankle are both found; when neither is, fallback_radius_px is used
+// (<= 0: no hit). False when no knee or ankle is found.
 bool MotionAtLeg(const std::vector<MotionCandidate>& candidates,
                  const std::array<Eigen::Vector2d, 12>& px, const std::array<bool, 12>& valid,
                  double b, double fallback_radius_px);

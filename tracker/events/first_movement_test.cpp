@@ -122,8 +122,8 @@ TEST(FirstMovementOptions, DefaultsAreThePapersAndBadFieldsAreNamed) {
   EXPECT_EQ(d.fmoc.min_area_px, 40);
   EXPECT_EQ(d.theta_min_length, 5);
   EXPECT_EQ(d.theta_max_apart, 10);
-  EXPECT_EQ(d.p, 10);
-  EXPECT_EQ(d.b, 1);
+  EXPECT_EQ(d.refine_half_window, 10);
+  EXPECT_EQ(d.leg_radius_factor, 1);
   auto expect_field = [](FirstMovementOptions o, const std::string& field) {
     try {
       o.Check();
@@ -133,8 +133,8 @@ TEST(FirstMovementOptions, DefaultsAreThePapersAndBadFieldsAreNamed) {
     }
   };
   FirstMovementOptions o;
-  o.b = 0;
-  expect_field(o, "b");
+  o.leg_radius_factor = 0;
+  expect_field(o, "leg_radius_factor");
   o = {};
   o.theta_min_length = 0;
   expect_field(o, "theta_min_length");
@@ -142,8 +142,8 @@ TEST(FirstMovementOptions, DefaultsAreThePapersAndBadFieldsAreNamed) {
   o.theta_max_apart = 4;
   expect_field(o, "theta_max_apart");
   o = {};
-  o.p = -1;
-  expect_field(o, "p");
+  o.refine_half_window = -1;
+  expect_field(o, "refine_half_window");
   o = {};
   o.reference_fps = 0;
   expect_field(o, "reference_fps");
@@ -264,7 +264,7 @@ TEST(FirstMovement, RejectsRunsTooShortOrTooSpread) {
   EXPECT_FALSE(r.frame);
   // A larger radius does not help when the motion is too sparse.
   FirstMovementOptions wide;
-  wide.b = 1.5;  // radius 120, still short of the clutter
+  wide.leg_radius_factor = 1.5;  // radius 120, still short of the clutter
   Scene sparse({50, 53, 56, 59, 62});
   EXPECT_FALSE(DetectFirstMovement(sparse.frames, sparse.pitcher, wide).frame);
 }

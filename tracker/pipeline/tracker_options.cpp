@@ -106,14 +106,17 @@ template <class Visitor>
 void VisitFields(FirstMovementOptions& o, Visitor& v) {
   v("fmoc_k", o.fmoc.k);
   v("fmoc_min_area_px", o.fmoc.min_area_px);
-  v("b", o.b);
+  v("leg_radius_factor", o.leg_radius_factor);
   v("theta_min_length", o.theta_min_length);
   v("theta_max_apart", o.theta_max_apart);
   v("refine", o.refine);
-  v("p", o.p);
+  v("refine_half_window", o.refine_half_window);
   v("follow_rising_leg", o.follow_rising_leg);
   v("peak_fit_half_window", o.peak_fit_half_window);
   v("reference_fps", o.reference_fps);
+  // The paper's symbols, the keys' names until they were renamed.
+  v.Renamed("b", "leg_radius_factor");
+  v.Renamed("p", "refine_half_window");
 }
 
 template <class Visitor>
@@ -205,6 +208,7 @@ class JsonWriterVisitor {
     VisitFields(section, inner);
     (*out_)[key] = j;
   }
+  void Renamed(const char*, const char*) {}
 
  private:
   nlohmann::json* out_;
@@ -254,6 +258,13 @@ class JsonReaderVisitor {
       section.Check();
     } catch (const InputError& e) {
       throw InputError(inner_view.Where(), e.what());
+    }
+  }
+  // A key that was renamed: refused, naming the key to write instead.
+  void Renamed(const char* old_key, const char* new_key) const {
+    if (view_.Has(old_key)) {
+      view_.Fail(old_key, std::string("renamed; write \"") + new_key + "\" instead (" +
+                              view_.Where(new_key) + ")");
     }
   }
   void Allow(const char* key) { known_.insert(key); }

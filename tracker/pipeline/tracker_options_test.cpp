@@ -175,6 +175,29 @@ TEST(TrackerOptions, MisspelledKeyIsRejectedNamingItsPath) {
   EXPECT_THAT(section, HasSubstr("unknown option"));
 }
 
+TEST(TrackerOptions, RenamedFirstMovementKeysAreRefusedPointingToTheNewKey) {
+  const std::string b = ParseError(R"({"first_movement": {"b": 1.5}})");
+  EXPECT_THAT(b, HasSubstr("opts.json:/first_movement/b"));
+  EXPECT_THAT(b, HasSubstr("renamed"));
+  EXPECT_THAT(b, HasSubstr("\"leg_radius_factor\""));
+  EXPECT_THAT(b, HasSubstr("opts.json:/first_movement/leg_radius_factor"));
+  const std::string p = ParseError(R"({"first_movement": {"refine": true, "p": 4}})");
+  EXPECT_THAT(p, HasSubstr("opts.json:/first_movement/p"));
+  EXPECT_THAT(p, HasSubstr("renamed"));
+  EXPECT_THAT(p, HasSubstr("\"refine_half_window\""));
+  // The new keys are read and written.
+  const TrackerOptions o = TrackerOptionsFromJson(
+      nlohmann::json::parse(
+          R"({"first_movement": {"leg_radius_factor": 1.5, "refine_half_window": 4}})"),
+      "opts.json");
+  EXPECT_EQ(o.players.first_movement.leg_radius_factor, 1.5);
+  EXPECT_EQ(o.players.first_movement.refine_half_window, 4);
+  const nlohmann::json written = TrackerOptionsToJson(o).at("first_movement");
+  EXPECT_EQ(written.at("leg_radius_factor"), 1.5);
+  EXPECT_EQ(written.at("refine_half_window"), 4);
+  EXPECT_FALSE(written.contains("b") || written.contains("p")) << written.dump();
+}
+
 TEST(TrackerOptions, BrokenConstraintIsRejectedNamingTheSection) {
   const std::string msg = ParseError(R"({"fmoc": {"k": 0}})");
   EXPECT_THAT(msg, HasSubstr("opts.json:/fmoc"));
