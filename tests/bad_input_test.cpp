@@ -144,7 +144,8 @@ std::vector<BadInputCase> SceneCases() {
   cases.push_back(SceneCase("name_empty", name(""), {"/blocks/0/name"}));
   cases.push_back(SceneCase("name_space", name("a b"), {"/blocks/0/name"}));
   cases.push_back(SceneCase("name_too_long", name(std::string(65, 'a')), {"/blocks/0/name", "64"}));
-  cases.push_back(SceneCase("name_dup", [](json& s) { s["blocks"][1]["name"] = s["blocks"][0]["name"]; },
+  cases.push_back(SceneCase("name_dup",
+                            [](json& s) { s["blocks"][1]["name"] = s["blocks"][0]["name"]; },
                             {"/blocks/1/name", "unique"}));
   // Nesting: bounded at parse time, before anything recurses.
   cases.push_back(RawSceneCase("nested_top", Nested("[", "]", 100000), {"nested deeper than 256"}));
@@ -154,8 +155,10 @@ std::vector<BadInputCase> SceneCases() {
     json scene = TinyScene();
     std::string text = scene.dump();
     const std::string key = "\"type\":\"FF\"";
-    text.replace(text.find(key), key.size(), "\"type\":" + Nested("{\"choice\":[", "]}", 50000, "\"FF\""));
-    cases.push_back(RawSceneCase("nested_pitch_type", text, {"/pitch/type/choice/0", "nested deeper"}));
+    text.replace(text.find(key), key.size(),
+                 "\"type\":" + Nested("{\"choice\":[", "]}", 50000, "\"FF\""));
+    cases.push_back(
+        RawSceneCase("nested_pitch_type", text, {"/pitch/type/choice/0", "nested deeper"}));
     text = scene.dump();
     text.insert(1, "\"zzz\":" + Nested("[", "]", 200000) + ",");
     cases.push_back(RawSceneCase("nested_unknown_key", text, {"/zzz/0/0", "nested deeper"}));
@@ -173,53 +176,74 @@ std::vector<BadInputCase> SceneCases() {
                             {"/stadium/wall_hieght_m", "did you mean \"wall_height_m\""}));
   cases.push_back(SceneCase("unknown_pitch", [](json& s) { s["pitch"]["spin"] = 2000; },
                             {"/pitch/spin", "unknown key"}));
-  cases.push_back(SceneCase("unknown_effects", [](json& s) { s["blocks"][0]["effects"] = {{"jiter", {}}}; },
+  cases.push_back(SceneCase("unknown_effects",
+                            [](json& s) {
+                              s["blocks"][0]["effects"] = {{"jiter", {}}};
+                            },
                             {"/blocks/0/effects/jiter"}));
-  cases.push_back(SceneCase("unknown_detectors", [](json& s) { s["detectors"] = {{"poses", {}}}; },
+  cases.push_back(SceneCase("unknown_detectors",
+                            [](json& s) {
+                              s["detectors"] = {{"poses", {}}};
+                            },
                             {"/detectors/poses"}));
-  cases.push_back(SceneCase("cam_from_world", [](json& s) {
-                    s["blocks"][0]["cam_from_world"] = {{"rotation_wxyz", {1, 0, 0, 0}}};
-                  }, {"/blocks/0/cam_from_world", "roll_deg"}));
+  cases.push_back(SceneCase("cam_from_world",
+                            [](json& s) {
+                              s["blocks"][0]["cam_from_world"] = {{"rotation_wxyz", {1, 0, 0, 0}}};
+                            },
+                            {"/blocks/0/cam_from_world", "roll_deg"}));
   cases.push_back(SceneCase("roll_out_of_range", [](json& s) { s["blocks"][0]["roll_deg"] = 500; },
                             {"/blocks/0/roll_deg", "[-180, 180]"}));
   // Sizes refused before any allocation.
-  cases.push_back(SceneCase("width_16000", [](json& s) {
-                    s["blocks"][0]["width_px"] = 16000;
-                    s["blocks"][0]["height_px"] = 16000;
-                  }, {"/blocks/0/width_px", "at most 8192"}));
-  cases.push_back(SceneCase("width_100000", [](json& s) {
-                    s["blocks"][1]["width_px"] = 100000;
-                    s["blocks"][1]["height_px"] = 100000;
-                  }, {"/blocks/1/width_px"}));
-  cases.push_back(SceneCase("pixels_over_limit", [](json& s) {
-                    s["blocks"][0]["width_px"] = 8000;
-                    s["blocks"][0]["height_px"] = 8000;
-                  }, {"/blocks/0/width_px", "pixels per frame"}));
+  cases.push_back(SceneCase("width_16000",
+                            [](json& s) {
+                              s["blocks"][0]["width_px"] = 16000;
+                              s["blocks"][0]["height_px"] = 16000;
+                            },
+                            {"/blocks/0/width_px", "at most 8192"}));
+  cases.push_back(SceneCase("width_100000",
+                            [](json& s) {
+                              s["blocks"][1]["width_px"] = 100000;
+                              s["blocks"][1]["height_px"] = 100000;
+                            },
+                            {"/blocks/1/width_px"}));
+  cases.push_back(SceneCase("pixels_over_limit",
+                            [](json& s) {
+                              s["blocks"][0]["width_px"] = 8000;
+                              s["blocks"][0]["height_px"] = 8000;
+                            },
+                            {"/blocks/0/width_px", "pixels per frame"}));
   cases.push_back(SceneCase("height_odd", [](json& s) { s["blocks"][0]["height_px"] = 181; },
                             {"/blocks/0/height_px", "even"}));
   // Numbers.
-  cases.push_back(RawSceneCase("number_1e400", "{\"format\": \"legotracker.scene/1\", \"duration_s\": 1e400}",
+  cases.push_back(RawSceneCase("number_1e400",
+                               "{\"format\": \"legotracker.scene/1\", \"duration_s\": 1e400}",
                                {"/duration_s", "out of range"}));
   cases.push_back(RawSceneCase("nan", "{\"format\": \"legotracker.scene/1\", \"seed\": NaN}",
                                {"/seed", "NaN/Infinity"}));
-  cases.push_back(RawSceneCase("truncated_json", "{\"format\": \"legotracker.scene/1\", \"blocks\": [",
+  cases.push_back(RawSceneCase("truncated_json",
+                               "{\"format\": \"legotracker.scene/1\", \"blocks\": [",
                                {"/blocks", "expected valid JSON"}));
   cases.push_back(SceneCase("negative_seed", [](json& s) { s["seed"] = -3; }, {"/seed"}));
   cases.push_back(SceneCase("fps_string", [](json& s) { s["blocks"][0]["fps"] = "fast"; },
                             {"/blocks/0/fps", "expected a finite number"}));
   // `run` checks the tracker options against every block before rendering.
-  cases.push_back(SceneCase("run_options_nyquist", [](json& s) {
-                    for (auto& b : s["blocks"]) {
-                      b["fps"] = 15;
-                      b["shutter_s"] = 0.01;
-                    }
-                    s["tracker_options"]["joint_filter"] = {{"cutoff_hz", 10}};
-                  }, {"block \"side\"", "cutoff_hz", "Nyquist"}, "run"));
+  cases.push_back(SceneCase(
+      "run_options_nyquist",
+      [](json& s) {
+        for (auto& b : s["blocks"]) {
+          b["fps"] = 15;
+          b["shutter_s"] = 0.01;
+        }
+        s["tracker_options"]["joint_filter"] = {{"cutoff_hz", 10}};
+      },
+      {"block \"side\"", "cutoff_hz", "Nyquist"}, "run"));
   // A renamed tracker option is refused, pointing to its new key.
-  cases.push_back(SceneCase("run_options_renamed_key", [](json& s) {
-                    s["tracker_options"]["first_movement"] = {{"b", 1.5}};
-                  }, {"(tracker_options):/first_movement/b", "renamed", "\"leg_radius_factor\""},
-                  "run"));
+  cases.push_back(SceneCase(
+      "run_options_renamed_key",
+      [](json& s) {
+        s["tracker_options"]["first_movement"] = {{"b", 1.5}};
+      },
+      {"(tracker_options):/first_movement/b", "renamed", "\"leg_radius_factor\""}, "run"));
   // Paths.
   {
     BadInputCase c;
@@ -259,13 +283,13 @@ class RenderedPlay : public ::testing::Test {
     dir_ = new fs::path(FreshDir("bad_input_play"));
     const CommandResult r = RunCli("render " + kTinyPlayScene + " --out " + dir_->string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const CommandResult t = RunCli("track " + (*dir_ / "cam.mp4").string() + " --cameras " +
-                                   (*dir_ / "cameras.json").string() + " --out " +
-                                   (*dir_ / "track.json").string());
+    const CommandResult t =
+        RunCli("track " + (*dir_ / "cam.mp4").string() + " --cameras " +
+               (*dir_ / "cameras.json").string() + " --out " + (*dir_ / "track.json").string());
     ASSERT_EQ(t.exit_code, 0) << t.output;
-    const CommandResult s = RunCli("score --truth " + (*dir_ / "truth.json").string() + " --track " +
-                                   (*dir_ / "track.json").string() + " --out " +
-                                   (*dir_ / "scores.json").string());
+    const CommandResult s =
+        RunCli("score --truth " + (*dir_ / "truth.json").string() + " --track " +
+               (*dir_ / "track.json").string() + " --out " + (*dir_ / "scores.json").string());
     ASSERT_EQ(s.exit_code, 0) << s.output;
   }
   static void TearDownTestSuite() {
@@ -277,7 +301,7 @@ class RenderedPlay : public ::testing::Test {
 
   // Copies the rendered play into `in` with `file` replaced by `edit` of it.
   static std::function<void(const fs::path&)> CopyWith(const std::string& file,
-                                                        std::function<void(json&)> edit) {
+                                                       std::function<void(json&)> edit) {
     return [file, edit](const fs::path& in) {
       for (const char* f : {"cam.mp4", "cameras.json", "truth.json", "track.json", "scores.json",
                             "cam.openpose.json", "cam.detections.json", "cam.hint.json"}) {
@@ -331,10 +355,10 @@ TEST_F(RenderedPlay, SideFilesOutsideTheirVideoAreRefused) {
                             {"/frames/3/frame", "60 frames"}));
   cases.push_back(TrackCase("pose_frame_negative", "cam.openpose.json",
                             [](json& d) { d["frames"][0]["frame"] = -1; }, {"/frames/0/frame"}));
-  cases.push_back(TrackCase("pose_width", "cam.openpose.json",
-                            [](json& d) { d["width_px"] = 640; }, {"/width_px", "320x180"}));
-  cases.push_back(TrackCase("pose_fps", "cam.openpose.json", [](json& d) { d["fps"] = 60; },
-                            {"/fps", "60"}));
+  cases.push_back(TrackCase("pose_width", "cam.openpose.json", [](json& d) { d["width_px"] = 640; },
+                            {"/width_px", "320x180"}));
+  cases.push_back(
+      TrackCase("pose_fps", "cam.openpose.json", [](json& d) { d["fps"] = 60; }, {"/fps", "60"}));
   cases.push_back(TrackCase("pose_block", "cam.openpose.json",
                             [](json& d) { d["block"] = "other"; }, {"/block", "\"other\""}));
   cases.push_back(TrackCase("pose_other_play", "cam.openpose.json",
@@ -344,7 +368,9 @@ TEST_F(RenderedPlay, SideFilesOutsideTheirVideoAreRefused) {
                             [](json& d) { d["detections"][0]["bbox"][0] = 1e300; },
                             {"/detections/0/bbox/0"}));
   cases.push_back(TrackCase("detection_outside", "cam.detections.json",
-                            [](json& d) { d["detections"][1]["bbox"] = {5000, 5000, 10, 10}; },
+                            [](json& d) {
+                              d["detections"][1]["bbox"] = {5000, 5000, 10, 10};
+                            },
                             {"/detections/1/bbox", "overlapping the 320x180 image"}));
   cases.push_back(TrackCase("detection_frame_past", "cam.detections.json",
                             [](json& d) { d["detections"][0]["frame"] = 60; },
@@ -354,22 +380,24 @@ TEST_F(RenderedPlay, SideFilesOutsideTheirVideoAreRefused) {
   cases.push_back(TrackCase("detection_other_play", "cam.detections.json",
                             [](json& d) { d["play_id"] = "feedfacefeedface"; },
                             {"feedfacefeedface"}));
-  cases.push_back(TrackCase("hint_outside", "cam.hint.json",
-                            [](json& d) {
-                              d["pitcher"] = {{"left", -500}, {"top", -500}, {"right", -400}, {"bottom", -300}};
-                            },
-                            {"/pitcher", "overlapping"}));
+  cases.push_back(
+      TrackCase("hint_outside", "cam.hint.json",
+                [](json& d) {
+                  d["pitcher"] = {{"left", -500}, {"top", -500}, {"right", -400}, {"bottom", -300}};
+                },
+                {"/pitcher", "overlapping"}));
   cases.push_back(TrackCase("hint_frame_past", "cam.hint.json", [](json& d) { d["frame"] = 61; },
                             {"/frame", "[0, 59]"}));
   cases.push_back(TrackCase("hint_unknown_key", "cam.hint.json", [](json& d) { d["pitchr"] = {}; },
                             {"/pitchr", "did you mean \"pitcher\""}));
-  cases.push_back(TrackCase("hint_block", "cam.hint.json", [](json& d) { d["block"] = "x"; },
-                            {"/block"}));
+  cases.push_back(
+      TrackCase("hint_block", "cam.hint.json", [](json& d) { d["block"] = "x"; }, {"/block"}));
   cases.push_back(TrackCase("cameras_unknown_key", "cameras.json",
                             [](json& d) { d["blocks"][0]["fsp"] = 30; },
                             {"/blocks/0/fsp", "did you mean \"fps\""}));
   cases.push_back(TrackCase("cameras_other_play", "cameras.json",
-                            [](json& d) { d["play_id"] = "aaaaaaaaaaaaaaaa"; }, {"aaaaaaaaaaaaaaaa"}));
+                            [](json& d) { d["play_id"] = "aaaaaaaaaaaaaaaa"; },
+                            {"aaaaaaaaaaaaaaaa"}));
   cases.push_back(TrackCase("cameras_width", "cameras.json",
                             [](json& d) { d["blocks"][0]["width_px"] = 640; }, {"640x"}));
   cases.push_back(TrackCase("options_nyquist", "", nullptr, {"block \"cam\"", "cutoff_hz"},
@@ -424,8 +452,9 @@ TEST_F(RenderedPlay, FailedOutputsLeaveNoFinishedLookingFile) {
       inner(in);
       WriteText(in / "blocker", "a file where the overlay folder should be");
     };
-    c.args = "track {in}/cam.mp4 --cameras {in}/cameras.json --out {out}/track.json "
-             "--overlay {in}/blocker/ovl.mp4";
+    c.args =
+        "track {in}/cam.mp4 --cameras {in}/cameras.json --out {out}/track.json "
+        "--overlay {in}/blocker/ovl.mp4";
     c.message_has = {"{in}/blocker"};
     cases.push_back(c);
   }
@@ -466,7 +495,8 @@ TEST_F(RenderedPlay, ScoreOverlayAndEvaluateRefuseFilesOfAnotherPlay) {
                             [](json& d) { d["blocks"][0]["frame_count"] = 336; },
                             {"/blocks/0/frame_count", "336"}));
   cases.push_back(ScoreCase("score_size", "track.json",
-                            [](json& d) { d["blocks"][0]["width_px"] = 960; }, {"/blocks/0/width_px"}));
+                            [](json& d) { d["blocks"][0]["width_px"] = 960; },
+                            {"/blocks/0/width_px"}));
   cases.push_back(ScoreCase("score_fps", "track.json", [](json& d) { d["blocks"][0]["fps"] = 120; },
                             {"/blocks/0/fps"}));
   cases.push_back(ScoreCase("score_block_name", "track.json",

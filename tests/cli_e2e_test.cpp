@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "tests/support/cli_test_support.h"
-#include "tracker/core/video_reader.h"
 #include "tracker/core/units.h"
+#include "tracker/core/video_reader.h"
 
 namespace {
 
@@ -53,8 +53,8 @@ CommandResult* TinySceneRun::result_ = nullptr;
 
 TEST_F(TinySceneRun, SucceedsAndWritesEveryOutput) {
   ASSERT_EQ(result_->exit_code, 0) << result_->output;
-  for (const char* f : {"side.mp4", "diag.mp4", "truth.json", "cameras.json", "track.json",
-                        "scores.json"}) {
+  for (const char* f :
+       {"side.mp4", "diag.mp4", "truth.json", "cameras.json", "track.json", "scores.json"}) {
     EXPECT_TRUE(fs::is_regular_file(*dir_ / f)) << f;
   }
   // No staging leftovers.
@@ -106,10 +106,10 @@ TEST_F(TinySceneRun, SeparateVerbsGiveTheSameScores) {
     std::ofstream out(dir / "options.json");
     out << scene["tracker_options"].dump();
   }
-  const CommandResult track = RunCli(
-      "track " + (*dir_ / "side.mp4").string() + " " + (*dir_ / "diag.mp4").string() +
-      " --cameras " + (*dir_ / "cameras.json").string() + " --options " +
-      (dir / "options.json").string() + " --out " + (dir / "track.json").string());
+  const CommandResult track =
+      RunCli("track " + (*dir_ / "side.mp4").string() + " " + (*dir_ / "diag.mp4").string() +
+             " --cameras " + (*dir_ / "cameras.json").string() + " --options " +
+             (dir / "options.json").string() + " --out " + (dir / "track.json").string());
   ASSERT_EQ(track.exit_code, 0) << track.output;
   const CommandResult score =
       RunCli("score --truth " + (*dir_ / "truth.json").string() + " --track " +
@@ -184,8 +184,8 @@ TEST_F(TinySceneRun, EvaluateAggregatesRunFolders) {
     // Oracle: the play's own release error, counted twice.
     const nlohmann::json& release = s["events"]["release_frame"];
     EXPECT_EQ(release["plays_with_truth"], 2);
-    const bool within = !b["release_frame_error"].is_null() &&
-                        std::abs(b["release_frame_error"].get<int>()) <= 1;
+    const bool within =
+        !b["release_frame_error"].is_null() && std::abs(b["release_frame_error"].get<int>()) <= 1;
     EXPECT_EQ(release["within"], within ? 2 : 0);
     EXPECT_EQ(s["counts"]["ball_true_positives_per_positive"]["count"],
               2 * b["ball"]["true_positives"].get<int>());
@@ -217,8 +217,9 @@ TEST_F(TinySceneRun, MissingVideoAndMismatchedCamerasExitTwo) {
 
   // A video whose file stem names no block.
   fs::copy_file(*dir_ / "side.mp4", dir / "left.mp4");
-  const CommandResult unknown = RunCli("track " + (dir / "left.mp4").string() + " --cameras " +
-                                       (*dir_ / "cameras.json").string() + " --out " + out.string());
+  const CommandResult unknown =
+      RunCli("track " + (dir / "left.mp4").string() + " --cameras " +
+             (*dir_ / "cameras.json").string() + " --out " + out.string());
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.output.find("\"left\""), std::string::npos) << unknown.output;
   EXPECT_FALSE(fs::exists(out));
@@ -284,7 +285,8 @@ TEST(CliDeterminism, AllEffectsAndAuxGiveTheSameBytesWithOneAndTwoThreads) {
   ASSERT_EQ(ra.exit_code, 0) << ra.output;
   ASSERT_EQ(rb.exit_code, 0) << rb.output;
   size_t compared = 0, exr = 0;
-  for (auto it = fs::recursive_directory_iterator(a); it != fs::recursive_directory_iterator(); ++it) {
+  for (auto it = fs::recursive_directory_iterator(a); it != fs::recursive_directory_iterator();
+       ++it) {
     if (!it->is_regular_file()) continue;
     const fs::path rel = fs::relative(it->path(), a);
     ASSERT_TRUE(fs::exists(b / rel)) << rel;
@@ -493,7 +495,8 @@ TEST_F(TinyPlayRender, WritesSimulatedDetectorsAndHintsThatTrackReadsBesideTheVi
 
   // Uncalibrated: no cameras.json, the side files are found by name.
   const fs::path track = *dir_ / "track.json";
-  const CommandResult r = RunCli("track " + (*dir_ / "cam.mp4").string() + " --out " + track.string());
+  const CommandResult r =
+      RunCli("track " + (*dir_ / "cam.mp4").string() + " --out " + track.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("players: localization"), std::string::npos) << r.output;
   const nlohmann::json t = ReadJson(track);
@@ -556,9 +559,9 @@ TEST_F(TinyPlayRender, RealFootageLayoutsWithoutCameraFile) {
   std::ofstream(dir / "hint.json") << hint.dump();
 
   const fs::path track = dir / "track.json";
-  const CommandResult r = RunCli("track " + clip.string() + " --openpose " + folder.string() +
-                                 " --hint " + (dir / "hint.json").string() + " --out " +
-                                 track.string());
+  const CommandResult r =
+      RunCli("track " + clip.string() + " --openpose " + folder.string() + " --hint " +
+             (dir / "hint.json").string() + " --out " + track.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json t = ReadJson(track);
   const nlohmann::json& b = t["blocks"][0];

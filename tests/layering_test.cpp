@@ -30,10 +30,12 @@ const std::vector<LayerRule> kRules = {
     {"tracker/fit3d", {"tracker/fit3d", "tracker/ball", "tracker/core", "tests/support"}},
     {"tracker/", {"tracker/", "tests/support"}},
     {"sim/render", {"sim/", "tracker/core", "tests/support"}},
-    {"sim/", {"sim/physics", "sim/people", "sim/scene", "sim/sensors", "sim/truth", "tracker/core",
-              "tests/support"}},
-    {"eval/scoring", {"eval/scoring", "sim/physics", "sim/people", "sim/scene", "sim/sensors",
-                      "sim/truth", "tracker/", "tests/support"}},
+    {"sim/",
+     {"sim/physics", "sim/people", "sim/scene", "sim/sensors", "sim/truth", "tracker/core",
+      "tests/support"}},
+    {"eval/scoring",
+     {"eval/scoring", "sim/physics", "sim/people", "sim/scene", "sim/sensors", "sim/truth",
+      "tracker/", "tests/support"}},
 };
 
 TEST(IncludeGraph, FindsACycleAndOnlyIt) {

@@ -4,14 +4,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <opencv2/core.hpp>
 
-#include "sim/scene/play.h"
 #include "sim/render/render_job.h"
 #include "sim/render/renderer.h"
+#include "sim/scene/play.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -33,12 +33,14 @@ void RenderBenchOptions::Check() const {
   if (!(fps == 0 || (std::isfinite(fps) && fps >= 1 && fps <= 1000))) {
     throw InputError("RenderBenchOptions.fps", "expected 0 (keep the block's) or in [1, 1000]");
   }
-  if (!std::isfinite(lead_s)) throw InputError("RenderBenchOptions.lead_s", "expected a finite number");
+  if (!std::isfinite(lead_s))
+    throw InputError("RenderBenchOptions.lead_s", "expected a finite number");
 }
 
 RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& options) {
   options.Check();
-  if (scene.blocks.empty()) throw InputError(scene.file + ": /blocks", "the scene has no camera blocks");
+  if (scene.blocks.empty())
+    throw InputError(scene.file + ": /blocks", "the scene has no camera blocks");
   size_t index = 0;
   if (!options.block.empty()) {
     while (index < scene.blocks.size() && scene.blocks[index].name != options.block) ++index;
@@ -54,7 +56,8 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
   if (options.fps > 0) {
     camera.fps = options.fps;
     camera.shutter_s = std::min(camera.shutter_s, 1.0 / options.fps);
-    camera.rolling_shutter_s = std::min(camera.rolling_shutter_s, 1.0 / options.fps - camera.shutter_s);
+    camera.rolling_shutter_s =
+        std::min(camera.rolling_shutter_s, 1.0 / options.fps - camera.shutter_s);
   }
   RenderBenchResult r;
   r.block = camera.name;
@@ -67,7 +70,8 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
   const int available = retimed.FrameCount(index);
   r.first_frame = std::min(r.first_frame, std::max(0, available - options.fast_frames));
   r.fast_frames = std::min(options.fast_frames, available - r.first_frame);
-  if (r.fast_frames < 1) throw InputError(scene.file + ": /duration_s", "too short for one frame of the block");
+  if (r.fast_frames < 1)
+    throw InputError(scene.file + ": /duration_s", "too short for one frame of the block");
   r.reference_frames = std::min(options.reference_frames, r.fast_frames);
 
   StadiumRenderer renderer(scene.stadium, scene.render, scene.seed);
@@ -82,8 +86,9 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
 
   std::vector<int> reference_at;
   for (int k = 0; k < r.reference_frames; ++k) {
-    reference_at.push_back(r.first_frame +
-                           (r.reference_frames == 1 ? 0 : k * (r.fast_frames - 1) / (r.reference_frames - 1)));
+    reference_at.push_back(
+        r.first_frame +
+        (r.reference_frames == 1 ? 0 : k * (r.fast_frames - 1) / (r.reference_frames - 1)));
   }
   std::vector<cv::Mat> fast_images;
   spdlog::info("bench {}: {} fast frames {}x{} at {} fps from frame {}", r.block, r.fast_frames,
@@ -143,24 +148,25 @@ std::string FormatRenderBench(const RenderBenchResult& r) {
                 "  fast path CPU  %.1f ms/frame summed over all threads\n"
                 "  speed-up       %.1fx\n"
                 "  agreement      mean |fast - reference| %.3f levels, max %d levels\n",
-                r.block.c_str(), r.width, r.height, r.fps, r.first_frame, r.background_seconds, r.fast_frames,
-                r.fast_seconds, r.fast_frames_per_s, 1000 * r.fast_seconds / r.fast_frames,
-                r.reference_frames, r.reference_seconds, r.reference_frames_per_s,
-                1000 * r.reference_seconds / r.reference_frames, 1000 * r.fast_cpu_seconds / r.fast_frames,
-                r.speedup, r.mean_abs_difference,
+                r.block.c_str(), r.width, r.height, r.fps, r.first_frame, r.background_seconds,
+                r.fast_frames, r.fast_seconds, r.fast_frames_per_s,
+                1000 * r.fast_seconds / r.fast_frames, r.reference_frames, r.reference_seconds,
+                r.reference_frames_per_s, 1000 * r.reference_seconds / r.reference_frames,
+                1000 * r.fast_cpu_seconds / r.fast_frames, r.speedup, r.mean_abs_difference,
                 r.max_abs_difference);
   const RenderStageStats& st = r.fast_stages;
   const double per_frame_ms = 1000.0 / std::max(1, r.fast_frames);
   char stages[512];
-  std::snprintf(stages, sizeof(stages),
-                "  fast path wall time per frame, by stage (ms): motion %.1f, boxes %.1f, "
-                "background %.1f,\n    scene %.1f, rays %.1f, sensor %.1f; per frame %.0f region pixels "
-                "(%.1f %%), %.0f samples with time rays\n",
-                st.motion * per_frame_ms, st.boxes * per_frame_ms, st.background * per_frame_ms,
-                st.scene * per_frame_ms, st.rays * per_frame_ms, st.sensor * per_frame_ms,
-                st.region_pixels / std::max(1, r.fast_frames),
-                100.0 * st.region_pixels / std::max(1, r.fast_frames) / (double(r.width) * r.height),
-                st.hull_samples / std::max(1, r.fast_frames));
+  std::snprintf(
+      stages, sizeof(stages),
+      "  fast path wall time per frame, by stage (ms): motion %.1f, boxes %.1f, "
+      "background %.1f,\n    scene %.1f, rays %.1f, sensor %.1f; per frame %.0f region pixels "
+      "(%.1f %%), %.0f samples with time rays\n",
+      st.motion * per_frame_ms, st.boxes * per_frame_ms, st.background * per_frame_ms,
+      st.scene * per_frame_ms, st.rays * per_frame_ms, st.sensor * per_frame_ms,
+      st.region_pixels / std::max(1, r.fast_frames),
+      100.0 * st.region_pixels / std::max(1, r.fast_frames) / (double(r.width) * r.height),
+      st.hull_samples / std::max(1, r.fast_frames));
   return std::string(text) + stages;
 }
 

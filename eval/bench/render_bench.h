@@ -38,7 +38,7 @@ struct RenderBenchResult {
   double fps = 0;
   int first_frame = 0;
   int fast_frames = 0, reference_frames = 0;
-  double background_seconds = 0;  // the fast path's one-off background render
+  double background_seconds = 0;                   // the fast path's one-off background render
   double fast_seconds = 0, reference_seconds = 0;  // wall time of the frame renders
   // Process CPU time of the fast frames, summed over threads: on a loaded
   // machine, CPU time / cores bounds what an idle machine would take.

@@ -1,11 +1,11 @@
 #include "eval/bench/render_bench.h"
-#include "sim/scene/play.h"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "sim/scene/play.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {

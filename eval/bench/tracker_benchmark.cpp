@@ -2,12 +2,11 @@
 //   build/release/lego_bench --benchmark_filter=Fmoc
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
-
-#include <cmath>
 
 #include "tracker/ball/fmoc.h"
 #include "tracker/ball/gbcv.h"
@@ -58,7 +57,8 @@ std::vector<PoseFrame> SyntheticPoses(int frames) {
       const double cx = 100 + 150 * p + 10 * std::sin(0.1 * n);
       PersonPose person;
       for (int j = 0; j < kNumCocoJoints; ++j) {
-        person.joints[j].px = {cx - 30 + 60.0 * (j % 3) / 2, 100 + 150.0 * j / (kNumCocoJoints - 1)};
+        person.joints[j].px = {cx - 30 + 60.0 * (j % 3) / 2,
+                               100 + 150.0 * j / (kNumCocoJoints - 1)};
         person.joints[j].confidence = 0.8;
       }
       poses[n].people.push_back(person);

@@ -1,8 +1,8 @@
 #include <cstdio>
 
+#include "eval/bench/render_bench.h"
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
-#include "eval/bench/render_bench.h"
 
 namespace lego::cli {
 

@@ -17,8 +17,8 @@ void ApplyThreadLimit(int threads) {
   if (threads == 0 || threads < -1) throw InputError("--threads", "expected -1 or a count >= 1");
   if (threads > 0) {
     static std::unique_ptr<tbb::global_control> control;
-    control = std::make_unique<tbb::global_control>(
-        tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+    control = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<size_t>(threads));
   }
 }
 

@@ -31,8 +31,9 @@ Action AddEvaluateVerb(CLI::App& app) {
       const size_t eq = t.find('=');
       const std::string name = t.substr(0, eq);
       if (eq == std::string::npos || !tolerances.count(name)) {
-        throw InputError("--tolerance " + t, "expected EVENT=FRAMES with EVENT one of the events "
-                                             "in docs/cli.md (evaluate)");
+        throw InputError("--tolerance " + t,
+                         "expected EVENT=FRAMES with EVENT one of the events "
+                         "in docs/cli.md (evaluate)");
       }
       try {
         size_t used = 0;
@@ -53,8 +54,8 @@ Action AddEvaluateVerb(CLI::App& app) {
       const std::string canonical = std::filesystem::weakly_canonical(f, ec).string();
       const auto [file_it, new_file] = seen_files.emplace(ec ? f : canonical, f);
       if (!new_file) {
-        throw InputError(f, "given twice (also as " + file_it->second +
-                                "); expected each scores file once");
+        throw InputError(
+            f, "given twice (also as " + file_it->second + "); expected each scores file once");
       }
       docs.push_back(ReadJsonFile(f));
       const nlohmann::json& doc = docs.back();
@@ -62,8 +63,7 @@ Action AddEvaluateVerb(CLI::App& app) {
         const auto [play_it, new_play] = seen_plays.emplace(doc["play_id"].get<std::string>(), f);
         if (!new_play) {
           throw InputError(f + ":/play_id", "play " + play_it->first + " is scored in " +
-                                                play_it->second +
-                                                " too; expected each play once");
+                                                play_it->second + " too; expected each play once");
         }
       }
     }

@@ -12,8 +12,8 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <map>
@@ -36,7 +36,8 @@ bool RefuseUnknownVerb(const CLI::App& app, int argc, char** argv) {
     if (std::find(verbs.begin(), verbs.end(), arg) != verbs.end()) return false;
     std::string list;
     for (const auto& v : verbs) list += (list.empty() ? "" : ", ") + v;
-    std::fprintf(stderr, "legotracker: error: unknown verb '%s'%s; expected one of: %s (see --help)\n",
+    std::fprintf(stderr,
+                 "legotracker: error: unknown verb '%s'%s; expected one of: %s (see --help)\n",
                  arg.c_str(), lego::DidYouMean(arg, verbs).c_str(), list.c_str());
     return true;
   }

@@ -29,8 +29,9 @@ void CheckSideFilesBesideVideo(const std::string& video, const Truth& truth) {
 
 Action AddOverlayVerb(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "overlay", "Draw the ground truth of one frame (skeletons, boxes, bat, glove, ball streak)\n"
-                 "over that frame of a rendered block video and save it as PNG.");
+      "overlay",
+      "Draw the ground truth of one frame (skeletons, boxes, bat, glove, ball streak)\n"
+      "over that frame of a rendered block video and save it as PNG.");
   auto truth = std::make_shared<std::string>();
   auto video = std::make_shared<std::string>();
   auto frame = std::make_shared<int>(0);
@@ -53,14 +54,13 @@ Action AddOverlayVerb(CLI::App& app) {
     const bool frames_differ =
         probe.declared_frame_count > 0 && probe.declared_frame_count != block->frame_count;
     if (size_differs || frames_differ) {
-      throw InputError(*video, "is " + std::to_string(probe.width) + "x" +
-                                   std::to_string(probe.height) + " with " +
-                                   std::to_string(probe.declared_frame_count) +
-                                   " frames, but block \"" + name + "\" of " + *truth + " is " +
-                                   std::to_string(block->width_px) + "x" +
-                                   std::to_string(block->height_px) + " with " +
-                                   std::to_string(block->frame_count) +
-                                   "; expected the video this truth was rendered with");
+      throw InputError(
+          *video, "is " + std::to_string(probe.width) + "x" + std::to_string(probe.height) +
+                      " with " + std::to_string(probe.declared_frame_count) +
+                      " frames, but block \"" + name + "\" of " + *truth + " is " +
+                      std::to_string(block->width_px) + "x" + std::to_string(block->height_px) +
+                      " with " + std::to_string(block->frame_count) +
+                      "; expected the video this truth was rendered with");
     }
     CheckSideFilesBesideVideo(*video, t);
     VideoInfo info;

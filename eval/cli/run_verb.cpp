@@ -61,8 +61,7 @@ Action AddRunVerb(CLI::App& app) {
     WriteJsonFileAtomic(scores_file, scores.ToJson());
 
     std::printf("%s", FormatScoreTable(scores).c_str());
-    std::printf("render: %d frames, %.1f ms/frame (%.1f s with encoding)\n",
-                render.frames_rendered,
+    std::printf("render: %d frames, %.1f ms/frame (%.1f s with encoding)\n", render.frames_rendered,
                 1000.0 * render.render_seconds / std::max(1, render.frames_rendered),
                 render.total_seconds);
     PrintTrackTimings(track);

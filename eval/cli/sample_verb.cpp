@@ -47,7 +47,8 @@ Action AddSampleVerb(CLI::App& app) {
     if (*count < 1)
       throw InputError("--count", "expected an integer >= 1, got " + std::to_string(*count));
     const nlohmann::json scene = ReadJsonFile(*scene_path);
-    const uint64_t root_seed = SamplingRootSeed(scene, *scene_path, seed_option->count() > 0, *seed);
+    const uint64_t root_seed =
+        SamplingRootSeed(scene, *scene_path, seed_option->count() > 0, *seed);
     const bool has_distributions = ContainsDistribution(scene);
     // Index 0 first: it checks every node, so bad input fails before DIR is made.
     nlohmann::json concrete = SampleConcreteScene(scene, root_seed, 0, *scene_path);

@@ -6,9 +6,10 @@ namespace lego::cli {
 
 Action AddScoreVerb(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "score", "Score a track.json against a truth.json: ball precision/recall/F1 per block\n"
-               "(a detection counts within --max-distance-px of the true streak), release-frame\n"
-               "error, single-camera and multi-block speed errors. Writes scores.json.");
+      "score",
+      "Score a track.json against a truth.json: ball precision/recall/F1 per block\n"
+      "(a detection counts within --max-distance-px of the true streak), release-frame\n"
+      "error, single-camera and multi-block speed errors. Writes scores.json.");
   auto truth = std::make_shared<std::string>();
   auto track = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();

@@ -1,4 +1,5 @@
 #include <filesystem>
+
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
 #include "eval/viz/track_overlay.h"
@@ -11,23 +12,26 @@ namespace lego::cli {
 
 void PrintTrackTimings(const TrackResult& result) {
   for (const auto& b : result.blocks) {
-    std::printf("track %-12s %4d frames: decode %.1f, FMO-C %.1f, GBCV %.1f, speed %.1f ms "
-                "(%.2f ms/frame)\n",
-                b.name.c_str(), b.frame_count, b.timings.decode_ms, b.timings.fmoc_ms,
-                b.timings.gbcv_ms, b.timings.speed_ms, b.timings.PerFrameMs());
+    std::printf(
+        "track %-12s %4d frames: decode %.1f, FMO-C %.1f, GBCV %.1f, speed %.1f ms "
+        "(%.2f ms/frame)\n",
+        b.name.c_str(), b.frame_count, b.timings.decode_ms, b.timings.fmoc_ms, b.timings.gbcv_ms,
+        b.timings.speed_ms, b.timings.PerFrameMs());
   }
   if (result.multi_block) {
-    std::printf("track multi-block fit: %d observations, %.1f ms%s\n",
-                result.multi_block->observations, result.multi_block->fit_ms,
-                result.multi_block->ok ? "" : (" (failed: " + result.multi_block->reason + ")").c_str());
+    std::printf(
+        "track multi-block fit: %d observations, %.1f ms%s\n", result.multi_block->observations,
+        result.multi_block->fit_ms,
+        result.multi_block->ok ? "" : (" (failed: " + result.multi_block->reason + ")").c_str());
   }
   for (const auto& b : result.blocks) {
     if (!b.players) continue;
     const PlayTrackingTimings& t = b.players->timings;
-    std::printf("track %-12s players: localization %.2f, filter %.2f, first-movement FMO-C %.1f, "
-                "events %.2f, bat FMO-C %.1f, bat %.2f ms\n",
-                b.name.c_str(), t.localization_ms, t.filter_ms, t.first_movement_fmoc_ms,
-                t.events_ms, t.bat_fmoc_ms, t.bat_ms);
+    std::printf(
+        "track %-12s players: localization %.2f, filter %.2f, first-movement FMO-C %.1f, "
+        "events %.2f, bat FMO-C %.1f, bat %.2f ms\n",
+        b.name.c_str(), t.localization_ms, t.filter_ms, t.first_movement_fmoc_ms, t.events_ms,
+        t.bat_fmoc_ms, t.bat_ms);
   }
 }
 
@@ -72,8 +76,9 @@ Action AddTrackVerb(CLI::App& app) {
                   "Pose input per video, in video order (folder of OpenPose per-frame files or "
                   "one file)");
   cmd->add_option("--detections", *detections, "Object detections per video (COCO results)");
-  cmd->add_option("--hint", *hints,
-                  "Start hint per video: {\"pitcher\": {left, top, right, bottom}, \"batter\": ...}");
+  cmd->add_option(
+      "--hint", *hints,
+      "Start hint per video: {\"pitcher\": {left, top, right, bottom}, \"batter\": ...}");
   AddCommonOptions(*cmd, *common);
   return [=] {
     ApplyThreadLimit(common->threads);
@@ -88,10 +93,10 @@ Action AddTrackVerb(CLI::App& app) {
     input.allow_truncated = *allow_truncated;
     for (const auto* list : {&input.openpose_files, &input.detection_files, &input.hint_files}) {
       if (list->size() > input.videos.size()) {
-        throw InputError("--openpose/--detections/--hint",
-                         "expected at most one file per video (" +
-                             std::to_string(input.videos.size()) + "), got " +
-                             std::to_string(list->size()));
+        throw InputError("--openpose/--detections/--hint", "expected at most one file per video (" +
+                                                               std::to_string(input.videos.size()) +
+                                                               "), got " +
+                                                               std::to_string(list->size()));
       }
     }
     // Every output is staged beside its final path, checked writable before

@@ -44,7 +44,8 @@ BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
     const BallFrameTruth& f = truth.frames[frame].ball;
     return f.in_flight && f.in_image;
   };
-  for (const auto& f : truth.frames) score.positives += (f.ball.in_flight && f.ball.in_image) ? 1 : 0;
+  for (const auto& f : truth.frames)
+    score.positives += (f.ball.in_flight && f.ball.in_image) ? 1 : 0;
 
   std::set<int> matched_frames;
   double squared_error = 0;

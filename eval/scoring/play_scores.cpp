@@ -19,26 +19,27 @@ nlohmann::json OrNull(const std::optional<T>& v) {
 nlohmann::json PlayScores::ToJson() const {
   nlohmann::json jb = nlohmann::json::array();
   for (const auto& b : blocks) {
-    jb.push_back({{"name", b.name},
-                  {"ball", b.ball.ToJson()},
-                  {"release_frame_truth", b.release_frame_truth},
-                  {"release_frame_estimate", OrNull(b.release_frame_estimate)},
-                  {"release_frame_error", OrNull(b.release_frame_error)},
-                  {"single_camera_release_frame_error", OrNull(b.single_camera_release_frame_error)},
-                  {"plane_release_speed_mph", OrNull(b.plane_release_speed_mph)},
-                  {"plane_release_speed_error_mph", OrNull(b.plane_release_speed_error_mph)},
-                  {"track_ms_per_frame", b.track_ms_per_frame}});
+    jb.push_back(
+        {{"name", b.name},
+         {"ball", b.ball.ToJson()},
+         {"release_frame_truth", b.release_frame_truth},
+         {"release_frame_estimate", OrNull(b.release_frame_estimate)},
+         {"release_frame_error", OrNull(b.release_frame_error)},
+         {"single_camera_release_frame_error", OrNull(b.single_camera_release_frame_error)},
+         {"plane_release_speed_mph", OrNull(b.plane_release_speed_mph)},
+         {"plane_release_speed_error_mph", OrNull(b.plane_release_speed_error_mph)},
+         {"track_ms_per_frame", b.track_ms_per_frame}});
     if (b.players) jb.back()["players"] = b.players->ToJson();
   }
   nlohmann::json out = {{"format", "legotracker.scores/1"},
-          {"blocks", jb},
-          {"truth_release_speed_mph", truth_release_speed_mph},
-          {"truth_start_speed_mph", truth_start_speed_mph},
-          {"multi_block",
-           {{"release_speed_mph", OrNull(multi_release_speed_mph)},
-            {"release_speed_error_mph", OrNull(multi_release_speed_error_mph)},
-            {"start_speed_mph", OrNull(multi_start_speed_mph)},
-            {"start_speed_error_mph", OrNull(multi_start_speed_error_mph)}}}};
+                        {"blocks", jb},
+                        {"truth_release_speed_mph", truth_release_speed_mph},
+                        {"truth_start_speed_mph", truth_start_speed_mph},
+                        {"multi_block",
+                         {{"release_speed_mph", OrNull(multi_release_speed_mph)},
+                          {"release_speed_error_mph", OrNull(multi_release_speed_error_mph)},
+                          {"start_speed_mph", OrNull(multi_start_speed_mph)},
+                          {"start_speed_error_mph", OrNull(multi_start_speed_error_mph)}}}};
   if (!play_id.empty()) out["play_id"] = play_id;
   return out;
 }
@@ -49,9 +50,9 @@ void CheckTrackMatchesTruth(const Truth& truth, const std::string& truth_file,
     throw InputError(track_file + ":/blocks", "expected at least one tracked block, got none");
   }
   if (!truth.play_id.empty() && !track.play_id.empty() && truth.play_id != track.play_id) {
-    throw InputError(track_file + ":/play_id",
-                     "the track is of rendered play " + track.play_id + " but " + truth_file +
-                         " is the truth of play " + truth.play_id + "; expected one play");
+    throw InputError(track_file + ":/play_id", "the track is of rendered play " + track.play_id +
+                                                   " but " + truth_file + " is the truth of play " +
+                                                   truth.play_id + "; expected one play");
   }
   for (size_t i = 0; i < track.blocks.size(); ++i) {
     const BlockTrack& bt = track.blocks[i];
@@ -158,12 +159,11 @@ std::string FormatScoreTable(const PlayScores& s) {
     }
     std::snprintf(tp, sizeof(tp), "%d/%d", b.ball.true_positives, b.ball.positives);
     const std::string plane =
-        b.plane_release_speed_mph ? speed(b.plane_release_speed_mph) + " (" +
-                                        speed(b.plane_release_speed_error_mph) + ")"
-                                  : "-";
-    std::snprintf(line, sizeof(line), "%-14s %6.3f %6.3f %6.3f %5s  %-14s %-22s\n",
-                  b.name.c_str(), b.ball.precision, b.ball.recall, b.ball.f1, tp, rel,
-                  plane.c_str());
+        b.plane_release_speed_mph
+            ? speed(b.plane_release_speed_mph) + " (" + speed(b.plane_release_speed_error_mph) + ")"
+            : "-";
+    std::snprintf(line, sizeof(line), "%-14s %6.3f %6.3f %6.3f %5s  %-14s %-22s\n", b.name.c_str(),
+                  b.ball.precision, b.ball.recall, b.ball.f1, tp, rel, plane.c_str());
     out += line;
   }
   std::snprintf(line, sizeof(line), "truth release speed: %.2f mph (%.2f m/s)\n",
@@ -201,21 +201,21 @@ std::string FormatScoreTable(const PlayScores& s) {
         first_movement = "not scorable (" + e.not_scorable_reason + ")";
       }
     }
-    std::snprintf(line, sizeof(line),
-                  "%-14s events (frames, estimate - truth): first movement (image leg peak) %s "
-                  "(world leg peak %s, run start vs delivery start %s), release from arm %s, "
-                  "batter leg lift %s, foot down %s, first step %s\n",
-                  b.name.c_str(), first_movement.c_str(),
-                  frames(p.first_movement_world_error).c_str(),
-                  frames(p.first_movement_run_error).c_str(),
-                  frames(p.release_from_arm_error).c_str(), frames(p.batter_leg_lift_error).c_str(),
-                  frames(p.batter_foot_down_error).c_str(), frames(p.batter_first_step_error).c_str());
+    std::snprintf(
+        line, sizeof(line),
+        "%-14s events (frames, estimate - truth): first movement (image leg peak) %s "
+        "(world leg peak %s, run start vs delivery start %s), release from arm %s, "
+        "batter leg lift %s, foot down %s, first step %s\n",
+        b.name.c_str(), first_movement.c_str(), frames(p.first_movement_world_error).c_str(),
+        frames(p.first_movement_run_error).c_str(), frames(p.release_from_arm_error).c_str(),
+        frames(p.batter_leg_lift_error).c_str(), frames(p.batter_foot_down_error).c_str(),
+        frames(p.batter_first_step_error).c_str());
     out += line;
-    std::snprintf(line, sizeof(line),
-                  "%-14s bat tip and base within 10 px in %d of %d swing frames; glove within 10 px "
-                  "in %d of %d frames\n",
-                  b.name.c_str(), p.bat_frames_within, p.swing_frames, p.glove_frames_within,
-                  p.glove_frames);
+    std::snprintf(
+        line, sizeof(line),
+        "%-14s bat tip and base within 10 px in %d of %d swing frames; glove within 10 px "
+        "in %d of %d frames\n",
+        b.name.c_str(), p.bat_frames_within, p.swing_frames, p.glove_frames_within, p.glove_frames);
     out += line;
   }
   return out;

@@ -20,7 +20,7 @@ struct BlockScores {
   std::optional<int> release_frame_estimate;
   std::optional<int> release_frame_error;
   std::optional<int> single_camera_release_frame_error;  // this block's own estimate
-  std::optional<double> plane_release_speed_mph;  // the paper's single-camera estimate
+  std::optional<double> plane_release_speed_mph;         // the paper's single-camera estimate
   std::optional<double> plane_release_speed_error_mph;
   double track_ms_per_frame = 0;
   // When the block was tracked with pose input.

@@ -107,9 +107,9 @@ nlohmann::json PlayerModuleScores::ToJson() const {
                    {"frames_out_of_view_found", l.frames_out_of_view_found},
                    {"share_right", l.ShareRight()},
                    {"swaps", l.swaps},
-                   {"mean_joint_error_px",
-                    std::isnan(l.mean_joint_error_px) ? nlohmann::json(nullptr)
-                                                      : nlohmann::json(l.mean_joint_error_px)}});
+                   {"mean_joint_error_px", std::isnan(l.mean_joint_error_px)
+                                               ? nlohmann::json(nullptr)
+                                               : nlohmann::json(l.mean_joint_error_px)}});
   }
   nlohmann::json events = nlohmann::json::object();
   for (const EventComparison& e : this->events) {
@@ -188,7 +188,8 @@ PlayerModuleScores ScorePlayers(const Truth& truth, size_t block_index, const Bl
     if (!g || !g->in_image) continue;
     ++s.glove_frames;
     for (const GloveObservation& o : p.glove) {
-      if (o.frame == static_cast<int>(n) && (o.centre_px - g->pixel).norm() <= options.glove_max_px) {
+      if (o.frame == static_cast<int>(n) &&
+          (o.centre_px - g->pixel).norm() <= options.glove_max_px) {
         ++s.glove_frames_within;
       }
     }

@@ -103,8 +103,8 @@ TEST(PlayerScoring, EventErrorsAreEstimateMinusTruth) {
   EXPECT_EQ(*s.first_movement_error, -2);  // 2 - 4 (image leg peak)
   ASSERT_TRUE(s.first_movement_world_error);
   EXPECT_EQ(*s.first_movement_world_error, -1);  // 2 - 3 (world leg peak)
-  EXPECT_FALSE(s.batter_leg_lift_error);   // not estimated
-  EXPECT_FALSE(s.release_from_arm_error);  // no truth event either
+  EXPECT_FALSE(s.batter_leg_lift_error);         // not estimated
+  EXPECT_FALSE(s.release_from_arm_error);        // no truth event either
 }
 
 TEST(PlayerScoring, FramesWithTheTargetOutOfViewAreCountedApart) {
@@ -119,8 +119,8 @@ TEST(PlayerScoring, FramesWithTheTargetOutOfViewAreCountedApart) {
   EXPECT_EQ(l.frames_out_of_view, 2);
   EXPECT_EQ(l.frames_out_of_view_found, 1);  // frame 2
   EXPECT_EQ(l.frames_with_target, 8);
-  EXPECT_EQ(l.frames_right, 6);   // 0, 1, 3-5, 9
-  EXPECT_EQ(l.frames_wrong, 2);   // 6, 7
+  EXPECT_EQ(l.frames_right, 6);    // 0, 1, 3-5, 9
+  EXPECT_EQ(l.frames_wrong, 2);    // 6, 7
   EXPECT_EQ(l.frames_missing, 0);  // frame 8 is out of view
   EXPECT_DOUBLE_EQ(l.ShareRight(), 0.75);
 }

@@ -195,8 +195,7 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
       const std::string vpath = epath + "/" + e.s.name;
       const auto scorable = ev.find("scorable");
       if (scorable != ev.end() && !scorable->is_boolean()) r.Fail(vpath + "/scorable", "a boolean");
-      AddEvent(e, r.Frame(ev, "estimate_frame", vpath),
-               r.Frame(ev, "truth_frame", vpath),
+      AddEvent(e, r.Frame(ev, "estimate_frame", vpath), r.Frame(ev, "truth_frame", vpath),
                scorable == ev.end() || scorable->get<bool>());
     } else if (const auto err = r.Frame(*players, key->legacy_error_key, ppath)) {
       AddEvent(e, *err, 0);
@@ -222,12 +221,9 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
     }
     const std::string prefix = role->get<std::string>() + "_";
     const long with_target = r.RequiredCount(l, "frames_with_target", lpath);
-    sums.Count(prefix + "right_person", r.RequiredCount(l, "frames_right", lpath),
-               with_target);
-    sums.Count(prefix + "wrong_person", r.RequiredCount(l, "frames_wrong", lpath),
-               with_target);
-    sums.Count(prefix + "missing", r.RequiredCount(l, "frames_missing", lpath),
-               with_target);
+    sums.Count(prefix + "right_person", r.RequiredCount(l, "frames_right", lpath), with_target);
+    sums.Count(prefix + "wrong_person", r.RequiredCount(l, "frames_wrong", lpath), with_target);
+    sums.Count(prefix + "missing", r.RequiredCount(l, "frames_missing", lpath), with_target);
     if (r.Number(l, "frames_out_of_view", lpath)) {
       sums.Count(prefix + "found_while_out_of_view",
                  r.Number(l, "frames_out_of_view_found", lpath)
@@ -266,15 +262,14 @@ double EventSummary::ShareWithin() const {
   return plays_with_truth ? static_cast<double>(within) / plays_with_truth : kNaN;
 }
 
-double CountSummary::Share() const {
-  return total ? static_cast<double>(count) / total : kNaN;
-}
+double CountSummary::Share() const { return total ? static_cast<double>(count) / total : kNaN; }
 
 std::map<std::string, int> DefaultEventTolerances() {
-  return {{"release_frame", 1},    {"single_camera_release_frame", 1},
-          {"release_from_arm", 1}, {"first_movement", 2},
-          {"first_movement_world", 2}, {"first_movement_run", 2}, {"batter_leg_lift", 3},
-          {"batter_foot_down", 3}, {"batter_first_step", 3}};
+  return {{"release_frame", 1},        {"single_camera_release_frame", 1},
+          {"release_from_arm", 1},     {"first_movement", 2},
+          {"first_movement_world", 2}, {"first_movement_run", 2},
+          {"batter_leg_lift", 3},      {"batter_foot_down", 3},
+          {"batter_first_step", 3}};
 }
 
 ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
@@ -285,7 +280,8 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
   std::vector<BlockSums> blocks;
   ValueSums multi_release, multi_start;
   for (size_t i = 0; i < scores.size(); ++i) {
-    const std::string source = i < sources.size() ? sources[i] : "scores[" + std::to_string(i) + "]";
+    const std::string source =
+        i < sources.size() ? sources[i] : "scores[" + std::to_string(i) + "]";
     const Reader r(source);
     const nlohmann::json& doc = scores[i];
     if (!doc.is_object() || !doc.contains("format") || doc["format"] != "legotracker.scores/1") {
@@ -297,7 +293,8 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
       const nlohmann::json& b = (*jb)[k];
       const std::string path = "/blocks/" + std::to_string(k);
       const auto name = b.is_object() ? b.find("name") : b.end();
-      if (!b.is_object() || name == b.end() || !name->is_string()) r.Fail(path + "/name", "a string");
+      if (!b.is_object() || name == b.end() || !name->is_string())
+        r.Fail(path + "/name", "a string");
       auto it = std::find_if(blocks.begin(), blocks.end(),
                              [&](const BlockSums& s) { return s.name == *name; });
       if (it == blocks.end()) {
@@ -317,7 +314,8 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
     }
     if (doc.contains("multi_block") && doc["multi_block"].is_object()) {
       const nlohmann::json& m = doc["multi_block"];
-      if (const auto v = r.Number(m, "release_speed_error_mph", "/multi_block")) multi_release.Add(*v);
+      if (const auto v = r.Number(m, "release_speed_error_mph", "/multi_block"))
+        multi_release.Add(*v);
       if (const auto v = r.Number(m, "start_speed_error_mph", "/multi_block")) multi_start.Add(*v);
     }
   }
@@ -335,7 +333,8 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
       b.events.push_back(es);
     }
     for (const std::string& name : s.count_order) b.counts.push_back(s.counts.at(name));
-    for (const std::string& name : s.value_order) b.values.push_back(s.values.at(name).Summary(name));
+    for (const std::string& name : s.value_order)
+      b.values.push_back(s.values.at(name).Summary(name));
     out.blocks.push_back(b);
   }
   out.multi_release_speed_error_mph = multi_release.Summary("multi_release_speed_error_mph");
@@ -391,19 +390,17 @@ std::string FormatScoreSummary(const ScoreSummary& s) {
     std::snprintf(line, sizeof(line), "block %s: %d plays (%d with players)\n", b.name.c_str(),
                   b.plays, b.plays_with_players);
     out += line;
-    std::snprintf(line, sizeof(line), "  %-28s %4s %9s %7s %8s %8s %6s %6s %6s\n",
-                  "event (frames)", "tol", "within/n", "share", "mean", "mean|e|", "missed", "false",
-                  "n/s");
+    std::snprintf(line, sizeof(line), "  %-28s %4s %9s %7s %8s %8s %6s %6s %6s\n", "event (frames)",
+                  "tol", "within/n", "share", "mean", "mean|e|", "missed", "false", "n/s");
     out += line;
     for (const EventSummary& e : b.events) {
       char within[32];
       std::snprintf(within, sizeof(within), "%d/%d", e.within, e.plays_with_truth);
-      std::snprintf(line, sizeof(line), "  %-28s %3s%d %9s %7s %8s %8s %6d %6d %6d\n",
-                    e.name.c_str(),
-                    "±", e.tolerance_frames, within, Fmt("%.1f%%", 100 * e.ShareWithin()).c_str(),
-                    Fmt("%+.2f", e.mean_error_frames).c_str(),
-                    Fmt("%.2f", e.mean_abs_error_frames).c_str(),
-                    e.plays_with_truth - e.estimated, e.false_estimates, e.not_scorable);
+      std::snprintf(
+          line, sizeof(line), "  %-28s %3s%d %9s %7s %8s %8s %6d %6d %6d\n", e.name.c_str(), "±",
+          e.tolerance_frames, within, Fmt("%.1f%%", 100 * e.ShareWithin()).c_str(),
+          Fmt("%+.2f", e.mean_error_frames).c_str(), Fmt("%.2f", e.mean_abs_error_frames).c_str(),
+          e.plays_with_truth - e.estimated, e.false_estimates, e.not_scorable);
       out += line;
     }
     std::snprintf(line, sizeof(line), "  %-36s %17s %7s %6s\n", "share (pooled over plays)",

@@ -111,7 +111,7 @@ TEST(ScoreSummary, EventsCountWithinToleranceMissedAndFalse) {
   EXPECT_EQ(release->estimated, 2);
   EXPECT_EQ(release->within, 1);
   EXPECT_DOUBLE_EQ(release->ShareWithin(), 1.0 / 3);
-  EXPECT_DOUBLE_EQ(release->mean_error_frames, -1.0);    // (1 - 3) / 2
+  EXPECT_DOUBLE_EQ(release->mean_error_frames, -1.0);     // (1 - 3) / 2
   EXPECT_DOUBLE_EQ(release->mean_abs_error_frames, 2.0);  // (1 + 3) / 2
 
   // First movement (+-2): +2 in, -3 out, C's legacy 0 in.
@@ -259,7 +259,8 @@ TEST(ScoreSummary, BadDocumentsNameTheSourceAndPath) {
 
 TEST(ScoreSummary, FindsScoreFilesInRunFoldersAndFoldersOfThem) {
   namespace fs = std::filesystem;
-  const fs::path root = fs::temp_directory_path() / ("score_summary_test_find_" + std::to_string(::getpid()));
+  const fs::path root =
+      fs::temp_directory_path() / ("score_summary_test_find_" + std::to_string(::getpid()));
   fs::remove_all(root);
   fs::create_directories(root / "runs" / "b");
   fs::create_directories(root / "runs" / "a");

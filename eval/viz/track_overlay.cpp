@@ -15,7 +15,7 @@ namespace {
 
 // Limbs between the 12 body joints, as slots of kBodyJoints: arms, legs,
 // shoulder and hip girdles, the two flanks.
-constexpr int kBodyLimbs[][2] = {{0, 1}, {1, 2}, {3, 4}, {4, 5}, {6, 7}, {7, 8},
+constexpr int kBodyLimbs[][2] = {{0, 1},  {1, 2},   {3, 4}, {4, 5}, {6, 7}, {7, 8},
                                  {9, 10}, {10, 11}, {0, 3}, {6, 9}, {0, 6}, {3, 9}};
 
 const cv::Scalar kBallColor(255, 255, 255);
@@ -94,7 +94,8 @@ void DrawTrackOverlay(const BlockTrack& block, int frame, cv::Mat* bgr) {
     }
   }
   // Event names for half a second after their frame, stacked at the top left.
-  const int hold = std::max(1, static_cast<int>(std::lround(0.5 * (block.fps > 0 ? block.fps : 30))));
+  const int hold =
+      std::max(1, static_cast<int>(std::lround(0.5 * (block.fps > 0 ? block.fps : 30))));
   int row = 0;
   for (const NamedEvent& e : events) {
     if (!e.frame || frame < *e.frame || frame >= *e.frame + hold) continue;
@@ -110,7 +111,8 @@ void WriteTrackOverlayVideo(const BlockTrack& block, const std::string& path) {
   const std::filesystem::path final_path(path);
   const std::filesystem::path tmp =
       final_path.parent_path() / (".staging_" + final_path.filename().string());
-  if (!final_path.parent_path().empty()) std::filesystem::create_directories(final_path.parent_path());
+  if (!final_path.parent_path().empty())
+    std::filesystem::create_directories(final_path.parent_path());
   {
     std::optional<VideoFileWriter> writer;
     cv::Mat frame;

@@ -7,9 +7,9 @@ namespace lego {
 namespace {
 
 // COCO-18 limbs as OpenPose draws them.
-constexpr int kLimbs[][2] = {{1, 2},  {1, 5},   {2, 3},   {3, 4},  {5, 6},  {6, 7},
-                             {1, 8},  {8, 9},   {9, 10},  {1, 11}, {11, 12}, {12, 13},
-                             {1, 0},  {0, 14},  {14, 16}, {0, 15}, {15, 17}, {8, 11}};
+constexpr int kLimbs[][2] = {{1, 2}, {1, 5},  {2, 3},   {3, 4},  {5, 6},   {6, 7},
+                             {1, 8}, {8, 9},  {9, 10},  {1, 11}, {11, 12}, {12, 13},
+                             {1, 0}, {0, 14}, {14, 16}, {0, 15}, {15, 17}, {8, 11}};
 
 cv::Point2f P(const Eigen::Vector2d& p) { return {float(p.x()), float(p.y())}; }
 bool Finite(const Eigen::Vector2d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }

@@ -9,9 +9,9 @@
 #include <tuple>
 #include <utility>
 
-#include "tracker/core/random_streams.h"
 #include "tracker/core/field_geometry.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -304,8 +304,8 @@ class SwingPlanner {
         if (mode < 0.45) {
           // Off the top or the bottom of the bat: popped up or chopped back.
           const double sign = play.Chance(0.65) ? 1.0 : -1.0;
-          t = Try(kPlateFrontYM + play.Uniform(0.05, 0.4),
-                  sign * play.Uniform(0.80, 0.93) * r_sum_, true);
+          t = Try(kPlateFrontYM + play.Uniform(0.05, 0.4), sign * play.Uniform(0.80, 0.93) * r_sum_,
+                  true);
         } else if (mode < 0.75) {
           t = Aim(pull_sign_ * play.Uniform(50, 65), play.ClampedNormal(12, 14, -10, 40));
         } else {

@@ -5,11 +5,11 @@
 #include <optional>
 #include <vector>
 
+#include "sim/people/batter_spec.h"
+#include "sim/people/skeleton.h"
 #include "sim/physics/ball_flight.h"
 #include "sim/physics/bat_swing.h"
 #include "sim/physics/batted_ball.h"
-#include "sim/people/batter_spec.h"
-#include "sim/people/skeleton.h"
 
 namespace lego {
 

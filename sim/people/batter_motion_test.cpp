@@ -265,7 +265,8 @@ TEST(BatterMotion, BodyStaysRigidHandsOnBatFeetPlanted) {
     const bool left_handed = c.spec.side == BatterSide::kLeft;
     const int front_ankle = CocoIndex(left_handed ? CocoJoint::kRightAnkle : CocoJoint::kLeftAnkle);
     const int rear_ankle = CocoIndex(left_handed ? CocoJoint::kLeftAnkle : CocoJoint::kRightAnkle);
-    const int bottom_wrist = CocoIndex(left_handed ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
+    const int bottom_wrist =
+        CocoIndex(left_handed ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
     const int top_wrist = CocoIndex(left_handed ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist);
     const double lift_begin = *m.LegLiftTime() - m.style().lift_duration_s;
     const double t_end = m.pitch().StartTime() + 4.0;
@@ -291,8 +292,9 @@ TEST(BatterMotion, BodyStaysRigidHandsOnBatFeetPlanted) {
     for (double t = dt; t < t_end; t += dt) {
       const Pose3d p = m.PoseAt(t);
       for (const auto& [a, b] : bones) {
-        worst_bone = std::max(
-            worst_bone, std::abs((p[CocoIndex(a)] - p[CocoIndex(b)]).norm() - (first[CocoIndex(a)] - first[CocoIndex(b)]).norm()));
+        worst_bone =
+            std::max(worst_bone, std::abs((p[CocoIndex(a)] - p[CocoIndex(b)]).norm() -
+                                          (first[CocoIndex(a)] - first[CocoIndex(b)]).norm()));
       }
       const bool swinging = t >= swing_begin - 0.01 && t <= hold_end + 0.3;
       for (int q = 0; q < kNumCocoJoints; ++q) {
@@ -349,7 +351,8 @@ TEST(BatterMotion, RunsToFirstAfterABallInPlayElseStays) {
     const BatterMotion& m = *c.motion;
     auto pelvis = [&](double t) {
       const Pose3d p = m.PoseAt(t);
-      const Eigen::Vector3d mid = 0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]);
+      const Eigen::Vector3d mid =
+          0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]);
       return Eigen::Vector2d(mid.x(), mid.y());
     };
     if (m.Outcome() == PlayOutcome::kInPlay) {
@@ -411,7 +414,8 @@ TEST(BatterMotion, DeterministicAndMirrored) {
   spec.batter_id = 11;
   const BatterMotion a(spec, pitch, pitch.StartTime(), 5), b(spec, pitch, pitch.StartTime(), 5);
   for (double t : {0.0, 0.3, 0.55, 0.69, 0.72, 1.0, 2.0}) {
-    EXPECT_EQ(a.PoseAt(t)[CocoIndex(CocoJoint::kRightWrist)], b.PoseAt(t)[CocoIndex(CocoJoint::kRightWrist)]);
+    EXPECT_EQ(a.PoseAt(t)[CocoIndex(CocoJoint::kRightWrist)],
+              b.PoseAt(t)[CocoIndex(CocoJoint::kRightWrist)]);
     EXPECT_EQ(a.BatAt(t).tip_m, b.BatAt(t).tip_m);
   }
   EXPECT_EQ(a.ContactTime(), b.ContactTime());

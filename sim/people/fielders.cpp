@@ -1,7 +1,5 @@
 #include "sim/people/fielders.h"
 
-#include "tracker/core/random_streams.h"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -10,11 +8,11 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
 namespace {
-
 
 // A PCG stream keyed by (seed, purpose).
 pcg32 Stream(uint64_t seed, uint64_t purpose) {
@@ -59,7 +57,8 @@ double PelvisZ(const BodyProportions& p, const Eigen::Vector2d& xy, const Eigen:
 
 CatcherMotion::CatcherMotion(double height_m, const Eigen::Vector3d& glove_target_m,
                              double catch_time_s, Hand glove_hand, uint64_t seed)
-    : glove_target_m_(glove_target_m), catch_time_s_(catch_time_s),
+    : glove_target_m_(glove_target_m),
+      catch_time_s_(catch_time_s),
       glove_left_(glove_hand == Hand::kLeft) {
   CheckHeight("CatcherMotion.height_m", height_m);
   if (!glove_target_m.allFinite()) {
@@ -84,23 +83,24 @@ CatcherMotion::CatcherMotion(double height_m, const Eigen::Vector3d& glove_targe
   crouch_.left_ankle_m = Eigen::Vector3d(x0 - 0.16 * h, -0.80, p.AnkleHeight());
   crouch_.right_ankle_m = Eigen::Vector3d(x0 + 0.16 * h, -0.80, p.AnkleHeight());
   const Eigen::Vector2d xy(x0, -0.95);
-  crouch_.pelvis_m << xy, std::min(0.55 + 0.1 * (h - 1.85),
-                                   PelvisZ(p, xy, crouch_.left_ankle_m, crouch_.right_ankle_m, 0.9));
+  crouch_.pelvis_m << xy, std::min(0.55 + 0.1 * (h - 1.85), PelvisZ(p, xy, crouch_.left_ankle_m,
+                                                                    crouch_.right_ankle_m, 0.9));
   crouch_.left_knee_pole = Eigen::Vector3d(-0.7, 1, 0.3);
   crouch_.right_knee_pole = Eigen::Vector3d(0.7, 1, 0.3);
   const double glove_side = glove_left_ ? -1 : 1;  // +x is the catcher's right
   rest_glove_m_ = Eigen::Vector3d(x0 + 0.06 * glove_side, -0.42, 0.40 * h);
   // Bare hand tucked beside the throwing-side knee.
-  const Eigen::Vector3d bare = crouch_.pelvis_m + Eigen::Vector3d(-glove_side * 0.15 * h, 0.20, 0.0);
+  const Eigen::Vector3d bare =
+      crouch_.pelvis_m + Eigen::Vector3d(-glove_side * 0.15 * h, 0.20, 0.0);
   // Body adjustment for the catch: shift the hips toward the ball, then
   // choose lean and sideways tilt (grid search) that bring the glove
   // shoulder comfortably within reach of the catch point.
-  catch_shift_m_ = Eigen::Vector3d(
-      std::clamp(0.35 * (glove_target_m.x() - x0), -0.18, 0.18), 0,
-      std::clamp(0.25 * (glove_target_m.z() - 1.0), 0.0, 0.12));
+  catch_shift_m_ = Eigen::Vector3d(std::clamp(0.35 * (glove_target_m.x() - x0), -0.18, 0.18), 0,
+                                   std::clamp(0.25 * (glove_target_m.z() - 1.0), 0.0, 0.12));
   {
     const double reach = 0.85 * (p.UpperArm() + p.Forearm() + GloveHoldDistance());
-    const int shoulder = CocoIndex(glove_left_ ? CocoJoint::kLeftShoulder : CocoJoint::kRightShoulder);
+    const int shoulder =
+        CocoIndex(glove_left_ ? CocoJoint::kLeftShoulder : CocoJoint::kRightShoulder);
     double best = 1e18;
     for (int i = 0; i <= 16; ++i) {
       for (int k = 0; k <= 16; ++k) {
@@ -146,16 +146,17 @@ BodyTargets CatcherMotion::TargetsAt(double t) const {
   b.pelvis_m.x() += sway_amp_m_ * std::sin(2 * kPi * 0.3 * t + sway_phase_);
   b.pelvis_m.z() += 0.4 * sway_amp_m_ * std::sin(2 * kPi * 0.23 * t + 2 * sway_phase_);
   const double leg = proportions_.Thigh() + proportions_.Shank();
-  b.pelvis_m.z() = std::min(
-      b.pelvis_m.z(), PelvisZ(proportions_, b.pelvis_m.head<2>(), b.left_ankle_m, b.right_ankle_m,
-                              0.95) - 1e-3 * leg);
+  b.pelvis_m.z() = std::min(b.pelvis_m.z(), PelvisZ(proportions_, b.pelvis_m.head<2>(),
+                                                    b.left_ankle_m, b.right_ankle_m, 0.95) -
+                                                1e-3 * leg);
 
   // Glove wrist so that the glove centre (wrist + c along the forearm) is on
   // its path: fixed-point iterations through the IK (c is small).
   const Eigen::Vector3d g = GloveCentreTarget(t);
   const double c = GloveHoldDistance();
   Eigen::Vector3d& wrist = glove_left_ ? b.left_wrist_m : b.right_wrist_m;
-  const int shoulder = CocoIndex(glove_left_ ? CocoJoint::kLeftShoulder : CocoJoint::kRightShoulder);
+  const int shoulder =
+      CocoIndex(glove_left_ ? CocoJoint::kLeftShoulder : CocoJoint::kRightShoulder);
   const int elbow = CocoIndex(glove_left_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow);
   wrist = b.pelvis_m;  // placeholder for the first solve (only the shoulder is used)
   Eigen::Vector3d s = SolvePose(proportions_, b)[shoulder];
@@ -175,8 +176,10 @@ Pose3d CatcherMotion::PoseAt(double t) const { return SolvePose(proportions_, Ta
 
 Eigen::Vector3d CatcherMotion::GloveAt(double t) const {
   const Pose3d pose = PoseAt(t);
-  const Eigen::Vector3d w = pose[CocoIndex(glove_left_ ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist)];
-  const Eigen::Vector3d e = pose[CocoIndex(glove_left_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow)];
+  const Eigen::Vector3d w =
+      pose[CocoIndex(glove_left_ ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist)];
+  const Eigen::Vector3d e =
+      pose[CocoIndex(glove_left_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow)];
   return w + GloveHoldDistance() * (w - e).normalized();
 }
 
@@ -198,10 +201,10 @@ UmpireMotion::UmpireMotion(double height_m, bool batter_right_handed, double set
   // back.
   const double toward = batter_right_handed ? -1 : 1;
   BodyTargets stand;
-  stand.left_ankle_m = Eigen::Vector3d(slot_x - 0.17 * h, y0 + 0.10 + (toward < 0 ? -0.08 : 0.0),
-                                       p.AnkleHeight());
-  stand.right_ankle_m = Eigen::Vector3d(slot_x + 0.17 * h, y0 + 0.10 + (toward > 0 ? -0.08 : 0.0),
-                                        p.AnkleHeight());
+  stand.left_ankle_m =
+      Eigen::Vector3d(slot_x - 0.17 * h, y0 + 0.10 + (toward < 0 ? -0.08 : 0.0), p.AnkleHeight());
+  stand.right_ankle_m =
+      Eigen::Vector3d(slot_x + 0.17 * h, y0 + 0.10 + (toward > 0 ? -0.08 : 0.0), p.AnkleHeight());
   Eigen::Vector2d xy(slot_x, y0);
   stand.pelvis_m << xy, PelvisZ(p, xy, stand.left_ankle_m, stand.right_ankle_m, 0.95);
   stand.trunk_pitch_rad = 0.05;
@@ -210,8 +213,10 @@ UmpireMotion::UmpireMotion(double height_m, bool batter_right_handed, double set
   {
     const Pose3d pose = SolvePose(p, stand);
     const double arm = 0.93 * (p.UpperArm() + p.Forearm());
-    stand.left_wrist_m = pose[CocoIndex(CocoJoint::kLeftShoulder)] + Eigen::Vector3d(-0.06, 0.05, -arm);
-    stand.right_wrist_m = pose[CocoIndex(CocoJoint::kRightShoulder)] + Eigen::Vector3d(0.06, 0.05, -arm);
+    stand.left_wrist_m =
+        pose[CocoIndex(CocoJoint::kLeftShoulder)] + Eigen::Vector3d(-0.06, 0.05, -arm);
+    stand.right_wrist_m =
+        pose[CocoIndex(CocoJoint::kRightShoulder)] + Eigen::Vector3d(0.06, 0.05, -arm);
     stand.left_elbow_pole = Eigen::Vector3d(-0.3, -1, 0);
     stand.right_elbow_pole = Eigen::Vector3d(0.3, -1, 0);
   }
@@ -220,8 +225,8 @@ UmpireMotion::UmpireMotion(double height_m, bool batter_right_handed, double set
   // hands on the knees.
   BodyTargets set = stand;
   xy = Eigen::Vector2d(slot_x, y0 - 0.06);
-  set.pelvis_m << xy, std::min(0.53 * h - 0.30,
-                               PelvisZ(p, xy, set.left_ankle_m, set.right_ankle_m, 0.9));
+  set.pelvis_m << xy,
+      std::min(0.53 * h - 0.30, PelvisZ(p, xy, set.left_ankle_m, set.right_ankle_m, 0.9));
   set.trunk_pitch_rad = 0.60;
   set.head_pitch_rad = -0.55;
   set.left_knee_pole = Eigen::Vector3d(-0.6, 1, 0.2);
@@ -229,7 +234,8 @@ UmpireMotion::UmpireMotion(double height_m, bool batter_right_handed, double set
   {
     const Pose3d pose = SolvePose(p, set);
     set.left_wrist_m = pose[CocoIndex(CocoJoint::kLeftKnee)] + Eigen::Vector3d(0.03, -0.02, 0.07);
-    set.right_wrist_m = pose[CocoIndex(CocoJoint::kRightKnee)] + Eigen::Vector3d(-0.03, -0.02, 0.07);
+    set.right_wrist_m =
+        pose[CocoIndex(CocoJoint::kRightKnee)] + Eigen::Vector3d(-0.03, -0.02, 0.07);
     set.left_elbow_pole = Eigen::Vector3d(-1, -0.2, 0);
     set.right_elbow_pole = Eigen::Vector3d(1, -0.2, 0);
   }
@@ -244,9 +250,8 @@ Pose3d UmpireMotion::PoseAt(double t) const {
   b.pelvis_m.x() += sway_amp_m_ * std::sin(2 * kPi * 0.25 * t + sway_phase_);
   b.pelvis_m.y() += 0.5 * sway_amp_m_ * std::sin(2 * kPi * 0.19 * t + 3 * sway_phase_);
   // Keep both feet within reach while swaying (they stay planted).
-  b.pelvis_m.z() = std::min(
-      b.pelvis_m.z(), PelvisZ(proportions_, b.pelvis_m.head<2>(), b.left_ankle_m, b.right_ankle_m,
-                              0.965));
+  b.pelvis_m.z() = std::min(b.pelvis_m.z(), PelvisZ(proportions_, b.pelvis_m.head<2>(),
+                                                    b.left_ankle_m, b.right_ankle_m, 0.965));
   return SolvePose(proportions_, b);
 }
 

@@ -12,11 +12,16 @@ namespace {
 
 const std::vector<std::pair<CocoJoint, CocoJoint>>& Bones() {
   static const std::vector<std::pair<CocoJoint, CocoJoint>> bones = {
-      {CocoJoint::kRightShoulder, CocoJoint::kRightElbow}, {CocoJoint::kRightElbow, CocoJoint::kRightWrist},
-      {CocoJoint::kLeftShoulder, CocoJoint::kLeftElbow},   {CocoJoint::kLeftElbow, CocoJoint::kLeftWrist},
-      {CocoJoint::kRightHip, CocoJoint::kRightKnee},       {CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
-      {CocoJoint::kLeftHip, CocoJoint::kLeftKnee},         {CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle},
-      {CocoJoint::kLeftHip, CocoJoint::kRightHip},         {CocoJoint::kLeftShoulder, CocoJoint::kRightShoulder}};
+      {CocoJoint::kRightShoulder, CocoJoint::kRightElbow},
+      {CocoJoint::kRightElbow, CocoJoint::kRightWrist},
+      {CocoJoint::kLeftShoulder, CocoJoint::kLeftElbow},
+      {CocoJoint::kLeftElbow, CocoJoint::kLeftWrist},
+      {CocoJoint::kRightHip, CocoJoint::kRightKnee},
+      {CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
+      {CocoJoint::kLeftHip, CocoJoint::kLeftKnee},
+      {CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle},
+      {CocoJoint::kLeftHip, CocoJoint::kRightHip},
+      {CocoJoint::kLeftShoulder, CocoJoint::kRightShoulder}};
   return bones;
 }
 
@@ -28,7 +33,9 @@ void ExpectRigidPlantedAndCalm(const Motion& m, double t0, double t1, double max
   for (double t = t0 + 1e-3; t < t1; t += 1e-3) {
     const Pose3d p = m.PoseAt(t);
     for (const auto& [a, b] : Bones()) {
-      ASSERT_NEAR((p[CocoIndex(a)] - p[CocoIndex(b)]).norm(), (ref[CocoIndex(a)] - ref[CocoIndex(b)]).norm(), 1e-6) << t;
+      ASSERT_NEAR((p[CocoIndex(a)] - p[CocoIndex(b)]).norm(),
+                  (ref[CocoIndex(a)] - ref[CocoIndex(b)]).norm(), 1e-6)
+          << t;
     }
     for (CocoJoint a : {CocoJoint::kLeftAnkle, CocoJoint::kRightAnkle}) {
       ASSERT_LT((p[CocoIndex(a)] - ref[CocoIndex(a)]).norm(), 1e-3) << "foot moved at t=" << t;
@@ -44,7 +51,8 @@ TEST(CatcherMotion, CrouchesBehindThePlateFacingThePitcher) {
   const CatcherMotion c(1.85, Eigen::Vector3d(0.1, CatcherMotion::kGlovePlaneYM, 0.7), 2.0,
                         Hand::kLeft, 3);
   const Pose3d p = c.PoseAt(0.5);
-  const Eigen::Vector3d hips = 0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]);
+  const Eigen::Vector3d hips =
+      0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]);
   EXPECT_NEAR(hips.z(), 0.55, 0.05);
   EXPECT_GE(hips.y(), -1.0);
   EXPECT_LE(hips.y(), -0.9);
@@ -81,7 +89,8 @@ TEST(CatcherMotion, GloveArrivesAtTheCatchPointOnTime) {
       }
       // The glove is on the gloved hand.
       const Pose3d p = c.PoseAt(catch_time);
-      const int wrist = CocoIndex(glove == Hand::kLeft ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist);
+      const int wrist =
+          CocoIndex(glove == Hand::kLeft ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist);
       EXPECT_NEAR((c.GloveAt(catch_time) - p[wrist]).norm(), c.GloveHoldDistance(), 1e-9);
     }
   }
@@ -94,7 +103,8 @@ TEST(CatcherMotion, BonesConstantFeetPlantedAndCalm) {
 
 TEST(CatcherMotion, RejectsBadInput) {
   EXPECT_THROW(CatcherMotion(1.0, Eigen::Vector3d(0, -0.45, 0.7), 1, Hand::kLeft, 1), InputError);
-  EXPECT_THROW(CatcherMotion(1.8, Eigen::Vector3d(0, std::nan(""), 0.7), 1, Hand::kLeft, 1), InputError);
+  EXPECT_THROW(CatcherMotion(1.8, Eigen::Vector3d(0, std::nan(""), 0.7), 1, Hand::kLeft, 1),
+               InputError);
 }
 
 TEST(UmpireMotion, SetsBehindTheCatcherInTheSlot) {
@@ -102,7 +112,8 @@ TEST(UmpireMotion, SetsBehindTheCatcherInTheSlot) {
     const UmpireMotion u(1.85, rhb, 2.0, 4);
     const Pose3d stand = u.PoseAt(0.5), set = u.PoseAt(2.0);
     auto hips = [](const Pose3d& p) {
-      return Eigen::Vector3d(0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]));
+      return Eigen::Vector3d(
+          0.5 * (p[CocoIndex(CocoJoint::kLeftHip)] + p[CocoIndex(CocoJoint::kRightHip)]));
     };
     EXPECT_NEAR(hips(stand).y(), -1.8, 0.1);
     EXPECT_NEAR(hips(set).y(), -1.8, 0.15);
@@ -111,15 +122,20 @@ TEST(UmpireMotion, SetsBehindTheCatcherInTheSlot) {
     // Dropped: hips at least 15 cm lower, trunk leaning, hands on the knees.
     EXPECT_LT(hips(set).z(), hips(stand).z() - 0.15);
     EXPECT_GT(set[CocoIndex(CocoJoint::kNeck)].y(), hips(set).y() + 0.2);
-    EXPECT_LT((set[CocoIndex(CocoJoint::kLeftWrist)] - set[CocoIndex(CocoJoint::kLeftKnee)]).norm(), 0.15);
-    EXPECT_LT((set[CocoIndex(CocoJoint::kRightWrist)] - set[CocoIndex(CocoJoint::kRightKnee)]).norm(), 0.15);
+    EXPECT_LT((set[CocoIndex(CocoJoint::kLeftWrist)] - set[CocoIndex(CocoJoint::kLeftKnee)]).norm(),
+              0.15);
+    EXPECT_LT(
+        (set[CocoIndex(CocoJoint::kRightWrist)] - set[CocoIndex(CocoJoint::kRightKnee)]).norm(),
+        0.15);
     // Head above the catcher's (the catcher's head is below 1.2 m).
     EXPECT_GT(set[CocoIndex(CocoJoint::kNose)].z(), 1.2);
     EXPECT_LT(u.SetStartTime(), u.SetTime());
     // Slight sway while set.
     double moved = 0;
     for (double t = 2.0; t < 3.4; t += 0.05) {
-      moved = std::max(moved, (u.PoseAt(t)[CocoIndex(CocoJoint::kNeck)] - set[CocoIndex(CocoJoint::kNeck)]).norm());
+      moved = std::max(
+          moved,
+          (u.PoseAt(t)[CocoIndex(CocoJoint::kNeck)] - set[CocoIndex(CocoJoint::kNeck)]).norm());
     }
     EXPECT_GT(moved, 0.002);
     EXPECT_LT(moved, 0.05);

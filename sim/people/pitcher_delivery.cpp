@@ -1,7 +1,5 @@
 #include "sim/people/pitcher_delivery.h"
 
-#include "tracker/core/random_streams.h"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <sstream>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -109,12 +108,12 @@ ArmPoint ArmFromAngles(const TrunkFrame& fr, double upper, double fore, double h
 
 // How the pitch type changes the arm action (small on purpose).
 struct TypeArm {
-  double slot_deg = 0;       // added to the arm slot
-  double rotation_deg = 0;   // added to the forearm rotation at release
-  double flexion_deg = 0;    // added to the elbow flexion at release
-  double arm_speed = 1.0;    // hand-speed factor
+  double slot_deg = 0;         // added to the arm slot
+  double rotation_deg = 0;     // added to the forearm rotation at release
+  double flexion_deg = 0;      // added to the elbow flexion at release
+  double arm_speed = 1.0;      // hand-speed factor
   double release_shift_s = 0;  // release earlier (<0) relative to foot plant
-  double extension_m = 0;    // added to the extension
+  double extension_m = 0;      // added to the extension
 };
 TypeArm TypeArmFor(const std::string& type) {
   TypeArm t;
@@ -548,8 +547,7 @@ class DeliveryKeyer {
     }
     const Eigen::Vector2d xy =
         peak.pelvis_m.head<2>() + lo * (plant.pelvis_m.head<2>() - peak.pelvis_m.head<2>());
-    t->pelvis_m << xy,
-        std::min(z, PelvisZFor(xy, t->pelvis_yaw_rad, {{1, pivot_}}, frac));
+    t->pelvis_m << xy, std::min(z, PelvisZFor(xy, t->pelvis_yaw_rad, {{1, pivot_}}, frac));
   }
 
   // ---- Early stride (0.45 of the way from the peak to the heel lift): the
@@ -575,8 +573,7 @@ class DeliveryKeyer {
       const double el = std::asin(std::clamp(peak_knee_dir.z(), -0.9, 0.9)) - 0.30;
       const Eigen::Vector3d knee =
           hip + p_.Thigh() * (std::cos(el) * dir_h + std::sin(el) * Eigen::Vector3d::UnitZ());
-      s1.left_ankle_m =
-          knee + p_.Shank() * (-Eigen::Vector3d::UnitZ() + 0.25 * dir_h).normalized();
+      s1.left_ankle_m = knee + p_.Shank() * (-Eigen::Vector3d::UnitZ() + 0.25 * dir_h).normalized();
       const Eigen::Vector3d d = (s1.left_ankle_m - hip).normalized();
       s1.left_knee_pole = (knee - hip) - (knee - hip).dot(d) * d;
     }
@@ -626,10 +623,9 @@ class DeliveryKeyer {
       mer.trunk_roll_rad = 0.6 * roll_r_;
       mer.left_ankle_m = front_;
       const Eigen::Vector2d xy = mer.pelvis_m.head<2>();
-      mer.pelvis_m.z() = std::min(mer.pelvis_m.z(),
-                                  PelvisZFor(xy, mer.pelvis_yaw_rad, {{-1, front_}}, 0.95));
-      mer.right_ankle_m =
-          Reachable(mer, 1, pivot_ + Eigen::Vector3d(0.02, -0.12, 0.07), 0.975);
+      mer.pelvis_m.z() =
+          std::min(mer.pelvis_m.z(), PelvisZFor(xy, mer.pelvis_yaw_rad, {{-1, front_}}, 0.95));
+      mer.right_ankle_m = Reachable(mer, 1, pivot_ + Eigen::Vector3d(0.02, -0.12, 0.07), 0.975);
       KneesForward(&mer);
       mer.left_knee_pole = Facing(mer.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
       mer.right_knee_pole = Facing(mer.pelvis_yaw_rad) - 0.4 * Eigen::Vector3d::UnitZ();
@@ -644,8 +640,8 @@ class DeliveryKeyer {
       e.trunk_yaw_rad = plant.trunk_yaw_rad - 0.45;
       e.left_ankle_m = front_;
       const Eigen::Vector2d xy = e.pelvis_m.head<2>();
-      e.pelvis_m.z() = std::min(e.pelvis_m.z(),
-                                PelvisZFor(xy, e.pelvis_yaw_rad, {{-1, front_}}, 0.95));
+      e.pelvis_m.z() =
+          std::min(e.pelvis_m.z(), PelvisZFor(xy, e.pelvis_yaw_rad, {{-1, front_}}, 0.95));
       e.right_ankle_m = Reachable(e, 1, 0.5 * (plant.right_ankle_m + mer.right_ankle_m), 0.975);
       LookHome(&e);
       keys_.push_back({foot_plant_s_ + 0.5 * (mer_s_ - foot_plant_s_), e});
@@ -655,9 +651,9 @@ class DeliveryKeyer {
   // ---- Release key: the back ankle dragged off the rubber, glove tucked.
   void ReleaseKey(BodyTargets* rel_key) {
     BodyTargets& rel = *rel_key;
-    rel.right_ankle_m = Reachable(rel, 1, Eigen::Vector3d(pivot_.x() + 0.06, pivot_.y() - 0.30,
-                                                          top_z_ + ankle_ + 0.10),
-                                  0.975);
+    rel.right_ankle_m = Reachable(
+        rel, 1, Eigen::Vector3d(pivot_.x() + 0.06, pivot_.y() - 0.30, top_z_ + ankle_ + 0.10),
+        0.975);
     rel.right_knee_pole = Facing(rel.pelvis_yaw_rad) - 0.3 * Eigen::Vector3d::UnitZ();
     GloveTucked(&rel, 0.10, 0.12, 0.02);
     LookHome(&rel);
@@ -700,8 +696,8 @@ class DeliveryKeyer {
     f1.trunk_pitch_rad = std::min(pitch_r_ + 0.2, 0.95);
     f1.trunk_roll_rad = 0.5 * roll_r_;
     Eigen::Vector2d xy = rel.pelvis_m.head<2>() + Eigen::Vector2d(0.06, -0.16);
-    f1.pelvis_m << xy, std::min(rel.pelvis_m.z() - 0.05,
-                                PelvisZFor(xy, f1.pelvis_yaw_rad, {{-1, front_}}, 0.95));
+    f1.pelvis_m << xy,
+        std::min(rel.pelvis_m.z() - 0.05, PelvisZFor(xy, f1.pelvis_yaw_rad, {{-1, front_}}, 0.95));
     // Back leg off the rubber: thigh 35° behind, knee bent 80°, foot up behind.
     SwingLeg(&f1, -35 * kDeg, 80 * kDeg, 0.0);
     f1.left_knee_pole = Facing(f1.pelvis_yaw_rad) + 0.3 * Eigen::Vector3d::UnitZ();
@@ -715,8 +711,8 @@ class DeliveryKeyer {
     f2.trunk_pitch_rad = std::min(pitch_r_ + 0.1, 0.85);
     f2.trunk_roll_rad = 0;
     xy = f1.pelvis_m.head<2>() + Eigen::Vector2d(0.10, -0.06);
-    f2.pelvis_m << xy, std::min(f1.pelvis_m.z(),
-                                PelvisZFor(xy, f2.pelvis_yaw_rad, {{-1, front_}}, 0.94));
+    f2.pelvis_m << xy,
+        std::min(f1.pelvis_m.z(), PelvisZFor(xy, f2.pelvis_yaw_rad, {{-1, front_}}, 0.94));
     // Swinging through: thigh 40° forward, knee bent 65°, drifting outward.
     SwingLeg(&f2, 40 * kDeg, 65 * kDeg, 12 * kDeg);
     GloveTucked(&f2, 0.12, 0.18, 0.02);
@@ -772,16 +768,16 @@ class DeliveryKeyer {
   const double rubber_y_ = MoundGeometry::kRubberFrontYM;
   const double top_z_ = MoundGeometry::kRubberTopZM;
   const Eigen::Vector3d pivot_{d_.rubber_x_m, rubber_y_ - 0.05, top_z_ + ankle_};
-  const double ball_y_ = rubber_y_ - (style_.release_extension_m + type_.extension_m +
-                                      d_.extension_jitter_m);
+  const double ball_y_ =
+      rubber_y_ - (style_.release_extension_m + type_.extension_m + d_.extension_jitter_m);
   // The ball leaves 0.05–0.45 m in front of the stride ankle: a stride that
   // disagrees with the extension is moved into that range.
   const double stride_y_ =
       std::clamp(pivot_.y() - style_.stride_length * h_, ball_y_ + 0.05, ball_y_ + 0.45);
   // The stride ankle at the plant; the release solve may lengthen the stride.
-  Eigen::Vector3d front_{d_.rubber_x_m + d_.stride_x_m, stride_y_,
-                         MoundGeometry::HeightAt(d_.rubber_x_m + d_.stride_x_m, stride_y_) +
-                             ankle_};
+  Eigen::Vector3d front_{
+      d_.rubber_x_m + d_.stride_x_m, stride_y_,
+      MoundGeometry::HeightAt(d_.rubber_x_m + d_.stride_x_m, stride_y_) + ankle_};
   // Release arm: slot, trunk roll and yaw; shoulders ~10° short of square at
   // release; the upper arm ~10° behind their plane for high slots, up to 20°
   // in front of it for sidearm (a low arm reaches forward by horizontal
@@ -820,7 +816,8 @@ PitcherStyle DrawPitcherStyle(uint64_t seed, int pitcher_id) {
   // about half of the height spread and a third of the extension spread.
   const double slot01 = (s.arm_slot_deg - 25) / 50;
   s.release_extension_m = 1.75 + 0.4 * (0.35 * slot01 + 0.65 * Uniform(rng, 0, 1));
-  s.release_height_m = std::clamp(1.6 + 0.35 * (0.5 * slot01 + 0.5 * Uniform(rng, 0, 1)), 1.6, 1.95);
+  s.release_height_m =
+      std::clamp(1.6 + 0.35 * (0.5 * slot01 + 0.5 * Uniform(rng, 0, 1)), 1.6, 1.95);
   return s;
 }
 
@@ -855,12 +852,11 @@ double PitcherDelivery::Curve::At(double t) const {
   const double s = (t - t_[i]) / h;
   const double m0 = Tangent(i), m1 = Tangent(i + 1);
   const double s2 = s * s, s3 = s2 * s;
-  return (2 * s3 - 3 * s2 + 1) * v_[i] + (s3 - 2 * s2 + s) * h * m0 + (-2 * s3 + 3 * s2) * v_[i + 1] +
-         (s3 - s2) * h * m1;
+  return (2 * s3 - 3 * s2 + 1) * v_[i] + (s3 - 2 * s2 + s) * h * m0 +
+         (-2 * s3 + 3 * s2) * v_[i + 1] + (s3 - s2) * h * m1;
 }
 
-PitcherDelivery::PitcherDelivery(const PitcherSpec& spec, const PitcherStyle& style,
-                                 uint64_t seed)
+PitcherDelivery::PitcherDelivery(const PitcherSpec& spec, const PitcherStyle& style, uint64_t seed)
     : spec_(spec), style_(style) {
   spec.Check();
   style.Check();
@@ -916,10 +912,10 @@ PitcherDelivery::PitcherDelivery(const PitcherSpec& spec, const PitcherStyle& st
     jac.col(k) = velocity(r) - v0;
   }
   const Eigen::DiagonalMatrix<double, 3> w(0.3, 1.0, 1.0);
-  const Eigen::Matrix3d reg = 0.05 * Eigen::Vector3d(1 / (scale[0] * scale[0]),
-                                                     1 / (scale[1] * scale[1]),
-                                                     1 / (scale[2] * scale[2]))
-                                         .asDiagonal();
+  const Eigen::Matrix3d reg =
+      0.05 * Eigen::Vector3d(1 / (scale[0] * scale[0]), 1 / (scale[1] * scale[1]),
+                             1 / (scale[2] * scale[2]))
+                 .asDiagonal();
   const Eigen::Matrix3d jtw = jac.transpose() * w;
   Eigen::Vector3d rates = r0 + (jtw * jac + reg).ldlt().solve(jtw * (wanted - v0));
   // Monotone internal rotation from MER (zero rate) to release needs
@@ -950,10 +946,10 @@ PitcherDelivery::PitcherDelivery(const PitcherSpec& spec, const PitcherStyle& st
 }
 
 void PitcherDelivery::Build() {
-  DeliveryKeyer keyer(spec_, style_, proportions_,
-                      {rubber_x_m_, stride_x_m_, tempo_jitter_, extension_jitter_m_,
-                       height_jitter_m_},
-                      BallHoldDistance());
+  DeliveryKeyer keyer(
+      spec_, style_, proportions_,
+      {rubber_x_m_, stride_x_m_, tempo_jitter_, extension_jitter_m_, height_jitter_m_},
+      BallHoldDistance());
   first_movement_s_ = keyer.FirstMovementTime();
   foot_plant_s_ = keyer.FootPlantTime();
   release_s_ = keyer.ReleaseTime();
@@ -999,8 +995,7 @@ void PitcherDelivery::BuildArm(double rot_rate, double abd_rate, double hor_rate
 
 BodyTargets PitcherDelivery::RightHandedTargetsAt(double t) const {
   BodyTargets targets = body_.TargetsAt(t);
-  const double w =
-      SmoothStep((t - arm_blend_start_s_) / (arm_blend_end_s_ - arm_blend_start_s_));
+  const double w = SmoothStep((t - arm_blend_start_s_) / (arm_blend_end_s_ - arm_blend_start_s_));
   if (w > 0) {
     const TrunkFrame fr = FrameOf(SolvePose(proportions_, targets), targets.pelvis_m);
     const ArmPoint a =
@@ -1042,8 +1037,10 @@ double PitcherDelivery::BallHoldDistance() const { return 0.045 * proportions_.h
 
 Eigen::Vector3d PitcherDelivery::BallInHand(double t) const {
   const Pose3d pose = PoseAt(t);
-  const Eigen::Vector3d wrist = pose[CocoIndex(mirror_ ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist)];
-  const Eigen::Vector3d elbow = pose[CocoIndex(mirror_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow)];
+  const Eigen::Vector3d wrist =
+      pose[CocoIndex(mirror_ ? CocoJoint::kLeftWrist : CocoJoint::kRightWrist)];
+  const Eigen::Vector3d elbow =
+      pose[CocoIndex(mirror_ ? CocoJoint::kLeftElbow : CocoJoint::kRightElbow)];
   return wrist + BallHoldDistance() * (wrist - elbow).normalized();
 }
 

@@ -7,22 +7,26 @@
 #include <string>
 #include <vector>
 
-#include "sim/scene/mound_geometry.h"
 #include "sim/people/pitcher_spec.h"
 #include "sim/people/skeleton.h"
+#include "sim/scene/mound_geometry.h"
 
 namespace lego {
 
 // A pitcher's personal mechanics, constant over his pitches.
 struct PitcherStyle {
-  double tempo = 1.0;               // duration multiplier of the pre-plant phases (> 1 slower)
-  double leg_lift_height = 0.6;     // stride knee height at the windup's peak above the mound, fraction of height (0.8 of it in the stretch)
-  double stride_length = 0.8;       // pivot ankle to stride ankle at foot plant (along -y), fraction of height; moved
-                                    // into the range that puts the ball 0.05–0.45 m ahead of the stride ankle at the
-                                    // extension, and lengthened (to at most 0.88) when the body cannot reach it
-  double arm_slot_deg = 45;         // shoulder->ball at release from horizontal seen from behind: 0 sidearm, 90 over the top
-  double release_extension_m = 1.95;  // release distance in front of the rubber's front edge (along -y)
-  double release_height_m = 1.78;     // release height above the plate level
+  double tempo = 1.0;            // duration multiplier of the pre-plant phases (> 1 slower)
+  double leg_lift_height = 0.6;  // stride knee height at the windup's peak above the mound,
+                                 // fraction of height (0.8 of it in the stretch)
+  double stride_length =
+      0.8;  // pivot ankle to stride ankle at foot plant (along -y), fraction of height; moved
+            // into the range that puts the ball 0.05–0.45 m ahead of the stride ankle at the
+            // extension, and lengthened (to at most 0.88) when the body cannot reach it
+  double arm_slot_deg =
+      45;  // shoulder->ball at release from horizontal seen from behind: 0 sidearm, 90 over the top
+  double release_extension_m =
+      1.95;  // release distance in front of the rubber's front edge (along -y)
+  double release_height_m = 1.78;  // release height above the plate level
 
   // Throws InputError naming the field unless: tempo in [0.5, 2]; leg_lift_height
   // in [0.3, 0.75]; stride_length in [0.5, 1.0]; arm_slot_deg in [0, 90];
@@ -35,7 +39,6 @@ struct PitcherStyle {
 // stride 0.72–0.88, arm slot 25–75°, extension 1.75–2.15 m, release height
 // 1.6–1.95 m (higher slots tend to release higher). Always passes Check().
 PitcherStyle DrawPitcherStyle(uint64_t seed, int pitcher_id);
-
 
 // The full body motion of one pitch, a pure function of (spec, style, seed).
 // World frame as in DESIGN.md; the pitcher starts on the rubber facing home

@@ -30,12 +30,18 @@ PitcherSpec Spec(int id, PitchingPosition pos, Hand hand, const std::string& typ
 
 const std::vector<std::pair<CocoJoint, CocoJoint>>& Bones() {
   static const std::vector<std::pair<CocoJoint, CocoJoint>> bones = {
-      {CocoJoint::kRightShoulder, CocoJoint::kRightElbow}, {CocoJoint::kRightElbow, CocoJoint::kRightWrist},
-      {CocoJoint::kLeftShoulder, CocoJoint::kLeftElbow},   {CocoJoint::kLeftElbow, CocoJoint::kLeftWrist},
-      {CocoJoint::kRightHip, CocoJoint::kRightKnee},       {CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
-      {CocoJoint::kLeftHip, CocoJoint::kLeftKnee},         {CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle},
-      {CocoJoint::kLeftHip, CocoJoint::kRightHip},         {CocoJoint::kLeftShoulder, CocoJoint::kRightShoulder},
-      {CocoJoint::kNeck, CocoJoint::kNose},                {CocoJoint::kNose, CocoJoint::kLeftEye},
+      {CocoJoint::kRightShoulder, CocoJoint::kRightElbow},
+      {CocoJoint::kRightElbow, CocoJoint::kRightWrist},
+      {CocoJoint::kLeftShoulder, CocoJoint::kLeftElbow},
+      {CocoJoint::kLeftElbow, CocoJoint::kLeftWrist},
+      {CocoJoint::kRightHip, CocoJoint::kRightKnee},
+      {CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
+      {CocoJoint::kLeftHip, CocoJoint::kLeftKnee},
+      {CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle},
+      {CocoJoint::kLeftHip, CocoJoint::kRightHip},
+      {CocoJoint::kLeftShoulder, CocoJoint::kRightShoulder},
+      {CocoJoint::kNeck, CocoJoint::kNose},
+      {CocoJoint::kNose, CocoJoint::kLeftEye},
       {CocoJoint::kRightEye, CocoJoint::kRightEar}};
   return bones;
 }
@@ -96,21 +102,25 @@ TEST(PitcherStyle, CheckNamesTheField) {
 }
 
 TEST(PitcherDelivery, BoneLengthsConstantEveryMillisecond) {
-  for (const auto& [pos, hand] :
-       {std::pair{PitchingPosition::kWindup, Hand::kRight}, std::pair{PitchingPosition::kStretch, Hand::kLeft}}) {
+  for (const auto& [pos, hand] : {std::pair{PitchingPosition::kWindup, Hand::kRight},
+                                  std::pair{PitchingPosition::kStretch, Hand::kLeft}}) {
     const PitcherDelivery d(Spec(3, pos, hand, "CU"), DrawPitcherStyle(1, 3), 9);
     const Pose3d ref = d.PoseAt(-1.0);
     for (double t = d.FirstMovementTime() - 0.2; t < d.ReleaseTime() + 1.2; t += 1e-3) {
       const Pose3d p = d.PoseAt(t);
       for (const auto& [a, b] : Bones()) {
-        ASSERT_NEAR((p[CocoIndex(a)] - p[CocoIndex(b)]).norm(), (ref[CocoIndex(a)] - ref[CocoIndex(b)]).norm(), 1e-6)
+        ASSERT_NEAR((p[CocoIndex(a)] - p[CocoIndex(b)]).norm(),
+                    (ref[CocoIndex(a)] - ref[CocoIndex(b)]).norm(), 1e-6)
             << "t=" << t << " bone " << CocoIndex(a) << "-" << CocoIndex(b);
       }
     }
     // And those lengths are the proportions'.
     const BodyProportions& bp = d.proportions();
-    EXPECT_NEAR((ref[CocoIndex(CocoJoint::kLeftHip)] - ref[CocoIndex(CocoJoint::kLeftKnee)]).norm(), bp.Thigh(), 1e-9);
-    EXPECT_NEAR((ref[CocoIndex(CocoJoint::kRightElbow)] - ref[CocoIndex(CocoJoint::kRightWrist)]).norm(), bp.Forearm(), 1e-9);
+    EXPECT_NEAR((ref[CocoIndex(CocoJoint::kLeftHip)] - ref[CocoIndex(CocoJoint::kLeftKnee)]).norm(),
+                bp.Thigh(), 1e-9);
+    EXPECT_NEAR(
+        (ref[CocoIndex(CocoJoint::kRightElbow)] - ref[CocoIndex(CocoJoint::kRightWrist)]).norm(),
+        bp.Forearm(), 1e-9);
   }
 }
 
@@ -152,7 +162,8 @@ TEST(PitcherDelivery, ReleasePointMatchesStyleAndReferenceNumbers) {
   for (int id = 0; id < 200; ++id) {
     const PitcherStyle style = DrawPitcherStyle(7, id);
     const Hand hand = id % 4 == 0 ? Hand::kLeft : Hand::kRight;
-    const PitcherDelivery d(Spec(id, PitchingPosition::kStretch, hand, types[id % 9]), style, 100 + id);
+    const PitcherDelivery d(Spec(id, PitchingPosition::kStretch, hand, types[id % 9]), style,
+                            100 + id);
     const Eigen::Vector3d r = d.ReleasePoint();
     EXPECT_LT((r - d.BallInHand(d.ReleaseTime())).norm(), 1e-12);
     // y = rubber - extension, within the pitch type's and the pitch's small
@@ -189,8 +200,10 @@ TEST(PitcherDelivery, OnlyTheThrowingArmExceeds40MetresPerSecondDuringAccelerati
     const Hand hand = id % 2 ? Hand::kLeft : Hand::kRight;
     const PitchingPosition pos = id % 3 ? PitchingPosition::kWindup : PitchingPosition::kStretch;
     const PitcherDelivery d(Spec(id, pos, hand, id % 2 ? "SL" : "FF"), DrawPitcherStyle(5, id), id);
-    const int wrist = CocoIndex(hand == Hand::kRight ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
-    const int elbow = CocoIndex(hand == Hand::kRight ? CocoJoint::kRightElbow : CocoJoint::kLeftElbow);
+    const int wrist =
+        CocoIndex(hand == Hand::kRight ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
+    const int elbow =
+        CocoIndex(hand == Hand::kRight ? CocoJoint::kRightElbow : CocoJoint::kLeftElbow);
     const double dt = 1e-3;
     Pose3d prev = d.PoseAt(d.FirstMovementTime() - 0.1);
     double arm_peak = 0;
@@ -224,7 +237,8 @@ TEST(PitcherDelivery, BallInHandIsContinuousAndFastAtRelease) {
     }
     // The ball stays within a hand's length of the wrist.
     const Pose3d pose = d.PoseAt(d.ReleaseTime());
-    const int wrist = CocoIndex(hand == Hand::kRight ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
+    const int wrist =
+        CocoIndex(hand == Hand::kRight ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
     EXPECT_NEAR((d.ReleasePoint() - pose[wrist]).norm(), d.BallHoldDistance(), 1e-9);
     EXPECT_GT(d.BallHoldDistance(), 0.04);
     EXPECT_LT(d.BallHoldDistance(), 0.12);
@@ -234,7 +248,8 @@ TEST(PitcherDelivery, BallInHandIsContinuousAndFastAtRelease) {
     EXPECT_GT(v.norm(), 0.8 * 94 * 0.44704);
     EXPECT_LT(v.norm(), 1.0 * 94 * 0.44704);
     EXPECT_LT(v.y(), -0.95 * v.norm());
-    const Eigen::Vector3d to_plate = (Eigen::Vector3d(0, 0.43, 0.75) - d.ReleasePoint()).normalized();
+    const Eigen::Vector3d to_plate =
+        (Eigen::Vector3d(0, 0.43, 0.75) - d.ReleasePoint()).normalized();
     EXPECT_GT(v.normalized().dot(to_plate), std::cos(0.15));
   }
 }
@@ -242,11 +257,14 @@ TEST(PitcherDelivery, BallInHandIsContinuousAndFastAtRelease) {
 TEST(PitcherDelivery, PivotFootOnRubberThenStrideFootPlanted) {
   for (int id = 0; id < 20; ++id) {
     const Hand hand = id % 2 ? Hand::kLeft : Hand::kRight;
-    const PitchingPosition pos = id % 4 < 2 ? PitchingPosition::kWindup : PitchingPosition::kStretch;
+    const PitchingPosition pos =
+        id % 4 < 2 ? PitchingPosition::kWindup : PitchingPosition::kStretch;
     const PitcherDelivery d(Spec(id, pos, hand), DrawPitcherStyle(11, id), id);
     const double ankle_h = d.proportions().AnkleHeight();
-    const int pivot = CocoIndex(hand == Hand::kRight ? CocoJoint::kRightAnkle : CocoJoint::kLeftAnkle);
-    const int stride = CocoIndex(hand == Hand::kRight ? CocoJoint::kLeftAnkle : CocoJoint::kRightAnkle);
+    const int pivot =
+        CocoIndex(hand == Hand::kRight ? CocoJoint::kRightAnkle : CocoJoint::kLeftAnkle);
+    const int stride =
+        CocoIndex(hand == Hand::kRight ? CocoJoint::kLeftAnkle : CocoJoint::kRightAnkle);
     // Pivot foot on the rubber (its front edge within a foot length, at the
     // rubber's height) from the set until well into the stride.
     const double stride_mid = 0.5 * (d.LegPeakTime() + d.FootPlantTime());
@@ -272,13 +290,15 @@ TEST(PitcherDelivery, PivotFootOnRubberThenStrideFootPlanted) {
 TEST(PitcherDelivery, FeetNeverGoBelowTheMound) {
   for (int id = 0; id < 10; ++id) {
     const PitchingPosition pos = id % 2 ? PitchingPosition::kWindup : PitchingPosition::kStretch;
-    const PitcherDelivery d(Spec(id, pos, id % 3 ? Hand::kRight : Hand::kLeft), DrawPitcherStyle(13, id), id);
+    const PitcherDelivery d(Spec(id, pos, id % 3 ? Hand::kRight : Hand::kLeft),
+                            DrawPitcherStyle(13, id), id);
     for (double t = d.FirstMovementTime(); t < d.ReleaseTime() + 1.5; t += 2e-3) {
       const Pose3d p = d.PoseAt(t);
       for (CocoJoint a : {CocoJoint::kLeftAnkle, CocoJoint::kRightAnkle}) {
         const Eigen::Vector3d v = p[CocoIndex(a)];
         // Rules: flat at 10 in to 6 in in front of the rubber, then 1 in/ft down.
-        const double surface = std::clamp(kRubberTopZ - std::max(0.0, (kRubberY - 0.1524 - v.y()) / 12.0), 0.0, kRubberTopZ);
+        const double surface = std::clamp(
+            kRubberTopZ - std::max(0.0, (kRubberY - 0.1524 - v.y()) / 12.0), 0.0, kRubberTopZ);
         ASSERT_GE(v.z(), surface + d.proportions().AnkleHeight() - 1e-6) << t;
       }
     }
@@ -348,7 +368,8 @@ TEST(PitcherDelivery, DeterministicAndVariesWithSeedAndPitchType) {
   const PitcherDelivery b(Spec(2, PitchingPosition::kStretch, Hand::kRight), style, 31);
   const PitcherDelivery c(Spec(2, PitchingPosition::kStretch, Hand::kRight), style, 32);
   EXPECT_EQ(a.ReleaseTime(), b.ReleaseTime());
-  EXPECT_EQ(a.PoseAt(0.9)[CocoIndex(CocoJoint::kRightWrist)], b.PoseAt(0.9)[CocoIndex(CocoJoint::kRightWrist)]);
+  EXPECT_EQ(a.PoseAt(0.9)[CocoIndex(CocoJoint::kRightWrist)],
+            b.PoseAt(0.9)[CocoIndex(CocoJoint::kRightWrist)]);
   EXPECT_NE(a.ReleasePoint(), c.ReleasePoint());
   // Pitch-to-pitch variation is small.
   EXPECT_LT((a.ReleasePoint() - c.ReleasePoint()).norm(), 0.15);
@@ -365,7 +386,8 @@ TEST(PitcherDelivery, DeterministicAndVariesWithSeedAndPitchType) {
   // Curveballs come from a slightly higher slot, sliders from a lower one:
   // the angle of shoulder -> ball above horizontal at release.
   auto slot = [](const PitcherDelivery& d) {
-    const Eigen::Vector3d v = d.ReleasePoint() - d.PoseAt(d.ReleaseTime())[CocoIndex(CocoJoint::kRightShoulder)];
+    const Eigen::Vector3d v =
+        d.ReleasePoint() - d.PoseAt(d.ReleaseTime())[CocoIndex(CocoJoint::kRightShoulder)];
     return std::atan2(v.z(), std::abs(v.x()));
   };
   const PitcherDelivery cu(Spec(2, PitchingPosition::kStretch, Hand::kRight, "CU"), style, 31);

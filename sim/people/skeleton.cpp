@@ -11,7 +11,6 @@
 namespace lego {
 namespace {
 
-
 // Segment fractions of standing height. Lengths after Winter (2009), Fig. 4.1
 // (Drillis & Contini): shoulder height 0.818 H, hip joint 0.530 H, knee 0.285 H,
 // ankle 0.039 H, upper arm 0.186 H, forearm 0.146 H. Joint-centre widths (hips
@@ -188,9 +187,10 @@ Pose3d SolvePose(const BodyProportions& p, const BodyTargets& t) {
                t.right_knee_pole, &pose[CocoIndex(CocoJoint::kRightKnee)],
                &pose[CocoIndex(CocoJoint::kRightAnkle)]);
   SolveTwoBone(pose[CocoIndex(CocoJoint::kLeftHip)], t.left_ankle_m, p.Thigh(), p.Shank(),
-               t.left_knee_pole, &pose[CocoIndex(CocoJoint::kLeftKnee)], &pose[CocoIndex(CocoJoint::kLeftAnkle)]);
-  SolveTwoBone(pose[CocoIndex(CocoJoint::kRightShoulder)], t.right_wrist_m, p.UpperArm(), p.Forearm(),
-               t.right_elbow_pole, &pose[CocoIndex(CocoJoint::kRightElbow)],
+               t.left_knee_pole, &pose[CocoIndex(CocoJoint::kLeftKnee)],
+               &pose[CocoIndex(CocoJoint::kLeftAnkle)]);
+  SolveTwoBone(pose[CocoIndex(CocoJoint::kRightShoulder)], t.right_wrist_m, p.UpperArm(),
+               p.Forearm(), t.right_elbow_pole, &pose[CocoIndex(CocoJoint::kRightElbow)],
                &pose[CocoIndex(CocoJoint::kRightWrist)]);
   SolveTwoBone(pose[CocoIndex(CocoJoint::kLeftShoulder)], t.left_wrist_m, p.UpperArm(), p.Forearm(),
                t.left_elbow_pole, &pose[CocoIndex(CocoJoint::kLeftElbow)],
@@ -352,7 +352,8 @@ std::vector<BodyCapsule> BodyCapsules(const BodyProportions& p, const Pose3d& po
   std::vector<BodyCapsule> out;
   out.reserve(std::size(kLimbCapsules) + 6);
   for (const CapsuleDef& d : kLimbCapsules) {
-    out.push_back({CocoIndex(d.a), CocoIndex(d.b), d.radius * h, pose[CocoIndex(d.a)], pose[CocoIndex(d.b)]});
+    out.push_back(
+        {CocoIndex(d.a), CocoIndex(d.b), d.radius * h, pose[CocoIndex(d.a)], pose[CocoIndex(d.b)]});
   }
   const Eigen::Vector3d pelvis =
       0.5 * (pose[CocoIndex(CocoJoint::kRightHip)] + pose[CocoIndex(CocoJoint::kLeftHip)]);
@@ -366,23 +367,25 @@ std::vector<BodyCapsule> BodyCapsules(const BodyProportions& p, const Pose3d& po
       0.5 * (pose[CocoIndex(CocoJoint::kRightEar)] + pose[CocoIndex(CocoJoint::kLeftEar)]);
   Eigen::Vector3d head_forward = pose[CocoIndex(CocoJoint::kNose)] - ear_mid;
   head_forward.normalize();
-  const Eigen::Vector3d head_centre =
-      ear_mid + kHeadCentreForward * h * head_forward +
-      (kHeadCentreUp - kEarUp) * h * (ear_mid - neck).normalized();
-  out.push_back(
-      {CocoIndex(CocoJoint::kNeck), CocoIndex(CocoJoint::kNose), kNeckRadius * h, neck, head_centre});
-  out.push_back({CocoIndex(CocoJoint::kNose), CocoIndex(CocoJoint::kNose), kHeadRadius * h, head_centre,
+  const Eigen::Vector3d head_centre = ear_mid + kHeadCentreForward * h * head_forward +
+                                      (kHeadCentreUp - kEarUp) * h * (ear_mid - neck).normalized();
+  out.push_back({CocoIndex(CocoJoint::kNeck), CocoIndex(CocoJoint::kNose), kNeckRadius * h, neck,
                  head_centre});
+  out.push_back({CocoIndex(CocoJoint::kNose), CocoIndex(CocoJoint::kNose), kHeadRadius * h,
+                 head_centre, head_centre});
   // Feet: flat, pointing where the knee points (horizontally), falling back on
   // the pelvis's facing when the leg is straight.
-  const Eigen::Vector3d right = pose[CocoIndex(CocoJoint::kRightHip)] - pose[CocoIndex(CocoJoint::kLeftHip)];
+  const Eigen::Vector3d right =
+      pose[CocoIndex(CocoJoint::kRightHip)] - pose[CocoIndex(CocoJoint::kLeftHip)];
   Eigen::Vector3d pelvis_forward = Eigen::Vector3d::UnitZ().cross(right);
   pelvis_forward.z() = 0;
   if (pelvis_forward.norm() > 1e-12) pelvis_forward.normalize();
-  const CocoJoint legs[2][3] = {{CocoJoint::kRightHip, CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
-                                {CocoJoint::kLeftHip, CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle}};
+  const CocoJoint legs[2][3] = {
+      {CocoJoint::kRightHip, CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
+      {CocoJoint::kLeftHip, CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle}};
   for (const auto& leg : legs) {
-    const Eigen::Vector3d hip = pose[CocoIndex(leg[0])], knee = pose[CocoIndex(leg[1])], ankle = pose[CocoIndex(leg[2])];
+    const Eigen::Vector3d hip = pose[CocoIndex(leg[0])], knee = pose[CocoIndex(leg[1])],
+                          ankle = pose[CocoIndex(leg[2])];
     Eigen::Vector3d axis = ankle - hip;
     if (axis.norm() > 1e-12) axis.normalize();
     Eigen::Vector3d bend = (knee - hip) - (knee - hip).dot(axis) * axis;
@@ -392,8 +395,8 @@ std::vector<BodyCapsule> BodyCapsules(const BodyProportions& p, const Pose3d& po
     dir.normalize();
     const Eigen::Vector3d sole =
         ankle - (p.AnkleHeight() - kFootRadius * h) * Eigen::Vector3d::UnitZ();
-    out.push_back({CocoIndex(leg[2]), CocoIndex(leg[2]), kFootRadius * h, sole - kFootBack * h * dir,
-                   sole + kFootForward * h * dir});
+    out.push_back({CocoIndex(leg[2]), CocoIndex(leg[2]), kFootRadius * h,
+                   sole - kFootBack * h * dir, sole + kFootForward * h * dir});
   }
   return out;
 }

@@ -44,10 +44,11 @@ struct BodyProportions {
 // elbows so that every bone keeps its length exactly.
 struct BodyTargets {
   Eigen::Vector3d pelvis_m = Eigen::Vector3d::Zero();  // midpoint of the hip joints
-  double pelvis_yaw_rad = 0;   // direction the hips face, measured from +y toward +x (0 faces +y)
-  double trunk_yaw_rad = 0;    // direction the shoulders face (world), same convention
-  double trunk_pitch_rad = 0;  // forward lean of the trunk from vertical (positive leans toward the facing direction)
-  double trunk_roll_rad = 0;   // sideways tilt (positive lowers the right shoulder)
+  double pelvis_yaw_rad = 0;  // direction the hips face, measured from +y toward +x (0 faces +y)
+  double trunk_yaw_rad = 0;   // direction the shoulders face (world), same convention
+  double trunk_pitch_rad =
+      0;  // forward lean of the trunk from vertical (positive leans toward the facing direction)
+  double trunk_roll_rad = 0;  // sideways tilt (positive lowers the right shoulder)
   // IK targets for the ankle and wrist joint centres; clamped to the limb's reach.
   Eigen::Vector3d left_ankle_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d right_ankle_m = Eigen::Vector3d::Zero();
@@ -56,7 +57,7 @@ struct BodyTargets {
   // Direction the knee / elbow bends toward (world; need not be unit length).
   Eigen::Vector3d left_knee_pole{0, 1, 0}, right_knee_pole{0, 1, 0};
   Eigen::Vector3d left_elbow_pole{0, 0, -1}, right_elbow_pole{0, 0, -1};
-  double head_yaw_rad = 0;    // head turn relative to the trunk (positive toward the right shoulder)
+  double head_yaw_rad = 0;  // head turn relative to the trunk (positive toward the right shoulder)
   double head_pitch_rad = 0;  // head nod relative to the trunk (positive looks down)
 };
 

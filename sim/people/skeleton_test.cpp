@@ -13,7 +13,6 @@
 namespace lego {
 namespace {
 
-
 double U(pcg32& rng, double a, double b) { return a + (b - a) * (rng() / 4294967296.0); }
 
 Eigen::Vector3d RandomUnit(pcg32& rng) {
@@ -30,13 +29,17 @@ BodyTargets Standing(const BodyProportions& p) {
   t.left_ankle_m = Eigen::Vector3d(-0.5 * p.HipWidth(), 0, p.AnkleHeight());
   t.right_ankle_m = Eigen::Vector3d(0.5 * p.HipWidth(), 0, p.AnkleHeight());
   const double shoulder_z = t.pelvis_m.z() + p.TrunkLength();
-  t.left_wrist_m = Eigen::Vector3d(-0.5 * p.ShoulderWidth(), 0, shoulder_z - 0.9 * (p.UpperArm() + p.Forearm()));
-  t.right_wrist_m = Eigen::Vector3d(0.5 * p.ShoulderWidth(), 0, shoulder_z - 0.9 * (p.UpperArm() + p.Forearm()));
+  t.left_wrist_m =
+      Eigen::Vector3d(-0.5 * p.ShoulderWidth(), 0, shoulder_z - 0.9 * (p.UpperArm() + p.Forearm()));
+  t.right_wrist_m =
+      Eigen::Vector3d(0.5 * p.ShoulderWidth(), 0, shoulder_z - 0.9 * (p.UpperArm() + p.Forearm()));
   return t;
 }
 
 void ExpectBonesExact(const BodyProportions& p, const Pose3d& pose, double tol) {
-  auto len = [&](CocoJoint a, CocoJoint b) { return (pose[CocoIndex(a)] - pose[CocoIndex(b)]).norm(); };
+  auto len = [&](CocoJoint a, CocoJoint b) {
+    return (pose[CocoIndex(a)] - pose[CocoIndex(b)]).norm();
+  };
   EXPECT_NEAR(len(CocoJoint::kRightShoulder, CocoJoint::kRightElbow), p.UpperArm(), tol);
   EXPECT_NEAR(len(CocoJoint::kLeftShoulder, CocoJoint::kLeftElbow), p.UpperArm(), tol);
   EXPECT_NEAR(len(CocoJoint::kRightElbow, CocoJoint::kRightWrist), p.Forearm(), tol);
@@ -93,11 +96,16 @@ TEST(Skeleton, SolvePoseHitsReachableTargetsExactly) {
     // Place every limb target at a random reachable distance from its root.
     const Pose3d trunk = SolvePose(p, t);
     const double arm = p.UpperArm() + p.Forearm(), leg = p.Thigh() + p.Shank();
-    const double arm_min = std::abs(p.UpperArm() - p.Forearm()), leg_min = std::abs(p.Thigh() - p.Shank());
-    t.left_wrist_m = trunk[CocoIndex(CocoJoint::kLeftShoulder)] + U(rng, arm_min + 0.01, arm * 0.999) * RandomUnit(rng);
-    t.right_wrist_m = trunk[CocoIndex(CocoJoint::kRightShoulder)] + U(rng, arm_min + 0.01, arm * 0.999) * RandomUnit(rng);
-    t.left_ankle_m = trunk[CocoIndex(CocoJoint::kLeftHip)] + U(rng, leg_min + 0.01, leg * 0.999) * RandomUnit(rng);
-    t.right_ankle_m = trunk[CocoIndex(CocoJoint::kRightHip)] + U(rng, leg_min + 0.01, leg * 0.999) * RandomUnit(rng);
+    const double arm_min = std::abs(p.UpperArm() - p.Forearm()),
+                 leg_min = std::abs(p.Thigh() - p.Shank());
+    t.left_wrist_m = trunk[CocoIndex(CocoJoint::kLeftShoulder)] +
+                     U(rng, arm_min + 0.01, arm * 0.999) * RandomUnit(rng);
+    t.right_wrist_m = trunk[CocoIndex(CocoJoint::kRightShoulder)] +
+                      U(rng, arm_min + 0.01, arm * 0.999) * RandomUnit(rng);
+    t.left_ankle_m = trunk[CocoIndex(CocoJoint::kLeftHip)] +
+                     U(rng, leg_min + 0.01, leg * 0.999) * RandomUnit(rng);
+    t.right_ankle_m = trunk[CocoIndex(CocoJoint::kRightHip)] +
+                      U(rng, leg_min + 0.01, leg * 0.999) * RandomUnit(rng);
     t.left_knee_pole = RandomUnit(rng);
     t.right_knee_pole = RandomUnit(rng);
     t.left_elbow_pole = RandomUnit(rng);
@@ -110,7 +118,8 @@ TEST(Skeleton, SolvePoseHitsReachableTargetsExactly) {
     ExpectBonesExact(p, pose, 1e-9);
     // The knee bends toward its pole: its offset from the hip-ankle line has
     // a non-negative component along the pole.
-    const Eigen::Vector3d hip = pose[CocoIndex(CocoJoint::kLeftHip)], ankle = pose[CocoIndex(CocoJoint::kLeftAnkle)];
+    const Eigen::Vector3d hip = pose[CocoIndex(CocoJoint::kLeftHip)],
+                          ankle = pose[CocoIndex(CocoJoint::kLeftAnkle)];
     const Eigen::Vector3d d = (ankle - hip).normalized();
     const Eigen::Vector3d off = (pose[CocoIndex(CocoJoint::kLeftKnee)] - hip) -
                                 (pose[CocoIndex(CocoJoint::kLeftKnee)] - hip).dot(d) * d;
@@ -157,7 +166,8 @@ TEST(Skeleton, TrunkHipsAndFaceFollowTheAngles) {
   Pose3d pose = SolvePose(p, t);
   // Facing -y, the right side is -x.
   EXPECT_LT(pose[CocoIndex(CocoJoint::kRightHip)].x(), pose[CocoIndex(CocoJoint::kLeftHip)].x());
-  EXPECT_LT(pose[CocoIndex(CocoJoint::kRightShoulder)].x(), pose[CocoIndex(CocoJoint::kLeftShoulder)].x());
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kRightShoulder)].x(),
+            pose[CocoIndex(CocoJoint::kLeftShoulder)].x());
   EXPECT_LT(pose[CocoIndex(CocoJoint::kRightEye)].x(), pose[CocoIndex(CocoJoint::kLeftEye)].x());
   // Nose in front of the neck and ears, eyes above the nose.
   EXPECT_LT(pose[CocoIndex(CocoJoint::kNose)].y(), pose[CocoIndex(CocoJoint::kNeck)].y() - 0.05);
@@ -169,12 +179,14 @@ TEST(Skeleton, TrunkHipsAndFaceFollowTheAngles) {
   // Leaning forward moves the neck toward the facing direction.
   t.trunk_pitch_rad = 0.5;
   pose = SolvePose(p, t);
-  EXPECT_NEAR(pose[CocoIndex(CocoJoint::kNeck)].y() - t.pelvis_m.y(), -p.TrunkLength() * std::sin(0.5), 1e-12);
+  EXPECT_NEAR(pose[CocoIndex(CocoJoint::kNeck)].y() - t.pelvis_m.y(),
+              -p.TrunkLength() * std::sin(0.5), 1e-12);
   // Positive roll lowers the right shoulder.
   t.trunk_pitch_rad = 0;
   t.trunk_roll_rad = 0.3;
   pose = SolvePose(p, t);
-  EXPECT_LT(pose[CocoIndex(CocoJoint::kRightShoulder)].z(), pose[CocoIndex(CocoJoint::kLeftShoulder)].z() - 0.05);
+  EXPECT_LT(pose[CocoIndex(CocoJoint::kRightShoulder)].z(),
+            pose[CocoIndex(CocoJoint::kLeftShoulder)].z() - 0.05);
   // Head yaw toward the right shoulder turns the nose toward -x here.
   t.trunk_roll_rad = 0;
   t.head_yaw_rad = 1.0;
@@ -234,8 +246,10 @@ TEST(Skeleton, KeyframedBodyHoldsHitsKeysAndIsC1) {
   // C1: one-sided derivatives agree at interior keys; no jumps anywhere.
   for (double key : {1.4, 1.7}) {
     const double h = 1e-6;
-    const double left = (body.TargetsAt(key).pelvis_m.y() - body.TargetsAt(key - h).pelvis_m.y()) / h;
-    const double right = (body.TargetsAt(key + h).pelvis_m.y() - body.TargetsAt(key).pelvis_m.y()) / h;
+    const double left =
+        (body.TargetsAt(key).pelvis_m.y() - body.TargetsAt(key - h).pelvis_m.y()) / h;
+    const double right =
+        (body.TargetsAt(key + h).pelvis_m.y() - body.TargetsAt(key).pelvis_m.y()) / h;
     EXPECT_NEAR(left, right, 1e-3);
   }
   // Poses from the keyframes keep bone lengths.
@@ -291,7 +305,8 @@ TEST(Skeleton, CapsulesSpanTheirJointsAndRadiiMatchJointRadius) {
   // Scaling the body scales the radii.
   BodyProportions q;
   q.height_m = 2.16;
-  EXPECT_NEAR(JointRadius(q, CocoIndex(CocoJoint::kRightKnee)) / JointRadius(p, CocoIndex(CocoJoint::kRightKnee)),
+  EXPECT_NEAR(JointRadius(q, CocoIndex(CocoJoint::kRightKnee)) /
+                  JointRadius(p, CocoIndex(CocoJoint::kRightKnee)),
               1.2, 1e-12);
 }
 

@@ -12,7 +12,6 @@
 namespace lego {
 namespace {
 
-
 void RequirePositive(const char* field, double value) {
   if (!(std::isfinite(value) && value > 0.0)) {
     std::ostringstream msg;

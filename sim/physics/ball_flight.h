@@ -16,7 +16,7 @@ struct BallFlightOptions {
   double stop_below_y_m = -3.0;  // flight ends when the ball passes below this y.
   bool drag = true;              // aerodynamic drag, Cd = 0.3008 + 0.0292·rpm/1000.
   bool magnus = true;            // Magnus lift, CL = 1.120·S/(0.583 + 2.333·S).
-  double ball_mass_kg = 5.125 * 0.028349523125;                          // 5.125 oz
+  double ball_mass_kg = 5.125 * 0.028349523125;       // 5.125 oz
   double ball_radius_m = 9.125 * 0.0254 / (2 * kPi);  // 9.125 in around
 
   // Throws InputError naming the field when a value is not finite or breaks:

@@ -45,7 +45,6 @@ GoldenProbes GoldenSectionMinimum(const F& f, double a, double b, double toleran
   return {c, d, fc, fd};
 }
 
-
 constexpr double kRadToDeg = 180.0 / kPi;
 
 [[noreturn]] void Fail(const std::string& where, const std::string& what, double got) {
@@ -168,10 +167,9 @@ double MinimumBallBatGap(const BallFlight& pitch, const BatMotionFn& bat, double
     const bool local_min = (k == 0 || g[k] <= g[k - 1]) && (k == n || g[k] <= g[k + 1]);
     if (!local_min) continue;
     // Refine on [t_{k-1}, t_{k+1}].
-    const GoldenProbes p =
-        GoldenSectionMinimum(gap, t_at(std::max(0, k - 1)), t_at(std::min(n, k + 1)),
-                             options.time_tolerance_s, 80,
-                             -std::numeric_limits<double>::infinity());
+    const GoldenProbes p = GoldenSectionMinimum(gap, t_at(std::max(0, k - 1)),
+                                                t_at(std::min(n, k + 1)), options.time_tolerance_s,
+                                                80, -std::numeric_limits<double>::infinity());
     if (p.fc < best) best = p.fc, best_t = p.c;
     if (p.fd < best) best = p.fd, best_t = p.d;
   }

@@ -12,7 +12,6 @@
 namespace lego {
 namespace {
 
-
 [[noreturn]] void Fail(const std::string& field, const std::string& what) {
   throw InputError("PitchSpec." + field, what);
 }

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <pcg_random.hpp>
 
-#include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 
 namespace lego {
 

@@ -20,24 +20,28 @@ struct Reference {
   double mph, ivb_in, hb_in;
 };
 const std::map<std::string, Reference> kReference = {
-    {"FF", {94.2, 15.7, 3.2}}, {"SI", {93.3, 7.8, 6.9}}, {"FC", {89.2, 7.7, 1.5}},
+    {"FF", {94.2, 15.7, 3.2}}, {"SI", {93.3, 7.8, 6.9}},  {"FC", {89.2, 7.7, 1.5}},
     {"SL", {85.1, 1.6, 3.1}},  {"CU", {79.3, -9.4, 3.8}}, {"CH", {85.5, 5.7, 4.8}}};
 
 // A ball-only scene whose speed, spin and axis are drawn from the type's table.
 Scene DrawnPitch(const std::string& type, int seed) {
-  nlohmann::json doc = {
-      {"format", "legotracker.scene/1"},
-      {"seed", seed},
-      {"duration_s", 1.0},
-      {"pitch",
-       {{"type", type},
-        {"release_time_s", 0.1},
-        {"release_m", {-0.5, 16.6, 1.8}},
-        {"plate_target_m", {0.0, 0.75}}}},
-      {"blocks",
-       {{{"name", "cam"}, {"position_m", {0.6, -22.0, 13.0}}, {"look_at_m", {0.0, 5.0, 1.2}},
-         {"width_px", 320}, {"height_px", 180}, {"hfov_deg", 27}, {"fps", 60},
-         {"shutter_s", 0.004}}}}};
+  nlohmann::json doc = {{"format", "legotracker.scene/1"},
+                        {"seed", seed},
+                        {"duration_s", 1.0},
+                        {"pitch",
+                         {{"type", type},
+                          {"release_time_s", 0.1},
+                          {"release_m", {-0.5, 16.6, 1.8}},
+                          {"plate_target_m", {0.0, 0.75}}}},
+                        {"blocks",
+                         {{{"name", "cam"},
+                           {"position_m", {0.6, -22.0, 13.0}},
+                           {"look_at_m", {0.0, 5.0, 1.2}},
+                           {"width_px", 320},
+                           {"height_px", 180},
+                           {"hfov_deg", 27},
+                           {"fps", 60},
+                           {"shutter_s", 0.004}}}}};
   return ParseScene(doc, "pitch.json");
 }
 

@@ -9,12 +9,14 @@
 
 namespace lego {
 
-void WriteAuxExr(const std::string& path, const AuxFrame& aux, const std::string& block, int frame) {
+void WriteAuxExr(const std::string& path, const AuxFrame& aux, const std::string& block,
+                 int frame) {
   const int w = aux.depth_m.cols, h = aux.depth_m.rows;
   if (aux.depth_m.type() != CV_32FC1 || aux.instance_id.type() != CV_32SC1 ||
       aux.coverage.type() != CV_32FC1 || aux.instance_id.size() != aux.depth_m.size() ||
       aux.coverage.size() != aux.depth_m.size() || w == 0 || h == 0) {
-    throw InputError(path, "expected depth (32F), instance_id (32S) and coverage (32F) of one size");
+    throw InputError(path,
+                     "expected depth (32F), instance_id (32S) and coverage (32F) of one size");
   }
   std::vector<float> pixels(static_cast<size_t>(w) * h * 3);
   for (int y = 0; y < h; ++y) {

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "sim/render/aux_buffers.h"
+#include "sim/render/renderer.h"
 #include "sim/sensors/calibration_error.h"
 #include "tests/support/render_test_support.h"
-#include "sim/render/renderer.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
 
@@ -25,7 +25,6 @@ namespace lego {
 namespace {
 
 using test::NoMoverShadows;
-
 
 Camera LevelCamera(const std::string& name, int w = 320, int h = 180) {
   // At (0, 8, 1.5) looking along +y: image right = world +x, 30° wide.
@@ -117,8 +116,8 @@ TEST(RollingShutter, MovingVerticalEdgeSkewsByTheExpectedPixels) {
     cam.rolling_shutter_s = rs;
     const double t_ref = cam.FrameOpenTime(frame) + 0.5 * rs + 0.5 * cam.shutter_s;
     const std::vector<MovingBody> bodies = {MovingPole(v, t_ref, r, 7)};
-    const cv::Mat cov = BlackCoverage(renderer.RenderFrame(cam, frame, {}, bodies),
-                                      renderer.RenderBackground(cam));
+    const cv::Mat cov =
+        BlackCoverage(renderer.RenderFrame(cam, frame, {}, bodies), renderer.RenderBackground(cam));
     const AuxFrame aux = renderer.RenderAux(cam, frame, {}, bodies, 7);
     const double u = cam.fx * v / depth;  // px/s
     std::vector<double> ys, xs;
@@ -178,7 +177,8 @@ TEST(CameraEffects, OffOrNeutralGivesTheSameBytes) {
   neutral.sensor = s;
   with.SetCameraEffects("plain", neutral);
   EXPECT_EQ(cv::norm(with.RenderFrame(cam, 2, spheres, bodies), expected, cv::NORM_INF), 0);
-  EXPECT_EQ(cv::norm(with.RenderFrameReference(cam, 2, spheres, bodies), expected, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(with.RenderFrameReference(cam, 2, spheres, bodies), expected, cv::NORM_INF),
+            0);
   // A zero-amplitude jitter is the identity rotation: the same image.
   CameraEffects still;
   JitterOptions j;
@@ -323,7 +323,7 @@ TEST(CameraEffects, SameBytesForAnyThreadCountWithAllEffects) {
   const std::vector<MovingSphere> spheres = {StillBall({0.2, 13, 1.4}, 0.1, 0.9f, 1)};
   const std::vector<MovingBody> bodies = {MovingPole(8, t, 0.2, 9)};
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                        ("lego_effects_threads_" + std::to_string(::getpid()));
+                                    ("lego_effects_threads_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   cv::Mat frames[2], refs[2];
   std::string exr[2];
@@ -356,9 +356,8 @@ TEST(AuxBuffers, DepthOfGroundPixelsIsTheRayPlaneDistance) {
   cam.shutter_s = 0.002;
   cam.distortion = {-0.08, 0.01, 0, 0, 0};
   const std::vector<MovingSphere> spheres = {StillBall({0, 70, 1.0}, 1.0, 0.9f, 1)};
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() /
-      ("lego_aux_depth_test_" + std::to_string(::getpid()) + ".exr");
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("lego_aux_depth_test_" + std::to_string(::getpid()) + ".exr");
   for (bool jitter : {false, true}) {
     if (jitter) {
       CameraEffects fx;

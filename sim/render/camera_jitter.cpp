@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -32,8 +32,8 @@ void CameraJitter::GrowTo(long k) const {
   pcg32& rng = k >= 0 ? forward_rng_ : backward_rng_;
   const long need = std::labs(k);
   if (need >= kMaxGridPoints) {
-    throw InputError("jitter", "time " + std::to_string(k * step_) +
-                                   " s is too far from 0 for the jitter grid");
+    throw InputError(
+        "jitter", "time " + std::to_string(k * step_) + " s is too far from 0 for the jitter grid");
   }
   // Exact OU transition over one step: x' = ρ x + σ √(1 - ρ²) n.
   const double rho = std::exp(-step_ / options_.correlation_time_s);

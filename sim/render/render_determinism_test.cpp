@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "sim/people/crowd.h"
-#include "sim/scene/play.h"
 #include "sim/render/render_job.h"
 #include "sim/render/renderer.h"
-#include "sim/scene/scene.h"
 #include "sim/render/video_writer.h"
+#include "sim/scene/play.h"
+#include "sim/scene/scene.h"
 
 namespace lego {
 namespace {
@@ -105,8 +105,8 @@ TEST(VideoWriterDeterminism, BytesDoNotDependOnWhatTheHeapHeld) {
   StadiumRenderer renderer(scene.stadium, render, scene.seed);
   const std::vector<MovingSphere> spheres = PlaySpheres(play, scene.flight.ball_radius_m);
   const Camera& cam = scene.blocks[1];
-  const std::vector<MovingBody> bodies = BlockBodies(
-      PlayBodies(play), MovingSpectators(scene.stadium, scene.seed), cam);
+  const std::vector<MovingBody> bodies =
+      BlockBodies(PlayBodies(play), MovingSpectators(scene.stadium, scene.seed), cam);
   std::vector<cv::Mat> frames;
   for (int i = 0; i < 8; ++i) frames.push_back(renderer.RenderFrame(cam, i, spheres, bodies));
 

@@ -5,19 +5,19 @@
 #include <chrono>
 #include <opencv2/imgproc.hpp>
 
-#include "sim/render/aux_buffers.h"
-#include "sim/sensors/calibration_error.h"
 #include "sim/people/crowd.h"
-#include "sim/sensors/object_detector_model.h"
-#include "sim/sensors/pose_detector_model.h"
+#include "sim/render/aux_buffers.h"
 #include "sim/render/renderer.h"
 #include "sim/render/video_writer.h"
+#include "sim/sensors/calibration_error.h"
+#include "sim/sensors/object_detector_model.h"
+#include "sim/sensors/pose_detector_model.h"
 #include "tracker/core/cameras_io.h"
 #include "tracker/core/detections_io.h"
-#include "tracker/core/openpose_io.h"
 #include "tracker/core/image_io.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/openpose_io.h"
 #include "tracker/core/output_stage.h"
 
 namespace lego {
@@ -35,10 +35,15 @@ struct TeamColors {
 };
 
 TeamColors ColorsForRole(const std::string& role) {
-  if (role == "batter") return {{0.75f, 0.75f, 0.72f}, {0.75f, 0.75f, 0.72f}, {0.45f, 0.03f, 0.03f}, {0.45f, 0.03f, 0.03f}};
-  if (role == "umpire") return {{0.03f, 0.04f, 0.08f}, {0.20f, 0.20f, 0.22f}, {0.02f, 0.02f, 0.02f}, {0.02f, 0.02f, 0.02f}};
+  if (role == "batter")
+    return {
+        {0.75f, 0.75f, 0.72f}, {0.75f, 0.75f, 0.72f}, {0.45f, 0.03f, 0.03f}, {0.45f, 0.03f, 0.03f}};
+  if (role == "umpire")
+    return {
+        {0.03f, 0.04f, 0.08f}, {0.20f, 0.20f, 0.22f}, {0.02f, 0.02f, 0.02f}, {0.02f, 0.02f, 0.02f}};
   // The fielding team: grey road uniforms, navy trim.
-  return {{0.40f, 0.40f, 0.42f}, {0.40f, 0.40f, 0.42f}, {0.03f, 0.05f, 0.20f}, {0.03f, 0.05f, 0.20f}};
+  return {
+      {0.40f, 0.40f, 0.42f}, {0.40f, 0.40f, 0.42f}, {0.03f, 0.05f, 0.20f}, {0.03f, 0.05f, 0.20f}};
 }
 
 Eigen::Vector3f CapsuleColor(const TeamColors& c, int a, int b) {
@@ -59,7 +64,6 @@ using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
-
 
 // The start hint of one block, as the paper's metadata gives it: the true
 // boxes of pitcher and batter in the first frame where both are mostly (half
@@ -177,7 +181,8 @@ std::vector<MovingBody> PlayBodies(const Play& play) {
       const double s[4] = {0.0, BatState::kTaperBeginS, BatState::kTaperEndS, 1.0};
       std::vector<CapsuleSegment> segments;
       for (int i = 0; i < 3; ++i) {
-        segments.push_back({b.PointAt(s[i]), b.PointAt(s[i + 1]), b.RadiusAt(s[i]), b.RadiusAt(s[i + 1])});
+        segments.push_back(
+            {b.PointAt(s[i]), b.PointAt(s[i + 1]), b.RadiusAt(s[i]), b.RadiusAt(s[i + 1])});
       }
       return segments;
     };
@@ -187,7 +192,8 @@ std::vector<MovingBody> PlayBodies(const Play& play) {
 }
 
 std::vector<MovingBody> BlockBodies(const std::vector<MovingBody>& play_bodies,
-                                    const std::vector<MovingSpectator>& crowd, const Camera& camera) {
+                                    const std::vector<MovingSpectator>& crowd,
+                                    const Camera& camera) {
   std::vector<MovingBody> bodies = play_bodies;
   const std::vector<MovingSpectator> in_view = SpectatorsInView(crowd, camera);
   if (!in_view.empty()) bodies.push_back(CrowdBody(in_view, kCrowdInstanceId));
@@ -237,8 +243,7 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
     const int frames = scene.FrameCount(b);
     const std::vector<MovingBody> block_bodies = BlockBodies(bodies, crowd, cam);
     const std::string video_name = cam.name + ".mp4";
-    VideoFileWriter writer(stage.Path(video_name), cam.fps, cv::Size(cam.width, cam.height),
-                           video);
+    VideoFileWriter writer(stage.Path(video_name), cam.fps, cv::Size(cam.width, cam.height), video);
     spdlog::info("render {}: {} frames {}x{} at {} fps, {} moving spectators in view", cam.name,
                  frames, cam.width, cam.height, cam.fps, SpectatorsInView(crowd, cam).size());
     for (int i = 0; i < frames; ++i) {
@@ -257,7 +262,8 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
         char name[64];
         std::snprintf(name, sizeof(name), "/aux_%06d.exr", i);
         WriteAuxExr(stage.Path(cam.name + name),
-                    renderer.RenderAux(cam, i, spheres, block_bodies, kBallInstanceId), cam.name, i);
+                    renderer.RenderAux(cam, i, spheres, block_bodies, kBallInstanceId), cam.name,
+                    i);
       }
       ++result.frames_rendered;
       if ((i + 1) % 50 == 0 || i + 1 == frames) {

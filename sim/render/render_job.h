@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "sim/people/crowd.h"
-#include "sim/scene/play.h"
 #include "sim/render/renderer.h"
+#include "sim/scene/play.h"
 #include "sim/scene/scene.h"
 #include "sim/truth/truth.h"
 
@@ -32,15 +32,15 @@ std::vector<MovingBody> PlayBodies(const Play& play);
 // What one block renders as bodies: `play_bodies` plus, as one more body, the
 // moving spectators of `crowd` that `camera` may see.
 std::vector<MovingBody> BlockBodies(const std::vector<MovingBody>& play_bodies,
-                                    const std::vector<MovingSpectator>& crowd, const Camera& camera);
+                                    const std::vector<MovingSpectator>& crowd,
+                                    const Camera& camera);
 
 // Renders every block of the scene into `out_dir`: <block>.mp4 (and
 // <block>/frame_NNNNNN.png when the scene asks for PNG frames), truth.json and
 // cameras.json; with people in the play also <block>.openpose.json and
 // <block>.detections.json (the simulated detectors, scene "detectors") and
-// <block>.hint.json (pitcher and batter boxes from truth). All files are staged and appear together only when the whole
-// job succeeds.
-// With `brute_force` every frame is rendered by
+// <block>.hint.json (pitcher and batter boxes from truth). All files are staged and appear together
+// only when the whole job succeeds. With `brute_force` every frame is rendered by
 // StadiumRenderer::RenderFrameReference (every pixel, every sample; ~50x
 // slower), e.g. to check the fast path on a whole play.
 RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir,

@@ -1,7 +1,5 @@
 #include "sim/render/renderer.h"
 
-#include "tracker/core/random_streams.h"
-
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -20,6 +18,7 @@
 #include "sim/render/embree_device.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/parallel.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -33,8 +32,8 @@ constexpr int kMaxSamplesPerAxis = 8;  // RenderOptions::Check's bound
 // (infinity for sky).
 struct BgSample {
   float r, g, b, depth;
-  uint32_t prim;     // triangle hit (RTC_INVALID_GEOMETRY_ID for sky)
-  bool can_shadow;   // lit by the sun past the field: a mover may shadow it
+  uint32_t prim;    // triangle hit (RTC_INVALID_GEOMETRY_ID for sky)
+  bool can_shadow;  // lit by the sun past the field: a mover may shadow it
 };
 
 uint8_t LinearToSrgb8(float v) {
@@ -111,10 +110,22 @@ struct CameraKey {
   explicit CameraKey(const Camera& c) : name(c.name), width(c.width), height(c.height) {
     const Eigen::Quaterniond& q = c.cam_from_world.rotation;
     const Eigen::Vector3d& t = c.cam_from_world.translation;
-    const double v[16] = {c.fx,          c.fy,          c.cx,          c.cy,
-                          c.distortion[0], c.distortion[1], c.distortion[2], c.distortion[3],
-                          c.distortion[4], q.w(),         q.x(),         q.y(),
-                          q.z(),         t.x(),         t.y(),         t.z()};
+    const double v[16] = {c.fx,
+                          c.fy,
+                          c.cx,
+                          c.cy,
+                          c.distortion[0],
+                          c.distortion[1],
+                          c.distortion[2],
+                          c.distortion[3],
+                          c.distortion[4],
+                          q.w(),
+                          q.x(),
+                          q.y(),
+                          q.z(),
+                          t.x(),
+                          t.y(),
+                          t.z()};
     std::copy(v, v + 16, values);
   }
   bool operator==(const CameraKey& o) const {
@@ -215,8 +226,9 @@ FrameMotion SampleMotion(const Camera& camera, int frame, const std::vector<Movi
     for (int k = 0; k < kSteps; ++k) {
       out.centre[k] = s.position_m(m.TimeAt(k));
       if (!Finite(out.centre[k])) {
-        throw InputError(Indexed("MovingSphere", i) + ".position_m",
-                         "must be finite, got NaN or infinity at t = " + std::to_string(m.TimeAt(k)));
+        throw InputError(
+            Indexed("MovingSphere", i) + ".position_m",
+            "must be finite, got NaN or infinity at t = " + std::to_string(m.TimeAt(k)));
       }
     }
     m.spheres.push_back(out);
@@ -239,7 +251,8 @@ FrameMotion SampleMotion(const Camera& camera, int frame, const std::vector<Movi
       }
       for (size_t j = 0; j < segs.size(); ++j) {
         const CapsuleSegment& sg = segs[j];
-        if (!Finite(sg.a) || !Finite(sg.b) || !(std::isfinite(sg.radius_a_m) && sg.radius_a_m > 0) ||
+        if (!Finite(sg.a) || !Finite(sg.b) ||
+            !(std::isfinite(sg.radius_a_m) && sg.radius_a_m > 0) ||
             !(std::isfinite(sg.radius_b_m) && sg.radius_b_m > 0)) {
           throw InputError(where + ".segments_at",
                            "segment " + std::to_string(j) + " at t = " + std::to_string(t) +
@@ -294,7 +307,8 @@ bool AddBall(const Camera& camera, const Eigen::Vector3d& p_world, double r, Scr
   constexpr int kRim = 16;
   static const std::array<std::pair<double, double>, kRim> kRimCosSin = [] {
     std::array<std::pair<double, double>, kRim> cs;
-    for (int i = 0; i < kRim; ++i) cs[i] = {std::cos(2 * kPi * i / kRim), std::sin(2 * kPi * i / kRim)};
+    for (int i = 0; i < kRim; ++i)
+      cs[i] = {std::cos(2 * kPi * i / kRim), std::sin(2 * kPi * i / kRim)};
     return cs;
   }();
   const Eigen::Vector3d c = camera.cam_from_world * p_world;
@@ -337,7 +351,8 @@ cv::Rect PixelRect(const Camera& camera, const ScreenBounds& b) {
   const int x1 = static_cast<int>(std::floor(std::clamp(b.x1 + 0.5, -lim, lim))) + 1;
   const int y0 = static_cast<int>(std::floor(std::clamp(b.y0 + 0.5, -lim, lim)));
   const int y1 = static_cast<int>(std::floor(std::clamp(b.y1 + 0.5, -lim, lim))) + 1;
-  return cv::Rect(cv::Point(x0, y0), cv::Point(x1, y1)) & cv::Rect(0, 0, camera.width, camera.height);
+  return cv::Rect(cv::Point(x0, y0), cv::Point(x1, y1)) &
+         cv::Rect(0, 0, camera.width, camera.height);
 }
 
 // One screen box per mover primitive and time step interval (see
@@ -423,10 +438,9 @@ bool SphereBoxes(const Camera& camera, const FrameMotion::Sphere& s, const Eigen
       // The shadow moves as fast as the ball: sample the step's end points
       // and (sub-divided) the segment between them.
       if (sun) {
-        const int n = std::clamp(
-            static_cast<int>(std::ceil((s.centre[k + 1] - s.centre[k]).norm() /
-                                       (sun->z() * s.radius * sub))),
-            1, 64);
+        const int n = std::clamp(static_cast<int>(std::ceil((s.centre[k + 1] - s.centre[k]).norm() /
+                                                            (sun->z() * s.radius * sub))),
+                                 1, 64);
         for (int j = 0; j <= (q < sub ? n : 0); ++j) {
           const Eigen::Vector3d ps = p + (s.centre[k + 1] - s.centre[k]) * (double(j) / (n * sub));
           if (!AddShadowBalls(camera, *sun, ps, s.radius, &shadow)) return false;
@@ -445,7 +459,8 @@ bool CapsuleBoxes(const Camera& camera, const FrameMotion::Capsule& c, const Eig
                   bool distorted, std::vector<cv::Rect>* out) {
   // Balls of radius r along a -> e (na + 1 of them with distortion, else the
   // end points: a pinhole maps their hull to the hull of their images).
-  auto add_axis = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& e, double r, ScreenBounds* b) {
+  auto add_axis = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& e, double r,
+                      ScreenBounds* b) {
     const int na =
         distorted ? std::clamp(static_cast<int>(std::ceil((e - a).norm() / r)), 1, 8) : 1;
     for (int j = 0; j <= na; ++j) {
@@ -467,8 +482,8 @@ bool CapsuleBoxes(const Camera& camera, const FrameMotion::Capsule& c, const Eig
     AppendRect(camera, shadow, out);
     return true;
   };
-  const double largest_radius =
-      std::max(*std::max_element(c.ra.begin(), c.ra.end()), *std::max_element(c.rb.begin(), c.rb.end()));
+  const double largest_radius = std::max(*std::max_element(c.ra.begin(), c.ra.end()),
+                                         *std::max_element(c.rb.begin(), c.rb.end()));
   const double offset = std::max(LargestOffsetFromMid(c.a), LargestOffsetFromMid(c.b));
   if (offset <= kSlowMoverFraction * largest_radius) {
     // Each end stays in a ball of radius `offset` about its mid-exposure
@@ -519,7 +534,8 @@ struct PrimitiveBox {
 // bounded independently through `run`; the result is the same however it
 // splits them.
 std::vector<PrimitiveBox> ComputePrimitiveBoxes(const Camera& camera, const FrameMotion& m,
-                                                const Eigen::Vector3d* sun, const RangeRunner& run) {
+                                                const Eigen::Vector3d* sun,
+                                                const RangeRunner& run) {
   bool distorted = false;
   for (double k : camera.distortion) distorted = distorted || k != 0;
   std::vector<const FrameMotion::Capsule*> capsules;
@@ -640,8 +656,7 @@ std::vector<Eigen::Vector4d> HullBalls(const FrameMotion& m) {
   for (const std::vector<FrameMotion::Capsule>& body : m.bodies) {
     for (const FrameMotion::Capsule& c : body) {
       for (int k = 0; k + 1 < kSteps; ++k) {
-        const double d =
-            0.5 * std::max((c.a[k + 1] - c.a[k]).norm(), (c.b[k + 1] - c.b[k]).norm());
+        const double d = 0.5 * std::max((c.a[k + 1] - c.a[k]).norm(), (c.b[k + 1] - c.b[k]).norm());
         const double r = std::max({c.ra[k], c.rb[k], c.ra[k + 1], c.rb[k + 1]}) + d;
         chain(0.5 * (c.a[k] + c.a[k + 1]), 0.5 * (c.b[k] + c.b[k + 1]), r);
       }
@@ -690,8 +705,8 @@ Region MakeRegion(const std::vector<cv::Rect>& boxes) {
 enum class GeomKind : uint8_t { kField, kSphere, kBodyCurves, kBodySpheres };
 struct GeomInfo {
   GeomKind kind = GeomKind::kField;
-  int mover = -1;                     // index into spheres or bodies
-  std::vector<int> segment_of_prim;   // bodies: primID -> segment index
+  int mover = -1;                    // index into spheres or bodies
+  std::vector<int> segment_of_prim;  // bodies: primID -> segment index
 };
 
 // The movers of one frame as Embree geometry (plus the field for the reference).
@@ -778,8 +793,8 @@ void IntersectTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r
 // movers' shadow rays through this, one per spatial sample at its middle time
 // stratum (a shadow moves little within an exposure; the pixel's spatial
 // samples, at different times, still blur it somewhat) — 1/T of the cost.
-void OccludedTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r,
-                   const float* times, int n, char* out) {
+void OccludedTimes(RTCScene scene, RTCIntersectContext* ctx, const SampleRay& r, const float* times,
+                   int n, char* out) {
   for (int base = 0; base < n; base += 8) {
     const int m = std::min(8, n - base);
     alignas(32) int valid[8];
@@ -856,8 +871,8 @@ struct StadiumRenderer::Impl {
       : stadium(so), render(ro), seed(sd), mesh(BuildStadiumMesh(so)), static_scene(device) {
     render.Check();
     sun_direction = SunDirection(stadium);
-    mover_shadows = stadium.mover_shadows && stadium.sun_irradiance > 0 &&
-                    sun_direction.z() >= kMinShadowSunZ;
+    mover_shadows =
+        stadium.mover_shadows && stadium.sun_irradiance > 0 && sun_direction.z() >= kMinShadowSunZ;
     s_axis = render.spatial_samples_per_axis;
     s2 = s_axis * s_axis;
     t_count = render.time_samples;
@@ -877,9 +892,9 @@ struct StadiumRenderer::Impl {
     for (size_t i = 0; i < mesh.vertices.size(); ++i) {
       for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.vertices[i][k];
     }
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geom.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-        mesh.triangles.size()));
+    auto* idx = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), mesh.triangles.size()));
     geom.ThrowIfError("rtcSetNewGeometryBuffer(index)");
     for (size_t i = 0; i < mesh.triangles.size(); ++i) {
       for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
@@ -985,7 +1000,8 @@ struct StadiumRenderer::Impl {
         fs->Attach(MakeSpheres(static_cast<int>(balls.size()),
                                [&balls](int b, int k) {
                                  const Ball& ball = balls[b];
-                                 const Eigen::Vector3d& p = ball.end_b ? ball.c->b[k] : ball.c->a[k];
+                                 const Eigen::Vector3d& p =
+                                     ball.end_b ? ball.c->b[k] : ball.c->a[k];
                                  const double r = ball.end_b ? ball.c->rb[k] : ball.c->ra[k];
                                  return Eigen::Vector4d(p.x(), p.y(), p.z(), r);
                                }),
@@ -1024,8 +1040,8 @@ struct StadiumRenderer::Impl {
   Eigen::Vector3f StaticRadiance(const RTCRayHit& rh, bool* can_shadow = nullptr) const {
     if (can_shadow) *can_shadow = false;
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-      return SkyRadiance(
-          Eigen::Vector3d(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z).normalized(), stadium);
+      return SkyRadiance(Eigen::Vector3d(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z).normalized(),
+                         stadium);
     }
     const unsigned prim = rh.hit.primID;
     const Eigen::Vector3d n = FacingNormal(rh);
@@ -1033,8 +1049,8 @@ struct StadiumRenderer::Impl {
     const Eigen::Vector3f albedo = SurfaceAlbedo(mesh, static_cast<int>(prim), p, stadium);
     const double vis = SunVisibility(p, n);
     if (can_shadow) {
-      *can_shadow = mover_shadows && vis > 0 && p.z() <= kShadowGroundTopM &&
-                    n.dot(sun_direction) > 0;
+      *can_shadow =
+          mover_shadows && vis > 0 && p.z() <= kShadowGroundTopM && n.dot(sun_direction) > 0;
     }
     return ShadeLambert(albedo, n, stadium, vis);
   }
@@ -1125,10 +1141,13 @@ struct StadiumRenderer::Impl {
   static int InstanceId(const GeomInfo& gi, const std::vector<MovingSphere>& spheres,
                         const std::vector<MovingBody>& bodies) {
     switch (gi.kind) {
-      case GeomKind::kSphere: return spheres[gi.mover].instance_id;
+      case GeomKind::kSphere:
+        return spheres[gi.mover].instance_id;
       case GeomKind::kBodyCurves:
-      case GeomKind::kBodySpheres: return bodies[gi.mover].instance_id;
-      case GeomKind::kField: break;
+      case GeomKind::kBodySpheres:
+        return bodies[gi.mover].instance_id;
+      case GeomKind::kField:
+        break;
     }
     return -1;
   }
@@ -1138,8 +1157,8 @@ struct StadiumRenderer::Impl {
 
   // Key of the random stream family of (camera, frame).
   uint64_t FrameKey(const Camera& camera, int frame) const {
-    return SplitMix64(seed ^ SplitMix64(Fnv1a64(camera.name) ^
-                                        SplitMix64(static_cast<uint64_t>(static_cast<int64_t>(frame)))));
+    return SplitMix64(seed ^ SplitMix64(Fnv1a64(camera.name) ^ SplitMix64(static_cast<uint64_t>(
+                                                                   static_cast<int64_t>(frame)))));
   }
 
   // Embree times in [0, 1] (over the exposure union [t0, t0 + span]) of the
@@ -1192,8 +1211,12 @@ struct StadiumRenderer::Impl {
       bool can_shadow = false;
       const Eigen::Vector3f c = StaticRadiance(rh, &can_shadow);
       const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-      out[s] = {c.x(), c.y(), c.z(), hit ? rh.ray.tfar : kInf,
-                hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID, can_shadow};
+      out[s] = {c.x(),
+                c.y(),
+                c.z(),
+                hit ? rh.ray.tfar : kInf,
+                hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID,
+                can_shadow};
       colours[s] = c;
     }
     return MeanColour(colours, s2);
@@ -1246,8 +1269,8 @@ struct StadiumRenderer::Impl {
     ForRows(0, camera.height, [&](int y0, int y1) {
       for (int y = y0; y < y1; ++y) {
         for (int x = 0; x < camera.width; ++x) {
-          const Eigen::Vector2d u =
-              camera.Undistort(Eigen::Vector2d((x - camera.cx) / camera.fx, (y - camera.cy) / camera.fy));
+          const Eigen::Vector2d u = camera.Undistort(
+              Eigen::Vector2d((x - camera.cx) / camera.fx, (y - camera.cy) / camera.fy));
           bg.centre_dirs[static_cast<size_t>(y) * camera.width + x] =
               Eigen::Vector3f(static_cast<float>(u.x()), static_cast<float>(u.y()), 1.0f);
         }
@@ -1359,12 +1382,15 @@ struct StadiumRenderer::Impl {
       if (hit && mover_shadows) {
         const Eigen::Vector3d n = FacingNormal(rh);
         const Eigen::Vector3d p = HitPoint(rh);
-        can_shadow = p.z() <= kShadowGroundTopM && n.dot(sun_direction) > 0 &&
-                     SunVisibility(p, n) > 0;
+        can_shadow =
+            p.z() <= kShadowGroundTopM && n.dot(sun_direction) > 0 && SunVisibility(p, n) > 0;
       }
-      bg->samples[first + s] = {colours[s].x(), colours[s].y(), colours[s].z(),
+      bg->samples[first + s] = {colours[s].x(),
+                                colours[s].y(),
+                                colours[s].z(),
                                 hit ? rh.ray.tfar : kInf,
-                                hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID, can_shadow};
+                                hit ? rh.hit.primID : RTC_INVALID_GEOMETRY_ID,
+                                can_shadow};
     }
   }
 
@@ -1542,9 +1568,18 @@ struct StadiumRenderer::Impl {
   // its count of samples that met a hull.
   struct PixelScratch {
     PixelScratch(int s2, int tn)
-        : times(static_cast<size_t>(s2) * tn), chosen(tn), hits(tn), shadowed(tn), colours(s2),
-          probe_rays(s2), sun_ray_of(s2), probe_far(s2), probe_sample(s2), probe_hit(s2),
-          view_hull_of(s2), sun_hull_of(s2) {}
+        : times(static_cast<size_t>(s2) * tn),
+          chosen(tn),
+          hits(tn),
+          shadowed(tn),
+          colours(s2),
+          probe_rays(s2),
+          sun_ray_of(s2),
+          probe_far(s2),
+          probe_sample(s2),
+          probe_hit(s2),
+          view_hull_of(s2),
+          sun_hull_of(s2) {}
     std::vector<float> times;
     std::vector<float> chosen;
     std::vector<RTCRayHit> hits;
@@ -1599,8 +1634,7 @@ struct StadiumRenderer::Impl {
   // time stratum of all, as the reference), else the background; resolved
   // by SampleSum. Fills sc->times on the pixel's first such sample.
   Eigen::Vector3f SampleColour(const PixelJob& job, int x, int y, size_t first, int s, int nt,
-                               bool* times_ready, RTCIntersectContext* ctx,
-                               PixelScratch* sc) const;
+                               bool* times_ready, RTCIntersectContext* ctx, PixelScratch* sc) const;
 };
 
 // Grows every box by pad pixels (clipped to the image).
@@ -1612,7 +1646,8 @@ static cv::Rect PadBox(const Camera& camera, const cv::Rect& box, double pad_px)
          cv::Rect(0, 0, camera.width, camera.height);
 }
 
-static std::vector<cv::Rect> PadBoxes(const Camera& camera, std::vector<cv::Rect> boxes, double pad_px) {
+static std::vector<cv::Rect> PadBoxes(const Camera& camera, std::vector<cv::Rect> boxes,
+                                      double pad_px) {
   for (cv::Rect& b : boxes) b = PadBox(camera, b, pad_px);
   return boxes;
 }
@@ -1649,11 +1684,13 @@ cv::Rect StadiumRenderer::MoverBox(const Camera& camera, int frame,
                                    const std::vector<MovingSphere>& spheres,
                                    const std::vector<MovingBody>& bodies) const {
   cv::Rect box;
-  for (const cv::Rect& r : MoverBoxes(camera, frame, spheres, bodies)) box = box.empty() ? r : box | r;
+  for (const cv::Rect& r : MoverBoxes(camera, frame, spheres, bodies))
+    box = box.empty() ? r : box | r;
   return box;
 }
 
-void StadiumRenderer::SetCameraEffects(const std::string& camera_name, const CameraEffects& effects) {
+void StadiumRenderer::SetCameraEffects(const std::string& camera_name,
+                                       const CameraEffects& effects) {
   effects.Check();
   Impl& im = *impl_;
   if (!effects.Any()) {
@@ -1687,7 +1724,8 @@ std::vector<Camera> StadiumRenderer::JitteredRowCameras(const Camera& camera, in
 
 AuxFrame StadiumRenderer::RenderAux(const Camera& camera, int frame,
                                     const std::vector<MovingSphere>& spheres,
-                                    const std::vector<MovingBody>& bodies, int coverage_instance_id) {
+                                    const std::vector<MovingBody>& bodies,
+                                    int coverage_instance_id) {
   ValidateCamera(camera);
   Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
@@ -1713,8 +1751,9 @@ AuxFrame StadiumRenderer::RenderAux(const Camera& camera, int frame,
       const double mid = camera.FrameOpenTime(frame) +
                          camera.rolling_shutter_s * y / camera.height + 0.5 * camera.shutter_s;
       const float time =
-          motion.span > 0 ? static_cast<float>(std::clamp((mid - motion.t0) / motion.span, 0.0, 1.0))
-                          : 0.0f;
+          motion.span > 0
+              ? static_cast<float>(std::clamp((mid - motion.t0) / motion.span, 0.0, 1.0))
+              : 0.0f;
       float* depth = aux.depth_m.ptr<float>(y);
       int* ids = aux.instance_id.ptr<int>(y);
       float* cov = aux.coverage.ptr<float>(y);
@@ -1740,11 +1779,13 @@ AuxFrame StadiumRenderer::RenderAux(const Camera& camera, int frame,
             const SampleRay sray = im.RayAt(rc, x, y, s);
             RTCRayHit f = MakeRayHit(sray, kInf, 0.0f);
             rtcIntersect1(im.static_scene.get(), &ctx, &f);
-            IntersectTimes(fs->scene.get(), &ctx, sray, f.ray.tfar, &times[s * tn], tn, hits.data());
+            IntersectTimes(fs->scene.get(), &ctx, sray, f.ray.tfar, &times[s * tn], tn,
+                           hits.data());
             for (int t = 0; t < tn; ++t) {
               const RTCRayHit& h = hits[t];
               if (h.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
-                  Impl::InstanceId(fs->info[h.hit.geomID], spheres, bodies) == coverage_instance_id) {
+                  Impl::InstanceId(fs->info[h.hit.geomID], spheres, bodies) ==
+                      coverage_instance_id) {
                 ++count;
               }
             }
@@ -1875,8 +1916,8 @@ RTCRayHit StadiumRenderer::Impl::FieldHit(const Background& bg, size_t first, in
   return field;
 }
 
-void StadiumRenderer::Impl::ProbeHulls(const PixelJob& job, size_t first,
-                                       RTCIntersectContext* ctx, PixelScratch* sc) const {
+void StadiumRenderer::Impl::ProbeHulls(const PixelJob& job, size_t first, RTCIntersectContext* ctx,
+                                       PixelScratch* sc) const {
   const BgSample* bgs = &job.bg.samples[first];
   if (job.hulls.use_view) {
     for (int s = 0; s < s2; ++s) sc->probe_far[s] = bgs[s].depth;
@@ -1894,13 +1935,13 @@ void StadiumRenderer::Impl::ProbeHulls(const PixelJob& job, size_t first,
     sc->probe_far[sun_probes] = kInf;
     sc->probe_sample[sun_probes++] = s;
   }
-  OccludedPackets(job.hulls.sun.get(), ctx, sc->probe_rays.data(), sc->probe_far.data(),
-                  sun_probes, sc->probe_hit.data());
+  OccludedPackets(job.hulls.sun.get(), ctx, sc->probe_rays.data(), sc->probe_far.data(), sun_probes,
+                  sc->probe_hit.data());
   for (int i = 0; i < sun_probes; ++i) sc->sun_hull_of[sc->probe_sample[i]] = sc->probe_hit[i];
 }
 
-void StadiumRenderer::Impl::ShadePixel(const PixelJob& job, int x, int y,
-                                       RTCIntersectContext* ctx, PixelScratch* sc) const {
+void StadiumRenderer::Impl::ShadePixel(const PixelJob& job, int x, int y, RTCIntersectContext* ctx,
+                                       PixelScratch* sc) const {
   const size_t first = (static_cast<size_t>(y) * job.camera.width + x) * s2;
   const BgSample* bgs = &job.bg.samples[first];
   // nt of the tn time strata, evenly spread and centred: strata
@@ -1920,9 +1961,9 @@ void StadiumRenderer::Impl::ShadePixel(const PixelJob& job, int x, int y,
   }
 }
 
-Eigen::Vector3f StadiumRenderer::Impl::SampleColour(const PixelJob& job, int x, int y,
-                                                    size_t first, int s, int nt,
-                                                    bool* times_ready, RTCIntersectContext* ctx,
+Eigen::Vector3f StadiumRenderer::Impl::SampleColour(const PixelJob& job, int x, int y, size_t first,
+                                                    int s, int nt, bool* times_ready,
+                                                    RTCIntersectContext* ctx,
                                                     PixelScratch* sc) const {
   const int tn = t_count;
   const float inv_t = 1.0f / static_cast<float>(tn);
@@ -2036,8 +2077,9 @@ cv::Mat StadiumRenderer::RenderFrame(const Camera& camera, int frame,
   Impl::MoverHulls hulls(im.device);
   im.BuildMoverHulls(camera, motion, &hulls);
   clock.Lap(&RenderStageStats::scene);
-  const Impl::PixelJob job{camera, frame,    im.FrameKey(camera, frame), motion, bg,     *fs,
-                           hulls,  adaptive, time_map,                   spheres, bodies};
+  const Impl::PixelJob job{
+      camera,  frame, im.FrameKey(camera, frame), motion, bg, *fs, hulls, adaptive, time_map,
+      spheres, bodies};
   const int64_t hull_samples = im.ShadeRegion(job, region, sensor, &out, &linear);
   im.stage_stats.hull_samples += static_cast<double>(hull_samples);
   im.device.ThrowIfError("RenderFrame");
@@ -2147,11 +2189,11 @@ cv::Mat StadiumRenderer::RenderInstanceIds(const Camera& camera, int frame,
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   for (int y = region.y0; y < region.y1; ++y) {
-    const double mid = camera.FrameOpenTime(frame) +
-                       camera.rolling_shutter_s * y / camera.height + 0.5 * camera.shutter_s;
-    const float time = motion.span > 0
-                           ? static_cast<float>(std::clamp((mid - motion.t0) / motion.span, 0.0, 1.0))
-                           : 0.0f;
+    const double mid = camera.FrameOpenTime(frame) + camera.rolling_shutter_s * y / camera.height +
+                       0.5 * camera.shutter_s;
+    const float time =
+        motion.span > 0 ? static_cast<float>(std::clamp((mid - motion.t0) / motion.span, 0.0, 1.0))
+                        : 0.0f;
     int* row = ids.ptr<int>(y);
     for (const auto& [xa, xb] : region.spans[y - region.y0]) {
       for (int x = xa; x < xb; ++x) {
@@ -2177,22 +2219,22 @@ std::vector<PointVisibility> StadiumRenderer::PointsVisible(
     const std::vector<MovingBody>& bodies) const {
   ValidateCamera(camera);
   if (self_radius_m.size() != points.size()) {
-    throw InputError("PointsVisible.self_radius_m",
-                     "must have one entry per point (" + std::to_string(points.size()) + "), got " +
-                         std::to_string(self_radius_m.size()));
+    throw InputError("PointsVisible.self_radius_m", "must have one entry per point (" +
+                                                        std::to_string(points.size()) + "), got " +
+                                                        std::to_string(self_radius_m.size()));
   }
   const Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   const double eps = 1e-9 * (1.0 + std::abs(t_s));
   if (!(t_s >= motion.t0 - eps && t_s <= motion.t0 + motion.span + eps)) {
-    throw InputError("PointsVisible.t_s",
-                     "must lie in frame " + std::to_string(frame) + "'s exposure [" +
-                         std::to_string(motion.t0) + ", " + std::to_string(motion.t0 + motion.span) +
-                         "] s, got " + std::to_string(t_s));
+    throw InputError("PointsVisible.t_s", "must lie in frame " + std::to_string(frame) +
+                                              "'s exposure [" + std::to_string(motion.t0) + ", " +
+                                              std::to_string(motion.t0 + motion.span) +
+                                              "] s, got " + std::to_string(t_s));
   }
-  const float time =
-      motion.span > 0 ? static_cast<float>(std::clamp((t_s - motion.t0) / motion.span, 0.0, 1.0))
-                      : 0.0f;
+  const float time = motion.span > 0
+                         ? static_cast<float>(std::clamp((t_s - motion.t0) / motion.span, 0.0, 1.0))
+                         : 0.0f;
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
   const Eigen::Vector3d centre = camera.CenterInWorld();
   RTCIntersectContext ctx;

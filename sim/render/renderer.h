@@ -192,9 +192,8 @@ class StadiumRenderer {
   // primitive can cover in that interval (a single one for the whole
   // exposure when the primitive moves less than half its radius in it), and
   // with mover shadows a second one
-  // holding everything its shadow can cover on the ground-level field. A single whole-image box when a
-  // mover comes behind or too close to the camera; none when nothing can be
-  // seen.
+  // holding everything its shadow can cover on the ground-level field. A single whole-image box
+  // when a mover comes behind or too close to the camera; none when nothing can be seen.
   std::vector<cv::Rect> MoverBoxes(const Camera& camera, int frame,
                                    const std::vector<MovingSphere>& spheres,
                                    const std::vector<MovingBody>& bodies) const;

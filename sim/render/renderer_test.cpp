@@ -8,14 +8,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim/render/embree_device.h"
-#include "tests/support/render_test_support.h"
 #include "sim/scene/stadium_geometry.h"
+#include "tests/support/render_test_support.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
 
 namespace lego {
 namespace {
-
 
 // Independent sRGB encoder for oracles.
 int Srgb8(double linear) {
@@ -75,8 +74,8 @@ double HeightInTriangle(const StadiumMesh& mesh, int tri, double x, double y) {
 
 TEST(StadiumGeometry, ValidTrianglesAndAFieldOfFewThousand) {
   const StadiumMesh mesh = BuildStadiumMesh(StadiumOptions());
-  const int spectator_tris = static_cast<int>(
-      std::count(mesh.kind.begin(), mesh.kind.end(), SurfaceKind::kSpectator));
+  const int spectator_tris =
+      static_cast<int>(std::count(mesh.kind.begin(), mesh.kind.end(), SurfaceKind::kSpectator));
   EXPECT_GT(mesh.NumTriangles() - spectator_tris, 1000);
   EXPECT_LT(mesh.NumTriangles() - spectator_tris, 20000);
   EXPECT_GT(spectator_tris, 100000);  // ten thousand seated spectators or more
@@ -140,7 +139,7 @@ TEST(StadiumGeometry, HomePlateRubberAndMoundFollowTheRules) {
   // Grass, dirt and plate are where the rules put them.
   EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 0.0, 0.2)], SurfaceKind::kHomePlate);
   EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 0.0, 17.5)], SurfaceKind::kMound);
-  EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 0.0, 45.0)], SurfaceKind::kDirt);  // behind 2B
+  EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 0.0, 45.0)], SurfaceKind::kDirt);   // behind 2B
   EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 0.0, 50.0)], SurfaceKind::kGrass);  // beyond the arc
   EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 5.0, 10.0)], SurfaceKind::kInfieldGrass);
   EXPECT_EQ(mesh.kind[TopTriangleAt(mesh, 30.0, 30.0)], SurfaceKind::kChalk);  // foul line
@@ -216,10 +215,12 @@ TEST(RenderFrame, StillBallCentroidIsProjectedCentre) {
   StadiumRenderer renderer(NoMoverShadows(), RenderOptions(), 11);  // the mover's own pixels only
   Camera cam = TestCamera("down", {0, 15, 10}, {0, 15, 0}, 50);
   cam.distortion = {-0.25, 0.05, 0.001, -0.001, 0};
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(2.8, 13.2, 1.0), Eigen::Vector3d(-1.3, 16.2, 0.6)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(2.8, 13.2, 1.0), Eigen::Vector3d(-1.3, 16.2, 0.6)}) {
     // Albedo far above 1 saturates the ball to white, so |diff| is pure coverage.
     const std::vector<MovingSphere> movers = {Still(p, 0.15, 50.0f)};
-    const cv::Mat diff = AbsDiff(renderer.RenderFrame(cam, 5, movers), renderer.RenderBackground(cam));
+    const cv::Mat diff =
+        AbsDiff(renderer.RenderFrame(cam, 5, movers), renderer.RenderBackground(cam));
     double sw = 0, sx = 0, sy = 0;
     for (int y = 0; y < diff.rows; ++y) {
       for (int x = 0; x < diff.cols; ++x) {
@@ -256,7 +257,8 @@ TEST(RenderFrame, StreakLengthIsSpeedTimesShutter) {
   const Eigen::Vector3d p_mid(0, 10, 1.5), v(0, 40, 0);
   const double r = 0.0366;
   const std::vector<MovingSphere> movers = {Linear(p_mid, t_mid, v, r, 50.0f)};
-  const cv::Mat diff = AbsDiff(renderer.RenderFrame(cam, frame, movers), renderer.RenderBackground(cam));
+  const cv::Mat diff =
+      AbsDiff(renderer.RenderFrame(cam, frame, movers), renderer.RenderBackground(cam));
   int x_min = diff.cols, x_max = -1, y_min = diff.rows, y_max = -1;
   for (int y = 0; y < diff.rows; ++y) {
     for (int x = 0; x < diff.cols; ++x) {
@@ -283,7 +285,8 @@ TEST(RenderFrame, StreakLengthIsSpeedTimesShutter) {
   // Another seed jitters the ray times differently: Monte Carlo noise of 32
   // time strata per pixel on the streak, nothing else.
   StadiumRenderer other(StadiumOptions(), RenderOptions(), 13);
-  const cv::Mat diff_seed = AbsDiff(other.RenderFrame(cam, frame, movers), renderer.RenderFrame(cam, frame, movers));
+  const cv::Mat diff_seed =
+      AbsDiff(other.RenderFrame(cam, frame, movers), renderer.RenderFrame(cam, frame, movers));
   EXPECT_GT(cv::sum(diff_seed)[0], 0);
   EXPECT_LT(cv::sum(diff_seed)[0] / cv::sum(diff)[0], 0.25);
 }
@@ -292,7 +295,8 @@ TEST(RenderFrame, StreakLengthIsSpeedTimesShutter) {
 // with rolling shutter, distortion and a ball close enough for the full-frame
 // fallback.
 TEST(RenderFrame, FastPathEqualsReference) {
-  StadiumRenderer renderer(NoMoverShadows(), test::ExactTimeSampling(), 13);  // the mover's own pixels only
+  StadiumRenderer renderer(NoMoverShadows(), test::ExactTimeSampling(),
+                           13);  // the mover's own pixels only
   Camera cam = TestCamera("behind_home", {0.5, -12, 3}, {0, 18, 1.2}, 30);
   cam.distortion = {-0.05, 0.01, 0, 0, 0};
   cam.rolling_shutter_s = 0.02;
@@ -341,7 +345,8 @@ TEST(RenderFrame, SameBytesForAnyThreadCount) {
   Camera cam = TestCamera("cf", {2, 95, 8}, {0, 10, 1}, 20);
   cam.rolling_shutter_s = 0.015;
   const double t = cam.FrameMidTime(2);
-  const std::vector<MovingSphere> movers = {Linear({-0.3, 14, 1.7}, t, {0.8, -39, -3}, 0.0366, 0.85f)};
+  const std::vector<MovingSphere> movers = {
+      Linear({-0.3, 14, 1.7}, t, {0.8, -39, -3}, 0.0366, 0.85f)};
   cv::Mat frames[2], refs[2];
   for (int k = 0; k < 2; ++k) {
     RenderOptions ro;
@@ -385,7 +390,8 @@ TEST(RenderFrame, GroundThroughDistortionHasShadedAlbedo) {
       for (double dx : {-0.5, 0.5}) {
         for (double dy : {-0.5, 0.5}) {
           const int other = TopTriangleAt(renderer.mesh(), gx + dx, gy + dy);
-          uniform = uniform && other >= 0 && renderer.mesh().albedo[other] == renderer.mesh().albedo[tri];
+          uniform =
+              uniform && other >= 0 && renderer.mesh().albedo[other] == renderer.mesh().albedo[tri];
         }
       }
       if (!uniform) continue;
@@ -393,10 +399,10 @@ TEST(RenderFrame, GroundThroughDistortionHasShadedAlbedo) {
       const Eigen::Vector3d to_cam = cam.CenterInWorld() - Eigen::Vector3d(gx, gy, 0);
       if (to_cam.norm() > 60) continue;
       const Eigen::Vector3d p_cam = cam.cam_from_world * Eigen::Vector3d(gx, gy, 0);
-      max_lens_shift = std::max(
-          max_lens_shift, (*px - Eigen::Vector2d(cam.fx * p_cam.x() / p_cam.z() + cam.cx,
-                                                 cam.fy * p_cam.y() / p_cam.z() + cam.cy))
-                              .norm());
+      max_lens_shift =
+          std::max(max_lens_shift, (*px - Eigen::Vector2d(cam.fx * p_cam.x() / p_cam.z() + cam.cx,
+                                                          cam.fy * p_cam.y() / p_cam.z() + cam.cy))
+                                       .norm());
       const Eigen::Vector3f& albedo = renderer.mesh().albedo[tri];
       const cv::Vec3b got = img.at<cv::Vec3b>(static_cast<int>(std::lround(px->y())),
                                               static_cast<int>(std::lround(px->x())));
@@ -422,7 +428,6 @@ TEST(RenderFrame, GroundThroughDistortionHasShadedAlbedo) {
   }
   EXPECT_GT(line_points, 2);
 }
-
 
 // ---------------------------------------------------------------------------
 // Moving bodies (capsule sets), visibility and instance ids.
@@ -522,9 +527,7 @@ MovingBody StickFigure(const Eigen::Vector3d& feet, double t0, double arm_rad_s,
 struct FrontalSetup {
   Camera cam = TestCamera("front", {0, 8, 1.5}, {0, 18, 1.5}, 30);
   double x0 = 0.37, depth = 10.0, r = 0.12;
-  CapsuleSegment Segment() const {
-    return {{x0, 18, 1.0}, {x0, 18, 2.0}, r, r};
-  }
+  CapsuleSegment Segment() const { return {{x0, 18, 1.0}, {x0, 18, 2.0}, r, r}; }
   // Exact width in pixels of the silhouette of the infinite cylinder: the
   // tangent rays from the camera, through the pinhole.
   double ExactWidthPx() const {
@@ -542,8 +545,7 @@ TEST(RenderBody, StillCapsuleWidthAndCentroid) {
   StadiumRenderer renderer(NoMoverShadows(), ro, 21);  // the mover's own pixels only
   const FrontalSetup setup;
   const Camera& cam = setup.cam;
-  const std::vector<MovingBody> bodies = {
-      StillBody({setup.Segment()}, Eigen::Vector3f::Zero(), 5)};
+  const std::vector<MovingBody> bodies = {StillBody({setup.Segment()}, Eigen::Vector3f::Zero(), 5)};
   const cv::Mat bg = renderer.RenderBackground(cam);
   const cv::Mat cov = BlackCoverage(renderer.RenderFrame(cam, 4, {}, bodies), bg);
   // Width: coverage summed across rows of the cylindrical part.
@@ -658,7 +660,8 @@ BodyScene MakeBodyScene() {
 }
 
 TEST(RenderBody, FastPathEqualsReference) {
-  StadiumRenderer renderer(NoMoverShadows(), ExactTimeSampling(), 23);  // the mover's own pixels only
+  StadiumRenderer renderer(NoMoverShadows(), ExactTimeSampling(),
+                           23);  // the mover's own pixels only
   const BodyScene scene = MakeBodyScene();
   const Camera& cam = scene.cam;
   const int frame = scene.frame;
@@ -679,13 +682,13 @@ TEST(RenderBody, FastPathEqualsReference) {
   // A capsule 6 cm in front of the lens: the whole frame is ray-cast.
   const Eigen::Vector3d eye = cam.CenterInWorld();
   const Eigen::Vector3d ahead = cam.RayThroughPixel({100, 60}).direction;
-  const std::vector<MovingBody> close = {StillBody(
-      {{eye + 0.06 * ahead, eye + 0.06 * ahead + Eigen::Vector3d(0, 0, 0.3), 0.02, 0.02}},
-      Eigen::Vector3f(0.3f, 0.2f, 0.1f), 4)};
+  const std::vector<MovingBody> close = {
+      StillBody({{eye + 0.06 * ahead, eye + 0.06 * ahead + Eigen::Vector3d(0, 0, 0.3), 0.02, 0.02}},
+                Eigen::Vector3f(0.3f, 0.2f, 0.1f), 4)};
   EXPECT_EQ(renderer.MoverBox(cam, frame, {}, close), cv::Rect(0, 0, cam.width, cam.height));
   const cv::Mat fast_close = renderer.RenderFrame(cam, frame, {}, close);
-  EXPECT_EQ(cv::norm(fast_close, renderer.RenderFrameReference(cam, frame, {}, close), cv::NORM_INF),
-            0);
+  EXPECT_EQ(
+      cv::norm(fast_close, renderer.RenderFrameReference(cam, frame, {}, close), cv::NORM_INF), 0);
   EXPECT_GT(cv::countNonZero(AbsDiff(fast_close, bg) > 0), 50);
 }
 
@@ -723,8 +726,9 @@ TEST(RenderBody, SlowMoverGetsOneBoxForTheWholeExposure) {
   const std::vector<MovingBody> slow = {TranslatingBody({post}, mid, slow_v, dark, 1)};
   const std::vector<MovingBody> fast = {TranslatingBody({rail}, mid, fast_v, dark, 2)};
   const double ball_radius = 0.2;
-  const std::vector<MovingSphere> slow_ball = {Linear(
-      {0.0, 19.0, 0.8}, mid, Eigen::Vector3d(0.45 * ball_radius / half_span, 0, 0), ball_radius, 0.1f)};
+  const std::vector<MovingSphere> slow_ball = {
+      Linear({0.0, 19.0, 0.8}, mid, Eigen::Vector3d(0.45 * ball_radius / half_span, 0, 0),
+             ball_radius, 0.1f)};
 
   // One own box and one shadow box for a slow primitive, 8 + 8 for a fast one.
   EXPECT_EQ(renderer.MoverBoxes(cam, frame, {}, slow).size(), 2u);
@@ -805,7 +809,8 @@ TEST(RenderBody, SameBytesForAnyThreadCount) {
   cam.rolling_shutter_s = 0.01;
   const double t = cam.FrameMidTime(3);
   const std::vector<MovingBody> bodies = {StickFigure({0, 18.3, 0.24}, t, 25.0, {0, -2, 0}, 1)};
-  const std::vector<MovingSphere> spheres = {Linear({0.1, 17.0, 1.8}, t, {0, -39, -2}, 0.0366, 0.85f)};
+  const std::vector<MovingSphere> spheres = {
+      Linear({0.1, 17.0, 1.8}, t, {0, -39, -2}, 0.0366, 0.85f)};
   cv::Mat frames[2];
   for (int k = 0; k < 2; ++k) {
     RenderOptions ro;
@@ -820,9 +825,11 @@ TEST(RenderBody, SameBytesForAnyThreadCount) {
 }
 
 // Distance from p to the segment ab in the plane.
-double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
-  const double u = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  const double u =
+      ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
   return (p - (a + u * ab)).norm();
 }
 
@@ -842,7 +849,8 @@ TEST(RenderBody, RestOfTheImageIsTheBackground) {
       double margin = 1e9;  // > 0: outside every capsule's silhouette by that many pixels
       for (const CapsuleSegment& s : segs) {
         const Eigen::Vector2d pa = *cam.ProjectToPixel(s.a), pb = *cam.ProjectToPixel(s.b);
-        const double depth = std::min((cam.cam_from_world * s.a).z(), (cam.cam_from_world * s.b).z());
+        const double depth =
+            std::min((cam.cam_from_world * s.a).z(), (cam.cam_from_world * s.b).z());
         const double r_px = std::max(s.radius_a_m, s.radius_b_m) * cam.fx / depth;
         margin = std::min(margin, SegmentDistance(Eigen::Vector2d(x, y), pa, pb) - r_px);
       }
@@ -887,8 +895,9 @@ TEST(Visibility, EndOnCapsuleIsSolid) {
   const Camera cam = TestCamera("endon", {0.7, -3, 2.9}, {-1.3, 10, 0.6}, 30);
   const Eigen::Vector3d eye = cam.CenterInWorld();
   int checked = 0;
-  for (const Eigen::Vector2d& px : {Eigen::Vector2d(159.75, 89.75), Eigen::Vector2d(100.25, 60.75),
-                                    Eigen::Vector2d(220.75, 130.25), Eigen::Vector2d(60.25, 150.25)}) {
+  for (const Eigen::Vector2d& px :
+       {Eigen::Vector2d(159.75, 89.75), Eigen::Vector2d(100.25, 60.75),
+        Eigen::Vector2d(220.75, 130.25), Eigen::Vector2d(60.25, 150.25)}) {
     const Eigen::Vector3d ray = cam.RayThroughPixel(px).direction;
     for (double tilt : {0.0, 1e-5, 5e-5, 2e-4}) {
       const Eigen::Vector3d axis =
@@ -937,7 +946,8 @@ TEST(RenderBody, BadBodiesThrowNamingTheField) {
 // A big capsule across the view of a level camera, 10 m ahead.
 struct VisibilitySetup {
   Camera cam = TestCamera("vis", {0, 0, 1.5}, {0, 10, 1.5}, 30);
-  MovingBody wall = StillBody({{{-1, 10, 1.5}, {1, 10, 1.5}, 0.3, 0.3}}, Eigen::Vector3f::Ones(), 7);
+  MovingBody wall =
+      StillBody({{{-1, 10, 1.5}, {1, 10, 1.5}, 0.3, 0.3}}, Eigen::Vector3f::Ones(), 7);
 };
 
 // (14) Visibility: behind a capsule is occluded, in front is visible; a
@@ -947,17 +957,17 @@ TEST(Visibility, PointsBehindInFrontAndOnTheirOwnCapsule) {
   const VisibilitySetup v;
   const double t = v.cam.FrameMidTime(0);
   const std::vector<Eigen::Vector3d> points = {
-      {0, 15, 1.5},   // 0 behind the capsule
-      {0, 5, 1.5},    // 1 in front of it
-      {0, 10.3, 1.5}, // 2 far side of its own capsule
-      {0, 9.7, 1.5},  // 3 near side of its own capsule
-      {0, 10, 1.5},   // 4 on the axis, inside its own capsule
-      {0, 10, 1.5},   // 5 the same without tolerance
-      {3, 20, -1},    // 6 under the ground
-      {0, -5, 1.5},    // 7 behind the camera
-      {0.2, 9.7, 1.5},  // 8 on the near surface, no tolerance
-      {0.2, 9.85, 1.5}, // 9 inside, 0.15 m from the axis, no tolerance
-      {0.2, 9.85, 1.5}, // 10 the same with its capsule's radius
+      {0, 15, 1.5},      // 0 behind the capsule
+      {0, 5, 1.5},       // 1 in front of it
+      {0, 10.3, 1.5},    // 2 far side of its own capsule
+      {0, 9.7, 1.5},     // 3 near side of its own capsule
+      {0, 10, 1.5},      // 4 on the axis, inside its own capsule
+      {0, 10, 1.5},      // 5 the same without tolerance
+      {3, 20, -1},       // 6 under the ground
+      {0, -5, 1.5},      // 7 behind the camera
+      {0.2, 9.7, 1.5},   // 8 on the near surface, no tolerance
+      {0.2, 9.85, 1.5},  // 9 inside, 0.15 m from the axis, no tolerance
+      {0.2, 9.85, 1.5},  // 10 the same with its capsule's radius
   };
   const std::vector<double> self_r = {0, 0, 0.3, 0.3, 0.3, 0, 0, 0, 0, 0, 0.3};
   const std::vector<PointVisibility> vis =

@@ -5,8 +5,8 @@
 #include <pcg_random.hpp>
 #include <string>
 
-#include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -67,8 +67,9 @@ double Electrons(double lambda, double read_noise_e, pcg32& rng, NormalPairs& no
 }  // namespace
 
 uint64_t SensorNoiseKey(uint64_t seed, const std::string& camera_name, int frame) {
-  return SplitMix64(seed ^ SplitMix64(Fnv1a64("sensor/" + camera_name) ^
-                                      SplitMix64(static_cast<uint64_t>(static_cast<int64_t>(frame)))));
+  return SplitMix64(seed ^
+                    SplitMix64(Fnv1a64("sensor/" + camera_name) ^
+                               SplitMix64(static_cast<uint64_t>(static_cast<int64_t>(frame)))));
 }
 
 Eigen::Vector3f SensorRaw(const SensorOptions& o, const Eigen::Vector3f& linear_rgb,
@@ -85,7 +86,8 @@ Eigen::Vector3f SensorRaw(const SensorOptions& o, const Eigen::Vector3f& linear_
   NormalPairs normal(rng);
   for (int c = 0; c < 3; ++c) {
     const double l = static_cast<double>(linear_rgb[c]);
-    const double lambda = o.exposure_gain * (std::isfinite(l) ? std::max(0.0, l) : 0.0) * o.full_well_e;
+    const double lambda =
+        o.exposure_gain * (std::isfinite(l) ? std::max(0.0, l) : 0.0) * o.full_well_e;
     const double e = Electrons(std::min(lambda, 1e12), o.read_noise_e, rng, normal);
     const double v = std::clamp(e / o.full_well_e, 0.0, 1.0);
     out[c] = static_cast<float>(std::min(1.0, o.white_balance[c] * v));
@@ -116,9 +118,9 @@ cv::Mat ApplySensor(const SensorOptions& options, const cv::Mat& linear_rgb, uin
       const cv::Vec3f* in = linear_rgb.ptr<cv::Vec3f>(y);
       uint8_t* row = out.ptr<uint8_t>(y);
       for (int x = 0; x < w; ++x) {
-        const Eigen::Vector3f raw =
-            SensorRaw(options, Eigen::Vector3f(in[x][0], in[x][1], in[x][2]), rng_key,
-                      static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + static_cast<uint64_t>(x));
+        const Eigen::Vector3f raw = SensorRaw(
+            options, Eigen::Vector3f(in[x][0], in[x][1], in[x][2]), rng_key,
+            static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + static_cast<uint64_t>(x));
         row[3 * x + 0] = SensorEncode8(options, raw.z());
         row[3 * x + 1] = SensorEncode8(options, raw.y());
         row[3 * x + 2] = SensorEncode8(options, raw.x());

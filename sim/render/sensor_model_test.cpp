@@ -86,8 +86,8 @@ TEST(SensorModel, EightBitVarianceOnAFlatImage) {
   const cv::Mat linear(300, 300, CV_32FC3, cv::Scalar(l, l, l));
   const cv::Mat img = ApplySensor(o, linear, 1234, ParallelRunner(1));
   ASSERT_EQ(img.type(), CV_8UC3);
-  const double raw_var = (l * o.full_well_e + o.read_noise_e * o.read_noise_e) /
-                         (o.full_well_e * o.full_well_e);
+  const double raw_var =
+      (l * o.full_well_e + o.read_noise_e * o.read_noise_e) / (o.full_well_e * o.full_well_e);
   const double expected = 255.0 * 255.0 * raw_var + 1.0 / 12.0;
   for (int c = 0; c < 3; ++c) {
     MeanVar s;
@@ -130,14 +130,16 @@ TEST(SensorModel, WhiteBalanceGammaAndIdentity) {
   EXPECT_NEAR(raw.z(), 0.4, 1e-6);
   EXPECT_EQ(SensorEncode8(o, 0.3f), static_cast<int>(std::pow(0.3, 1 / 2.2) * 255 + 0.5));
   // Clipped at the well and after the gains.
-  EXPECT_EQ(SensorRaw(o, Eigen::Vector3f(0.9f, 3.0f, -1.0f), 1, 0), Eigen::Vector3f(1.0f, 1.0f, 0.0f));
+  EXPECT_EQ(SensorRaw(o, Eigen::Vector3f(0.9f, 3.0f, -1.0f), 1, 0),
+            Eigen::Vector3f(1.0f, 1.0f, 0.0f));
   SensorOptions id;
   id.noise = false;
   EXPECT_TRUE(id.IsIdentity());
   EXPECT_FALSE(o.IsIdentity());
   EXPECT_FALSE(SensorOptions().IsIdentity());  // noise on by default
   // sRGB: the renderer's encoder.
-  EXPECT_EQ(SensorEncode8(id, 0.0031308f * 0.5f), static_cast<uint8_t>(12.92f * 0.0031308f * 0.5f * 255 + 0.5f));
+  EXPECT_EQ(SensorEncode8(id, 0.0031308f * 0.5f),
+            static_cast<uint8_t>(12.92f * 0.0031308f * 0.5f * 255 + 0.5f));
   EXPECT_EQ(SensorEncode8(id, 1.0f), 255);
   EXPECT_EQ(SensorEncode8(id, 0.0f), 0);
 }

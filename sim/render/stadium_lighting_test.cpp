@@ -7,16 +7,15 @@
 #include <opencv2/core.hpp>
 
 #include "sim/people/crowd.h"
-#include "tests/support/render_test_support.h"
 #include "sim/render/renderer.h"
 #include "sim/scene/stadium_geometry.h"
+#include "tests/support/render_test_support.h"
 #include "tracker/core/units.h"
 
 namespace lego {
 namespace {
 
 using test::ExactTimeSampling;
-
 
 int Srgb8(double linear) {
   const double v = std::clamp(linear, 0.0, 1.0);
@@ -74,8 +73,8 @@ TEST(StadiumLighting, WallShadowRemovesExactlyTheSunTerm) {
   };
   const Eigen::Vector3d sun = SunDirection(so);
   ASSERT_NEAR(sun.head<2>().normalized().dot(n1), 1.0, 1e-9);  // the geometry above
-  const Camera cam = SmallCamera("shadow", ground(40, 4) + Eigen::Vector3d(0, 0, 9), ground(40, 15),
-                                 70);
+  const Camera cam =
+      SmallCamera("shadow", ground(40, 4) + Eigen::Vector3d(0, 0, 9), ground(40, 15), 70);
   const double e_sun = so.sun_irradiance * std::sin(so.sun_elevation_deg * kPi / 180);
   int checked = 0;
   for (double along : {37.0, 39.0, 41.0, 43.0}) {
@@ -117,8 +116,8 @@ TEST(StadiumLighting, DayAndNightPresets) {
   Eigen::Vector3f albedo;
   ASSERT_TRUE(FlatAlbedoAround(BuildStadiumMesh(day), p.x(), p.y(), &albedo));
   const Camera cam = SmallCamera("dn", {12, 25, 6}, p, 40);
-  const double e_day = day.sun_irradiance * std::sin(day.sun_elevation_deg * kPi / 180) +
-                       day.sky_irradiance;
+  const double e_day =
+      day.sun_irradiance * std::sin(day.sun_elevation_deg * kPi / 180) + day.sky_irradiance;
   const double e_night = night.sky_irradiance;
   const cv::Mat img_day = StadiumRenderer(day, RenderOptions(), 1).RenderBackground(cam);
   const cv::Mat img_night = StadiumRenderer(night, RenderOptions(), 1).RenderBackground(cam);
@@ -262,8 +261,8 @@ TEST(Crowd, SeatsAndStaticSpectators) {
   EXPECT_GT(static_cast<double>(behind_moving) / moving,
             3.0 * static_cast<double>(behind) / seats.size());
   const StadiumMesh mesh = BuildStadiumMesh(so);
-  const int spectator_tris = static_cast<int>(
-      std::count(mesh.kind.begin(), mesh.kind.end(), SurfaceKind::kSpectator));
+  const int spectator_tris =
+      static_cast<int>(std::count(mesh.kind.begin(), mesh.kind.end(), SurfaceKind::kSpectator));
   EXPECT_EQ(spectator_tris, 20 * (occupied - moving));
   StadiumOptions none = so;
   none.stands = false;
@@ -317,8 +316,7 @@ TEST(Crowd, MovingSpectatorsChangePixelsBetweenFrames) {
   Camera cam = SmallCamera("stands", {0, 8, 4}, {0, -20, 6}, 60, 320, 180);
   cam.fps = 30;
   cam.shutter_s = 1.0 / 120;
-  const std::vector<MovingSpectator> in_view =
-      SpectatorsInView(MovingSpectators(so, 3), cam);
+  const std::vector<MovingSpectator> in_view = SpectatorsInView(MovingSpectators(so, 3), cam);
   ASSERT_GT(in_view.size(), 20u);
   EXPECT_LT(in_view.size(), 300u);
   const std::vector<MovingBody> bodies = {CrowdBody(in_view, 4)};

@@ -137,11 +137,13 @@ VideoFileWriter::VideoFileWriter(const std::string& path, double fps, cv::Size s
     // instruction set x264 detects on such a CPU stays on (all AVX-512 CPUs
     // have these).
     av_dict_set(&codec_options, "x264-params",
-                "asm=MMX2,SSE,SSE2,SSE2Fast,SSE3,SSSE3,SSE4.1,SSE4.2,LZCNT,AVX,FMA3,BMI1,BMI2,AVX2", 0);
+                "asm=MMX2,SSE,SSE2,SSE2Fast,SSE3,SSSE3,SSE4.1,SSE4.2,LZCNT,AVX,FMA3,BMI1,BMI2,AVX2",
+                0);
   }
   rc = avcodec_open2(e.codec, codec, &codec_options);
   av_dict_free(&codec_options);
-  if (rc < 0) throw InputError(path, std::string("cannot open ") + codec_name + ": " + AvErrorText(rc));
+  if (rc < 0)
+    throw InputError(path, std::string("cannot open ") + codec_name + ": " + AvErrorText(rc));
   rc = avcodec_parameters_from_context(e.stream->codecpar, e.codec);
   if (rc < 0) throw InputError(path, "cannot set the stream parameters: " + AvErrorText(rc));
   e.stream->time_base = e.codec->time_base;

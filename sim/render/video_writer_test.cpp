@@ -1,19 +1,18 @@
 #include "sim/render/video_writer.h"
 
-#include "tests/support/test_util.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <opencv2/imgproc.hpp>
-#include <vector>
-#include <functional>
 #include <string>
+#include <vector>
 
+#include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/video_reader.h"
 
@@ -29,9 +28,9 @@ using ::testing::HasSubstr;
 constexpr int kWidth = 64;
 constexpr int kHeight = 48;
 constexpr int kFrames = 12;
-constexpr int kSquare = 8;       // side of the bright square, px
-constexpr int kSquareX0 = 4;     // left column of the square in frame 0
-constexpr int kSquareY0 = 20;    // top row of the square
+constexpr int kSquare = 8;     // side of the bright square, px
+constexpr int kSquareX0 = 4;   // left column of the square in frame 0
+constexpr int kSquareY0 = 20;  // top row of the square
 constexpr uint8_t kBackground = 40;
 constexpr uint8_t kBright = 220;
 

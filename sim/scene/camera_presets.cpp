@@ -6,7 +6,8 @@ const std::vector<CameraPreset>& CameraPresets() {
   static const std::vector<CameraPreset> presets = [] {
     std::vector<CameraPreset> p(6);
     p[0].name = "center_field";
-    p[0].description = "broadcast view from the centre-field stands, over the pitcher onto the plate";
+    p[0].description =
+        "broadcast view from the centre-field stands, over the pitcher onto the plate";
     p[0].position_m = {-2.6, 121.0, 6.5};
     p[0].look_at_m = {0.0, 0.0, 1.95};
     p[0].hfov_deg = 5.2;
@@ -72,7 +73,8 @@ const CameraPreset* FindCameraPreset(const std::string& name) {
 
 std::string CameraPresetNames() {
   std::string out;
-  for (const CameraPreset& p : CameraPresets()) out += (out.empty() ? "\"" : ", \"") + p.name + "\"";
+  for (const CameraPreset& p : CameraPresets())
+    out += (out.empty() ? "\"" : ", \"") + p.name + "\"";
   return out;
 }
 

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "sim/scene/scene.h"
-#include "tracker/core/input_error.h"
 #include "tests/support/test_util.h"
+#include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -120,12 +120,12 @@ TEST(CameraPresets, KeysOverrideThePreset) {
   EXPECT_NEAR(plain.fx, 0.5 * p->width_px / std::tan(0.5 * p->hfov_deg * kPi / 180), 1e-6);
   EXPECT_EQ(plain.distortion, p->distortion);
 
-  const Camera c = ParseScene(PresetScene("high_home", {{"name", "hh2"},
-                                                        {"width_px", 320},
-                                                        {"height_px", 180},
-                                                        {"fps", 500}}),
-                              "s.json")
-                       .blocks.at(0);
+  const Camera c =
+      ParseScene(
+          PresetScene("high_home",
+                      {{"name", "hh2"}, {"width_px", 320}, {"height_px", 180}, {"fps", 500}}),
+          "s.json")
+          .blocks.at(0);
   EXPECT_EQ(c.name, "hh2");
   EXPECT_EQ(c.width, 320);
   EXPECT_DOUBLE_EQ(c.fps, 500);

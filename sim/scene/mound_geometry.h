@@ -18,8 +18,8 @@ namespace lego {
 struct MoundGeometry {
   static constexpr double kRubberFrontYM = 18.44;
   static constexpr double kRubberTopZM = 0.254;
-  static constexpr double kFlatAheadM = 0.1524;   // 6 in
-  static constexpr double kSlope = 1.0 / 12.0;    // 1 in per ft
+  static constexpr double kFlatAheadM = 0.1524;  // 6 in
+  static constexpr double kSlope = 1.0 / 12.0;   // 1 in per ft
   static constexpr double kCentreYM = kRubberFrontYM - 18 * 0.0254;
   static constexpr double kRadiusM = 9 * 0.3048;  // 18 ft across
   static constexpr double kTopRadiusM = 1.5;      // where the side fall-off starts

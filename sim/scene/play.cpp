@@ -40,8 +40,8 @@ Play::Play(const Scene& scene) : pitch_type_(scene.pitch.type) {
                                            scene.seed);
   const std::optional<double> contact = batter_->ContactTime();
   const std::optional<double> catch_time = pitch_flight_->TimeAtY(kCatchPlaneY);
-  const Eigen::Vector3d glove_target = catch_time ? pitch_flight_->PositionAt(*catch_time)
-                                                  : Eigen::Vector3d(0, kCatchPlaneY, 0.6);
+  const Eigen::Vector3d glove_target =
+      catch_time ? pitch_flight_->PositionAt(*catch_time) : Eigen::Vector3d(0, kCatchPlaneY, 0.6);
   const double glove_time = catch_time ? *catch_time : pitch_flight_->EndTime();
   catcher_ = std::make_shared<CatcherMotion>(spec.catcher_height_m, glove_target, glove_time,
                                              Hand::kLeft, scene.seed);
@@ -59,10 +59,14 @@ Play::Play(const Scene& scene) : pitch_type_(scene.pitch.type) {
   auto batter = batter_;
   auto catcher = catcher_;
   auto umpire = umpire_;
-  people_.push_back({"pitcher", pitcher->proportions(), [pitcher](double t) { return pitcher->PoseAt(t); }});
-  people_.push_back({"batter", batter->proportions(), [batter](double t) { return batter->PoseAt(t); }});
-  people_.push_back({"catcher", catcher->proportions(), [catcher](double t) { return catcher->PoseAt(t); }});
-  people_.push_back({"umpire", umpire->proportions(), [umpire](double t) { return umpire->PoseAt(t); }});
+  people_.push_back(
+      {"pitcher", pitcher->proportions(), [pitcher](double t) { return pitcher->PoseAt(t); }});
+  people_.push_back(
+      {"batter", batter->proportions(), [batter](double t) { return batter->PoseAt(t); }});
+  people_.push_back(
+      {"catcher", catcher->proportions(), [catcher](double t) { return catcher->PoseAt(t); }});
+  people_.push_back(
+      {"umpire", umpire->proportions(), [umpire](double t) { return umpire->PoseAt(t); }});
 
   auto add = [&](const char* name, std::optional<double> t) {
     if (t) events_.push_back({name, *t});
@@ -117,10 +121,14 @@ std::string Play::pitching_position() const {
 std::string Play::outcome() const {
   if (!batter_) return "";
   switch (batter_->Outcome()) {
-    case PlayOutcome::kNoSwing: return "take";
-    case PlayOutcome::kSwingMiss: return "swing_miss";
-    case PlayOutcome::kFoul: return "foul";
-    case PlayOutcome::kInPlay: return "in_play";
+    case PlayOutcome::kNoSwing:
+      return "take";
+    case PlayOutcome::kSwingMiss:
+      return "swing_miss";
+    case PlayOutcome::kFoul:
+      return "foul";
+    case PlayOutcome::kInPlay:
+      return "in_play";
   }
   return "";
 }
@@ -128,10 +136,13 @@ std::string Play::outcome() const {
 std::string Play::outcome_class() const {
   if (!batter_) return "";
   switch (batter_->Outcome()) {
-    case PlayOutcome::kNoSwing: return "no_swing";
+    case PlayOutcome::kNoSwing:
+      return "no_swing";
     case PlayOutcome::kSwingMiss:
-    case PlayOutcome::kFoul: return "swing_without_run";
-    case PlayOutcome::kInPlay: return "run";
+    case PlayOutcome::kFoul:
+      return "swing_without_run";
+    case PlayOutcome::kInPlay:
+      return "run";
   }
   return "";
 }

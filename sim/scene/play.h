@@ -7,18 +7,17 @@
 #include <string>
 #include <vector>
 
-#include "sim/physics/ball_flight.h"
-#include "sim/physics/bat_swing.h"
 #include "sim/people/batter_motion.h"
 #include "sim/people/fielders.h"
 #include "sim/people/pitcher_delivery.h"
 #include "sim/people/skeleton.h"
+#include "sim/physics/ball_flight.h"
+#include "sim/physics/bat_swing.h"
 #include "sim/scene/play_spec.h"
 
 namespace lego {
 
 struct Scene;
-
 
 // One game event, at a scene time.
 struct PlayEvent {

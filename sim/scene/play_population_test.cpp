@@ -30,14 +30,19 @@ constexpr double kDt = 2e-3;
 // girdles, and the head points against the neck.
 const std::vector<std::pair<CocoJoint, CocoJoint>>& Bones() {
   using C = CocoJoint;
-  static const std::vector<std::pair<C, C>> bones = {
-      {C::kLeftShoulder, C::kLeftElbow},   {C::kLeftElbow, C::kLeftWrist},
-      {C::kRightShoulder, C::kRightElbow}, {C::kRightElbow, C::kRightWrist},
-      {C::kLeftHip, C::kLeftKnee},         {C::kLeftKnee, C::kLeftAnkle},
-      {C::kRightHip, C::kRightKnee},       {C::kRightKnee, C::kRightAnkle},
-      {C::kLeftHip, C::kRightHip},         {C::kLeftShoulder, C::kRightShoulder},
-      {C::kNeck, C::kNose},                {C::kNeck, C::kLeftShoulder},
-      {C::kNeck, C::kRightShoulder}};
+  static const std::vector<std::pair<C, C>> bones = {{C::kLeftShoulder, C::kLeftElbow},
+                                                     {C::kLeftElbow, C::kLeftWrist},
+                                                     {C::kRightShoulder, C::kRightElbow},
+                                                     {C::kRightElbow, C::kRightWrist},
+                                                     {C::kLeftHip, C::kLeftKnee},
+                                                     {C::kLeftKnee, C::kLeftAnkle},
+                                                     {C::kRightHip, C::kRightKnee},
+                                                     {C::kRightKnee, C::kRightAnkle},
+                                                     {C::kLeftHip, C::kRightHip},
+                                                     {C::kLeftShoulder, C::kRightShoulder},
+                                                     {C::kNeck, C::kNose},
+                                                     {C::kNeck, C::kLeftShoulder},
+                                                     {C::kNeck, C::kRightShoulder}};
   return bones;
 }
 
@@ -85,8 +90,9 @@ const PopulationResult& Population() {
           std::max(r.worst_release_speed_diff_mph,
                    std::abs(MpsToMph(flight.VelocityAt(flight.StartTime()).norm()) -
                             scene.pitch.release_speed_mph));
-      r.worst_release_jump_m = std::max(
-          r.worst_release_jump_m, (play.BallAt(release - 1e-6) - play.BallAt(release + 1e-6)).norm());
+      r.worst_release_jump_m =
+          std::max(r.worst_release_jump_m,
+                   (play.BallAt(release - 1e-6) - play.BallAt(release + 1e-6)).norm());
 
       if (const auto contact = play.EventTime("bat_ball_contact")) {
         ++r.contacts;
@@ -95,20 +101,23 @@ const PopulationResult& Population() {
         const Eigen::Vector3d axis = bat.tip_m - bat.knob_m;
         const double s = std::clamp((ball - bat.knob_m).dot(axis) / axis.squaredNorm(), 0.0, 1.0);
         const double gap = (ball - bat.PointAt(s)).norm();
-        r.worst_contact_excess_m = std::max(
-            r.worst_contact_excess_m, gap - (scene.flight.ball_radius_m + bat.RadiusAt(s)));
+        r.worst_contact_excess_m = std::max(r.worst_contact_excess_m,
+                                            gap - (scene.flight.ball_radius_m + bat.RadiusAt(s)));
       }
 
       const bool right_hander = scene.play->pitcher.hand == Hand::kRight;
-      const int throwing_wrist = CocoIndex(right_hander ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
+      const int throwing_wrist =
+          CocoIndex(right_hander ? CocoJoint::kRightWrist : CocoJoint::kLeftWrist);
       const auto swing = play.EventTime("swing_start");
       if (swing) {
         const PlayPerson& batter = play.people()[1];
         for (double t = *swing; t < *swing + 0.4 && t < scene.duration_s; t += 1e-3) {
           const Pose3d p = batter.pose_at(t);
-          for (const auto& [s, w] : {std::pair{CocoJoint::kLeftShoulder, CocoJoint::kLeftWrist},
-                                     std::pair{CocoJoint::kRightShoulder, CocoJoint::kRightWrist}}) {
-            const double d = (p[CocoIndex(w)] - p[CocoIndex(s)]).norm() * 1.85 / batter.proportions.height_m;
+          for (const auto& [s, w] :
+               {std::pair{CocoJoint::kLeftShoulder, CocoJoint::kLeftWrist},
+                std::pair{CocoJoint::kRightShoulder, CocoJoint::kRightWrist}}) {
+            const double d =
+                (p[CocoIndex(w)] - p[CocoIndex(s)]).norm() * 1.85 / batter.proportions.height_m;
             if (d < r.closest_wrist_to_shoulder_m) {
               r.closest_wrist_to_shoulder_m = d;
               r.closest_wrist_where = name + " t=" + std::to_string(t);
@@ -123,14 +132,15 @@ const PopulationResult& Population() {
         for (double t = kDt; t < scene.duration_s; t += kDt) {
           const Pose3d p = person.pose_at(t);
           for (const auto& [a, b] : Bones()) {
-            r.worst_bone_change_m =
-                std::max(r.worst_bone_change_m, std::abs((p[CocoIndex(a)] - p[CocoIndex(b)]).norm() -
-                                                         (rest[CocoIndex(a)] - rest[CocoIndex(b)]).norm()));
+            r.worst_bone_change_m = std::max(
+                r.worst_bone_change_m, std::abs((p[CocoIndex(a)] - p[CocoIndex(b)]).norm() -
+                                                (rest[CocoIndex(a)] - rest[CocoIndex(b)]).norm()));
           }
           for (int q = 0; q < kNumCocoJoints; ++q) {
             // Exempt: the pitcher's throwing wrist around the release, the
             // batter's wrists from the swing on.
-            const bool wrist = q == CocoIndex(CocoJoint::kLeftWrist) || q == CocoIndex(CocoJoint::kRightWrist);
+            const bool wrist =
+                q == CocoIndex(CocoJoint::kLeftWrist) || q == CocoIndex(CocoJoint::kRightWrist);
             if (person.role == "pitcher" && q == throwing_wrist && std::abs(t - release) < 0.3) {
               continue;
             }
@@ -158,7 +168,8 @@ const PopulationResult& Population() {
         "speed difference %.2e mph; closest batter wrist to its shoulder in a swing %.3f m (%s)\n",
         r.plays, r.worst_bone_change_m, r.worst_speed_m_s, r.worst_speed_where.c_str(),
         r.worst_foot_below_ground_m, r.contacts, r.worst_contact_excess_m,
-        r.worst_release_speed_diff_mph, r.closest_wrist_to_shoulder_m, r.closest_wrist_where.c_str());
+        r.worst_release_speed_diff_mph, r.closest_wrist_to_shoulder_m,
+        r.closest_wrist_where.c_str());
     return r;
   }();
   return result;
@@ -170,9 +181,7 @@ TEST(PlayPopulation, TrueEventOrderHoldsInEverySampledPlay) {
   EXPECT_TRUE(r.order_violations.empty()) << r.order_violations.front();
 }
 
-TEST(PlayPopulation, BonesKeepTheirLengths) {
-  EXPECT_LT(Population().worst_bone_change_m, 1e-6);
-}
+TEST(PlayPopulation, BonesKeepTheirLengths) { EXPECT_LT(Population().worst_bone_change_m, 1e-6); }
 
 TEST(PlayPopulation, NoJointFasterThan40MetresPerSecondExceptWrists) {
   const PopulationResult& r = Population();

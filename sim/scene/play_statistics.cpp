@@ -19,10 +19,9 @@ struct ReferenceBreak {
   const char* code;
   double ivb_in, hb_in;
 };
-constexpr ReferenceBreak kReferenceBreaks[] = {{"FF", 15.7, -3.2}, {"SI", 7.8, -6.9},
-                                               {"FT", 7.8, -6.9},  {"FC", 7.7, -1.5},
-                                               {"SL", 1.6, 3.1},   {"CU", -9.4, -3.8},
-                                               {"CH", 5.7, 4.8},   {"FS", 3.0, NAN}};
+constexpr ReferenceBreak kReferenceBreaks[] = {
+    {"FF", 15.7, -3.2}, {"SI", 7.8, -6.9},  {"FT", 7.8, -6.9}, {"FC", 7.7, -1.5},
+    {"SL", 1.6, 3.1},   {"CU", -9.4, -3.8}, {"CH", 5.7, 4.8},  {"FS", 3.0, NAN}};
 
 const ReferenceBreak* ReferenceBreakOf(const std::string& code) {
   for (const auto& r : kReferenceBreaks) {
@@ -65,8 +64,8 @@ std::string EventOrderViolation(const std::vector<PlayEvent>& events, bool has_p
         continue;
       }
       if (last_time && !(*last_time < *t)) {
-        return std::string(last_name) + " (" + Fixed(*last_time, 4) + " s) is not before " +
-               name + " (" + Fixed(*t, 4) + " s)";
+        return std::string(last_name) + " (" + Fixed(*last_time, 4) + " s) is not before " + name +
+               " (" + Fixed(*t, 4) + " s)";
       }
       last_time = t;
       last_name = name;
@@ -249,9 +248,9 @@ std::string FormatPlayStatistics(const std::vector<PlaySummary>& plays,
   };
   char line[512];
   std::string out;
-  std::snprintf(line, sizeof(line), "%-4s %-8s %4s  %-17s %-15s %-17s %-16s %-11s %-11s\n",
-                "type", "position", "n", "speed mph (ref)", "spin rpm (ref)", "IVB in (ref)",
-                "HB in (ref)", "1st mv→rel s", "rel→plate s");
+  std::snprintf(line, sizeof(line), "%-4s %-8s %4s  %-17s %-15s %-17s %-16s %-11s %-11s\n", "type",
+                "position", "n", "speed mph (ref)", "spin rpm (ref)", "IVB in (ref)", "HB in (ref)",
+                "1st mv→rel s", "rel→plate s");
   out += line;
   for (const PlayGroupStats& g : groups) {
     std::string speed_ref = "", spin_ref = "", ivb_ref = "", hb_ref = "";
@@ -265,13 +264,13 @@ std::string FormatPlayStatistics(const std::vector<PlaySummary>& plays,
       ivb_ref = " (" + Fixed(r->ivb_in, 1) + ")";
       if (!std::isnan(r->hb_in)) hb_ref = " (" + Fixed(r->hb_in, 1) + ")";
     }
-    std::snprintf(line, sizeof(line), "%-4s %-8s %4d  %-17s %-15s %-17s %-16s %-11s %-11s\n",
-                  g.pitch_type.c_str(), g.position.empty() ? "-" : g.position.c_str(), g.plays,
-                  (ms(g.release_speed_mph, 1) + speed_ref).c_str(),
-                  (ms(g.spin_rpm, 0) + spin_ref).c_str(),
-                  (ms(g.induced_vertical_break_in, 1) + ivb_ref).c_str(),
-                  (ms(g.horizontal_break_in, 1) + hb_ref).c_str(),
-                  ms(g.first_movement_to_release_s, 2).c_str(), ms(g.release_to_plate_s, 3).c_str());
+    std::snprintf(
+        line, sizeof(line), "%-4s %-8s %4d  %-17s %-15s %-17s %-16s %-11s %-11s\n",
+        g.pitch_type.c_str(), g.position.empty() ? "-" : g.position.c_str(), g.plays,
+        (ms(g.release_speed_mph, 1) + speed_ref).c_str(), (ms(g.spin_rpm, 0) + spin_ref).c_str(),
+        (ms(g.induced_vertical_break_in, 1) + ivb_ref).c_str(),
+        (ms(g.horizontal_break_in, 1) + hb_ref).c_str(),
+        ms(g.first_movement_to_release_s, 2).c_str(), ms(g.release_to_plate_s, 3).c_str());
     out += line;
   }
   // Delivery times by position over all types: the 0.9–1.6 s windup bound.

@@ -24,10 +24,14 @@ TEST(PlayStatistics, SpreadHandWorked) {
 }
 
 TEST(PlayStatistics, EventOrderViolationNamesTheFirstBrokenPair) {
-  std::vector<PlayEvent> events = {
-      {"pitcher_first_movement", 0.2}, {"pitcher_leg_peak", 0.9}, {"pitcher_foot_plant", 1.3},
-      {"ball_release", 1.45},          {"batter_leg_lift", 1.2},  {"batter_foot_down", 1.5},
-      {"swing_start", 1.6},            {"ball_plate_crossing", 1.86}};
+  std::vector<PlayEvent> events = {{"pitcher_first_movement", 0.2},
+                                   {"pitcher_leg_peak", 0.9},
+                                   {"pitcher_foot_plant", 1.3},
+                                   {"ball_release", 1.45},
+                                   {"batter_leg_lift", 1.2},
+                                   {"batter_foot_down", 1.5},
+                                   {"swing_start", 1.6},
+                                   {"ball_plate_crossing", 1.86}};
   EXPECT_EQ(EventOrderViolation(events, true), "");
   events[5].time_s = 1.1;  // foot down before the leg lift
   EXPECT_THAT(EventOrderViolation(events, true),
@@ -41,30 +45,33 @@ TEST(PlayStatistics, EventOrderViolationNamesTheFirstBrokenPair) {
   // Without people only release < plate crossing is required.
   EXPECT_EQ(EventOrderViolation({{"ball_release", 0.25}, {"ball_plate_crossing", 0.66}}, false),
             "");
-  EXPECT_NE(EventOrderViolation({{"ball_release", 0.7}, {"ball_plate_crossing", 0.66}}, false),
-            "");
+  EXPECT_NE(EventOrderViolation({{"ball_release", 0.7}, {"ball_plate_crossing", 0.66}}, false), "");
 }
 
 // The REFERENCE sanity pitch: 90 mph, 2200 rpm pure backspin, released at
 // y = 54 ft, z = 5.8 ft, rises about 20 in against a spinless ball; here with
 // the spin axis turned by `tilt_deg` (0 = up, 90 = toward +x).
 Scene SanityPitch(double spin_rpm, double tilt_deg) {
-  nlohmann::json doc = {
-      {"format", "legotracker.scene/1"},
-      {"duration_s", 1.0},
-      {"pitch",
-       {{"type", "FF"},
-        {"release_time_s", 0.1},
-        {"release_m", {0.0, 54 * 0.3048, 5.8 * 0.3048}},
-        {"release_speed_mph", 90},
-        {"spin_rpm", spin_rpm},
-        {"spin_tilt_deg", tilt_deg},
-        {"spin_efficiency", 1.0},
-        {"plate_target_m", {0.0, 0.8}}}},
-      {"blocks",
-       {{{"name", "cam"}, {"position_m", {0.6, -22.0, 13.0}}, {"look_at_m", {0.0, 5.0, 1.2}},
-         {"width_px", 320}, {"height_px", 180}, {"hfov_deg", 27}, {"fps", 60},
-         {"shutter_s", 0.004}}}}};
+  nlohmann::json doc = {{"format", "legotracker.scene/1"},
+                        {"duration_s", 1.0},
+                        {"pitch",
+                         {{"type", "FF"},
+                          {"release_time_s", 0.1},
+                          {"release_m", {0.0, 54 * 0.3048, 5.8 * 0.3048}},
+                          {"release_speed_mph", 90},
+                          {"spin_rpm", spin_rpm},
+                          {"spin_tilt_deg", tilt_deg},
+                          {"spin_efficiency", 1.0},
+                          {"plate_target_m", {0.0, 0.8}}}},
+                        {"blocks",
+                         {{{"name", "cam"},
+                           {"position_m", {0.6, -22.0, 13.0}},
+                           {"look_at_m", {0.0, 5.0, 1.2}},
+                           {"width_px", 320},
+                           {"height_px", 180},
+                           {"hfov_deg", 27},
+                           {"fps", 60},
+                           {"shutter_s", 0.004}}}}};
   return ParseScene(doc, "sanity.json");
 }
 

@@ -17,8 +17,9 @@ void RenderOptions::Check() const {
                      "must be in [1, 64], got " + std::to_string(time_samples));
   }
   if (!(std::isfinite(motion_px_per_time_sample) && motion_px_per_time_sample >= 0)) {
-    throw InputError("RenderOptions.motion_px_per_time_sample",
-                     "must be a finite number >= 0, got " + std::to_string(motion_px_per_time_sample));
+    throw InputError(
+        "RenderOptions.motion_px_per_time_sample",
+        "must be a finite number >= 0, got " + std::to_string(motion_px_per_time_sample));
   }
   if (num_threads != -1 && num_threads < 1) {
     throw InputError("RenderOptions.num_threads",
@@ -33,8 +34,8 @@ void JitterOptions::Check() const {
     }
   }
   if (!(std::isfinite(correlation_time_s) && correlation_time_s > 0)) {
-    throw InputError("jitter.correlation_time_s",
-                     "expected a correlation time > 0 s, got " + std::to_string(correlation_time_s));
+    throw InputError("jitter.correlation_time_s", "expected a correlation time > 0 s, got " +
+                                                      std::to_string(correlation_time_s));
   }
 }
 
@@ -54,7 +55,8 @@ void SensorOptions::Check() const {
     }
   }
   if (!(gamma == 0 || (std::isfinite(gamma) && gamma >= 0.2 && gamma <= 5))) {
-    throw InputError("gamma", "expected 0 (sRGB) or a power in [0.2, 5], got " + std::to_string(gamma));
+    throw InputError("gamma",
+                     "expected 0 (sRGB) or a power in [0.2, 5], got " + std::to_string(gamma));
   }
 }
 

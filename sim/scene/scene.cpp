@@ -5,14 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/scene/camera_presets.h"
 #include "sim/embedded_default_scene.h"
-#include "sim/sensors/object_detector_options.h"
 #include "sim/physics/pitch_types.h"
-#include "sim/sensors/pose_detector_options.h"
-#include "tracker/core/random_streams.h"
+#include "sim/scene/camera_presets.h"
 #include "sim/scene/scene_sampling.h"
+#include "sim/sensors/object_detector_options.h"
+#include "sim/sensors/pose_detector_options.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -42,8 +42,7 @@ std::string PlayIdOf(const nlohmann::json& concrete_scene) {
   nlohmann::json play = concrete_scene;
   if (play.is_object()) play.erase("sampled_from");
   char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx",
-                static_cast<unsigned long long>(Fnv1a64(play.dump())));
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(Fnv1a64(play.dump())));
   return hex;
 }
 
@@ -76,10 +75,11 @@ Camera ParseBlock(const JsonView& v) {
   const std::string name = own_or("name") ? v.String("name") : preset->name;
   if (!IsSafeBlockName(name)) {
     v.Fail("name", "expected a block name of 1 to " + std::to_string(kMaxBlockNameLength) +
-                       " characters of [A-Za-z0-9_-] (it names the block's files), got \"" +
-                       name + "\"");
+                       " characters of [A-Za-z0-9_-] (it names the block's files), got \"" + name +
+                       "\"");
   }
-  const Eigen::Vector3d position = own_or("position_m") ? v.Vector3("position_m") : preset->position_m;
+  const Eigen::Vector3d position =
+      own_or("position_m") ? v.Vector3("position_m") : preset->position_m;
   const Eigen::Vector3d look_at = own_or("look_at_m") ? v.Vector3("look_at_m") : preset->look_at_m;
   if ((look_at - position).norm() < 1e-6) {
     v.Fail("look_at_m", "expected a point different from position_m");
@@ -165,8 +165,8 @@ BlockEffects ParseBlockEffects(const JsonView& block) {
     if (j.Has("correlation_time_s")) o.correlation_time_s = j.PositiveDouble("correlation_time_s");
     out.camera.jitter = o;
   }
-  const bool sensor = fx.Has("noise") || fx.Has("exposure_gain") || fx.Has("white_balance") ||
-                      fx.Has("gamma");
+  const bool sensor =
+      fx.Has("noise") || fx.Has("exposure_gain") || fx.Has("white_balance") || fx.Has("gamma");
   if (sensor) {
     SensorOptions o;
     o.noise = fx.Has("noise");
@@ -185,10 +185,12 @@ BlockEffects ParseBlockEffects(const JsonView& block) {
     }
     if (fx.Has("gamma")) {
       if (fx.value()["gamma"].is_string()) {
-        if (fx.String("gamma") != "srgb") fx.Fail("gamma", "expected \"srgb\" or a number in [0.2, 5]");
+        if (fx.String("gamma") != "srgb")
+          fx.Fail("gamma", "expected \"srgb\" or a number in [0.2, 5]");
       } else {
         o.gamma = fx.PositiveDouble("gamma");
-        if (o.gamma < 0.2 || o.gamma > 5) fx.Fail("gamma", "expected \"srgb\" or a number in [0.2, 5]");
+        if (o.gamma < 0.2 || o.gamma > 5)
+          fx.Fail("gamma", "expected \"srgb\" or a number in [0.2, 5]");
       }
     }
     out.camera.sensor = o;
@@ -227,9 +229,9 @@ PlaySpec ParsePlay(const JsonView& v) {
   spec.pitcher.pitcher_id = pitcher.Int("id", 0);
   spec.pitcher.hand =
       ParseChoice(pitcher, "hand", Hand::kRight, {{"right", Hand::kRight}, {"left", Hand::kLeft}});
-  spec.pitcher.position = ParseChoice(
-      pitcher, "position", PitchingPosition::kWindup,
-      {{"windup", PitchingPosition::kWindup}, {"stretch", PitchingPosition::kStretch}});
+  spec.pitcher.position =
+      ParseChoice(pitcher, "position", PitchingPosition::kWindup,
+                  {{"windup", PitchingPosition::kWindup}, {"stretch", PitchingPosition::kStretch}});
   spec.pitcher.height_m = pitcher.Double("height_m", spec.pitcher.height_m);
   spec.pitcher.first_movement_time_s = pitcher.NonNegativeDouble("first_movement_time_s");
   const JsonView batter = v.Object("batter");
@@ -291,10 +293,10 @@ void ParseWeather(const JsonView& w, Scene* scene) {
 // The "stadium" object: the lighting preset first, then the explicit fields
 // over it; throws (at the object) unless the options pass Check().
 void ParseStadium(const JsonView& s, StadiumOptions* out) {
-  s.RequireOnlyKeys({"lighting", "wall_distance_m", "wall_height_m", "stands",
-                     "stands_height_m", "sun_azimuth_deg", "sun_elevation_deg",
-                     "sun_irradiance", "sky_irradiance", "sun_shadows", "mover_shadows",
-                     "texture_contrast", "crowd_occupancy", "moving_spectators"});
+  s.RequireOnlyKeys({"lighting", "wall_distance_m", "wall_height_m", "stands", "stands_height_m",
+                     "sun_azimuth_deg", "sun_elevation_deg", "sun_irradiance", "sky_irradiance",
+                     "sun_shadows", "mover_shadows", "texture_contrast", "crowd_occupancy",
+                     "moving_spectators"});
   StadiumOptions& o = *out;
   // The lighting preset first: explicit irradiances below override it.
   ApplyLightingPreset(ParseChoice(s, "lighting", Lighting::kDay,
@@ -336,8 +338,9 @@ void ParsePitch(const JsonView& p, Scene* scene) {
     // The delivery decides where and when the ball leaves the hand.
     for (const char* key : {"release_time_s", "release_m"}) {
       if (p.Has(key)) {
-        p.Fail(key, "expected no release point or time when the scene has a \"play\": the "
-                    "pitcher's delivery decides them");
+        p.Fail(key,
+               "expected no release point or time when the scene has a \"play\": the "
+               "pitcher's delivery decides them");
       }
     }
   } else {
@@ -347,8 +350,8 @@ void ParsePitch(const JsonView& p, Scene* scene) {
       p.Fail("release_time_s", "expected a release inside the scene (< duration_s)");
     }
   }
-  o.release_speed_mph = p.Has("release_speed_mph") ? p.PositiveDouble("release_speed_mph")
-                                                   : draw.release_speed_mph;
+  o.release_speed_mph =
+      p.Has("release_speed_mph") ? p.PositiveDouble("release_speed_mph") : draw.release_speed_mph;
   o.spin_rpm = p.NonNegativeDouble("spin_rpm", draw.spin_rpm);
   o.spin_tilt_deg = p.Double("spin_tilt_deg", draw.spin_tilt_deg);
   o.spin_efficiency = p.Double("spin_efficiency", draw.spin_efficiency);
@@ -414,8 +417,8 @@ void CheckEvenSides(const JsonView& blocks, const Scene& scene) {
     if (crf > 0 && (cam.width % 2 != 0 || cam.height % 2 != 0)) {
       blocks.Element(i).Fail(cam.width % 2 != 0 ? "width_px" : "height_px",
                              "expected an even width and height for H.264 4:2:0 at crf " +
-                                 std::to_string(crf) + " (got " + std::to_string(cam.width) +
-                                 "x" + std::to_string(cam.height) +
+                                 std::to_string(crf) + " (got " + std::to_string(cam.width) + "x" +
+                                 std::to_string(cam.height) +
                                  "); lossless effects.crf 0 allows odd sizes");
     }
   }
@@ -464,9 +467,10 @@ Scene ParseScene(const nlohmann::json& doc, const std::string& file) {
   const JsonView root(doc, file);
   const int seed = root.Int("seed", 1);
   if (seed < 0) root.Fail("seed", "expected an integer >= 0");
-  spdlog::info("{} holds distributions: using its draw 0 (what `sample {} --seed {}` writes as "
-               "scene_0000.json)",
-               file, file, seed);
+  spdlog::info(
+      "{} holds distributions: using its draw 0 (what `sample {} --seed {}` writes as "
+      "scene_0000.json)",
+      file, file, seed);
   return ParseConcreteScene(SampleConcreteScene(doc, static_cast<uint64_t>(seed), 0, file), file);
 }
 

@@ -8,13 +8,13 @@
 
 #include "sim/physics/air_density.h"
 #include "sim/physics/ball_flight.h"
-#include "sim/sensors/calibration_error.h"
 #include "sim/physics/pitch_launch.h"
 #include "sim/scene/play_spec.h"
-#include "sim/sensors/object_detector_options.h"
-#include "sim/sensors/pose_detector_options.h"
 #include "sim/scene/render_options.h"
 #include "sim/scene/stadium_geometry.h"
+#include "sim/sensors/calibration_error.h"
+#include "sim/sensors/object_detector_options.h"
+#include "sim/sensors/pose_detector_options.h"
 #include "tracker/core/camera.h"
 
 namespace lego {
@@ -22,7 +22,7 @@ namespace lego {
 // A block's "effects" and "calibration_error" (docs/formats.md): everything
 // off by default.
 struct BlockEffects {
-  CameraEffects camera;  // jitter and sensor model, for StadiumRenderer::SetCameraEffects
+  CameraEffects camera;    // jitter and sensor model, for StadiumRenderer::SetCameraEffects
   std::optional<int> crf;  // this block's H.264 CRF, overriding render.crf
   CalibrationError calibration_error;  // of the camera written to cameras.json
 };
@@ -30,14 +30,14 @@ struct BlockEffects {
 // Everything the simulator needs to render one play: a parsed and validated
 // "legotracker.scene/1" document (see docs/formats.md).
 struct Scene {
-  std::string file;      // where it was read from, for messages
+  std::string file;  // where it was read from, for messages
   // The identity of the concrete play: 16 hex digits of a hash of the
   // concrete scene document (after sampling). Written into truth, cameras and
   // the side files, carried into track.json, so that files of different plays
   // are never scored or drawn together.
   std::string play_id;
-  uint64_t seed = 1;     // root of every random stream
-  double duration_s = 0; // the scene clock runs over [0, duration_s)
+  uint64_t seed = 1;      // root of every random stream
+  double duration_s = 0;  // the scene clock runs over [0, duration_s)
   Weather weather;
   StadiumOptions stadium;
   PitchSpec pitch;

@@ -1,7 +1,5 @@
 #include "sim/scene/scene_sampling.h"
 
-#include "tracker/core/random_streams.h"
-
 #include <cmath>
 #include <initializer_list>
 #include <pcg_random.hpp>
@@ -10,6 +8,7 @@
 
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/random_streams.h"
 
 namespace lego {
 namespace {
@@ -109,8 +108,7 @@ Distribution ParseDistribution(const json& value, const std::string& file,
     d.kind = Kind::kUniformInt;
     const std::string expected = "[a, b], two integers with a <= b and b - a < 2^32";
     const json& j = value["uniform_int"];
-    if (!j.is_array() || j.size() != 2 || !j[0].is_number_integer() ||
-        !j[1].is_number_integer()) {
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number_integer() || !j[1].is_number_integer()) {
       node.Fail("uniform_int", "expected " + expected + ", got " + j.dump());
     }
     const int64_t lo = j[0].get<int64_t>(), hi = j[1].get<int64_t>();
@@ -271,9 +269,8 @@ struct Sampler {
 
 bool IsDistributionNode(const json& value) {
   return HasExactlyKeys(value, {"uniform"}) || HasExactlyKeys(value, {"uniform_int"}) ||
-         HasExactlyKeys(value, {"normal"}) ||
-         HasExactlyKeys(value, {"normal", "min", "max"}) || HasExactlyKeys(value, {"choice"}) ||
-         HasExactlyKeys(value, {"choice", "weights"});
+         HasExactlyKeys(value, {"normal"}) || HasExactlyKeys(value, {"normal", "min", "max"}) ||
+         HasExactlyKeys(value, {"choice"}) || HasExactlyKeys(value, {"choice", "weights"});
 }
 
 bool ContainsDistribution(const json& doc) {

@@ -12,8 +12,8 @@
 //   {"choice": [v1, v2, ...]}                    one of the values, equally likely
 //   {"choice": [v1, ...], "weights": [w1, ...]}  one of the values, P(vi) ∝ wi
 // Any other object (or array) is an ordinary value and is walked into. uniform
-// and normal give doubles, uniform_int an integer; choice gives the chosen value as written, which is
-// then expanded in turn when it contains distribution nodes.
+// and normal give doubles, uniform_int an integer; choice gives the chosen value as written, which
+// is then expanded in turn when it contains distribution nodes.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,5 @@
 #include "sim/scene/scene.h"
 
-#include "tests/support/test_util.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,6 +13,7 @@
 #include <string>
 
 #include "sim/scene/scene_sampling.h"
+#include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/units.h"
@@ -35,8 +34,8 @@ std::string DefaultScenePath() {
   }
   const fs::path beside = fs::path(__FILE__).parent_path().parent_path() / "scenes/default.json";
   if (fs::exists(beside)) return beside.string();
-  for (const char* rel : {"scenes/default.json", "../scenes/default.json",
-                          "../../scenes/default.json"}) {
+  for (const char* rel :
+       {"scenes/default.json", "../scenes/default.json", "../../scenes/default.json"}) {
     if (fs::exists(rel)) return rel;
   }
   return "scenes/default.json";
@@ -293,11 +292,13 @@ TEST(Scene, BlockEffectsParseAndDefaultOff) {
   EXPECT_EQ(fx.calibration_error.rotation_deg, 0.05);
   EXPECT_TRUE(s.aux_frames);
   // White balance alone is a noiseless sensor model; one number is every axis.
-  doc["blocks"][0]["effects"] = nlohmann::json::parse(R"({"white_balance": [1, 1, 0.5], "jitter": {"std_deg": 0.05}})");
+  doc["blocks"][0]["effects"] =
+      nlohmann::json::parse(R"({"white_balance": [1, 1, 0.5], "jitter": {"std_deg": 0.05}})");
   const Scene wb = ParseScene(doc, "s.json");
   EXPECT_FALSE(wb.block_effects[0].camera.sensor->noise);
   EXPECT_EQ(wb.block_effects[0].camera.jitter->std_deg, Eigen::Vector3d::Constant(0.05));
-  EXPECT_EQ(wb.block_effects[0].camera.jitter->correlation_time_s, JitterOptions().correlation_time_s);
+  EXPECT_EQ(wb.block_effects[0].camera.jitter->correlation_time_s,
+            JitterOptions().correlation_time_s);
 }
 
 TEST(Scene, BadBlockEffectsNameTheJsonPath) {
@@ -306,7 +307,8 @@ TEST(Scene, BadBlockEffectsNameTheJsonPath) {
     doc["blocks"][0][key] = nlohmann::json::parse(json);
     return ParseError(doc);
   };
-  EXPECT_THAT(error_with("effects", R"({"jiter": {}})"), HasSubstr("s.json:/blocks/0/effects/jiter"));
+  EXPECT_THAT(error_with("effects", R"({"jiter": {}})"),
+              HasSubstr("s.json:/blocks/0/effects/jiter"));
   EXPECT_THAT(error_with("effects", R"({"jitter": {"std_deg": -1}})"),
               HasSubstr("s.json:/blocks/0/effects/jitter/std_deg"));
   EXPECT_THAT(error_with("effects", R"({"jitter": {"correlation_time_s": 0}})"),
@@ -317,7 +319,8 @@ TEST(Scene, BadBlockEffectsNameTheJsonPath) {
               HasSubstr("s.json:/blocks/0/effects/noise/shot"));
   EXPECT_THAT(error_with("effects", R"({"white_balance": [1, 0, 1]})"),
               HasSubstr("s.json:/blocks/0/effects/white_balance"));
-  EXPECT_THAT(error_with("effects", R"({"gamma": 9})"), HasSubstr("s.json:/blocks/0/effects/gamma"));
+  EXPECT_THAT(error_with("effects", R"({"gamma": 9})"),
+              HasSubstr("s.json:/blocks/0/effects/gamma"));
   EXPECT_THAT(error_with("effects", R"({"gamma": "rec709"})"),
               HasSubstr("s.json:/blocks/0/effects/gamma"));
   EXPECT_THAT(error_with("effects", R"({"crf": 60})"), HasSubstr("s.json:/blocks/0/effects/crf"));
@@ -334,7 +337,8 @@ TEST(SceneBlock, RollTurnsTheImageAboutThePrincipalPoint) {
   // scene counter-clockwise in the image), and below it after -90.
   nlohmann::json doc = SmallScene();
   const Camera level = ParseScene(doc, "s.json").blocks[0];
-  const Eigen::Vector3d forward = level.cam_from_world.Inverse().rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d forward =
+      level.cam_from_world.Inverse().rotation * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d right = level.cam_from_world.Inverse().rotation * Eigen::Vector3d::UnitX();
   const Eigen::Vector3d point = level.CenterInWorld() + 20.0 * (forward + right);
   const Eigen::Vector2d before = *level.ProjectToPixel(point);

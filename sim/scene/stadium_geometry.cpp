@@ -6,9 +6,9 @@
 #include <string>
 
 #include "sim/scene/mound_geometry.h"
-#include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/option_check.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -286,27 +286,29 @@ void StadiumOptions::Check() const {
   const OptionCheck require("StadiumOptions");
   auto finite = [](double v) { return std::isfinite(v); };
   require.Expect(finite(wall_distance_m) && wall_distance_m >= 60 && wall_distance_m <= 250,
-          "wall_distance_m", "must be in [60, 250] m, got " + std::to_string(wall_distance_m));
+                 "wall_distance_m",
+                 "must be in [60, 250] m, got " + std::to_string(wall_distance_m));
   require.Expect(finite(wall_height_m) && wall_height_m > 0 && wall_height_m <= 20, "wall_height_m",
-          "must be in (0, 20] m, got " + std::to_string(wall_height_m));
-  require.Expect(finite(stands_height_m) && (!stands || stands_height_m > wall_height_m),
-          "stands_height_m",
-          "must exceed wall_height_m when stands is true, got " + std::to_string(stands_height_m));
+                 "must be in (0, 20] m, got " + std::to_string(wall_height_m));
+  require.Expect(
+      finite(stands_height_m) && (!stands || stands_height_m > wall_height_m), "stands_height_m",
+      "must exceed wall_height_m when stands is true, got " + std::to_string(stands_height_m));
   require.Expect(finite(stands_height_m) && stands_height_m <= 100, "stands_height_m",
-          "must be at most 100 m, got " + std::to_string(stands_height_m));
+                 "must be at most 100 m, got " + std::to_string(stands_height_m));
   require.Expect(finite(sun_azimuth_deg), "sun_azimuth_deg", "must be finite");
   require.Expect(finite(sun_elevation_deg) && sun_elevation_deg >= -90 && sun_elevation_deg <= 90,
-          "sun_elevation_deg", "must be in [-90, 90], got " + std::to_string(sun_elevation_deg));
+                 "sun_elevation_deg",
+                 "must be in [-90, 90], got " + std::to_string(sun_elevation_deg));
   require.Expect(finite(sun_irradiance) && sun_irradiance >= 0, "sun_irradiance",
-          "must be >= 0, got " + std::to_string(sun_irradiance));
+                 "must be >= 0, got " + std::to_string(sun_irradiance));
   require.Expect(finite(sky_irradiance) && sky_irradiance >= 0, "sky_irradiance",
-          "must be >= 0, got " + std::to_string(sky_irradiance));
+                 "must be >= 0, got " + std::to_string(sky_irradiance));
   require.Expect(finite(texture_contrast) && texture_contrast >= 0 && texture_contrast <= 4,
-          "texture_contrast", "must be in [0, 4], got " + std::to_string(texture_contrast));
+                 "texture_contrast", "must be in [0, 4], got " + std::to_string(texture_contrast));
   require.Expect(finite(crowd_occupancy) && crowd_occupancy >= 0 && crowd_occupancy <= 1,
-          "crowd_occupancy", "must be in [0, 1], got " + std::to_string(crowd_occupancy));
+                 "crowd_occupancy", "must be in [0, 1], got " + std::to_string(crowd_occupancy));
   require.Expect(moving_spectators >= 0 && moving_spectators <= 2000, "moving_spectators",
-          "must be in [0, 2000], got " + std::to_string(moving_spectators));
+                 "must be in [0, 2000], got " + std::to_string(moving_spectators));
 }
 
 void ApplyLightingPreset(Lighting lighting, StadiumOptions* o) {
@@ -382,9 +384,9 @@ SpectatorLook SpectatorLookFor(uint32_t key) {
   static const Eigen::Vector3f kSkins[] = {
       {0.62f, 0.43f, 0.32f}, {0.50f, 0.33f, 0.23f}, {0.33f, 0.20f, 0.13f}, {0.16f, 0.09f, 0.06f}};
   static const Eigen::Vector3f kHair[] = {
-      {0.03f, 0.02f, 0.015f}, {0.15f, 0.09f, 0.04f}, {0.45f, 0.33f, 0.15f}, {0.35f, 0.35f, 0.35f},
-      {0.45f, 0.03f, 0.03f},  // red cap
-      {0.03f, 0.05f, 0.25f},  // blue cap
+      {0.03f, 0.02f, 0.015f}, {0.15f, 0.09f, 0.04f}, {0.45f, 0.33f, 0.15f},
+      {0.35f, 0.35f, 0.35f},  {0.45f, 0.03f, 0.03f},  // red cap
+      {0.03f, 0.05f, 0.25f},                          // blue cap
   };
   const uint64_t h = SplitMix64(key);
   SpectatorLook look;
@@ -507,10 +509,12 @@ StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
       const double h = MoundGeometry::HeightAt(x, y);
       return Vec3(x, y, h + kZHomeCircle + (-0.002 - kZHomeCircle) * h / top);
     };
-    const int j0 = static_cast<int>(
-        std::floor((MoundGeometry::kCentreYM - MoundGeometry::kRadiusM - y_base) / step)) - 1;
-    const int j1 = static_cast<int>(
-        std::ceil((MoundGeometry::kCentreYM + MoundGeometry::kRadiusM - y_base) / step)) + 1;
+    const int j0 = static_cast<int>(std::floor(
+                       (MoundGeometry::kCentreYM - MoundGeometry::kRadiusM - y_base) / step)) -
+                   1;
+    const int j1 = static_cast<int>(std::ceil(
+                       (MoundGeometry::kCentreYM + MoundGeometry::kRadiusM - y_base) / step)) +
+                   1;
     for (int j = j0; j < j1; ++j) {
       for (int i = -half; i < half; ++i) {
         const Vec3 p00 = vertex(i, j), p10 = vertex(i + 1, j), p11 = vertex(i + 1, j + 1),
@@ -605,8 +609,7 @@ StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
         b.Quad(point(i, o, z), point(j, o, z), point(j, o, z_next), point(i, o, z_next),
                kRiserConcrete, kRiserConcrete, SurfaceKind::kStands, in);
         b.Quad(point(i, o, z_next), point(j, o, z_next), point(j, o_next, z_next),
-               point(i, o_next, z_next), kSeatBlue, kSeatBlue, SurfaceKind::kStands,
-               Vec3::UnitZ());
+               point(i, o_next, z_next), kSeatBlue, kSeatBlue, SurfaceKind::kStands, Vec3::UnitZ());
       }
       // Back wall above the top row.
       const double o_top = kWalkwayM + rows.depth * rows.rows, z_top = options.stands_height_m;

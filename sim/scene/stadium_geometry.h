@@ -65,11 +65,11 @@ void ApplyLightingPreset(Lighting lighting, StadiumOptions* options);
 
 // What a triangle of the field is (for colours, ground truth and tests).
 enum class SurfaceKind : uint8_t {
-  kGrass,       // outfield and foul-territory grass, mowing stripes
+  kGrass,  // outfield and foul-territory grass, mowing stripes
   kInfieldGrass,
-  kDirt,        // infield skin, home-plate circle
+  kDirt,  // infield skin, home-plate circle
   kMound,
-  kChalk,       // foul lines, batter's boxes
+  kChalk,  // foul lines, batter's boxes
   kHomePlate,
   kRubber,
   kBase,
@@ -84,11 +84,11 @@ struct SpectatorSeat {
   Eigen::Vector3d hip_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d toward_field = Eigen::Vector3d::UnitY();  // unit, horizontal
   Eigen::Vector3d along_row = Eigen::Vector3d::UnitX();     // unit, horizontal
-  int row = 0;                 // 0 = lowest
-  bool behind_home = false;    // in the stands behind the backstop
-  bool occupied = false;       // holds a spectator (crowd_occupancy)
-  bool moving = false;         // holds one of the moving_spectators
-  uint32_t colour_key = 0;     // keys the spectator's shirt, skin and size
+  int row = 0;                                              // 0 = lowest
+  bool behind_home = false;                                 // in the stands behind the backstop
+  bool occupied = false;                                    // holds a spectator (crowd_occupancy)
+  bool moving = false;                                      // holds one of the moving_spectators
+  uint32_t colour_key = 0;  // keys the spectator's shirt, skin and size
 };
 
 // Every seat of the stands (empty when !options.stands). Deterministic: which

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <pcg_random.hpp>
 
-#include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -17,7 +17,8 @@ void CalibrationError::Check() const {
                                                    {"translation_m", translation_m}};
   for (const auto& [name, v] : fields) {
     if (!(std::isfinite(v) && v >= 0)) {
-      throw InputError(std::string("calibration_error.") + name, "expected a standard deviation >= 0");
+      throw InputError(std::string("calibration_error.") + name,
+                       "expected a standard deviation >= 0");
     }
   }
 }
@@ -41,7 +42,8 @@ Camera PerturbCalibration(const Camera& camera, const CalibrationError& error, u
   const Eigen::Vector3d centre = camera.CenterInWorld() + error.translation_m * dt;
   const Eigen::Vector3d omega = w * (error.rotation_deg * kPi / 180.0);
   Eigen::Quaterniond dq = Eigen::Quaterniond::Identity();
-  if (omega.norm() > 0) dq = Eigen::Quaterniond(Eigen::AngleAxisd(omega.norm(), omega.normalized()));
+  if (omega.norm() > 0)
+    dq = Eigen::Quaterniond(Eigen::AngleAxisd(omega.norm(), omega.normalized()));
   c.cam_from_world.rotation = (dq * camera.cam_from_world.rotation).normalized();
   c.cam_from_world.translation = -(c.cam_from_world.rotation * centre);
   return c;

@@ -15,9 +15,9 @@
 #include <string>
 #include <string_view>
 
-#include "tracker/core/random_streams.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/random_streams.h"
 
 namespace lego {
 namespace detector_internal {

@@ -7,8 +7,8 @@
 namespace lego {
 namespace {
 
-constexpr CocoJoint kLeg[4] = {CocoJoint::kRightKnee, CocoJoint::kRightAnkle,
-                               CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle};
+constexpr CocoJoint kLeg[4] = {CocoJoint::kRightKnee, CocoJoint::kRightAnkle, CocoJoint::kLeftKnee,
+                               CocoJoint::kLeftAnkle};
 
 // 20 frames of a pitcher whose four leg joints move on image parabolas
 // y_j(n) = 300 + a_j (n - c_j)^2 with a = (1, 1, 2, 2), c = (4, 6, 9, 9):

@@ -16,8 +16,8 @@ constexpr double kPlateFrontY = 0.4318;
 
 // Time at which a moving point is exposed on its own image row: rows open
 // later by rolling_shutter_s * row / height, so solve t = open + rs * row(t) / h + dt.
-double RowTime(const Camera& cam, const std::function<Eigen::Vector3d(double)>& position,
-               int frame, double offset_in_exposure) {
+double RowTime(const Camera& cam, const std::function<Eigen::Vector3d(double)>& position, int frame,
+               double offset_in_exposure) {
   const double open = cam.FrameOpenTime(frame);
   double t = open + offset_in_exposure;
   if (cam.rolling_shutter_s <= 0) return t;
@@ -98,10 +98,14 @@ BallFrameTruth BallTruth(const Camera& cam, const FrameProjector& project, const
 
 std::string ImageLegPeakStatusName(ImageLegPeakTruth::Status status) {
   switch (status) {
-    case ImageLegPeakTruth::Status::kScorable: return "scorable";
-    case ImageLegPeakTruth::Status::kLegsOutOfView: return "legs_out_of_view";
-    case ImageLegPeakTruth::Status::kPeakAtWindowEdge: return "peak_at_window_edge";
-    case ImageLegPeakTruth::Status::kNoLegs: return "no_legs";
+    case ImageLegPeakTruth::Status::kScorable:
+      return "scorable";
+    case ImageLegPeakTruth::Status::kLegsOutOfView:
+      return "legs_out_of_view";
+    case ImageLegPeakTruth::Status::kPeakAtWindowEdge:
+      return "peak_at_window_edge";
+    case ImageLegPeakTruth::Status::kNoLegs:
+      return "no_legs";
   }
   return "no_legs";
 }
@@ -295,12 +299,10 @@ nlohmann::json TruthToJson(const Truth& t) {
         jf["people"] = people;
       }
       if (fr.bat) {
-        jf["bat"] = {{"knob_m", Vec(fr.bat->knob_m)},
-                     {"tip_m", Vec(fr.bat->tip_m)},
-                     {"knob_px", Vec(fr.bat->knob_px)},
-                     {"tip_px", Vec(fr.bat->tip_px)},
-                     {"knob_in_image", fr.bat->knob_in_image},
-                     {"tip_in_image", fr.bat->tip_in_image}};
+        jf["bat"] = {
+            {"knob_m", Vec(fr.bat->knob_m)},          {"tip_m", Vec(fr.bat->tip_m)},
+            {"knob_px", Vec(fr.bat->knob_px)},        {"tip_px", Vec(fr.bat->tip_px)},
+            {"knob_in_image", fr.bat->knob_in_image}, {"tip_in_image", fr.bat->tip_in_image}};
       }
       if (fr.glove) {
         jf["glove"] = {{"position_m", Vec(fr.glove->position_m)},
@@ -310,17 +312,18 @@ nlohmann::json TruthToJson(const Truth& t) {
       frames.push_back(jf);
     }
     const ImageLegPeakTruth& peak = b.pitcher_leg_peak_image;
-    blocks.push_back({{"name", b.name},
-                      {"frame_count", b.frame_count},
-                      {"width_px", b.width_px},
-                      {"height_px", b.height_px},
-                      {"fps", b.fps},
-                      {"release_frame", b.release_frame},
-                      {"plate_crossing_frame", b.plate_crossing_frame},
-                      {"pitcher_leg_peak_image",
-                       {{"frame", peak.frame ? nlohmann::json(*peak.frame) : nlohmann::json(nullptr)},
-                        {"status", ImageLegPeakStatusName(peak.status)}}},
-                      {"frames", frames}});
+    blocks.push_back(
+        {{"name", b.name},
+         {"frame_count", b.frame_count},
+         {"width_px", b.width_px},
+         {"height_px", b.height_px},
+         {"fps", b.fps},
+         {"release_frame", b.release_frame},
+         {"plate_crossing_frame", b.plate_crossing_frame},
+         {"pitcher_leg_peak_image",
+          {{"frame", peak.frame ? nlohmann::json(*peak.frame) : nlohmann::json(nullptr)},
+           {"status", ImageLegPeakStatusName(peak.status)}}},
+         {"frames", frames}});
   }
   nlohmann::json labels = {{"pitch_type", t.pitch_type},
                            {"pitching_position", t.pitching_position},
@@ -412,8 +415,8 @@ PersonFrameTruth ReadPersonFrameTruth(const JsonView& pv) {
   const JsonView jp = pv.Array("joints_px");
   const JsonView ii = pv.Array("in_image");
   const JsonView oc = pv.Array("occluded");
-  if (jm.Size() != kNumCocoJoints || jp.Size() != kNumCocoJoints ||
-      ii.Size() != kNumCocoJoints || oc.Size() != kNumCocoJoints) {
+  if (jm.Size() != kNumCocoJoints || jp.Size() != kNumCocoJoints || ii.Size() != kNumCocoJoints ||
+      oc.Size() != kNumCocoJoints) {
     pv.Fail("joints_m", "expected 18 joints (COCO-18) in joints_m, joints_px, in_image, occluded");
   }
   for (int jj = 0; jj < kNumCocoJoints; ++jj) {
@@ -500,8 +503,9 @@ void ReadLegPeakTruth(const JsonView& peak, ImageLegPeakTruth* out) {
   }
   const std::string status = peak.String("status");
   bool known = false;
-  for (auto s : {ImageLegPeakTruth::Status::kScorable, ImageLegPeakTruth::Status::kLegsOutOfView,
-                 ImageLegPeakTruth::Status::kPeakAtWindowEdge, ImageLegPeakTruth::Status::kNoLegs}) {
+  for (auto s :
+       {ImageLegPeakTruth::Status::kScorable, ImageLegPeakTruth::Status::kLegsOutOfView,
+        ImageLegPeakTruth::Status::kPeakAtWindowEdge, ImageLegPeakTruth::Status::kNoLegs}) {
     if (status == ImageLegPeakStatusName(s)) out->status = s, known = true;
   }
   if (!known) {

@@ -16,9 +16,9 @@ namespace lego {
 // For each world point, whether the camera sees it at scene time t in frame
 // `frame`: the first hit along the ray lies no closer than the point minus its
 // own body radius. Given by the renderer, which knows the geometry.
-using VisibilityFn = std::function<std::vector<bool>(
-    const Camera& camera, int frame, double t_s, const std::vector<Eigen::Vector3d>& points,
-    const std::vector<double>& self_radius_m)>;
+using VisibilityFn = std::function<std::vector<bool>(const Camera& camera, int frame, double t_s,
+                                                     const std::vector<Eigen::Vector3d>& points,
+                                                     const std::vector<double>& self_radius_m)>;
 
 // The cameras the rows of frame `frame` are exposed through (one per row,
 // the camera rotated by its jitter), or empty when the block has no jitter.

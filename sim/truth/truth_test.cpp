@@ -48,8 +48,7 @@ struct Fixture {
 const Fixture& Simulated() {
   static const Fixture* fixture = [] {
     Scene scene = ParseScene(SmallSceneDoc(), "small.json");
-    BallFlight flight =
-        SimulatePitch(scene.pitch, AirDensityKgPerM3(scene.weather), scene.flight);
+    BallFlight flight = SimulatePitch(scene.pitch, AirDensityKgPerM3(scene.weather), scene.flight);
     Truth truth = ComputeTruth(scene, Play(scene));
     return new Fixture{std::move(scene), std::move(flight), std::move(truth)};
   }();
@@ -67,8 +66,7 @@ double Bisect(const std::function<double(double)>& f, double lo, double hi) {
 
 // Scene time at which the simulated ball passes y (moving toward -y).
 double TimeAtYByBisection(const BallFlight& flight, double y) {
-  return Bisect([&](double t) { return flight.PositionAt(t).y() - y; }, kRelease,
-                flight.EndTime());
+  return Bisect([&](double t) { return flight.PositionAt(t).y() - y; }, kRelease, flight.EndTime());
 }
 
 TEST(Truth, FrameCountAndReleaseFrameHandWorked) {
@@ -81,8 +79,7 @@ TEST(Truth, FrameCountAndReleaseFrameHandWorked) {
   ASSERT_EQ(b.frames.size(), 48u);
   // floor((0.2137 - 0.0037) * 60) = floor(12.6) = 12.
   EXPECT_EQ(b.release_frame, 12);
-  EXPECT_EQ(b.release_frame,
-            static_cast<int>(std::floor((kRelease - kOffset) * kFps)));
+  EXPECT_EQ(b.release_frame, static_cast<int>(std::floor((kRelease - kOffset) * kFps)));
   EXPECT_EQ(p.truth.release_time_s, kRelease);
   EXPECT_EQ(p.truth.seed, 7u);
   EXPECT_EQ(p.truth.pitch_type, "FF");

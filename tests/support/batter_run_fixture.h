@@ -35,8 +35,8 @@ inline std::array<Eigen::Vector3d, 12> StandingJoints(const Eigen::Vector3d& sta
 // horizontal unit direction `run` by accel / 2 * (t - onset / fps)^2 metres
 // (a run from rest with constant acceleration).
 inline BodyJointSeries ProjectedRun(const Camera& camera, const Eigen::Vector3d& stance,
-                             const Eigen::Vector3d& run, double fps, int frames, int onset,
-                             double accel) {
+                                    const Eigen::Vector3d& run, double fps, int frames, int onset,
+                                    double accel) {
   const std::array<Eigen::Vector3d, 12> standing = StandingJoints(stance);
   BodyJointSeries s;
   s.fps = fps;

@@ -20,7 +20,8 @@ struct CommandResult {
 };
 
 inline CommandResult RunCli(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("lego_e2e_" + std::to_string(::getpid()) + ".log");
+  const fs::path log =
+      fs::temp_directory_path() / ("lego_e2e_" + std::to_string(::getpid()) + ".log");
   const std::string cmd = std::string(LEGO_CLI_PATH) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   CommandResult r;
@@ -46,7 +47,8 @@ inline std::string ReadBytes(const fs::path& p) {
 }
 
 inline fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("lego_e2e_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("lego_e2e_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -55,7 +57,8 @@ inline fs::path FreshDir(const std::string& name) {
 inline size_t CountFiles(const fs::path& dir) {
   if (!fs::exists(dir)) return 0;
   size_t n = 0;
-  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+       ++it) {
     if (it->is_regular_file()) ++n;
   }
   return n;

@@ -127,7 +127,8 @@ struct LayerRule {
 };
 
 inline bool FolderMatches(const std::string& folder, const std::string& pattern) {
-  if (!pattern.empty() && pattern.back() == '/') return folder.rfind(pattern, 0) == 0 || folder + "/" == pattern;
+  if (!pattern.empty() && pattern.back() == '/')
+    return folder.rfind(pattern, 0) == 0 || folder + "/" == pattern;
   return folder == pattern;
 }
 

@@ -2,9 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <iostream>
-
 #include <cmath>
+#include <iostream>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>

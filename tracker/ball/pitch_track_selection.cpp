@@ -8,7 +8,6 @@
 namespace lego {
 namespace {
 
-
 bool InCorridor(const BallTrack2d& track, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                 double fps, const PitchSelectionOptions& o) {
   if (track.points.size() < 2) return false;

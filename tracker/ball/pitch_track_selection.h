@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "tracker/core/camera.h"
 #include "tracker/ball/gbcv.h"
+#include "tracker/core/camera.h"
 
 namespace lego {
 
@@ -59,8 +59,8 @@ struct PitchSelectionOptions {
 };
 
 struct PitchTrackChoice {
-  BallTrack2d track;    // empty when there are no tracks
-  int index = -1;       // into the tracks argument
+  BallTrack2d track;  // empty when there are no tracks
+  int index = -1;     // into the tracks argument
   // "corridor" (a track passed the corridor test), "longest" (with a camera,
   // none passed: the longest is kept), "earliest_long" (no camera), "none".
   std::string method = "none";

@@ -1,7 +1,8 @@
 #include "tracker/core/camera.h"
-#include "tracker/core/units.h"
 
 #include <cmath>
+
+#include "tracker/core/units.h"
 
 namespace lego {
 
@@ -25,8 +26,10 @@ Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& d) const {
     // Newton step with a numeric Jacobian: converges where fixed point stalls.
     const double h = 1e-7;
     Eigen::Matrix2d jac;
-    jac.col(0) = (Distort(u + Eigen::Vector2d(h, 0)) - Distort(u - Eigen::Vector2d(h, 0))) / (2 * h);
-    jac.col(1) = (Distort(u + Eigen::Vector2d(0, h)) - Distort(u - Eigen::Vector2d(0, h))) / (2 * h);
+    jac.col(0) =
+        (Distort(u + Eigen::Vector2d(h, 0)) - Distort(u - Eigen::Vector2d(h, 0))) / (2 * h);
+    jac.col(1) =
+        (Distort(u + Eigen::Vector2d(0, h)) - Distort(u - Eigen::Vector2d(0, h))) / (2 * h);
     u -= jac.inverse() * err;
   }
   return u;

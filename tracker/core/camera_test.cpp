@@ -1,9 +1,10 @@
 #include "tracker/core/camera.h"
-#include "tracker/core/units.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
+
+#include "tracker/core/units.h"
 
 namespace lego {
 namespace {

@@ -9,7 +9,8 @@ namespace {
 
 Camera CameraFromJson(const JsonView& v) {
   if (!v.value().is_object()) {
-    throw InputError(v.Where(), std::string("expected a block object, got ") + v.value().type_name());
+    throw InputError(v.Where(),
+                     std::string("expected a block object, got ") + v.value().type_name());
   }
   v.RequireOnlyKeys({"name", "width_px", "height_px", "K", "distortion", "cam_from_world", "fps",
                      "shutter_s", "clock_offset_s", "rolling_shutter_s"});
@@ -50,18 +51,18 @@ Camera CameraFromJson(const JsonView& v) {
 nlohmann::json CameraToJson(const Camera& c) {
   const Eigen::Quaterniond& q = c.cam_from_world.rotation;
   const Eigen::Vector3d& t = c.cam_from_world.translation;
-  return {{"name", c.name},
-          {"width_px", c.width},
-          {"height_px", c.height},
-          {"K", {{c.fx, 0.0, c.cx}, {0.0, c.fy, c.cy}, {0.0, 0.0, 1.0}}},
-          {"distortion", c.distortion},
-          {"cam_from_world",
-           {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-            {"translation_m", {t.x(), t.y(), t.z()}}}},
-          {"fps", c.fps},
-          {"shutter_s", c.shutter_s},
-          {"clock_offset_s", c.clock_offset_s},
-          {"rolling_shutter_s", c.rolling_shutter_s}};
+  return {
+      {"name", c.name},
+      {"width_px", c.width},
+      {"height_px", c.height},
+      {"K", {{c.fx, 0.0, c.cx}, {0.0, c.fy, c.cy}, {0.0, 0.0, 1.0}}},
+      {"distortion", c.distortion},
+      {"cam_from_world",
+       {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}}, {"translation_m", {t.x(), t.y(), t.z()}}}},
+      {"fps", c.fps},
+      {"shutter_s", c.shutter_s},
+      {"clock_offset_s", c.clock_offset_s},
+      {"rolling_shutter_s", c.rolling_shutter_s}};
 }
 
 nlohmann::json CamerasToJson(const std::vector<Camera>& cameras, const std::string& play_id) {
@@ -83,8 +84,8 @@ std::vector<Camera> CamerasFromJson(const nlohmann::json& doc, const std::string
     cameras.push_back(CameraFromJson(blocks.Element(i)));
     for (size_t j = 0; j + 1 < cameras.size(); ++j) {
       if (cameras[j].name == cameras.back().name) {
-        blocks.Element(i).Fail("name", "expected a unique block name, \"" +
-                                           cameras.back().name + "\" appears twice");
+        blocks.Element(i).Fail(
+            "name", "expected a unique block name, \"" + cameras.back().name + "\" appears twice");
       }
     }
   }

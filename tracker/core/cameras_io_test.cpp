@@ -1,7 +1,5 @@
 #include "tracker/core/cameras_io.h"
 
-#include "tests/support/test_util.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 
@@ -65,9 +64,9 @@ TEST(CamerasIo, RoundTripEqualsInput) {
     EXPECT_EQ(out[c].clock_offset_s, in[c].clock_offset_s);
     EXPECT_EQ(out[c].rolling_shutter_s, in[c].rolling_shutter_s);
     // The quaternion is re-normalized on read: equal to rounding.
-    EXPECT_LT((out[c].cam_from_world.rotation.coeffs() - in[c].cam_from_world.rotation.coeffs())
-                  .norm(),
-              1e-15);
+    EXPECT_LT(
+        (out[c].cam_from_world.rotation.coeffs() - in[c].cam_from_world.rotation.coeffs()).norm(),
+        1e-15);
     EXPECT_EQ(out[c].cam_from_world.translation, in[c].cam_from_world.translation);
     for (int i = 0; i < 5; ++i) {
       const Eigen::Vector3d p(x(rng), y(rng), z(rng));

@@ -75,9 +75,10 @@ Detection DetectionFromJson(const JsonView& v, const VideoExtent& video) {
   if (bbox[3] < 0) v.Fail("bbox/3", "expected a height >= 0, got " + std::to_string(bbox[3]));
   for (int i = 0; i < 4; ++i) {
     if (std::abs(bbox[i]) > kMaxBoxCoordinatePx) {
-      v.Fail("bbox/" + std::to_string(i), "expected a pixel coordinate or size within +-" +
-                                               std::to_string(static_cast<int>(kMaxBoxCoordinatePx)) +
-                                               " px, got " + std::to_string(bbox[i]));
+      v.Fail("bbox/" + std::to_string(i),
+             "expected a pixel coordinate or size within +-" +
+                 std::to_string(static_cast<int>(kMaxBoxCoordinatePx)) + " px, got " +
+                 std::to_string(bbox[i]));
     }
   }
   d.box = {bbox[0], bbox[1], bbox[0] + bbox[2], bbox[1] + bbox[3]};
@@ -162,7 +163,9 @@ void WriteDetectionsFile(const std::string& path, const std::vector<Detection>& 
   WriteJsonFileAtomic(path, doc, -1);
 }
 
-StartHint ReadStartHint(const std::string& path) { return ReadStartHint(path, VideoExtent{}, nullptr); }
+StartHint ReadStartHint(const std::string& path) {
+  return ReadStartHint(path, VideoExtent{}, nullptr);
+}
 
 StartHint ReadStartHint(const std::string& path, const VideoExtent& video, SideFileInfo* info) {
   if (info) *info = SideFileInfo{};
@@ -172,7 +175,8 @@ StartHint ReadStartHint(const std::string& path, const VideoExtent& video, SideF
     throw InputError(root.Where(),
                      std::string("expected a start hint object, got ") + doc.type_name());
   }
-  root.RequireOnlyKeys({"format", "block", "play_id", "frame", "pitcher", "batter", "Pitcher", "Batter"});
+  root.RequireOnlyKeys(
+      {"format", "block", "play_id", "frame", "pitcher", "batter", "Pitcher", "Batter"});
   if (root.Has("format")) root.RequireFormat("legotracker.hint/1");
   if (info) {
     info->block = root.String("block", "");

@@ -1,6 +1,6 @@
 #include "tracker/core/json_reader.h"
 
-#include "tracker/core/signal_cleanup.h"
+#include <unistd.h>
 
 #include <algorithm>
 #include <climits>
@@ -10,7 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
+
+#include "tracker/core/signal_cleanup.h"
 
 namespace lego {
 namespace {
@@ -54,8 +55,12 @@ class PathTrackingSax {
 
   bool null() { return Value() && dom_.null(); }
   bool boolean(bool v) { return Value() && dom_.boolean(v); }
-  bool number_integer(nlohmann::json::number_integer_t v) { return Value() && dom_.number_integer(v); }
-  bool number_unsigned(nlohmann::json::number_unsigned_t v) { return Value() && dom_.number_unsigned(v); }
+  bool number_integer(nlohmann::json::number_integer_t v) {
+    return Value() && dom_.number_integer(v);
+  }
+  bool number_unsigned(nlohmann::json::number_unsigned_t v) {
+    return Value() && dom_.number_unsigned(v);
+  }
   bool number_float(nlohmann::json::number_float_t v, const std::string& s) {
     return Value() && dom_.number_float(v, s);
   }
@@ -91,8 +96,8 @@ class PathTrackingSax {
       expected = "number out of range; expected a finite number";
     } else {
       for (const char* bad : {"NaN", "nan", "Infinity", "-Infinity", "inf"}) {
-        if (token.rfind(bad, 0) == 0 || text_.compare(std::min(offset, text_.size()),
-                                                      std::strlen(bad), bad) == 0) {
+        if (token.rfind(bad, 0) == 0 ||
+            text_.compare(std::min(offset, text_.size()), std::strlen(bad), bad) == 0) {
           expected = "NaN/Infinity is not a JSON number; expected a finite number";
         }
       }
@@ -205,8 +210,8 @@ void WriteTextFileAtomic(const std::string& path, const std::string& text) {
   if (ec) {
     std::error_code ignored;
     fs::remove(temp, ignored);
-    throw InputError(path, "cannot replace the file (" + ec.message() +
-                               "); expected a writable file path");
+    throw InputError(
+        path, "cannot replace the file (" + ec.message() + "); expected a writable file path");
   }
 }
 
@@ -327,8 +332,7 @@ std::string JsonView::String(const std::string& key, const std::string& default_
 }
 
 std::vector<double> JsonView::Doubles(const std::string& key, size_t expected_size) const {
-  const std::string expected =
-      "an array of " + std::to_string(expected_size) + " finite numbers";
+  const std::string expected = "an array of " + std::to_string(expected_size) + " finite numbers";
   const auto& j = Member(key, expected.c_str());
   if (!j.is_array() || j.size() != expected_size) Fail(key, "expected " + expected);
   std::vector<double> out;
@@ -371,8 +375,8 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
   for (size_t i = 1; i <= a.size(); ++i) {
     for (size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1,
-                          d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
         d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);  // two letters swapped
       }
@@ -407,7 +411,8 @@ void JsonView::RequireOnlyKeys(const std::vector<std::string>& known) const {
 
 void JsonView::RequireFormat(const std::string& expected_format) const {
   const std::string got = String("format");
-  if (got != expected_format) Fail("format", "expected \"" + expected_format + "\", got \"" + got + "\"");
+  if (got != expected_format)
+    Fail("format", "expected \"" + expected_format + "\", got \"" + got + "\"");
 }
 
 }  // namespace lego

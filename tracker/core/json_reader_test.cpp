@@ -1,7 +1,5 @@
 #include "tracker/core/json_reader.h"
 
-#include "tests/support/test_util.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,6 +8,8 @@
 #include <fstream>
 #include <functional>
 #include <string>
+
+#include "tests/support/test_util.h"
 
 namespace lego {
 namespace {
@@ -75,8 +75,8 @@ TEST(JsonReader, NumberBeyondDoubleRangeNamesTheFile) {
 }
 
 TEST(JsonReader, ErrorsNameTheJsonPointerOfTheBadValue) {
-  const std::string msg = InputErrorText(
-      [&] { ParseJsonText(R"({"blocks": [{"a": 1}, {"fps": 1e999}]})", "s.json"); });
+  const std::string msg =
+      InputErrorText([&] { ParseJsonText(R"({"blocks": [{"a": 1}, {"fps": 1e999}]})", "s.json"); });
   EXPECT_THAT(msg, HasSubstr("s.json:"));
   EXPECT_THAT(msg, HasSubstr("at /blocks/1/fps"));
   // A key with '/' and '~' is escaped as JSON pointer says (RFC 6901).
@@ -109,16 +109,18 @@ TEST(JsonReader, ADirectoryIsNotAJsonFile) {
 TEST(JsonView, UnknownKeysAreRefusedWithTheNearestKnownOne) {
   const nlohmann::json doc = nlohmann::json::parse(R"({"block": {"widht_px": 4, "fps": 30}})");
   const JsonView block = JsonView(doc, "in.json").Object("block");
-  const std::string msg =
-      InputErrorText([&] { block.RequireOnlyKeys({"width_px", "height_px", "fps"}); });
+  const std::string msg = InputErrorText([&] {
+    block.RequireOnlyKeys({"width_px", "height_px", "fps"});
+  });
   EXPECT_THAT(msg, HasSubstr("in.json:/block/widht_px"));
   EXPECT_THAT(msg, HasSubstr("unknown key"));
   EXPECT_THAT(msg, HasSubstr("did you mean \"width_px\""));
   EXPECT_NO_THROW(block.RequireOnlyKeys({"widht_px", "fps"}));
   // Nothing near: no suggestion, the known keys listed.
   const nlohmann::json far = nlohmann::json::parse(R"({"zzzzzzzz": 1})");
-  const std::string msg2 =
-      InputErrorText([&] { JsonView(far, "f.json").RequireOnlyKeys({"fps", "name"}); });
+  const std::string msg2 = InputErrorText([&] {
+    JsonView(far, "f.json").RequireOnlyKeys({"fps", "name"});
+  });
   EXPECT_THAT(msg2, ::testing::Not(HasSubstr("did you mean")));
   EXPECT_THAT(msg2, HasSubstr("\"fps\", \"name\""));
 }
@@ -296,8 +298,9 @@ TEST(WriteJsonFileAtomic, FailedRenameThrowsInputErrorAndLeavesNoTempFile) {
   // The target name is taken by a directory: the rename cannot replace it.
   const std::string path = dir.File("taken.json");
   fs::create_directories(path);
-  const std::string msg =
-      InputErrorText([&] { WriteJsonFileAtomic(path, nlohmann::json{{"a", 1}}); });
+  const std::string msg = InputErrorText([&] {
+    WriteJsonFileAtomic(path, nlohmann::json{{"a", 1}});
+  });
   EXPECT_THAT(msg, HasSubstr(path));
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(dir.path())) {

@@ -9,9 +9,9 @@
 #include <random>
 #include <string>
 
+#include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
-#include "tests/support/test_util.h"
 
 namespace lego {
 namespace {

@@ -66,8 +66,8 @@ OutputStage::OutputStage(const std::string& out_dir) : out_dir_(out_dir) {
   RemoveStaleStages(out_dir_);
   // Unique per process and per stage, so two stages on one folder never share.
   static std::atomic<int> counter{0};
-  stage_dir_ = (fs::path(out_dir_) / (kStagingPrefix + std::to_string(::getpid()) + "-" +
-                                      std::to_string(counter++)))
+  stage_dir_ = (fs::path(out_dir_) /
+                (kStagingPrefix + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
                    .string();
   std::error_code ec;
   fs::remove_all(stage_dir_, ec);
@@ -100,7 +100,8 @@ void OutputStage::Commit() {
     std::error_code ec;
     fs::remove_all(to, ec);
     fs::rename(from, to, ec);
-    if (ec) throw InputError(to.string(), "cannot move the output into place (" + ec.message() + ")");
+    if (ec)
+      throw InputError(to.string(), "cannot move the output into place (" + ec.message() + ")");
   }
   committed_ = true;
   std::error_code ec;
@@ -120,7 +121,8 @@ std::string FileSetStage::Path(const std::string& final_path) {
     throw InputError(final_path, "expected a file path, not a folder");
   }
   std::error_code ec;
-  if (fs::is_directory(target, ec)) throw InputError(final_path, "is a directory; expected a file path");
+  if (fs::is_directory(target, ec))
+    throw InputError(final_path, "is a directory; expected a file path");
   if (target.has_parent_path()) CreateFolder(target.parent_path(), "the output's folder");
   static std::atomic<int> counter{0};
   Entry e;

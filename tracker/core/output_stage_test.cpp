@@ -1,8 +1,5 @@
 #include "tracker/core/output_stage.h"
 
-#include "tracker/core/input_error.h"
-#include "tests/support/test_util.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,6 +8,9 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+
+#include "tests/support/test_util.h"
+#include "tracker/core/input_error.h"
 
 namespace lego {
 namespace {
@@ -102,8 +102,8 @@ TEST(OutputStage, PathRequestedButNeverWrittenIsSkipped) {
 TEST(PathInside, OnlyOrdinaryRelativeNamesResolveInsideTheFolder) {
   EXPECT_EQ(PathInside("/out", "cam.mp4"), fs::path("/out/cam.mp4"));
   EXPECT_EQ(PathInside("/out", "cam/frame_000001.png"), fs::path("/out/cam/frame_000001.png"));
-  for (const std::string& bad : std::vector<std::string>{
-           "", ".", "..", "../escape.mp4", "a/../../b", "/abs/x.mp4", "./x"}) {
+  for (const std::string& bad :
+       std::vector<std::string>{"", ".", "..", "../escape.mp4", "a/../../b", "/abs/x.mp4", "./x"}) {
     EXPECT_THROW(PathInside("/out", bad), InputError) << bad;
   }
 }

@@ -1,13 +1,13 @@
 #include "tracker/core/parallel.h"
 
+#include <tbb/global_control.h>
+
 #include <algorithm>
 #include <exception>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <tbb/global_control.h>
 
 #ifndef LEGO_PARALLEL_STD_THREADS
 #include <tbb/blocked_range.h>
@@ -19,7 +19,8 @@ namespace lego {
 namespace {
 
 int ProcessThreadLimit() {
-  const size_t limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  const size_t limit =
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
   return static_cast<int>(std::min<size_t>(limit, 1 << 16));
 }
 
@@ -39,9 +40,12 @@ struct ParallelRunner::Impl {
   int threads;
 };
 
-ParallelRunner::ParallelRunner(int num_threads) : impl_(new Impl{ResolveThreadCount(num_threads)}) {}
+ParallelRunner::ParallelRunner(int num_threads)
+    : impl_(new Impl{ResolveThreadCount(num_threads)}) {}
 
-int ParallelRunner::MaxConcurrency() const { return std::max(1, std::min(impl_->threads, ProcessThreadLimit())); }
+int ParallelRunner::MaxConcurrency() const {
+  return std::max(1, std::min(impl_->threads, ProcessThreadLimit()));
+}
 
 void ParallelRunner::For(int begin, int end, const std::function<void(int, int)>& f) const {
   if (end <= begin) return;
@@ -80,7 +84,8 @@ struct ParallelRunner::Impl {
   explicit Impl(int t) : threads(t), arena(t) {}
 };
 
-ParallelRunner::ParallelRunner(int num_threads) : impl_(new Impl(ResolveThreadCount(num_threads))) {}
+ParallelRunner::ParallelRunner(int num_threads)
+    : impl_(new Impl(ResolveThreadCount(num_threads))) {}
 
 int ParallelRunner::MaxConcurrency() const {
   return std::max(1, std::min(impl_->arena.max_concurrency(), ProcessThreadLimit()));

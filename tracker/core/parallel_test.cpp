@@ -1,5 +1,8 @@
 #include "tracker/core/parallel.h"
 
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
 #include <atomic>
 #include <mutex>
 #include <numeric>
@@ -8,16 +11,14 @@
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <tbb/global_control.h>
-
 namespace lego {
 namespace {
 
 TEST(ParallelRunner, EveryIndexExactlyOnceForAnyRangeAndThreadCount) {
   for (int threads : {1, 2, 3, 7}) {
     const ParallelRunner runner(threads);
-    for (auto [begin, end] : std::vector<std::pair<int, int>>{{0, 1}, {0, 2}, {5, 6}, {-3, 10}, {0, 1000}}) {
+    for (auto [begin, end] :
+         std::vector<std::pair<int, int>>{{0, 1}, {0, 2}, {5, 6}, {-3, 10}, {0, 1000}}) {
       std::vector<int> hits(end - begin, 0);
       runner.For(begin, end, [&](int b, int e) {
         ASSERT_LE(begin, b);
@@ -25,7 +26,8 @@ TEST(ParallelRunner, EveryIndexExactlyOnceForAnyRangeAndThreadCount) {
         ASSERT_LE(e, end);
         for (int i = b; i < e; ++i) ++hits[i - begin];
       });
-      for (int i = 0; i < end - begin; ++i) EXPECT_EQ(hits[i], 1) << threads << " threads, index " << begin + i;
+      for (int i = 0; i < end - begin; ++i)
+        EXPECT_EQ(hits[i], 1) << threads << " threads, index " << begin + i;
     }
   }
 }

@@ -52,8 +52,9 @@ std::vector<cv::Mat> ReadVideo(const std::string& path, bool grey, VideoInfo* in
     const std::string what = "decoded " + std::to_string(decoded) + " of the " +
                              std::to_string(declared) + " frames its container declares";
     if (!options.allow_truncated) {
-      throw InputError(path, what + "; the file is cut short or damaged (expected every "
-                                    "declared frame; --allow-truncated uses the frames that decode)");
+      throw InputError(path, what +
+                                 "; the file is cut short or damaged (expected every "
+                                 "declared frame; --allow-truncated uses the frames that decode)");
     }
     spdlog::warn("{}: {}; using those (--allow-truncated)", path, what);
   }

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
-#include "tracker/core/option_check.h"
 #include "tracker/core/median.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 
@@ -149,8 +149,7 @@ std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,
     if (!(a * direction > 0)) continue;
     const double c = (sy - a * su) / n;
     // Residual sum of squares, expanded.
-    const double sse =
-        syy - 2 * c * sy - 2 * a * suy + n * c * c + 2 * a * c * su + a * a * suu;
+    const double sse = syy - 2 * c * sy - 2 * a * suy + n * c * c + 2 * a * c * su + a * a * suu;
     if (!best || sse < best_sse - 1e-12 * std::max(1.0, std::abs(best_sse))) {
       best_sse = sse;
       best = t0;

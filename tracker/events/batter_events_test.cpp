@@ -317,7 +317,7 @@ TEST(BatterLegLift, HighestLegAndFootDown) {
     ASSERT_TRUE(e.first_step && e.leg_lift);
     const BatterLegLift& l = *e.leg_lift;
     EXPECT_EQ(l.window_first_frame, 70);  // r - 20
-    EXPECT_EQ(l.window_last_frame, 97);  // r + 7, before s - 10 = 111
+    EXPECT_EQ(l.window_last_frame, 97);   // r + 7, before s - 10 = 111
     EXPECT_EQ(l.leg_lift_frame, 80);      // the constructed peak
     ASSERT_TRUE(l.rest_leg_y_px && l.foot_down_frame);
     // Rest: the standing leg height (mean of 300 and 380, or that leg alone).

@@ -12,8 +12,8 @@
 #include <optional>
 #include <vector>
 
-#include "tracker/players/body_joint_series.h"
 #include "tracker/ball/fmoc.h"
+#include "tracker/players/body_joint_series.h"
 
 namespace lego {
 

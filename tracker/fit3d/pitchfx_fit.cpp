@@ -9,9 +9,9 @@
 #include <limits>
 #include <memory>
 
+#include "tracker/ball/plane_speed.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
-#include "tracker/ball/plane_speed.h"
 #include "tracker/fit3d/triangulation.h"
 
 namespace lego {
@@ -35,8 +35,8 @@ std::string ImplausibleFitReason(const PitchFxFitResult& r, const std::vector<in
   for (size_t b = 0; b < outliers.size(); ++b) {
     const int n = r.observations_per_block[b];
     if (n > 0 && outliers[b] > o.max_outlier_share * n) {
-      return "implausible fit: " + std::to_string(outliers[b]) + " of block " +
-             std::to_string(b) + "'s " + std::to_string(n) + " observations are outliers (over " +
+      return "implausible fit: " + std::to_string(outliers[b]) + " of block " + std::to_string(b) +
+             "'s " + std::to_string(n) + " observations are outliers (over " +
              Fixed(3 * o.huber_px, 1) + " px), more than fit.max_outlier_share " +
              Fixed(o.max_outlier_share, 2);
     }
@@ -54,7 +54,6 @@ std::string ImplausibleFitReason(const PitchFxFitResult& r, const std::vector<in
   }
   return "";
 }
-
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 

@@ -60,8 +60,8 @@ PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<P
 
   if (out.pitcher) {
     t0 = Clock::now();
-    const auto candidates = DetectMotionCandidates(
-        grey_frames, FirstMovementFmocOptions(options.first_movement, fps));
+    const auto candidates =
+        DetectMotionCandidates(grey_frames, FirstMovementFmocOptions(options.first_movement, fps));
     out.timings.first_movement_fmoc_ms = MsSince(t0);
     t0 = Clock::now();
     const BodyJointSeries pitcher = ToBodyJointSeries(out.pitcher->joints);

@@ -12,15 +12,15 @@
 #include <string>
 #include <vector>
 
-#include "tracker/players/bat_tracker.h"
+#include "tracker/core/pose_types.h"
 #include "tracker/events/batter_events.h"
+#include "tracker/events/first_movement.h"
+#include "tracker/events/release_from_arm.h"
+#include "tracker/players/bat_tracker.h"
 #include "tracker/players/batter_run_view.h"
 #include "tracker/players/body_joint_series.h"
-#include "tracker/core/pose_types.h"
-#include "tracker/events/first_movement.h"
 #include "tracker/players/joint_trajectory.h"
 #include "tracker/players/player_localization.h"
-#include "tracker/events/release_from_arm.h"
 
 namespace lego {
 

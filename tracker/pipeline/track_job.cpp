@@ -1,7 +1,5 @@
 #include "tracker/pipeline/track_job.h"
 
-#include "tracker/ball/pitch_track_selection.h"
-
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -9,10 +7,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "tracker/ball/pitch_track_selection.h"
 #include "tracker/core/cameras_io.h"
 #include "tracker/core/detections_io.h"
-#include "tracker/core/openpose_io.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/openpose_io.h"
 #include "tracker/core/video_reader.h"
 
 namespace lego {
@@ -28,8 +27,7 @@ double MsSince(Clock::time_point start) {
 // its row, which the rolling shutter delays by rolling_shutter_s * row / h).
 double ObservationTime(const Camera& cam, int frame, const Eigen::Vector2d& pixel) {
   const double row = std::clamp(pixel.y(), 0.0, double(cam.height - 1));
-  return cam.FrameOpenTime(frame) + cam.rolling_shutter_s * row / cam.height +
-         0.5 * cam.shutter_s;
+  return cam.FrameOpenTime(frame) + cam.rolling_shutter_s * row / cam.height + 0.5 * cam.shutter_s;
 }
 
 const Camera* FindCamera(const std::vector<Camera>& cameras, const std::string& name) {
@@ -44,13 +42,13 @@ void CheckVideoMatchesCamera(const std::string& video, const VideoInfo& info, co
   if (info.width != cam.width || info.height != cam.height) {
     throw InputError(video, "video is " + std::to_string(info.width) + "x" +
                                 std::to_string(info.height) + " but block \"" + cam.name +
-                                "\" in " + cameras_file + " expects " +
-                                std::to_string(cam.width) + "x" + std::to_string(cam.height));
+                                "\" in " + cameras_file + " expects " + std::to_string(cam.width) +
+                                "x" + std::to_string(cam.height));
   }
   if (info.fps > 0 && std::abs(info.fps - cam.fps) > 0.01 * cam.fps) {
     throw InputError(video, "video runs at " + std::to_string(info.fps) + " fps but block \"" +
-                                cam.name + "\" in " + cameras_file + " says fps = " +
-                                std::to_string(cam.fps));
+                                cam.name + "\" in " + cameras_file +
+                                " says fps = " + std::to_string(cam.fps));
   }
 }
 
@@ -105,9 +103,8 @@ class PlayIdentity {
       id_ = play_id;
       file_ = file;
     } else if (play_id != id_) {
-      throw InputError(file, "belongs to rendered play " + play_id + " but " + file_ +
-                                 " to play " + id_ +
-                                 "; expected every input of one track from the same play");
+      throw InputError(file, "belongs to rendered play " + play_id + " but " + file_ + " to play " +
+                                 id_ + "; expected every input of one track from the same play");
     }
   }
   const std::string& id() const { return id_; }
@@ -119,8 +116,9 @@ class PlayIdentity {
 void CheckSideFileBlock(const std::string& file, const std::string& block_in_file,
                         const std::string& block) {
   if (!block_in_file.empty() && block_in_file != block) {
-    throw InputError(file + ":/block", "names block \"" + block_in_file + "\" but its video is block \"" +
-                                           block + "\"; expected the side file of this video");
+    throw InputError(file + ":/block", "names block \"" + block_in_file +
+                                           "\" but its video is block \"" + block +
+                                           "\"; expected the side file of this video");
   }
 }
 
@@ -169,18 +167,17 @@ void FitSideInputsToFrames(const BlockTrack& block, int frames, bool allow_trunc
                            BlockSideInputs* in) {
   if (in->poses && static_cast<int>(in->poses->size()) > frames) {
     if (!allow_truncated) {
-      throw InputError(block.pose_file, "holds poses of frame " +
-                                            std::to_string(in->poses->size() - 1) +
-                                            ", past the video's last frame " +
-                                            std::to_string(frames - 1));
+      throw InputError(block.pose_file,
+                       "holds poses of frame " + std::to_string(in->poses->size() - 1) +
+                           ", past the video's last frame " + std::to_string(frames - 1));
     }
     in->poses->resize(frames);
   }
   auto past = [frames](const Detection& d) { return d.frame >= frames; };
   if (std::any_of(in->detections.begin(), in->detections.end(), past)) {
     if (!allow_truncated) {
-      throw InputError(block.detections_file,
-                       "holds detections past the video's last frame " + std::to_string(frames - 1));
+      throw InputError(block.detections_file, "holds detections past the video's last frame " +
+                                                  std::to_string(frames - 1));
     }
     in->detections.erase(std::remove_if(in->detections.begin(), in->detections.end(), past),
                          in->detections.end());
@@ -198,9 +195,10 @@ void TrackPlayers(const std::vector<cv::Mat>& frames, const Camera* cam,
                   const TrackerOptions& options, const BlockSideInputs& in, BlockTrack* block) {
   if (!in.poses) return;
   if (!in.hint) {
-    spdlog::warn("track {}: poses in {} but no start hint (<block>.hint.json or --hint): "
-                 "players not tracked",
-                 block->name, block->pose_file);
+    spdlog::warn(
+        "track {}: poses in {} but no start hint (<block>.hint.json or --hint): "
+        "players not tracked",
+        block->name, block->pose_file);
     return;
   }
   block->players = TrackPlay(frames, *in.poses, in.detections, *in.hint, block->fps,
@@ -272,8 +270,9 @@ BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string&
                              std::to_string(block.frame_count - 1) + "])";
       block.plane = plane;
       block.single_camera_release_frame.reset();
-      block.single_camera_release_method = "refused: plane extrapolation put the release at frame " +
-                                           std::to_string(release_frame) + ", outside the video";
+      block.single_camera_release_method =
+          "refused: plane extrapolation put the release at frame " + std::to_string(release_frame) +
+          ", outside the video";
       block.timings.speed_ms = MsSince(t0);
       return block;
     }
@@ -343,9 +342,9 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
 
   std::vector<std::vector<cv::Mat>> block_frames(result.blocks.size());
   for (size_t b = 0; b < result.blocks.size(); ++b) {
-    result.blocks[b] = TrackOneBlock(std::move(result.blocks[b]), block_cameras[b],
-                                     input.cameras_file, options, input.allow_truncated,
-                                     &block_frames[b]);
+    result.blocks[b] =
+        TrackOneBlock(std::move(result.blocks[b]), block_cameras[b], input.cameras_file, options,
+                      input.allow_truncated, &block_frames[b]);
     FitSideInputsToFrames(result.blocks[b], static_cast<int>(block_frames[b].size()),
                           input.allow_truncated, &side_inputs[b]);
   }
@@ -360,7 +359,8 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
     fit_cameras.push_back(*block_cameras[b]);
     fit_names.push_back(result.blocks[b].name);
     for (const auto& p : result.blocks[b].ball.points) {
-      observations.push_back({index, ObservationTime(*block_cameras[b], p.frame, p.pixel), p.pixel});
+      observations.push_back(
+          {index, ObservationTime(*block_cameras[b], p.frame, p.pixel), p.pixel});
     }
   }
   if (fit_cameras.size() >= 2) {

@@ -60,20 +60,23 @@ nlohmann::json PlayTrackToJson(const PlayTrack& t) {
     foot_down = t.batter_events.leg_lift->foot_down_frame;
   }
   if (t.batter_events.first_step) first_step = t.batter_events.first_step->frame;
-  nlohmann::json events = {{"pitcher_first_movement", OptFrame(t.first_movement.frame)},
-                           {"pitcher_first_movement_run_start", OptFrame(t.first_movement.run_first_frame)},
-                           {"batter_leg_lift", OptFrame(leg_lift)},
-                           {"batter_foot_down", OptFrame(foot_down)},
-                           {"batter_first_step", OptFrame(first_step)},
-                           {"ball_release_from_arm", OptFrame(t.release_from_arm.release_frame)}};
+  nlohmann::json events = {
+      {"pitcher_first_movement", OptFrame(t.first_movement.frame)},
+      {"pitcher_first_movement_run_start", OptFrame(t.first_movement.run_first_frame)},
+      {"batter_leg_lift", OptFrame(leg_lift)},
+      {"batter_foot_down", OptFrame(foot_down)},
+      {"batter_first_step", OptFrame(first_step)},
+      {"ball_release_from_arm", OptFrame(t.release_from_arm.release_frame)}};
   if (t.release_from_arm.throwing_arm) {
-    events["throwing_arm"] = *t.release_from_arm.throwing_arm == BodySide::kRight ? "right" : "left";
+    events["throwing_arm"] =
+        *t.release_from_arm.throwing_arm == BodySide::kRight ? "right" : "left";
   }
   nlohmann::json bat = nlohmann::json::array();
   for (const BatObservation& b : t.bat.points) {
-    nlohmann::json jb = {{"frame", b.frame},
-                         {"source", b.source == BatObservation::Source::kDetector ? "detector" : "motion"},
-                         {"box_px", BoxJson(b.box)}};
+    nlohmann::json jb = {
+        {"frame", b.frame},
+        {"source", b.source == BatObservation::Source::kDetector ? "detector" : "motion"},
+        {"box_px", BoxJson(b.box)}};
     if (b.ends) {
       jb["tip_px"] = {b.ends->tip_px.x(), b.ends->tip_px.y()};
       jb["base_px"] = {b.ends->base_px.x(), b.ends->base_px.y()};
@@ -195,7 +198,7 @@ PlayTrack PlayTrackFromJson(const JsonView& v) {
     BatObservation o;
     o.frame = b.Int("frame");
     o.source = b.String("source", "detector") == "motion" ? BatObservation::Source::kMotion
-                                                           : BatObservation::Source::kDetector;
+                                                          : BatObservation::Source::kDetector;
     const auto box = b.Doubles("box_px", 4);
     o.box = {box[0], box[1], box[2], box[3]};
     if (b.Has("tip_px") && b.Has("base_px")) {
@@ -256,7 +259,8 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
       jb["release"]["single_camera_frame"] = *b.single_camera_release_frame;
     }
     if (b.plane) jb["plane_speed"] = PlaneToJson(*b.plane);
-    jb["inputs"] = {{"openpose", b.pose_file}, {"detections", b.detections_file}, {"hint", b.hint_file}};
+    jb["inputs"] = {
+        {"openpose", b.pose_file}, {"detections", b.detections_file}, {"hint", b.hint_file}};
     if (b.players) jb["play"] = PlayTrackToJson(*b.players);
     blocks.push_back(jb);
   }
@@ -315,7 +319,8 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       if (rv.Has("frame")) b.release_frame = rv.Int("frame");
       if (rv.Has("time_s")) b.release_time_s = rv.Double("time_s");
       b.single_camera_release_method = rv.String("single_camera_method", "");
-      if (rv.Has("single_camera_frame")) b.single_camera_release_frame = rv.Int("single_camera_frame");
+      if (rv.Has("single_camera_frame"))
+        b.single_camera_release_frame = rv.Int("single_camera_frame");
     }
     if (bv.Has("play")) b.players = PlayTrackFromJson(bv.Object("play"));
     if (bv.Has("plane_speed")) {

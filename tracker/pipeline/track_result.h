@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "tracker/core/pitchfx_model.h"
-#include "tracker/pipeline/play_tracking.h"
 #include "tracker/ball/gbcv.h"
 #include "tracker/ball/plane_speed.h"
+#include "tracker/core/pitchfx_model.h"
+#include "tracker/pipeline/play_tracking.h"
 
 namespace lego {
 

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include "tracker/ball/plane_speed.h"
 #include "tracker/core/camera.h"
 #include "tracker/core/input_error.h"
-#include "tracker/ball/plane_speed.h"
 
 namespace lego {
 namespace {
@@ -51,8 +51,7 @@ TEST(TrackResult, FailedPlaneSpeedRoundTrips) {
   const PlaneSpeedResult failed = EstimatePlaneSpeed(track, cam, std::nullopt, PlaneSpeedOptions{});
   ASSERT_FALSE(failed.ok);
   ASSERT_TRUE(std::isnan(failed.release_speed_mps));
-  const TrackResult back =
-      ThroughFile(OneBlockWithPlane(failed), "track.json");
+  const TrackResult back = ThroughFile(OneBlockWithPlane(failed), "track.json");
   ASSERT_EQ(back.blocks.size(), 1u);
   ASSERT_TRUE(back.blocks[0].plane.has_value());
   EXPECT_FALSE(back.blocks[0].plane->ok);
@@ -63,8 +62,7 @@ TEST(TrackResult, FailedPlaneSpeedRoundTrips) {
 
   // No observation at all: no release time either.
   const PlaneSpeedResult empty = EstimatePlaneSpeed({}, cam, std::nullopt, PlaneSpeedOptions{});
-  const TrackResult back_empty =
-      ThroughFile(OneBlockWithPlane(empty), "track.json");
+  const TrackResult back_empty = ThroughFile(OneBlockWithPlane(empty), "track.json");
   EXPECT_TRUE(std::isnan(back_empty.blocks[0].plane->release_time_s));
 }
 

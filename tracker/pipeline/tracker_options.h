@@ -6,9 +6,9 @@
 #include "tracker/ball/fmoc.h"
 #include "tracker/ball/gbcv.h"
 #include "tracker/ball/pitch_track_selection.h"
-#include "tracker/pipeline/play_tracking.h"
-#include "tracker/fit3d/pitchfx_fit.h"
 #include "tracker/ball/plane_speed.h"
+#include "tracker/fit3d/pitchfx_fit.h"
+#include "tracker/pipeline/play_tracking.h"
 
 namespace lego {
 

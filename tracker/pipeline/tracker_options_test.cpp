@@ -1,7 +1,5 @@
 #include "tracker/pipeline/tracker_options.h"
 
-#include "tests/support/test_util.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 
@@ -91,8 +90,7 @@ TrackerOptions NonDefaultOptions() {
 }
 
 std::string ParseError(const char* text) {
-  return InputErrorText(
-      [&] { TrackerOptionsFromJson(nlohmann::json::parse(text), "opts.json"); });
+  return InputErrorText([&] { TrackerOptionsFromJson(nlohmann::json::parse(text), "opts.json"); });
 }
 
 TEST(TrackerOptions, NonDefaultOptionsAreValid) {

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "tracker/players/body_joint_series.h"
-#include "tracker/core/pose_types.h"
 #include "tracker/ball/fmoc.h"
+#include "tracker/core/pose_types.h"
+#include "tracker/players/body_joint_series.h"
 
 namespace lego {
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "tracker/core/input_error.h"
-#include "tracker/core/option_check.h"
 #include "tracker/core/median.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 

@@ -13,9 +13,9 @@
 #include <Eigen/Core>
 #include <optional>
 
-#include "tracker/players/body_joint_series.h"
 #include "tracker/core/camera.h"
 #include "tracker/core/field_geometry.h"
+#include "tracker/players/body_joint_series.h"
 
 namespace lego {
 

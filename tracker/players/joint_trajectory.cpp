@@ -6,8 +6,8 @@
 #include <string>
 
 #include "tracker/core/input_error.h"
-#include "tracker/core/option_check.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/units.h"
 
 namespace lego {

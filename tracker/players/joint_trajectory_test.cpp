@@ -9,8 +9,8 @@
 #include <random>
 #include <sstream>
 
-#include "tracker/core/input_error.h"
 #include "tests/support/test_util.h"
+#include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -416,8 +416,8 @@ TEST(BuildJointTrajectory, FilterRemovesJitterAndKeepsTheLine) {
     ASSERT_TRUE(t.valid[f][kRHip]);
     filtered += (t.px[f][kRHip] - line(f)).squaredNorm();
     if (!track.frames[f].Found()) continue;
-    raw += (track.frames[f].pose.joints[CocoIndex(CocoJoint::kRightHip)].px - line(f))
-               .squaredNorm();
+    raw +=
+        (track.frames[f].pose.joints[CocoIndex(CocoJoint::kRightHip)].px - line(f)).squaredNorm();
   }
   // White jitter keeps ~ 2 * cutoff / fps = 1/6 of its power below 10 Hz.
   EXPECT_LT(filtered, 0.35 * raw);

@@ -45,7 +45,8 @@ void Reacquire(const PoseFrame& frame, const PixelBox& previous, const Localizat
     const double w = std::min(box->right, previous.right) - std::max(box->left, previous.left);
     const double h = std::min(box->bottom, previous.bottom) - std::max(box->top, previous.top);
     const double cover = (w > 0 && h > 0) ? w * h / area : 0;
-    if (cover >= options.reacquire_min_cover && box->Area() >= options.reacquire_min_growth * area) {
+    if (cover >= options.reacquire_min_cover &&
+        box->Area() >= options.reacquire_min_growth * area) {
       ++count;
       found = static_cast<int>(i);
       found_box = *box;
@@ -137,9 +138,9 @@ void LocalizationOptions::Check() const {
   require(std::isfinite(keep_reference_height) && keep_reference_height >= 0 &&
               keep_reference_height <= 1,
           "keep_reference_height", "in [0, 1], got " + Str(keep_reference_height));
-  require(std::isfinite(reacquire_min_cover) && reacquire_min_cover >= 0 &&
-              reacquire_min_cover <= 1,
-          "reacquire_min_cover", "in [0, 1], got " + Str(reacquire_min_cover));
+  require(
+      std::isfinite(reacquire_min_cover) && reacquire_min_cover >= 0 && reacquire_min_cover <= 1,
+      "reacquire_min_cover", "in [0, 1], got " + Str(reacquire_min_cover));
   require(std::isfinite(reacquire_min_growth) && reacquire_min_growth >= 1, "reacquire_min_growth",
           ">= 1, got " + Str(reacquire_min_growth));
 }

@@ -8,8 +8,8 @@
 #include <numeric>
 #include <random>
 
-#include "tracker/core/input_error.h"
 #include "tests/support/test_util.h"
+#include "tracker/core/input_error.h"
 
 namespace lego {
 namespace {
