@@ -58,6 +58,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(fmt 9 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
@@ -93,7 +94,7 @@ endfunction()
 # simulator and the tracker), and the shared utilities.
 lego_library(lego_core tracker/core)
 target_link_libraries(lego_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                      spdlog::spdlog ${OpenCV_LIBS} PkgConfig::OIIO TBB::tbb)
+                      fmt::fmt spdlog::spdlog ${OpenCV_LIBS} PkgConfig::OIIO TBB::tbb)
 target_include_directories(lego_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # The tracker, stage by stage; lego_tracker is the whole pipeline.
