@@ -34,12 +34,14 @@ Scene LoadSceneOrDefault(const std::string& path) {
   return ParseScene(ParseJsonText(EmbeddedDefaultSceneText(), name), name);
 }
 
-TrackerOptions LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
-                                  const std::string& path) {
-  TrackerOptions options;
-  if (!base.empty()) options = TrackerOptionsFromJson(base, base_where, options);
-  if (!path.empty()) options = ReadTrackerOptionsFile(path, options);
-  return options;
+TrackerOptionsSource LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
+                                        const std::string& path) {
+  TrackerOptionsSource source;
+  source.Overlay(base, base_where);
+  if (!path.empty()) source.Overlay(ReadJsonFile(path), path);
+  // Bad keys fail now, before any long work, naming their file.
+  source.Resolve(nullptr);
+  return source;
 }
 
 uint64_t SamplingRootSeed(const nlohmann::json& scene, const std::string& file, bool given,

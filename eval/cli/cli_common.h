@@ -5,7 +5,7 @@
 #include <string>
 
 #include "sim/scene/scene.h"
-#include "tracker/pipeline/tracker_options.h"
+#include "tracker/pipeline/tracker_options_source.h"
 
 namespace lego::cli {
 
@@ -22,10 +22,11 @@ void ApplyCommonOptions(const CommonOptions& options, Scene* scene);
 // Loads SCENE, or the embedded default scene when the path is empty.
 Scene LoadSceneOrDefault(const std::string& path);
 
-// Tracker options: defaults, overlaid by `base` (e.g. a scene's
-// tracker_options), overlaid by the file at `path` when not empty.
-TrackerOptions LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
-                                  const std::string& path);
+// Tracker options: defaults (camera-aware per block), overlaid by `base`
+// (e.g. a scene's tracker_options), overlaid by the file at `path` when not
+// empty. Throws InputError on a bad key in either.
+TrackerOptionsSource LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
+                                        const std::string& path);
 
 // Root seed of `sample`-style expansion: `seed` when `given` (must be >= 0),
 // else the scene's own integer "seed" (1 when absent). Throws InputError

@@ -35,12 +35,12 @@ Action AddRunVerb(CLI::App& app) {
   return [=] {
     Scene scene = LoadSceneOrDefault(*scene_path);
     ApplyCommonOptions(*common, &scene);
-    const TrackerOptions options =
+    const TrackerOptionsSource options =
         LoadTrackerOptions(scene.tracker_options, scene.file + " (tracker_options)", *options_file);
     // Before the render: options that cannot track a block fail now, naming it.
     for (const Camera& cam : scene.blocks) {
       try {
-        options.CheckForBlock(cam.name, cam.fps);
+        options.Resolve(&cam).CheckForBlock(cam.name, cam.fps);
       } catch (const InputError& e) {
         const std::string source =
             options_file->empty() ? scene.file + ":/tracker_options" : *options_file;

@@ -3,6 +3,7 @@
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
 #include "eval/viz/track_overlay.h"
+#include "tracker/core/cameras_io.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"
@@ -35,6 +36,30 @@ void PrintTrackTimings(const TrackResult& result) {
   }
 }
 
+namespace {
+
+// --dump-options: the options each video's block will be tracked with, and
+// for a calibrated block the camera-aware thresholds and the ball image they
+// were derived from.
+void DumpBlockOptions(const TrackerOptionsSource& source, const std::vector<std::string>& videos,
+                      const std::string& cameras_file) {
+  std::vector<Camera> cameras;
+  if (!cameras_file.empty()) cameras = ReadCamerasFile(cameras_file);
+  nlohmann::json out = nlohmann::json::array();
+  for (const std::string& video : videos) {
+    const std::string block = std::filesystem::path(video).stem().string();
+    const Camera* cam = cameras.empty() ? nullptr : FindCamera(cameras, block);
+    std::optional<ViewBallThresholds> derived;
+    nlohmann::json entry = {{"block", block},
+                            {"options", TrackerOptionsToJson(source.Resolve(cam, &derived))}};
+    entry["view_defaults"] = derived ? ViewBallThresholdsToJson(*derived) : nlohmann::json();
+    out.push_back(entry);
+  }
+  std::printf("%s\n", out.dump(2).c_str());
+}
+
+}  // namespace
+
 Action AddTrackVerb(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "track",
@@ -59,7 +84,9 @@ Action AddTrackVerb(CLI::App& app) {
   cmd->add_option("--options", *options_file,
                   "Tracker options JSON (legotracker.tracker_options/1); any subset of keys");
   cmd->add_option("-o,--out", *out, "Output track file")->required();
-  cmd->add_flag("--dump-options", *dump, "Also print the effective options as JSON");
+  cmd->add_flag("--dump-options", *dump,
+                "Also print, per block, the options it is tracked with as JSON, with the "
+                "camera-aware ball thresholds and the predicted ball image they come from");
   cmd->add_flag("--allow-truncated", *allow_truncated,
                 "Track a video that decodes to fewer frames than its container declares (a "
                 "file cut short) instead of refusing it; side-file entries past the decoded "
@@ -82,8 +109,8 @@ Action AddTrackVerb(CLI::App& app) {
   AddCommonOptions(*cmd, *common);
   return [=] {
     ApplyThreadLimit(common->threads);
-    const TrackerOptions options = LoadTrackerOptions({}, "", *options_file);
-    if (*dump) std::printf("%s\n", TrackerOptionsToJson(options).dump(2).c_str());
+    const TrackerOptionsSource options = LoadTrackerOptions({}, "", *options_file);
+    if (*dump) DumpBlockOptions(options, *videos, *cameras);
     TrackJobInput input;
     input.videos = *videos;
     input.cameras_file = *cameras;

@@ -103,4 +103,11 @@ std::vector<Camera> ReadCamerasFile(const std::string& path, std::string* play_i
   return cameras;
 }
 
+const Camera* FindCamera(const std::vector<Camera>& cameras, const std::string& name) {
+  for (const auto& c : cameras) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
 }  // namespace lego

@@ -27,4 +27,7 @@ std::vector<Camera> ReadCamerasFile(const std::string& path);
 std::vector<Camera> ReadCamerasFile(const std::string& path, std::string* play_id);
 std::vector<Camera> CamerasFromJson(const nlohmann::json& doc, const std::string& file);
 
+// The block named `name`, or nullptr (the pointer is into `cameras`).
+const Camera* FindCamera(const std::vector<Camera>& cameras, const std::string& name);
+
 }  // namespace lego

@@ -30,13 +30,6 @@ double ObservationTime(const Camera& cam, int frame, const Eigen::Vector2d& pixe
   return cam.FrameOpenTime(frame) + cam.rolling_shutter_s * row / cam.height + 0.5 * cam.shutter_s;
 }
 
-const Camera* FindCamera(const std::vector<Camera>& cameras, const std::string& name) {
-  for (const auto& c : cameras) {
-    if (c.name == name) return &c;
-  }
-  return nullptr;
-}
-
 void CheckVideoMatchesCamera(const std::string& video, const VideoInfo& info, const Camera& cam,
                              const std::string& cameras_file) {
   if (info.width != cam.width || info.height != cam.height) {
@@ -295,6 +288,12 @@ BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string&
 }  // namespace
 
 TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& options) {
+  return RunTrackJob(input, TrackerOptionsSource::Fixed(options));
+}
+
+TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptionsSource& source) {
+  // The options without a camera: uncalibrated blocks and the multi-block fit.
+  const TrackerOptions options = source.Resolve(nullptr);
   options.Check();
   if (input.videos.empty()) throw InputError("track", "expected at least one video");
   std::vector<Camera> cameras;
@@ -309,6 +308,7 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
   TrackResult result;
   result.options = TrackerOptionsToJson(options);
   std::vector<const Camera*> block_cameras;
+  std::vector<TrackerOptions> block_options;
   std::vector<BlockSideInputs> side_inputs;
   for (size_t index = 0; index < input.videos.size(); ++index) {
     const std::string& video = input.videos[index];
@@ -333,7 +333,11 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
     }
     const VideoInfo probe = ProbeVideo(video);
     if (cam) CheckVideoMatchesCamera(video, probe, *cam, input.cameras_file);
-    options.CheckForBlock(block.name, cam ? cam->fps : probe.fps);
+    std::optional<ViewBallThresholds> derived;
+    block_options.push_back(source.Resolve(cam, &derived));
+    block_options.back().CheckForBlock(block.name, cam ? cam->fps : probe.fps);
+    block.options = TrackerOptionsToJson(block_options.back());
+    if (derived) block.view_defaults = ViewBallThresholdsToJson(*derived);
     side_inputs.push_back(ReadSideInputs(block, probe, &identity));
     result.blocks.push_back(std::move(block));
     block_cameras.push_back(cam);
@@ -343,8 +347,8 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
   std::vector<std::vector<cv::Mat>> block_frames(result.blocks.size());
   for (size_t b = 0; b < result.blocks.size(); ++b) {
     result.blocks[b] =
-        TrackOneBlock(std::move(result.blocks[b]), block_cameras[b], input.cameras_file, options,
-                      input.allow_truncated, &block_frames[b]);
+        TrackOneBlock(std::move(result.blocks[b]), block_cameras[b], input.cameras_file,
+                      block_options[b], input.allow_truncated, &block_frames[b]);
     FitSideInputsToFrames(result.blocks[b], static_cast<int>(block_frames[b].size()),
                           input.allow_truncated, &side_inputs[b]);
   }
@@ -390,7 +394,8 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
   // event windows are anchored there, and a block's own estimate can be far
   // off (from behind home plate the plane extrapolation is useless).
   for (size_t b = 0; b < result.blocks.size(); ++b) {
-    TrackPlayers(block_frames[b], block_cameras[b], options, side_inputs[b], &result.blocks[b]);
+    TrackPlayers(block_frames[b], block_cameras[b], block_options[b], side_inputs[b],
+                 &result.blocks[b]);
     block_frames[b] = {};
   }
   return result;

@@ -5,6 +5,7 @@
 
 #include "tracker/pipeline/track_result.h"
 #include "tracker/pipeline/tracker_options.h"
+#include "tracker/pipeline/tracker_options_source.h"
 
 namespace lego {
 
@@ -32,7 +33,11 @@ struct TrackJobInput {
 // does not match its camera (size, fps, name), when a side file names another
 // block, size or fps than its video or holds a frame or box outside it, when
 // the files come from different rendered plays (play_id), or when the options
-// do not suit a block's frame rate.
+// do not suit a block's frame rate. Each block is tracked with
+// options.Resolve(its camera): calibrated blocks get camera-aware ball
+// thresholds unless an overlay sets them.
+TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptionsSource& options);
+// Every block with exactly `options` (no camera-aware defaults).
 TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& options);
 
 }  // namespace lego

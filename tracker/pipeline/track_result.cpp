@@ -259,6 +259,8 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
       jb["release"]["single_camera_frame"] = *b.single_camera_release_frame;
     }
     if (b.plane) jb["plane_speed"] = PlaneToJson(*b.plane);
+    if (!b.options.is_null()) jb["options"] = b.options;
+    if (!b.view_defaults.is_null()) jb["view_defaults"] = b.view_defaults;
     jb["inputs"] = {
         {"openpose", b.pose_file}, {"detections", b.detections_file}, {"hint", b.hint_file}};
     if (b.players) jb["play"] = PlayTrackToJson(*b.players);
@@ -335,6 +337,8 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       p.release_time_s = DoubleOrNaN(pv, "release_time_s");
       b.plane = p;
     }
+    if (bv.Has("options")) b.options = bv.Object("options").value();
+    if (bv.Has("view_defaults")) b.view_defaults = bv.Object("view_defaults").value();
     if (bv.Has("timings_ms")) {
       const JsonView tv = bv.Object("timings_ms");
       b.timings.decode_ms = tv.Double("decode", 0);

@@ -53,6 +53,12 @@ struct BlockTrack {
   std::string pose_file, detections_file, hint_file;
   std::optional<PlayTrack> players;
   StageTimings timings;
+  // The options this block was tracked with (TrackerOptionsToJson; they
+  // differ between blocks by the camera-aware defaults), and those derived
+  // thresholds with the ball image they came from (ViewBallThresholdsToJson;
+  // null when none were derived).
+  nlohmann::json options;
+  nlohmann::json view_defaults;
 };
 
 // The multi-block 3D fit (PITCHf/x nine parameters on all blocks' pixels).
@@ -76,7 +82,9 @@ struct TrackResult {
   std::string play_id;
   std::vector<BlockTrack> blocks;
   std::optional<MultiBlockTrack> multi_block;
-  nlohmann::json options;  // the TrackerOptions used, as JSON
+  // The options before any camera-aware default (what an uncalibrated block
+  // gets and the multi-block fit uses), as JSON.
+  nlohmann::json options;
 };
 
 nlohmann::json TrackResultToJson(const TrackResult& result);

@@ -25,6 +25,23 @@ void VisitFields(FmocOptions& o, Visitor& v) {
 }
 
 template <class Visitor>
+void VisitFields(ViewDefaultsOptions& o, Visitor& v) {
+  v("enabled", o.enabled);
+  v("min_pitch_speed_mph", o.ball.min_speed_mph);
+  v("max_pitch_speed_mph", o.ball.max_speed_mph);
+  v("area_share", o.area_share);
+  v("min_area_floor_px", o.min_area_floor_px);
+  v("min_area_ceiling_px", o.min_area_ceiling_px);
+  v("step_length_share", o.step_length_share);
+  v("max_frame_step", o.max_frame_step);
+  v("step_share", o.step_share);
+  v("min_dist_ceiling_px", o.min_dist_ceiling_px);
+  v("max_step_factor", o.max_step_factor);
+  v("level_at_full_contrast", o.level_at_full_contrast);
+  v("min_level_floor", o.min_level_floor);
+}
+
+template <class Visitor>
 void VisitFields(GbcvOptions& o, Visitor& v) {
   v("min_dist_px", o.min_dist_px);
   v("max_dist_px", o.max_dist_px);
@@ -186,6 +203,7 @@ void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("batter_run_view", o.players.batter_run_view);
   v.Section("release_from_arm", o.players.release_from_arm);
   v.Section("bat", o.players.bat);
+  v.Section("view_defaults", o.view_defaults);
 }
 
 class JsonWriterVisitor {
@@ -297,6 +315,7 @@ void TrackerOptions::Check() const {
   fit.Check();
   release.Check();
   players.Check();
+  view_defaults.Check();
 }
 
 void TrackerOptions::CheckForBlock(const std::string& block, double fps) const {

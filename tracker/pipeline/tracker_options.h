@@ -9,6 +9,7 @@
 #include "tracker/ball/plane_speed.h"
 #include "tracker/fit3d/pitchfx_fit.h"
 #include "tracker/pipeline/play_tracking.h"
+#include "tracker/pipeline/view_defaults.h"
 
 namespace lego {
 
@@ -34,6 +35,9 @@ struct TrackerOptions {
   ReleaseOptions release;
   // Players, events and bat (used when a block has pose input).
   PlayTrackingOptions players;
+  // How a calibrated block's ball thresholds are derived from its view
+  // (TrackerOptionsSource::Resolve applies them).
+  ViewDefaultsOptions view_defaults;
   void Check() const;
   // Check() and the constraints that depend on a block's frame rate (the
   // joint filter's cutoff below Nyquist); the error names the block. `run`
