@@ -1,11 +1,11 @@
 #include "eval/bench/render_bench.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <ctime>
 #include <opencv2/core.hpp>
 
@@ -139,35 +139,31 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
 }
 
 std::string FormatRenderBench(const RenderBenchResult& r) {
-  char text[1024];
-  std::snprintf(text, sizeof(text),
-                "render bench, block %s, %dx%d at %g fps, frames from %d, with players\n"
-                "  background     rendered once per block in %.2f s (not in the rates)\n"
-                "  fast path      %4d frames in %7.2f s: %7.2f frames/s (%6.1f ms/frame)\n"
-                "  brute force    %4d frames in %7.2f s: %7.2f frames/s (%6.1f ms/frame)\n"
-                "  fast path CPU  %.1f ms/frame summed over all threads\n"
-                "  speed-up       %.1fx\n"
-                "  agreement      mean |fast - reference| %.3f levels, max %d levels\n",
-                r.block.c_str(), r.width, r.height, r.fps, r.first_frame, r.background_seconds,
-                r.fast_frames, r.fast_seconds, r.fast_frames_per_s,
-                1000 * r.fast_seconds / r.fast_frames, r.reference_frames, r.reference_seconds,
-                r.reference_frames_per_s, 1000 * r.reference_seconds / r.reference_frames,
-                1000 * r.fast_cpu_seconds / r.fast_frames, r.speedup, r.mean_abs_difference,
-                r.max_abs_difference);
+  std::string text = fmt::format(
+      "render bench, block {}, {}x{} at {:g} fps, frames from {}, with players\n"
+      "  background     rendered once per block in {:.2f} s (not in the rates)\n"
+      "  fast path      {:4} frames in {:7.2f} s: {:7.2f} frames/s ({:6.1f} ms/frame)\n"
+      "  brute force    {:4} frames in {:7.2f} s: {:7.2f} frames/s ({:6.1f} ms/frame)\n"
+      "  fast path CPU  {:.1f} ms/frame summed over all threads\n"
+      "  speed-up       {:.1f}x\n"
+      "  agreement      mean |fast - reference| {:.3f} levels, max {} levels\n",
+      r.block, r.width, r.height, r.fps, r.first_frame, r.background_seconds, r.fast_frames,
+      r.fast_seconds, r.fast_frames_per_s, 1000 * r.fast_seconds / r.fast_frames,
+      r.reference_frames, r.reference_seconds, r.reference_frames_per_s,
+      1000 * r.reference_seconds / r.reference_frames, 1000 * r.fast_cpu_seconds / r.fast_frames,
+      r.speedup, r.mean_abs_difference, r.max_abs_difference);
   const RenderStageStats& st = r.fast_stages;
   const double per_frame_ms = 1000.0 / std::max(1, r.fast_frames);
-  char stages[512];
-  std::snprintf(
-      stages, sizeof(stages),
-      "  fast path wall time per frame, by stage (ms): motion %.1f, boxes %.1f, "
-      "background %.1f,\n    scene %.1f, rays %.1f, sensor %.1f; per frame %.0f region pixels "
-      "(%.1f %%), %.0f samples with time rays\n",
+  text += fmt::format(
+      "  fast path wall time per frame, by stage (ms): motion {:.1f}, boxes {:.1f}, "
+      "background {:.1f},\n    scene {:.1f}, rays {:.1f}, sensor {:.1f}; per frame {:.0f} region "
+      "pixels ({:.1f} %), {:.0f} samples with time rays\n",
       st.motion * per_frame_ms, st.boxes * per_frame_ms, st.background * per_frame_ms,
       st.scene * per_frame_ms, st.rays * per_frame_ms, st.sensor * per_frame_ms,
       st.region_pixels / std::max(1, r.fast_frames),
       100.0 * st.region_pixels / std::max(1, r.fast_frames) / (double(r.width) * r.height),
       st.hull_samples / std::max(1, r.fast_frames));
-  return std::string(text) + stages;
+  return text;
 }
 
 }  // namespace lego

@@ -1,5 +1,6 @@
 #include "eval/cli/cli_common.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 
@@ -46,7 +47,7 @@ uint64_t SamplingRootSeed(const nlohmann::json& scene, const std::string& file, 
                           int64_t seed) {
   if (given) {
     if (seed < 0) {
-      throw InputError("--seed", "expected an integer >= 0, got " + std::to_string(seed));
+      throw InputError("--seed", fmt::format("expected an integer >= 0, got {}", seed));
     }
     return static_cast<uint64_t>(seed);
   }

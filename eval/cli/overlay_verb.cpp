@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <filesystem>
 
 #include "eval/cli/verbs.h"
@@ -55,18 +57,16 @@ Action AddOverlayVerb(CLI::App& app) {
         probe.declared_frame_count > 0 && probe.declared_frame_count != block->frame_count;
     if (size_differs || frames_differ) {
       throw InputError(
-          *video, "is " + std::to_string(probe.width) + "x" + std::to_string(probe.height) +
-                      " with " + std::to_string(probe.declared_frame_count) +
-                      " frames, but block \"" + name + "\" of " + *truth + " is " +
-                      std::to_string(block->width_px) + "x" + std::to_string(block->height_px) +
-                      " with " + std::to_string(block->frame_count) +
-                      "; expected the video this truth was rendered with");
+          *video, fmt::format("is {}x{} with {} frames, but block \"{}\" of {} is {}x{} with "
+                              "{}; expected the video this truth was rendered with",
+                              probe.width, probe.height, probe.declared_frame_count, name, *truth,
+                              block->width_px, block->height_px, block->frame_count));
     }
     CheckSideFilesBesideVideo(*video, t);
     VideoInfo info;
     const std::vector<cv::Mat> frames = ReadVideoBgr(*video, &info);
     if (*frame < 0 || *frame >= static_cast<int>(frames.size())) {
-      throw InputError("--frame", "expected a frame in [0, " + std::to_string(frames.size()) + ")");
+      throw InputError("--frame", fmt::format("expected a frame in [0, {})", frames.size()));
     }
     cv::Mat image = frames[*frame].clone();
     DrawTruthOverlay(*block, *frame, &image);

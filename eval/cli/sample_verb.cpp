@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -15,11 +17,7 @@ namespace lego::cli {
 namespace {
 
 // scene_0007.json: at least four digits.
-std::string SampledSceneName(int index) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "scene_%04d.json", index);
-  return name;
-}
+std::string SampledSceneName(int index) { return fmt::format("scene_{:04d}.json", index); }
 
 }  // namespace
 
@@ -45,7 +43,7 @@ Action AddSampleVerb(CLI::App& app) {
   cmd->add_option("-o,--out", *out_dir, "Output directory")->required();
   return [=] {
     if (*count < 1)
-      throw InputError("--count", "expected an integer >= 1, got " + std::to_string(*count));
+      throw InputError("--count", fmt::format("expected an integer >= 1, got {}", *count));
     const nlohmann::json scene = ReadJsonFile(*scene_path);
     const uint64_t root_seed =
         SamplingRootSeed(scene, *scene_path, seed_option->count() > 0, *seed);
@@ -56,7 +54,7 @@ Action AddSampleVerb(CLI::App& app) {
     for (int i = 0; i < *count; ++i) {
       if (i > 0) concrete = SampleConcreteScene(scene, root_seed, i, *scene_path);
       if (ContainsDistribution(concrete)) {
-        throw std::logic_error("sampled scene " + std::to_string(i) + " still has a distribution");
+        throw std::logic_error(fmt::format("sampled scene {} still has a distribution", i));
       }
       WriteJsonFileAtomic(stage.Path(SampledSceneName(i)), concrete);
     }

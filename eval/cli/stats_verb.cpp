@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -73,16 +74,18 @@ Action AddStatsVerb(CLI::App& app) {
     if (count_option->count() > 0) {
       if (*count < 1) throw InputError("--count", "expected an integer >= 1");
       if (paths->size() != 1) {
-        throw InputError("--count", "expected exactly one scene file to expand, got " +
-                                        std::to_string(paths->size()) + " paths");
+        throw InputError(
+            "--count",
+            fmt::format("expected exactly one scene file to expand, got {} paths", paths->size()));
       }
       const std::string& file = paths->front();
       const nlohmann::json family = ReadJsonFile(file);
       const uint64_t root = SamplingRootSeed(family, file, seed_option->count() > 0, *seed);
       for (int i = 0; i < *count; ++i) {
-        char name[64];
-        std::snprintf(name, sizeof(name), "%s#%04d", file.c_str(), i);
-        docs.emplace_back(name, SampleConcreteScene(family, root, i, file));
+        // At most 63 bytes, as the char[64] buffer this replaced held (a
+        // longer path is cut short; kept so the output does not change).
+        docs.emplace_back(fmt::format("{}#{:04d}", file, i).substr(0, 63),
+                          SampleConcreteScene(family, root, i, file));
       }
     } else {
       for (const std::string& f : SceneFiles(*paths)) docs.emplace_back(f, ReadJsonFile(f));

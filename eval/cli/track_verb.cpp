@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <filesystem>
 
 #include "eval/cli/cli_common.h"
@@ -93,10 +95,9 @@ Action AddTrackVerb(CLI::App& app) {
     input.allow_truncated = *allow_truncated;
     for (const auto* list : {&input.openpose_files, &input.detection_files, &input.hint_files}) {
       if (list->size() > input.videos.size()) {
-        throw InputError("--openpose/--detections/--hint", "expected at most one file per video (" +
-                                                               std::to_string(input.videos.size()) +
-                                                               "), got " +
-                                                               std::to_string(list->size()));
+        throw InputError("--openpose/--detections/--hint",
+                         fmt::format("expected at most one file per video ({}), got {}",
+                                     input.videos.size(), list->size()));
       }
     }
     // Every output is staged beside its final path, checked writable before

@@ -1,8 +1,10 @@
 #include "eval/scoring/play_scores.h"
 
-#include <cmath>
-#include <cstdio>
+#include <fmt/format.h>
 
+#include <cmath>
+
+#include "eval/scoring/text_columns.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
 
@@ -56,7 +58,7 @@ void CheckTrackMatchesTruth(const Truth& truth, const std::string& truth_file,
   }
   for (size_t i = 0; i < track.blocks.size(); ++i) {
     const BlockTrack& bt = track.blocks[i];
-    const std::string where = track_file + ":/blocks/" + std::to_string(i);
+    const std::string where = fmt::format("{}:/blocks/{}", track_file, i);
     const BlockTruth* tb = nullptr;
     for (const auto& t : truth.blocks) {
       if (t.name == bt.name) tb = &t;
@@ -71,14 +73,15 @@ void CheckTrackMatchesTruth(const Truth& truth, const std::string& truth_file,
     };
     if (tb->width_px > 0 && bt.width > 0 &&
         (bt.width != tb->width_px || bt.height != tb->height_px)) {
-      mismatch("width_px", std::to_string(bt.width) + "x" + std::to_string(bt.height),
-               std::to_string(tb->width_px) + "x" + std::to_string(tb->height_px));
+      mismatch("width_px", fmt::format("{}x{}", bt.width, bt.height),
+               fmt::format("{}x{}", tb->width_px, tb->height_px));
     }
     if (tb->fps > 0 && bt.fps > 0 && std::abs(bt.fps - tb->fps) > 0.01 * tb->fps) {
-      mismatch("fps", std::to_string(bt.fps), std::to_string(tb->fps));
+      mismatch("fps", fmt::format("{:f}", bt.fps), fmt::format("{:f}", tb->fps));
     }
     if (bt.frame_count > 0 && bt.frame_count != tb->frame_count) {
-      mismatch("frame_count", std::to_string(bt.frame_count), std::to_string(tb->frame_count));
+      mismatch("frame_count", fmt::format("{}", bt.frame_count),
+               fmt::format("{}", tb->frame_count));
     }
   }
 }
@@ -135,65 +138,48 @@ PlayScores ScorePlay(const Truth& truth, const TrackResult& track,
 }
 
 std::string FormatScoreTable(const PlayScores& s) {
-  std::string out;
-  char line[320];
   auto speed = [](const std::optional<double>& v) {
-    char buf[32];
-    if (v) {
-      std::snprintf(buf, sizeof(buf), "%.2f", *v);
-    } else {
-      std::snprintf(buf, sizeof(buf), "-");
-    }
-    return std::string(buf);
+    return v ? fmt::format("{:.2f}", *v) : std::string("-");
   };
-  std::snprintf(line, sizeof(line), "%-14s %6s %6s %6s %5s  %-14s %-22s\n", "block", "prec",
-                "recall", "F1", "TP/P", "release frame", "plane speed mph (err)");
-  out += line;
+  std::string out = fmt::format("{:<14} {:>6} {:>6} {:>6} {:>5}  {:<14} {:<22}\n", "block", "prec",
+                                "recall", "F1", "TP/P", "release frame", "plane speed mph (err)");
   for (const auto& b : s.blocks) {
-    char rel[32], tp[16];
-    if (b.release_frame_estimate) {
-      std::snprintf(rel, sizeof(rel), "%d vs %d (%+d)", *b.release_frame_estimate,
-                    b.release_frame_truth, *b.release_frame_error);
-    } else {
-      std::snprintf(rel, sizeof(rel), "- vs %d", b.release_frame_truth);
-    }
-    std::snprintf(tp, sizeof(tp), "%d/%d", b.ball.true_positives, b.ball.positives);
+    const std::string rel = b.release_frame_estimate
+                                ? fmt::format("{} vs {} ({:+})", *b.release_frame_estimate,
+                                              b.release_frame_truth, *b.release_frame_error)
+                                : fmt::format("- vs {}", b.release_frame_truth);
+    const std::string tp = fmt::format("{}/{}", b.ball.true_positives, b.ball.positives);
     const std::string plane =
         b.plane_release_speed_mph
             ? speed(b.plane_release_speed_mph) + " (" + speed(b.plane_release_speed_error_mph) + ")"
             : "-";
-    std::snprintf(line, sizeof(line), "%-14s %6.3f %6.3f %6.3f %5s  %-14s %-22s\n", b.name.c_str(),
-                  b.ball.precision, b.ball.recall, b.ball.f1, tp, rel, plane.c_str());
-    out += line;
+    out += fmt::format("{} {:6.3f} {:6.3f} {:6.3f} {}  {} {}\n", PadRight(b.name, 14),
+                       b.ball.precision, b.ball.recall, b.ball.f1, PadLeft(tp, 5),
+                       PadRight(rel, 14), PadRight(plane, 22));
   }
-  std::snprintf(line, sizeof(line), "truth release speed: %.2f mph (%.2f m/s)\n",
-                s.truth_release_speed_mph, MphToMps(s.truth_release_speed_mph));
-  out += line;
+  out += fmt::format("truth release speed: {:.2f} mph ({:.2f} m/s)\n", s.truth_release_speed_mph,
+                     MphToMps(s.truth_release_speed_mph));
   if (s.multi_release_speed_mph) {
-    std::snprintf(line, sizeof(line),
-                  "multi-block 3D fit: release %.2f mph (err %+.2f), start speed at 50 ft %.2f "
-                  "mph vs %.2f (err %+.2f)\n",
-                  *s.multi_release_speed_mph, *s.multi_release_speed_error_mph,
-                  *s.multi_start_speed_mph, s.truth_start_speed_mph,
-                  *s.multi_start_speed_error_mph);
+    out += fmt::format(
+        "multi-block 3D fit: release {:.2f} mph (err {:+.2f}), start speed at 50 ft {:.2f} mph vs "
+        "{:.2f} (err {:+.2f})\n",
+        *s.multi_release_speed_mph, *s.multi_release_speed_error_mph, *s.multi_start_speed_mph,
+        s.truth_start_speed_mph, *s.multi_start_speed_error_mph);
   } else {
-    std::snprintf(line, sizeof(line), "multi-block 3D fit: not available\n");
+    out += "multi-block 3D fit: not available\n";
   }
-  out += line;
   for (const auto& b : s.blocks) {
     if (!b.players) continue;
     const PlayerModuleScores& p = *b.players;
     auto frames = [](const std::optional<int>& e) {
-      return e ? (*e >= 0 ? "+" : "") + std::to_string(*e) : std::string("-");
+      return e ? fmt::format("{:+}", *e) : std::string("-");
     };
     for (const LocalizationScore& l : p.localization) {
-      std::snprintf(line, sizeof(line),
-                    "%-14s %-7s right person %5.1f %% of %d frames (%d wrong, %d missing, %d "
-                    "swaps; %d frames out of view), joint error %.1f px\n",
-                    b.name.c_str(), l.role.c_str(), 100 * l.ShareRight(), l.frames_with_target,
-                    l.frames_wrong, l.frames_missing, l.swaps, l.frames_out_of_view,
-                    l.mean_joint_error_px);
-      out += line;
+      out += fmt::format(
+          "{} {} right person {:5.1f} % of {} frames ({} wrong, {} missing, {} swaps; {} frames "
+          "out of view), joint error {:.1f} px\n",
+          PadRight(b.name, 14), PadRight(l.role, 7), 100 * l.ShareRight(), l.frames_with_target,
+          l.frames_wrong, l.frames_missing, l.swaps, l.frames_out_of_view, l.mean_joint_error_px);
     }
     std::string first_movement = frames(p.first_movement_error);
     for (const EventComparison& e : p.events) {
@@ -201,22 +187,19 @@ std::string FormatScoreTable(const PlayScores& s) {
         first_movement = "not scorable (" + e.not_scorable_reason + ")";
       }
     }
-    std::snprintf(
-        line, sizeof(line),
-        "%-14s events (frames, estimate - truth): first movement (image leg peak) %s "
-        "(world leg peak %s, run start vs delivery start %s), release from arm %s, "
-        "batter leg lift %s, foot down %s, first step %s\n",
-        b.name.c_str(), first_movement.c_str(), frames(p.first_movement_world_error).c_str(),
-        frames(p.first_movement_run_error).c_str(), frames(p.release_from_arm_error).c_str(),
-        frames(p.batter_leg_lift_error).c_str(), frames(p.batter_foot_down_error).c_str(),
-        frames(p.batter_first_step_error).c_str());
-    out += line;
-    std::snprintf(
-        line, sizeof(line),
-        "%-14s bat tip and base within 10 px in %d of %d swing frames; glove within 10 px "
-        "in %d of %d frames\n",
-        b.name.c_str(), p.bat_frames_within, p.swing_frames, p.glove_frames_within, p.glove_frames);
-    out += line;
+    out += fmt::format(
+        "{} events (frames, estimate - truth): first movement (image leg peak) {} (world leg "
+        "peak {}, run start vs delivery start {}), release from arm {}, batter leg lift {}, foot "
+        "down {}, first step {}\n",
+        PadRight(b.name, 14), first_movement, frames(p.first_movement_world_error),
+        frames(p.first_movement_run_error), frames(p.release_from_arm_error),
+        frames(p.batter_leg_lift_error), frames(p.batter_foot_down_error),
+        frames(p.batter_first_step_error));
+    out += fmt::format(
+        "{} bat tip and base within 10 px in {} of {} swing frames; glove within 10 px in {} "
+        "of {} frames\n",
+        PadRight(b.name, 14), p.bat_frames_within, p.swing_frames, p.glove_frames_within,
+        p.glove_frames);
   }
   return out;
 }

@@ -1,11 +1,13 @@
 #include "eval/scoring/score_summary.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
 
+#include "eval/scoring/text_columns.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -88,7 +90,7 @@ class Reader {
   const nlohmann::json& Object(const nlohmann::json& parent, const std::string& key,
                                const std::string& path) const {
     const auto it = parent.find(key);
-    if (it == parent.end() || !it->is_object()) Fail(path + "/" + key, "an object");
+    if (it == parent.end() || !it->is_object()) Refuse(path + "/" + key, "an object");
     return *it;
   }
   // nullopt for an absent key or null.
@@ -96,13 +98,13 @@ class Reader {
                                const std::string& path) const {
     const auto it = parent.find(key);
     if (it == parent.end() || it->is_null()) return std::nullopt;
-    if (!it->is_number()) Fail(path + "/" + key, "a number or null");
+    if (!it->is_number()) Refuse(path + "/" + key, "a number or null");
     return it->get<double>();
   }
   double RequiredNumber(const nlohmann::json& parent, const std::string& key,
                         const std::string& path) const {
     const std::optional<double> v = Number(parent, key, path);
-    if (!v) Fail(path + "/" + key, "a number");
+    if (!v) Refuse(path + "/" + key, "a number");
     return *v;
   }
   // A count of frames or detections: a number in [0, 1e12] (so sums over
@@ -110,7 +112,7 @@ class Reader {
   long RequiredCount(const nlohmann::json& parent, const std::string& key,
                      const std::string& path) const {
     const double v = RequiredNumber(parent, key, path);
-    if (!(v >= 0 && v <= 1e12)) Fail(path + "/" + key, "a count in [0, 1e12]");
+    if (!(v >= 0 && v <= 1e12)) Refuse(path + "/" + key, "a count in [0, 1e12]");
     return std::lround(v);
   }
   // A frame number or frame error, rounded; nullopt for an absent key or
@@ -119,10 +121,11 @@ class Reader {
                            const std::string& path) const {
     const std::optional<double> v = Number(parent, key, path);
     if (!v) return std::nullopt;
-    if (!(std::abs(*v) <= 1e9)) Fail(path + "/" + key, "a frame number in [-1e9, 1e9] or null");
+    if (!(std::abs(*v) <= 1e9)) Refuse(path + "/" + key, "a frame number in [-1e9, 1e9] or null");
     return static_cast<int>(std::lround(*v));
   }
-  [[noreturn]] void Fail(const std::string& path, const std::string& expected) const {
+  // Throws InputError("<source>: <path>", "expected <expected>").
+  [[noreturn]] void Refuse(const std::string& path, const std::string& expected) const {
     throw InputError(source_ + ": " + path, "expected " + expected);
   }
 
@@ -194,7 +197,8 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
       const nlohmann::json& ev = r.Object(*events, e.s.name, epath);
       const std::string vpath = epath + "/" + e.s.name;
       const auto scorable = ev.find("scorable");
-      if (scorable != ev.end() && !scorable->is_boolean()) r.Fail(vpath + "/scorable", "a boolean");
+      if (scorable != ev.end() && !scorable->is_boolean())
+        r.Refuse(vpath + "/scorable", "a boolean");
       AddEvent(e, r.Frame(ev, "estimate_frame", vpath), r.Frame(ev, "truth_frame", vpath),
                scorable == ev.end() || scorable->get<bool>());
     } else if (const auto err = r.Frame(*players, key->legacy_error_key, ppath)) {
@@ -211,13 +215,13 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
   sums.Count("glove_within_10px", r.RequiredCount(glove, "within", ppath + "/glove"),
              r.RequiredCount(glove, "frames", ppath + "/glove"));
   const auto loc = players->find("localization");
-  if (loc == players->end() || !loc->is_array()) r.Fail(ppath + "/localization", "an array");
+  if (loc == players->end() || !loc->is_array()) r.Refuse(ppath + "/localization", "an array");
   for (size_t i = 0; i < loc->size(); ++i) {
     const nlohmann::json& l = (*loc)[i];
-    const std::string lpath = ppath + "/localization/" + std::to_string(i);
+    const std::string lpath = fmt::format("{}/localization/{}", ppath, i);
     const auto role = l.find("role");
     if (!l.is_object() || role == l.end() || !role->is_string()) {
-      r.Fail(lpath + "/role", "a string");
+      r.Refuse(lpath + "/role", "a string");
     }
     const std::string prefix = role->get<std::string>() + "_";
     const long with_target = r.RequiredCount(l, "frames_with_target", lpath);
@@ -238,11 +242,10 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
   }
 }
 
-std::string Fmt(const char* format, double v) {
+// `v` formatted with `format`, or "-" for NaN (nothing to show).
+std::string Fmt(fmt::format_string<double> format, double v) {
   if (std::isnan(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
+  return fmt::format(format, v);
 }
 
 nlohmann::json NumberOrNull(double v) {
@@ -280,21 +283,20 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
   std::vector<BlockSums> blocks;
   ValueSums multi_release, multi_start;
   for (size_t i = 0; i < scores.size(); ++i) {
-    const std::string source =
-        i < sources.size() ? sources[i] : "scores[" + std::to_string(i) + "]";
+    const std::string source = i < sources.size() ? sources[i] : fmt::format("scores[{}]", i);
     const Reader r(source);
     const nlohmann::json& doc = scores[i];
     if (!doc.is_object() || !doc.contains("format") || doc["format"] != "legotracker.scores/1") {
-      r.Fail("/format", "\"legotracker.scores/1\"");
+      r.Refuse("/format", "\"legotracker.scores/1\"");
     }
     const auto jb = doc.find("blocks");
-    if (jb == doc.end() || !jb->is_array()) r.Fail("/blocks", "an array");
+    if (jb == doc.end() || !jb->is_array()) r.Refuse("/blocks", "an array");
     for (size_t k = 0; k < jb->size(); ++k) {
       const nlohmann::json& b = (*jb)[k];
-      const std::string path = "/blocks/" + std::to_string(k);
+      const std::string path = fmt::format("/blocks/{}", k);
       const auto name = b.is_object() ? b.find("name") : b.end();
       if (!b.is_object() || name == b.end() || !name->is_string())
-        r.Fail(path + "/name", "a string");
+        r.Refuse(path + "/name", "a string");
       auto it = std::find_if(blocks.begin(), blocks.end(),
                              [&](const BlockSums& s) { return s.name == *name; });
       if (it == blocks.end()) {
@@ -382,52 +384,42 @@ nlohmann::json ScoreSummary::ToJson() const {
 }
 
 std::string FormatScoreSummary(const ScoreSummary& s) {
-  std::string out;
-  char line[256];
-  std::snprintf(line, sizeof(line), "%zu score files\n", s.sources.size());
-  out += line;
+  std::string out = fmt::format("{} score files\n", s.sources.size());
   for (const BlockSummary& b : s.blocks) {
-    std::snprintf(line, sizeof(line), "block %s: %d plays (%d with players)\n", b.name.c_str(),
-                  b.plays, b.plays_with_players);
-    out += line;
-    std::snprintf(line, sizeof(line), "  %-28s %4s %9s %7s %8s %8s %6s %6s %6s\n", "event (frames)",
-                  "tol", "within/n", "share", "mean", "mean|e|", "missed", "false", "n/s");
-    out += line;
+    out += fmt::format("block {}: {} plays ({} with players)\n", b.name, b.plays,
+                       b.plays_with_players);
+    out +=
+        fmt::format("  {:<28} {:>4} {:>9} {:>7} {:>8} {:>8} {:>6} {:>6} {:>6}\n", "event (frames)",
+                    "tol", "within/n", "share", "mean", "mean|e|", "missed", "false", "n/s");
     for (const EventSummary& e : b.events) {
-      char within[32];
-      std::snprintf(within, sizeof(within), "%d/%d", e.within, e.plays_with_truth);
-      std::snprintf(
-          line, sizeof(line), "  %-28s %3s%d %9s %7s %8s %8s %6d %6d %6d\n", e.name.c_str(), "±",
-          e.tolerance_frames, within, Fmt("%.1f%%", 100 * e.ShareWithin()).c_str(),
-          Fmt("%+.2f", e.mean_error_frames).c_str(), Fmt("%.2f", e.mean_abs_error_frames).c_str(),
-          e.plays_with_truth - e.estimated, e.false_estimates, e.not_scorable);
-      out += line;
+      // "±" is 2 bytes: printf's "%3s" gave it one space of padding.
+      out += fmt::format("  {}  ±{} {} {} {} {} {:6} {:6} {:6}\n", PadRight(e.name, 28),
+                         e.tolerance_frames,
+                         PadLeft(fmt::format("{}/{}", e.within, e.plays_with_truth), 9),
+                         PadLeft(Fmt("{:.1f}%", 100 * e.ShareWithin()), 7),
+                         PadLeft(Fmt("{:+.2f}", e.mean_error_frames), 8),
+                         PadLeft(Fmt("{:.2f}", e.mean_abs_error_frames), 8),
+                         e.plays_with_truth - e.estimated, e.false_estimates, e.not_scorable);
     }
-    std::snprintf(line, sizeof(line), "  %-36s %17s %7s %6s\n", "share (pooled over plays)",
-                  "count/total", "share", "plays");
-    out += line;
+    out += fmt::format("  {:<36} {:>17} {:>7} {:>6}\n", "share (pooled over plays)", "count/total",
+                       "share", "plays");
     for (const CountSummary& c : b.counts) {
-      char ratio[48];
-      std::snprintf(ratio, sizeof(ratio), "%ld/%ld", c.count, c.total);
-      std::snprintf(line, sizeof(line), "  %-36s %17s %7s %6d\n", c.name.c_str(), ratio,
-                    Fmt("%.1f%%", 100 * c.Share()).c_str(), c.plays);
-      out += line;
+      out += fmt::format("  {} {} {} {:6}\n", PadRight(c.name, 36),
+                         PadLeft(fmt::format("{}/{}", c.count, c.total), 17),
+                         PadLeft(Fmt("{:.1f}%", 100 * c.Share()), 7), c.plays);
     }
-    std::snprintf(line, sizeof(line), "  %-36s %9s %9s %9s %6s\n", "value (per play)", "mean",
-                  "mean|v|", "rms", "plays");
-    out += line;
+    out += fmt::format("  {:<36} {:>9} {:>9} {:>9} {:>6}\n", "value (per play)", "mean", "mean|v|",
+                       "rms", "plays");
     for (const ValueSummary& v : b.values) {
-      std::snprintf(line, sizeof(line), "  %-36s %9s %9s %9s %6d\n", v.name.c_str(),
-                    Fmt("%+.3f", v.mean).c_str(), Fmt("%.3f", v.mean_abs).c_str(),
-                    Fmt("%.3f", v.rms).c_str(), v.plays);
-      out += line;
+      out += fmt::format("  {} {} {} {} {:6}\n", PadRight(v.name, 36),
+                         PadLeft(Fmt("{:+.3f}", v.mean), 9), PadLeft(Fmt("{:.3f}", v.mean_abs), 9),
+                         PadLeft(Fmt("{:.3f}", v.rms), 9), v.plays);
     }
   }
   for (const ValueSummary* v : {&s.multi_release_speed_error_mph, &s.multi_start_speed_error_mph}) {
     if (v->plays == 0) continue;
-    std::snprintf(line, sizeof(line), "%s: mean %+.3f, mean|v| %.3f, rms %.3f over %d plays\n",
-                  v->name.c_str(), v->mean, v->mean_abs, v->rms, v->plays);
-    out += line;
+    out += fmt::format("{}: mean {:+.3f}, mean|v| {:.3f}, rms {:.3f} over {} plays\n", v->name,
+                       v->mean, v->mean_abs, v->rms, v->plays);
   }
   return out;
 }

@@ -1,10 +1,11 @@
 #include "sim/people/batter_motion.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <pcg_random.hpp>
-#include <sstream>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -85,18 +86,16 @@ struct Trial {
 
 void BatterSpec::Check() const {
   if (batter_id < 0) {
-    throw InputError("BatterSpec.batter_id",
-                     "must be >= 0 (got " + std::to_string(batter_id) + ")");
+    throw InputError("BatterSpec.batter_id", fmt::format("must be >= 0 (got {})", batter_id));
   }
   if (!(std::isfinite(height_m) && height_m >= 1.5 && height_m <= 2.2)) {
-    std::ostringstream msg;
-    msg << "must be finite and in [1.5, 2.2] m (got " << height_m << ")";
-    throw InputError("BatterSpec.height_m", msg.str());
+    throw InputError("BatterSpec.height_m",
+                     fmt::format("must be finite and in [1.5, 2.2] m (got {:g})", height_m));
   }
   if (!(std::isfinite(timing_error_s) && std::abs(timing_error_s) <= 0.2)) {
-    std::ostringstream msg;
-    msg << "must be finite and within [-0.2, 0.2] s (got " << timing_error_s << ")";
-    throw InputError("BatterSpec.timing_error_s", msg.str());
+    throw InputError(
+        "BatterSpec.timing_error_s",
+        fmt::format("must be finite and within [-0.2, 0.2] s (got {:g})", timing_error_s));
   }
 }
 

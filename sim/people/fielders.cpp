@@ -1,10 +1,11 @@
 #include "sim/people/fielders.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <pcg_random.hpp>
-#include <sstream>
 #include <string>
 
 #include "tracker/core/input_error.h"
@@ -33,9 +34,7 @@ double SmoothStep(double x) {
 
 void CheckHeight(const std::string& where, double h) {
   if (!(std::isfinite(h) && h >= 1.5 && h <= 2.2)) {
-    std::ostringstream msg;
-    msg << "must be finite and in [1.5, 2.2] m (got " << h << ")";
-    throw InputError(where, msg.str());
+    throw InputError(where, fmt::format("must be finite and in [1.5, 2.2] m (got {:g})", h));
   }
 }
 

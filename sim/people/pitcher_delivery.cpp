@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <pcg_random.hpp>
-#include <sstream>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
@@ -38,14 +38,6 @@ double Normal(pcg32& rng) {
 double SmoothStep(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3 - 2 * x);
-}
-
-void RequireRange(const std::string& where, double v, double lo, double hi) {
-  if (!(std::isfinite(v) && v >= lo && v <= hi)) {
-    std::ostringstream msg;
-    msg << "must be finite and in [" << lo << ", " << hi << "] (got " << v << ")";
-    throw InputError(where, msg.str());
-  }
 }
 
 Eigen::Vector3d Mx(const Eigen::Vector3d& v) { return {-v.x(), v.y(), v.z()}; }
@@ -797,12 +789,13 @@ class DeliveryKeyer {
 }  // namespace
 
 void PitcherStyle::Check() const {
-  RequireRange("PitcherStyle.tempo", tempo, 0.5, 2.0);
-  RequireRange("PitcherStyle.leg_lift_height", leg_lift_height, 0.3, 0.75);
-  RequireRange("PitcherStyle.stride_length", stride_length, 0.5, 1.0);
-  RequireRange("PitcherStyle.arm_slot_deg", arm_slot_deg, 0.0, 90.0);
-  RequireRange("PitcherStyle.release_extension_m", release_extension_m, 1.2, 2.6);
-  RequireRange("PitcherStyle.release_height_m", release_height_m, 1.0, 2.4);
+  const OptionCheck check("PitcherStyle");
+  check.Range("tempo", tempo, 0.5, 2.0);
+  check.Range("leg_lift_height", leg_lift_height, 0.3, 0.75);
+  check.Range("stride_length", stride_length, 0.5, 1.0);
+  check.Range("arm_slot_deg", arm_slot_deg, 0.0, 90.0);
+  check.Range("release_extension_m", release_extension_m, 1.2, 2.6);
+  check.Range("release_height_m", release_height_m, 1.0, 2.4);
 }
 
 PitcherStyle DrawPitcherStyle(uint64_t seed, int pitcher_id) {
@@ -822,12 +815,11 @@ PitcherStyle DrawPitcherStyle(uint64_t seed, int pitcher_id) {
 }
 
 void PitcherSpec::Check() const {
-  if (pitcher_id < 0) throw InputError("PitcherSpec.pitcher_id", "must be >= 0");
-  RequireRange("PitcherSpec.height_m", height_m, 1.5, 2.2);
-  if (!std::isfinite(first_movement_time_s)) {
-    throw InputError("PitcherSpec.first_movement_time_s", "must be finite");
-  }
-  if (pitch_type.empty()) throw InputError("PitcherSpec.pitch_type", "must not be empty");
+  const OptionCheck check("PitcherSpec");
+  check(pitcher_id >= 0, "pitcher_id", ">= 0");
+  check.Range("height_m", height_m, 1.5, 2.2);
+  check.Finite("first_movement_time_s", first_movement_time_s);
+  check.Expect(!pitch_type.empty(), "pitch_type", "must not be empty");
 }
 
 void PitcherDelivery::Curve::AddKey(double t, double v, double slope) {

@@ -1,9 +1,10 @@
 #include "sim/people/skeleton.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
@@ -149,9 +150,8 @@ double BodyProportions::AnkleHeight() const { return kAnkle * height_m; }
 
 void BodyProportions::Check() const {
   if (!(std::isfinite(height_m) && height_m >= 0.5 && height_m <= 2.6)) {
-    std::ostringstream msg;
-    msg << "must be finite and in [0.5, 2.6] m (got " << height_m << ")";
-    throw InputError("BodyProportions.height_m", msg.str());
+    throw InputError("BodyProportions.height_m",
+                     fmt::format("must be finite and in [0.5, 2.6] m (got {:g})", height_m));
   }
 }
 
@@ -293,11 +293,10 @@ double MonotoneTangent(double d0, double d1, double h0, double h1) {
 
 void KeyframedBody::AddKey(double t_s, const BodyTargets& targets) {
   if (!std::isfinite(t_s) || (!times_.empty() && !(t_s > times_.back()))) {
-    std::ostringstream msg;
-    msg << "key times must be finite and strictly increasing (got " << t_s;
-    if (!times_.empty()) msg << " after " << times_.back();
-    msg << ")";
-    throw InputError("KeyframedBody.AddKey.t_s", msg.str());
+    std::string got = fmt::format("{:g}", t_s);
+    if (!times_.empty()) got += fmt::format(" after {:g}", times_.back());
+    throw InputError("KeyframedBody.AddKey.t_s",
+                     fmt::format("key times must be finite and strictly increasing (got {})", got));
   }
   BodyTargets key = targets;
   if (!keys_.empty()) {

@@ -1,24 +1,18 @@
 #include "sim/physics/ball_flight.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/units.h"
 
 namespace lego {
 namespace {
-
-void RequirePositive(const char* field, double value) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    std::ostringstream msg;
-    msg << "must be finite and > 0 (got " << value << ")";
-    throw InputError(std::string("BallFlightOptions.") + field, msg.str());
-  }
-}
 
 using Sample = BallFlight::Sample;
 
@@ -60,19 +54,17 @@ bool IsFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 }  // namespace
 
 void BallFlightOptions::Check() const {
-  RequirePositive("time_step_s", time_step_s);
-  RequirePositive("max_duration_s", max_duration_s);
+  const OptionCheck check("BallFlightOptions");
+  check.Positive("time_step_s", time_step_s);
+  check.Positive("max_duration_s", max_duration_s);
   if (max_duration_s / time_step_s > 1e7) {
-    std::ostringstream msg;
-    msg << "max_duration_s / time_step_s must be <= 1e7 samples (got " << max_duration_s << " / "
-        << time_step_s << ")";
-    throw InputError("BallFlightOptions.time_step_s", msg.str());
+    check.Fail("time_step_s",
+               fmt::format("max_duration_s / time_step_s must be <= 1e7 samples (got {:g} / {:g})",
+                           max_duration_s, time_step_s));
   }
-  if (!std::isfinite(stop_below_y_m)) {
-    throw InputError("BallFlightOptions.stop_below_y_m", "must be finite");
-  }
-  RequirePositive("ball_mass_kg", ball_mass_kg);
-  RequirePositive("ball_radius_m", ball_radius_m);
+  check.Finite("stop_below_y_m", stop_below_y_m);
+  check.Positive("ball_mass_kg", ball_mass_kg);
+  check.Positive("ball_radius_m", ball_radius_m);
 }
 
 Eigen::Vector3d BallFlight::Acceleration(const Eigen::Vector3d& v,
@@ -110,9 +102,8 @@ BallFlight BallFlight::Integrate(double t0, const Eigen::Vector3d& p0, const Eig
     throw InputError("BallFlight::Integrate spin_rad_s", "must be finite");
   }
   if (!(std::isfinite(air_density) && air_density >= 0.0)) {
-    std::ostringstream msg;
-    msg << "must be finite and >= 0 kg/m^3 (got " << air_density << ")";
-    throw InputError("BallFlight::Integrate air_density", msg.str());
+    throw InputError("BallFlight::Integrate air_density",
+                     fmt::format("must be finite and >= 0 kg/m^3 (got {:g})", air_density));
   }
 
   BallFlight flight;

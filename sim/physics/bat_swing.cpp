@@ -3,10 +3,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -19,20 +19,6 @@ constexpr double kSweetSpotFromKnobM = BatState::kLengthM - BatState::kSweetSpot
 double Smoother(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * x * (x * (6 * x - 15) + 10);
-}
-
-[[noreturn]] void Fail(const std::string& field, const std::string& what, double got) {
-  std::ostringstream msg;
-  msg << what << " (got " << got << ")";
-  throw InputError("SwingPlan." + field, msg.str());
-}
-
-void RequireRange(const std::string& field, double v, double lo, double hi) {
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    std::ostringstream what;
-    what << "must be finite and in [" << lo << ", " << hi << "]";
-    Fail(field, what.str(), v);
-  }
 }
 
 // Integral of the hands' normalised angular-speed profile beta s - (beta-1) s²
@@ -152,39 +138,33 @@ BatState RotateBat(const BatState& bat, const Eigen::Vector3d& centre, const Eig
 }
 
 void SwingPlan::Check() const {
-  RequireRange("contact_time_s", contact_time_s, -1e6, 1e6);
-  RequireRange("duration_s", duration_s, 0.05, 0.5);
-  if (!target_m.allFinite()) throw InputError("SwingPlan.target_m", "must be finite");
-  if (!pivot_m.allFinite()) throw InputError("SwingPlan.pivot_m", "must be finite");
-  RequireRange("bat_speed_mph", bat_speed_mph, 20, 110);
-  RequireRange("attack_angle_deg", attack_angle_deg, -40, 50);
-  if (!(std::isfinite(bat_sweep_deg) && bat_sweep_deg > 0 && bat_sweep_deg <= 330)) {
-    Fail("bat_sweep_deg", "must be finite and in (0, 330]", bat_sweep_deg);
-  }
-  RequireRange("hand_sweep_deg", hand_sweep_deg, 0, 270);
-  if (!(std::isfinite(hand_peak_phase) && hand_peak_phase > 0.5 && hand_peak_phase <= 1)) {
-    Fail("hand_peak_phase", "must be finite and in (0.5, 1]", hand_peak_phase);
-  }
-  if (!(std::isfinite(drop_phase) && drop_phase > 0 && drop_phase <= 1)) {
-    Fail("drop_phase", "must be finite and in (0, 1]", drop_phase);
-  }
-  RequireRange("loaded_bat_lift_deg", loaded_bat_lift_deg, 0, 89);
-  RequireRange("loaded_hand_radius_m", loaded_hand_radius_m, 0, 1);
-  RequireRange("loaded_hand_lift_m", loaded_hand_lift_m, 0, 1);
-  RequireRange("follow_bat_deg", follow_bat_deg, 0, 720);
-  RequireRange("follow_hand_deg", follow_hand_deg, 0, 720);
-  if (!(std::isfinite(finish_time_s) && finish_time_s > 0 && finish_time_s <= 5)) {
-    Fail("finish_time_s", "must be finite and in (0, 5]", finish_time_s);
-  }
-  RequireRange("finish_hand_lift_m", finish_hand_lift_m, 0, 1);
-  RequireRange("finish_hand_radius_m", finish_hand_radius_m, 0, 1);
-  RequireRange("stance_turn_deg", stance_turn_deg, -90, 90);
-  RequireRange("load_begin_s", load_begin_s, -1e6, 1e6);
-  RequireRange("load_end_s", load_end_s, load_begin_s, contact_time_s - duration_s);
+  const OptionCheck check("SwingPlan");
+  check.Range("contact_time_s", contact_time_s, -1e6, 1e6);
+  check.Range("duration_s", duration_s, 0.05, 0.5);
+  check(target_m.allFinite(), "target_m", "finite");
+  check(pivot_m.allFinite(), "pivot_m", "finite");
+  check.Range("bat_speed_mph", bat_speed_mph, 20, 110);
+  check.Range("attack_angle_deg", attack_angle_deg, -40, 50);
+  check.RangeAbove("bat_sweep_deg", bat_sweep_deg, 0, 330);
+  check.Range("hand_sweep_deg", hand_sweep_deg, 0, 270);
+  check.RangeAbove("hand_peak_phase", hand_peak_phase, 0.5, 1);
+  check.RangeAbove("drop_phase", drop_phase, 0, 1);
+  check.Range("loaded_bat_lift_deg", loaded_bat_lift_deg, 0, 89);
+  check.Range("loaded_hand_radius_m", loaded_hand_radius_m, 0, 1);
+  check.Range("loaded_hand_lift_m", loaded_hand_lift_m, 0, 1);
+  check.Range("follow_bat_deg", follow_bat_deg, 0, 720);
+  check.Range("follow_hand_deg", follow_hand_deg, 0, 720);
+  check.RangeAbove("finish_time_s", finish_time_s, 0, 5);
+  check.Range("finish_hand_lift_m", finish_hand_lift_m, 0, 1);
+  check.Range("finish_hand_radius_m", finish_hand_radius_m, 0, 1);
+  check.Range("stance_turn_deg", stance_turn_deg, -90, 90);
+  check.Range("load_begin_s", load_begin_s, -1e6, 1e6);
+  check.Range("load_end_s", load_end_s, load_begin_s, contact_time_s - duration_s);
   SwingGeometry g;
   std::string field, what;
   double got = 0;
-  if (!Derive(*this, &g, &field, &what, &got)) Fail(field, what, got);
+  const bool derived = Derive(*this, &g, &field, &what, &got);
+  check.Expect(derived, field, what, got);
 }
 
 BatSwing::BatSwing(const SwingPlan& plan) : plan_(plan) {

@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -47,12 +47,6 @@ GoldenProbes GoldenSectionMinimum(const F& f, double a, double b, double toleran
 
 constexpr double kRadToDeg = 180.0 / kPi;
 
-[[noreturn]] void Fail(const std::string& where, const std::string& what, double got) {
-  std::ostringstream msg;
-  msg << what << " (got " << got << ")";
-  throw InputError(where, msg.str());
-}
-
 }  // namespace
 
 BallBatGap BallBatGapAt(const Eigen::Vector3d& ball_m, double ball_radius_m, const BatState& bat) {
@@ -68,18 +62,12 @@ BallBatGap BallBatGapAt(const Eigen::Vector3d& ball_m, double ball_radius_m, con
 }
 
 void ContactSearchOptions::Check() const {
-  if (!(std::isfinite(scan_step_s) && scan_step_s > 0 && scan_step_s <= 0.01)) {
-    Fail("ContactSearchOptions.scan_step_s", "must be finite and in (0, 0.01]", scan_step_s);
-  }
-  if (!(std::isfinite(time_tolerance_s) && time_tolerance_s > 0 &&
-        time_tolerance_s <= scan_step_s)) {
-    Fail("ContactSearchOptions.time_tolerance_s", "must be finite and in (0, scan_step_s]",
-         time_tolerance_s);
-  }
-  if (!(std::isfinite(max_closing_speed_m_s) && max_closing_speed_m_s > 0)) {
-    Fail("ContactSearchOptions.max_closing_speed_m_s", "must be finite and > 0",
-         max_closing_speed_m_s);
-  }
+  const OptionCheck check("ContactSearchOptions");
+  check.RangeAbove("scan_step_s", scan_step_s, 0, 0.01);
+  check.Expect(
+      std::isfinite(time_tolerance_s) && time_tolerance_s > 0 && time_tolerance_s <= scan_step_s,
+      "time_tolerance_s", "must be finite and in (0, scan_step_s]", time_tolerance_s);
+  check.Positive("max_closing_speed_m_s", max_closing_speed_m_s);
 }
 
 std::optional<BatBallContact> FindBatBallContact(const BallFlight& pitch, const BatMotionFn& bat,
@@ -178,36 +166,18 @@ double MinimumBallBatGap(const BallFlight& pitch, const BatMotionFn& bat, double
 }
 
 void BattedBallOptions::Check() const {
-  if (!(std::isfinite(sweet_spot_efficiency) && sweet_spot_efficiency >= 0 &&
-        sweet_spot_efficiency <= 1)) {
-    Fail("BattedBallOptions.sweet_spot_efficiency", "must be finite and in [0, 1]",
-         sweet_spot_efficiency);
-  }
-  if (!(std::isfinite(min_efficiency) && min_efficiency >= 0 &&
-        min_efficiency <= sweet_spot_efficiency)) {
-    Fail("BattedBallOptions.min_efficiency", "must be finite and in [0, sweet_spot_efficiency]",
-         min_efficiency);
-  }
-  if (!(std::isfinite(efficiency_falloff_per_m2) && efficiency_falloff_per_m2 >= 0)) {
-    Fail("BattedBallOptions.efficiency_falloff_per_m2", "must be finite and >= 0",
-         efficiency_falloff_per_m2);
-  }
-  if (!(std::isfinite(friction_share) && friction_share >= 0 && friction_share <= 1)) {
-    Fail("BattedBallOptions.friction_share", "must be finite and in [0, 1]", friction_share);
-  }
-  if (!(std::isfinite(flight_time_step_s) && flight_time_step_s > 0 &&
-        flight_time_step_s <= 0.01)) {
-    Fail("BattedBallOptions.flight_time_step_s", "must be finite and in (0, 0.01]",
-         flight_time_step_s);
-  }
-  if (!(std::isfinite(flight_max_duration_s) && flight_max_duration_s > 0 &&
-        flight_max_duration_s <= 60)) {
-    Fail("BattedBallOptions.flight_max_duration_s", "must be finite and in (0, 60]",
-         flight_max_duration_s);
-  }
-  if (!std::isfinite(flight_stop_below_y_m)) {
-    Fail("BattedBallOptions.flight_stop_below_y_m", "must be finite", flight_stop_below_y_m);
-  }
+  const OptionCheck check("BattedBallOptions");
+  check.Range("sweet_spot_efficiency", sweet_spot_efficiency, 0, 1);
+  check.Expect(std::isfinite(min_efficiency) && min_efficiency >= 0 &&
+                   min_efficiency <= sweet_spot_efficiency,
+               "min_efficiency", "must be finite and in [0, sweet_spot_efficiency]",
+               min_efficiency);
+  check.NonNegative("efficiency_falloff_per_m2", efficiency_falloff_per_m2);
+  check.Range("friction_share", friction_share, 0, 1);
+  check.RangeAbove("flight_time_step_s", flight_time_step_s, 0, 0.01);
+  check.RangeAbove("flight_max_duration_s", flight_max_duration_s, 0, 60);
+  check.Expect(std::isfinite(flight_stop_below_y_m), "flight_stop_below_y_m", "must be finite",
+               flight_stop_below_y_m);
 }
 
 double CollisionEfficiencyAt(double s, const BattedBallOptions& options) {

@@ -1,24 +1,18 @@
 #include "sim/physics/pitch_launch.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
 #include <optional>
-#include <sstream>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 #include "tracker/core/units.h"
 
 namespace lego {
 namespace {
-
-[[noreturn]] void Fail(const std::string& field, const std::string& what) {
-  throw InputError("PitchSpec." + field, what);
-}
-
-void RequireFinite(const std::string& field, double value) {
-  if (!std::isfinite(value)) Fail(field, "must be finite");
-}
 
 // Unit launch direction toward the plate (−y) for horizontal angle `yaw`
 // (positive toward +x) and vertical angle `pitch` (positive up), radians.
@@ -34,35 +28,28 @@ struct Shot {
 }  // namespace
 
 void PitchSpec::Check() const {
-  if (type.empty()) Fail("type", "must not be empty");
-  RequireFinite("release_time_s", release_time_s);
-  for (int i = 0; i < 3; ++i) RequireFinite("release_m", release_m[i]);
+  const OptionCheck check("PitchSpec");
+  check.Expect(!type.empty(), "type", "must not be empty");
+  check.Finite("release_time_s", release_time_s);
+  for (int i = 0; i < 3; ++i) check.Finite("release_m", release_m[i]);
   if (!(release_m.y() > kPlateFrontYM)) {
-    std::ostringstream msg;
-    msg << "release_m.y must be > " << kPlateFrontYM << " m (in front of the plate, got "
-        << release_m.y() << ")";
-    Fail("release_m", msg.str());
+    check.Fail("release_m",
+               fmt::format("release_m.y must be > {:g} m (in front of the plate, got {:g})",
+                           kPlateFrontYM, release_m.y()));
   }
-  if (!(release_m.z() > 0.0)) Fail("release_m", "release_m.z must be > 0 (above the ground)");
+  check.Expect(release_m.z() > 0.0, "release_m", "release_m.z must be > 0 (above the ground)");
   if (!(std::isfinite(release_speed_mph) && release_speed_mph > 0.0 &&
         release_speed_mph <= 200.0)) {
-    std::ostringstream msg;
-    msg << "must be finite and in (0, 200] mph (got " << release_speed_mph << ")";
-    Fail("release_speed_mph", msg.str());
+    check.Fail("release_speed_mph",
+               fmt::format("must be finite and in (0, 200] mph (got {:g})", release_speed_mph));
   }
-  if (!(std::isfinite(spin_rpm) && spin_rpm >= 0.0)) {
-    std::ostringstream msg;
-    msg << "must be finite and >= 0 (got " << spin_rpm << ")";
-    Fail("spin_rpm", msg.str());
-  }
-  RequireFinite("spin_tilt_deg", spin_tilt_deg);
+  check.NonNegative("spin_rpm", spin_rpm);
+  check.Finite("spin_tilt_deg", spin_tilt_deg);
   if (!(std::isfinite(spin_efficiency) && spin_efficiency >= 0.0 && spin_efficiency <= 1.0)) {
-    std::ostringstream msg;
-    msg << "must be in [0, 1] (got " << spin_efficiency << ")";
-    Fail("spin_efficiency", msg.str());
+    check.Fail("spin_efficiency", fmt::format("must be in [0, 1] (got {:g})", spin_efficiency));
   }
-  RequireFinite("plate_target_m", plate_target_m.x());
-  RequireFinite("plate_target_m", plate_target_m.y());
+  check.Finite("plate_target_m", plate_target_m.x());
+  check.Finite("plate_target_m", plate_target_m.y());
 }
 
 Eigen::Vector3d PitchSpinVector(const Eigen::Vector3d& velocity, double spin_rpm,
@@ -93,16 +80,16 @@ BallFlight SimulatePitch(const PitchSpec& spec, double air_density,
   options.Check();
   constexpr double kPlateY = PitchSpec::kPlateFrontYM;
   if (!(options.stop_below_y_m < kPlateY)) {
-    std::ostringstream msg;
-    msg << "must be < " << kPlateY << " m so the flight reaches the plate (got "
-        << options.stop_below_y_m << ")";
-    throw InputError("BallFlightOptions.stop_below_y_m", msg.str());
+    throw InputError("BallFlightOptions.stop_below_y_m",
+                     fmt::format("must be < {:g} m so the flight reaches the plate (got {:g})",
+                                 kPlateY, options.stop_below_y_m));
   }
+  const OptionCheck check("PitchSpec");
   if (!(spec.plate_target_m.y() > options.ball_radius_m)) {
-    std::ostringstream msg;
-    msg << "z = " << spec.plate_target_m.y() << " m cannot be reached: the ball touches the "
-        << "ground below z = " << options.ball_radius_m << " m and bounces are not modelled";
-    Fail("plate_target_m", msg.str());
+    check.Fail("plate_target_m",
+               fmt::format("z = {:g} m cannot be reached: the ball touches the ground below "
+                           "z = {:g} m and bounces are not modelled",
+                           spec.plate_target_m.y(), options.ball_radius_m));
   }
 
   const double speed = MphToMps(spec.release_speed_mph);
@@ -144,11 +131,11 @@ BallFlight SimulatePitch(const PitchSpec& spec, double air_density,
     angles = angles_toward(to_target - 0.5 * a_perp * t_guess * t_guess);
   }
   auto unreachable = [&](const std::string& why) {
-    std::ostringstream msg;
-    msg << "target (x " << target.x() << ", z " << target.y() << ") m at y = " << kPlateY
-        << " m cannot be reached from release_m (" << r0.x() << ", " << r0.y() << ", " << r0.z()
-        << ") at " << spec.release_speed_mph << " mph: " << why;
-    Fail("plate_target_m", msg.str());
+    check.Fail("plate_target_m",
+               fmt::format("target (x {:g}, z {:g}) m at y = {:g} m cannot be reached from "
+                           "release_m ({:g}, {:g}, {:g}) at {:g} mph: {}",
+                           target.x(), target.y(), kPlateY, r0.x(), r0.y(), r0.z(),
+                           spec.release_speed_mph, why));
   };
   // If that flight lands (or times out) before the plate, aim higher.
   Shot best = shoot(angles[0], angles[1]);
@@ -189,9 +176,7 @@ BallFlight SimulatePitch(const PitchSpec& spec, double air_density,
     if (!improved) break;
   }
   if (best.miss->norm() > kTolM) {
-    std::ostringstream why;
-    why << "the aim solve stalled " << best.miss->norm() << " m from the target";
-    unreachable(why.str());
+    unreachable(fmt::format("the aim solve stalled {:g} m from the target", best.miss->norm()));
   }
   return std::move(best.flight);
 }

@@ -1,5 +1,7 @@
 #include "sim/render/camera_jitter.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
 
@@ -32,8 +34,8 @@ void CameraJitter::GrowTo(long k) const {
   pcg32& rng = k >= 0 ? forward_rng_ : backward_rng_;
   const long need = std::labs(k);
   if (need >= kMaxGridPoints) {
-    throw InputError(
-        "jitter", "time " + std::to_string(k * step_) + " s is too far from 0 for the jitter grid");
+    throw InputError("jitter",
+                     fmt::format("time {:f} s is too far from 0 for the jitter grid", k * step_));
   }
   // Exact OU transition over one step: x' = ρ x + σ √(1 - ρ²) n.
   const double rho = std::exp(-step_ / options_.correlation_time_s);

@@ -1,5 +1,6 @@
 #include "sim/render/render_job.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -254,14 +255,10 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
       result.render_seconds += SecondsSince(t0);
       writer.Write(image);
       if (scene.png_frames) {
-        char name[64];
-        std::snprintf(name, sizeof(name), "/frame_%06d.png", i);
-        WriteBgrPng(stage.Path(cam.name + name), image);
+        WriteBgrPng(stage.Path(fmt::format("{}/frame_{:06d}.png", cam.name, i)), image);
       }
       if (scene.aux_frames) {
-        char name[64];
-        std::snprintf(name, sizeof(name), "/aux_%06d.exr", i);
-        WriteAuxExr(stage.Path(cam.name + name),
+        WriteAuxExr(stage.Path(fmt::format("{}/aux_{:06d}.exr", cam.name, i)),
                     renderer.RenderAux(cam, i, spheres, block_bodies, kBallInstanceId), cam.name,
                     i);
       }

@@ -1,5 +1,7 @@
 #include "sim/render/renderer.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -78,8 +80,8 @@ void EncodeLinearRows(const cv::Mat& linear, int y0, int y1, cv::Mat* out) {
 void ValidateCamera(const Camera& c) {
   const std::string where = "Camera(" + c.name + ").";
   if (c.width <= 0 || c.height <= 0) {
-    throw InputError(where + "width/height", "must be positive, got " + std::to_string(c.width) +
-                                                 " x " + std::to_string(c.height));
+    throw InputError(where + "width/height",
+                     fmt::format("must be positive, got {} x {}", c.width, c.height));
   }
   if (!(std::isfinite(c.fx) && std::isfinite(c.fy) && c.fx > 0 && c.fy > 0)) {
     throw InputError(where + "fx/fy", "must be positive and finite");
@@ -91,10 +93,10 @@ void ValidateCamera(const Camera& c) {
     if (!std::isfinite(k)) throw InputError(where + "distortion", "must be finite");
   }
   if (!(std::isfinite(c.fps) && c.fps > 0)) {
-    throw InputError(where + "fps", "must be positive, got " + std::to_string(c.fps));
+    throw InputError(where + "fps", fmt::format("must be positive, got {:f}", c.fps));
   }
   if (!(std::isfinite(c.shutter_s) && c.shutter_s >= 0)) {
-    throw InputError(where + "shutter_s", "must be >= 0, got " + std::to_string(c.shutter_s));
+    throw InputError(where + "shutter_s", fmt::format("must be >= 0, got {:f}", c.shutter_s));
   }
   if (!std::isfinite(c.rolling_shutter_s) || !std::isfinite(c.clock_offset_s)) {
     throw InputError(where + "rolling_shutter_s/clock_offset_s", "must be finite");
@@ -181,9 +183,7 @@ constexpr double kDInf = std::numeric_limits<double>::infinity();
 // points coincide).
 constexpr double kMinCapsuleLength = 1e-3;
 
-std::string Indexed(const char* what, size_t i) {
-  return std::string(what) + "[" + std::to_string(i) + "]";
-}
+std::string Indexed(const char* what, size_t i) { return fmt::format("{}[{}]", what, i); }
 
 // Every mover of one frame sampled at the kMotionTimeSteps of the frame's
 // exposure union [t0, t0 + span].
@@ -219,7 +219,7 @@ FrameMotion SampleMotion(const Camera& camera, int frame, const std::vector<Movi
     if (!s.position_m) throw InputError(Indexed("MovingSphere", i) + ".position_m", "must be set");
     if (!(std::isfinite(s.radius_m) && s.radius_m > 0)) {
       throw InputError(Indexed("MovingSphere", i) + ".radius_m",
-                       "must be positive and finite, got " + std::to_string(s.radius_m));
+                       fmt::format("must be positive and finite, got {:f}", s.radius_m));
     }
     FrameMotion::Sphere out;
     out.radius = s.radius_m;
@@ -228,7 +228,7 @@ FrameMotion SampleMotion(const Camera& camera, int frame, const std::vector<Movi
       if (!Finite(out.centre[k])) {
         throw InputError(
             Indexed("MovingSphere", i) + ".position_m",
-            "must be finite, got NaN or infinity at t = " + std::to_string(m.TimeAt(k)));
+            fmt::format("must be finite, got NaN or infinity at t = {:f}", m.TimeAt(k)));
       }
     }
     m.spheres.push_back(out);
@@ -245,9 +245,9 @@ FrameMotion SampleMotion(const Camera& camera, int frame, const std::vector<Movi
         caps.resize(segs.size());
       } else if (segs.size() != caps.size()) {
         throw InputError(where + ".segments_at",
-                         "must return the same number of segments at every time, got " +
-                             std::to_string(caps.size()) + " and then " +
-                             std::to_string(segs.size()) + " at t = " + std::to_string(t));
+                         fmt::format("must return the same number of segments at every time, "
+                                     "got {} and then {} at t = {:f}",
+                                     caps.size(), segs.size(), t));
       }
       for (size_t j = 0; j < segs.size(); ++j) {
         const CapsuleSegment& sg = segs[j];
@@ -255,8 +255,9 @@ FrameMotion SampleMotion(const Camera& camera, int frame, const std::vector<Movi
             !(std::isfinite(sg.radius_a_m) && sg.radius_a_m > 0) ||
             !(std::isfinite(sg.radius_b_m) && sg.radius_b_m > 0)) {
           throw InputError(where + ".segments_at",
-                           "segment " + std::to_string(j) + " at t = " + std::to_string(t) +
-                               " needs finite end points and positive finite radii");
+                           fmt::format("segment {} at t = {:f} needs finite end points and "
+                                       "positive finite radii",
+                                       j, t));
         }
         caps[j].a[k] = sg.a;
         caps[j].b[k] = sg.b;
@@ -265,9 +266,9 @@ FrameMotion SampleMotion(const Camera& camera, int frame, const std::vector<Movi
       }
     }
     if (body.albedo.size() != 1 && body.albedo.size() != caps.size()) {
-      throw InputError(where + ".albedo", "must have 1 or " + std::to_string(caps.size()) +
-                                              " entries (one per segment), got " +
-                                              std::to_string(body.albedo.size()));
+      throw InputError(where + ".albedo",
+                       fmt::format("must have 1 or {} entries (one per segment), got {}",
+                                   caps.size(), body.albedo.size()));
     }
     for (FrameMotion::Capsule& c : caps) {
       auto short_at = [&c](int k) {
@@ -2219,18 +2220,17 @@ std::vector<PointVisibility> StadiumRenderer::PointsVisible(
     const std::vector<MovingBody>& bodies) const {
   ValidateCamera(camera);
   if (self_radius_m.size() != points.size()) {
-    throw InputError("PointsVisible.self_radius_m", "must have one entry per point (" +
-                                                        std::to_string(points.size()) + "), got " +
-                                                        std::to_string(self_radius_m.size()));
+    throw InputError("PointsVisible.self_radius_m",
+                     fmt::format("must have one entry per point ({}), got {}", points.size(),
+                                 self_radius_m.size()));
   }
   const Impl& im = *impl_;
   const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
   const double eps = 1e-9 * (1.0 + std::abs(t_s));
   if (!(t_s >= motion.t0 - eps && t_s <= motion.t0 + motion.span + eps)) {
-    throw InputError("PointsVisible.t_s", "must lie in frame " + std::to_string(frame) +
-                                              "'s exposure [" + std::to_string(motion.t0) + ", " +
-                                              std::to_string(motion.t0 + motion.span) +
-                                              "] s, got " + std::to_string(t_s));
+    throw InputError("PointsVisible.t_s",
+                     fmt::format("must lie in frame {}'s exposure [{:f}, {:f}] s, got {:f}", frame,
+                                 motion.t0, motion.t0 + motion.span, t_s));
   }
   const float time = motion.span > 0
                          ? static_cast<float>(std::clamp((t_s - motion.t0) / motion.span, 0.0, 1.0))

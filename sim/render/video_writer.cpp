@@ -1,5 +1,7 @@
 #include "sim/render/video_writer.h"
 
+#include <fmt/format.h>
+
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -73,9 +75,10 @@ VideoFileWriter::VideoFileWriter(const std::string& path, double fps, cv::Size s
   if (size.width <= 0 || size.height <= 0) throw InputError(path, "expected a frame size > 0");
   const bool lossless = options.crf == 0;
   if (!lossless && (size.width % 2 != 0 || size.height % 2 != 0)) {
-    throw InputError(path, "expected an even width and height for H.264 4:2:0 (got " +
-                               std::to_string(size.width) + "x" + std::to_string(size.height) +
-                               "); use crf 0 for odd sizes");
+    throw InputError(path,
+                     fmt::format("expected an even width and height for H.264 4:2:0 (got {}x{}); "
+                                 "use crf 0 for odd sizes",
+                                 size.width, size.height));
   }
   namespace fs = std::filesystem;
   const fs::path target(path);

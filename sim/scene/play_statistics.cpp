@@ -1,8 +1,9 @@
 #include "sim/scene/play_statistics.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 
 #include "sim/physics/pitch_types.h"
@@ -36,10 +37,12 @@ std::optional<double> Interval(const Play& play, const char* from, const char* t
   return *b - *a;
 }
 
-std::string Fixed(double v, int decimals) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
+std::string Fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
+
+// `s` padded with spaces on the right to `width` bytes (printf's "%-<width>s":
+// the table's columns are counted in bytes, "±" and "→" being 2 and 3).
+std::string Left(const std::string& s, size_t width) {
+  return s.size() >= width ? s : s + std::string(width - s.size(), ' ');
 }
 
 nlohmann::json SpreadToJson(const Spread& s) {
@@ -246,12 +249,18 @@ std::string FormatPlayStatistics(const std::vector<PlaySummary>& plays,
     if (s.n == 0) return std::string("-");
     return Fixed(s.mean, decimals) + "±" + Fixed(s.sd, decimals);
   };
-  char line[512];
-  std::string out;
-  std::snprintf(line, sizeof(line), "%-4s %-8s %4s  %-17s %-15s %-17s %-16s %-11s %-11s\n", "type",
-                "position", "n", "speed mph (ref)", "spin rpm (ref)", "IVB in (ref)", "HB in (ref)",
-                "1st mv→rel s", "rel→plate s");
-  out += line;
+  // One row of the table, its columns as printf's "%-4s %-8s %4s  %-17s %-15s
+  // %-17s %-16s %-11s %-11s\n".
+  auto row = [](const std::string& type, const std::string& position, const std::string& n,
+                const std::string& speed, const std::string& spin, const std::string& ivb,
+                const std::string& hb, const std::string& first_to_release,
+                const std::string& release_to_plate) {
+    return fmt::format("{} {} {:>4}  {} {} {} {} {} {}\n", Left(type, 4), Left(position, 8), n,
+                       Left(speed, 17), Left(spin, 15), Left(ivb, 17), Left(hb, 16),
+                       Left(first_to_release, 11), Left(release_to_plate, 11));
+  };
+  std::string out = row("type", "position", "n", "speed mph (ref)", "spin rpm (ref)",
+                        "IVB in (ref)", "HB in (ref)", "1st mv→rel s", "rel→plate s");
   for (const PlayGroupStats& g : groups) {
     std::string speed_ref = "", spin_ref = "", ivb_ref = "", hb_ref = "";
     for (const auto& t : PitchTypeTable()) {
@@ -264,14 +273,10 @@ std::string FormatPlayStatistics(const std::vector<PlaySummary>& plays,
       ivb_ref = " (" + Fixed(r->ivb_in, 1) + ")";
       if (!std::isnan(r->hb_in)) hb_ref = " (" + Fixed(r->hb_in, 1) + ")";
     }
-    std::snprintf(
-        line, sizeof(line), "%-4s %-8s %4d  %-17s %-15s %-17s %-16s %-11s %-11s\n",
-        g.pitch_type.c_str(), g.position.empty() ? "-" : g.position.c_str(), g.plays,
-        (ms(g.release_speed_mph, 1) + speed_ref).c_str(), (ms(g.spin_rpm, 0) + spin_ref).c_str(),
-        (ms(g.induced_vertical_break_in, 1) + ivb_ref).c_str(),
-        (ms(g.horizontal_break_in, 1) + hb_ref).c_str(),
-        ms(g.first_movement_to_release_s, 2).c_str(), ms(g.release_to_plate_s, 3).c_str());
-    out += line;
+    out += row(g.pitch_type, g.position.empty() ? "-" : g.position, fmt::format("{}", g.plays),
+               ms(g.release_speed_mph, 1) + speed_ref, ms(g.spin_rpm, 0) + spin_ref,
+               ms(g.induced_vertical_break_in, 1) + ivb_ref, ms(g.horizontal_break_in, 1) + hb_ref,
+               ms(g.first_movement_to_release_s, 2), ms(g.release_to_plate_s, 3));
   }
   // Delivery times by position over all types: the issue's 0.9–1.6 s windup bound.
   for (const char* position : {"windup", "stretch"}) {
@@ -283,16 +288,15 @@ std::string FormatPlayStatistics(const std::vector<PlaySummary>& plays,
     }
     const Spread s = SpreadOf(v);
     if (s.n == 0) continue;
-    std::snprintf(line, sizeof(line),
-                  "%s: first movement to release %.2f ± %.2f s (min %.2f, max %.2f, n %d)\n",
-                  position, s.mean, s.sd, s.min, s.max, s.n);
-    out += line;
+    out += fmt::format(
+        "{}: first movement to release {:.2f} ± {:.2f} s (min {:.2f}, max {:.2f}, "
+        "n {})\n",
+        position, s.mean, s.sd, s.min, s.max, s.n);
   }
   int violations = 0;
   for (const PlaySummary& p : plays) violations += !p.event_order_violation.empty();
-  std::snprintf(line, sizeof(line), "event order holds in %d of %d plays\n",
-                static_cast<int>(plays.size()) - violations, static_cast<int>(plays.size()));
-  out += line;
+  out += fmt::format("event order holds in {} of {} plays\n",
+                     static_cast<int>(plays.size()) - violations, static_cast<int>(plays.size()));
   for (const PlaySummary& p : plays) {
     if (!p.event_order_violation.empty()) {
       out += "  " + p.scene_file + ": " + p.event_order_violation + "\n";

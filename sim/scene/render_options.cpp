@@ -1,5 +1,7 @@
 #include "sim/scene/render_options.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
 
@@ -10,20 +12,20 @@ namespace lego {
 void RenderOptions::Check() const {
   if (spatial_samples_per_axis < 1 || spatial_samples_per_axis > 8) {
     throw InputError("RenderOptions.spatial_samples_per_axis",
-                     "must be in [1, 8], got " + std::to_string(spatial_samples_per_axis));
+                     fmt::format("must be in [1, 8], got {}", spatial_samples_per_axis));
   }
   if (time_samples < 1 || time_samples > 64) {
     throw InputError("RenderOptions.time_samples",
-                     "must be in [1, 64], got " + std::to_string(time_samples));
+                     fmt::format("must be in [1, 64], got {}", time_samples));
   }
   if (!(std::isfinite(motion_px_per_time_sample) && motion_px_per_time_sample >= 0)) {
     throw InputError(
         "RenderOptions.motion_px_per_time_sample",
-        "must be a finite number >= 0, got " + std::to_string(motion_px_per_time_sample));
+        fmt::format("must be a finite number >= 0, got {:f}", motion_px_per_time_sample));
   }
   if (num_threads != -1 && num_threads < 1) {
     throw InputError("RenderOptions.num_threads",
-                     "must be -1 (all cores) or >= 1, got " + std::to_string(num_threads));
+                     fmt::format("must be -1 (all cores) or >= 1, got {}", num_threads));
   }
 }
 
@@ -34,8 +36,9 @@ void JitterOptions::Check() const {
     }
   }
   if (!(std::isfinite(correlation_time_s) && correlation_time_s > 0)) {
-    throw InputError("jitter.correlation_time_s", "expected a correlation time > 0 s, got " +
-                                                      std::to_string(correlation_time_s));
+    throw InputError(
+        "jitter.correlation_time_s",
+        fmt::format("expected a correlation time > 0 s, got {:f}", correlation_time_s));
   }
 }
 
@@ -56,7 +59,7 @@ void SensorOptions::Check() const {
   }
   if (!(gamma == 0 || (std::isfinite(gamma) && gamma >= 0.2 && gamma <= 5))) {
     throw InputError("gamma",
-                     "expected 0 (sRGB) or a power in [0.2, 5], got " + std::to_string(gamma));
+                     fmt::format("expected 0 (sRGB) or a power in [0.2, 5], got {:f}", gamma));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "sim/scene/scene.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -41,9 +42,7 @@ std::string PlayIdOf(const nlohmann::json& concrete_scene) {
   // Where a draw was sampled from (a path) is not part of the play.
   nlohmann::json play = concrete_scene;
   if (play.is_object()) play.erase("sampled_from");
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(Fnv1a64(play.dump())));
-  return hex;
+  return fmt::format("{:016x}", Fnv1a64(play.dump()));
 }
 
 namespace {
@@ -74,9 +73,9 @@ Camera ParseBlock(const JsonView& v) {
   auto own_or = [&](const char* key) { return own || v.Has(key); };
   const std::string name = own_or("name") ? v.String("name") : preset->name;
   if (!IsSafeBlockName(name)) {
-    v.Fail("name", "expected a block name of 1 to " + std::to_string(kMaxBlockNameLength) +
-                       " characters of [A-Za-z0-9_-] (it names the block's files), got \"" + name +
-                       "\"");
+    v.Fail("name", fmt::format("expected a block name of 1 to {} characters of [A-Za-z0-9_-] (it "
+                               "names the block's files), got \"{}\"",
+                               kMaxBlockNameLength, name));
   }
   const Eigen::Vector3d position =
       own_or("position_m") ? v.Vector3("position_m") : preset->position_m;
@@ -88,14 +87,13 @@ Camera ParseBlock(const JsonView& v) {
   const int height = own_or("height_px") ? v.PositiveInt("height_px") : preset->height_px;
   for (const auto& [key, size] : {std::pair{"width_px", width}, std::pair{"height_px", height}}) {
     if (size > kMaxImageSidePx) {
-      v.Fail(key, "expected at most " + std::to_string(kMaxImageSidePx) + " px, got " +
-                      std::to_string(size));
+      v.Fail(key, fmt::format("expected at most {} px, got {}", kMaxImageSidePx, size));
     }
   }
   if (static_cast<int64_t>(width) * height > kMaxImagePixels) {
-    v.Fail("width_px", "expected at most " + std::to_string(kMaxImagePixels) +
-                           " pixels per frame (width_px x height_px), got " +
-                           std::to_string(static_cast<int64_t>(width) * height));
+    v.Fail("width_px",
+           fmt::format("expected at most {} pixels per frame (width_px x height_px), got {}",
+                       kMaxImagePixels, static_cast<int64_t>(width) * height));
   }
   Camera cam;
   if (v.Has("K")) {
@@ -129,8 +127,9 @@ Camera ParseBlock(const JsonView& v) {
   cam.shutter_s = own_or("shutter_s") ? v.PositiveDouble("shutter_s")
                                       : std::min(preset->shutter_s, 1.0 / cam.fps);
   if (cam.shutter_s > 1.0 / cam.fps + 1e-12) {
-    v.Fail("shutter_s", "expected an exposure no longer than the frame interval 1/fps = " +
-                            std::to_string(1.0 / cam.fps) + " s");
+    v.Fail("shutter_s",
+           fmt::format("expected an exposure no longer than the frame interval 1/fps = {:f} s",
+                       1.0 / cam.fps));
   }
   cam.clock_offset_s = v.Double("clock_offset_s", 0.0);
   cam.rolling_shutter_s = v.NonNegativeDouble("rolling_shutter_s", 0.0);
@@ -416,10 +415,10 @@ void CheckEvenSides(const JsonView& blocks, const Scene& scene) {
     const Camera& cam = scene.blocks[i];
     if (crf > 0 && (cam.width % 2 != 0 || cam.height % 2 != 0)) {
       blocks.Element(i).Fail(cam.width % 2 != 0 ? "width_px" : "height_px",
-                             "expected an even width and height for H.264 4:2:0 at crf " +
-                                 std::to_string(crf) + " (got " + std::to_string(cam.width) + "x" +
-                                 std::to_string(cam.height) +
-                                 "); lossless effects.crf 0 allows odd sizes");
+                             fmt::format("expected an even width and height for H.264 4:2:0 at "
+                                         "crf {} (got {}x{}); lossless effects.crf 0 allows odd "
+                                         "sizes",
+                                         crf, cam.width, cam.height));
     }
   }
 }

@@ -1,5 +1,7 @@
 #include "sim/scene/scene_sampling.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <initializer_list>
 #include <pcg_random.hpp>
@@ -87,7 +89,7 @@ void NumberPair(const JsonView& node, const std::string& key, const std::string&
   const json& j = node.value().at(key);
   if (!j.is_array() || j.size() != 2) {
     node.Fail(key, "expected " + expected + ", got " +
-                       (j.is_array() ? "an array of " + std::to_string(j.size()) : TypeName(j)));
+                       (j.is_array() ? fmt::format("an array of {}", j.size()) : TypeName(j)));
   }
   *first = FiniteNumber(node, key + "/0", j[0], "expected a finite number");
   *second = FiniteNumber(node, key + "/1", j[1], "expected a finite number");
@@ -142,14 +144,14 @@ Distribution ParseDistribution(const json& value, const std::string& file,
     if (value.contains("weights")) {
       const json& w = value["weights"];
       if (!w.is_array() || w.size() != choice.size()) {
-        node.Fail("weights", "expected an array of " + std::to_string(choice.size()) +
-                                 " numbers (one per choice), got " +
-                                 (w.is_array() ? "an array of " + std::to_string(w.size())
-                                               : std::string(TypeName(w))));
+        node.Fail("weights", fmt::format("expected an array of {} numbers (one per choice), got {}",
+                                         choice.size(),
+                                         w.is_array() ? fmt::format("an array of {}", w.size())
+                                                      : std::string(TypeName(w))));
       }
       double sum = 0;
       for (size_t i = 0; i < w.size(); ++i) {
-        const std::string key = "weights/" + std::to_string(i);
+        const std::string key = fmt::format("weights/{}", i);
         const double wi = FiniteNumber(node, key, w[i], "expected a finite number >= 0");
         if (wi < 0) node.Fail(key, "expected a finite number >= 0, got " + w[i].dump());
         d.weights.push_back(wi);
@@ -172,7 +174,7 @@ void Validate(const json& value, const std::string& file, const std::string& pat
     if (value.contains("choice")) {
       const json& choice = value["choice"];
       for (size_t i = 0; i < choice.size(); ++i) {
-        Validate(choice[i], file, path + "/choice/" + std::to_string(i));
+        Validate(choice[i], file, fmt::format("{}/choice/{}", path, i));
       }
     }
   } else if (value.is_object()) {
@@ -181,7 +183,7 @@ void Validate(const json& value, const std::string& file, const std::string& pat
     }
   } else if (value.is_array()) {
     for (size_t i = 0; i < value.size(); ++i) {
-      Validate(value[i], file, path + "/" + std::to_string(i));
+      Validate(value[i], file, fmt::format("{}/{}", path, i));
     }
   }
 }
@@ -203,7 +205,7 @@ struct Sampler {
     if (value.is_array()) {
       json out = json::array();
       for (size_t i = 0; i < value.size(); ++i) {
-        out.push_back(Walk(value[i], path + "/" + std::to_string(i)));
+        out.push_back(Walk(value[i], fmt::format("{}/{}", path, i)));
       }
       return out;
     }
@@ -234,10 +236,11 @@ struct Sampler {
           if (d.b == 0) break;  // every draw is mu
         }
         throw InputError(file + ":" + path,
-                         "no draw of normal " + value["normal"].dump() + " fell in [min, max] = [" +
-                             value["min"].dump() + ", " + value["max"].dump() + "] in " +
-                             std::to_string(kMaxTruncationTries) +
-                             " tries; expected bounds that hold a fair share of the distribution");
+                         fmt::format("no draw of normal {} fell in [min, max] = [{}, {}] in {} "
+                                     "tries; expected bounds that hold a fair share of the "
+                                     "distribution",
+                                     value["normal"].dump(), value["min"].dump(),
+                                     value["max"].dump(), kMaxTruncationTries));
       }
       case Kind::kChoice: {
         const json& choice = value["choice"];
@@ -258,7 +261,7 @@ struct Sampler {
           }
           if (k == choice.size()) k = last_positive;  // rounding at the top end
         }
-        return Walk(choice[k], path + "/choice/" + std::to_string(k));
+        return Walk(choice[k], fmt::format("{}/choice/{}", path, k));
       }
     }
     return value;  // unreachable

@@ -1,5 +1,7 @@
 #include "sim/scene/stadium_geometry.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -287,28 +289,28 @@ void StadiumOptions::Check() const {
   auto finite = [](double v) { return std::isfinite(v); };
   require.Expect(finite(wall_distance_m) && wall_distance_m >= 60 && wall_distance_m <= 250,
                  "wall_distance_m",
-                 "must be in [60, 250] m, got " + std::to_string(wall_distance_m));
+                 fmt::format("must be in [60, 250] m, got {:f}", wall_distance_m));
   require.Expect(finite(wall_height_m) && wall_height_m > 0 && wall_height_m <= 20, "wall_height_m",
-                 "must be in (0, 20] m, got " + std::to_string(wall_height_m));
+                 fmt::format("must be in (0, 20] m, got {:f}", wall_height_m));
   require.Expect(
       finite(stands_height_m) && (!stands || stands_height_m > wall_height_m), "stands_height_m",
-      "must exceed wall_height_m when stands is true, got " + std::to_string(stands_height_m));
+      fmt::format("must exceed wall_height_m when stands is true, got {:f}", stands_height_m));
   require.Expect(finite(stands_height_m) && stands_height_m <= 100, "stands_height_m",
-                 "must be at most 100 m, got " + std::to_string(stands_height_m));
+                 fmt::format("must be at most 100 m, got {:f}", stands_height_m));
   require.Expect(finite(sun_azimuth_deg), "sun_azimuth_deg", "must be finite");
   require.Expect(finite(sun_elevation_deg) && sun_elevation_deg >= -90 && sun_elevation_deg <= 90,
                  "sun_elevation_deg",
-                 "must be in [-90, 90], got " + std::to_string(sun_elevation_deg));
+                 fmt::format("must be in [-90, 90], got {:f}", sun_elevation_deg));
   require.Expect(finite(sun_irradiance) && sun_irradiance >= 0, "sun_irradiance",
-                 "must be >= 0, got " + std::to_string(sun_irradiance));
+                 fmt::format("must be >= 0, got {:f}", sun_irradiance));
   require.Expect(finite(sky_irradiance) && sky_irradiance >= 0, "sky_irradiance",
-                 "must be >= 0, got " + std::to_string(sky_irradiance));
+                 fmt::format("must be >= 0, got {:f}", sky_irradiance));
   require.Expect(finite(texture_contrast) && texture_contrast >= 0 && texture_contrast <= 4,
-                 "texture_contrast", "must be in [0, 4], got " + std::to_string(texture_contrast));
+                 "texture_contrast", fmt::format("must be in [0, 4], got {:f}", texture_contrast));
   require.Expect(finite(crowd_occupancy) && crowd_occupancy >= 0 && crowd_occupancy <= 1,
-                 "crowd_occupancy", "must be in [0, 1], got " + std::to_string(crowd_occupancy));
+                 "crowd_occupancy", fmt::format("must be in [0, 1], got {:f}", crowd_occupancy));
   require.Expect(moving_spectators >= 0 && moving_spectators <= 2000, "moving_spectators",
-                 "must be in [0, 2000], got " + std::to_string(moving_spectators));
+                 fmt::format("must be in [0, 2000], got {}", moving_spectators));
 }
 
 void ApplyLightingPreset(Lighting lighting, StadiumOptions* o) {

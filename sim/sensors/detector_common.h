@@ -3,7 +3,7 @@
 // Shared pieces of the simulated detectors (sim/sensors/pose_detector_model.h,
 // sim/sensors/object_detector_model.h): their reproducible random streams, the
 // platform-independent draws taken from them, the blur length of a tracked
-// image point, and range checks for their options. Internal to lego_sim.
+// image point, and the JSON checks of their options. Internal to lego_sim.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -11,7 +11,6 @@
 #include <initializer_list>
 #include <optional>
 #include <pcg_random.hpp>
-#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -65,30 +64,6 @@ inline double BlurLengthPx(const std::optional<Eigen::Vector2d>& prev,
 // exp(-length / scale), with scale == 0 meaning "no effect" (1).
 inline double BlurFactor(double length_px, double scale_px) {
   return scale_px > 0 ? std::exp(-length_px / scale_px) : 1.0;
-}
-
-inline void RequireRange(const std::string& where, double v, double lo, double hi) {
-  if (!(std::isfinite(v) && v >= lo && v <= hi)) {
-    std::ostringstream msg;
-    msg << "must be finite and in [" << lo << ", " << hi << "] (got " << v << ")";
-    throw InputError(where, msg.str());
-  }
-}
-
-inline void RequireAbove(const std::string& where, double v, double lo, double hi) {
-  if (!(std::isfinite(v) && v > lo && v <= hi)) {
-    std::ostringstream msg;
-    msg << "must be finite and in (" << lo << ", " << hi << "] (got " << v << ")";
-    throw InputError(where, msg.str());
-  }
-}
-
-inline void RequireNonNegative(const std::string& where, double v) {
-  if (!(std::isfinite(v) && v >= 0)) {
-    std::ostringstream msg;
-    msg << "must be finite and >= 0 (got " << v << ")";
-    throw InputError(where, msg.str());
-  }
 }
 
 // Throws InputError at the member's JSON path for the first member of the

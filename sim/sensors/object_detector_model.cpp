@@ -1,5 +1,7 @@
 #include "sim/sensors/object_detector_model.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -106,9 +108,8 @@ std::vector<Detection> SimulateObjectFrame(const BlockTruth& block, int frame, c
   options.Check();
   const FrameTruth* cur = FrameAt(block, frame);
   if (cur == nullptr) {
-    throw InputError("SimulateObjectFrame.frame", "must be in [0, " +
-                                                      std::to_string(block.frames.size()) +
-                                                      ") (got " + std::to_string(frame) + ")");
+    throw InputError("SimulateObjectFrame.frame",
+                     fmt::format("must be in [0, {}) (got {})", block.frames.size(), frame));
   }
   const ObjectDetectorOptions& o = options;
   std::vector<Detection> out;

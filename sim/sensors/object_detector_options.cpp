@@ -5,6 +5,7 @@
 
 #include "sim/sensors/detector_common.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 
@@ -24,26 +25,23 @@ ObjectDetectorOptions ObjectDetectorOptions::Perfect() {
 }
 
 void ObjectDetectorOptions::Check() const {
-  using detector_internal::RequireAbove;
-  using detector_internal::RequireNonNegative;
-  using detector_internal::RequireRange;
-  const std::string t = "ObjectDetectorOptions.";
-  RequireRange(t + "bat_sharp_probability", bat_sharp_probability, 0, 1);
-  RequireNonNegative(t + "bat_blur_scale_diameters", bat_blur_scale_diameters);
-  RequireAbove(t + "bat_radius_m", bat_radius_m, 0, 1);
-  RequireRange(t + "glove_sharp_probability", glove_sharp_probability, 0, 1);
-  RequireNonNegative(t + "glove_blur_scale_diameters", glove_blur_scale_diameters);
-  RequireAbove(t + "glove_radius_m", glove_radius_m, 0, 1);
-  RequireNonNegative(t + "box_noise_fraction", box_noise_fraction);
-  RequireAbove(t + "score_sharp", score_sharp, 0, 1);
-  RequireNonNegative(t + "score_blur_scale_diameters", score_blur_scale_diameters);
-  RequireNonNegative(t + "score_sigma", score_sigma);
-  RequireAbove(t + "score_min", score_min, 0, 1);
-  RequireRange(t + "false_bat_probability", false_bat_probability, 0, 1);
-  RequireRange(t + "false_glove_probability", false_glove_probability, 0, 1);
-  RequireAbove(t + "false_min_size", false_min_size, 0, 1);
-  RequireRange(t + "false_max_size", false_max_size, false_min_size, 1);
-  RequireRange(t + "false_score_max", false_score_max, score_min, 1);
+  const OptionCheck check("ObjectDetectorOptions");
+  check.Range("bat_sharp_probability", bat_sharp_probability, 0, 1);
+  check.NonNegative("bat_blur_scale_diameters", bat_blur_scale_diameters);
+  check.RangeAbove("bat_radius_m", bat_radius_m, 0, 1);
+  check.Range("glove_sharp_probability", glove_sharp_probability, 0, 1);
+  check.NonNegative("glove_blur_scale_diameters", glove_blur_scale_diameters);
+  check.RangeAbove("glove_radius_m", glove_radius_m, 0, 1);
+  check.NonNegative("box_noise_fraction", box_noise_fraction);
+  check.RangeAbove("score_sharp", score_sharp, 0, 1);
+  check.NonNegative("score_blur_scale_diameters", score_blur_scale_diameters);
+  check.NonNegative("score_sigma", score_sigma);
+  check.RangeAbove("score_min", score_min, 0, 1);
+  check.Range("false_bat_probability", false_bat_probability, 0, 1);
+  check.Range("false_glove_probability", false_glove_probability, 0, 1);
+  check.RangeAbove("false_min_size", false_min_size, 0, 1);
+  check.Range("false_max_size", false_max_size, false_min_size, 1);
+  check.Range("false_score_max", false_score_max, score_min, 1);
 }
 
 ObjectDetectorOptions ObjectDetectorOptionsFromJson(const JsonView& view) {

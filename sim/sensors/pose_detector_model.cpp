@@ -1,5 +1,7 @@
 #include "sim/sensors/pose_detector_model.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -206,9 +208,8 @@ PoseFrame SimulatePoseFrame(const BlockTruth& block, int frame, const Camera& ca
                             const PoseDetectorOptions& options, uint64_t seed) {
   options.Check();
   if (frame < 0 || frame >= static_cast<int>(block.frames.size())) {
-    throw InputError("SimulatePoseFrame.frame", "must be in [0, " +
-                                                    std::to_string(block.frames.size()) +
-                                                    ") (got " + std::to_string(frame) + ")");
+    throw InputError("SimulatePoseFrame.frame",
+                     fmt::format("must be in [0, {}) (got {})", block.frames.size(), frame));
   }
   const FrameTruth& truth = block.frames[frame];
   std::vector<Candidate> candidates;

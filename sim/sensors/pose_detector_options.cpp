@@ -1,10 +1,13 @@
 #include "sim/sensors/pose_detector_options.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
 
 #include "sim/sensors/detector_common.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
 
 namespace lego {
 
@@ -27,43 +30,36 @@ PoseDetectorOptions PoseDetectorOptions::Perfect() {
 }
 
 void PoseDetectorOptions::Check() const {
-  using detector_internal::RequireAbove;
-  using detector_internal::RequireNonNegative;
-  using detector_internal::RequireRange;
-  const std::string t = "PoseDetectorOptions.";
-  RequireNonNegative(t + "noise_sigma_px", noise_sigma_px);
-  RequireNonNegative(t + "blur_noise_fraction", blur_noise_fraction);
+  const OptionCheck check("PoseDetectorOptions");
+  check.NonNegative("noise_sigma_px", noise_sigma_px);
+  check.NonNegative("blur_noise_fraction", blur_noise_fraction);
   for (int j = 0; j < kNumCocoJoints; ++j) {
-    RequireRange(t + "miss_probability." + std::string(kCocoJointNames[j]), miss_probability[j], 0,
-                 1);
+    check.Range("miss_probability." + std::string(kCocoJointNames[j]), miss_probability[j], 0, 1);
   }
-  RequireNonNegative(t + "blur_scale_px", blur_scale_px);
-  RequireRange(t + "occluded_miss_probability", occluded_miss_probability, 0, 1);
-  RequireAbove(t + "confidence_sharp", confidence_sharp, 0, 1);
-  RequireNonNegative(t + "confidence_blur_scale_px", confidence_blur_scale_px);
-  RequireAbove(t + "occluded_confidence_factor", occluded_confidence_factor, 0, 1);
-  RequireNonNegative(t + "confidence_sigma", confidence_sigma);
-  RequireAbove(t + "confidence_min", confidence_min, 0, 1);
+  check.NonNegative("blur_scale_px", blur_scale_px);
+  check.Range("occluded_miss_probability", occluded_miss_probability, 0, 1);
+  check.RangeAbove("confidence_sharp", confidence_sharp, 0, 1);
+  check.NonNegative("confidence_blur_scale_px", confidence_blur_scale_px);
+  check.RangeAbove("occluded_confidence_factor", occluded_confidence_factor, 0, 1);
+  check.NonNegative("confidence_sigma", confidence_sigma);
+  check.RangeAbove("confidence_min", confidence_min, 0, 1);
   if (min_joints_per_person < 1 || min_joints_per_person > kNumCocoJoints) {
-    throw InputError(t + "min_joints_per_person",
-                     "must be in [1, 18] (got " + std::to_string(min_joints_per_person) + ")");
+    check.Fail("min_joints_per_person",
+               fmt::format("must be in [1, 18] (got {})", min_joints_per_person));
   }
-  RequireRange(t + "merge_iou_threshold", merge_iou_threshold, 0, 1);
-  if (merge_iou_threshold >= 1) {
-    throw InputError(t + "merge_iou_threshold", "must be < 1 (an IoU never exceeds 1)");
-  }
-  RequireRange(t + "merge_probability", merge_probability, 0, 1);
+  check.Range("merge_iou_threshold", merge_iou_threshold, 0, 1);
+  check(merge_iou_threshold < 1, "merge_iou_threshold", "< 1 (an IoU never exceeds 1)");
+  check.Range("merge_probability", merge_probability, 0, 1);
   if (spectator_count < 0 || spectator_count > 1000) {
-    throw InputError(t + "spectator_count",
-                     "must be in [0, 1000] (got " + std::to_string(spectator_count) + ")");
+    check.Fail("spectator_count", fmt::format("must be in [0, 1000] (got {})", spectator_count));
   }
-  RequireRange(t + "spectator_presence", spectator_presence, 0, 1);
-  RequireRange(t + "spectator_band_top", spectator_band_top, 0, 1);
-  RequireRange(t + "spectator_band_bottom", spectator_band_bottom, spectator_band_top, 1);
-  RequireAbove(t + "spectator_min_height", spectator_min_height, 0, 1);
-  RequireRange(t + "spectator_max_height", spectator_max_height, spectator_min_height, 1);
-  RequireRange(t + "spectator_joint_miss_probability", spectator_joint_miss_probability, 0, 1);
-  RequireAbove(t + "spectator_confidence_factor", spectator_confidence_factor, 0, 1);
+  check.Range("spectator_presence", spectator_presence, 0, 1);
+  check.Range("spectator_band_top", spectator_band_top, 0, 1);
+  check.Range("spectator_band_bottom", spectator_band_bottom, spectator_band_top, 1);
+  check.RangeAbove("spectator_min_height", spectator_min_height, 0, 1);
+  check.Range("spectator_max_height", spectator_max_height, spectator_min_height, 1);
+  check.Range("spectator_joint_miss_probability", spectator_joint_miss_probability, 0, 1);
+  check.RangeAbove("spectator_confidence_factor", spectator_confidence_factor, 0, 1);
 }
 
 PoseDetectorOptions PoseDetectorOptionsFromJson(const JsonView& view) {

@@ -1,5 +1,7 @@
 #include "sim/truth/truth.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -422,12 +424,13 @@ PersonFrameTruth ReadPersonFrameTruth(const JsonView& pv) {
   for (int jj = 0; jj < kNumCocoJoints; ++jj) {
     const auto& m = jm.value()[jj];
     const auto& px = jp.value()[jj];
-    if (!m.is_array() || m.size() != 3) jm.Fail(std::to_string(jj), "expected [x, y, z]");
+    if (!m.is_array() || m.size() != 3) jm.Fail(fmt::format("{}", jj), "expected [x, y, z]");
     p.joints_m[jj] = {m[0].get<double>(), m[1].get<double>(), m[2].get<double>()};
     if (px.is_null()) {
       p.joints_px[jj] = {std::nan(""), std::nan("")};
     } else {
-      if (!px.is_array() || px.size() != 2) jp.Fail(std::to_string(jj), "expected [x, y] or null");
+      if (!px.is_array() || px.size() != 2)
+        jp.Fail(fmt::format("{}", jj), "expected [x, y] or null");
       p.joints_px[jj] = {px[0].get<double>(), px[1].get<double>()};
     }
     if (!ii.value()[jj].is_boolean() || !oc.value()[jj].is_boolean()) {
