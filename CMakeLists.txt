@@ -60,6 +60,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(pugixml REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
@@ -133,10 +134,16 @@ lego_library(lego_viz eval/viz)
 target_link_libraries(lego_viz PUBLIC lego_scoring lego_render)
 lego_library(lego_bench_lib eval/bench)
 target_link_libraries(lego_bench_lib PUBLIC lego_render lego_tracker)
+# Scene sets, the render cache and scoring a whole set (renders: Embree).
+lego_library(lego_sets eval/sets)
+target_link_libraries(lego_sets PUBLIC lego_scoring lego_render)
+# The regression gate: metrics against a baseline, JUnit XML (no renderer).
+lego_library(lego_regress eval/regress)
+target_link_libraries(lego_regress PUBLIC lego_scoring pugixml::pugixml)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/cli/*.cpp)
 add_executable(legotracker ${cli_srcs})
-target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib CLI11::CLI11)
+target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress CLI11::CLI11)
 
 # Registers the test cases of `target` with ctest, each as its own test,
 # except the suites named after SHARED_SUITES: their cases share one
@@ -180,13 +187,13 @@ endfunction()
 lego_test_binary(lego_core_test lego_core "${lego_core_TESTS}")
 lego_test_binary(lego_sim_test lego_sim "${lego_sim_TESTS}" SHARED_SUITES PlayPopulation BatterMotion Truth)
 lego_test_binary(lego_tracker_test lego_tracker "${lego_tracker_all_TESTS}")
-lego_test_binary(lego_eval_test lego_scoring "${lego_scoring_TESTS}")
+lego_test_binary(lego_eval_test lego_regress "${lego_scoring_TESTS};${lego_regress_TESTS}")
 
 # Cross-module and end-to-end tests in tests/, and the tests that render.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
-list(APPEND e2e_tests ${lego_render_TESTS} ${lego_viz_TESTS} ${lego_bench_lib_TESTS})
+list(APPEND e2e_tests ${lego_render_TESTS} ${lego_viz_TESTS} ${lego_bench_lib_TESTS} ${lego_sets_TESTS})
 add_executable(lego_e2e_test ${e2e_tests})
-target_link_libraries(lego_e2e_test PRIVATE lego_viz lego_bench_lib GTest::gtest GTest::gtest_main GTest::gmock)
+target_link_libraries(lego_e2e_test PRIVATE lego_viz lego_bench_lib lego_sets lego_regress GTest::gtest GTest::gtest_main GTest::gmock)
 target_compile_definitions(lego_e2e_test PRIVATE
     LEGO_CLI_PATH="$<TARGET_FILE:legotracker>" LEGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(lego_e2e_test legotracker)

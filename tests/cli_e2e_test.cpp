@@ -115,15 +115,8 @@ TEST_F(TinySceneRun, SeparateVerbsGiveTheSameScores) {
       RunCli("score --truth " + (*dir_ / "truth.json").string() + " --track " +
              (dir / "track.json").string() + " --out " + (dir / "scores.json").string());
   ASSERT_EQ(score.exit_code, 0) << score.output;
-  const nlohmann::json a = ReadJson(*dir_ / "scores.json");
-  nlohmann::json b = ReadJson(dir / "scores.json");
-  // Timings differ between runs; everything else must not.
-  nlohmann::json a_blocks = a["blocks"], b_blocks = b["blocks"];
-  for (auto* blocks : {&a_blocks, &b_blocks}) {
-    for (auto& blk : *blocks) blk.erase("track_ms_per_frame");
-  }
-  EXPECT_EQ(a_blocks, b_blocks);
-  EXPECT_EQ(a["multi_block"], b["multi_block"]);
+  // Timings stay in track.json: the two score files are the same bytes.
+  EXPECT_EQ(ReadBytes(*dir_ / "scores.json"), ReadBytes(dir / "scores.json"));
   fs::remove_all(dir);
 }
 

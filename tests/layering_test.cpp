@@ -36,6 +36,10 @@ const std::vector<LayerRule> kRules = {
     {"eval/scoring",
      {"eval/scoring", "sim/physics", "sim/people", "sim/scene", "sim/sensors", "sim/truth",
       "tracker/", "tests/support"}},
+    {"eval/regress",
+     {"eval/regress", "eval/scoring", "sim/physics", "sim/people", "sim/scene", "sim/sensors",
+      "sim/truth", "tracker/", "tests/support"}},
+    {"eval/sets", {"eval/sets", "eval/scoring", "sim/", "tracker/", "tests/support"}},
 };
 
 TEST(IncludeGraph, FindsACycleAndOnlyIt) {

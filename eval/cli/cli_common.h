@@ -1,13 +1,22 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "sim/scene/scene.h"
 #include "tracker/pipeline/tracker_options_source.h"
 
 namespace lego::cli {
+
+// A check the user asked for did not pass (e.g. `regress` found a metric
+// worse than its baseline): the CLI prints the message and exits 1.
+class GateFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // Options every heavy verb takes.
 struct CommonOptions {

@@ -8,6 +8,8 @@
 //   stats   plays simulated without rendering -> spreads per pitch type
 //   evaluate many plays' scores.json -> one table and summary JSON
 //   bench   renderer fast path vs brute force, frames per second
+//   set     scene sets and their render cache
+//   regress a scene set scored against a committed baseline (exit 1: worse)
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -18,6 +20,7 @@
 #include <filesystem>
 #include <map>
 
+#include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
@@ -58,7 +61,8 @@ int main(int argc, char** argv) {
       "Renders synthetic plays with exact ground truth, tracks the ball with FMO-C + GBCV,\n"
       "estimates its speed from one camera (vertical-plane approximation) and from several\n"
       "calibrated blocks (PITCHf/x nine-parameter fit), and scores the result.\n"
-      "Exit codes: 0 success, 2 bad input (file, option, argument), 1 internal error."};
+      "Exit codes: 0 success, 2 bad input (file, option, argument), 1 a check failed\n"
+      "(regress: a metric worse than its baseline) or an internal error."};
   app.require_subcommand(1);
   bool verbose = false;
   bool quiet = false;
@@ -80,6 +84,8 @@ int main(int argc, char** argv) {
   add(lego::cli::AddStatsVerb);
   add(lego::cli::AddEvaluateVerb);
   add(lego::cli::AddBenchVerb);
+  add(lego::cli::AddSetVerb);
+  add(lego::cli::AddRegressVerb);
 
   if (RefuseUnknownVerb(app, argc, argv)) return 2;
   try {
@@ -97,6 +103,9 @@ int main(int argc, char** argv) {
   } catch (const lego::InputError& e) {
     std::fprintf(stderr, "legotracker: error: %s\n", e.what());
     return 2;
+  } catch (const lego::cli::GateFailed& e) {
+    std::fprintf(stderr, "legotracker: %s\n", e.what());
+    return 1;
   } catch (const std::filesystem::filesystem_error& e) {
     // A path the user gave (or a folder under it) that cannot be made or written.
     std::fprintf(stderr, "legotracker: error: %s: %s\n", e.path1().c_str(), e.what());

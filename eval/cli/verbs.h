@@ -18,5 +18,7 @@ Action AddOverlayVerb(CLI::App& app);
 Action AddStatsVerb(CLI::App& app);
 Action AddEvaluateVerb(CLI::App& app);
 Action AddBenchVerb(CLI::App& app);
+Action AddSetVerb(CLI::App& app);
+Action AddRegressVerb(CLI::App& app);
 
 }  // namespace lego::cli

@@ -29,8 +29,7 @@ nlohmann::json PlayScores::ToJson() const {
          {"release_frame_error", OrNull(b.release_frame_error)},
          {"single_camera_release_frame_error", OrNull(b.single_camera_release_frame_error)},
          {"plane_release_speed_mph", OrNull(b.plane_release_speed_mph)},
-         {"plane_release_speed_error_mph", OrNull(b.plane_release_speed_error_mph)},
-         {"track_ms_per_frame", b.track_ms_per_frame}});
+         {"plane_release_speed_error_mph", OrNull(b.plane_release_speed_error_mph)}});
     if (b.players) jb.back()["players"] = b.players->ToJson();
   }
   nlohmann::json out = {{"format", "legotracker.scores/1"},

@@ -22,6 +22,8 @@ struct BlockScores {
   std::optional<int> single_camera_release_frame_error;  // this block's own estimate
   std::optional<double> plane_release_speed_mph;         // the paper's single-camera estimate
   std::optional<double> plane_release_speed_error_mph;
+  // Not in ToJson (timings stay in track.json), so identical runs give
+  // identical scores.json bytes; the terminal table shows it.
   double track_ms_per_frame = 0;
   // When the block was tracked with pose input.
   std::optional<PlayerModuleScores> players;

@@ -99,8 +99,7 @@ std::optional<BallImageProfile> PredictBallImage(const Camera& camera,
         std::min(profile.min_footprint_px, 0.25 * kPi * d * d + d * at_slow->streak_px);
     profile.min_step_per_length =
         std::min(profile.min_step_per_length, at_slow->step_px / (d + at_slow->streak_px));
-    profile.min_contrast_share =
-        std::min(profile.min_contrast_share, d / (d + at_fast->streak_px));
+    profile.min_contrast_share = std::min(profile.min_contrast_share, d / (d + at_fast->streak_px));
   }
   if (profile.samples_in_view == 0) return std::nullopt;
   return profile;

@@ -12,8 +12,7 @@ void ViewDefaultsOptions::Check() const {
   const OptionCheck require("ViewDefaultsOptions");
   require(area_share > 0 && area_share <= 1, "area_share", "in (0, 1]");
   require(min_area_floor_px >= 1, "min_area_floor_px", ">= 1");
-  require(min_area_ceiling_px >= min_area_floor_px, "min_area_ceiling_px",
-          ">= min_area_floor_px");
+  require(min_area_ceiling_px >= min_area_floor_px, "min_area_ceiling_px", ">= min_area_floor_px");
   require(step_length_share > 0 && step_length_share <= 1, "step_length_share", "in (0, 1]");
   require(max_frame_step >= 1, "max_frame_step", ">= 1");
   require(step_share > 0 && step_share <= 1, "step_share", "in (0, 1]");
@@ -40,18 +39,16 @@ ViewBallThresholds ThresholdsFromBallImage(const BallImageProfile& ball,
   out.fmoc_min_area_px =
       std::clamp(static_cast<int>(std::floor(options.area_share * ball.min_footprint_px)),
                  options.min_area_floor_px, options.min_area_ceiling_px);
-  out.fmoc_min_level =
-      std::clamp(options.level_at_full_contrast * ball.min_contrast_share,
-                 options.min_level_floor, options.level_at_full_contrast);
-  out.gbcv_min_dist_px = std::min(options.step_share * ball.min_step_px,
-                                  options.min_dist_ceiling_px);
+  out.fmoc_min_level = std::clamp(options.level_at_full_contrast * ball.min_contrast_share,
+                                  options.min_level_floor, options.level_at_full_contrast);
+  out.gbcv_min_dist_px =
+      std::min(options.step_share * ball.min_step_px, options.min_dist_ceiling_px);
   const GbcvOptions plain;
   out.gbcv_max_dist_px =
       std::clamp(options.max_step_factor * ball.max_step_px + ball.max_diameter_px,
                  out.gbcv_min_dist_px + 1, std::max(plain.max_dist_px, out.gbcv_min_dist_px + 1));
   return out;
 }
-
 
 std::optional<ViewBallThresholds> DeriveViewBallThresholds(const Camera& camera,
                                                            const ViewDefaultsOptions& options) {

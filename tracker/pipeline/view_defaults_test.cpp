@@ -20,8 +20,8 @@ BallImageProfile HandWorkedBall() {
   b.min_streak_px = 1;
   b.max_streak_px = 4;
   b.min_footprint_px = 0.25 * kPi * 16 + 4 * 1;  // 16.566
-  b.min_step_per_length = 2.0 / (4 + 1);          // 0.4
-  b.min_contrast_share = 4.0 / (4 + 4);           // 0.5
+  b.min_step_per_length = 2.0 / (4 + 1);         // 0.4
+  b.min_contrast_share = 4.0 / (4 + 4);          // 0.5
   return b;
 }
 
@@ -41,9 +41,9 @@ TEST(ThresholdsFromBallImage, HandWorkedExample) {
 
 TEST(ThresholdsFromBallImage, BoundsHold) {
   BallImageProfile big = HandWorkedBall();
-  big.min_footprint_px = 500;    // a ball close to the camera
-  big.min_step_per_length = 3;   // moves three lengths per frame
-  big.min_step_px = 80;          // fast in the image
+  big.min_footprint_px = 500;   // a ball close to the camera
+  big.min_step_per_length = 3;  // moves three lengths per frame
+  big.min_step_px = 80;         // fast in the image
   big.max_step_px = 150;
   big.min_contrast_share = 1.0;  // no streak
   const ViewBallThresholds t = ThresholdsFromBallImage(big, {});
@@ -51,7 +51,7 @@ TEST(ThresholdsFromBallImage, BoundsHold) {
   EXPECT_EQ(t.fmoc_jitter_frames, FmocOptions{}.jitter_frames);
   EXPECT_EQ(t.fmoc_min_area_px, ViewDefaultsOptions{}.min_area_ceiling_px);
   EXPECT_DOUBLE_EQ(t.fmoc_min_level, 15.0);
-  EXPECT_DOUBLE_EQ(t.gbcv_min_dist_px, 10.0);                // the paper's ceiling
+  EXPECT_DOUBLE_EQ(t.gbcv_min_dist_px, 10.0);                       // the paper's ceiling
   EXPECT_DOUBLE_EQ(t.gbcv_max_dist_px, GbcvOptions{}.max_dist_px);  // 2 * 150 + 5 capped
 
   BallImageProfile tiny = HandWorkedBall();

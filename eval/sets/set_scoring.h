@@ -1,0 +1,45 @@
+#pragma once
+
+// Tracks and scores every play of a scene set on its cached renders: the
+// shared first half of `regress` and `tune`. Renders only what the cache
+// misses; never reads a timing into the scores, so the same set, options and
+// code give the same scores bytes.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "eval/scoring/ball_scoring.h"
+#include "eval/scoring/score_summary.h"
+#include "eval/sets/scene_set.h"
+#include "tracker/pipeline/tracker_options_source.h"
+
+namespace lego {
+
+struct SetScoringOptions {
+  std::string cache_dir;  // the render cache (eval/sets/render_cache.h)
+  // Applied over each scene's own "tracker_options", in order (e.g. an
+  // --tracker-options file).
+  std::vector<TrackerOptionsOverlay> overlays;
+  int threads = -1;  // renderer threads (-1: all cores)
+  BallScoringOptions scoring;
+};
+
+struct ScoredPlay {
+  std::string name;        // SetScene::name
+  std::string source;      // the set entry it came from
+  std::string render_key;  // its cache entry
+  bool rendered_now = false;
+  nlohmann::json scores;   // "legotracker.scores/1", no timings
+  nlohmann::json timings;  // per block: track.json's timings_ms
+};
+
+// Plays in set order. Throws InputError naming the play's set entry for a
+// scene that does not parse or options that do not suit its blocks.
+std::vector<ScoredPlay> ScoreSceneSet(const SceneSet& set, const SetScoringOptions& options);
+
+// The `evaluate` summary of the scored plays, with the default event
+// tolerances.
+ScoreSummary SummarizeScoredPlays(const std::vector<ScoredPlay>& plays);
+
+}  // namespace lego
