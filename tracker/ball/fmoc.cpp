@@ -1,5 +1,7 @@
 #include "tracker/ball/fmoc.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -13,20 +15,20 @@ namespace lego {
 
 void FmocOptions::Check() const {
   const OptionCheck require("FmocOptions");
-  require(k >= 1, "k", ">= 1, got " + std::to_string(k));
+  require(k >= 1, "k", fmt::format(">= 1, got {}", k));
   require(threshold == Threshold::kMeanPlusSqrtStd || threshold == Threshold::kMeanPlusStd ||
               threshold == Threshold::kFixed,
           "threshold", "one of kMeanPlusSqrtStd, kMeanPlusStd, kFixed");
   require(std::isfinite(threshold_n) && threshold_n > 0, "threshold_n",
-          "finite and > 0, got " + std::to_string(threshold_n));
+          fmt::format("finite and > 0, got {:f}", threshold_n));
   require(std::isfinite(fixed_level) && fixed_level >= 0 && fixed_level < 255, "fixed_level",
-          "in [0, 255), got " + std::to_string(fixed_level));
+          fmt::format("in [0, 255), got {:f}", fixed_level));
   require(std::isfinite(min_level) && min_level >= 0 && min_level < 255, "min_level",
-          "in [0, 255), got " + std::to_string(min_level));
-  require(jitter_frames >= 0, "jitter_frames", ">= 0, got " + std::to_string(jitter_frames));
+          fmt::format("in [0, 255), got {:f}", min_level));
+  require(jitter_frames >= 0, "jitter_frames", fmt::format(">= 0, got {}", jitter_frames));
   require(jitter_dilation_px >= 0, "jitter_dilation_px",
-          ">= 0, got " + std::to_string(jitter_dilation_px));
-  require(min_area_px >= 1, "min_area_px", ">= 1, got " + std::to_string(min_area_px));
+          fmt::format(">= 0, got {}", jitter_dilation_px));
+  require(min_area_px >= 1, "min_area_px", fmt::format(">= 1, got {}", min_area_px));
 }
 
 FmocDetector::FmocDetector(const FmocOptions& options) : options_(options) { options_.Check(); }
@@ -52,18 +54,18 @@ cv::Mat FmocDetector::ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) 
 }
 
 std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
-  const std::string where = "FmocDetector::Push(frame " + std::to_string(frames_pushed_) + ")";
+  const std::string where = fmt::format("FmocDetector::Push(frame {})", frames_pushed_);
   if (grey_u8.empty()) throw InputError(where, "expected a non-empty frame");
   if (grey_u8.type() != CV_8UC1) {
-    throw InputError(where, "expected a single-channel 8-bit (CV_8UC1) frame, got type " +
-                                std::to_string(grey_u8.type()));
+    throw InputError(where,
+                     fmt::format("expected a single-channel 8-bit (CV_8UC1) frame, got type {}",
+                                 grey_u8.type()));
   }
   if (frames_pushed_ == 0) {
     size_ = grey_u8.size();
   } else if (grey_u8.size() != size_) {
-    throw InputError(where, "expected a " + std::to_string(size_.width) + "x" +
-                                std::to_string(size_.height) + " frame like the first, got " +
-                                std::to_string(grey_u8.cols) + "x" + std::to_string(grey_u8.rows));
+    throw InputError(where, fmt::format("expected a {}x{} frame like the first, got {}x{}",
+                                        size_.width, size_.height, grey_u8.cols, grey_u8.rows));
   }
 
   const int k = options_.k;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 
 namespace lego {
 namespace {
@@ -17,11 +18,12 @@ constexpr int kWidth = 320;
 constexpr int kHeight = 180;
 
 // Mid-grey background plus i.i.d. Gaussian noise (sigma grey levels), as float.
-cv::Mat NoisyBackground(std::mt19937& rng, double sigma, int width = kWidth, int height = kHeight) {
+cv::Mat NoisyBackground(pcg32& rng, double sigma, int width = kWidth, int height = kHeight) {
   cv::Mat img(height, width, CV_32F, cv::Scalar(128));
-  std::normal_distribution<float> noise(0.0f, static_cast<float>(sigma));
   for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) img.at<float>(y, x) += noise(rng);
+    for (int x = 0; x < width; ++x) {
+      img.at<float>(y, x) += static_cast<float>(sigma * StandardNormal(rng));
+    }
   }
   return img;
 }
@@ -61,7 +63,7 @@ cv::Mat ToU8(const cv::Mat& f) {
 std::vector<cv::Mat> MovingDiscClip(int frames, const Eigen::Vector2d& start,
                                     const Eigen::Vector2d& velocity, unsigned seed,
                                     std::vector<Eigen::Vector2d>* centers) {
-  std::mt19937 rng(seed);
+  pcg32 rng(seed, 1);
   std::vector<cv::Mat> clip;
   for (int t = 0; t < frames; ++t) {
     cv::Mat img = NoisyBackground(rng, 2.0);
@@ -126,7 +128,7 @@ TEST(Fmoc, MovingDiscIsFoundInEveryInteriorFrameAtItsCentre) {
 }
 
 TEST(Fmoc, StaticDiscIsNeverACandidate) {
-  std::mt19937 rng(2);
+  pcg32 rng(2, 1);
   std::vector<cv::Mat> clip;
   for (int t = 0; t < 20; ++t) {
     cv::Mat img = NoisyBackground(rng, 2.0);
@@ -166,6 +168,13 @@ TEST(Fmoc, NoiselessStaticVideoHasNoCandidatesThanksToTheLevelFloor) {
 // A textured scene seen by a camera shaking randomly by whole pixels: every
 // frame is shifted by an independent (dx, dy) in {-1, 0, 1}^2, plus sensor
 // noise. Optionally a disc (radius 3) moves across it at 12 px/frame.
+// Still drawn from std::mt19937 and the standard distributions (which differ
+// between standard libraries): with the project's pcg32 streams, seeds 3-5
+// give jitter off 519 / m = 3 130 candidates and fail on * 4 < off in
+// JitterSuppressionRemovesCameraShake by one candidate, and of the ten seed
+// triples 3-5 .. 30-32 six fail it (on / off spreads 0.09-0.59 per clip), so
+// that bound is too tight for the shake's own variability. Left as it was
+// until the bound (or the number of clips) is decided; see the commit message.
 std::vector<cv::Mat> ShakingClip(unsigned seed, int frames, std::vector<Eigen::Vector2d>* disc) {
   std::mt19937 rng(seed);
   const int margin = 4;
@@ -311,7 +320,7 @@ TEST(Fmoc, RejectsBadFrames) {
 // Full-size frames: one candidate per frame where t-1 and t+1 exist (the
 // speed of this path is measured by the fmoc benchmark, not here).
 TEST(Fmoc, FindsTheDiscInEveryFrameAt960x540) {
-  std::mt19937 rng(6);
+  pcg32 rng(6, 1);
   std::vector<cv::Mat> clip;
   for (int t = 0; t < 30; ++t) {
     cv::Mat img = NoisyBackground(rng, 2.0, 960, 540);

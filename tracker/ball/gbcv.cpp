@@ -1,5 +1,7 @@
 #include "tracker/ball/gbcv.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -11,8 +13,6 @@
 namespace lego {
 
 namespace {
-
-std::string Str(double v) { return std::to_string(v); }
 
 // A graph edge: candidate `from` of frame t to candidate `to` of frame t+1
 // (flat node indices).
@@ -44,28 +44,28 @@ bool Better(int len_a, double sum_a, int len_b, double sum_b) {
 void GbcvOptions::Check() const {
   const OptionCheck require("GbcvOptions");
   require(std::isfinite(min_dist_px) && min_dist_px >= 0, "min_dist_px",
-          "finite and >= 0, got " + Str(min_dist_px));
+          fmt::format("finite and >= 0, got {:f}", min_dist_px));
   require(std::isfinite(max_dist_px) && max_dist_px > min_dist_px, "max_dist_px",
-          "finite and > min_dist_px (" + Str(min_dist_px) + "), got " + Str(max_dist_px));
+          fmt::format("finite and > min_dist_px ({:f}), got {:f}", min_dist_px, max_dist_px));
   require(std::isfinite(slope_weight) && slope_weight >= 0, "slope_weight",
-          "finite and >= 0, got " + Str(slope_weight));
+          fmt::format("finite and >= 0, got {:f}", slope_weight));
   require(std::isfinite(distance_weight) && distance_weight >= 0, "distance_weight",
-          "finite and >= 0, got " + Str(distance_weight));
+          fmt::format("finite and >= 0, got {:f}", distance_weight));
   require(std::isfinite(confidence_threshold) && confidence_threshold >= 0 &&
               confidence_threshold < slope_weight + distance_weight,
           "confidence_threshold",
-          "finite, >= 0 and < slope_weight + distance_weight (" +
-              Str(slope_weight + distance_weight) + ", the largest confidence), got " +
-              Str(confidence_threshold));
+          fmt::format("finite, >= 0 and < slope_weight + distance_weight ({:f}, the largest "
+                      "confidence), got {:f}",
+                      slope_weight + distance_weight, confidence_threshold));
   require(std::isfinite(merge_slope_tolerance) && merge_slope_tolerance > 0 &&
               merge_slope_tolerance <= 2,
-          "merge_slope_tolerance", "in (0, 2], got " + Str(merge_slope_tolerance));
+          "merge_slope_tolerance", fmt::format("in (0, 2], got {:f}", merge_slope_tolerance));
   require(
       std::isfinite(merge_min_step_ratio) && merge_min_step_ratio >= 0 && merge_min_step_ratio <= 1,
-      "merge_min_step_ratio", "in [0, 1], got " + Str(merge_min_step_ratio));
-  require(max_gap_frames >= 0, "max_gap_frames", ">= 0, got " + std::to_string(max_gap_frames));
+      "merge_min_step_ratio", fmt::format("in [0, 1], got {:f}", merge_min_step_ratio));
+  require(max_gap_frames >= 0, "max_gap_frames", fmt::format(">= 0, got {}", max_gap_frames));
   require(min_track_length >= 3, "min_track_length",
-          ">= 3 (one ball triple), got " + std::to_string(min_track_length));
+          fmt::format(">= 3 (one ball triple), got {}", min_track_length));
 }
 
 double SlopeSimilarity(const Eigen::Vector2d& step1, const Eigen::Vector2d& step2) {
@@ -109,9 +109,8 @@ Nodes CollectNodes(const std::vector<std::vector<MotionCandidate>>& candidates_p
       const MotionCandidate& c = candidates_per_frame[t][j];
       if (c.frame != t) {
         throw InputError(
-            "TrackAllBallCandidates: candidates_per_frame[" + std::to_string(t) + "][" +
-                std::to_string(j) + "].frame",
-            "must equal its list index " + std::to_string(t) + ", got " + std::to_string(c.frame));
+            fmt::format("TrackAllBallCandidates: candidates_per_frame[{}][{}].frame", t, j),
+            fmt::format("must equal its list index {}, got {}", t, c.frame));
       }
       n.nodes.push_back(&c);
       n.node_frame.push_back(t);

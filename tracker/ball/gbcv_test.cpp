@@ -4,10 +4,10 @@
 
 #include <cmath>
 #include <iostream>
-#include <random>
 #include <vector>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 
 namespace lego {
 namespace {
@@ -24,11 +24,14 @@ MotionCandidate Candidate(int frame, double x, double y) {
 }
 
 // `per_frame` uniformly random candidates in a 320x180 image, every frame.
-Frames Clutter(int frames, int per_frame, std::mt19937& rng) {
-  std::uniform_real_distribution<double> ux(0, 319), uy(0, 179);
+Frames Clutter(int frames, int per_frame, pcg32& rng) {
   Frames out(frames);
   for (int t = 0; t < frames; ++t) {
-    for (int i = 0; i < per_frame; ++i) out[t].push_back(Candidate(t, ux(rng), uy(rng)));
+    for (int i = 0; i < per_frame; ++i) {
+      const double x = UniformRange(rng, 0, 319);
+      const double y = UniformRange(rng, 0, 179);
+      out[t].push_back(Candidate(t, x, y));
+    }
   }
   return out;
 }
@@ -147,16 +150,17 @@ struct ClutteredScene {
   static constexpr int kFirst = 4, kLast = 25;
 };
 ClutteredScene MakeClutteredScene(unsigned seed, double noise_px) {
-  std::mt19937 rng(seed);
+  pcg32 rng(seed, 1);
   const int n = 30;
   ClutteredScene scene{Clutter(n, 8, rng), std::vector<Eigen::Vector2d>(n)};
-  std::normal_distribution<double> jitter(0, 1);
   const Eigen::Vector2d start(20, 30), step(12 * std::cos(0.3), 12 * std::sin(0.3));
   for (int t = ClutteredScene::kFirst; t <= ClutteredScene::kLast; ++t) {
-    scene.truth[t] = start + (t - ClutteredScene::kFirst) * step +
-                     noise_px * Eigen::Vector2d(jitter(rng), jitter(rng));
-    std::uniform_int_distribution<size_t> pos(0, scene.frames[t].size());
-    scene.frames[t].insert(scene.frames[t].begin() + pos(rng),
+    const double jx = StandardNormal(rng);
+    const double jy = StandardNormal(rng);
+    scene.truth[t] =
+        start + (t - ClutteredScene::kFirst) * step + noise_px * Eigen::Vector2d(jx, jy);
+    const int pos = UniformInt(rng, 0, static_cast<int>(scene.frames[t].size()));
+    scene.frames[t].insert(scene.frames[t].begin() + pos,
                            Candidate(t, scene.truth[t].x(), scene.truth[t].y()));
   }
   return scene;

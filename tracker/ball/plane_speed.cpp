@@ -1,5 +1,7 @@
 #include "tracker/ball/plane_speed.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,7 +37,7 @@ PlaneSpeedResult EstimatePlaneSpeed(const std::vector<TimedPixel>& track, const 
   options.Check();
   for (size_t i = 0; i < track.size(); ++i) {
     if (!std::isfinite(track[i].time_s) || !track[i].pixel.allFinite()) {
-      throw InputError("EstimatePlaneSpeed: track[" + std::to_string(i) + "]",
+      throw InputError(fmt::format("EstimatePlaneSpeed: track[{}]", i),
                        "time_s and pixel must be finite");
     }
   }
@@ -82,11 +84,10 @@ PlaneSpeedResult EstimatePlaneSpeed(const std::vector<TimedPixel>& track, const 
 
   const size_t n = result.speeds_mps.size();
   if (n < 2) {
-    result.reason = "need at least 2 per-frame speeds in [" +
-                    std::to_string(options.min_speed_mph) + ", " +
-                    std::to_string(options.max_speed_mph) + "] mph, got " + std::to_string(n) +
-                    " (" + std::to_string(result.points_m.size()) + " plane points, " +
-                    std::to_string(out_of_range) + " speeds out of range)";
+    result.reason = fmt::format(
+        "need at least 2 per-frame speeds in [{:f}, {:f}] mph, got {} ({} plane points, {} "
+        "speeds out of range)",
+        options.min_speed_mph, options.max_speed_mph, n, result.points_m.size(), out_of_range);
     return result;
   }
   // Line fit in time centred on the release time: speed = b0 + b1 (t - t_release).
@@ -113,10 +114,10 @@ PlaneSpeedResult EstimatePlaneSpeed(const std::vector<TimedPixel>& track, const 
   // (a short track long after the release) it can leave the physical range.
   const double at_release_mph = MpsToMph(at_release);
   if (!(at_release_mph >= options.min_speed_mph && at_release_mph <= options.max_speed_mph)) {
-    result.reason = "the line through the " + std::to_string(n) + " kept speeds gives " +
-                    std::to_string(at_release_mph) + " mph at the release time, outside [" +
-                    std::to_string(options.min_speed_mph) + ", " +
-                    std::to_string(options.max_speed_mph) + "] mph";
+    result.reason = fmt::format(
+        "the line through the {} kept speeds gives {:f} mph at the release time, outside [{:f}, "
+        "{:f}] mph",
+        n, at_release_mph, options.min_speed_mph, options.max_speed_mph);
     return result;
   }
   result.release_speed_mps = at_release;

@@ -2,8 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -37,21 +36,24 @@ TEST(Camera, CenterIsWhereItWasPlaced) {
 
 TEST(Camera, DistortionRoundTripIsExact) {
   const Camera cam = TestCamera();
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> uni(-0.45, 0.45);
+  pcg32 rng(7, 1);
   for (int i = 0; i < 1000; ++i) {
-    const Eigen::Vector2d u(uni(rng), uni(rng) * 0.6);
+    const double x = UniformRange(rng, -0.45, 0.45);
+    const double y = UniformRange(rng, -0.45, 0.45) * 0.6;
+    const Eigen::Vector2d u(x, y);
     EXPECT_LT((cam.Undistort(cam.Distort(u)) - u).norm(), 1e-10);
   }
 }
 
 TEST(Camera, PixelRayPassesThroughProjectedPoint) {
   const Camera cam = TestCamera();
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> ux(-8, 8), uy(0, 25), uz(0, 4);
+  pcg32 rng(11, 1);
   int checked = 0;
   for (int i = 0; i < 500; ++i) {
-    const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+    const double x = UniformRange(rng, -8, 8);
+    const double y = UniformRange(rng, 0, 25);
+    const double z = UniformRange(rng, 0, 4);
+    const Eigen::Vector3d p(x, y, z);
     const auto px = cam.ProjectToPixel(p);
     if (!px || !cam.InImage(*px)) continue;
     const Ray3d ray = cam.RayThroughPixel(*px);

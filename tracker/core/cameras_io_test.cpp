@@ -6,12 +6,12 @@
 
 #include <filesystem>
 #include <functional>
-#include <random>
 #include <string>
 
 #include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/random_streams.h"
 
 namespace lego {
 namespace {
@@ -47,8 +47,7 @@ TEST(CamerasIo, RoundTripEqualsInput) {
   EXPECT_EQ(doc.at("format"), "legotracker.cameras/1");
   const std::vector<Camera> out = CamerasFromJson(doc, "cameras.json");
   ASSERT_EQ(out.size(), in.size());
-  std::mt19937 rng(12345);
-  std::uniform_real_distribution<double> x(-2.0, 2.0), y(0.0, 18.0), z(0.2, 3.0);
+  pcg32 rng(12345, 1);
   for (size_t c = 0; c < in.size(); ++c) {
     SCOPED_TRACE(in[c].name);
     EXPECT_EQ(out[c].name, in[c].name);
@@ -69,7 +68,10 @@ TEST(CamerasIo, RoundTripEqualsInput) {
         1e-15);
     EXPECT_EQ(out[c].cam_from_world.translation, in[c].cam_from_world.translation);
     for (int i = 0; i < 5; ++i) {
-      const Eigen::Vector3d p(x(rng), y(rng), z(rng));
+      const double x = UniformRange(rng, -2.0, 2.0);
+      const double y = UniformRange(rng, 0.0, 18.0);
+      const double z = UniformRange(rng, 0.2, 3.0);
+      const Eigen::Vector3d p(x, y, z);
       const auto a = in[c].ProjectToPixel(p);
       const auto b = out[c].ProjectToPixel(p);
       ASSERT_TRUE(a && b);

@@ -1,5 +1,7 @@
 #include "tracker/core/detections_io.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -21,7 +23,7 @@ std::string CategoryFromCocoId(int id) {
     case 40:
       return "glove";
     default:
-      return "coco_" + std::to_string(id);
+      return fmt::format("coco_{}", id);
   }
 }
 
@@ -38,18 +40,16 @@ void RequireBoxInImage(const JsonView& v, const std::string& key, const PixelBox
                        const VideoExtent& video) {
   if (video.width_px <= 0 || video.height_px <= 0) return;
   if (b.right > 0 && b.left < video.width_px && b.bottom > 0 && b.top < video.height_px) return;
-  v.Fail(key, "expected a box overlapping the " + std::to_string(video.width_px) + "x" +
-                  std::to_string(video.height_px) + " image, got [" + std::to_string(b.left) +
-                  ", " + std::to_string(b.top) + "] - [" + std::to_string(b.right) + ", " +
-                  std::to_string(b.bottom) + "]");
+  v.Fail(key,
+         fmt::format("expected a box overlapping the {}x{} image, got [{:f}, {:f}] - [{:f}, {:f}]",
+                     video.width_px, video.height_px, b.left, b.top, b.right, b.bottom));
 }
 
 void RequireFrameInVideo(const JsonView& v, const std::string& key, int frame,
                          const VideoExtent& video) {
   if (video.frames > 0 && frame >= video.frames) {
-    v.Fail(key, "expected a frame of the video, in [0, " + std::to_string(video.frames - 1) +
-                    "] (it has " + std::to_string(video.frames) + " frames), got " +
-                    std::to_string(frame));
+    v.Fail(key, fmt::format("expected a frame of the video, in [0, {}] (it has {} frames), got {}",
+                            video.frames - 1, video.frames, frame));
   }
 }
 
@@ -61,8 +61,7 @@ Detection DetectionFromJson(const JsonView& v, const VideoExtent& video) {
   Detection d;
   const char* frame_key = v.Has("frame") ? "frame" : "image_id";
   d.frame = v.Int(frame_key);
-  if (d.frame < 0)
-    v.Fail(frame_key, "expected a frame number >= 0, got " + std::to_string(d.frame));
+  if (d.frame < 0) v.Fail(frame_key, fmt::format("expected a frame number >= 0, got {}", d.frame));
   RequireFrameInVideo(v, frame_key, d.frame, video);
   if (v.Has("category")) {
     d.category = NormalizeCategory(v.String("category"));
@@ -71,21 +70,20 @@ Detection DetectionFromJson(const JsonView& v, const VideoExtent& video) {
     d.category = CategoryFromCocoId(v.Int("category_id"));
   }
   const std::vector<double> bbox = v.Doubles("bbox", 4);
-  if (bbox[2] < 0) v.Fail("bbox/2", "expected a width >= 0, got " + std::to_string(bbox[2]));
-  if (bbox[3] < 0) v.Fail("bbox/3", "expected a height >= 0, got " + std::to_string(bbox[3]));
+  if (bbox[2] < 0) v.Fail("bbox/2", fmt::format("expected a width >= 0, got {:f}", bbox[2]));
+  if (bbox[3] < 0) v.Fail("bbox/3", fmt::format("expected a height >= 0, got {:f}", bbox[3]));
   for (int i = 0; i < 4; ++i) {
     if (std::abs(bbox[i]) > kMaxBoxCoordinatePx) {
-      v.Fail("bbox/" + std::to_string(i),
-             "expected a pixel coordinate or size within +-" +
-                 std::to_string(static_cast<int>(kMaxBoxCoordinatePx)) + " px, got " +
-                 std::to_string(bbox[i]));
+      v.Fail(fmt::format("bbox/{}", i),
+             fmt::format("expected a pixel coordinate or size within +-{} px, got {:f}",
+                         static_cast<int>(kMaxBoxCoordinatePx), bbox[i]));
     }
   }
   d.box = {bbox[0], bbox[1], bbox[0] + bbox[2], bbox[1] + bbox[3]};
   RequireBoxInImage(v, "bbox", d.box, video);
   d.score = v.Double("score");
   if (d.score < 0 || d.score > 1) {
-    v.Fail("score", "expected a score in [0, 1], got " + std::to_string(d.score));
+    v.Fail("score", fmt::format("expected a score in [0, 1], got {:f}", d.score));
   }
   return d;
 }
@@ -100,17 +98,15 @@ PixelBox BoxFromJson(const JsonView& v, const VideoExtent& video) {
   for (const auto& [key, value] : {std::pair{"left", b.left}, std::pair{"top", b.top},
                                    std::pair{"right", b.right}, std::pair{"bottom", b.bottom}}) {
     if (std::abs(value) > kMaxBoxCoordinatePx) {
-      v.Fail(key, "expected a pixel coordinate within +-" +
-                      std::to_string(static_cast<int>(kMaxBoxCoordinatePx)) + " px");
+      v.Fail(key, fmt::format("expected a pixel coordinate within +-{} px",
+                              static_cast<int>(kMaxBoxCoordinatePx)));
     }
   }
   if (!(b.right > b.left)) {
-    v.Fail("right", "expected right > left (" + std::to_string(b.left) + "), got " +
-                        std::to_string(b.right));
+    v.Fail("right", fmt::format("expected right > left ({:f}), got {:f}", b.left, b.right));
   }
   if (!(b.bottom > b.top)) {
-    v.Fail("bottom", "expected bottom > top (" + std::to_string(b.top) + "), got " +
-                         std::to_string(b.bottom));
+    v.Fail("bottom", fmt::format("expected bottom > top ({:f}), got {:f}", b.top, b.bottom));
   }
   RequireBoxInImage(v, "", b, video);
   return b;
@@ -185,7 +181,7 @@ StartHint ReadStartHint(const std::string& path, const VideoExtent& video, SideF
   StartHint hint;
   hint.frame = root.Int("frame", 0);
   if (hint.frame < 0)
-    root.Fail("frame", "expected a frame number >= 0, got " + std::to_string(hint.frame));
+    root.Fail("frame", fmt::format("expected a frame number >= 0, got {}", hint.frame));
   RequireFrameInVideo(root, "frame", hint.frame, video);
   // The paper's metadata capitalizes the roles; either spelling, not both.
   auto role = [&](const std::string& lower, const std::string& upper) -> std::optional<PixelBox> {

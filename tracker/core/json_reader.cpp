@@ -1,5 +1,6 @@
 #include "tracker/core/json_reader.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -30,7 +31,7 @@ std::string DescribePosition(const std::string& text, size_t offset) {
       ++column;
     }
   }
-  std::string where = std::to_string(line) + ":" + std::to_string(column);
+  std::string where = fmt::format("{}:{}", line, column);
   const size_t colon = text.rfind(':', offset > 0 ? offset - 1 : 0);
   if (colon != std::string::npos) {
     const size_t close = text.rfind('"', colon);
@@ -125,9 +126,9 @@ class PathTrackingSax {
   void Open(bool array) {
     if (stack_.size() >= kMaxJsonDepth) {
       throw InputError(file_ + ":" + Pointer(),
-                       "nested deeper than " + std::to_string(kMaxJsonDepth) +
-                           " levels; expected at most " + std::to_string(kMaxJsonDepth) +
-                           " nested arrays and objects");
+                       fmt::format("nested deeper than {0} levels; expected at most {0} nested "
+                                   "arrays and objects",
+                                   kMaxJsonDepth));
     }
     stack_.push_back({array, -1, {}});
   }
@@ -136,7 +137,7 @@ class PathTrackingSax {
     std::string p;
     for (const Level& l : stack_) {
       if (l.array) {
-        if (l.index >= 0) p += "/" + std::to_string(l.index);
+        if (l.index >= 0) p += fmt::format("/{}", l.index);
       } else if (!l.key.empty()) {
         std::string k;
         for (char c : l.key) k += c == '~' ? "~0" : (c == '/' ? "~1" : std::string(1, c));
@@ -168,9 +169,9 @@ void RequireJsonDepthWithinLimit(const nlohmann::json& doc, const std::string& f
     pending.pop_back();
     if (!value->is_structured()) continue;
     if (depth > kMaxJsonDepth) {
-      throw InputError(file, "nested deeper than " + std::to_string(kMaxJsonDepth) +
-                                 " levels; expected at most " + std::to_string(kMaxJsonDepth) +
-                                 " nested arrays and objects");
+      throw InputError(file, fmt::format("nested deeper than {0} levels; expected at most {0} "
+                                         "nested arrays and objects",
+                                         kMaxJsonDepth));
     }
     for (const auto& child : *value) pending.push_back({&child, depth + 1});
   }
@@ -194,7 +195,7 @@ void WriteTextFileAtomic(const std::string& path, const std::string& text) {
   std::error_code ec;
   // A failure here shows up as the open failure below, with the path.
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  const fs::path temp = target.string() + ".tmp" + std::to_string(::getpid());
+  const fs::path temp = fmt::format("{}.tmp{}", target.string(), ::getpid());
   const SignalCleanupRegistration cleanup(temp.string());
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
@@ -255,9 +256,9 @@ JsonView JsonView::Array(const std::string& key) const {
 
 JsonView JsonView::Element(size_t index) const {
   if (!value_->is_array() || index >= value_->size()) {
-    throw InputError(Where(), "expected an array with an element " + std::to_string(index));
+    throw InputError(Where(), fmt::format("expected an array with an element {}", index));
   }
-  return JsonView((*value_)[index], file_, path_ + "/" + std::to_string(index));
+  return JsonView((*value_)[index], file_, fmt::format("{}/{}", path_, index));
 }
 
 size_t JsonView::Size() const { return value_->size(); }
@@ -276,13 +277,13 @@ double JsonView::Double(const std::string& key, double default_value) const {
 
 double JsonView::PositiveDouble(const std::string& key) const {
   const double v = Double(key);
-  if (!(v > 0)) Fail(key, "expected a number > 0, got " + std::to_string(v));
+  if (!(v > 0)) Fail(key, fmt::format("expected a number > 0, got {:f}", v));
   return v;
 }
 
 double JsonView::NonNegativeDouble(const std::string& key) const {
   const double v = Double(key);
-  if (v < 0) Fail(key, "expected a number >= 0, got " + std::to_string(v));
+  if (v < 0) Fail(key, fmt::format("expected a number >= 0, got {:f}", v));
   return v;
 }
 
@@ -298,8 +299,7 @@ int JsonView::Int(const std::string& key) const {
                         ? j.get<uint64_t>() <= static_cast<uint64_t>(INT_MAX)
                         : j.get<int64_t>() >= INT_MIN && j.get<int64_t>() <= INT_MAX;
   if (!fits) {
-    Fail(key, "expected an integer in [" + std::to_string(INT_MIN) + ", " +
-                  std::to_string(INT_MAX) + "], got " + j.dump());
+    Fail(key, fmt::format("expected an integer in [{}, {}], got {}", INT_MIN, INT_MAX, j.dump()));
   }
   return j.get<int>();
 }
@@ -310,7 +310,7 @@ int JsonView::Int(const std::string& key, int default_value) const {
 
 int JsonView::PositiveInt(const std::string& key) const {
   const int v = Int(key);
-  if (v <= 0) Fail(key, "expected an integer > 0, got " + std::to_string(v));
+  if (v <= 0) Fail(key, fmt::format("expected an integer > 0, got {}", v));
   return v;
 }
 
@@ -332,13 +332,13 @@ std::string JsonView::String(const std::string& key, const std::string& default_
 }
 
 std::vector<double> JsonView::Doubles(const std::string& key, size_t expected_size) const {
-  const std::string expected = "an array of " + std::to_string(expected_size) + " finite numbers";
+  const std::string expected = fmt::format("an array of {} finite numbers", expected_size);
   const auto& j = Member(key, expected.c_str());
   if (!j.is_array() || j.size() != expected_size) Fail(key, "expected " + expected);
   std::vector<double> out;
   for (size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) {
-      Fail(key + "/" + std::to_string(i), "expected a finite number");
+      Fail(fmt::format("{}/{}", key, i), "expected a finite number");
     }
     out.push_back(j[i].get<double>());
   }
@@ -356,11 +356,11 @@ Eigen::Matrix3d JsonView::Matrix3(const std::string& key) const {
   Eigen::Matrix3d m;
   for (size_t r = 0; r < 3; ++r) {
     const auto& row = rows.value()[r];
-    const std::string row_key = key + "/" + std::to_string(r);
+    const std::string row_key = fmt::format("{}/{}", key, r);
     if (!row.is_array() || row.size() != 3) Fail(row_key, "expected a row of 3 numbers");
     for (size_t c = 0; c < 3; ++c) {
       if (!row[c].is_number() || !std::isfinite(row[c].get<double>())) {
-        Fail(row_key + "/" + std::to_string(c), "expected a finite number");
+        Fail(fmt::format("{}/{}", row_key, c), "expected a finite number");
       }
       m(r, c) = row[c].get<double>();
     }

@@ -1,5 +1,7 @@
 #include "tracker/core/openpose_io.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -74,11 +76,11 @@ constexpr long long kMaxFrame = 10'000'000;
 double NumberAt(const JsonView& array, size_t index) {
   const nlohmann::json& j = array.value()[index];
   if (!j.is_number()) {
-    array.Fail(std::to_string(index),
-               std::string("expected a finite number, got ") + j.type_name());
+    array.Fail(fmt::format("{}", index),
+               fmt::format("expected a finite number, got {}", j.type_name()));
   }
   const double v = j.get<double>();
-  if (!std::isfinite(v)) array.Fail(std::to_string(index), "expected a finite number");
+  if (!std::isfinite(v)) array.Fail(fmt::format("{}", index), "expected a finite number");
   return v;
 }
 
@@ -93,10 +95,9 @@ PersonPose PersonFromTriples(const JsonView& v, Layout layout, double coco17_con
     const double y = NumberAt(v, 3 * s + 1);
     const double c = NumberAt(v, 3 * s + 2);
     if (c < 0) {
-      v.Fail(std::to_string(3 * s + 2),
-             std::string(layout == Layout::kCoco17 ? "expected a visibility"
-                                                   : "expected a confidence") +
-                 " >= 0, got " + std::to_string(c));
+      v.Fail(fmt::format("{}", 3 * s + 2),
+             fmt::format("expected a {} >= 0, got {:f}",
+                         layout == Layout::kCoco17 ? "visibility" : "confidence", c));
     }
     const int d = to_coco18[s];
     if (d < 0) continue;
@@ -117,9 +118,9 @@ PersonPose PersonFromOpenPose(const JsonView& person) {
     layout = Layout::kBody25;
   } else {
     throw InputError(kp.Where(),
-                     "expected 54 numbers (COCO-18: 18 [x, y, confidence] triples) or "
-                     "75 (BODY_25: 25 triples), got " +
-                         std::to_string(kp.Size()));
+                     fmt::format("expected 54 numbers (COCO-18: 18 [x, y, confidence] triples) or "
+                                 "75 (BODY_25: 25 triples), got {}",
+                                 kp.Size()));
   }
   return PersonFromTriples(kp, layout, 0);
 }
@@ -147,8 +148,9 @@ class FrameCollector {
   void Add(PoseFrame frame, const std::string& where) {
     auto [it, inserted] = frames_.try_emplace(frame.frame, where, PoseFrame{});
     if (!inserted) {
-      throw InputError(where, "duplicate frame " + std::to_string(frame.frame) + " (also in " +
-                                  it->second.first + "); expected each frame once");
+      throw InputError(where,
+                       fmt::format("duplicate frame {} (also in {}); expected each frame once",
+                                   frame.frame, it->second.first));
     }
     it->second.second = std::move(frame);
   }
@@ -178,15 +180,15 @@ long long MaxFrame(const VideoExtent& video) {
 }
 
 std::string FrameRangeText(const VideoExtent& video) {
-  return video.frames > 0 ? "a frame of the video, in [0, " + std::to_string(video.frames - 1) +
-                                "] (it has " + std::to_string(video.frames) + " frames)"
-                          : "a frame number in [0, " + std::to_string(kMaxFrame) + "]";
+  return video.frames > 0 ? fmt::format("a frame of the video, in [0, {}] (it has {} frames)",
+                                        video.frames - 1, video.frames)
+                          : fmt::format("a frame number in [0, {}]", kMaxFrame);
 }
 
 int FrameNumber(const JsonView& v, const std::string& key, const VideoExtent& video) {
   const int n = v.Int(key);
   if (n < 0 || n > MaxFrame(video)) {
-    v.Fail(key, "expected " + FrameRangeText(video) + ", got " + std::to_string(n));
+    v.Fail(key, fmt::format("expected {}, got {}", FrameRangeText(video), n));
   }
   return n;
 }
@@ -213,8 +215,8 @@ long long FrameFromFileName(const std::string& file_name) {
 
 int CheckedFileFrame(long long n, const std::string& file, const VideoExtent& video) {
   if (n > MaxFrame(video)) {
-    throw InputError(file, "frame number " + std::to_string(n) + " in the file name; expected " +
-                               FrameRangeText(video));
+    throw InputError(file, fmt::format("frame number {} in the file name; expected {}", n,
+                                       FrameRangeText(video)));
   }
   return static_cast<int>(n);
 }
@@ -288,9 +290,9 @@ std::vector<PoseFrame> ReadCoco17Results(const JsonView& root, const VideoExtent
     const JsonView kp = r.Array("keypoints");
     if (kp.Size() != 3 * 17) {
       throw InputError(kp.Where(),
-                       "expected 51 numbers (COCO-17: 17 [x, y, visibility] "
-                       "triples), got " +
-                           std::to_string(kp.Size()));
+                       fmt::format("expected 51 numbers (COCO-17: 17 [x, y, visibility] "
+                                   "triples), got {}",
+                                   kp.Size()));
     }
     frames.AddPerson(frame, PersonFromTriples(kp, Layout::kCoco17, score > 0 ? score : 1.0));
   }
@@ -387,9 +389,7 @@ void WriteOpenPoseFile(const std::string& path, const std::vector<PoseFrame>& fr
 }
 
 std::string OpenPoseFrameFileName(const std::string& name, int frame) {
-  char digits[32];
-  std::snprintf(digits, sizeof(digits), "%012d", frame);
-  return name + "_" + digits + "_keypoints.json";
+  return fmt::format("{}_{:012d}_keypoints.json", name, frame);
 }
 
 void WriteOpenPoseFolder(const std::string& dir, const std::string& name,

@@ -6,12 +6,12 @@
 #include <array>
 #include <filesystem>
 #include <map>
-#include <random>
 #include <string>
 
 #include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/random_streams.h"
 
 namespace lego {
 namespace {
@@ -25,8 +25,7 @@ constexpr int kRHip = CocoIndex(CocoJoint::kRightHip);
 
 // Frames 0, 1, 3 with a few people; frame 2 absent, some joints not found.
 std::vector<PoseFrame> TestFrames() {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> px(0, 1920), conf(0.05, 1.0);
+  pcg32 rng(7, 1);
   std::vector<PoseFrame> frames;
   for (int f : {0, 1, 3}) {
     PoseFrame frame;
@@ -35,8 +34,10 @@ std::vector<PoseFrame> TestFrames() {
       PersonPose person;
       for (int j = 0; j < kNumCocoJoints; ++j) {
         if ((j + p + f) % 5 == 0) continue;  // not found
-        person.joints[j].px = {px(rng), px(rng)};
-        person.joints[j].confidence = conf(rng);
+        const double x = UniformRange(rng, 0, 1920);
+        const double y = UniformRange(rng, 0, 1920);
+        person.joints[j].px = {x, y};
+        person.joints[j].confidence = UniformRange(rng, 0.05, 1.0);
       }
       frame.people.push_back(person);
     }

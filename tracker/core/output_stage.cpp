@@ -1,5 +1,6 @@
 #include "tracker/core/output_stage.h"
 
+#include <fmt/format.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -66,9 +67,8 @@ OutputStage::OutputStage(const std::string& out_dir) : out_dir_(out_dir) {
   RemoveStaleStages(out_dir_);
   // Unique per process and per stage, so two stages on one folder never share.
   static std::atomic<int> counter{0};
-  stage_dir_ = (fs::path(out_dir_) /
-                (kStagingPrefix + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
-                   .string();
+  stage_dir_ =
+      (fs::path(out_dir_) / fmt::format("{}{}-{}", kStagingPrefix, ::getpid(), counter++)).string();
   std::error_code ec;
   fs::remove_all(stage_dir_, ec);
   cleanup_ = std::make_unique<SignalCleanupRegistration>(stage_dir_);
@@ -128,9 +128,8 @@ std::string FileSetStage::Path(const std::string& final_path) {
   Entry e;
   e.final_path = final_path;
   // Hidden, and with the final extension (writers pick the format by it).
-  e.temp = (target.parent_path() /
-            ("." + target.stem().string() + ".partial-" + std::to_string(::getpid()) + "-" +
-             std::to_string(counter++) + target.extension().string()))
+  e.temp = (target.parent_path() / fmt::format(".{}.partial-{}-{}{}", target.stem().string(),
+                                               ::getpid(), counter++, target.extension().string()))
                .string();
   e.cleanup = std::make_unique<SignalCleanupRegistration>(e.temp);
   {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #ifndef LEGO_PARALLEL_STD_THREADS
+#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -26,8 +27,8 @@ int ProcessThreadLimit() {
 
 int ResolveThreadCount(int requested) {
   if (requested == 0 || requested < -1)
-    throw std::invalid_argument("ParallelRunner: num_threads must be -1 or >= 1, got " +
-                                std::to_string(requested));
+    throw std::invalid_argument(
+        fmt::format("ParallelRunner: num_threads must be -1 or >= 1, got {}", requested));
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   return requested == -1 ? cores : requested;
 }

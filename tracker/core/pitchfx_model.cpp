@@ -1,5 +1,7 @@
 #include "tracker/core/pitchfx_model.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -113,18 +115,18 @@ PitchFx9 FitPitchFxToPositions(const std::vector<double>& times,
                                const std::vector<Eigen::Vector3d>& positions, double y0) {
   const char* kWhere = "FitPitchFxToPositions";
   if (times.size() != positions.size()) {
-    throw InputError(kWhere, "times (" + std::to_string(times.size()) + ") and positions (" +
-                                 std::to_string(positions.size()) + ") differ in size");
+    throw InputError(kWhere, fmt::format("times ({}) and positions ({}) differ in size",
+                                         times.size(), positions.size()));
   }
   const int n = static_cast<int>(times.size());
   if (n < 3) {
-    throw InputError(kWhere, "need at least 3 samples, got " + std::to_string(n));
+    throw InputError(kWhere, fmt::format("need at least 3 samples, got {}", n));
   }
   if (!std::isfinite(y0)) throw InputError(kWhere, "y0 must be finite");
   double t_mean = 0;
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(times[i]) || !positions[i].allFinite()) {
-      throw InputError(kWhere, "sample " + std::to_string(i) + " is not finite");
+      throw InputError(kWhere, fmt::format("sample {} is not finite", i));
     }
     t_mean += times[i];
   }

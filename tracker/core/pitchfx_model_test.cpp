@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -173,14 +173,15 @@ TEST(FitPitchFxToPositions, NoiseAveragesOut) {
   // Mean of the fit over noise is unbiased; with 1 mm noise and 60 samples the
   // speed error is far below 0.1 m/s (sigma_v ~ sigma / (T sqrt(n)) ~ 1e-3 m/s scale).
   const PitchFx9 truth = Fastball();
-  std::mt19937 rng(3);
-  std::normal_distribution<double> noise(0, 0.001);
+  pcg32 rng(3, 1);
   std::vector<double> times;
   std::vector<Eigen::Vector3d> positions;
   for (int i = 0; i < 60; ++i) {
     times.push_back(truth.t0_s - 0.05 + i / 150.0);
-    positions.push_back(truth.PositionAt(times.back()) +
-                        Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+    const double nx = 0.001 * StandardNormal(rng);
+    const double ny = 0.001 * StandardNormal(rng);
+    const double nz = 0.001 * StandardNormal(rng);
+    positions.push_back(truth.PositionAt(times.back()) + Eigen::Vector3d(nx, ny, nz));
   }
   const PitchFx9 fit = FitPitchFxToPositions(times, positions);
   EXPECT_NEAR(fit.StartSpeed(), truth.StartSpeed(), 0.05);

@@ -4,7 +4,8 @@
 // comes from a pcg32 whose state and stream are derived from the scene seed
 // and a purpose/entity/frame key with these mixers, so a result depends only
 // on that key, never on thread count or the order of other draws. Both are
-// fixed arithmetic, identical on every platform and build.
+// fixed arithmetic, identical on every platform and build. Tests draw their
+// random inputs from explicitly seeded pcg32s with the same helpers.
 
 #include <cmath>
 #include <cstdint>
@@ -38,6 +39,20 @@ inline double Uniform01(pcg32& rng) {
   const uint64_t hi = rng() >> 5;  // 27 bits
   const uint64_t lo = rng() >> 6;  // 26 bits
   return static_cast<double>((hi << 26) | lo) * (1.0 / 9007199254740992.0);
+}
+
+// Uniform double in [lo, hi): lo + (hi - lo) * Uniform01 (two draws).
+inline double UniformRange(pcg32& rng, double lo, double hi) {
+  return lo + (hi - lo) * Uniform01(rng);
+}
+
+// Uniform integer in [lo, hi], both ends included (lo <= hi, hi - lo <
+// 2^32 - 1): pcg32's own bounded draw, which rejects instead of taking a
+// modulo, so it is unbiased and, unlike the standard library's integer
+// distribution, the same everywhere (one or, rarely, more draws).
+inline int UniformInt(pcg32& rng, int lo, int hi) {
+  const auto span = static_cast<uint32_t>(static_cast<int64_t>(hi) - lo) + 1u;
+  return static_cast<int>(static_cast<int64_t>(lo) + rng(span));
 }
 
 // Standard normal by Box-Muller (four draws; our own formula, so the bytes do

@@ -1,5 +1,6 @@
 #include "tracker/core/video_reader.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -49,8 +50,8 @@ std::vector<cv::Mat> ReadVideo(const std::string& path, bool grey, VideoInfo* in
   if (frames.empty()) throw InputError(path, "video has no decodable frames");
   const int decoded = static_cast<int>(frames.size());
   if (declared > 0 && decoded + 1 < declared) {
-    const std::string what = "decoded " + std::to_string(decoded) + " of the " +
-                             std::to_string(declared) + " frames its container declares";
+    const std::string what =
+        fmt::format("decoded {} of the {} frames its container declares", decoded, declared);
     if (!options.allow_truncated) {
       throw InputError(path, what +
                                  "; the file is cut short or damaged (expected every "

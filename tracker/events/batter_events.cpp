@@ -1,5 +1,7 @@
 #include "tracker/events/batter_events.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,8 +14,6 @@
 namespace lego {
 
 namespace {
-
-std::string Str(double v) { return std::to_string(v); }
 
 // The median over `joints` of the x-gradient at each series index; nullopt
 // where fewer than half of them have a gradient.
@@ -161,51 +161,51 @@ std::optional<int> FitRestThenAccelerationOnset(const std::vector<double>& x,
 void BatterEventsOptions::Check() const {
   const OptionCheck require("BatterEventsOptions");
   require(std::isfinite(gradient_threshold_px) && gradient_threshold_px > 0,
-          "gradient_threshold_px", "finite and > 0, got " + Str(gradient_threshold_px));
+          "gradient_threshold_px", fmt::format("finite and > 0, got {:f}", gradient_threshold_px));
   require(std::isfinite(threshold_step_px) && threshold_step_px > 0, "threshold_step_px",
-          "finite and > 0, got " + Str(threshold_step_px));
-  require(std::isfinite(min_gradient_threshold_px) && min_gradient_threshold_px > 0 &&
-              min_gradient_threshold_px <= gradient_threshold_px,
-          "min_gradient_threshold_px",
-          "finite, > 0 and <= gradient_threshold_px, got " + Str(min_gradient_threshold_px));
+          fmt::format("finite and > 0, got {:f}", threshold_step_px));
+  require(
+      std::isfinite(min_gradient_threshold_px) && min_gradient_threshold_px > 0 &&
+          min_gradient_threshold_px <= gradient_threshold_px,
+      "min_gradient_threshold_px",
+      fmt::format("finite, > 0 and <= gradient_threshold_px, got {:f}", min_gradient_threshold_px));
   require(first_step_method == FirstStepMethod::kGradientThreshold ||
               first_step_method == FirstStepMethod::kDisplacementOnset,
           "first_step_method", "one of kGradientThreshold, kDisplacementOnset");
   require(std::isfinite(leave_body_heights) && leave_body_heights > 0, "leave_body_heights",
-          "finite and > 0, got " + Str(leave_body_heights));
-  require(onset_window >= 2, "onset_window", ">= 2, got " + std::to_string(onset_window));
-  require(min_run_frames >= 1, "min_run_frames", ">= 1, got " + std::to_string(min_run_frames));
+          fmt::format("finite and > 0, got {:f}", leave_body_heights));
+  require(onset_window >= 2, "onset_window", fmt::format(">= 2, got {}", onset_window));
+  require(min_run_frames >= 1, "min_run_frames", fmt::format(">= 1, got {}", min_run_frames));
   require(!gradient_joints.empty(), "gradient_joints", "non-empty");
   for (int j : gradient_joints) {
-    require(j >= 0 && j < 12, "gradient_joints", "slots in [0, 12), got " + std::to_string(j));
+    require(j >= 0 && j < 12, "gradient_joints", fmt::format("slots in [0, 12), got {}", j));
   }
   require(!displacement_joints.empty(), "displacement_joints", "non-empty");
   for (int j : displacement_joints) {
-    require(j >= 0 && j < 12, "displacement_joints", "slots in [0, 12), got " + std::to_string(j));
+    require(j >= 0 && j < 12, "displacement_joints", fmt::format("slots in [0, 12), got {}", j));
   }
   require(run_direction == RunDirection::kEither || run_direction == RunDirection::kPositiveX ||
               run_direction == RunDirection::kNegativeX || run_direction == RunDirection::kInfer,
           "run_direction", "one of kEither, kPositiveX, kNegativeX, kInfer");
   require(first_step_after_release_min >= 0, "first_step_after_release_min",
-          ">= 0, got " + std::to_string(first_step_after_release_min));
+          fmt::format(">= 0, got {}", first_step_after_release_min));
   require(first_step_after_release_max >= first_step_after_release_min,
           "first_step_after_release_max",
-          ">= first_step_after_release_min, got " + std::to_string(first_step_after_release_max));
+          fmt::format(">= first_step_after_release_min, got {}", first_step_after_release_max));
   require(leg_lift_before_release >= 0, "leg_lift_before_release",
-          ">= 0, got " + std::to_string(leg_lift_before_release));
+          fmt::format(">= 0, got {}", leg_lift_before_release));
   require(leg_lift_before_first_step >= 0, "leg_lift_before_first_step",
-          ">= 0, got " + std::to_string(leg_lift_before_first_step));
+          fmt::format(">= 0, got {}", leg_lift_before_first_step));
   require(first_step_default_after_release >= 0, "first_step_default_after_release",
-          ">= 0, got " + std::to_string(first_step_default_after_release));
+          fmt::format(">= 0, got {}", first_step_default_after_release));
   require(leg_lift_after_release_max >= 0, "leg_lift_after_release_max",
-          ">= 0, got " + std::to_string(leg_lift_after_release_max));
-  require(rest_before_lift >= 0, "rest_before_lift",
-          ">= 0, got " + std::to_string(rest_before_lift));
-  require(foot_down_range >= 1, "foot_down_range", ">= 1, got " + std::to_string(foot_down_range));
+          fmt::format(">= 0, got {}", leg_lift_after_release_max));
+  require(rest_before_lift >= 0, "rest_before_lift", fmt::format(">= 0, got {}", rest_before_lift));
+  require(foot_down_range >= 1, "foot_down_range", fmt::format(">= 1, got {}", foot_down_range));
   require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
           "leg_height", "one of kMeanOfBothLegs, kHigherLeg");
   require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
-          "finite and > 0, got " + Str(reference_fps));
+          fmt::format("finite and > 0, got {:f}", reference_fps));
 }
 
 std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batter,

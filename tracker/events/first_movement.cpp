@@ -1,5 +1,7 @@
 #include "tracker/events/first_movement.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
@@ -39,27 +41,25 @@ void FirstMovementOptions::Check() const {
   const OptionCheck require("FirstMovementOptions");
   fmoc.Check();
   require(std::isfinite(leg_radius_factor) && leg_radius_factor > 0, "leg_radius_factor",
-          "finite and > 0, got " + std::to_string(leg_radius_factor));
-  require(theta_min_length >= 1, "theta_min_length",
-          ">= 1, got " + std::to_string(theta_min_length));
+          fmt::format("finite and > 0, got {:f}", leg_radius_factor));
+  require(theta_min_length >= 1, "theta_min_length", fmt::format(">= 1, got {}", theta_min_length));
   require(theta_max_apart >= theta_min_length, "theta_max_apart",
-          ">= theta_min_length (" + std::to_string(theta_min_length) + "), got " +
-              std::to_string(theta_max_apart));
+          fmt::format(">= theta_min_length ({}), got {}", theta_min_length, theta_max_apart));
   require(refine_half_window >= 0, "refine_half_window",
-          ">= 0, got " + std::to_string(refine_half_window));
+          fmt::format(">= 0, got {}", refine_half_window));
   require(peak_fit_half_window >= 0, "peak_fit_half_window",
-          ">= 0, got " + std::to_string(peak_fit_half_window));
+          fmt::format(">= 0, got {}", peak_fit_half_window));
   require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
           "leg_height", "one of kMeanOfBothLegs, kHigherLeg");
   require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
-          "finite and > 0, got " + std::to_string(reference_fps));
+          fmt::format("finite and > 0, got {:f}", reference_fps));
 }
 
 FmocOptions FirstMovementFmocOptions(const FirstMovementOptions& options, double fps) {
   options.Check();
   if (!std::isfinite(fps) || fps <= 0) {
     throw InputError("FirstMovementFmocOptions(fps)",
-                     "must be finite and > 0, got " + std::to_string(fps));
+                     fmt::format("must be finite and > 0, got {:f}", fps));
   }
   FmocOptions out = options.fmoc;
   out.k = ScaleFrameCount(options.fmoc.k, fps, options.reference_fps, 1);
@@ -116,9 +116,8 @@ FirstMovementResult DetectFirstMovement(
   for (size_t t = 0; t < candidates_per_frame.size(); ++t) {
     for (const MotionCandidate& c : candidates_per_frame[t]) {
       if (c.frame != static_cast<int>(t)) {
-        throw InputError("DetectFirstMovement(candidates_per_frame[" + std::to_string(t) + "])",
-                         "expected candidates of frame " + std::to_string(t) + ", got frame " +
-                             std::to_string(c.frame));
+        throw InputError(fmt::format("DetectFirstMovement(candidates_per_frame[{}])", t),
+                         fmt::format("expected candidates of frame {}, got frame {}", t, c.frame));
       }
     }
   }

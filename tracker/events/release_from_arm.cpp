@@ -1,5 +1,7 @@
 #include "tracker/events/release_from_arm.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -74,14 +76,14 @@ std::optional<WristSpeedPeak> FindPeak(const BodyJointSeries& s, int slot, int e
 void ReleaseFromArmOptions::Check() const {
   const OptionCheck require("ReleaseFromArmOptions");
   require(reliability_half_window >= 1, "reliability_half_window",
-          ">= 1, got " + std::to_string(reliability_half_window));
+          fmt::format(">= 1, got {}", reliability_half_window));
   require(std::isfinite(min_found_fraction) && min_found_fraction > 0 && min_found_fraction <= 1,
-          "min_found_fraction", "in (0, 1], got " + std::to_string(min_found_fraction));
+          "min_found_fraction", fmt::format("in (0, 1], got {:f}", min_found_fraction));
   require(std::isfinite(min_peak_speed_forearms_per_s) && min_peak_speed_forearms_per_s >= 0,
           "min_peak_speed_forearms_per_s",
-          "finite and >= 0, got " + std::to_string(min_peak_speed_forearms_per_s));
+          fmt::format("finite and >= 0, got {:f}", min_peak_speed_forearms_per_s));
   require(std::isfinite(reference_fps) && reference_fps > 0, "reference_fps",
-          "finite and > 0, got " + std::to_string(reference_fps));
+          fmt::format("finite and > 0, got {:f}", reference_fps));
 }
 
 ReleaseFromArm EstimateReleaseFromArm(const BodyJointSeries& pitcher,

@@ -1,11 +1,11 @@
 #include "tracker/fit3d/pitchfx_fit.h"
 
 #include <ceres/ceres.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 
@@ -17,40 +17,37 @@
 namespace lego {
 namespace {
 
-std::string Fixed(double v, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof(text), "%.*f", digits, v);
-  return text;
-}
-
 // Why a converged fit is no pitch ("" when it is plausible).
 std::string ImplausibleFitReason(const PitchFxFitResult& r, const std::vector<int>& outliers,
                                  const PitchFxFitOptions& o) {
   const double mph = MpsToMph(r.release_speed_mps);
   if (!(mph >= o.min_release_speed_mph && mph <= o.max_release_speed_mph)) {
-    return "implausible fit: release speed " + Fixed(mph, 1) + " mph outside [" +
-           Fixed(o.min_release_speed_mph, 0) + ", " + Fixed(o.max_release_speed_mph, 0) +
-           "] (fit.min_release_speed_mph, fit.max_release_speed_mph)";
+    return fmt::format(
+        "implausible fit: release speed {:.1f} mph outside [{:.0f}, {:.0f}] "
+        "(fit.min_release_speed_mph, fit.max_release_speed_mph)",
+        mph, o.min_release_speed_mph, o.max_release_speed_mph);
   }
   for (size_t b = 0; b < outliers.size(); ++b) {
     const int n = r.observations_per_block[b];
     if (n > 0 && outliers[b] > o.max_outlier_share * n) {
-      return "implausible fit: " + std::to_string(outliers[b]) + " of block " + std::to_string(b) +
-             "'s " + std::to_string(n) + " observations are outliers (over " +
-             Fixed(3 * o.huber_px, 1) + " px), more than fit.max_outlier_share " +
-             Fixed(o.max_outlier_share, 2);
+      return fmt::format(
+          "implausible fit: {} of block {}'s {} observations are outliers (over {:.1f} px), more "
+          "than fit.max_outlier_share {:.2f}",
+          outliers[b], b, n, 3 * o.huber_px, o.max_outlier_share);
     }
   }
   const Eigen::Vector3d at_release = r.pitchfx.PositionAt(r.release_time_s);
   if (!(std::abs(at_release.x()) <= o.max_release_side_m)) {
-    return "implausible fit: release " + Fixed(at_release.x(), 2) +
-           " m beside the plate's centre line, beyond fit.max_release_side_m " +
-           Fixed(o.max_release_side_m, 2);
+    return fmt::format(
+        "implausible fit: release {:.2f} m beside the plate's centre line, beyond "
+        "fit.max_release_side_m {:.2f}",
+        at_release.x(), o.max_release_side_m);
   }
   if (!(at_release.z() >= o.min_release_height_m && at_release.z() <= o.max_release_height_m)) {
-    return "implausible fit: release height " + Fixed(at_release.z(), 2) + " m outside [" +
-           Fixed(o.min_release_height_m, 2) + ", " + Fixed(o.max_release_height_m, 2) +
-           "] (fit.min_release_height_m, fit.max_release_height_m)";
+    return fmt::format(
+        "implausible fit: release height {:.2f} m outside [{:.2f}, {:.2f}] "
+        "(fit.min_release_height_m, fit.max_release_height_m)",
+        at_release.z(), o.min_release_height_m, o.max_release_height_m);
   }
   return "";
 }
@@ -107,11 +104,10 @@ void ValidateObservations(const std::vector<BlockObservation>& observations,
                           const std::vector<Camera>& cameras) {
   for (size_t i = 0; i < observations.size(); ++i) {
     const BlockObservation& o = observations[i];
-    const std::string where = "observations[" + std::to_string(i) + "]";
+    const std::string where = fmt::format("observations[{}]", i);
     if (o.block < 0 || o.block >= static_cast<int>(cameras.size())) {
-      throw InputError(where + ".block", "expected a camera index in [0, " +
-                                             std::to_string(cameras.size()) + "), got " +
-                                             std::to_string(o.block));
+      throw InputError(where + ".block", fmt::format("expected a camera index in [0, {}), got {}",
+                                                     cameras.size(), o.block));
     }
     if (!std::isfinite(o.time_s) || !o.pixel.allFinite()) {
       throw InputError(where, "time_s and pixel must be finite");
@@ -303,7 +299,7 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
   result.release_speed_mps = kNaN;
   if (observations.size() < 5) {
     result.reason =
-        "need at least 5 observations for 9 parameters, got " + std::to_string(observations.size());
+        fmt::format("need at least 5 observations for 9 parameters, got {}", observations.size());
     return result;
   }
   if (initial_guess) {
@@ -384,8 +380,7 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
   const std::optional<PitchFx9> at_y0 = fit.ReferencedAtY(options.y0_m);
   if (!at_y0) {
     result.pitchfx = fit;
-    result.reason =
-        "the fitted trajectory never reaches y0 = " + std::to_string(options.y0_m) + " m";
+    result.reason = fmt::format("the fitted trajectory never reaches y0 = {:f} m", options.y0_m);
     return result;
   }
   result.pitchfx = *at_y0;

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -94,9 +94,12 @@ TEST(PitchFxFit, GaussianNoiseKeepsStartSpeedWithinATenthOfAMph) {
   const std::vector<Camera> cams = Rig();
   const PitchFx9 truth = Truth();
   std::vector<BlockObservation> obs = Observe(cams, truth);
-  std::mt19937 rng(20240611);
-  std::normal_distribution<double> noise(0.0, 0.5);
-  for (BlockObservation& o : obs) o.pixel += Eigen::Vector2d(noise(rng), noise(rng));
+  pcg32 rng(20240611, 1);
+  for (BlockObservation& o : obs) {
+    const double nx = 0.5 * StandardNormal(rng);
+    const double ny = 0.5 * StandardNormal(rng);
+    o.pixel += Eigen::Vector2d(nx, ny);
+  }
   const PitchFxFitResult r = FitPitchFx(obs, cams);
   ASSERT_TRUE(r.ok) << r.reason;
   const double err_mph = MpsToMph(std::abs(r.pitchfx.StartSpeed() - truth.StartSpeed()));
@@ -112,14 +115,14 @@ TEST(PitchFxFit, RobustLossSurvivesTenPercentOutliers) {
   const std::vector<Camera> cams = Rig();
   const PitchFx9 truth = Truth();
   std::vector<BlockObservation> obs = Observe(cams, truth);
-  std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, 0.5);
-  std::uniform_real_distribution<double> angle(0.0, 2 * kPi);
+  pcg32 rng(7, 1);
   int outliers = 0;
   for (size_t i = 0; i < obs.size(); ++i) {
-    obs[i].pixel += Eigen::Vector2d(noise(rng), noise(rng));
+    const double nx = 0.5 * StandardNormal(rng);
+    const double ny = 0.5 * StandardNormal(rng);
+    obs[i].pixel += Eigen::Vector2d(nx, ny);
     if (i % 10 == 3) {  // every tenth observation 50 px off in a random direction
-      const double a = angle(rng);
+      const double a = UniformRange(rng, 0.0, 2 * kPi);
       obs[i].pixel += 50.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
       ++outliers;
     }

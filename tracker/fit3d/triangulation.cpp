@@ -1,5 +1,7 @@
 #include "tracker/fit3d/triangulation.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -42,7 +44,7 @@ std::vector<Ray3d> NormalizedRays(const std::vector<Ray3d>& rays) {
   for (size_t i = 0; i < unit.size(); ++i) {
     const double norm = unit[i].direction.norm();
     if (!unit[i].origin.allFinite() || !unit[i].direction.allFinite() || !(norm > 0)) {
-      throw InputError("TriangulateRays: rays[" + std::to_string(i) + "]",
+      throw InputError(fmt::format("TriangulateRays: rays[{}]", i),
                        "origin and direction must be finite and the direction non-zero");
     }
     unit[i].direction /= norm;
@@ -55,7 +57,7 @@ std::vector<Ray3d> NormalizedRays(const std::vector<Ray3d>& rays) {
 void TriangulationOptions::Check() const {
   if (!(min_angle_deg >= 0 && min_angle_deg < 90)) {
     throw InputError("TriangulationOptions.min_angle_deg",
-                     "must lie in [0, 90), got " + std::to_string(min_angle_deg));
+                     fmt::format("must lie in [0, 90), got {:f}", min_angle_deg));
   }
 }
 
@@ -106,15 +108,14 @@ TriangulatedPoint TriangulatePixels(const std::vector<Camera>& cameras,
                                     const TriangulationOptions& options) {
   options.Check();
   if (cameras.size() != pixels.size()) {
-    throw InputError("TriangulatePixels", "cameras (" + std::to_string(cameras.size()) +
-                                              ") and pixels (" + std::to_string(pixels.size()) +
-                                              ") differ in size");
+    throw InputError("TriangulatePixels", fmt::format("cameras ({}) and pixels ({}) differ in size",
+                                                      cameras.size(), pixels.size()));
   }
   std::vector<Ray3d> rays;
   rays.reserve(cameras.size());
   for (size_t i = 0; i < cameras.size(); ++i) {
     if (!pixels[i].allFinite()) {
-      throw InputError("TriangulatePixels: pixels[" + std::to_string(i) + "]", "must be finite");
+      throw InputError(fmt::format("TriangulatePixels: pixels[{}]", i), "must be finite");
     }
     rays.push_back(cameras[i].RayThroughPixel(pixels[i]));
   }

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -25,11 +25,13 @@ std::vector<Camera> Rig() {
 
 TEST(Triangulation, ExactProjectionsGiveThePointBack) {
   const std::vector<Camera> rig = Rig();
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> ux(-1.5, 1.5), uy(0.5, 18.0), uz(0.2, 2.5);
+  pcg32 rng(42, 1);
   int checked = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+    const double x = UniformRange(rng, -1.5, 1.5);
+    const double y = UniformRange(rng, 0.5, 18.0);
+    const double z = UniformRange(rng, 0.2, 2.5);
+    const Eigen::Vector3d p(x, y, z);
     for (const auto& subset : std::vector<std::vector<int>>{{0, 1}, {1, 2}, {0, 2}, {0, 1, 2}}) {
       std::vector<Camera> cams;
       std::vector<Eigen::Vector2d> pixels;

@@ -1,5 +1,6 @@
 #include "tracker/pipeline/track_job.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -40,15 +41,14 @@ const Camera* FindCamera(const std::vector<Camera>& cameras, const std::string& 
 void CheckVideoMatchesCamera(const std::string& video, const VideoInfo& info, const Camera& cam,
                              const std::string& cameras_file) {
   if (info.width != cam.width || info.height != cam.height) {
-    throw InputError(video, "video is " + std::to_string(info.width) + "x" +
-                                std::to_string(info.height) + " but block \"" + cam.name +
-                                "\" in " + cameras_file + " expects " + std::to_string(cam.width) +
-                                "x" + std::to_string(cam.height));
+    throw InputError(video,
+                     fmt::format("video is {}x{} but block \"{}\" in {} expects {}x{}", info.width,
+                                 info.height, cam.name, cameras_file, cam.width, cam.height));
   }
   if (info.fps > 0 && std::abs(info.fps - cam.fps) > 0.01 * cam.fps) {
-    throw InputError(video, "video runs at " + std::to_string(info.fps) + " fps but block \"" +
-                                cam.name + "\" in " + cameras_file +
-                                " says fps = " + std::to_string(cam.fps));
+    throw InputError(video,
+                     fmt::format("video runs at {:f} fps but block \"{}\" in {} says fps = {:f}",
+                                 info.fps, cam.name, cameras_file, cam.fps));
   }
 }
 
@@ -135,14 +135,13 @@ BlockSideInputs ReadSideInputs(const BlockTrack& block, const VideoInfo& probe,
     CheckSideFileBlock(block.pose_file, info.block, block.name);
     if (info.width_px > 0 && (info.width_px != probe.width || info.height_px != probe.height)) {
       throw InputError(block.pose_file + ":/width_px",
-                       "says " + std::to_string(info.width_px) + "x" +
-                           std::to_string(info.height_px) + " but its video is " +
-                           std::to_string(probe.width) + "x" + std::to_string(probe.height));
+                       fmt::format("says {}x{} but its video is {}x{}", info.width_px,
+                                   info.height_px, probe.width, probe.height));
     }
     if (info.fps > 0 && probe.fps > 0 && std::abs(info.fps - probe.fps) > 0.01 * probe.fps) {
-      throw InputError(block.pose_file + ":/fps", "says " + std::to_string(info.fps) +
-                                                      " fps but its video runs at " +
-                                                      std::to_string(probe.fps));
+      throw InputError(
+          block.pose_file + ":/fps",
+          fmt::format("says {:f} fps but its video runs at {:f}", info.fps, probe.fps));
     }
     identity->Add(info.play_id, block.pose_file);
   }
@@ -168,24 +167,24 @@ void FitSideInputsToFrames(const BlockTrack& block, int frames, bool allow_trunc
   if (in->poses && static_cast<int>(in->poses->size()) > frames) {
     if (!allow_truncated) {
       throw InputError(block.pose_file,
-                       "holds poses of frame " + std::to_string(in->poses->size() - 1) +
-                           ", past the video's last frame " + std::to_string(frames - 1));
+                       fmt::format("holds poses of frame {}, past the video's last frame {}",
+                                   in->poses->size() - 1, frames - 1));
     }
     in->poses->resize(frames);
   }
   auto past = [frames](const Detection& d) { return d.frame >= frames; };
   if (std::any_of(in->detections.begin(), in->detections.end(), past)) {
     if (!allow_truncated) {
-      throw InputError(block.detections_file, "holds detections past the video's last frame " +
-                                                  std::to_string(frames - 1));
+      throw InputError(block.detections_file,
+                       fmt::format("holds detections past the video's last frame {}", frames - 1));
     }
     in->detections.erase(std::remove_if(in->detections.begin(), in->detections.end(), past),
                          in->detections.end());
   }
   if (in->hint && in->hint->frame >= frames) {
-    throw InputError(block.hint_file + ":/frame", "hint frame " + std::to_string(in->hint->frame) +
-                                                      " is past the video's last frame " +
-                                                      std::to_string(frames - 1));
+    throw InputError(block.hint_file + ":/frame",
+                     fmt::format("hint frame {} is past the video's last frame {}", in->hint->frame,
+                                 frames - 1));
   }
 }
 
@@ -207,7 +206,7 @@ void TrackPlayers(const std::vector<cv::Mat>& frames, const Camera* cam,
   spdlog::info("track {}: pitcher in {} frames, batter in {}, bat in {}, first movement {}",
                block->name, p.pitcher ? p.pitcher->localized.NumFound() : 0,
                p.batter ? p.batter->localized.NumFound() : 0, p.bat.points.size(),
-               p.first_movement.frame ? std::to_string(*p.first_movement.frame) : "none");
+               p.first_movement.frame ? fmt::format("{}", *p.first_movement.frame) : "none");
 }
 
 // The ball and release of one block; its decoded grey frames go to
@@ -265,14 +264,15 @@ BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string&
     if (release && (release_frame < 0 || release_frame >= block.frame_count)) {
       // Not an estimate: it never enters a mean (the block keeps the first
       // detection as its release, for the players).
-      block.release_method = "first_detection (plane extrapolation refused: release at frame " +
-                             std::to_string(release_frame) + ", outside the video [0, " +
-                             std::to_string(block.frame_count - 1) + "])";
+      block.release_method = fmt::format(
+          "first_detection (plane extrapolation refused: release at frame {}, outside the video "
+          "[0, {}])",
+          release_frame, block.frame_count - 1);
       block.plane = plane;
       block.single_camera_release_frame.reset();
       block.single_camera_release_method =
-          "refused: plane extrapolation put the release at frame " + std::to_string(release_frame) +
-          ", outside the video";
+          fmt::format("refused: plane extrapolation put the release at frame {}, outside the video",
+                      release_frame);
       block.timings.speed_ms = MsSince(t0);
       return block;
     }

@@ -1,5 +1,7 @@
 #include "tracker/pipeline/tracker_options.h"
 
+#include <fmt/format.h>
+
 #include <set>
 
 #include "tracker/core/json_reader.h"
@@ -304,7 +306,7 @@ void TrackerOptions::CheckForBlock(const std::string& block, double fps) const {
   try {
     players.joint_filter.Check(fps);
   } catch (const InputError& e) {
-    throw InputError("block \"" + block + "\" (" + std::to_string(fps) + " fps): " + e.where(),
+    throw InputError(fmt::format("block \"{}\" ({:f} fps): {}", block, fps, e.where()),
                      std::string(e.what()).substr(e.where().size() + 2));
   }
 }

@@ -1,5 +1,7 @@
 #include "tracker/players/bat_tracker.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -87,25 +89,24 @@ double Diagonal(const PixelBox& b) { return std::hypot(b.Width(), b.Height()); }
 void BatTrackerOptions::Check() const {
   const OptionCheck require("BatTrackerOptions");
   require(std::isfinite(min_score) && min_score >= 0 && min_score <= 1, "min_score",
-          "in [0, 1], got " + std::to_string(min_score));
+          fmt::format("in [0, 1], got {:f}", min_score));
   require(!bat_category.empty(), "bat_category", "non-empty");
   require(!glove_category.empty(), "glove_category", "non-empty");
   require(std::isfinite(max_dist_bat_lengths) && max_dist_bat_lengths > 0, "max_dist_bat_lengths",
-          "finite and > 0, got " + std::to_string(max_dist_bat_lengths));
+          fmt::format("finite and > 0, got {:f}", max_dist_bat_lengths));
   require(std::isfinite(merge_gap_bat_lengths) && merge_gap_bat_lengths >= 0,
-          "merge_gap_bat_lengths", "finite and >= 0, got " + std::to_string(merge_gap_bat_lengths));
-  require(max_lost_frames >= -1, "max_lost_frames",
-          ">= -1, got " + std::to_string(max_lost_frames));
+          "merge_gap_bat_lengths", fmt::format("finite and >= 0, got {:f}", merge_gap_bat_lengths));
+  require(max_lost_frames >= -1, "max_lost_frames", fmt::format(">= -1, got {}", max_lost_frames));
   require(glove_max_gap_frames >= -1, "glove_max_gap_frames",
-          ">= -1, got " + std::to_string(glove_max_gap_frames));
-  require(min_area_px >= 1, "min_area_px", ">= 1, got " + std::to_string(min_area_px));
+          fmt::format(">= -1, got {}", glove_max_gap_frames));
+  require(min_area_px >= 1, "min_area_px", fmt::format(">= 1, got {}", min_area_px));
   require(reference_width_px >= 1, "reference_width_px",
-          ">= 1, got " + std::to_string(reference_width_px));
+          fmt::format(">= 1, got {}", reference_width_px));
   require(std::isfinite(min_area_bat_lengths_sq) && min_area_bat_lengths_sq >= 0,
           "min_area_bat_lengths_sq",
-          "finite and >= 0, got " + std::to_string(min_area_bat_lengths_sq));
+          fmt::format("finite and >= 0, got {:f}", min_area_bat_lengths_sq));
   require(reference_height_px >= 1, "reference_height_px",
-          ">= 1, got " + std::to_string(reference_height_px));
+          fmt::format(">= 1, got {}", reference_height_px));
 }
 
 double BatLengthPx(const std::vector<Detection>& detections, const BatTrackerOptions& options) {
@@ -121,9 +122,9 @@ FmocOptions BatFmocOptions(const BatTrackerOptions& options, cv::Size image_size
                            double bat_length_px) {
   options.Check();
   if (image_size.width < 1 || image_size.height < 1) {
-    throw InputError("BatFmocOptions(image_size)", "must be at least 1x1, got " +
-                                                       std::to_string(image_size.width) + "x" +
-                                                       std::to_string(image_size.height));
+    throw InputError(
+        "BatFmocOptions(image_size)",
+        fmt::format("must be at least 1x1, got {}x{}", image_size.width, image_size.height));
   }
   FmocOptions out;
   const double ratio =
@@ -166,9 +167,8 @@ BatTrack TrackBat(const std::vector<std::vector<MotionCandidate>>& candidates_pe
   for (size_t t = 0; t < candidates_per_frame.size(); ++t) {
     for (const MotionCandidate& c : candidates_per_frame[t]) {
       if (c.frame != static_cast<int>(t)) {
-        throw InputError("TrackBat(candidates_per_frame[" + std::to_string(t) + "])",
-                         "expected candidates of frame " + std::to_string(t) + ", got frame " +
-                             std::to_string(c.frame));
+        throw InputError(fmt::format("TrackBat(candidates_per_frame[{}])", t),
+                         fmt::format("expected candidates of frame {}, got frame {}", t, c.frame));
       }
     }
   }

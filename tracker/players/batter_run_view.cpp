@@ -1,5 +1,7 @@
 #include "tracker/players/batter_run_view.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -14,13 +16,13 @@ namespace lego {
 void BatterRunViewOptions::Check() const {
   const OptionCheck require("BatterRunViewOptions");
   require(std::isfinite(stance_seconds) && stance_seconds > 0, "stance_seconds",
-          "finite and > 0, got " + std::to_string(stance_seconds));
+          fmt::format("finite and > 0, got {:f}", stance_seconds));
   require(std::isfinite(ankle_height_m) && ankle_height_m >= 0, "ankle_height_m",
-          "finite and >= 0, got " + std::to_string(ankle_height_m));
+          fmt::format("finite and >= 0, got {:f}", ankle_height_m));
   require(std::isfinite(measure_height_m) && measure_height_m > 0, "measure_height_m",
-          "finite and > 0, got " + std::to_string(measure_height_m));
+          fmt::format("finite and > 0, got {:f}", measure_height_m));
   require(std::isfinite(min_foreshortening) && min_foreshortening > 0 && min_foreshortening <= 1,
-          "min_foreshortening", "in (0, 1], got " + std::to_string(min_foreshortening));
+          "min_foreshortening", fmt::format("in (0, 1], got {:f}", min_foreshortening));
 }
 
 std::optional<BatterRunView> BatterRunViewFromCamera(const Camera& camera,

@@ -1,5 +1,7 @@
 #include "tracker/players/body_joint_series.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 #include "tracker/core/input_error.h"
@@ -8,17 +10,16 @@ namespace lego {
 
 void CheckBodyJointSeries(const BodyJointSeries& series, const std::string& where) {
   if (!std::isfinite(series.fps) || series.fps <= 0) {
-    throw InputError(where + ".fps", "must be finite and > 0, got " + std::to_string(series.fps));
+    throw InputError(where + ".fps", fmt::format("must be finite and > 0, got {:f}", series.fps));
   }
   if (series.px.size() != series.valid.size()) {
-    throw InputError(where + ".valid", "must have one entry per px entry (" +
-                                           std::to_string(series.px.size()) + "), got " +
-                                           std::to_string(series.valid.size()));
+    throw InputError(where + ".valid", fmt::format("must have one entry per px entry ({}), got {}",
+                                                   series.px.size(), series.valid.size()));
   }
   for (size_t i = 0; i < series.px.size(); ++i) {
     for (int j = 0; j < 12; ++j) {
       if (series.valid[i][j] && !series.px[i][j].allFinite()) {
-        throw InputError(where + ".px[" + std::to_string(i) + "][" + std::to_string(j) + "]",
+        throw InputError(fmt::format("{}.px[{}][{}]", where, i, j),
                          "a valid joint must have a finite pixel");
       }
     }

@@ -1,8 +1,10 @@
 #include "tracker/players/joint_trajectory.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <iterator>
 #include <string>
 
 #include "tracker/core/input_error.h"
@@ -15,8 +17,6 @@ namespace {
 
 constexpr int kMaxOrder = 10;
 constexpr int kNumBody = static_cast<int>(kBodyJoints.size());
-
-std::string Str(double v) { return std::to_string(v); }
 
 // DC gain of one section.
 double DcGain(const SecondOrderSection& s) {
@@ -53,34 +53,36 @@ void RunCascadeSteady(const std::vector<SecondOrderSection>& sections, double x0
 
 void JointFilterOptions::Check() const {
   const OptionCheck require("JointFilterOptions");
-  require(
-      order >= 0 && order <= kMaxOrder, "order",
-      "in [0, " + std::to_string(kMaxOrder) + "] (0: no filtering), got " + std::to_string(order));
+  require(order >= 0 && order <= kMaxOrder, "order",
+          fmt::format("in [0, {}] (0: no filtering), got {}", kMaxOrder, order));
   require(std::isfinite(cutoff_hz) && cutoff_hz > 0, "cutoff_hz",
-          "finite and > 0, got " + Str(cutoff_hz));
+          fmt::format("finite and > 0, got {:f}", cutoff_hz));
 }
 
 void JointFilterOptions::Check(double fps) const {
   Check();
   const OptionCheck require("JointFilterOptions");
   if (!(std::isfinite(fps) && fps > 0)) {
-    throw InputError("JointFilterOptions: fps", "must be finite and > 0, got " + Str(fps));
+    throw InputError("JointFilterOptions: fps",
+                     fmt::format("must be finite and > 0, got {:f}", fps));
   }
-  require(order == 0 || cutoff_hz < 0.5 * fps, "cutoff_hz",
-          "below the Nyquist frequency fps / 2 = " + Str(0.5 * fps) + " Hz (fps " + Str(fps) +
-              "), got " + Str(cutoff_hz) + " Hz; lower cutoff_hz (e.g. to " + Str(0.3 * fps) + ")");
+  require(
+      order == 0 || cutoff_hz < 0.5 * fps, "cutoff_hz",
+      fmt::format("below the Nyquist frequency fps / 2 = {:f} Hz (fps {:f}), got {:f} Hz; lower "
+                  "cutoff_hz (e.g. to {:f})",
+                  0.5 * fps, fps, cutoff_hz, 0.3 * fps));
 }
 
 std::vector<SecondOrderSection> DesignButterworthLowPass(int order, double cutoff_hz, double fps) {
   if (order < 1 || order > kMaxOrder) {
-    throw InputError(
-        "DesignButterworthLowPass: order",
-        "must be in [1, " + std::to_string(kMaxOrder) + "], got " + std::to_string(order));
+    throw InputError("DesignButterworthLowPass: order",
+                     fmt::format("must be in [1, {}], got {}", kMaxOrder, order));
   }
   if (!(std::isfinite(fps) && fps > 0) || !(cutoff_hz > 0 && cutoff_hz < 0.5 * fps)) {
-    throw InputError("DesignButterworthLowPass: cutoff_hz",
-                     "must be in (0, fps / 2) with fps > 0, got cutoff " + Str(cutoff_hz) +
-                         " Hz at " + Str(fps) + " fps");
+    throw InputError(
+        "DesignButterworthLowPass: cutoff_hz",
+        fmt::format("must be in (0, fps / 2) with fps > 0, got cutoff {:f} Hz at {:f} fps",
+                    cutoff_hz, fps));
   }
   // s / (2 fps) of the prewarped analog cutoff: the bilinear transform maps
   // the analog frequency 2 fps tan(pi f / fps) onto the digital f, so the
@@ -262,13 +264,12 @@ void WriteJointTrajectoryCsv(const std::string& path, const JointTrajectory& t) 
     text += "," + name + "_x," + name + "_y";
   }
   text += "\n";
-  char buf[64];
+  auto out = std::back_inserter(text);
   for (int i = 0; i < t.NumFrames(); ++i) {
-    text += std::to_string(t.first_frame + i);
+    fmt::format_to(out, "{}", t.first_frame + i);
     for (int j = 0; j < kNumBody; ++j) {
       if (t.valid[i][j]) {
-        std::snprintf(buf, sizeof(buf), ",%.3f,%.3f", t.px[i][j].x(), t.px[i][j].y());
-        text += buf;
+        fmt::format_to(out, ",{:.3f},{:.3f}", t.px[i][j].x(), t.px[i][j].y());
       } else {
         text += ",,";
       }

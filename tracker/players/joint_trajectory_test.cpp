@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -398,15 +398,16 @@ TEST(BuildJointTrajectory, FilterRemovesJitterAndKeepsTheLine) {
   const int n = 600;
   LocalizedTrack track;
   track.frames.resize(n);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(-2, 2);
+  pcg32 rng(3, 1);
   auto line = [](int f) { return Eigen::Vector2d(200 + 0.8 * f, 400 - 0.3 * f); };
   for (int f = 0; f < n; ++f) {
     LocalizedFrame& lf = track.frames[f];
     lf.frame = f;
     if (f >= 300 && f < 310) continue;
     lf.person_index = 0;
-    const Eigen::Vector2d p = line(f) + Eigen::Vector2d(jitter(rng), jitter(rng));
+    const double jx = UniformRange(rng, -2, 2);
+    const double jy = UniformRange(rng, -2, 2);
+    const Eigen::Vector2d p = line(f) + Eigen::Vector2d(jx, jy);
     SetJoint(lf, CocoJoint::kRightHip, p.x(), p.y());
   }
   const JointTrajectory t = BuildJointTrajectory(track, 120);

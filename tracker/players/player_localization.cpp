@@ -1,5 +1,7 @@
 #include "tracker/players/player_localization.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -10,8 +12,6 @@
 
 namespace lego {
 namespace {
-
-std::string Str(double v) { return std::to_string(v); }
 
 // `box` widened about its centre to at least min_aspect times its height.
 PixelBox AtLeastAspect(const PixelBox& box, double min_aspect) {
@@ -123,26 +123,26 @@ LocalizedFrame Decide(const PoseFrame& frame, const PixelBox& previous,
 void LocalizationOptions::Check() const {
   const OptionCheck require("LocalizationOptions");
   require(std::isfinite(theta_min_iou) && theta_min_iou >= 0 && theta_min_iou < 1, "theta_min_iou",
-          "in [0, 1), got " + Str(theta_min_iou));
+          fmt::format("in [0, 1), got {:f}", theta_min_iou));
   require(std::isfinite(theta_max_iou) && theta_max_iou >= theta_min_iou && theta_max_iou <= 1,
           "theta_max_iou",
-          "in [theta_min_iou (" + Str(theta_min_iou) + "), 1], got " + Str(theta_max_iou));
+          fmt::format("in [theta_min_iou ({:f}), 1], got {:f}", theta_min_iou, theta_max_iou));
   require(std::isfinite(roi_padding_fraction) && roi_padding_fraction >= 0, "roi_padding_fraction",
-          "finite and >= 0, got " + Str(roi_padding_fraction));
+          fmt::format("finite and >= 0, got {:f}", roi_padding_fraction));
   require(std::isfinite(roi_min_padding_px) && roi_min_padding_px >= 0, "roi_min_padding_px",
-          "finite and >= 0, got " + Str(roi_min_padding_px));
+          fmt::format("finite and >= 0, got {:f}", roi_min_padding_px));
   require(std::isfinite(iou_min_aspect) && iou_min_aspect >= 0 && iou_min_aspect <= 1,
-          "iou_min_aspect", "in [0, 1], got " + Str(iou_min_aspect));
+          "iou_min_aspect", fmt::format("in [0, 1], got {:f}", iou_min_aspect));
   require(min_reference_joints >= 2 && min_reference_joints <= 8, "min_reference_joints",
-          "in [2, 8], got " + std::to_string(min_reference_joints));
+          fmt::format("in [2, 8], got {}", min_reference_joints));
   require(std::isfinite(keep_reference_height) && keep_reference_height >= 0 &&
               keep_reference_height <= 1,
-          "keep_reference_height", "in [0, 1], got " + Str(keep_reference_height));
+          "keep_reference_height", fmt::format("in [0, 1], got {:f}", keep_reference_height));
   require(
       std::isfinite(reacquire_min_cover) && reacquire_min_cover >= 0 && reacquire_min_cover <= 1,
-      "reacquire_min_cover", "in [0, 1], got " + Str(reacquire_min_cover));
+      "reacquire_min_cover", fmt::format("in [0, 1], got {:f}", reacquire_min_cover));
   require(std::isfinite(reacquire_min_growth) && reacquire_min_growth >= 1, "reacquire_min_growth",
-          ">= 1, got " + Str(reacquire_min_growth));
+          fmt::format(">= 1, got {:f}", reacquire_min_growth));
 }
 
 const char* LocalizationMissName(LocalizationMiss miss) {
@@ -170,15 +170,14 @@ LocalizedTrack LocalizePlayer(const std::vector<PoseFrame>& poses, const PixelBo
   const int num_frames = static_cast<int>(poses.size());
   for (int n = 0; n < num_frames; ++n) {
     if (poses[n].frame != n) {
-      throw InputError(
-          "LocalizePlayer: poses[" + std::to_string(n) + "].frame",
-          "must equal its index " + std::to_string(n) + ", got " + std::to_string(poses[n].frame));
+      throw InputError(fmt::format("LocalizePlayer: poses[{}].frame", n),
+                       fmt::format("must equal its index {}, got {}", n, poses[n].frame));
     }
   }
   if (start_frame < 0 || start_frame >= num_frames) {
-    throw InputError("LocalizePlayer: start_frame", "must be a frame of the pose input [0, " +
-                                                        std::to_string(num_frames) + "), got " +
-                                                        std::to_string(start_frame));
+    throw InputError(
+        "LocalizePlayer: start_frame",
+        fmt::format("must be a frame of the pose input [0, {}), got {}", num_frames, start_frame));
   }
   if (!(start_box.Area() > 0) || !std::isfinite(start_box.Area())) {
     throw InputError("LocalizePlayer: start_box",

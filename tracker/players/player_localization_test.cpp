@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <random>
 
 #include "tests/support/test_util.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/random_streams.h"
 
 namespace lego {
 namespace {
@@ -60,11 +60,15 @@ struct Scene {
 
 Scene WalkingScene(bool shuffle) {
   Scene s;
-  std::mt19937 rng(42);
+  pcg32 rng(42, 1);
   for (int n = 0; n < kFrames; ++n) {
     std::vector<std::pair<PersonPose, bool>> people = {
         {PersonIn(kUmpire), false}, {PersonIn(TargetBox(n)), true}, {PersonIn(kPitcher), false}};
-    if (shuffle) std::shuffle(people.begin(), people.end(), rng);
+    if (shuffle) {  // Fisher-Yates on our own draws: the same on every standard library
+      for (int i = static_cast<int>(people.size()) - 1; i > 0; --i) {
+        std::swap(people[i], people[UniformInt(rng, 0, i)]);
+      }
+    }
     PoseFrame f;
     f.frame = n;
     int target = -1;
