@@ -197,7 +197,7 @@ target_link_libraries(lego_e2e_test PRIVATE lego_viz lego_bench_lib lego_sets le
 target_compile_definitions(lego_e2e_test PRIVATE
     LEGO_CLI_PATH="$<TARGET_FILE:legotracker>" LEGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(lego_e2e_test legotracker)
-lego_register_tests(lego_e2e_test SHARED_SUITES TinySceneRun TinyPlayRender RenderedPlay
+lego_register_tests(lego_e2e_test SHARED_SUITES TinySceneRun TinyPlayRender RenderedPlay RegressCli
                     ENVIRONMENT "LEGO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
 if(benchmark_FOUND)

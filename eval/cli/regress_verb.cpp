@@ -6,9 +6,9 @@
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
 #include "eval/regress/regression_gate.h"
-#include "eval/sets/set_scoring.h"
 #include "eval/sets/render_cache.h"
 #include "eval/sets/scene_set.h"
+#include "eval/sets/set_scoring.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"
@@ -79,7 +79,8 @@ Action AddRegressVerb(CLI::App& app) {
     SetScoringOptions options;
     options.cache_dir = cache->empty() ? DefaultRenderCacheDir() : *cache;
     options.threads = common->threads;
-    if (!options_file->empty()) options.overlays.push_back({ReadJsonFile(*options_file), *options_file});
+    if (!options_file->empty())
+      options.overlays.push_back({ReadJsonFile(*options_file), *options_file});
     const SceneSet set = LoadSceneSet(*set_file);
     GateBaseline previous;
     const bool have_previous = std::filesystem::exists(*baseline_file);

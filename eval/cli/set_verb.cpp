@@ -36,8 +36,8 @@ Action AddSetVerb(CLI::App& app) {
       for (const SetScene& s : set.scenes) {
         const std::string key = RenderCacheKey(s.scene);
         const bool cached = std::filesystem::is_directory(std::filesystem::path(cache_dir) / key);
-        std::printf("%s  %s  %s  %s\n", s.name.c_str(), key.c_str(),
-                    cached ? "cached" : "missing", s.source.c_str());
+        std::printf("%s  %s  %s  %s\n", s.name.c_str(), key.c_str(), cached ? "cached" : "missing",
+                    s.source.c_str());
       }
       return;
     }

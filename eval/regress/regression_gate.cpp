@@ -18,7 +18,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 bool LowerShareIsBetter(const std::string& name) {
@@ -203,8 +204,8 @@ GateResult CompareWithBaseline(const GateBaseline& baseline, const std::vector<G
       row.verdict = GateVerdict::kNew;
     } else {
       // Positive: better than the baseline.
-      const double gain = e.metric.higher_is_better ? row.now - row.baseline
-                                                    : row.baseline - row.now;
+      const double gain =
+          e.metric.higher_is_better ? row.now - row.baseline : row.baseline - row.now;
       row.verdict = gain < -e.tolerance  ? GateVerdict::kWorse
                     : gain > e.tolerance ? GateVerdict::kBetter
                                          : GateVerdict::kOk;
@@ -230,9 +231,9 @@ std::string FormatGateResult(const GateResult& result, bool all) {
   int shown = 0;
   for (const GateRow& r : result.rows) {
     if (!all && r.verdict == GateVerdict::kOk) continue;
-    out += fmt::format("{:<44} {:<14} {:>10} {:>10} {:>9}  {}\n", r.metric, r.block,
-                       Cell(r.baseline), Cell(r.now), Cell(r.tolerance),
-                       GateVerdictName(r.verdict));
+    out +=
+        fmt::format("{:<44} {:<14} {:>10} {:>10} {:>9}  {}\n", r.metric, r.block, Cell(r.baseline),
+                    Cell(r.now), Cell(r.tolerance), GateVerdictName(r.verdict));
     ++shown;
   }
   const size_t failures = result.Failures().size();

@@ -51,8 +51,9 @@ SceneSet SceneSetFromJson(const nlohmann::json& doc, const std::string& file) {
     const JsonView entry = entries.Element(e);
     const std::string source = entry.Where();
     if (entry.Has("family") == entry.Has("scene")) {
-      entry.Fail("", "expected exactly one of \"family\" (with \"seed\" and \"count\") and "
-                     "\"scene\"");
+      entry.Fail("",
+                 "expected exactly one of \"family\" (with \"seed\" and \"count\") and "
+                 "\"scene\"");
     }
     if (entry.Has("family")) {
       entry.RequireOnlyKeys({"family", "seed", "count", "patch", "description"});
@@ -64,10 +65,10 @@ SceneSet SceneSetFromJson(const nlohmann::json& doc, const std::string& file) {
         entry.Fail("count", fmt::format("expected at most {} scenes per entry", kMaxEntryCount));
       }
       for (int i = 0; i < count; ++i) {
-        set.scenes.push_back({fmt::format("e{}_{:04d}", e, i),
-                              SampleConcreteScene(family, static_cast<uint64_t>(seed), i,
-                                                  entry.String("family")),
-                              fmt::format("{} (draw {})", source, i)});
+        set.scenes.push_back(
+            {fmt::format("e{}_{:04d}", e, i),
+             SampleConcreteScene(family, static_cast<uint64_t>(seed), i, entry.String("family")),
+             fmt::format("{} (draw {})", source, i)});
       }
     } else {
       entry.RequireOnlyKeys({"scene", "patch", "description"});

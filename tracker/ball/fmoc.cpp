@@ -111,6 +111,10 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
 
   cv::Mat labels, stats, centroids;
   const int num = cv::connectedComponentsWithStats(f, labels, stats, centroids, 8, CV_32S);
+  // Frame t is frames_[k]: frames_ holds t - k .. t + k.
+  const cv::Mat& before = frames_.front();
+  const cv::Mat& now = frames_[k];
+  const cv::Mat& after = frames_.back();
   for (int label = 1; label < num; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
     if (area < options_.min_area_px) continue;
@@ -121,6 +125,16 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
                  stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
     c.centroid = Eigen::Vector2d(centroids.at<double>(label, 0), centroids.at<double>(label, 1));
     c.area_px = area;
+    long sum = 0;  // of 2 I_t - I_{t-k} - I_{t+k}
+    for (int y = c.box.y; y < c.box.y + c.box.height; ++y) {
+      const int* row_label = labels.ptr<int>(y);
+      const uint8_t *b = before.ptr<uint8_t>(y), *m = now.ptr<uint8_t>(y),
+                    *a = after.ptr<uint8_t>(y);
+      for (int x = c.box.x; x < c.box.x + c.box.width; ++x) {
+        if (row_label[x] == label) sum += 2 * m[x] - b[x] - a[x];
+      }
+    }
+    c.contrast = 0.5 * static_cast<double>(sum) / area;
     out.candidates.push_back(c);
   }
   last_motion_mask_ = f;

@@ -85,6 +85,11 @@ struct MotionCandidate {
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   // Number of pixels in the component (>= FmocOptions::min_area_px).
   int area_px = 0;
+  // Mean over the component's pixels of I_t - (I_{t-k} + I_{t+k}) / 2, grey
+  // levels: > 0 for an object brighter than what it passes over (a white ball
+  // on grass or dirt), < 0 for a darker one (the ball's shadow on the ground,
+  // which moves with it and is often the larger, stronger blob).
+  double contrast = 0;
 };
 
 // The candidates of one frame, as emitted by FmocDetector::Push.

@@ -335,5 +335,38 @@ TEST(Fmoc, FindsTheDiscInEveryFrameAt960x540) {
   EXPECT_EQ(found, 28);
 }
 
+TEST(Fmoc, ContrastTellsABrightBallFromADarkShadow) {
+  // A disc 90 grey levels above the background and one 90 below (a shadow),
+  // far apart, moving 8 px per frame. Each candidate's contrast is the disc's
+  // mean coverage of its pixels times +-90: at least half of it, since a
+  // pixel enters the component only when its coverage clears the threshold
+  // and the r = 3 disc has more interior than rim pixels.
+  pcg32 rng(11, 1);
+  std::vector<cv::Mat> clip;
+  for (int t = 0; t < 9; ++t) {
+    cv::Mat img = NoisyBackground(rng, 2.0);
+    AddDisc(img, {20.0 + 8 * t, 30.0}, 3.0, 90.0);
+    AddDisc(img, {20.0 + 8 * t, 90.0}, 3.0, -90.0);
+    clip.push_back(ToU8(img));
+  }
+  const auto per_frame = DetectMotionCandidates(clip, FmocOptions());
+  int bright = 0, dark = 0;
+  for (size_t t = 1; t + 1 < per_frame.size(); ++t) {
+    for (const MotionCandidate& c : per_frame[t]) {
+      if (c.centroid.y() < 60) {
+        EXPECT_GT(c.contrast, 45.0) << "frame " << t;
+        EXPECT_LE(c.contrast, 90.0 + 8.0) << "frame " << t;  // + noise
+        ++bright;
+      } else {
+        EXPECT_LT(c.contrast, -45.0) << "frame " << t;
+        EXPECT_GE(c.contrast, -90.0 - 8.0) << "frame " << t;
+        ++dark;
+      }
+    }
+  }
+  EXPECT_EQ(bright, 7);
+  EXPECT_EQ(dark, 7);
+}
+
 }  // namespace
 }  // namespace lego

@@ -51,12 +51,8 @@ void GbcvOptions::Check() const {
           fmt::format("finite and >= 0, got {:f}", slope_weight));
   require(std::isfinite(distance_weight) && distance_weight >= 0, "distance_weight",
           fmt::format("finite and >= 0, got {:f}", distance_weight));
-  require(std::isfinite(confidence_threshold) && confidence_threshold >= 0 &&
-              confidence_threshold < slope_weight + distance_weight,
-          "confidence_threshold",
-          fmt::format("finite, >= 0 and < slope_weight + distance_weight ({:f}, the largest "
-                      "confidence), got {:f}",
-                      slope_weight + distance_weight, confidence_threshold));
+  require(std::isfinite(confidence_threshold) && confidence_threshold >= 0, "confidence_threshold",
+          fmt::format("finite and >= 0, got {:f}", confidence_threshold));
   require(std::isfinite(merge_slope_tolerance) && merge_slope_tolerance > 0 &&
               merge_slope_tolerance <= 2,
           "merge_slope_tolerance", fmt::format("in (0, 2], got {:f}", merge_slope_tolerance));
@@ -66,6 +62,13 @@ void GbcvOptions::Check() const {
   require(max_gap_frames >= 0, "max_gap_frames", fmt::format(">= 0, got {}", max_gap_frames));
   require(min_track_length >= 3, "min_track_length",
           fmt::format(">= 3 (one ball triple), got {}", min_track_length));
+}
+
+double BallTrack2d::MeanContrast() const {
+  if (points.empty()) return 0;
+  double sum = 0;
+  for (const BallObservation& p : points) sum += p.contrast;
+  return sum / static_cast<double>(points.size());
 }
 
 double SlopeSimilarity(const Eigen::Vector2d& step1, const Eigen::Vector2d& step2) {
@@ -343,6 +346,7 @@ std::vector<BallTrack2d> AssembleAndRank(const Nodes& n, const std::vector<Segme
         obs.confidence = count > 0 ? c / count : 0;
         obs.box = cand.box;
         obs.area_px = cand.area_px;
+        obs.contrast = cand.contrast;
         out.points.push_back(obs);
       }
       for (double c : seg.triple_confidence) conf_sum += c;

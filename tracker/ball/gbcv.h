@@ -33,7 +33,9 @@ struct GbcvOptions {
   // a2 >= 0: weight of S_distances = min(d1 / d2, d2 / d1) of the step lengths.
   double distance_weight = 1;
   // A triple is ball when C = a1 S_slopes + a2 S_distances > this (finite,
-  // >= 0 and < a1 + a2, the largest C). With a1 = a2 = 1, 1.8 allows e.g. a
+  // >= 0; at a1 + a2, the largest C, or above no triple passes and no ball is
+  // found: allowed, so that a sweep may reach the end of its range, and
+  // `track` warns). With a1 = a2 = 1, 1.8 allows e.g. a
   // 23 deg turn at equal steps or a 0.8 step ratio at equal directions; lower
   // admits curved or accelerating clutter, higher loses a ball whose image
   // velocity changes (perspective, break, noisy centroids).
@@ -66,6 +68,7 @@ struct BallObservation {
   // The candidate's bounding box and area, as FMO-C gave them.
   cv::Rect box;
   int area_px = 0;
+  double contrast = 0;  // MotionCandidate::contrast
 };
 
 // A 2D ball track.
@@ -75,6 +78,8 @@ struct BallTrack2d {
   std::vector<BallObservation> points;
   // Mean confidence C over all the track's ball triples; 0 for an empty track.
   double confidence = 0;
+  // Mean of the points' contrast (> 0: brighter than the background).
+  double MeanContrast() const;
 };
 
 // S_slopes of two step vectors: 1 - |u1 - u2| / 2 with u = v / |v|, in [0, 1];

@@ -56,7 +56,7 @@ TEST(GbcvOptions, DefaultsAreValidAndBadFieldsAreNamed) {
   o.slope_weight = -1;
   expect_field(o, "slope_weight");
   o = GbcvOptions();
-  o.confidence_threshold = 2;  // C <= a1 + a2 = 2, so C > 2 never holds
+  o.confidence_threshold = -0.1;
   expect_field(o, "confidence_threshold");
   o = GbcvOptions();
   o.merge_slope_tolerance = 0;
@@ -182,6 +182,21 @@ TEST(Gbcv, StraightTrackIsPickedExactlyFromClutter) {
     }
     EXPECT_NEAR(track.confidence, 2.0, 1e-9);
   }
+}
+
+TEST(Gbcv, AThresholdAtTheLargestConfidenceFindsNoBall) {
+  // A perfectly straight, even track has C = a1 + a2 = 2 exactly; C > 2
+  // never holds, so nothing passes (allowed, a sweep's end), while just
+  // below 2 the same track is found whole.
+  const ClutteredScene scene = MakeClutteredScene(11, 0.0);
+  GbcvOptions options;
+  options.confidence_threshold = 2.0;
+  EXPECT_TRUE(TrackAllBallCandidates(scene.frames, options).empty());
+  options.confidence_threshold = 2.6;
+  EXPECT_TRUE(TrackAllBallCandidates(scene.frames, options).empty());
+  options.confidence_threshold = 1.999;
+  EXPECT_EQ(TrackBall(scene.frames, options).points.size(),
+            static_cast<size_t>(ClutteredScene::kLast - ClutteredScene::kFirst + 1));
 }
 
 TEST(Gbcv, NoisyTrackAmongClutterIsAlmostAlwaysRecovered) {

@@ -79,6 +79,15 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     choice.method = method;
     return choice;
   };
+  auto bright = [&](int i) { return options.prefer_bright_tracks && tracks[i].MeanContrast() > 0; };
+  // a beats b: brighter (when preferred), then more points, then more confident.
+  auto beats = [&](int a, int b) {
+    if (bright(a) != bright(b)) return bright(a);
+    if (tracks[a].points.size() != tracks[b].points.size()) {
+      return tracks[a].points.size() > tracks[b].points.size();
+    }
+    return tracks[a].confidence > tracks[b].confidence;
+  };
   auto longer = [&](int a, int b) {  // a beats b: more points, then more confident
     if (tracks[a].points.size() != tracks[b].points.size()) {
       return tracks[a].points.size() > tracks[b].points.size();
@@ -96,7 +105,7 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     if (from && to) {
       for (int i = 0; i < static_cast<int>(tracks.size()); ++i) {
         if (InCorridor(tracks[i], *from, *to, camera->fps, options) &&
-            (best < 0 || longer(i, best))) {
+            (best < 0 || beats(i, best))) {
           best = i;
         }
       }
@@ -110,9 +119,11 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     if (tracks[i].points.empty() || static_cast<double>(tracks[i].points.size()) < min_points) {
       continue;
     }
-    if (earliest < 0 || tracks[i].points.front().frame < tracks[earliest].points.front().frame ||
-        (tracks[i].points.front().frame == tracks[earliest].points.front().frame &&
-         longer(i, earliest))) {
+    const bool brighter = earliest >= 0 && bright(i) != bright(earliest);
+    if (earliest < 0 || (brighter && bright(i)) ||
+        (!brighter && (tracks[i].points.front().frame < tracks[earliest].points.front().frame ||
+                       (tracks[i].points.front().frame == tracks[earliest].points.front().frame &&
+                        longer(i, earliest))))) {
       earliest = i;
     }
   }

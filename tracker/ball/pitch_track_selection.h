@@ -52,6 +52,14 @@ struct PitchSelectionOptions {
   // points compete, and the earliest wins (the pitch precedes any batted
   // ball). 1 picks the longest, as the paper's GBCV alone does.
   double min_length_share_uncalibrated = 0.5;
+  // Among the tracks that compete (corridor tracks; without a camera the long
+  // tracks), those brighter than what they pass over (mean
+  // BallTrack2d::MeanContrast() > 0) win over darker ones, whatever their
+  // length: in sunlight the ball's shadow runs along the corridor beside the
+  // ball, and from behind the plate it is often the longer track. False: a
+  // dark track can win (a ball darker than its background, e.g. against a
+  // white wall or snow).
+  bool prefer_bright_tracks = true;
 
   // Throws InputError naming the field: angles in (0, 180], fractions and
   // shares in (0, 1], margin >= 0, points finite.
@@ -68,7 +76,8 @@ struct PitchTrackChoice {
 
 // Picks the pitch among `tracks` (as TrackAllBallCandidates returns them,
 // best first). With `camera`: the longest track passing the corridor test,
-// else the longest; without: the earliest of the long tracks. Never throws
+// else the longest; without: the earliest of the long tracks; bright tracks
+// first when options.prefer_bright_tracks. Never throws
 // for well-formed tracks; throws InputError when options.Check() fails.
 PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const Camera* camera,
                                   const PitchSelectionOptions& options);

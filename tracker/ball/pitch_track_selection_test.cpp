@@ -159,5 +159,22 @@ TEST(PitchTrackSelection, OptionsCheckNamesTheField) {
   }
 }
 
+TEST(PitchTrackSelection, TheBrightBallBeatsItsLongerDarkShadow) {
+  const Fixture f;
+  // The pitch, and its shadow on the ground 1.5 m to the side: the shadow's
+  // track is longer (it is seen from release to past the plate) and darker.
+  BallTrack2d ball = ProjectedTrack(f.home, {-0.5, 16.5, 1.75}, {0.2, 0.5, 0.6}, 136, 40);
+  BallTrack2d shadow = ProjectedTrack(f.home, {-2.0, 16.5, 0.0}, {-1.3, 0.5, 0.0}, 134, 46);
+  for (auto& p : ball.points) p.contrast = 40;
+  for (auto& p : shadow.points) p.contrast = -30;
+  const std::vector<BallTrack2d> tracks = {shadow, ball};
+  PitchSelectionOptions options;
+  EXPECT_EQ(SelectPitchTrack(tracks, &f.home, options).index, 1);
+  EXPECT_EQ(SelectPitchTrack(tracks, nullptr, options).index, 1);
+  options.prefer_bright_tracks = false;  // the longer wins again
+  EXPECT_EQ(SelectPitchTrack(tracks, &f.home, options).index, 0);
+  EXPECT_EQ(SelectPitchTrack(tracks, nullptr, options).index, 0);
+}
+
 }  // namespace
 }  // namespace lego

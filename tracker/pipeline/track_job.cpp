@@ -336,6 +336,13 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptionsSource& 
     std::optional<ViewBallThresholds> derived;
     block_options.push_back(source.Resolve(cam, &derived));
     block_options.back().CheckForBlock(block.name, cam ? cam->fps : probe.fps);
+    const GbcvOptions& gbcv = block_options.back().gbcv;
+    if (gbcv.confidence_threshold >= gbcv.slope_weight + gbcv.distance_weight) {
+      spdlog::warn(
+          "track {}: gbcv.confidence_threshold {:g} >= slope_weight + distance_weight ({:g}), "
+          "the largest confidence: no ball triple can pass, no ball will be found",
+          block.name, gbcv.confidence_threshold, gbcv.slope_weight + gbcv.distance_weight);
+    }
     block.options = TrackerOptionsToJson(block_options.back());
     if (derived) block.view_defaults = ViewBallThresholdsToJson(*derived);
     side_inputs.push_back(ReadSideInputs(block, probe, &identity));

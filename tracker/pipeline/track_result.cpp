@@ -231,7 +231,8 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
                        {"pixel", {p.pixel.x(), p.pixel.y()}},
                        {"confidence", p.confidence},
                        {"box_px", {p.box.x, p.box.y, p.box.width, p.box.height}},
-                       {"area_px", p.area_px}});
+                       {"area_px", p.area_px},
+                       {"contrast", p.contrast}});
     }
     nlohmann::json jb = {{"name", b.name},
                          {"video", b.video},

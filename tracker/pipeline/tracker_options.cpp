@@ -65,6 +65,7 @@ void VisitFields(PitchSelectionOptions& o, Visitor& v) {
   v("max_corridor_seconds", o.max_corridor_seconds);
   v("max_first_along", o.max_first_along);
   v("min_length_share_uncalibrated", o.min_length_share_uncalibrated);
+  v("prefer_bright_tracks", o.prefer_bright_tracks);
 }
 
 template <class Visitor>
