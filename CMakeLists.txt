@@ -61,6 +61,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(pugixml REQUIRED)
+find_package(NLopt REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
@@ -140,10 +141,19 @@ target_link_libraries(lego_sets PUBLIC lego_scoring lego_render)
 # The regression gate: metrics against a baseline, JUnit XML (no renderer).
 lego_library(lego_regress eval/regress)
 target_link_libraries(lego_regress PUBLIC lego_scoring pugixml::pugixml)
+# Threshold tuning: the search space and strategies (NLopt); no renderer.
+lego_library(lego_tune eval/tune)
+target_link_libraries(lego_tune PUBLIC lego_tracker NLopt::nlopt)
+# The Pareto plot script is compiled in, so `tune` can draw without the sources.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py)
+file(READ ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py LEGO_PLOT_TUNE_TEXT)
+configure_file(cmake/embedded_plot_tune.h.in
+               ${CMAKE_BINARY_DIR}/generated/eval/embedded_plot_tune.h @ONLY)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/cli/*.cpp)
 add_executable(legotracker ${cli_srcs})
-target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress CLI11::CLI11)
+target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress lego_tune CLI11::CLI11)
+target_include_directories(legotracker PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # Registers the test cases of `target` with ctest, each as its own test,
 # except the suites named after SHARED_SUITES: their cases share one
@@ -187,7 +197,7 @@ endfunction()
 lego_test_binary(lego_core_test lego_core "${lego_core_TESTS}")
 lego_test_binary(lego_sim_test lego_sim "${lego_sim_TESTS}" SHARED_SUITES PlayPopulation BatterMotion Truth)
 lego_test_binary(lego_tracker_test lego_tracker "${lego_tracker_all_TESTS}")
-lego_test_binary(lego_eval_test lego_regress "${lego_scoring_TESTS};${lego_regress_TESTS}")
+lego_test_binary(lego_eval_test "lego_regress;lego_tune" "${lego_scoring_TESTS};${lego_regress_TESTS};${lego_tune_TESTS}")
 
 # Cross-module and end-to-end tests in tests/, and the tests that render.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)

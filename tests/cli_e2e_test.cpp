@@ -380,8 +380,9 @@ std::map<std::string, std::string> HelpOptionLines(const std::string& help) {
 TEST(CliHelp, EveryVerbExplainsItself) {
   // The verbs eval/cli/main.cpp registers, listed by hand: the top-level help
   // must list exactly these, so a verb added or dropped fails here.
-  const std::vector<std::string> verbs = {"render", "track", "score",   "evaluate", "run",
-                                          "sample", "stats", "overlay", "bench"};
+  const std::vector<std::string> verbs = {"render", "track",  "score",  "evaluate",
+                                          "run",    "sample", "stats",  "overlay",
+                                          "bench",  "set",    "regress"};
   const CommandResult top = RunCli("--help");
   ASSERT_EQ(top.exit_code, 0) << top.output;
   std::set<std::string> listed;
@@ -401,11 +402,12 @@ TEST(CliHelp, EveryVerbExplainsItself) {
   // documented option is offered, marked REQUIRED exactly when every synopsis
   // of the verb has it outside [...], and every offered option is documented.
   const auto docs = DocumentedSynopses();
-  for (const std::string& verb : verbs) {
+  // One command ("track", or "set render" for a verb with sub-verbs) against
+  // its synopses.
+  auto check_command = [](const std::string& verb, const std::vector<std::string>& synopses) {
     SCOPED_TRACE(verb);
-    ASSERT_TRUE(docs.count(verb)) << "docs/cli.md has no synopsis of " << verb;
     std::map<std::string, int> unbracketed;  // option -> synopses that require it
-    for (const std::string& synopsis : docs.at(verb)) {
+    for (const std::string& synopsis : synopses) {
       for (const auto& [name, required] : SynopsisOptions(synopsis)) {
         unbracketed[name] += required ? 1 : 0;
       }
@@ -419,7 +421,7 @@ TEST(CliHelp, EveryVerbExplainsItself) {
     const std::map<std::string, std::string> help = HelpOptionLines(r.output);
     bool has_required = false;
     for (const auto& [name, count] : unbracketed) {
-      const bool required = count == static_cast<int>(docs.at(verb).size());
+      const bool required = count == static_cast<int>(synopses.size());
       has_required = has_required || required;
       const auto it = help.find(name);
       if (it == help.end()) {
@@ -442,6 +444,36 @@ TEST(CliHelp, EveryVerbExplainsItself) {
       const CommandResult bare = RunCli(verb);
       EXPECT_EQ(bare.exit_code, 2) << bare.output;
       EXPECT_NE(bare.output.find("required"), std::string::npos) << bare.output;
+    }
+  };
+  for (const std::string& verb : verbs) {
+    SCOPED_TRACE(verb);
+    ASSERT_TRUE(docs.count(verb)) << "docs/cli.md has no synopsis of " << verb;
+    // A verb with sub-verbs ("set render", "set list"): each is held against
+    // the synopses that start with its name.
+    const CommandResult top_help = RunCli(verb + " --help");
+    std::vector<std::string> subverbs;
+    if (const size_t at = top_help.output.find("Subcommands:"); at != std::string::npos) {
+      std::istringstream lines(top_help.output.substr(at));
+      std::string line;
+      std::getline(lines, line);
+      while (std::getline(lines, line)) {
+        if (line.size() > 2 && line.rfind("  ", 0) == 0 && line[2] != ' ') {
+          subverbs.push_back(line.substr(2, line.find(' ', 2) - 2));
+        }
+      }
+    }
+    if (subverbs.empty()) {
+      check_command(verb, docs.at(verb));
+      continue;
+    }
+    for (const std::string& sub : subverbs) {
+      std::vector<std::string> synopses;
+      for (const std::string& s : docs.at(verb)) {
+        if (s.rfind(sub + " ", 0) == 0) synopses.push_back(s.substr(sub.size() + 1));
+      }
+      EXPECT_FALSE(synopses.empty()) << "docs/cli.md has no synopsis of " << verb << " " << sub;
+      check_command(verb + " " + sub, synopses);
     }
   }
   EXPECT_EQ(RunCli("no-such-verb").exit_code, 2);

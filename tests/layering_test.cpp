@@ -40,6 +40,7 @@ const std::vector<LayerRule> kRules = {
      {"eval/regress", "eval/scoring", "sim/physics", "sim/people", "sim/scene", "sim/sensors",
       "sim/truth", "tracker/", "tests/support"}},
     {"eval/sets", {"eval/sets", "eval/scoring", "sim/", "tracker/", "tests/support"}},
+    {"eval/tune", {"eval/tune", "tracker/", "tests/support"}},
 };
 
 TEST(IncludeGraph, FindsACycleAndOnlyIt) {

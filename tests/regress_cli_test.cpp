@@ -30,13 +30,13 @@ class RegressCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(FreshDir("regress_cli"));
-    WriteJson(*dir_ / "set.json",
-              {{"format", "legotracker.scene_set/1"},
-               {"scenes",
-                {{{"scene", kTinyScene}}, {{"scene", kTinyScene}, {"patch", {{"seed", 7}}}}}}});
+    WriteJson(
+        *dir_ / "set.json",
+        {{"format", "legotracker.scene_set/1"},
+         {"scenes", {{{"scene", kTinyScene}}, {{"scene", kTinyScene}, {"patch", {{"seed", 7}}}}}}});
     first_render_ = new CommandResult(RunCli("set render " + Set() + " --cache " + Cache()));
-    update_ = new CommandResult(RunCli("regress " + Set() + " --baseline " + Baseline() +
-                                       " --update --cache " + Cache()));
+    update_ = new CommandResult(
+        RunCli("regress " + Set() + " --baseline " + Baseline() + " --update --cache " + Cache()));
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
@@ -101,9 +101,9 @@ TEST_F(RegressCli, AStricterBallThresholdFailsAndNamesTheMetricsThatFell) {
   const fs::path options = *dir_ / "strict.json";
   WriteJson(options, {{"gbcv", {{"confidence_threshold", 2.6}}}});
   const std::string junit = (*dir_ / "junit_strict.xml").string();
-  const CommandResult r = RunCli("regress " + Set() + " --baseline " + Baseline() + " --cache " +
-                                 Cache() + " --tracker-options " + options.string() +
-                                 " --junit " + junit);
+  const CommandResult r =
+      RunCli("regress " + Set() + " --baseline " + Baseline() + " --cache " + Cache() +
+             " --tracker-options " + options.string() + " --junit " + junit);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("ball_recall"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("WORSE"), std::string::npos) << r.output;
@@ -120,9 +120,8 @@ TEST_F(RegressCli, BadSetsAndBaselinesAreNamed) {
   const CommandResult r = RunCli("set render " + bad.string() + " --cache " + Cache());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("/scenes/0/cuont"), std::string::npos) << r.output;
-  const CommandResult missing =
-      RunCli("regress " + Set() + " --baseline " + (*dir_ / "none.json").string() + " --cache " +
-             Cache());
+  const CommandResult missing = RunCli("regress " + Set() + " --baseline " +
+                                       (*dir_ / "none.json").string() + " --cache " + Cache());
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_NE(missing.output.find("none.json"), std::string::npos) << missing.output;
 }

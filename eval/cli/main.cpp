@@ -10,6 +10,7 @@
 //   bench   renderer fast path vs brute force, frames per second
 //   set     scene sets and their render cache
 //   regress a scene set scored against a committed baseline (exit 1: worse)
+//   tune    tracker options searched on a scene set (grid, random, NLopt)
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -86,6 +87,7 @@ int main(int argc, char** argv) {
   add(lego::cli::AddBenchVerb);
   add(lego::cli::AddSetVerb);
   add(lego::cli::AddRegressVerb);
+  add(lego::cli::AddTuneVerb);
 
   if (RefuseUnknownVerb(app, argc, argv)) return 2;
   try {

@@ -20,5 +20,6 @@ Action AddEvaluateVerb(CLI::App& app);
 Action AddBenchVerb(CLI::App& app);
 Action AddSetVerb(CLI::App& app);
 Action AddRegressVerb(CLI::App& app);
+Action AddTuneVerb(CLI::App& app);
 
 }  // namespace lego::cli

@@ -127,8 +127,8 @@ TEST(GateBaseline, RoundTripsAndKeepsTolerancesOnUpdate) {
 }
 
 TEST(GateBaseline, BadFilesNameTheField) {
-  nlohmann::json doc = MakeGateBaseline(GateMetricsFromSummary(HandMadeSummary()), "s", nullptr)
-                           .ToJson();
+  nlohmann::json doc =
+      MakeGateBaseline(GateMetricsFromSummary(HandMadeSummary()), "s", nullptr).ToJson();
   doc["metrics"][1]["tolerance"] = -1;
   try {
     GateBaselineFromJson(doc, "b.json");

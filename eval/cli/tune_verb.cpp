@@ -1,0 +1,294 @@
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "eval/cli/cli_common.h"
+#include "eval/cli/verbs.h"
+#include "eval/embedded_plot_tune.h"
+#include "eval/regress/regression_gate.h"
+#include "eval/sets/render_cache.h"
+#include "eval/sets/scene_set.h"
+#include "eval/sets/set_scoring.h"
+#include "eval/tune/tune_search.h"
+#include "eval/tune/tune_space.h"
+#include "tracker/core/input_error.h"
+#include "tracker/core/json_reader.h"
+#include "tracker/core/output_stage.h"
+
+namespace lego::cli {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One evaluation of a set under an options overlay.
+struct SetEvaluation {
+  nlohmann::json overlay;
+  double objective = kNaN;
+  std::map<std::string, double> means;  // metric -> mean over the blocks that have it
+  double per_frame_ms = kNaN;
+};
+
+double MeanOverBlocks(const std::vector<GateMetric>& metrics, const std::string& name) {
+  double sum = 0;
+  int n = 0;
+  for (const GateMetric& m : metrics) {
+    if (m.metric == name && std::isfinite(m.value)) {
+      sum += m.value;
+      ++n;
+    }
+  }
+  return n ? sum / n : kNaN;
+}
+
+SetEvaluation EvaluateSet(const SceneSet& set, SetScoringOptions options,
+                          const nlohmann::json& overlay, const std::string& where,
+                          const TuneSpace& space) {
+  options.overlays.push_back({overlay, where});
+  const std::vector<ScoredPlay> plays = ScoreSceneSet(set, options);
+  const std::vector<GateMetric> metrics = GateMetricsFromSummary(SummarizeScoredPlays(plays));
+  SetEvaluation e;
+  e.overlay = overlay;
+  double time_sum = 0;
+  int time_n = 0;
+  for (const ScoredPlay& p : plays) {
+    for (const auto& [block, t] : p.timings.items()) {
+      time_sum += t.value("per_frame_ms", 0.0);
+      ++time_n;
+    }
+  }
+  e.per_frame_ms = time_n ? time_sum / time_n : kNaN;
+  for (const char* name : {"ball_precision", "ball_recall", "ball_f1"}) {
+    e.means[name] = MeanOverBlocks(metrics, name);
+  }
+  e.objective = 0;
+  for (const auto& [metric, weight] : space.objective) {
+    const double v = metric == "per_frame_ms" ? e.per_frame_ms : MeanOverBlocks(metrics, metric);
+    e.means[metric] = v;
+    // A metric the set cannot measure (NaN) counts as its worst: 0 for a
+    // weight > 0 share, no credit either way for an error.
+    if (std::isfinite(v)) e.objective += weight * v;
+  }
+  return e;
+}
+
+// The unit-cube coordinates of the options' current defaults (clamped into
+// each range): where NLopt starts.
+std::vector<double> DefaultPoint(const TuneSpace& space) {
+  const nlohmann::json defaults = TrackerOptionsToJson(TrackerOptions{});
+  std::vector<double> point;
+  for (const TuneParameter& p : space.parameters) {
+    const size_t dot = p.option.find('.');
+    const nlohmann::json& v = defaults[p.option.substr(0, dot)][p.option.substr(dot + 1)];
+    double u = 0.5;
+    if (p.type == TuneParameter::Type::kChoice) {
+      for (size_t i = 0; i < p.values.size(); ++i) {
+        if (p.values[i] == v) u = (i + 0.5) / static_cast<double>(p.values.size());
+      }
+    } else if (v.is_number()) {
+      const double x = std::clamp(v.get<double>(), p.min, p.max);
+      u = p.log_scale ? (std::log(x) - std::log(p.min)) / (std::log(p.max) - std::log(p.min))
+                      : (x - p.min) / (p.max - p.min);
+    }
+    point.push_back(u);
+  }
+  return point;
+}
+
+// Trials that no other trial beats on recall, precision and time together.
+std::vector<int> ParetoFront(const std::vector<SetEvaluation>& e) {
+  auto better_or_equal = [](const SetEvaluation& a, const SetEvaluation& b) {
+    return a.means.at("ball_recall") >= b.means.at("ball_recall") &&
+           a.means.at("ball_precision") >= b.means.at("ball_precision") &&
+           a.per_frame_ms <= b.per_frame_ms;
+  };
+  auto strictly = [](const SetEvaluation& a, const SetEvaluation& b) {
+    return a.means.at("ball_recall") > b.means.at("ball_recall") ||
+           a.means.at("ball_precision") > b.means.at("ball_precision") ||
+           a.per_frame_ms < b.per_frame_ms;
+  };
+  std::vector<int> front;
+  for (size_t i = 0; i < e.size(); ++i) {
+    bool dominated = false;
+    for (size_t j = 0; j < e.size() && !dominated; ++j) {
+      dominated = j != i && better_or_equal(e[j], e[i]) && strictly(e[j], e[i]);
+    }
+    if (!dominated) front.push_back(static_cast<int>(i));
+  }
+  return front;
+}
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+nlohmann::json EvaluationJson(const SetEvaluation& e) {
+  nlohmann::json means = nlohmann::json::object();
+  for (const auto& [k, v] : e.means) means[k] = Num(v);
+  return {{"options", e.overlay},
+          {"objective", Num(e.objective)},
+          {"metrics", means},
+          {"per_frame_ms", Num(e.per_frame_ms)}};
+}
+
+}  // namespace
+
+Action AddTuneVerb(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "tune",
+      "Tune tracker options on a scene set: the space file names options with ranges (real,\n"
+      "int, linear or log; or choices) and a weighted objective over `regress` metrics\n"
+      "(averaged over blocks) and per_frame_ms; maximised by grid, seeded random or NLopt\n"
+      "BOBYQA from the defaults. Renders each play once (the cache); every trial tracks and\n"
+      "scores the whole set. With --validation the defaults and the best trial are scored on\n"
+      "a second set too, so overfitting shows. Writes best_options.json, trials.jsonl,\n"
+      "trials.csv, pareto.json, pareto.png and summary.json into --out.");
+  auto set_file = std::make_shared<std::string>();
+  auto space_file = std::make_shared<std::string>();
+  auto method_name = std::make_shared<std::string>("random");
+  auto trials = std::make_shared<int>(20);
+  auto seed = std::make_shared<int64_t>(1);
+  auto validation_file = std::make_shared<std::string>();
+  auto cache = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto common = std::make_shared<CommonOptions>();
+  cmd->add_option("set", *set_file, "Training scene set (legotracker.scene_set/1)")->required();
+  cmd->add_option("--space", *space_file, "Search space (legotracker.tune_space/1)")->required();
+  cmd->add_option("--method", *method_name, "grid, random or nlopt")->capture_default_str();
+  cmd->add_option("--trials", *trials, "Most trials (grid: the first this many points)")
+      ->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed of the random method's points")->capture_default_str();
+  cmd->add_option("--validation", *validation_file, "Scene set to report the result on");
+  cmd->add_option("--cache", *cache, "Render cache folder (default: see `set --help`)");
+  cmd->add_option("-o,--out", *out, "Output folder")->required();
+  AddCommonOptions(*cmd, *common);
+  return [=] {
+    ApplyThreadLimit(common->threads);
+    const TuneMethod method = TuneMethodFromName(*method_name);
+    if (*seed < 0) throw InputError("--seed", "expected an integer >= 0");
+    const TuneSpace space = ReadTuneSpace(*space_file);
+    const SceneSet set = LoadSceneSet(*set_file);
+    std::optional<SceneSet> validation;
+    if (!validation_file->empty()) validation = LoadSceneSet(*validation_file);
+    SetScoringOptions options;
+    options.cache_dir = cache->empty() ? DefaultRenderCacheDir() : *cache;
+    options.threads = common->threads;
+    std::filesystem::create_directories(*out);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<SetEvaluation> evaluations;
+    std::map<std::string, SetEvaluation> memo;  // identical overlays track identically
+    auto evaluate = [&](const std::vector<double>& point) {
+      const nlohmann::json overlay = space.OverlayAt(point);
+      const std::string key = overlay.dump();
+      auto it = memo.find(key);
+      if (it == memo.end()) {
+        const std::string where = fmt::format("{} (trial {})", *space_file, evaluations.size());
+        it = memo.emplace(key, EvaluateSet(set, options, overlay, where, space)).first;
+      }
+      evaluations.push_back(it->second);
+      const double minutes =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
+      spdlog::info("tune: trial {} objective {:.4f} (ball F1 {:.4f}) {}; {:.2f} trials/min",
+                   evaluations.size() - 1, it->second.objective, it->second.means["ball_f1"],
+                   key, evaluations.size() / std::max(minutes, 1e-9));
+      return it->second.objective;
+    };
+    const std::vector<TuneTrial> done =
+        RunTuneSearch(space, method, *trials, static_cast<uint64_t>(*seed), DefaultPoint(space),
+                      evaluate);
+    const double minutes =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
+    int best = 0;
+    for (size_t i = 1; i < done.size(); ++i) {
+      if (done[i].objective > done[best].objective) best = static_cast<int>(i);
+    }
+
+    // Trials as JSON lines and CSV; the Pareto front; the best options.
+    FileSetStage stage;
+    const std::filesystem::path dir(*out);
+    {
+      std::ofstream jsonl(stage.Path((dir / "trials.jsonl").string()));
+      std::ofstream csv(stage.Path((dir / "trials.csv").string()));
+      csv << "index,objective,ball_precision,ball_recall,ball_f1,per_frame_ms";
+      for (const TuneParameter& p : space.parameters) csv << "," << p.option;
+      csv << "\n";
+      for (size_t i = 0; i < evaluations.size(); ++i) {
+        nlohmann::json line = EvaluationJson(evaluations[i]);
+        line["index"] = i;
+        line["point"] = done[i].point;
+        jsonl << line.dump() << "\n";
+        const SetEvaluation& e = evaluations[i];
+        csv << fmt::format("{},{},{},{},{},{}", i, e.objective, e.means.at("ball_precision"),
+                           e.means.at("ball_recall"), e.means.at("ball_f1"), e.per_frame_ms);
+        for (const TuneParameter& p : space.parameters) {
+          const size_t dot = p.option.find('.');
+          csv << "," << e.overlay[p.option.substr(0, dot)][p.option.substr(dot + 1)].dump();
+        }
+        csv << "\n";
+      }
+    }
+    nlohmann::json front = nlohmann::json::array();
+    for (int i : ParetoFront(evaluations)) {
+      nlohmann::json t = EvaluationJson(evaluations[i]);
+      t["index"] = i;
+      front.push_back(t);
+    }
+    WriteJsonFileAtomic(stage.Path((dir / "pareto.json").string()),
+                        {{"format", "legotracker.tune_pareto/1"},
+                         {"axes", {"ball_recall (max)", "ball_precision (max)", "per_frame_ms (min)"}},
+                         {"best_index", best},
+                         {"front", front}});
+    nlohmann::json best_options = evaluations[best].overlay;
+    best_options["format"] = "legotracker.tracker_options/1";
+    WriteJsonFileAtomic(stage.Path((dir / "best_options.json").string()), best_options);
+
+    nlohmann::json summary = {{"format", "legotracker.tune_summary/1"},
+                              {"set", *set_file},
+                              {"space", *space_file},
+                              {"method", *method_name},
+                              {"trials", evaluations.size()},
+                              {"distinct_trials", memo.size()},
+                              {"minutes", minutes},
+                              {"trials_per_minute", evaluations.size() / std::max(minutes, 1e-9)},
+                              {"best", EvaluationJson(evaluations[best])}};
+    if (validation) {
+      spdlog::info("tune: scoring the defaults and the best options on {}", *validation_file);
+      const SetEvaluation before = EvaluateSet(*validation, options, nlohmann::json::object(),
+                                               "defaults", space);
+      const SetEvaluation after = EvaluateSet(*validation, options, evaluations[best].overlay,
+                                              (dir / "best_options.json").string(), space);
+      summary["validation"] = {{"set", *validation_file},
+                               {"defaults", EvaluationJson(before)},
+                               {"best", EvaluationJson(after)}};
+      std::printf("validation %s: objective %.4f -> %.4f, ball F1 %.4f -> %.4f\n",
+                  validation_file->c_str(), before.objective, after.objective,
+                  before.means.at("ball_f1"), after.means.at("ball_f1"));
+    }
+    WriteJsonFileAtomic(stage.Path((dir / "summary.json").string()), summary);
+    stage.Commit();
+
+    // The plot: matplotlib through the compiled-in script; a warning only.
+    const std::string script = (dir / "plot_tune.py").string();
+    std::ofstream(script) << kEmbeddedPlotTuneScript;
+    // Debian's interpreter first: python3-matplotlib is installed for it, and
+    // a python3 earlier on PATH (pyenv, a venv) may lack it.
+    const std::string python =
+        std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string command = python + " '" + script + "' '" + dir.string() + "' 2>&1";
+    if (std::system(command.c_str()) != 0) {
+      spdlog::warn("tune: no pareto.png (needs python3-matplotlib; `{} {} {}` draws it)", python,
+                   script, dir.string());
+    }
+    std::printf("tune: %zu trials (%zu distinct) in %.1f min, %.2f trials/min; best objective %.4f "
+                "(ball F1 %.4f) at trial %d\nwrote %s/best_options.json, trials.jsonl, trials.csv, "
+                "pareto.json, pareto.png, summary.json\n",
+                evaluations.size(), memo.size(), minutes, evaluations.size() / std::max(minutes, 1e-9),
+                evaluations[best].objective, evaluations[best].means.at("ball_f1"), best,
+                out->c_str());
+  };
+}
+
+}  // namespace lego::cli
