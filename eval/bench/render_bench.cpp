@@ -37,8 +37,10 @@ void RenderBenchOptions::Check() const {
     throw InputError("RenderBenchOptions.lead_s", "expected a finite number");
 }
 
-RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& options) {
-  options.Check();
+namespace {
+
+// The index of the benchmarked block: options.block, or the first.
+size_t BenchBlockIndex(const Scene& scene, const RenderBenchOptions& options) {
   if (scene.blocks.empty())
     throw InputError(scene.file + ": /blocks", "the scene has no camera blocks");
   size_t index = 0;
@@ -48,31 +50,127 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
       throw InputError("--block", "no camera block named '" + options.block + "' in " + scene.file);
     }
   }
-  const Play play(scene);
-  if (!play.has_people()) {
-    throw InputError(scene.file + ": /play", "the render benchmark needs a play with people");
-  }
-  Camera camera = scene.blocks[index];
+  return index;
+}
+
+// The block's camera at options.fps (0 keeps its rate), shutter and rolling
+// shutter shortened to fit the frame period.
+Camera BenchCamera(const Camera& block, const RenderBenchOptions& options) {
+  Camera camera = block;
   if (options.fps > 0) {
     camera.fps = options.fps;
     camera.shutter_s = std::min(camera.shutter_s, 1.0 / options.fps);
     camera.rolling_shutter_s =
         std::min(camera.rolling_shutter_s, 1.0 / options.fps - camera.shutter_s);
   }
-  RenderBenchResult r;
-  r.block = camera.name;
-  r.width = camera.width;
-  r.height = camera.height;
-  r.fps = camera.fps;
-  r.first_frame = std::max(0, camera.FrameAtTime(play.ReleaseTime() - options.lead_s));
+  return camera;
+}
+
+// The frame range of the benchmark: options.lead_s before the release, as
+// many fast frames as the block holds up to options.fast_frames.
+void ChooseBenchFrames(const Scene& scene, size_t index, const Camera& camera, const Play& play,
+                       const RenderBenchOptions& options, RenderBenchResult* r) {
+  r->block = camera.name;
+  r->width = camera.width;
+  r->height = camera.height;
+  r->fps = camera.fps;
+  r->first_frame = std::max(0, camera.FrameAtTime(play.ReleaseTime() - options.lead_s));
   Scene retimed = scene;
   retimed.blocks[index] = camera;
   const int available = retimed.FrameCount(index);
-  r.first_frame = std::min(r.first_frame, std::max(0, available - options.fast_frames));
-  r.fast_frames = std::min(options.fast_frames, available - r.first_frame);
-  if (r.fast_frames < 1)
+  r->first_frame = std::min(r->first_frame, std::max(0, available - options.fast_frames));
+  r->fast_frames = std::min(options.fast_frames, available - r->first_frame);
+  if (r->fast_frames < 1)
     throw InputError(scene.file + ": /duration_s", "too short for one frame of the block");
-  r.reference_frames = std::min(options.reference_frames, r.fast_frames);
+  r->reference_frames = std::min(options.reference_frames, r->fast_frames);
+}
+
+// The frames rendered by both renderers, spread evenly over the fast frames.
+std::vector<int> ReferenceFrameNumbers(const RenderBenchResult& r) {
+  std::vector<int> reference_at;
+  for (int k = 0; k < r.reference_frames; ++k) {
+    reference_at.push_back(
+        r.first_frame +
+        (r.reference_frames == 1 ? 0 : k * (r.fast_frames - 1) / (r.reference_frames - 1)));
+  }
+  return reference_at;
+}
+
+// Renders and times the fast frames; returns the images of `reference_at`.
+std::vector<cv::Mat> TimeFastFrames(StadiumRenderer& renderer, const Camera& camera,
+                                    const std::vector<MovingSphere>& spheres,
+                                    const std::vector<MovingBody>& bodies,
+                                    const std::vector<int>& reference_at, RenderBenchResult* r) {
+  std::vector<cv::Mat> fast_images;
+  spdlog::info("bench {}: {} fast frames {}x{} at {} fps from frame {}", r->block, r->fast_frames,
+               r->width, r->height, r->fps, r->first_frame);
+  // The static background is rendered once per block and reused by every
+  // frame; it is timed apart so the rate is that of a long render.
+  const auto background_start = Clock::now();
+  renderer.RenderBackground(camera);
+  r->background_seconds = SecondsSince(background_start);
+  renderer.ResetStageStats();
+  const std::clock_t fast_cpu_start = std::clock();
+  const auto fast_start = Clock::now();
+  for (int i = 0; i < r->fast_frames; ++i) {
+    const int frame = r->first_frame + i;
+    cv::Mat image = renderer.RenderFrame(camera, frame, spheres, bodies);
+    if (std::find(reference_at.begin(), reference_at.end(), frame) != reference_at.end()) {
+      fast_images.push_back(image);
+    }
+  }
+  r->fast_seconds = SecondsSince(fast_start);
+  r->fast_cpu_seconds = static_cast<double>(std::clock() - fast_cpu_start) / CLOCKS_PER_SEC;
+  r->fast_stages = renderer.stage_stats();
+  return fast_images;
+}
+
+// Renders and times the brute-force frames of `reference_at`.
+std::vector<cv::Mat> TimeReferenceFrames(StadiumRenderer& renderer, const Camera& camera,
+                                         const std::vector<MovingSphere>& spheres,
+                                         const std::vector<MovingBody>& bodies,
+                                         const std::vector<int>& reference_at,
+                                         RenderBenchResult* r) {
+  spdlog::info("bench {}: {} brute-force frames", r->block, r->reference_frames);
+  const auto reference_start = Clock::now();
+  std::vector<cv::Mat> reference_images;
+  for (int frame : reference_at) {
+    reference_images.push_back(renderer.RenderFrameReference(camera, frame, spheres, bodies));
+  }
+  r->reference_seconds = SecondsSince(reference_start);
+  return reference_images;
+}
+
+// The mean and largest absolute difference of the fast and brute-force images.
+void CompareImages(const std::vector<cv::Mat>& fast_images,
+                   const std::vector<cv::Mat>& reference_images, RenderBenchResult* r) {
+  double abs_sum = 0;
+  double values = 0;
+  for (size_t k = 0; k < reference_images.size(); ++k) {
+    cv::Mat diff;
+    cv::absdiff(fast_images[k], reference_images[k], diff);
+    const cv::Scalar channel_sums = cv::sum(diff);
+    abs_sum += channel_sums[0] + channel_sums[1] + channel_sums[2];
+    values += static_cast<double>(diff.total()) * diff.channels();
+    double max_value = 0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &max_value);
+    r->max_abs_difference = std::max(r->max_abs_difference, static_cast<int>(max_value));
+  }
+  r->mean_abs_difference = abs_sum / values;
+}
+
+}  // namespace
+
+RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& options) {
+  options.Check();
+  const size_t index = BenchBlockIndex(scene, options);
+  const Play play(scene);
+  if (!play.has_people()) {
+    throw InputError(scene.file + ": /play", "the render benchmark needs a play with people");
+  }
+  const Camera camera = BenchCamera(scene.blocks[index], options);
+  RenderBenchResult r;
+  ChooseBenchFrames(scene, index, camera, play, options, &r);
 
   StadiumRenderer renderer(scene.stadium, scene.render, scene.seed);
   // The block's camera and sensor effects, as `render` applies them.
@@ -84,54 +182,12 @@ RenderBenchResult RunRenderBench(const Scene& scene, const RenderBenchOptions& o
   const std::vector<MovingBody> bodies =
       BlockBodies(PlayBodies(play), MovingSpectators(scene.stadium, scene.seed), camera);
 
-  std::vector<int> reference_at;
-  for (int k = 0; k < r.reference_frames; ++k) {
-    reference_at.push_back(
-        r.first_frame +
-        (r.reference_frames == 1 ? 0 : k * (r.fast_frames - 1) / (r.reference_frames - 1)));
-  }
-  std::vector<cv::Mat> fast_images;
-  spdlog::info("bench {}: {} fast frames {}x{} at {} fps from frame {}", r.block, r.fast_frames,
-               r.width, r.height, r.fps, r.first_frame);
-  // The static background is rendered once per block and reused by every
-  // frame; it is timed apart so the rate is that of a long render.
-  const auto background_start = Clock::now();
-  renderer.RenderBackground(camera);
-  r.background_seconds = SecondsSince(background_start);
-  renderer.ResetStageStats();
-  const std::clock_t fast_cpu_start = std::clock();
-  const auto fast_start = Clock::now();
-  for (int i = 0; i < r.fast_frames; ++i) {
-    const int frame = r.first_frame + i;
-    cv::Mat image = renderer.RenderFrame(camera, frame, spheres, bodies);
-    if (std::find(reference_at.begin(), reference_at.end(), frame) != reference_at.end()) {
-      fast_images.push_back(image);
-    }
-  }
-  r.fast_seconds = SecondsSince(fast_start);
-  r.fast_cpu_seconds = static_cast<double>(std::clock() - fast_cpu_start) / CLOCKS_PER_SEC;
-  r.fast_stages = renderer.stage_stats();
-
-  spdlog::info("bench {}: {} brute-force frames", r.block, r.reference_frames);
-  double abs_sum = 0;
-  double values = 0;
-  const auto reference_start = Clock::now();
-  std::vector<cv::Mat> reference_images;
-  for (int frame : reference_at) {
-    reference_images.push_back(renderer.RenderFrameReference(camera, frame, spheres, bodies));
-  }
-  r.reference_seconds = SecondsSince(reference_start);
-  for (size_t k = 0; k < reference_images.size(); ++k) {
-    cv::Mat diff;
-    cv::absdiff(fast_images[k], reference_images[k], diff);
-    const cv::Scalar channel_sums = cv::sum(diff);
-    abs_sum += channel_sums[0] + channel_sums[1] + channel_sums[2];
-    values += static_cast<double>(diff.total()) * diff.channels();
-    double max_value = 0;
-    cv::minMaxLoc(diff.reshape(1), nullptr, &max_value);
-    r.max_abs_difference = std::max(r.max_abs_difference, static_cast<int>(max_value));
-  }
-  r.mean_abs_difference = abs_sum / values;
+  const std::vector<int> reference_at = ReferenceFrameNumbers(r);
+  const std::vector<cv::Mat> fast_images =
+      TimeFastFrames(renderer, camera, spheres, bodies, reference_at, &r);
+  const std::vector<cv::Mat> reference_images =
+      TimeReferenceFrames(renderer, camera, spheres, bodies, reference_at, &r);
+  CompareImages(fast_images, reference_images, &r);
   r.fast_frames_per_s = r.fast_frames / r.fast_seconds;
   r.reference_frames_per_s = r.reference_frames / r.reference_seconds;
   r.speedup = r.fast_frames_per_s / r.reference_frames_per_s;

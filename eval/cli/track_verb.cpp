@@ -60,6 +60,31 @@ void DumpBlockOptions(const TrackerOptionsSource& source, const std::vector<std:
   std::printf("%s\n", out.dump(2).c_str());
 }
 
+// At most one pose, detection and hint file per video.
+void CheckSideFileCounts(const TrackJobInput& input) {
+  for (const auto* list : {&input.openpose_files, &input.detection_files, &input.hint_files}) {
+    if (list->size() > input.videos.size()) {
+      throw InputError("--openpose/--detections/--hint",
+                       fmt::format("expected at most one file per video ({}), got {}",
+                                   input.videos.size(), list->size()));
+    }
+  }
+}
+
+// Where --overlay writes each video's overlay: with one video the path
+// itself, with several <overlay>/<stem>.overlay.mp4; none without --overlay.
+std::vector<std::string> OverlayPaths(const std::string& overlay,
+                                      const std::vector<std::string>& videos) {
+  std::vector<std::string> paths;
+  if (overlay.empty()) return paths;
+  for (const std::string& video : videos) {
+    const std::string name = std::filesystem::path(video).stem().string();
+    paths.push_back(videos.size() == 1 ? overlay
+                                       : PathInside(overlay, name + ".overlay.mp4").string());
+  }
+  return paths;
+}
+
 }  // namespace
 
 Action AddTrackVerb(CLI::App& app) {
@@ -120,28 +145,15 @@ Action AddTrackVerb(CLI::App& app) {
     input.detection_files = *detections;
     input.hint_files = *hints;
     input.allow_truncated = *allow_truncated;
-    for (const auto* list : {&input.openpose_files, &input.detection_files, &input.hint_files}) {
-      if (list->size() > input.videos.size()) {
-        throw InputError("--openpose/--detections/--hint",
-                         fmt::format("expected at most one file per video ({}), got {}",
-                                     input.videos.size(), list->size()));
-      }
-    }
+    CheckSideFileCounts(input);
     // Every output is staged beside its final path, checked writable before
     // the tracking, and moved into place only when all are written: a failed
     // overlay leaves no finished-looking track.json.
     FileSetStage stage;
     const std::string track_temp = stage.Path(*out);
-    std::vector<std::string> overlay_paths, overlay_temps;
-    if (!overlay->empty()) {
-      for (const std::string& video : input.videos) {
-        const std::string name = std::filesystem::path(video).stem().string();
-        overlay_paths.push_back(input.videos.size() == 1
-                                    ? *overlay
-                                    : PathInside(*overlay, name + ".overlay.mp4").string());
-        overlay_temps.push_back(stage.Path(overlay_paths.back()));
-      }
-    }
+    const std::vector<std::string> overlay_paths = OverlayPaths(*overlay, input.videos);
+    std::vector<std::string> overlay_temps;
+    for (const std::string& path : overlay_paths) overlay_temps.push_back(stage.Path(path));
     const TrackResult result = RunTrackJob(input, options);
     WriteJsonFileAtomic(track_temp, TrackResultToJson(result));
     for (size_t b = 0; b < overlay_temps.size(); ++b) {

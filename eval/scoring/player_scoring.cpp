@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "tracker/core/event_names.h"
+
 namespace lego {
 namespace {
 
@@ -147,8 +149,9 @@ PlayerModuleScores ScorePlayers(const Truth& truth, size_t block_index, const Bl
     foot_down = p.batter_events.leg_lift->foot_down_frame;
   }
   if (p.batter_events.first_step) first_step = p.batter_events.first_step->frame;
-  auto compare = [&](const char* name, std::optional<int> estimate, const char* truth_name) {
-    s.events.push_back({name, estimate, EventFrame(truth, block_index, truth_name), ""});
+  auto compare = [&](const char* name, std::optional<int> estimate, Event truth_event) {
+    s.events.push_back(
+        {name, estimate, EventFrame(truth, block_index, EventName(truth_event)), ""});
     return s.events.back().Error();
   };
   const ImageLegPeakTruth& peak = block.pitcher_leg_peak_image;
@@ -156,18 +159,22 @@ PlayerModuleScores ScorePlayers(const Truth& truth, size_t block_index, const Bl
                       peak.Scorable() ? "" : ImageLegPeakStatusName(peak.status)});
   s.first_movement_error = s.events.back().Error();
   s.first_movement_world_error =
-      compare("first_movement_world", p.first_movement.frame, "pitcher_leg_peak");
+      compare("first_movement_world", p.first_movement.frame, Event::kPitcherLegPeak);
   s.first_movement_run_error =
-      compare("first_movement_run", p.first_movement.run_first_frame, "pitcher_first_movement");
+      compare("first_movement_run", p.first_movement.run_first_frame, Event::kPitcherFirstMovement);
   s.release_from_arm_error =
-      compare("release_from_arm", p.release_from_arm.release_frame, "ball_release");
-  s.batter_leg_lift_error = compare("batter_leg_lift", leg_lift, "batter_leg_lift");
-  s.batter_foot_down_error = compare("batter_foot_down", foot_down, "batter_foot_down");
-  s.batter_first_step_error = compare("batter_first_step", first_step, "batter_first_step");
+      compare("release_from_arm", p.release_from_arm.release_frame, Event::kBallRelease);
+  // The batter's events are scored under their own names.
+  auto compare_event = [&](Event event, std::optional<int> estimate) {
+    return compare(EventName(event), estimate, event);
+  };
+  s.batter_leg_lift_error = compare_event(Event::kBatterLegLift, leg_lift);
+  s.batter_foot_down_error = compare_event(Event::kBatterFootDown, foot_down);
+  s.batter_first_step_error = compare_event(Event::kBatterFirstStep, first_step);
 
   // Bat over the swing.
-  if (const auto swing = EventFrame(truth, block_index, "swing_start")) {
-    const auto contact = EventFrame(truth, block_index, "bat_ball_contact");
+  if (const auto swing = EventFrame(truth, block_index, EventName(Event::kSwingStart))) {
+    const auto contact = EventFrame(truth, block_index, EventName(Event::kBatBallContact));
     const int last = contact ? *contact : *swing + static_cast<int>(std::lround(0.15 * track.fps));
     for (int n = std::max(0, *swing); n <= last && n < static_cast<int>(block.frames.size()); ++n) {
       const auto& bat = block.frames[n].bat;

@@ -150,8 +150,9 @@ void AddEvent(EventSums& e, std::optional<int> estimate, std::optional<int> trut
   }
 }
 
-void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path, BlockSums& sums) {
-  ++sums.plays;
+// The ball detector's counts of one block.
+void AddBallSums(const Reader& r, const nlohmann::json& b, const std::string& path,
+                 BlockSums& sums) {
   const nlohmann::json& ball = r.Object(b, "ball", path);
   sums.Count("ball_true_positives_per_positive",
              r.RequiredCount(ball, "true_positives", path + "/ball"),
@@ -162,16 +163,12 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
   if (const auto v = r.Number(b, "plane_release_speed_error_mph", path)) {
     sums.Value("plane_release_speed_error_mph", *v);
   }
+}
 
-  const nlohmann::json* players = nullptr;
-  if (b.contains("players") && !b["players"].is_null()) {
-    players = &r.Object(b, "players", path);
-    ++sums.plays_with_players;
-  }
-  const nlohmann::json* events = nullptr;
-  if (players && players->contains("events")) {
-    events = &r.Object(*players, "events", path + "/players");
-  }
+// Each event of one block: from the block (the release frame, legacy error
+// keys) or from its players' events. `players` and `events` may be null.
+void AddEventSums(const Reader& r, const nlohmann::json& b, const std::string& path,
+                  const nlohmann::json* players, const nlohmann::json* events, BlockSums& sums) {
   for (EventSums& e : sums.events) {
     const EventKey* key = nullptr;
     for (const EventKey& k : kEventKeys) {
@@ -205,17 +202,24 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
       AddEvent(e, *err, 0);
     }
   }
-  if (!players) return;
-  const std::string ppath = path + "/players";
-  const nlohmann::json& bat = r.Object(*players, "bat", ppath);
+}
+
+void AddBatAndGloveSums(const Reader& r, const nlohmann::json& players, const std::string& ppath,
+                        BlockSums& sums) {
+  const nlohmann::json& bat = r.Object(players, "bat", ppath);
   sums.Count("bat_tip_and_base_within_10px",
              r.RequiredCount(bat, "tip_and_base_within", ppath + "/bat"),
              r.RequiredCount(bat, "swing_frames", ppath + "/bat"));
-  const nlohmann::json& glove = r.Object(*players, "glove", ppath);
+  const nlohmann::json& glove = r.Object(players, "glove", ppath);
   sums.Count("glove_within_10px", r.RequiredCount(glove, "within", ppath + "/glove"),
              r.RequiredCount(glove, "frames", ppath + "/glove"));
-  const auto loc = players->find("localization");
-  if (loc == players->end() || !loc->is_array()) r.Refuse(ppath + "/localization", "an array");
+}
+
+// The localization of each role: right, wrong, missing, out of view, swaps, joint error.
+void AddLocalizationSums(const Reader& r, const nlohmann::json& players, const std::string& ppath,
+                         BlockSums& sums) {
+  const auto loc = players.find("localization");
+  if (loc == players.end() || !loc->is_array()) r.Refuse(ppath + "/localization", "an array");
   for (size_t i = 0; i < loc->size(); ++i) {
     const nlohmann::json& l = (*loc)[i];
     const std::string lpath = fmt::format("{}/localization/{}", ppath, i);
@@ -240,6 +244,25 @@ void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path,
       sums.Value(prefix + "mean_joint_error_px", *e);
     }
   }
+}
+
+void AddBlock(const Reader& r, const nlohmann::json& b, const std::string& path, BlockSums& sums) {
+  ++sums.plays;
+  AddBallSums(r, b, path, sums);
+  const nlohmann::json* players = nullptr;
+  if (b.contains("players") && !b["players"].is_null()) {
+    players = &r.Object(b, "players", path);
+    ++sums.plays_with_players;
+  }
+  const nlohmann::json* events = nullptr;
+  if (players && players->contains("events")) {
+    events = &r.Object(*players, "events", path + "/players");
+  }
+  AddEventSums(r, b, path, players, events, sums);
+  if (!players) return;
+  const std::string ppath = path + "/players";
+  AddBatAndGloveSums(r, *players, ppath, sums);
+  AddLocalizationSums(r, *players, ppath, sums);
 }
 
 // `v` formatted with `format`, or "-" for NaN (nothing to show).

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+
+#include "tracker/core/roles.h"
 
 namespace lego {
 namespace {
@@ -14,10 +17,11 @@ constexpr int kLimbs[][2] = {{1, 2}, {1, 5},  {2, 3},   {3, 4},  {5, 6},   {6, 7
 cv::Point2f P(const Eigen::Vector2d& p) { return {float(p.x()), float(p.y())}; }
 bool Finite(const Eigen::Vector2d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 
-cv::Scalar RoleColor(const std::string& role) {
-  if (role == "pitcher") return {255, 200, 0};
-  if (role == "batter") return {0, 0, 255};
-  if (role == "catcher") return {0, 200, 255};
+cv::Scalar RoleColor(const std::string& role_name) {
+  const std::optional<Role> role = RoleFromName(role_name);
+  if (role == Role::kPitcher) return {255, 200, 0};
+  if (role == Role::kBatter) return {0, 0, 255};
+  if (role == Role::kCatcher) return {0, 200, 255};
   return {200, 0, 200};
 }
 

@@ -20,6 +20,7 @@
 #include "tracker/core/json_reader.h"
 #include "tracker/core/openpose_io.h"
 #include "tracker/core/output_stage.h"
+#include "tracker/core/roles.h"
 
 namespace lego {
 namespace {
@@ -35,11 +36,12 @@ struct TeamColors {
   Eigen::Vector3f jersey, pants, socks, cap;
 };
 
-TeamColors ColorsForRole(const std::string& role) {
-  if (role == "batter")
+TeamColors ColorsForRole(const std::string& role_name) {
+  const std::optional<Role> role = RoleFromName(role_name);
+  if (role == Role::kBatter)
     return {
         {0.75f, 0.75f, 0.72f}, {0.75f, 0.75f, 0.72f}, {0.45f, 0.03f, 0.03f}, {0.45f, 0.03f, 0.03f}};
-  if (role == "umpire")
+  if (role == Role::kUmpire)
     return {
         {0.03f, 0.04f, 0.08f}, {0.20f, 0.20f, 0.22f}, {0.02f, 0.02f, 0.02f}, {0.02f, 0.02f, 0.02f}};
   // The fielding team: grey road uniforms, navy trim.
@@ -70,9 +72,9 @@ double SecondsSince(Clock::time_point start) {
 // boxes of pitcher and batter in the first frame where both are mostly (half
 // their joints) in view; failing that, whichever is in view in frame 0.
 StartHint HintFromTruth(const BlockTruth& block) {
-  auto box_of = [](const FrameTruth& f, const char* role) -> std::optional<PixelBox> {
+  auto box_of = [](const FrameTruth& f, Role role) -> std::optional<PixelBox> {
     for (const PersonFrameTruth& p : f.people) {
-      if (p.role != role) continue;
+      if (p.role != RoleName(role)) continue;
       if (!MostlyInImage(p)) return std::nullopt;
       return PixelBox{p.box_px[0], p.box_px[1], p.box_px[2], p.box_px[3]};
     }
@@ -80,16 +82,16 @@ StartHint HintFromTruth(const BlockTruth& block) {
   };
   StartHint hint;
   for (size_t i = 0; i < block.frames.size(); ++i) {
-    hint.pitcher = box_of(block.frames[i], "pitcher");
-    hint.batter = box_of(block.frames[i], "batter");
+    hint.pitcher = box_of(block.frames[i], Role::kPitcher);
+    hint.batter = box_of(block.frames[i], Role::kBatter);
     if (hint.pitcher && hint.batter) {
       hint.frame = static_cast<int>(i);
       return hint;
     }
   }
   hint.frame = 0;
-  hint.pitcher = block.frames.empty() ? std::nullopt : box_of(block.frames[0], "pitcher");
-  hint.batter = block.frames.empty() ? std::nullopt : box_of(block.frames[0], "batter");
+  hint.pitcher = block.frames.empty() ? std::nullopt : box_of(block.frames[0], Role::kPitcher);
+  hint.batter = block.frames.empty() ? std::nullopt : box_of(block.frames[0], Role::kBatter);
   return hint;
 }
 
@@ -201,15 +203,16 @@ std::vector<MovingBody> BlockBodies(const std::vector<MovingBody>& play_bodies,
   return bodies;
 }
 
-RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, bool brute_force) {
-  const auto job_start = Clock::now();
-  RenderJobResult result;
-  OutputStage stage(out_dir);
+namespace {
 
-  const Play play(scene);
-  StadiumRenderer renderer(scene.stadium, scene.render, scene.seed);
-  const std::vector<MovingSphere> spheres = PlaySpheres(play, scene.flight.ball_radius_m);
-  const std::vector<MovingBody> bodies = PlayBodies(play);
+BlockEffects EffectsOf(const Scene& scene, size_t b) {
+  return b < scene.block_effects.size() ? scene.block_effects[b] : BlockEffects{};
+}
+
+// The truth of every block: visibility from the renderer's occlusion test,
+// pixels where the points appear in the (jittered) frames.
+Truth RenderTruth(const Scene& scene, const Play& play, const StadiumRenderer& renderer,
+                  const std::vector<MovingSphere>& spheres, const std::vector<MovingBody>& bodies) {
   const VisibilityFn visibility = [&](const Camera& cam, int frame, double t,
                                       const std::vector<Eigen::Vector3d>& points,
                                       const std::vector<double>& radii) {
@@ -219,71 +222,91 @@ RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, boo
     for (size_t i = 0; i < v.size(); ++i) seen[i] = !v[i].occluded;
     return seen;
   };
-  const auto effects_of = [&scene](size_t b) {
-    return b < scene.block_effects.size() ? scene.block_effects[b] : BlockEffects{};
-  };
-  for (size_t b = 0; b < scene.blocks.size(); ++b) {
-    renderer.SetCameraEffects(scene.blocks[b].name, effects_of(b).camera);
-  }
-  // Truth pixels are where the points appear in the (jittered) frames.
   const RowCamerasFn row_cameras = [&renderer](const Camera& cam, int frame) {
     return renderer.JitteredRowCameras(cam, frame);
   };
-  result.truth = ComputeTruth(scene, play, visibility, row_cameras);
+  return ComputeTruth(scene, play, visibility, row_cameras);
+}
+
+// Renders block `b` into its video (and the PNG and EXR frames the scene asks
+// for).
+void RenderBlock(const Scene& scene, size_t b, StadiumRenderer& renderer,
+                 const std::vector<MovingSphere>& spheres,
+                 const std::vector<MovingBody>& block_bodies, size_t spectators_in_view,
+                 bool brute_force, OutputStage& stage, RenderJobResult* result) {
+  const Camera& cam = scene.blocks[b];
+  const BlockEffects fx = EffectsOf(scene, b);
+  VideoEncodingOptions video = scene.video;
+  if (fx.crf) video.crf = *fx.crf;
+  const int frames = scene.FrameCount(b);
+  const std::string video_name = cam.name + ".mp4";
+  VideoFileWriter writer(stage.Path(video_name), cam.fps, cv::Size(cam.width, cam.height), video);
+  spdlog::info("render {}: {} frames {}x{} at {} fps, {} moving spectators in view", cam.name,
+               frames, cam.width, cam.height, cam.fps, spectators_in_view);
+  for (int i = 0; i < frames; ++i) {
+    const auto t0 = Clock::now();
+    const cv::Mat image = brute_force ? renderer.RenderFrameReference(cam, i, spheres, block_bodies)
+                                      : renderer.RenderFrame(cam, i, spheres, block_bodies);
+    result->render_seconds += SecondsSince(t0);
+    writer.Write(image);
+    if (scene.png_frames) {
+      WriteBgrPng(stage.Path(fmt::format("{}/frame_{:06d}.png", cam.name, i)), image);
+    }
+    if (scene.aux_frames) {
+      WriteAuxExr(stage.Path(fmt::format("{}/aux_{:06d}.exr", cam.name, i)),
+                  renderer.RenderAux(cam, i, spheres, block_bodies, kBallInstanceId), cam.name, i);
+    }
+    ++result->frames_rendered;
+    if ((i + 1) % 50 == 0 || i + 1 == frames) {
+      spdlog::info("render {}: frame {}/{}", cam.name, i + 1, frames);
+    }
+  }
+  writer.Close();
+  result->video_files.push_back(stage.FinalPath(video_name));
+}
+
+// truth.json, and cameras.json: the tracker's cameras, each block's
+// calibration error applied (truth keeps the exact cameras).
+void WriteTruthAndCameras(const Scene& scene, OutputStage& stage, RenderJobResult* result) {
+  WriteJsonFileAtomic(stage.Path("truth.json"), TruthToJson(result->truth));
+  std::vector<Camera> calibrated;
+  for (size_t b = 0; b < scene.blocks.size(); ++b) {
+    calibrated.push_back(
+        PerturbCalibration(scene.blocks[b], EffectsOf(scene, b).calibration_error, scene.seed));
+  }
+  WriteJsonFileAtomic(stage.Path("cameras.json"), CamerasToJson(calibrated, scene.play_id));
+  result->truth_file = stage.FinalPath("truth.json");
+  result->cameras_file = stage.FinalPath("cameras.json");
+}
+
+}  // namespace
+
+RenderJobResult RunRenderJob(const Scene& scene, const std::string& out_dir, bool brute_force) {
+  const auto job_start = Clock::now();
+  RenderJobResult result;
+  OutputStage stage(out_dir);
+
+  const Play play(scene);
+  StadiumRenderer renderer(scene.stadium, scene.render, scene.seed);
+  const std::vector<MovingSphere> spheres = PlaySpheres(play, scene.flight.ball_radius_m);
+  const std::vector<MovingBody> bodies = PlayBodies(play);
+  for (size_t b = 0; b < scene.blocks.size(); ++b) {
+    renderer.SetCameraEffects(scene.blocks[b].name, EffectsOf(scene, b).camera);
+  }
+  result.truth = RenderTruth(scene, play, renderer, spheres, bodies);
 
   // The moving spectators render with the players, each block with those it
   // may see (their pixels only; they never hide a player from these cameras,
   // so the truth's visibility leaves them out).
   const std::vector<MovingSpectator> crowd = MovingSpectators(scene.stadium, scene.seed);
-
   for (size_t b = 0; b < scene.blocks.size(); ++b) {
     const Camera& cam = scene.blocks[b];
-    const BlockEffects fx = effects_of(b);
-    VideoEncodingOptions video = scene.video;
-    if (fx.crf) video.crf = *fx.crf;
-    const int frames = scene.FrameCount(b);
-    const std::vector<MovingBody> block_bodies = BlockBodies(bodies, crowd, cam);
-    const std::string video_name = cam.name + ".mp4";
-    VideoFileWriter writer(stage.Path(video_name), cam.fps, cv::Size(cam.width, cam.height), video);
-    spdlog::info("render {}: {} frames {}x{} at {} fps, {} moving spectators in view", cam.name,
-                 frames, cam.width, cam.height, cam.fps, SpectatorsInView(crowd, cam).size());
-    for (int i = 0; i < frames; ++i) {
-      const auto t0 = Clock::now();
-      const cv::Mat image = brute_force
-                                ? renderer.RenderFrameReference(cam, i, spheres, block_bodies)
-                                : renderer.RenderFrame(cam, i, spheres, block_bodies);
-      result.render_seconds += SecondsSince(t0);
-      writer.Write(image);
-      if (scene.png_frames) {
-        WriteBgrPng(stage.Path(fmt::format("{}/frame_{:06d}.png", cam.name, i)), image);
-      }
-      if (scene.aux_frames) {
-        WriteAuxExr(stage.Path(fmt::format("{}/aux_{:06d}.exr", cam.name, i)),
-                    renderer.RenderAux(cam, i, spheres, block_bodies, kBallInstanceId), cam.name,
-                    i);
-      }
-      ++result.frames_rendered;
-      if ((i + 1) % 50 == 0 || i + 1 == frames) {
-        spdlog::info("render {}: frame {}/{}", cam.name, i + 1, frames);
-      }
-    }
-    writer.Close();
-    result.video_files.push_back(stage.FinalPath(video_name));
+    RenderBlock(scene, b, renderer, spheres, BlockBodies(bodies, crowd, cam),
+                SpectatorsInView(crowd, cam).size(), brute_force, stage, &result);
   }
 
   if (play.has_people()) WriteDetectorOutputs(scene, result.truth, stage, &result);
-
-  WriteJsonFileAtomic(stage.Path("truth.json"), TruthToJson(result.truth));
-  // The tracker's cameras: each block's calibration error applied (truth keeps
-  // the exact cameras).
-  std::vector<Camera> calibrated;
-  for (size_t b = 0; b < scene.blocks.size(); ++b) {
-    calibrated.push_back(
-        PerturbCalibration(scene.blocks[b], effects_of(b).calibration_error, scene.seed));
-  }
-  WriteJsonFileAtomic(stage.Path("cameras.json"), CamerasToJson(calibrated, scene.play_id));
-  result.truth_file = stage.FinalPath("truth.json");
-  result.cameras_file = stage.FinalPath("cameras.json");
+  WriteTruthAndCameras(scene, stage, &result);
   stage.Commit();
   result.total_seconds = SecondsSince(job_start);
   return result;

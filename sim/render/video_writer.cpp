@@ -67,13 +67,13 @@ struct VideoFileWriter::Encoder {
   }
 };
 
-VideoFileWriter::VideoFileWriter(const std::string& path, double fps, cv::Size size,
-                                 const VideoEncodingOptions& options)
-    : path_(path), size_(size), encoder_(std::make_unique<Encoder>()) {
-  options.Check();
+namespace {
+
+// Refuses a frame rate or size the encoder cannot take, and creates the
+// file's folder.
+void CheckWriterArguments(const std::string& path, double fps, cv::Size size, bool lossless) {
   if (!(fps > 0)) throw InputError(path, "expected a frame rate > 0");
   if (size.width <= 0 || size.height <= 0) throw InputError(path, "expected a frame size > 0");
-  const bool lossless = options.crf == 0;
   if (!lossless && (size.width % 2 != 0 || size.height % 2 != 0)) {
     throw InputError(path,
                      fmt::format("expected an even width and height for H.264 4:2:0 (got {}x{}); "
@@ -87,6 +87,58 @@ VideoFileWriter::VideoFileWriter(const std::string& path, double fps, cv::Size s
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw InputError(path, "cannot create its folder: " + ec.message());
   }
+}
+
+// The encoder's frame geometry, rate, pixel format and colour tags: one
+// thread and bit-exact output, so the bytes depend on the frames only.
+void ConfigureCodec(AVCodecContext* codec, AVRational frame_rate, cv::Size size, bool lossless,
+                    bool global_header) {
+  codec->width = size.width;
+  codec->height = size.height;
+  codec->framerate = frame_rate;
+  codec->time_base = av_inv_q(frame_rate);
+  codec->pix_fmt = lossless ? AV_PIX_FMT_BGR24 : AV_PIX_FMT_YUV420P;
+  codec->thread_count = 1;  // x264's output depends on its thread count
+  codec->flags |= AV_CODEC_FLAG_BITEXACT;
+  if (!lossless) {
+    codec->color_range = AVCOL_RANGE_MPEG;
+    codec->colorspace = AVCOL_SPC_SMPTE170M;
+    codec->color_primaries = AVCOL_PRI_SMPTE170M;
+    codec->color_trc = AVCOL_TRC_SMPTE170M;
+  }
+  if (global_header) {
+    codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  }
+}
+
+// x264's options: the CRF, and on AVX-512 CPUs the instruction sets it may use.
+AVDictionary* X264Options(int crf) {
+  AVDictionary* codec_options = nullptr;
+  av_dict_set_int(&codec_options, "crf", crf, 0);
+  if (av_get_cpu_flags() & AV_CPU_FLAG_AVX512) {
+    // x264's AVX-512 code reads heap memory it never wrote: with the default
+    // macroblock-tree rate control (Debian 12's libx264 0.164.3095, measured:
+    // MALLOC_PERTURB_=165 and =77 give different files from the same frames,
+    // asm without AVX512 or mbtree=0 the same), so the bytes depended on what
+    // the heap held before, e.g. the render threads' earlier allocations: the
+    // second block of a -j 2 render differed from run to run. Every other
+    // instruction set x264 detects on such a CPU stays on (all AVX-512 CPUs
+    // have these).
+    av_dict_set(&codec_options, "x264-params",
+                "asm=MMX2,SSE,SSE2,SSE2Fast,SSE3,SSSE3,SSE4.1,SSE4.2,LZCNT,AVX,FMA3,BMI1,BMI2,AVX2",
+                0);
+  }
+  return codec_options;
+}
+
+}  // namespace
+
+VideoFileWriter::VideoFileWriter(const std::string& path, double fps, cv::Size size,
+                                 const VideoEncodingOptions& options)
+    : path_(path), size_(size), encoder_(std::make_unique<Encoder>()) {
+  options.Check();
+  const bool lossless = options.crf == 0;
+  CheckWriterArguments(path, fps, size, lossless);
 
   // x264 reports its settings and statistics at info level on stderr; keep
   // only warnings and errors there (our own log says what is being written).
@@ -112,37 +164,9 @@ VideoFileWriter::VideoFileWriter(const std::string& path, double fps, cv::Size s
     throw std::bad_alloc();
   }
   const AVRational frame_rate = av_d2q(fps, 1000000);
-  e.codec->width = size.width;
-  e.codec->height = size.height;
-  e.codec->framerate = frame_rate;
-  e.codec->time_base = av_inv_q(frame_rate);
-  e.codec->pix_fmt = lossless ? AV_PIX_FMT_BGR24 : AV_PIX_FMT_YUV420P;
-  e.codec->thread_count = 1;  // x264's output depends on its thread count
-  e.codec->flags |= AV_CODEC_FLAG_BITEXACT;
-  if (!lossless) {
-    e.codec->color_range = AVCOL_RANGE_MPEG;
-    e.codec->colorspace = AVCOL_SPC_SMPTE170M;
-    e.codec->color_primaries = AVCOL_PRI_SMPTE170M;
-    e.codec->color_trc = AVCOL_TRC_SMPTE170M;
-  }
-  if (e.format->oformat->flags & AVFMT_GLOBALHEADER) {
-    e.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  }
-  AVDictionary* codec_options = nullptr;
-  av_dict_set_int(&codec_options, "crf", options.crf, 0);
-  if (av_get_cpu_flags() & AV_CPU_FLAG_AVX512) {
-    // x264's AVX-512 code reads heap memory it never wrote: with the default
-    // macroblock-tree rate control (Debian 12's libx264 0.164.3095, measured:
-    // MALLOC_PERTURB_=165 and =77 give different files from the same frames,
-    // asm without AVX512 or mbtree=0 the same), so the bytes depended on what
-    // the heap held before, e.g. the render threads' earlier allocations: the
-    // second block of a -j 2 render differed from run to run. Every other
-    // instruction set x264 detects on such a CPU stays on (all AVX-512 CPUs
-    // have these).
-    av_dict_set(&codec_options, "x264-params",
-                "asm=MMX2,SSE,SSE2,SSE2Fast,SSE3,SSSE3,SSE4.1,SSE4.2,LZCNT,AVX,FMA3,BMI1,BMI2,AVX2",
-                0);
-  }
+  ConfigureCodec(e.codec, frame_rate, size, lossless,
+                 (e.format->oformat->flags & AVFMT_GLOBALHEADER) != 0);
+  AVDictionary* codec_options = X264Options(options.crf);
   rc = avcodec_open2(e.codec, codec, &codec_options);
   av_dict_free(&codec_options);
   if (rc < 0)

@@ -3,7 +3,9 @@
 #include "sim/physics/air_density.h"
 #include "sim/physics/pitch_launch.h"
 #include "sim/scene/scene.h"
+#include "tracker/core/event_names.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/roles.h"
 
 namespace lego {
 namespace {
@@ -30,8 +32,8 @@ Play::Play(const Scene& scene) : pitch_type_(scene.pitch.type) {
   in_flight_until_s_ = pitch_flight_->EndTime();
   const std::optional<double> crossing = pitch_flight_->TimeAtY(PitchSpec::kPlateFrontYM);
   if (!scene.play) {
-    events_.push_back({"ball_release", pitch_flight_->StartTime()});
-    if (crossing) events_.push_back({"ball_plate_crossing", *crossing});
+    events_.push_back({EventName(Event::kBallRelease), pitch_flight_->StartTime()});
+    if (crossing) events_.push_back({EventName(Event::kBallPlateCrossing), *crossing});
     return;
   }
 
@@ -59,28 +61,28 @@ Play::Play(const Scene& scene) : pitch_type_(scene.pitch.type) {
   auto batter = batter_;
   auto catcher = catcher_;
   auto umpire = umpire_;
-  people_.push_back(
-      {"pitcher", pitcher->proportions(), [pitcher](double t) { return pitcher->PoseAt(t); }});
-  people_.push_back(
-      {"batter", batter->proportions(), [batter](double t) { return batter->PoseAt(t); }});
-  people_.push_back(
-      {"catcher", catcher->proportions(), [catcher](double t) { return catcher->PoseAt(t); }});
-  people_.push_back(
-      {"umpire", umpire->proportions(), [umpire](double t) { return umpire->PoseAt(t); }});
+  people_.push_back({RoleName(Role::kPitcher), pitcher->proportions(),
+                     [pitcher](double t) { return pitcher->PoseAt(t); }});
+  people_.push_back({RoleName(Role::kBatter), batter->proportions(),
+                     [batter](double t) { return batter->PoseAt(t); }});
+  people_.push_back({RoleName(Role::kCatcher), catcher->proportions(),
+                     [catcher](double t) { return catcher->PoseAt(t); }});
+  people_.push_back({RoleName(Role::kUmpire), umpire->proportions(),
+                     [umpire](double t) { return umpire->PoseAt(t); }});
 
-  auto add = [&](const char* name, std::optional<double> t) {
-    if (t) events_.push_back({name, *t});
+  auto add = [&](Event event, std::optional<double> t) {
+    if (t) events_.push_back({EventName(event), *t});
   };
-  add("pitcher_first_movement", pitcher_->FirstMovementTime());
-  add("pitcher_leg_peak", pitcher_->LegPeakTime());
-  add("pitcher_foot_plant", pitcher_->FootPlantTime());
-  add("ball_release", pitcher_->ReleaseTime());
-  add("batter_leg_lift", batter_->LegLiftTime());
-  add("batter_foot_down", batter_->FootDownTime());
-  add("swing_start", batter_->SwingStartTime());
-  add("bat_ball_contact", contact);
-  if (crossing && (!contact || *crossing < *contact)) add("ball_plate_crossing", crossing);
-  add("batter_first_step", batter_->FirstStepTime());
+  add(Event::kPitcherFirstMovement, pitcher_->FirstMovementTime());
+  add(Event::kPitcherLegPeak, pitcher_->LegPeakTime());
+  add(Event::kPitcherFootPlant, pitcher_->FootPlantTime());
+  add(Event::kBallRelease, pitcher_->ReleaseTime());
+  add(Event::kBatterLegLift, batter_->LegLiftTime());
+  add(Event::kBatterFootDown, batter_->FootDownTime());
+  add(Event::kSwingStart, batter_->SwingStartTime());
+  add(Event::kBatBallContact, contact);
+  if (crossing && (!contact || *crossing < *contact)) add(Event::kBallPlateCrossing, crossing);
+  add(Event::kBatterFirstStep, batter_->FirstStepTime());
   std::stable_sort(events_.begin(), events_.end(),
                    [](const PlayEvent& a, const PlayEvent& b) { return a.time_s < b.time_s; });
 }

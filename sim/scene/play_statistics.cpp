@@ -8,6 +8,7 @@
 
 #include "sim/physics/pitch_types.h"
 #include "sim/truth/truth.h"
+#include "tracker/core/event_names.h"
 #include "tracker/core/pitchfx_model.h"
 #include "tracker/core/units.h"
 
@@ -31,8 +32,8 @@ const ReferenceBreak* ReferenceBreakOf(const std::string& code) {
   return nullptr;
 }
 
-std::optional<double> Interval(const Play& play, const char* from, const char* to) {
-  const auto a = play.EventTime(from), b = play.EventTime(to);
+std::optional<double> Interval(const Play& play, Event from, Event to) {
+  const auto a = play.EventTime(EventName(from)), b = play.EventTime(EventName(to));
   if (!a || !b) return std::nullopt;
   return *b - *a;
 }
@@ -57,10 +58,11 @@ nlohmann::json Optional(const std::optional<double>& v) {
 }  // namespace
 
 std::string EventOrderViolation(const std::vector<PlayEvent>& events, bool has_people) {
-  auto check_chain = [&](const std::vector<const char*>& chain, bool all_required) -> std::string {
+  auto check_chain = [&](const std::vector<Event>& chain, bool all_required) -> std::string {
     std::optional<double> last_time;
     const char* last_name = nullptr;
-    for (const char* name : chain) {
+    for (const Event event : chain) {
+      const char* name = EventName(event);
       const auto t = EventTimeIn(events, name);
       if (!t) {
         if (all_required) return std::string(name) + " is missing";
@@ -75,13 +77,15 @@ std::string EventOrderViolation(const std::vector<PlayEvent>& events, bool has_p
     }
     return "";
   };
-  if (!has_people) return check_chain({"ball_release", "ball_plate_crossing"}, false);
-  std::string v = check_chain(
-      {"pitcher_first_movement", "pitcher_leg_peak", "pitcher_foot_plant", "ball_release"}, true);
-  if (v.empty()) v = check_chain({"ball_release", "ball_plate_crossing"}, false);
+  const std::vector<Event> flight = {Event::kBallRelease, Event::kBallPlateCrossing};
+  if (!has_people) return check_chain(flight, false);
+  std::string v = check_chain({Event::kPitcherFirstMovement, Event::kPitcherLegPeak,
+                               Event::kPitcherFootPlant, Event::kBallRelease},
+                              true);
+  if (v.empty()) v = check_chain(flight, false);
   if (v.empty()) {
-    v = check_chain({"batter_leg_lift", "batter_foot_down", "swing_start", "bat_ball_contact",
-                     "batter_first_step"},
+    v = check_chain({Event::kBatterLegLift, Event::kBatterFootDown, Event::kSwingStart,
+                     Event::kBatBallContact, Event::kBatterFirstStep},
                     false);
   }
   return v;
@@ -112,13 +116,13 @@ PlaySummary SummarisePlay(const Scene& scene, const Play& play) {
       s.horizontal_break_in = left ? -hb : hb;
     }
   }
-  s.first_movement_to_release_s = Interval(play, "pitcher_first_movement", "ball_release");
-  s.leg_peak_to_release_s = Interval(play, "pitcher_leg_peak", "ball_release");
-  s.foot_plant_to_release_s = Interval(play, "pitcher_foot_plant", "ball_release");
+  s.first_movement_to_release_s = Interval(play, Event::kPitcherFirstMovement, Event::kBallRelease);
+  s.leg_peak_to_release_s = Interval(play, Event::kPitcherLegPeak, Event::kBallRelease);
+  s.foot_plant_to_release_s = Interval(play, Event::kPitcherFootPlant, Event::kBallRelease);
   if (const auto plate = flight.TimeAtY(kPitchFxPlateY)) {
     s.release_to_plate_s = *plate - flight.StartTime();
   }
-  s.swing_start_to_contact_s = Interval(play, "swing_start", "bat_ball_contact");
+  s.swing_start_to_contact_s = Interval(play, Event::kSwingStart, Event::kBatBallContact);
   s.event_order_violation = EventOrderViolation(play.events(), play.has_people());
   return s;
 }

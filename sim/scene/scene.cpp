@@ -14,6 +14,7 @@
 #include "sim/sensors/pose_detector_options.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/random_streams.h"
+#include "tracker/core/roles.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -221,9 +222,10 @@ E ParseChoice(const JsonView& v, const std::string& key, E default_value,
 }
 
 PlaySpec ParsePlay(const JsonView& v) {
-  v.RequireOnlyKeys({"pitcher", "batter", "catcher", "umpire"});
+  v.RequireOnlyKeys({RoleName(Role::kPitcher), RoleName(Role::kBatter), RoleName(Role::kCatcher),
+                     RoleName(Role::kUmpire)});
   PlaySpec spec;
-  const JsonView pitcher = v.Object("pitcher");
+  const JsonView pitcher = v.Object(RoleName(Role::kPitcher));
   pitcher.RequireOnlyKeys({"id", "hand", "position", "height_m", "first_movement_time_s"});
   spec.pitcher.pitcher_id = pitcher.Int("id", 0);
   spec.pitcher.hand =
@@ -233,7 +235,7 @@ PlaySpec ParsePlay(const JsonView& v) {
                   {{"windup", PitchingPosition::kWindup}, {"stretch", PitchingPosition::kStretch}});
   spec.pitcher.height_m = pitcher.Double("height_m", spec.pitcher.height_m);
   spec.pitcher.first_movement_time_s = pitcher.NonNegativeDouble("first_movement_time_s");
-  const JsonView batter = v.Object("batter");
+  const JsonView batter = v.Object(RoleName(Role::kBatter));
   batter.RequireOnlyKeys({"id", "side", "height_m", "intent", "timing_error_s"});
   spec.batter.batter_id = batter.Int("id", 0);
   spec.batter.side = ParseChoice(batter, "side", BatterSide::kRight,
@@ -245,14 +247,16 @@ PlaySpec ParsePlay(const JsonView& v) {
                                     {"foul", PlayOutcome::kFoul},
                                     {"in_play", PlayOutcome::kInPlay}});
   spec.batter.timing_error_s = batter.Double("timing_error_s", 0.0);
-  for (const char* role : {"catcher", "umpire"}) {
-    if (v.Has(role)) v.Object(role).RequireOnlyKeys({"height_m"});
+  for (const Role role : {Role::kCatcher, Role::kUmpire}) {
+    if (v.Has(RoleName(role))) v.Object(RoleName(role)).RequireOnlyKeys({"height_m"});
   }
-  if (v.Has("catcher")) {
-    spec.catcher_height_m = v.Object("catcher").Double("height_m", spec.catcher_height_m);
+  if (v.Has(RoleName(Role::kCatcher))) {
+    spec.catcher_height_m =
+        v.Object(RoleName(Role::kCatcher)).Double("height_m", spec.catcher_height_m);
   }
-  if (v.Has("umpire")) {
-    spec.umpire_height_m = v.Object("umpire").Double("height_m", spec.umpire_height_m);
+  if (v.Has(RoleName(Role::kUmpire))) {
+    spec.umpire_height_m =
+        v.Object(RoleName(Role::kUmpire)).Double("height_m", spec.umpire_height_m);
   }
   try {
     spec.Check();

@@ -96,7 +96,8 @@ TEST(Scene, EmbeddedDefaultEqualsShippedFile) {
       EXPECT_NEAR(px->x(), 0.5 * (jb["width_px"].get<int>() - 1), 1e-6);
       EXPECT_NEAR(px->y(), 0.5 * (jb["height_px"].get<int>() - 1), 1e-6);
     }
-    EXPECT_EQ(s->tracker_options, file_doc["tracker_options"]);
+    // The shipped default relies on the camera-aware defaults: no options.
+    EXPECT_EQ(s->tracker_options, file_doc.value("tracker_options", nlohmann::json::object()));
   }
   EXPECT_EQ(from_file.file, path);
 }

@@ -446,17 +446,13 @@ Eigen::Vector3f SkyRadiance(const Eigen::Vector3d& d, const StadiumOptions& o) {
   return ((1 - t) * horizon + t * zenith) * scale;
 }
 
-StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
-  options.Check();
-  StadiumMesh mesh;
-  MeshBuilder b(&mesh);
-  const double R = options.wall_distance_m;
-  const double pole = kPoleFraction * R;
-  const Vec2 u1 = Vec2(1, 1).normalized();    // home → first base
-  const Vec2 u3 = Vec2(-1, 1).normalized();   // home → third base
+namespace {
+
+// The field's ground layers: striped grass, the infield skin, the infield
+// grass and the home-plate circle.
+void AddGround(MeshBuilder& b, double R) {
   const Vec2 n1 = Vec2(1, -1).normalized();   // outward from the first-base line
   const Vec2 n3 = Vec2(-1, -1).normalized();  // outward from the third-base line
-
   // Grass ground with mowing stripes (strips of constant x).
   {
     const double x_max = R + 60, y_min = -80, y_max = R + 60, stripe = 6.0;
@@ -487,53 +483,56 @@ StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
 
   // Home-plate circle (26 ft across) around the plate.
   b.FlatPolygon(Circle(Vec2(0, 0.2159), 13 * kFt, 32), kZHomeCircle, kDirt, SurfaceKind::kDirt);
+}
 
-  // Mound: MoundGeometry::HeightAt on a grid whose rows fall on the rules
-  // profile's kinks (8 in apart: 15 rows span the 1 in/ft slope), so the
-  // interpolated surface equals the profile exactly where the pitcher's feet
-  // go. Rendered heights are lifted by a layer offset that blends from the
-  // home-circle layer at the foot to 2 mm under the rubber's top.
-  {
-    const double step = (MoundGeometry::SlopeTopYM() - MoundGeometry::SlopeFootYM()) / 15;
-    const int half = static_cast<int>(std::ceil(MoundGeometry::kRadiusM / step)) + 1;
-    const double y_base = MoundGeometry::SlopeFootYM();
-    const double top = MoundGeometry::kRubberTopZM;
-    // Grid points outside the circle move onto it, so the mound's outline is
-    // round; they have height 0 either way.
-    auto vertex = [&](int i, int j) {
-      double x = i * step;
-      double y = y_base + j * step;
-      const double r = std::hypot(x, y - MoundGeometry::kCentreYM);
-      if (r > MoundGeometry::kRadiusM) {
-        x *= MoundGeometry::kRadiusM / r;
-        y = MoundGeometry::kCentreYM + (y - MoundGeometry::kCentreYM) * MoundGeometry::kRadiusM / r;
+// Mound: MoundGeometry::HeightAt on a grid whose rows fall on the rules
+// profile's kinks (8 in apart: 15 rows span the 1 in/ft slope), so the
+// interpolated surface equals the profile exactly where the pitcher's feet
+// go. Rendered heights are lifted by a layer offset that blends from the
+// home-circle layer at the foot to 2 mm under the rubber's top.
+void AddMound(MeshBuilder& b) {
+  const double step = (MoundGeometry::SlopeTopYM() - MoundGeometry::SlopeFootYM()) / 15;
+  const int half = static_cast<int>(std::ceil(MoundGeometry::kRadiusM / step)) + 1;
+  const double y_base = MoundGeometry::SlopeFootYM();
+  const double top = MoundGeometry::kRubberTopZM;
+  // Grid points outside the circle move onto it, so the mound's outline is
+  // round; they have height 0 either way.
+  auto vertex = [&](int i, int j) {
+    double x = i * step;
+    double y = y_base + j * step;
+    const double r = std::hypot(x, y - MoundGeometry::kCentreYM);
+    if (r > MoundGeometry::kRadiusM) {
+      x *= MoundGeometry::kRadiusM / r;
+      y = MoundGeometry::kCentreYM + (y - MoundGeometry::kCentreYM) * MoundGeometry::kRadiusM / r;
+    }
+    const double h = MoundGeometry::HeightAt(x, y);
+    return Vec3(x, y, h + kZHomeCircle + (-0.002 - kZHomeCircle) * h / top);
+  };
+  const int j0 = static_cast<int>(std::floor(
+                     (MoundGeometry::kCentreYM - MoundGeometry::kRadiusM - y_base) / step)) -
+                 1;
+  const int j1 = static_cast<int>(std::ceil(
+                     (MoundGeometry::kCentreYM + MoundGeometry::kRadiusM - y_base) / step)) +
+                 1;
+  for (int j = j0; j < j1; ++j) {
+    for (int i = -half; i < half; ++i) {
+      const Vec3 p00 = vertex(i, j), p10 = vertex(i + 1, j), p11 = vertex(i + 1, j + 1),
+                 p01 = vertex(i, j + 1);
+      const double base = kZHomeCircle + 1e-9;
+      // Triangles entirely on the field would only paint the mound's colour
+      // on the grass; skip them.
+      if (p00.z() > base || p10.z() > base || p11.z() > base) {
+        b.Triangle(p00, p10, p11, kMoundDirt, SurfaceKind::kMound, Vec3::UnitZ());
       }
-      const double h = MoundGeometry::HeightAt(x, y);
-      return Vec3(x, y, h + kZHomeCircle + (-0.002 - kZHomeCircle) * h / top);
-    };
-    const int j0 = static_cast<int>(std::floor(
-                       (MoundGeometry::kCentreYM - MoundGeometry::kRadiusM - y_base) / step)) -
-                   1;
-    const int j1 = static_cast<int>(std::ceil(
-                       (MoundGeometry::kCentreYM + MoundGeometry::kRadiusM - y_base) / step)) +
-                   1;
-    for (int j = j0; j < j1; ++j) {
-      for (int i = -half; i < half; ++i) {
-        const Vec3 p00 = vertex(i, j), p10 = vertex(i + 1, j), p11 = vertex(i + 1, j + 1),
-                   p01 = vertex(i, j + 1);
-        const double base = kZHomeCircle + 1e-9;
-        // Triangles entirely on the field would only paint the mound's colour
-        // on the grass; skip them.
-        if (p00.z() > base || p10.z() > base || p11.z() > base) {
-          b.Triangle(p00, p10, p11, kMoundDirt, SurfaceKind::kMound, Vec3::UnitZ());
-        }
-        if (p00.z() > base || p11.z() > base || p01.z() > base) {
-          b.Triangle(p00, p11, p01, kMoundDirt, SurfaceKind::kMound, Vec3::UnitZ());
-        }
+      if (p00.z() > base || p11.z() > base || p01.z() > base) {
+        b.Triangle(p00, p11, p01, kMoundDirt, SurfaceKind::kMound, Vec3::UnitZ());
       }
     }
   }
+}
 
+// The rubber, the chalk (foul lines and batter's boxes), home plate and the bases.
+void AddMarkingsAndBases(MeshBuilder& b, double pole, const Vec2& u1, const Vec2& u3) {
   // Pitcher's rubber: 24 × 6 in, front edge at y = 18.44, top 10 in above the plate.
   b.Box(Vec2(0, kRubberFrontY + 3 * kIn), Vec2(1, 0), Vec2(0, 1), 12 * kIn, 3 * kIn, 0.2, 0.254,
         kPlateWhite, SurfaceKind::kRubber);
@@ -568,11 +567,12 @@ StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
           SurfaceKind::kBase);
     b.Box(second, u1, u3, half, half, 0, high, kPlateWhite, SurfaceKind::kBase);
   }
+}
 
-  // The wall loop (see WallLoop) and the wall along it.
-  const WallLoop loop = MakeWallLoop(options);
+// The wall along the wall loop (see WallLoop) and the foul poles.
+void AddWall(MeshBuilder& b, const WallLoop& loop, double hw, double pole, const Vec2& u1,
+             const Vec2& u3) {
   const int n_loop = loop.size();
-  const double hw = options.wall_height_m;
   for (int i = 0; i < n_loop; ++i) {
     const Vec2& a = loop.points[i];
     const Vec2& c = loop.points[(i + 1) % n_loop];
@@ -586,52 +586,78 @@ StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
   for (const Vec2& p : {Vec2(pole * u1), Vec2(pole * u3)}) {
     b.Box(p, Vec2(1, 0), Vec2(0, 1), 0.15, 0.15, 0, hw + 22, kPoleYellow, SurfaceKind::kWall);
   }
+}
 
-  // Stands rising outward from the top of the wall loop in rows, continuous
-  // around the loop (mitred offsets at the loop's vertices): concrete risers,
-  // seat-coloured treads, and a seated spectator in every occupied seat whose
-  // spectator does not move.
+// Stands rising outward from the top of the wall loop in rows, continuous
+// around the loop (mitred offsets at the loop's vertices): concrete risers and
+// seat-coloured treads.
+void AddStandRows(MeshBuilder& b, const WallLoop& loop, const StadiumOptions& options) {
+  const int n_loop = loop.size();
+  const double hw = options.wall_height_m;
+  const StandsLayout rows = MakeStandsLayout(options);
+  auto point = [&](int i, double offset, double z) {
+    const Vec2 p = loop.points[i % n_loop] + offset * loop.Miter(i % n_loop);
+    return Vec3(p.x(), p.y(), z);
+  };
+  for (int i = 0; i < n_loop; ++i) {
+    const int j = i + 1;
+    const Vec2 out2 = loop.Outward(i);
+    const Vec3 in(-out2.x(), -out2.y(), 0);
+    const Vec3 in_up = (in + Vec3::UnitZ()).normalized();
+    // Walkway behind the wall.
+    b.Quad(point(i, 0, hw), point(j, 0, hw), point(j, kWalkwayM, hw), point(i, kWalkwayM, hw),
+           kStandsBack, kStandsBack, SurfaceKind::kStands, in_up);
+    for (int k = 0; k < rows.rows; ++k) {
+      const double o = kWalkwayM + rows.depth * k, o_next = kWalkwayM + rows.depth * (k + 1);
+      const double z = hw + rows.rise * k, z_next = hw + rows.rise * (k + 1);
+      b.Quad(point(i, o, z), point(j, o, z), point(j, o, z_next), point(i, o, z_next),
+             kRiserConcrete, kRiserConcrete, SurfaceKind::kStands, in);
+      b.Quad(point(i, o, z_next), point(j, o, z_next), point(j, o_next, z_next),
+             point(i, o_next, z_next), kSeatBlue, kSeatBlue, SurfaceKind::kStands, Vec3::UnitZ());
+    }
+    // Back wall above the top row.
+    const double o_top = kWalkwayM + rows.depth * rows.rows, z_top = options.stands_height_m;
+    b.Quad(point(i, o_top, z_top), point(j, o_top, z_top), point(j, o_top, z_top + 2.5),
+           point(i, o_top, z_top + 2.5), kStandsBack, kStandsBack, SurfaceKind::kStands, in);
+  }
+}
+
+// A seated spectator in every occupied seat whose spectator does not move.
+void AddSeatedSpectators(MeshBuilder& b, const StadiumOptions& options) {
+  // Seated spectators: a torso box from the hips up and a head box (skin on
+  // the sides, hair or cap on top).
+  for (const SpectatorSeat& seat : StadiumSeats(options)) {
+    if (!seat.occupied || seat.moving) continue;
+    const SpectatorLook look = SpectatorLookFor(seat.colour_key);
+    const Vec2 f = seat.toward_field.head<2>(), a = seat.along_row.head<2>();
+    const Vec2 c = seat.hip_m.head<2>() + 0.04 * f;
+    const double z0 = seat.hip_m.z(), sc = look.scale;
+    const double z_shoulder = z0 + 0.56 * sc;
+    b.ColouredBox(c, a, f, 0.20 * sc, 0.12 * sc, z0, z_shoulder, look.shirt, look.shirt,
+                  SurfaceKind::kSpectator);
+    b.ColouredBox(c + 0.01 * f, a, f, 0.085 * sc, 0.10 * sc, z_shoulder + 0.03 * sc,
+                  z_shoulder + 0.27 * sc, look.skin, look.hair, SurfaceKind::kSpectator);
+  }
+}
+
+}  // namespace
+
+StadiumMesh BuildStadiumMesh(const StadiumOptions& options) {
+  options.Check();
+  StadiumMesh mesh;
+  MeshBuilder b(&mesh);
+  const double R = options.wall_distance_m;
+  const double pole = kPoleFraction * R;
+  const Vec2 u1 = Vec2(1, 1).normalized();   // home → first base
+  const Vec2 u3 = Vec2(-1, 1).normalized();  // home → third base
+  AddGround(b, R);
+  AddMound(b);
+  AddMarkingsAndBases(b, pole, u1, u3);
+  const WallLoop loop = MakeWallLoop(options);
+  AddWall(b, loop, options.wall_height_m, pole, u1, u3);
   if (options.stands) {
-    const StandsLayout rows = MakeStandsLayout(options);
-    auto point = [&](int i, double offset, double z) {
-      const Vec2 p = loop.points[i % n_loop] + offset * loop.Miter(i % n_loop);
-      return Vec3(p.x(), p.y(), z);
-    };
-    for (int i = 0; i < n_loop; ++i) {
-      const int j = i + 1;
-      const Vec2 out2 = loop.Outward(i);
-      const Vec3 in(-out2.x(), -out2.y(), 0);
-      const Vec3 in_up = (in + Vec3::UnitZ()).normalized();
-      // Walkway behind the wall.
-      b.Quad(point(i, 0, hw), point(j, 0, hw), point(j, kWalkwayM, hw), point(i, kWalkwayM, hw),
-             kStandsBack, kStandsBack, SurfaceKind::kStands, in_up);
-      for (int k = 0; k < rows.rows; ++k) {
-        const double o = kWalkwayM + rows.depth * k, o_next = kWalkwayM + rows.depth * (k + 1);
-        const double z = hw + rows.rise * k, z_next = hw + rows.rise * (k + 1);
-        b.Quad(point(i, o, z), point(j, o, z), point(j, o, z_next), point(i, o, z_next),
-               kRiserConcrete, kRiserConcrete, SurfaceKind::kStands, in);
-        b.Quad(point(i, o, z_next), point(j, o, z_next), point(j, o_next, z_next),
-               point(i, o_next, z_next), kSeatBlue, kSeatBlue, SurfaceKind::kStands, Vec3::UnitZ());
-      }
-      // Back wall above the top row.
-      const double o_top = kWalkwayM + rows.depth * rows.rows, z_top = options.stands_height_m;
-      b.Quad(point(i, o_top, z_top), point(j, o_top, z_top), point(j, o_top, z_top + 2.5),
-             point(i, o_top, z_top + 2.5), kStandsBack, kStandsBack, SurfaceKind::kStands, in);
-    }
-    // Seated spectators: a torso box from the hips up and a head box (skin on
-    // the sides, hair or cap on top).
-    for (const SpectatorSeat& seat : StadiumSeats(options)) {
-      if (!seat.occupied || seat.moving) continue;
-      const SpectatorLook look = SpectatorLookFor(seat.colour_key);
-      const Vec2 f = seat.toward_field.head<2>(), a = seat.along_row.head<2>();
-      const Vec2 c = seat.hip_m.head<2>() + 0.04 * f;
-      const double z0 = seat.hip_m.z(), sc = look.scale;
-      const double z_shoulder = z0 + 0.56 * sc;
-      b.ColouredBox(c, a, f, 0.20 * sc, 0.12 * sc, z0, z_shoulder, look.shirt, look.shirt,
-                    SurfaceKind::kSpectator);
-      b.ColouredBox(c + 0.01 * f, a, f, 0.085 * sc, 0.10 * sc, z_shoulder + 0.03 * sc,
-                    z_shoulder + 0.27 * sc, look.skin, look.hair, SurfaceKind::kSpectator);
-    }
+    AddStandRows(b, loop, options);
+    AddSeatedSpectators(b, options);
   }
   return mesh;
 }

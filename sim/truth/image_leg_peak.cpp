@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "tracker/core/event_names.h"
+#include "tracker/core/roles.h"
+
 namespace lego {
 namespace {
 
@@ -56,10 +59,12 @@ ImageLegPeakTruth FindImageLegPeak(const BlockTruth& block, const std::string& r
 
 ImageLegPeakTruth PitcherImageLegPeak(const Truth& truth, size_t block_index) {
   if (block_index >= truth.blocks.size()) return {};
-  const std::optional<int> start = EventFrame(truth, block_index, "pitcher_first_movement");
-  const std::optional<int> plant = EventFrame(truth, block_index, "pitcher_foot_plant");
+  const std::optional<int> start =
+      EventFrame(truth, block_index, EventName(Event::kPitcherFirstMovement));
+  const std::optional<int> plant =
+      EventFrame(truth, block_index, EventName(Event::kPitcherFootPlant));
   if (!start || !plant) return {};
-  return FindImageLegPeak(truth.blocks[block_index], "pitcher", *start, *plant);
+  return FindImageLegPeak(truth.blocks[block_index], RoleName(Role::kPitcher), *start, *plant);
 }
 
 }  // namespace lego

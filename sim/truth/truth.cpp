@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "sim/truth/image_leg_peak.h"
+#include "tracker/core/event_names.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/units.h"
 
@@ -92,7 +93,8 @@ BallFrameTruth BallTruth(const Camera& cam, const FrameProjector& project, const
   f.radius_px = f.in_front ? cam.fx * ball_radius_m / p_in_cam.z() : 0.0;
   f.in_image = f.in_front && Visible(cam, f.pixel);
   f.in_flight = t_open >= play.ReleaseTime() && t_close <= play.BallInFlightUntil();
-  f.batted = play.EventTime("bat_ball_contact").has_value() && t_open > play.BallInFlightUntil();
+  f.batted = play.EventTime(EventName(Event::kBatBallContact)).has_value() &&
+             t_open > play.BallInFlightUntil();
   return f;
 }
 
@@ -146,24 +148,104 @@ std::optional<PitchFx9> FitTruePitchFx(const BallFlight& flight) {
   return FitPitchFxToPositions(times, positions);
 }
 
+namespace {
+
+// The pitch, labels and release of the truth, from the play's flight.
+void FillPitchTruth(const Scene& scene, const Play& play, Truth* truth) {
+  const BallFlight& flight = play.pitch_flight();
+  truth->scene_file = scene.file;
+  truth->play_id = scene.play_id;
+  truth->seed = scene.seed;
+  truth->pitch_type = play.pitch_type();
+  truth->pitching_position = play.pitching_position();
+  truth->outcome = play.outcome();
+  truth->outcome_class = play.outcome_class();
+  truth->release_time_s = flight.StartTime();
+  truth->release_m = flight.PositionAt(flight.StartTime());
+  truth->release_velocity_m_s = flight.VelocityAt(flight.StartTime());
+  truth->release_speed_m_s = truth->release_velocity_m_s.norm();
+  truth->spin_rpm = scene.pitch.spin_rpm;
+  truth->catch_time_s = play.BallInFlightUntil();
+  truth->ball_radius_m = scene.flight.ball_radius_m;
+}
+
+// One person at t_mid: joints in the world and the image, their bounding box;
+// appends the joints and their radii to `points` and `radii` for the
+// occlusion test.
+PersonFrameTruth PersonTruth(const Camera& cam, const FrameProjector& project,
+                             const PlayPerson& person, double t_mid,
+                             std::vector<Eigen::Vector3d>* points, std::vector<double>* radii) {
+  PersonFrameTruth p;
+  p.role = person.role;
+  const Pose3d pose = person.pose_at(t_mid);
+  double left = std::numeric_limits<double>::infinity(), top = left;
+  double right = -left, bottom = -left;
+  for (int j = 0; j < kNumCocoJoints; ++j) {
+    p.joints_m[j] = pose[j];
+    p.joints_px[j] = project(pose[j]);
+    p.in_image[j] = Visible(cam, p.joints_px[j]);
+    if (std::isfinite(p.joints_px[j].x())) {
+      left = std::min(left, p.joints_px[j].x());
+      right = std::max(right, p.joints_px[j].x());
+      top = std::min(top, p.joints_px[j].y());
+      bottom = std::max(bottom, p.joints_px[j].y());
+    }
+    points->push_back(pose[j]);
+    radii->push_back(JointRadius(person.proportions, j));
+  }
+  p.box_px = {left, top, right, bottom};
+  return p;
+}
+
+// Frame i of camera `cam`: the ball, the people (occlusion by `visibility`),
+// the bat and the glove.
+FrameTruth ComputeFrameTruth(const Camera& cam, int i, const Play& play,
+                             const VisibilityFn& visibility, const RowCamerasFn& row_cameras,
+                             double ball_radius_m) {
+  FrameTruth f;
+  const FrameProjector project(cam, row_cameras ? row_cameras(cam, i) : std::vector<Camera>{});
+  f.ball = BallTruth(cam, project, play, i, ball_radius_m);
+  const double t_mid = cam.FrameMidTime(i);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> radii;
+  for (const PlayPerson& person : play.people()) {
+    f.people.push_back(PersonTruth(cam, project, person, t_mid, &points, &radii));
+  }
+  if (visibility && !points.empty()) {
+    const std::vector<bool> seen = visibility(cam, i, t_mid, points, radii);
+    for (size_t k = 0; k < f.people.size(); ++k) {
+      for (int j = 0; j < kNumCocoJoints; ++j) {
+        f.people[k].occluded[j] = !seen[k * kNumCocoJoints + j];
+      }
+    }
+  }
+  if (const auto bat = play.BatAt(t_mid)) {
+    BatFrameTruth bat_truth;
+    bat_truth.knob_m = bat->knob_m;
+    bat_truth.tip_m = bat->tip_m;
+    bat_truth.knob_px = project(bat->knob_m);
+    bat_truth.tip_px = project(bat->tip_m);
+    bat_truth.knob_in_image = Visible(cam, bat_truth.knob_px);
+    bat_truth.tip_in_image = Visible(cam, bat_truth.tip_px);
+    f.bat = bat_truth;
+  }
+  if (const auto glove = play.GloveAt(t_mid)) {
+    GloveFrameTruth g;
+    g.position_m = *glove;
+    g.pixel = project(*glove);
+    g.in_image = Visible(cam, g.pixel);
+    f.glove = g;
+  }
+  return f;
+}
+
+}  // namespace
+
 Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& visibility,
                    const RowCamerasFn& row_cameras) {
   const BallFlight& flight = play.pitch_flight();
   Truth truth;
-  truth.scene_file = scene.file;
-  truth.play_id = scene.play_id;
-  truth.seed = scene.seed;
-  truth.pitch_type = play.pitch_type();
-  truth.pitching_position = play.pitching_position();
-  truth.outcome = play.outcome();
-  truth.outcome_class = play.outcome_class();
-  truth.release_time_s = flight.StartTime();
-  truth.release_m = flight.PositionAt(flight.StartTime());
-  truth.release_velocity_m_s = flight.VelocityAt(flight.StartTime());
-  truth.release_speed_m_s = truth.release_velocity_m_s.norm();
-  truth.spin_rpm = scene.pitch.spin_rpm;
-  truth.catch_time_s = play.BallInFlightUntil();
-  truth.ball_radius_m = scene.flight.ball_radius_m;
+  FillPitchTruth(scene, play, &truth);
   const auto crossing = flight.TimeAtY(kPlateFrontY);
   truth.plate_crossing_time_s = crossing ? *crossing : std::nan("");
 
@@ -186,60 +268,8 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
     bt.release_frame = cam.FrameAtTime(truth.release_time_s);
     if (crossing) bt.plate_crossing_frame = cam.FrameAtTime(*crossing);
     for (int i = 0; i < bt.frame_count; ++i) {
-      FrameTruth f;
-      const FrameProjector project(cam, row_cameras ? row_cameras(cam, i) : std::vector<Camera>{});
-      f.ball = BallTruth(cam, project, play, i, truth.ball_radius_m);
-      const double t_mid = cam.FrameMidTime(i);
-      std::vector<Eigen::Vector3d> points;
-      std::vector<double> radii;
-      for (const PlayPerson& person : play.people()) {
-        PersonFrameTruth p;
-        p.role = person.role;
-        const Pose3d pose = person.pose_at(t_mid);
-        double left = std::numeric_limits<double>::infinity(), top = left;
-        double right = -left, bottom = -left;
-        for (int j = 0; j < kNumCocoJoints; ++j) {
-          p.joints_m[j] = pose[j];
-          p.joints_px[j] = project(pose[j]);
-          p.in_image[j] = Visible(cam, p.joints_px[j]);
-          if (std::isfinite(p.joints_px[j].x())) {
-            left = std::min(left, p.joints_px[j].x());
-            right = std::max(right, p.joints_px[j].x());
-            top = std::min(top, p.joints_px[j].y());
-            bottom = std::max(bottom, p.joints_px[j].y());
-          }
-          points.push_back(pose[j]);
-          radii.push_back(JointRadius(person.proportions, j));
-        }
-        p.box_px = {left, top, right, bottom};
-        f.people.push_back(p);
-      }
-      if (visibility && !points.empty()) {
-        const std::vector<bool> seen = visibility(cam, i, t_mid, points, radii);
-        for (size_t k = 0; k < f.people.size(); ++k) {
-          for (int j = 0; j < kNumCocoJoints; ++j) {
-            f.people[k].occluded[j] = !seen[k * kNumCocoJoints + j];
-          }
-        }
-      }
-      if (const auto bat = play.BatAt(t_mid)) {
-        BatFrameTruth bat_truth;
-        bat_truth.knob_m = bat->knob_m;
-        bat_truth.tip_m = bat->tip_m;
-        bat_truth.knob_px = project(bat->knob_m);
-        bat_truth.tip_px = project(bat->tip_m);
-        bat_truth.knob_in_image = Visible(cam, bat_truth.knob_px);
-        bat_truth.tip_in_image = Visible(cam, bat_truth.tip_px);
-        f.bat = bat_truth;
-      }
-      if (const auto glove = play.GloveAt(t_mid)) {
-        GloveFrameTruth g;
-        g.position_m = *glove;
-        g.pixel = project(*glove);
-        g.in_image = Visible(cam, g.pixel);
-        f.glove = g;
-      }
-      bt.frames.push_back(std::move(f));
+      bt.frames.push_back(
+          ComputeFrameTruth(cam, i, play, visibility, row_cameras, truth.ball_radius_m));
     }
     truth.blocks.push_back(std::move(bt));
   }
@@ -249,84 +279,101 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
   return truth;
 }
 
-nlohmann::json TruthToJson(const Truth& t) {
-  nlohmann::json pitch = {{"type", t.pitch_type},
-                          {"release_time_s", t.release_time_s},
-                          {"release_m", Vec(t.release_m)},
-                          {"release_velocity_m_s", Vec(t.release_velocity_m_s)},
-                          {"release_speed_m_s", t.release_speed_m_s},
-                          {"release_speed_mph", MpsToMph(t.release_speed_m_s)},
-                          {"spin_rpm", t.spin_rpm},
-                          {"plate_crossing_time_s", t.plate_crossing_time_s},
-                          {"catch_time_s", t.catch_time_s},
-                          {"ball_radius_m", t.ball_radius_m},
-                          {"pitchfx", t.pitchfx.ToJson()}};
+namespace {
+
+nlohmann::json PitchToJson(const Truth& t) {
+  return {{"type", t.pitch_type},
+          {"release_time_s", t.release_time_s},
+          {"release_m", Vec(t.release_m)},
+          {"release_velocity_m_s", Vec(t.release_velocity_m_s)},
+          {"release_speed_m_s", t.release_speed_m_s},
+          {"release_speed_mph", MpsToMph(t.release_speed_m_s)},
+          {"spin_rpm", t.spin_rpm},
+          {"plate_crossing_time_s", t.plate_crossing_time_s},
+          {"catch_time_s", t.catch_time_s},
+          {"ball_radius_m", t.ball_radius_m},
+          {"pitchfx", t.pitchfx.ToJson()}};
+}
+
+// Every event with its time and its frame in each block.
+nlohmann::json EventsToJson(const Truth& t) {
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : t.events) {
     nlohmann::json frames = nlohmann::json::object();
     for (size_t b = 0; b < t.blocks.size(); ++b) frames[t.blocks[b].name] = e.frames[b];
     events.push_back({{"name", e.name}, {"time_s", e.time_s}, {"frames", frames}});
   }
-  nlohmann::json blocks = nlohmann::json::array();
-  for (const auto& b : t.blocks) {
-    nlohmann::json frames = nlohmann::json::array();
-    for (const auto& fr : b.frames) {
-      const BallFrameTruth& f = fr.ball;
-      nlohmann::json ball = {{"position_m", Vec(f.position_m)},
-                             {"in_front", f.in_front},
-                             {"in_image", f.in_image},
-                             {"in_flight", f.in_flight},
-                             {"batted", f.batted}};
-      if (f.in_front) {
-        ball["pixel"] = Vec(f.pixel);
-        ball["streak_px"] = {Vec(f.streak_start_px), Vec(f.streak_end_px)};
-        ball["radius_px"] = f.radius_px;
-      }
-      nlohmann::json jf = {{"frame", f.frame}, {"time_mid_s", f.time_mid_s}, {"ball", ball}};
-      if (!fr.people.empty()) {
-        nlohmann::json people = nlohmann::json::array();
-        for (const auto& p : fr.people) {
-          nlohmann::json jm = nlohmann::json::array(), jp = nlohmann::json::array();
-          for (int j = 0; j < kNumCocoJoints; ++j) {
-            jm.push_back(Vec(p.joints_m[j]));
-            jp.push_back(Vec(p.joints_px[j]));
-          }
-          people.push_back({{"role", p.role},
-                            {"joints_m", jm},
-                            {"joints_px", jp},
-                            {"in_image", p.in_image},
-                            {"occluded", p.occluded},
-                            {"box_px", p.box_px}});
-        }
-        jf["people"] = people;
-      }
-      if (fr.bat) {
-        jf["bat"] = {
-            {"knob_m", Vec(fr.bat->knob_m)},          {"tip_m", Vec(fr.bat->tip_m)},
-            {"knob_px", Vec(fr.bat->knob_px)},        {"tip_px", Vec(fr.bat->tip_px)},
-            {"knob_in_image", fr.bat->knob_in_image}, {"tip_in_image", fr.bat->tip_in_image}};
-      }
-      if (fr.glove) {
-        jf["glove"] = {{"position_m", Vec(fr.glove->position_m)},
-                       {"pixel", Vec(fr.glove->pixel)},
-                       {"in_image", fr.glove->in_image}};
-      }
-      frames.push_back(jf);
-    }
-    const ImageLegPeakTruth& peak = b.pitcher_leg_peak_image;
-    blocks.push_back(
-        {{"name", b.name},
-         {"frame_count", b.frame_count},
-         {"width_px", b.width_px},
-         {"height_px", b.height_px},
-         {"fps", b.fps},
-         {"release_frame", b.release_frame},
-         {"plate_crossing_frame", b.plate_crossing_frame},
-         {"pitcher_leg_peak_image",
-          {{"frame", peak.frame ? nlohmann::json(*peak.frame) : nlohmann::json(nullptr)},
-           {"status", ImageLegPeakStatusName(peak.status)}}},
-         {"frames", frames}});
+  return events;
+}
+
+// One frame of a block: the ball, and the people, bat and glove when present.
+nlohmann::json FrameToJson(const FrameTruth& fr) {
+  const BallFrameTruth& f = fr.ball;
+  nlohmann::json ball = {{"position_m", Vec(f.position_m)},
+                         {"in_front", f.in_front},
+                         {"in_image", f.in_image},
+                         {"in_flight", f.in_flight},
+                         {"batted", f.batted}};
+  if (f.in_front) {
+    ball["pixel"] = Vec(f.pixel);
+    ball["streak_px"] = {Vec(f.streak_start_px), Vec(f.streak_end_px)};
+    ball["radius_px"] = f.radius_px;
   }
+  nlohmann::json jf = {{"frame", f.frame}, {"time_mid_s", f.time_mid_s}, {"ball", ball}};
+  if (!fr.people.empty()) {
+    nlohmann::json people = nlohmann::json::array();
+    for (const auto& p : fr.people) {
+      nlohmann::json jm = nlohmann::json::array(), jp = nlohmann::json::array();
+      for (int j = 0; j < kNumCocoJoints; ++j) {
+        jm.push_back(Vec(p.joints_m[j]));
+        jp.push_back(Vec(p.joints_px[j]));
+      }
+      people.push_back({{"role", p.role},
+                        {"joints_m", jm},
+                        {"joints_px", jp},
+                        {"in_image", p.in_image},
+                        {"occluded", p.occluded},
+                        {"box_px", p.box_px}});
+    }
+    jf["people"] = people;
+  }
+  if (fr.bat) {
+    jf["bat"] = {{"knob_m", Vec(fr.bat->knob_m)},          {"tip_m", Vec(fr.bat->tip_m)},
+                 {"knob_px", Vec(fr.bat->knob_px)},        {"tip_px", Vec(fr.bat->tip_px)},
+                 {"knob_in_image", fr.bat->knob_in_image}, {"tip_in_image", fr.bat->tip_in_image}};
+  }
+  if (fr.glove) {
+    jf["glove"] = {{"position_m", Vec(fr.glove->position_m)},
+                   {"pixel", Vec(fr.glove->pixel)},
+                   {"in_image", fr.glove->in_image}};
+  }
+  return jf;
+}
+
+nlohmann::json BlockToJson(const BlockTruth& b) {
+  nlohmann::json frames = nlohmann::json::array();
+  for (const auto& fr : b.frames) frames.push_back(FrameToJson(fr));
+  const ImageLegPeakTruth& peak = b.pitcher_leg_peak_image;
+  return {{"name", b.name},
+          {"frame_count", b.frame_count},
+          {"width_px", b.width_px},
+          {"height_px", b.height_px},
+          {"fps", b.fps},
+          {"release_frame", b.release_frame},
+          {"plate_crossing_frame", b.plate_crossing_frame},
+          {"pitcher_leg_peak_image",
+           {{"frame", peak.frame ? nlohmann::json(*peak.frame) : nlohmann::json(nullptr)},
+            {"status", ImageLegPeakStatusName(peak.status)}}},
+          {"frames", frames}};
+}
+
+}  // namespace
+
+nlohmann::json TruthToJson(const Truth& t) {
+  const nlohmann::json pitch = PitchToJson(t);
+  const nlohmann::json events = EventsToJson(t);
+  nlohmann::json blocks = nlohmann::json::array();
+  for (const auto& b : t.blocks) blocks.push_back(BlockToJson(b));
   nlohmann::json labels = {{"pitch_type", t.pitch_type},
                            {"pitching_position", t.pitching_position},
                            {"outcome", t.outcome},

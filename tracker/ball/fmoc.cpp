@@ -53,20 +53,84 @@ cv::Mat FmocDetector::ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) 
   return mask;
 }
 
-std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
-  const std::string where = fmt::format("FmocDetector::Push(frame {})", frames_pushed_);
+namespace {
+
+// Refuses an empty frame, one not CV_8UC1, or (after the first) one of
+// another size than `first_size`.
+void CheckPushedFrame(const cv::Mat& grey_u8, int frame_index, const cv::Size& first_size) {
+  const std::string where = fmt::format("FmocDetector::Push(frame {})", frame_index);
   if (grey_u8.empty()) throw InputError(where, "expected a non-empty frame");
   if (grey_u8.type() != CV_8UC1) {
     throw InputError(where,
                      fmt::format("expected a single-channel 8-bit (CV_8UC1) frame, got type {}",
                                  grey_u8.type()));
   }
-  if (frames_pushed_ == 0) {
-    size_ = grey_u8.size();
-  } else if (grey_u8.size() != size_) {
-    throw InputError(where, fmt::format("expected a {}x{} frame like the first, got {}x{}",
-                                        size_.width, size_.height, grey_u8.cols, grey_u8.rows));
+  if (frame_index > 0 && grey_u8.size() != first_size) {
+    throw InputError(
+        where, fmt::format("expected a {}x{} frame like the first, got {}x{}", first_size.width,
+                           first_size.height, grey_u8.cols, grey_u8.rows));
   }
+}
+
+// F^t: D^t without the pixels of the recent D (dilated by `dilation_px`),
+// the camera-shake suppression; D^t itself when there are none.
+cv::Mat SuppressRecentMotion(const cv::Mat& d, const std::deque<cv::Mat>& past_d, int dilation_px) {
+  if (past_d.empty()) return d;
+  cv::Mat recent = past_d.front().clone();
+  for (size_t i = 1; i < past_d.size(); ++i) cv::bitwise_or(recent, past_d[i], recent);
+  if (dilation_px > 0) {
+    const int side = 2 * dilation_px + 1;
+    cv::dilate(recent, recent, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
+  }
+  cv::Mat f;  // a buffer of its own
+  cv::subtract(d, recent, f);
+  return f;
+}
+
+// The mean of (2 I_t - I_{t-k} - I_{t+k}) / 2 over the pixels of component
+// `label` in its bounding box.
+double ComponentContrast(const cv::Mat& labels, int label, const cv::Rect& box, int area,
+                         const cv::Mat& before, const cv::Mat& now, const cv::Mat& after) {
+  long sum = 0;  // of 2 I_t - I_{t-k} - I_{t+k}
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const int* row_label = labels.ptr<int>(y);
+    const uint8_t *b = before.ptr<uint8_t>(y), *m = now.ptr<uint8_t>(y), *a = after.ptr<uint8_t>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (row_label[x] == label) sum += 2 * m[x] - b[x] - a[x];
+    }
+  }
+  return 0.5 * static_cast<double>(sum) / area;
+}
+
+// The 8-connected components of `f` of at least `min_area_px` pixels, as
+// candidates of `frame`; `before`, `now`, `after` are frames t - k, t, t + k.
+std::vector<MotionCandidate> MotionComponents(const cv::Mat& f, int frame, int min_area_px,
+                                              const cv::Mat& before, const cv::Mat& now,
+                                              const cv::Mat& after) {
+  std::vector<MotionCandidate> candidates;
+  cv::Mat labels, stats, centroids;
+  const int num = cv::connectedComponentsWithStats(f, labels, stats, centroids, 8, CV_32S);
+  for (int label = 1; label < num; ++label) {
+    const int area = stats.at<int>(label, cv::CC_STAT_AREA);
+    if (area < min_area_px) continue;
+    MotionCandidate c;
+    c.frame = frame;
+    c.box =
+        cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                 stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    c.centroid = Eigen::Vector2d(centroids.at<double>(label, 0), centroids.at<double>(label, 1));
+    c.area_px = area;
+    c.contrast = ComponentContrast(labels, label, c.box, area, before, now, after);
+    candidates.push_back(c);
+  }
+  return candidates;
+}
+
+}  // namespace
+
+std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
+  CheckPushedFrame(grey_u8, frames_pushed_, size_);
+  if (frames_pushed_ == 0) size_ = grey_u8.size();
 
   const int k = options_.k;
   const int n = frames_pushed_++;
@@ -92,51 +156,15 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
   cv::bitwise_and(d_before, d_after, d);
   cv::subtract(d, d_outer, d);  // AND NOT on 0/255 masks (saturating).
 
-  cv::Mat f;  // F^t, a buffer of its own when any D is removed
-  if (past_d_.empty()) {
-    f = d;
-  } else {
-    cv::Mat recent = past_d_.front().clone();
-    for (size_t i = 1; i < past_d_.size(); ++i) cv::bitwise_or(recent, past_d_[i], recent);
-    if (options_.jitter_dilation_px > 0) {
-      const int side = 2 * options_.jitter_dilation_px + 1;
-      cv::dilate(recent, recent, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
-    }
-    cv::subtract(d, recent, f);
-  }
+  const cv::Mat f = SuppressRecentMotion(d, past_d_, options_.jitter_dilation_px);
   if (options_.jitter_frames > 0) {
     past_d_.push_back(d);
     if (static_cast<int>(past_d_.size()) > options_.jitter_frames) past_d_.pop_front();
   }
 
-  cv::Mat labels, stats, centroids;
-  const int num = cv::connectedComponentsWithStats(f, labels, stats, centroids, 8, CV_32S);
   // Frame t is frames_[k]: frames_ holds t - k .. t + k.
-  const cv::Mat& before = frames_.front();
-  const cv::Mat& now = frames_[k];
-  const cv::Mat& after = frames_.back();
-  for (int label = 1; label < num; ++label) {
-    const int area = stats.at<int>(label, cv::CC_STAT_AREA);
-    if (area < options_.min_area_px) continue;
-    MotionCandidate c;
-    c.frame = out.frame;
-    c.box =
-        cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
-                 stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-    c.centroid = Eigen::Vector2d(centroids.at<double>(label, 0), centroids.at<double>(label, 1));
-    c.area_px = area;
-    long sum = 0;  // of 2 I_t - I_{t-k} - I_{t+k}
-    for (int y = c.box.y; y < c.box.y + c.box.height; ++y) {
-      const int* row_label = labels.ptr<int>(y);
-      const uint8_t *b = before.ptr<uint8_t>(y), *m = now.ptr<uint8_t>(y),
-                    *a = after.ptr<uint8_t>(y);
-      for (int x = c.box.x; x < c.box.x + c.box.width; ++x) {
-        if (row_label[x] == label) sum += 2 * m[x] - b[x] - a[x];
-      }
-    }
-    c.contrast = 0.5 * static_cast<double>(sum) / area;
-    out.candidates.push_back(c);
-  }
+  out.candidates = MotionComponents(f, out.frame, options_.min_area_px, frames_.front(), frames_[k],
+                                    frames_.back());
   last_motion_mask_ = f;
   return out;
 }

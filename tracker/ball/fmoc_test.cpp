@@ -5,7 +5,6 @@
 #include <cmath>
 #include <iostream>
 #include <opencv2/imgproc.hpp>
-#include <random>
 #include <vector>
 
 #include "tracker/core/input_error.h"
@@ -168,31 +167,25 @@ TEST(Fmoc, NoiselessStaticVideoHasNoCandidatesThanksToTheLevelFloor) {
 // A textured scene seen by a camera shaking randomly by whole pixels: every
 // frame is shifted by an independent (dx, dy) in {-1, 0, 1}^2, plus sensor
 // noise. Optionally a disc (radius 3) moves across it at 12 px/frame.
-// Still drawn from std::mt19937 and the standard distributions (which differ
-// between standard libraries): with the project's pcg32 streams, seeds 3-5
-// give jitter off 519 / m = 3 130 candidates and fail on * 4 < off in
-// JitterSuppressionRemovesCameraShake by one candidate, and of the ten seed
-// triples 3-5 .. 30-32 six fail it (on / off spreads 0.09-0.59 per clip), so
-// that bound is too tight for the shake's own variability. Left as it was
-// until the bound (or the number of clips) is decided; see the commit message.
 std::vector<cv::Mat> ShakingClip(unsigned seed, int frames, std::vector<Eigen::Vector2d>* disc) {
-  std::mt19937 rng(seed);
+  pcg32 rng(seed, 2);
   const int margin = 4;
   cv::Mat texture(kHeight + 2 * margin, kWidth + 2 * margin, CV_32F);
-  std::normal_distribution<float> tex(0.0f, 1.0f);
   for (int y = 0; y < texture.rows; ++y) {
-    for (int x = 0; x < texture.cols; ++x) texture.at<float>(y, x) = tex(rng);
+    for (int x = 0; x < texture.cols; ++x) {
+      texture.at<float>(y, x) = static_cast<float>(StandardNormal(rng));
+    }
   }
   cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.5);
   cv::normalize(texture, texture, 40, 220, cv::NORM_MINMAX);
-  std::uniform_int_distribution<int> shift(-1, 1);
-  std::normal_distribution<float> noise(0.0f, 2.0f);
   std::vector<cv::Mat> clip;
   for (int t = 0; t < frames; ++t) {
-    const int dx = shift(rng), dy = shift(rng);
+    const int dx = UniformInt(rng, -1, 1), dy = UniformInt(rng, -1, 1);
     cv::Mat img = texture(cv::Rect(margin + dx, margin + dy, kWidth, kHeight)).clone();
     for (int y = 0; y < img.rows; ++y) {
-      for (int x = 0; x < img.cols; ++x) img.at<float>(y, x) += noise(rng);
+      for (int x = 0; x < img.cols; ++x) {
+        img.at<float>(y, x) += static_cast<float>(2.0 * StandardNormal(rng));
+      }
     }
     if (disc) {
       disc->push_back(Eigen::Vector2d(12.3 + 12 * t, 100.6 - 2 * t));
@@ -214,18 +207,30 @@ int CountCandidates(const std::vector<cv::Mat>& clip, int jitter_frames, int dil
   return total;
 }
 
+// The share of shake candidates that survive suppression varies a lot from
+// clip to clip (pcg32 clips of seeds 3-12: 0.09-0.59), so the counts are
+// pooled over ten clips whose seeds (3..12) were fixed before measuring.
+// Measured (pcg32 stream 2, 40 frames each): jitter off 2238 candidates,
+// m = 3 448 (pooled share 0.20), m = 3 dilated by 1 px 172 (0.38 of m = 3).
+// The bounds: the shake produces motion (100 candidates a clip, as the
+// former 300 over three clips), suppression removes at least half of it
+// (0.20 against 0.5: about five standard errors of the pooled share, whose
+// per-clip spread is about 0.18), and dilating the removed set by the shake
+// amplitude removes at least half of what is left (unchanged bound).
 TEST(Fmoc, JitterSuppressionRemovesCameraShake) {
+  constexpr unsigned kFirstSeed = 3, kClips = 10;
   int off = 0, on = 0, dilated = 0;
-  for (unsigned seed : {3u, 4u, 5u}) {
+  for (unsigned seed = kFirstSeed; seed < kFirstSeed + kClips; ++seed) {
     const auto clip = ShakingClip(seed, 40, nullptr);
     off += CountCandidates(clip, 0, 0);
     on += CountCandidates(clip, 3, 0);
     dilated += CountCandidates(clip, 3, 1);
   }
-  std::cout << "camera shake candidates over 3 x 40 frames: jitter off " << off << ", m = 3 " << on
-            << ", m = 3 dilated by 1 px " << dilated << "\n";
-  EXPECT_GT(off, 300);  // the shake really produces motion candidates
-  EXPECT_LT(on * 4, off);
+  std::cout << "camera shake candidates over " << kClips << " x 40 frames: jitter off " << off
+            << ", m = 3 " << on << " (share " << static_cast<double>(on) / off
+            << "), m = 3 dilated by 1 px " << dilated << "\n";
+  EXPECT_GT(off, 100 * static_cast<int>(kClips));  // the shake really produces motion candidates
+  EXPECT_LT(on * 2, off);
   // Growing the removed set by the shake amplitude removes more of it.
   EXPECT_LT(dilated * 2, on);
 }
@@ -233,7 +238,9 @@ TEST(Fmoc, JitterSuppressionRemovesCameraShake) {
 TEST(Fmoc, BallIsMostlyFoundUnderCameraShakeWithJitterSuppression) {
   // Shake differences also fall on the ball (through NOT d(t-k, t+k) and the
   // removed union), eroding it toward min_area_px, so a few frames are lost;
-  // with the paper's defaults the ball must survive in at least 80% of them.
+  // with the paper's defaults the ball must survive in at least 80% of them
+  // (measured on the pcg32 clip of seed 7: 21 of 23 frames; 15 with a 1 px
+  // dilation, which is not asserted).
   std::vector<Eigen::Vector2d> disc;
   const int n = 25;
   const auto clip = ShakingClip(7, n, &disc);

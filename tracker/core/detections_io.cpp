@@ -7,6 +7,7 @@
 
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/roles.h"
 
 namespace lego {
 namespace {
@@ -171,8 +172,8 @@ StartHint ReadStartHint(const std::string& path, const VideoExtent& video, SideF
     throw InputError(root.Where(),
                      std::string("expected a start hint object, got ") + doc.type_name());
   }
-  root.RequireOnlyKeys(
-      {"format", "block", "play_id", "frame", "pitcher", "batter", "Pitcher", "Batter"});
+  root.RequireOnlyKeys({"format", "block", "play_id", "frame", RoleName(Role::kPitcher),
+                        RoleName(Role::kBatter), "Pitcher", "Batter"});
   if (root.Has("format")) root.RequireFormat("legotracker.hint/1");
   if (info) {
     info->block = root.String("block", "");
@@ -192,8 +193,8 @@ StartHint ReadStartHint(const std::string& path, const VideoExtent& video, SideF
     if (root.Has(upper)) return BoxFromJson(root.Object(upper), video);
     return std::nullopt;
   };
-  hint.pitcher = role("pitcher", "Pitcher");
-  hint.batter = role("batter", "Batter");
+  hint.pitcher = role(RoleName(Role::kPitcher), "Pitcher");
+  hint.batter = role(RoleName(Role::kBatter), "Batter");
   if (!hint.pitcher && !hint.batter) {
     throw InputError(root.Where(),
                      "expected a \"pitcher\" or a \"batter\" box (or both), got neither");
@@ -205,8 +206,8 @@ void WriteStartHintFile(const std::string& path, const StartHint& hint, const Si
   nlohmann::json doc = {{"format", "legotracker.hint/1"}, {"frame", hint.frame}};
   if (!info.block.empty()) doc["block"] = info.block;
   if (!info.play_id.empty()) doc["play_id"] = info.play_id;
-  if (hint.pitcher) doc["pitcher"] = BoxToJson(*hint.pitcher);
-  if (hint.batter) doc["batter"] = BoxToJson(*hint.batter);
+  if (hint.pitcher) doc[RoleName(Role::kPitcher)] = BoxToJson(*hint.pitcher);
+  if (hint.batter) doc[RoleName(Role::kBatter)] = BoxToJson(*hint.batter);
   WriteJsonFileAtomic(path, doc);
 }
 

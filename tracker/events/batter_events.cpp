@@ -208,6 +208,88 @@ void BatterEventsOptions::Check() const {
           fmt::format("finite and > 0, got {:f}", reference_fps));
 }
 
+namespace {
+
+// The first step by displacement onset: the first frame of [lo, hi] where the
+// median cumulative motion has left its extreme by leave_body_heights, timed
+// back to the onset of the acceleration that took it there.
+std::optional<BatterFirstStep> FirstStepByDisplacementOnset(const BodyJointSeries& batter, int lo,
+                                                            int hi, int direction,
+                                                            const BatterEventsOptions& options,
+                                                            const BatterRunView* run_view) {
+  const double fps = batter.fps, ref = options.reference_fps;
+  const double leave = options.leave_body_heights * BatterBodyHeightPx(batter);
+  if (!(leave > 0)) return std::nullopt;
+  const int back = ScaleFrameCount(options.onset_window, fps, ref, 2);
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();
+  double scale = 1;
+  if (run_view && options.use_run_view) {
+    axis = run_view->direction;
+    scale = run_view->px_per_m_upright / run_view->px_per_m_along_run;
+    direction = 1;
+  }
+  std::vector<double> x;
+  std::vector<bool> valid;
+  MedianCumulativeMotion(batter, options.displacement_joints, lo - back, axis, scale, &x, &valid);
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (int e = lo; e <= hi; ++e) {
+    if (!valid[e]) continue;
+    lowest = std::min(lowest, x[e]);
+    highest = std::max(highest, x[e]);
+    int sign = 0;
+    if (direction >= 0 && x[e] - lowest >= leave) sign = 1;
+    if (sign == 0 && direction <= 0 && highest - x[e] >= leave) sign = -1;
+    if (sign == 0) continue;
+    const int from = std::max(0, e - back);
+    const std::vector<double> xs(x.begin() + from, x.begin() + e + 1);
+    const std::vector<bool> vs(valid.begin() + from, valid.begin() + e + 1);
+    const int f0 = batter.first_frame + from, fe = batter.first_frame + e;
+    const std::optional<int> t0 = FitRestThenAccelerationOnset(xs, vs, f0, sign, f0, fe - 1);
+    BatterFirstStep out;
+    out.frame = t0 ? *t0 : fe;
+    out.direction = sign;
+    return out;
+  }
+  return std::nullopt;
+}
+
+// The first step by gradient: the first run of min_run_frames frames of
+// [lo, hi] whose median x gradient exceeds a threshold, lowered step by step
+// from gradient_threshold_px to min_gradient_threshold_px.
+std::optional<BatterFirstStep> FirstStepByGradient(const BodyJointSeries& batter, int lo, int hi,
+                                                   int direction,
+                                                   const BatterEventsOptions& options) {
+  const double fps = batter.fps, ref = options.reference_fps;
+  const std::vector<std::optional<double>> grad = MedianXGradient(batter, options.gradient_joints);
+  const int run = ScaleFrameCount(options.min_run_frames, fps, ref, 1);
+  // Pixels per frame at `ref` become ref / fps times as many per frame at fps.
+  const double to_fps = ref / fps;
+  const double start = options.gradient_threshold_px * to_fps;
+  const double step = options.threshold_step_px * to_fps;
+  const double floor = options.min_gradient_threshold_px * to_fps;
+  for (int k = 0;; ++k) {
+    const double level = start - k * step;
+    // A small tolerance so that e.g. 4 - 12 * 0.3 counts as 0.4.
+    if (level < floor * (1 - 1e-9)) return std::nullopt;
+    int count = 0;
+    for (int i = lo; i <= hi; ++i) {
+      const bool over =
+          grad[i] && (direction == 0 ? std::abs(*grad[i]) > level : direction * *grad[i] > level);
+      count = over ? count + 1 : 0;
+      if (count == run) {
+        const int first = i - run + 1;
+        BatterFirstStep out;
+        out.frame = batter.first_frame + first;
+        out.threshold_px_per_frame = level;
+        out.direction = direction != 0 ? direction : (*grad[first] > 0 ? 1 : -1);
+        return out;
+      }
+    }
+  }
+}
+
+}  // namespace
+
 std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batter,
                                                      std::optional<int> release_frame,
                                                      const BatterEventsOptions& options,
@@ -246,67 +328,9 @@ std::optional<BatterFirstStep> DetectBatterFirstStep(const BodyJointSeries& batt
   }
 
   if (options.first_step_method == FirstStepMethod::kDisplacementOnset) {
-    const double leave = options.leave_body_heights * BatterBodyHeightPx(batter);
-    if (!(leave > 0)) return std::nullopt;
-    const int back = ScaleFrameCount(options.onset_window, fps, ref, 2);
-    Eigen::Vector2d axis = Eigen::Vector2d::UnitX();
-    double scale = 1;
-    if (run_view && options.use_run_view) {
-      axis = run_view->direction;
-      scale = run_view->px_per_m_upright / run_view->px_per_m_along_run;
-      direction = 1;
-    }
-    std::vector<double> x;
-    std::vector<bool> valid;
-    MedianCumulativeMotion(batter, options.displacement_joints, lo - back, axis, scale, &x, &valid);
-    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-    for (int e = lo; e <= hi; ++e) {
-      if (!valid[e]) continue;
-      lowest = std::min(lowest, x[e]);
-      highest = std::max(highest, x[e]);
-      int sign = 0;
-      if (direction >= 0 && x[e] - lowest >= leave) sign = 1;
-      if (sign == 0 && direction <= 0 && highest - x[e] >= leave) sign = -1;
-      if (sign == 0) continue;
-      const int from = std::max(0, e - back);
-      const std::vector<double> xs(x.begin() + from, x.begin() + e + 1);
-      const std::vector<bool> vs(valid.begin() + from, valid.begin() + e + 1);
-      const int f0 = batter.first_frame + from, fe = batter.first_frame + e;
-      const std::optional<int> t0 = FitRestThenAccelerationOnset(xs, vs, f0, sign, f0, fe - 1);
-      BatterFirstStep out;
-      out.frame = t0 ? *t0 : fe;
-      out.direction = sign;
-      return out;
-    }
-    return std::nullopt;
+    return FirstStepByDisplacementOnset(batter, lo, hi, direction, options, run_view);
   }
-
-  const std::vector<std::optional<double>> grad = MedianXGradient(batter, options.gradient_joints);
-  const int run = ScaleFrameCount(options.min_run_frames, fps, ref, 1);
-  // Pixels per frame at `ref` become ref / fps times as many per frame at fps.
-  const double to_fps = ref / fps;
-  const double start = options.gradient_threshold_px * to_fps;
-  const double step = options.threshold_step_px * to_fps;
-  const double floor = options.min_gradient_threshold_px * to_fps;
-  for (int k = 0;; ++k) {
-    const double level = start - k * step;
-    // A small tolerance so that e.g. 4 - 12 * 0.3 counts as 0.4.
-    if (level < floor * (1 - 1e-9)) return std::nullopt;
-    int count = 0;
-    for (int i = lo; i <= hi; ++i) {
-      const bool over =
-          grad[i] && (direction == 0 ? std::abs(*grad[i]) > level : direction * *grad[i] > level);
-      count = over ? count + 1 : 0;
-      if (count == run) {
-        const int first = i - run + 1;
-        BatterFirstStep out;
-        out.frame = batter.first_frame + first;
-        out.threshold_px_per_frame = level;
-        out.direction = direction != 0 ? direction : (*grad[first] > 0 ? 1 : -1);
-        return out;
-      }
-    }
-  }
+  return FirstStepByGradient(batter, lo, hi, direction, options);
 }
 
 std::optional<BatterLegLift> DetectBatterLegLift(const BodyJointSeries& batter, int release_frame,

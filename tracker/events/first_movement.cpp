@@ -108,11 +108,10 @@ bool MotionAtLeg(const std::vector<MotionCandidate>& candidates,
   return false;
 }
 
-FirstMovementResult DetectFirstMovement(
-    const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
-    const BodyJointSeries& pitcher, const FirstMovementOptions& options) {
-  options.Check();
-  CheckBodyJointSeries(pitcher, "DetectFirstMovement(pitcher)");
+namespace {
+
+// Every candidate of candidates_per_frame[t] must be of frame t.
+void CheckCandidateFrames(const std::vector<std::vector<MotionCandidate>>& candidates_per_frame) {
   for (size_t t = 0; t < candidates_per_frame.size(); ++t) {
     for (const MotionCandidate& c : candidates_per_frame[t]) {
       if (c.frame != static_cast<int>(t)) {
@@ -121,16 +120,11 @@ FirstMovementResult DetectFirstMovement(
       }
     }
   }
+}
 
-  FirstMovementResult result;
-  const double fps = pitcher.fps, ref = options.reference_fps;
-  result.min_length_frames = ScaleFrameCount(options.theta_min_length, fps, ref, 1);
-  result.max_apart_frames =
-      std::max(result.min_length_frames, ScaleFrameCount(options.theta_max_apart, fps, ref, 1));
-  result.refine_half_window_frames = ScaleFrameCount(options.refine_half_window, fps, ref, 0);
-  result.peak_fit_half_window_frames = ScaleFrameCount(options.peak_fit_half_window, fps, ref, 0);
-
-  // The series' mean knee-ankle distance, the radius of frames lacking a pair.
+// The series' mean knee-ankle distance, the radius of frames lacking a pair
+// (0 when no frame has one).
+double MeanKneeAnkleDistance(const BodyJointSeries& pitcher) {
   double distance_sum = 0;
   int distance_n = 0;
   for (size_t i = 0; i < pitcher.px.size(); ++i) {
@@ -139,33 +133,29 @@ FirstMovementResult DetectFirstMovement(
       ++distance_n;
     }
   }
-  const double fallback = distance_n > 0 ? distance_sum / distance_n : 0;
+  return distance_n > 0 ? distance_sum / distance_n : 0;
+}
 
-  for (size_t t = 0; t < candidates_per_frame.size(); ++t) {
-    const int i = SeriesIndex(pitcher, static_cast<int>(t));
-    if (i < 0) continue;
-    if (MotionAtLeg(candidates_per_frame[t], pitcher.px[i], pitcher.valid[i],
-                    options.leg_radius_factor, fallback)) {
-      result.hit_frames.push_back(static_cast<int>(t));
-    }
-  }
-
-  // The earliest run: hits j .. j + L - 1 with hit[j + L - 1] - hit[j] <
-  // max_apart (the authors' streaming rule, which fires at the first such
-  // completed run; completion times grow with j, so it is the smallest j).
-  const int L = result.min_length_frames;
-  const auto& hits = result.hit_frames;
+// The earliest run: hits j .. j + L - 1 with hit[j + L - 1] - hit[j] <
+// max_apart (the authors' streaming rule, which fires at the first such
+// completed run; completion times grow with j, so it is the smallest j).
+void FindEarliestRun(FirstMovementResult* result) {
+  const int L = result->min_length_frames;
+  const auto& hits = result->hit_frames;
   for (size_t j = 0; j + L <= hits.size(); ++j) {
-    if (hits[j + L - 1] - hits[j] < result.max_apart_frames) {
-      result.run_first_frame = hits[j];
-      result.run_last_frame = hits[j + L - 1];
+    if (hits[j + L - 1] - hits[j] < result->max_apart_frames) {
+      result->run_first_frame = hits[j];
+      result->run_last_frame = hits[j + L - 1];
       break;
     }
   }
-  if (!result.run_first_frame) return result;
-  result.frame = result.run_first_frame;
-  if (!options.refine) return result;
+}
 
+// The frame of the highest leg within refine_half_window_frames of the run's
+// start, following a leg still rising beyond either edge of the window.
+std::optional<int> HighestLegNearRun(const BodyJointSeries& pitcher,
+                                     const FirstMovementOptions& options,
+                                     const FirstMovementResult& result) {
   const int n = *result.run_first_frame, p = result.refine_half_window_frames;
   double best = std::numeric_limits<double>::infinity();
   // Highest leg in [lo, hi] below `best` (ties: earliest); updates best.
@@ -182,40 +172,83 @@ FirstMovementResult DetectFirstMovement(
     }
     return found;
   };
-  result.refined_frame = search(n - p, n + p);
-  if (result.refined_frame && options.follow_rising_leg && p > 0) {
+  std::optional<int> refined = search(n - p, n + p);
+  if (refined && options.follow_rising_leg && p > 0) {
     // Beyond the upper edge while the best sits at it, then the lower edge.
     int edge = n + p;
-    while (*result.refined_frame == edge) {
+    while (*refined == edge) {
       const std::optional<int> beyond = search(edge + 1, edge + p);
       if (!beyond) break;
-      result.refined_frame = beyond;
+      refined = beyond;
       edge += p;
       if (*beyond != edge) break;
     }
     edge = n - p;
-    while (*result.refined_frame == edge) {
+    while (*refined == edge) {
       const std::optional<int> before = search(edge - p, edge - 1);
       if (!before) break;
-      result.refined_frame = before;
+      refined = before;
       edge -= p;
       if (*before != edge) break;
     }
   }
+  return refined;
+}
+
+// The vertex of a parabola fitted to the leg heights within
+// peak_fit_half_window_frames of `highest`; nullopt when there is none.
+std::optional<int> LegPeakVertex(const BodyJointSeries& pitcher,
+                                 const FirstMovementOptions& options, int highest, int w) {
+  std::vector<int> frames;
+  std::vector<double> heights;
+  for (int f = highest - w; f <= highest + w; ++f) {
+    const int i = SeriesIndex(pitcher, f);
+    if (i < 0) continue;
+    if (const std::optional<double> y = LegHeightY(pitcher, i, options.leg_height)) {
+      frames.push_back(f);
+      heights.push_back(*y);
+    }
+  }
+  return ParabolaVertexFrame(frames, heights, highest, w);
+}
+
+}  // namespace
+
+FirstMovementResult DetectFirstMovement(
+    const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
+    const BodyJointSeries& pitcher, const FirstMovementOptions& options) {
+  options.Check();
+  CheckBodyJointSeries(pitcher, "DetectFirstMovement(pitcher)");
+  CheckCandidateFrames(candidates_per_frame);
+
+  FirstMovementResult result;
+  const double fps = pitcher.fps, ref = options.reference_fps;
+  result.min_length_frames = ScaleFrameCount(options.theta_min_length, fps, ref, 1);
+  result.max_apart_frames =
+      std::max(result.min_length_frames, ScaleFrameCount(options.theta_max_apart, fps, ref, 1));
+  result.refine_half_window_frames = ScaleFrameCount(options.refine_half_window, fps, ref, 0);
+  result.peak_fit_half_window_frames = ScaleFrameCount(options.peak_fit_half_window, fps, ref, 0);
+
+  const double fallback = MeanKneeAnkleDistance(pitcher);
+  for (size_t t = 0; t < candidates_per_frame.size(); ++t) {
+    const int i = SeriesIndex(pitcher, static_cast<int>(t));
+    if (i < 0) continue;
+    if (MotionAtLeg(candidates_per_frame[t], pitcher.px[i], pitcher.valid[i],
+                    options.leg_radius_factor, fallback)) {
+      result.hit_frames.push_back(static_cast<int>(t));
+    }
+  }
+
+  FindEarliestRun(&result);
+  if (!result.run_first_frame) return result;
+  result.frame = result.run_first_frame;
+  if (!options.refine) return result;
+
+  result.refined_frame = HighestLegNearRun(pitcher, options, result);
   result.highest_leg_frame = result.refined_frame;
   const int w = result.peak_fit_half_window_frames;
   if (result.refined_frame && w > 0) {
-    std::vector<int> frames;
-    std::vector<double> heights;
-    for (int f = *result.refined_frame - w; f <= *result.refined_frame + w; ++f) {
-      const int i = SeriesIndex(pitcher, f);
-      if (i < 0) continue;
-      if (const std::optional<double> y = LegHeightY(pitcher, i, options.leg_height)) {
-        frames.push_back(f);
-        heights.push_back(*y);
-      }
-    }
-    if (const auto vertex = ParabolaVertexFrame(frames, heights, *result.refined_frame, w)) {
+    if (const auto vertex = LegPeakVertex(pitcher, options, *result.refined_frame, w)) {
       result.refined_frame = vertex;
     }
   }

@@ -283,6 +283,124 @@ std::optional<PitchFxInitialGuess> InitialPitchFxGuess(
   return guess;
 }
 
+namespace {
+
+// result->initial: the given guess (refused unless finite) or one from the
+// observations; false (with result->reason) when there is none.
+bool ChooseInitialGuess(const std::vector<BlockObservation>& observations,
+                        const std::vector<Camera>& cameras, const PitchFxFitOptions& options,
+                        const std::optional<PitchFx9>& initial_guess, PitchFxFitResult* result) {
+  if (initial_guess) {
+    if (!initial_guess->p0_m.allFinite() || !initial_guess->v0_m_s.allFinite() ||
+        !initial_guess->a_m_s2.allFinite() || !std::isfinite(initial_guess->t0_s)) {
+      throw InputError("FitPitchFx: initial_guess", "must be finite");
+    }
+    result->initial.pitchfx = *initial_guess;
+    result->initial.source = PitchFxInitialSource::kGiven;
+    return true;
+  }
+  const std::optional<PitchFxInitialGuess> guess =
+      InitialPitchFxGuess(observations, cameras, options);
+  if (!guess) {
+    result->reason = "no initial guess: fewer than 3 triangulated or plane points";
+    return false;
+  }
+  result->initial = *guess;
+  return true;
+}
+
+// The robust loss of options.loss; null for squared residuals.
+ceres::LossFunction* MakeLoss(const PitchFxFitOptions& options) {
+  switch (options.loss) {
+    case PitchFxLoss::kSquared:
+      return nullptr;
+    case PitchFxLoss::kHuber:
+      return new ceres::HuberLoss(options.huber_px);
+    case PitchFxLoss::kCauchy:
+      return new ceres::CauchyLoss(options.huber_px);
+  }
+  return nullptr;
+}
+
+// One reprojection residual on the nine coefficients `c` per observation in
+// front of its camera at the start; returns those observations.
+std::vector<const BlockObservation*> AddReprojectionResiduals(
+    const std::vector<BlockObservation>& observations, const std::vector<Camera>& cameras,
+    const PitchFxFitOptions& options, const PitchFx9& start, double t_ref, double* c,
+    ceres::Problem* problem) {
+  std::vector<const BlockObservation*> used;
+  for (const BlockObservation& o : observations) {
+    if (!cameras[o.block].ProjectToPixel(start.PositionAt(o.time_s))) continue;  // behind
+    auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 9>(
+        new ReprojectionCost(cameras[o.block], o.time_s - t_ref, o.pixel));
+    problem->AddResidualBlock(cost, MakeLoss(options), c);
+    used.push_back(&o);
+  }
+  return used;
+}
+
+ceres::Solver::Summary SolveQuietly(ceres::Problem* problem, int max_iterations) {
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = max_iterations;
+  solver_options.function_tolerance = 1e-14;
+  solver_options.gradient_tolerance = 1e-14;
+  solver_options.parameter_tolerance = 1e-14;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, problem, &summary);
+  return summary;
+}
+
+// Residual statistics per block at the fit: observations, RMS, outliers
+// (also counted per block in `outliers_per_block`). Returns the earliest
+// observation time.
+double AddResidualStatistics(const std::vector<const BlockObservation*>& used,
+                             const std::vector<Camera>& cameras, const PitchFxFitOptions& options,
+                             std::vector<int>* outliers_per_block, PitchFxFitResult* result) {
+  std::vector<double> sum_sq(cameras.size(), 0.0);
+  double first_time = std::numeric_limits<double>::infinity();
+  for (const BlockObservation* o : used) {
+    first_time = std::min(first_time, o->time_s);
+    const std::optional<Eigen::Vector2d> px =
+        cameras[o->block].ProjectToPixel(result->pitchfx.PositionAt(o->time_s));
+    const double err = px ? (*px - o->pixel).norm() : std::numeric_limits<double>::infinity();
+    sum_sq[o->block] += err * err;
+    ++result->observations_per_block[o->block];
+    if (err > 3 * options.huber_px) {
+      ++result->outliers;
+      ++(*outliers_per_block)[o->block];
+    }
+  }
+  for (size_t b = 0; b < cameras.size(); ++b) {
+    if (result->observations_per_block[b] > 0) {
+      result->rms_px[b] = std::sqrt(sum_sq[b] / result->observations_per_block[b]);
+    }
+  }
+  return first_time;
+}
+
+// The release: given, where the fit crosses release_y_m, or the first
+// observation; and the speed there.
+void SetRelease(std::optional<double> release_time_s, double first_time,
+                const PitchFxFitOptions& options, PitchFxFitResult* result) {
+  if (release_time_s) {
+    result->release_time_s = *release_time_s;
+    result->release_method = "given";
+  } else if (const std::optional<double> t = result->pitchfx.TimeAtY(options.release_y_m)) {
+    result->release_time_s = *t;
+    result->release_method = "release_y";
+  } else {
+    result->release_time_s = first_time;
+    result->release_method = "first_observation";
+  }
+  result->release_speed_mps = result->pitchfx.VelocityAt(result->release_time_s).norm();
+}
+
+}  // namespace
+
 PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
                             const std::vector<Camera>& cameras, const PitchFxFitOptions& options,
                             std::optional<double> release_time_s,
@@ -302,22 +420,7 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
         fmt::format("need at least 5 observations for 9 parameters, got {}", observations.size());
     return result;
   }
-  if (initial_guess) {
-    if (!initial_guess->p0_m.allFinite() || !initial_guess->v0_m_s.allFinite() ||
-        !initial_guess->a_m_s2.allFinite() || !std::isfinite(initial_guess->t0_s)) {
-      throw InputError("FitPitchFx: initial_guess", "must be finite");
-    }
-    result.initial.pitchfx = *initial_guess;
-    result.initial.source = PitchFxInitialSource::kGiven;
-  } else {
-    const std::optional<PitchFxInitialGuess> guess =
-        InitialPitchFxGuess(observations, cameras, options);
-    if (!guess) {
-      result.reason = "no initial guess: fewer than 3 triangulated or plane points";
-      return result;
-    }
-    result.initial = *guess;
-  }
+  if (!ChooseInitialGuess(observations, cameras, options, initial_guess, &result)) return result;
 
   double t_ref = 0;
   for (const BlockObservation& o : observations) t_ref += o.time_s;
@@ -330,41 +433,14 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
   c_a = start.a_m_s2;
 
   ceres::Problem problem;
-  std::vector<const BlockObservation*> used;
-  for (const BlockObservation& o : observations) {
-    if (!cameras[o.block].ProjectToPixel(start.PositionAt(o.time_s))) continue;  // behind
-    auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 9>(
-        new ReprojectionCost(cameras[o.block], o.time_s - t_ref, o.pixel));
-    ceres::LossFunction* loss = nullptr;
-    switch (options.loss) {
-      case PitchFxLoss::kSquared:
-        break;
-      case PitchFxLoss::kHuber:
-        loss = new ceres::HuberLoss(options.huber_px);
-        break;
-      case PitchFxLoss::kCauchy:
-        loss = new ceres::CauchyLoss(options.huber_px);
-        break;
-    }
-    problem.AddResidualBlock(cost, loss, c);
-    used.push_back(&o);
-  }
+  const std::vector<const BlockObservation*> used =
+      AddReprojectionResiduals(observations, cameras, options, start, t_ref, c, &problem);
   if (used.size() < 5) {
     result.reason = "fewer than 5 observations in front of their cameras at the initial guess";
     return result;
   }
 
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = 1e-14;
-  solver_options.gradient_tolerance = 1e-14;
-  solver_options.parameter_tolerance = 1e-14;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
+  const ceres::Solver::Summary summary = SolveQuietly(&problem, options.max_iterations);
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.final_cost = summary.final_cost;
   if (!summary.IsSolutionUsable()) {
@@ -385,39 +461,10 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
   }
   result.pitchfx = *at_y0;
 
-  // Residual statistics per block at the fit.
-  std::vector<double> sum_sq(cameras.size(), 0.0);
   std::vector<int> outliers_per_block(cameras.size(), 0);
-  double first_time = std::numeric_limits<double>::infinity();
-  for (const BlockObservation* o : used) {
-    first_time = std::min(first_time, o->time_s);
-    const std::optional<Eigen::Vector2d> px =
-        cameras[o->block].ProjectToPixel(result.pitchfx.PositionAt(o->time_s));
-    const double err = px ? (*px - o->pixel).norm() : std::numeric_limits<double>::infinity();
-    sum_sq[o->block] += err * err;
-    ++result.observations_per_block[o->block];
-    if (err > 3 * options.huber_px) {
-      ++result.outliers;
-      ++outliers_per_block[o->block];
-    }
-  }
-  for (size_t b = 0; b < cameras.size(); ++b) {
-    if (result.observations_per_block[b] > 0) {
-      result.rms_px[b] = std::sqrt(sum_sq[b] / result.observations_per_block[b]);
-    }
-  }
-
-  if (release_time_s) {
-    result.release_time_s = *release_time_s;
-    result.release_method = "given";
-  } else if (const std::optional<double> t = result.pitchfx.TimeAtY(options.release_y_m)) {
-    result.release_time_s = *t;
-    result.release_method = "release_y";
-  } else {
-    result.release_time_s = first_time;
-    result.release_method = "first_observation";
-  }
-  result.release_speed_mps = result.pitchfx.VelocityAt(result.release_time_s).norm();
+  const double first_time =
+      AddResidualStatistics(used, cameras, options, &outliers_per_block, &result);
+  SetRelease(release_time_s, first_time, options, &result);
   result.reason = ImplausibleFitReason(result, outliers_per_block, options);
   result.ok = result.reason.empty();
   return result;

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "tracker/ball/fmoc.h"
+#include "tracker/core/roles.h"
 
 namespace lego {
 namespace {
@@ -40,16 +41,15 @@ PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<P
   options.Check();
   PlayTrack out;
   auto t0 = Clock::now();
-  auto localize = [&](const std::optional<PixelBox>& box,
-                      const char* role) -> std::optional<PlayerTrack> {
+  auto localize = [&](const std::optional<PixelBox>& box, Role role) -> std::optional<PlayerTrack> {
     if (!box || poses.empty() || hint.frame >= static_cast<int>(poses.size())) return std::nullopt;
     PlayerTrack p;
-    p.role = role;
+    p.role = RoleName(role);
     p.localized = LocalizePlayer(poses, *box, hint.frame, options.localization);
     return p;
   };
-  out.pitcher = localize(hint.pitcher, "pitcher");
-  out.batter = localize(hint.batter, "batter");
+  out.pitcher = localize(hint.pitcher, Role::kPitcher);
+  out.batter = localize(hint.batter, Role::kBatter);
   out.timings.localization_ms = MsSince(t0);
 
   t0 = Clock::now();

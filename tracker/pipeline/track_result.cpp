@@ -2,7 +2,9 @@
 
 #include <limits>
 
+#include "tracker/core/event_names.h"
 #include "tracker/core/json_reader.h"
+#include "tracker/core/roles.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -52,8 +54,8 @@ nlohmann::json PlayerToJson(const PlayerTrack& p) {
 
 nlohmann::json PlayTrackToJson(const PlayTrack& t) {
   nlohmann::json players = nlohmann::json::object();
-  if (t.pitcher) players["pitcher"] = PlayerToJson(*t.pitcher);
-  if (t.batter) players["batter"] = PlayerToJson(*t.batter);
+  if (t.pitcher) players[RoleName(Role::kPitcher)] = PlayerToJson(*t.pitcher);
+  if (t.batter) players[RoleName(Role::kBatter)] = PlayerToJson(*t.batter);
   std::optional<int> leg_lift, foot_down, first_step;
   if (t.batter_events.leg_lift) {
     leg_lift = t.batter_events.leg_lift->leg_lift_frame;
@@ -61,12 +63,12 @@ nlohmann::json PlayTrackToJson(const PlayTrack& t) {
   }
   if (t.batter_events.first_step) first_step = t.batter_events.first_step->frame;
   nlohmann::json events = {
-      {"pitcher_first_movement", OptFrame(t.first_movement.frame)},
+      {EventName(Event::kPitcherFirstMovement), OptFrame(t.first_movement.frame)},
       {"pitcher_first_movement_run_start", OptFrame(t.first_movement.run_first_frame)},
-      {"batter_leg_lift", OptFrame(leg_lift)},
-      {"batter_foot_down", OptFrame(foot_down)},
-      {"batter_first_step", OptFrame(first_step)},
-      {"ball_release_from_arm", OptFrame(t.release_from_arm.release_frame)}};
+      {EventName(Event::kBatterLegLift), OptFrame(leg_lift)},
+      {EventName(Event::kBatterFootDown), OptFrame(foot_down)},
+      {EventName(Event::kBatterFirstStep), OptFrame(first_step)},
+      {EventName(Event::kBallReleaseFromArm), OptFrame(t.release_from_arm.release_frame)}};
   if (t.release_from_arm.throwing_arm) {
     events["throwing_arm"] =
         *t.release_from_arm.throwing_arm == BodySide::kRight ? "right" : "left";
@@ -165,23 +167,26 @@ PlayerTrack PlayerFromJson(const JsonView& v, const std::string& role) {
 PlayTrack PlayTrackFromJson(const JsonView& v) {
   PlayTrack t;
   const JsonView players = v.Object("players");
-  if (players.Has("pitcher")) t.pitcher = PlayerFromJson(players.Object("pitcher"), "pitcher");
-  if (players.Has("batter")) t.batter = PlayerFromJson(players.Object("batter"), "batter");
+  for (const Role role : {Role::kPitcher, Role::kBatter}) {
+    if (!players.Has(RoleName(role))) continue;
+    (role == Role::kPitcher ? t.pitcher : t.batter) =
+        PlayerFromJson(players.Object(RoleName(role)), RoleName(role));
+  }
   const JsonView e = v.Object("events");
-  t.first_movement.frame = ReadOptFrame(e, "pitcher_first_movement");
+  t.first_movement.frame = ReadOptFrame(e, EventName(Event::kPitcherFirstMovement));
   t.first_movement.run_first_frame = ReadOptFrame(e, "pitcher_first_movement_run_start");
-  if (const auto ll = ReadOptFrame(e, "batter_leg_lift")) {
+  if (const auto ll = ReadOptFrame(e, EventName(Event::kBatterLegLift))) {
     BatterLegLift lift;
     lift.leg_lift_frame = *ll;
-    lift.foot_down_frame = ReadOptFrame(e, "batter_foot_down");
+    lift.foot_down_frame = ReadOptFrame(e, EventName(Event::kBatterFootDown));
     t.batter_events.leg_lift = lift;
   }
-  if (const auto fs = ReadOptFrame(e, "batter_first_step")) {
+  if (const auto fs = ReadOptFrame(e, EventName(Event::kBatterFirstStep))) {
     BatterFirstStep step;
     step.frame = *fs;
     t.batter_events.first_step = step;
   }
-  t.release_from_arm.release_frame = ReadOptFrame(e, "ball_release_from_arm");
+  t.release_from_arm.release_frame = ReadOptFrame(e, EventName(Event::kBallReleaseFromArm));
   if (v.Has("batter_run_view") && !v.value().at("batter_run_view").is_null()) {
     const JsonView r = v.Object("batter_run_view");
     BatterRunView view;
