@@ -380,9 +380,9 @@ std::map<std::string, std::string> HelpOptionLines(const std::string& help) {
 TEST(CliHelp, EveryVerbExplainsItself) {
   // The verbs eval/cli/main.cpp registers, listed by hand: the top-level help
   // must list exactly these, so a verb added or dropped fails here.
-  const std::vector<std::string> verbs = {"render", "track",  "score",  "evaluate",
-                                          "run",    "sample", "stats",  "overlay",
-                                          "bench",  "set",    "regress"};
+  const std::vector<std::string> verbs = {"render", "track",  "score",   "evaluate",
+                                          "run",    "sample", "stats",   "overlay",
+                                          "bench",  "set",    "regress", "tune"};
   const CommandResult top = RunCli("--help");
   ASSERT_EQ(top.exit_code, 0) << top.output;
   std::set<std::string> listed;

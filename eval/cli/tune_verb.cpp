@@ -192,13 +192,12 @@ Action AddTuneVerb(CLI::App& app) {
       const double minutes =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
       spdlog::info("tune: trial {} objective {:.4f} (ball F1 {:.4f}) {}; {:.2f} trials/min",
-                   evaluations.size() - 1, it->second.objective, it->second.means["ball_f1"],
-                   key, evaluations.size() / std::max(minutes, 1e-9));
+                   evaluations.size() - 1, it->second.objective, it->second.means["ball_f1"], key,
+                   evaluations.size() / std::max(minutes, 1e-9));
       return it->second.objective;
     };
-    const std::vector<TuneTrial> done =
-        RunTuneSearch(space, method, *trials, static_cast<uint64_t>(*seed), DefaultPoint(space),
-                      evaluate);
+    const std::vector<TuneTrial> done = RunTuneSearch(
+        space, method, *trials, static_cast<uint64_t>(*seed), DefaultPoint(space), evaluate);
     const double minutes =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
     int best = 0;
@@ -236,11 +235,12 @@ Action AddTuneVerb(CLI::App& app) {
       t["index"] = i;
       front.push_back(t);
     }
-    WriteJsonFileAtomic(stage.Path((dir / "pareto.json").string()),
-                        {{"format", "legotracker.tune_pareto/1"},
-                         {"axes", {"ball_recall (max)", "ball_precision (max)", "per_frame_ms (min)"}},
-                         {"best_index", best},
-                         {"front", front}});
+    WriteJsonFileAtomic(
+        stage.Path((dir / "pareto.json").string()),
+        {{"format", "legotracker.tune_pareto/1"},
+         {"axes", {"ball_recall (max)", "ball_precision (max)", "per_frame_ms (min)"}},
+         {"best_index", best},
+         {"front", front}});
     nlohmann::json best_options = evaluations[best].overlay;
     best_options["format"] = "legotracker.tracker_options/1";
     WriteJsonFileAtomic(stage.Path((dir / "best_options.json").string()), best_options);
@@ -256,8 +256,8 @@ Action AddTuneVerb(CLI::App& app) {
                               {"best", EvaluationJson(evaluations[best])}};
     if (validation) {
       spdlog::info("tune: scoring the defaults and the best options on {}", *validation_file);
-      const SetEvaluation before = EvaluateSet(*validation, options, nlohmann::json::object(),
-                                               "defaults", space);
+      const SetEvaluation before =
+          EvaluateSet(*validation, options, nlohmann::json::object(), "defaults", space);
       const SetEvaluation after = EvaluateSet(*validation, options, evaluations[best].overlay,
                                               (dir / "best_options.json").string(), space);
       summary["validation"] = {{"set", *validation_file},
@@ -282,12 +282,12 @@ Action AddTuneVerb(CLI::App& app) {
       spdlog::warn("tune: no pareto.png (needs python3-matplotlib; `{} {} {}` draws it)", python,
                    script, dir.string());
     }
-    std::printf("tune: %zu trials (%zu distinct) in %.1f min, %.2f trials/min; best objective %.4f "
-                "(ball F1 %.4f) at trial %d\nwrote %s/best_options.json, trials.jsonl, trials.csv, "
-                "pareto.json, pareto.png, summary.json\n",
-                evaluations.size(), memo.size(), minutes, evaluations.size() / std::max(minutes, 1e-9),
-                evaluations[best].objective, evaluations[best].means.at("ball_f1"), best,
-                out->c_str());
+    std::printf(
+        "tune: %zu trials (%zu distinct) in %.1f min, %.2f trials/min; best objective %.4f "
+        "(ball F1 %.4f) at trial %d\nwrote %s/best_options.json, trials.jsonl, trials.csv, "
+        "pareto.json, pareto.png, summary.json\n",
+        evaluations.size(), memo.size(), minutes, evaluations.size() / std::max(minutes, 1e-9),
+        evaluations[best].objective, evaluations[best].means.at("ball_f1"), best, out->c_str());
   };
 }
 

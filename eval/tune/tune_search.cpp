@@ -47,9 +47,8 @@ std::vector<TuneTrial> RunTuneSearch(
   if (max_trials < 1) throw InputError("--trials", "expected at least 1 trial");
   std::vector<TuneTrial> trials;
   if (method != TuneMethod::kNlopt) {
-    std::vector<std::vector<double>> points = method == TuneMethod::kGrid
-                                                  ? space.GridPoints()
-                                                  : space.RandomPoints(max_trials, seed);
+    std::vector<std::vector<double>> points =
+        method == TuneMethod::kGrid ? space.GridPoints() : space.RandomPoints(max_trials, seed);
     if (static_cast<int>(points.size()) > max_trials) {
       spdlog::warn("tune: the grid has {} points; evaluating the first {} (--trials)",
                    points.size(), max_trials);

@@ -31,8 +31,9 @@ struct TuneTrial {
 };
 
 // Throws InputError for max_trials < 1; whatever `evaluate` throws.
-std::vector<TuneTrial> RunTuneSearch(const TuneSpace& space, TuneMethod method, int max_trials,
-                                     uint64_t seed, const std::vector<double>& start,
-                                     const std::function<double(const std::vector<double>&)>& evaluate);
+std::vector<TuneTrial> RunTuneSearch(
+    const TuneSpace& space, TuneMethod method, int max_trials, uint64_t seed,
+    const std::vector<double>& start,
+    const std::function<double(const std::vector<double>&)>& evaluate);
 
 }  // namespace lego

@@ -75,8 +75,9 @@ TuneParameter ParseParameter(const JsonView& v) {
   p.option = v.String("option");
   const size_t dot = p.option.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == p.option.size()) {
-    v.Fail("option", "expected \"<section>.<key>\" of the tracker options, e.g. "
-                     "\"gbcv.confidence_threshold\"");
+    v.Fail("option",
+           "expected \"<section>.<key>\" of the tracker options, e.g. "
+           "\"gbcv.confidence_threshold\"");
   }
   const std::string type = v.String("type");
   if (type == "choice") {
@@ -122,8 +123,8 @@ TuneSpace TuneSpaceFromJson(const nlohmann::json& doc, const std::string& file) 
       try {
         TrackerOptionsFromJson(one.OverlayAt({u}), v.Where("option"));
       } catch (const InputError& e) {
-        throw InputError(v.Where(), std::string("the option does not take this range: ") +
-                                        e.what());
+        throw InputError(v.Where(),
+                         std::string("the option does not take this range: ") + e.what());
       }
     }
   }

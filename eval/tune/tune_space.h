@@ -25,8 +25,8 @@ struct TuneParameter {
   std::string option;  // "<section>.<key>" of legotracker.tracker_options/1
   enum class Type { kReal, kInt, kChoice };
   Type type = Type::kReal;
-  double min = 0, max = 1;  // kReal, kInt
-  bool log_scale = false;   // kReal, kInt: uniform in log(value); needs min > 0
+  double min = 0, max = 1;             // kReal, kInt
+  bool log_scale = false;              // kReal, kInt: uniform in log(value); needs min > 0
   std::vector<nlohmann::json> values;  // kChoice
   // The value at unit coordinate u in [0, 1]: linear or logarithmic between
   // min and max (integers rounded to the nearest), or choice floor(u * n)

@@ -42,7 +42,7 @@ TEST(TuneSpace, GridHasTheDeclaredPointsFirstParameterSlowest) {
   s.parameters.push_back(c);
   s.grid_steps = 3;
   const auto g = s.GridPoints();
-  const std::vector<std::vector<double>> expected = {{0, 0.25}, {0, 0.75}, {0.5, 0.25},
+  const std::vector<std::vector<double>> expected = {{0, 0.25},   {0, 0.75}, {0.5, 0.25},
                                                      {0.5, 0.75}, {1, 0.25}, {1, 0.75}};
   EXPECT_EQ(g, expected);
   const nlohmann::json overlay = s.OverlayAt(g[3]);
