@@ -19,7 +19,9 @@ set(LEGO_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=unde
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(fmt 9 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(pugixml REQUIRED)
 # For their headers: renderer.cpp, video_writer.cpp and pitchfx_fit.cpp are
 # compiled for their options' Check(); --as-needed keeps the libraries out of
 # the targets when nothing reachable calls them.
@@ -86,14 +88,18 @@ set(LEGO_FUZZ_READER_SOURCES
     tracker/events/release_from_arm.cpp
     tracker/pipeline/track_result.cpp
     tracker/pipeline/tracker_options.cpp
+    tracker/pipeline/view_defaults.cpp
+    tracker/ball/ball_image_model.cpp
     eval/scoring/score_summary.cpp
+    eval/regress/regression_gate.cpp
+    eval/tune/tune_space.cpp
 )
 list(TRANSFORM LEGO_FUZZ_READER_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
 add_library(lego_fuzz_readers STATIC ${LEGO_FUZZ_READER_SOURCES})
 target_include_directories(lego_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR} ${PCG_INCLUDE_DIR}
                            ${OpenCV_INCLUDE_DIRS} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(lego_fuzz_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                      spdlog::spdlog ${OpenCV_LIBS} embree TBB::tbb Ceres::ceres
+                      fmt::fmt spdlog::spdlog pugixml::pugixml ${OpenCV_LIBS} embree TBB::tbb Ceres::ceres
                       PkgConfig::FFMPEG)
 target_compile_options(lego_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link
                        ${LEGO_FUZZ_SANITIZERS} -ffunction-sections -fdata-sections)
