@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
@@ -116,8 +117,8 @@ Action AddRegressVerb(CLI::App& app) {
       for (const GateRow* r : result.Failures()) {
         names += (names.empty() ? "" : ", ") + r->metric + " (" + r->block + ")";
       }
-      throw GateFailed("regress: " + std::to_string(result.Failures().size()) +
-                       " metrics worse than the baseline " + *baseline_file + ": " + names);
+      throw GateFailed(fmt::format("regress: {} metrics worse than the baseline {}: {}",
+                                   result.Failures().size(), *baseline_file, names));
     }
   };
 }

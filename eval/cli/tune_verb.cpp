@@ -1,10 +1,12 @@
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
@@ -133,6 +135,147 @@ nlohmann::json EvaluationJson(const SetEvaluation& e) {
           {"per_frame_ms", Num(e.per_frame_ms)}};
 }
 
+// What a tune run needs besides the search: the sets and how to score them.
+struct TuneInputs {
+  TuneSpace space;
+  SceneSet set;
+  std::optional<SceneSet> validation;
+  SetScoringOptions scoring;
+  std::string space_file, set_file, validation_file;
+};
+
+// The trials of a search: each evaluation in order (identical option sets
+// are tracked once), with its point, and the search's wall time.
+struct TuneRun {
+  std::vector<SetEvaluation> evaluations;
+  std::vector<TuneTrial> trials;
+  size_t distinct = 0;
+  double minutes = 0;
+  int best = 0;
+};
+
+TuneRun RunTrials(const TuneInputs& in, TuneMethod method, int max_trials, uint64_t seed) {
+  TuneRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto minutes = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
+  };
+  std::map<std::string, SetEvaluation> memo;
+  auto evaluate = [&](const std::vector<double>& point) {
+    const nlohmann::json overlay = in.space.OverlayAt(point);
+    const std::string key = overlay.dump();
+    auto it = memo.find(key);
+    if (it == memo.end()) {
+      const std::string where = fmt::format("{} (trial {})", in.space_file, run.evaluations.size());
+      it = memo.emplace(key, EvaluateSet(in.set, in.scoring, overlay, where, in.space)).first;
+    }
+    run.evaluations.push_back(it->second);
+    spdlog::info("tune: trial {} objective {:.4f} (ball F1 {:.4f}) {}; {:.2f} trials/min",
+                 run.evaluations.size() - 1, it->second.objective, it->second.means["ball_f1"], key,
+                 run.evaluations.size() / std::max(minutes(), 1e-9));
+    return it->second.objective;
+  };
+  run.trials = RunTuneSearch(in.space, method, max_trials, seed, DefaultPoint(in.space), evaluate);
+  run.minutes = minutes();
+  run.distinct = memo.size();
+  for (size_t i = 1; i < run.trials.size(); ++i) {
+    if (run.trials[i].objective > run.trials[run.best].objective) run.best = static_cast<int>(i);
+  }
+  return run;
+}
+
+// trials.jsonl and trials.csv, one line per trial.
+void WriteTrialTables(const TuneSpace& space, const TuneRun& run, FileSetStage& stage,
+                      const std::filesystem::path& dir) {
+  std::ofstream jsonl(stage.Path((dir / "trials.jsonl").string()));
+  std::ofstream csv(stage.Path((dir / "trials.csv").string()));
+  csv << "index,objective,ball_precision,ball_recall,ball_f1,per_frame_ms";
+  for (const TuneParameter& p : space.parameters) csv << "," << p.option;
+  csv << "\n";
+  for (size_t i = 0; i < run.evaluations.size(); ++i) {
+    const SetEvaluation& e = run.evaluations[i];
+    nlohmann::json line = EvaluationJson(e);
+    line["index"] = i;
+    line["point"] = run.trials[i].point;
+    jsonl << line.dump() << "\n";
+    csv << fmt::format("{},{},{},{},{},{}", i, e.objective, e.means.at("ball_precision"),
+                       e.means.at("ball_recall"), e.means.at("ball_f1"), e.per_frame_ms);
+    for (const TuneParameter& p : space.parameters) {
+      const size_t dot = p.option.find('.');
+      csv << "," << e.overlay[p.option.substr(0, dot)][p.option.substr(dot + 1)].dump();
+    }
+    csv << "\n";
+  }
+}
+
+// The defaults and the best options scored on the validation set.
+nlohmann::json ValidationReport(const TuneInputs& in, const SetEvaluation& best,
+                                const std::string& best_file) {
+  spdlog::info("tune: scoring the defaults and the best options on {}", in.validation_file);
+  const SetEvaluation before =
+      EvaluateSet(*in.validation, in.scoring, nlohmann::json::object(), "defaults", in.space);
+  const SetEvaluation after =
+      EvaluateSet(*in.validation, in.scoring, best.overlay, best_file, in.space);
+  std::printf("validation %s: objective %.4f -> %.4f, ball F1 %.4f -> %.4f\n",
+              in.validation_file.c_str(), before.objective, after.objective,
+              before.means.at("ball_f1"), after.means.at("ball_f1"));
+  return {{"set", in.validation_file},
+          {"defaults", EvaluationJson(before)},
+          {"best", EvaluationJson(after)}};
+}
+
+// Every output but the plot, staged and moved into place together.
+void WriteTuneOutputs(const TuneInputs& in, const std::string& method, const TuneRun& run,
+                      const std::filesystem::path& dir) {
+  FileSetStage stage;
+  WriteTrialTables(in.space, run, stage, dir);
+  nlohmann::json front = nlohmann::json::array();
+  for (int i : ParetoFront(run.evaluations)) {
+    nlohmann::json t = EvaluationJson(run.evaluations[i]);
+    t["index"] = i;
+    front.push_back(t);
+  }
+  WriteJsonFileAtomic(
+      stage.Path((dir / "pareto.json").string()),
+      {{"format", "legotracker.tune_pareto/1"},
+       {"axes", {"ball_recall (max)", "ball_precision (max)", "per_frame_ms (min)"}},
+       {"best_index", run.best},
+       {"front", front}});
+  const SetEvaluation& best = run.evaluations[run.best];
+  nlohmann::json best_options = best.overlay;
+  best_options["format"] = "legotracker.tracker_options/1";
+  const std::string best_file = (dir / "best_options.json").string();
+  WriteJsonFileAtomic(stage.Path(best_file), best_options);
+  nlohmann::json summary = {
+      {"format", "legotracker.tune_summary/1"},
+      {"set", in.set_file},
+      {"space", in.space_file},
+      {"method", method},
+      {"trials", run.evaluations.size()},
+      {"distinct_trials", run.distinct},
+      {"minutes", run.minutes},
+      {"trials_per_minute", run.evaluations.size() / std::max(run.minutes, 1e-9)},
+      {"best", EvaluationJson(best)}};
+  if (in.validation) summary["validation"] = ValidationReport(in, best, best_file);
+  WriteJsonFileAtomic(stage.Path((dir / "summary.json").string()), summary);
+  stage.Commit();
+}
+
+// pareto.png by matplotlib through the compiled-in script; a warning only.
+void DrawPareto(const std::filesystem::path& dir) {
+  const std::string script = (dir / "plot_tune.py").string();
+  std::ofstream(script) << kEmbeddedPlotTuneScript;
+  // Debian's interpreter first: python3-matplotlib is installed for it, and
+  // a python3 earlier on PATH (pyenv, a venv) may lack it.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + script + "' '" + dir.string() + "' 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    spdlog::warn("tune: no pareto.png (needs python3-matplotlib; `{} {} {}` draws it)", python,
+                 script, dir.string());
+  }
+}
+
 }  // namespace
 
 Action AddTuneVerb(CLI::App& app) {
@@ -168,126 +311,28 @@ Action AddTuneVerb(CLI::App& app) {
     ApplyThreadLimit(common->threads);
     const TuneMethod method = TuneMethodFromName(*method_name);
     if (*seed < 0) throw InputError("--seed", "expected an integer >= 0");
-    const TuneSpace space = ReadTuneSpace(*space_file);
-    const SceneSet set = LoadSceneSet(*set_file);
-    std::optional<SceneSet> validation;
-    if (!validation_file->empty()) validation = LoadSceneSet(*validation_file);
-    SetScoringOptions options;
-    options.cache_dir = cache->empty() ? DefaultRenderCacheDir() : *cache;
-    options.threads = common->threads;
+    TuneInputs in;
+    in.space_file = *space_file;
+    in.set_file = *set_file;
+    in.validation_file = *validation_file;
+    in.space = ReadTuneSpace(*space_file);
+    in.set = LoadSceneSet(*set_file);
+    if (!validation_file->empty()) in.validation = LoadSceneSet(*validation_file);
+    in.scoring.cache_dir = cache->empty() ? DefaultRenderCacheDir() : *cache;
+    in.scoring.threads = common->threads;
     std::filesystem::create_directories(*out);
 
-    const auto t0 = std::chrono::steady_clock::now();
-    std::vector<SetEvaluation> evaluations;
-    std::map<std::string, SetEvaluation> memo;  // identical overlays track identically
-    auto evaluate = [&](const std::vector<double>& point) {
-      const nlohmann::json overlay = space.OverlayAt(point);
-      const std::string key = overlay.dump();
-      auto it = memo.find(key);
-      if (it == memo.end()) {
-        const std::string where = fmt::format("{} (trial {})", *space_file, evaluations.size());
-        it = memo.emplace(key, EvaluateSet(set, options, overlay, where, space)).first;
-      }
-      evaluations.push_back(it->second);
-      const double minutes =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
-      spdlog::info("tune: trial {} objective {:.4f} (ball F1 {:.4f}) {}; {:.2f} trials/min",
-                   evaluations.size() - 1, it->second.objective, it->second.means["ball_f1"], key,
-                   evaluations.size() / std::max(minutes, 1e-9));
-      return it->second.objective;
-    };
-    const std::vector<TuneTrial> done = RunTuneSearch(
-        space, method, *trials, static_cast<uint64_t>(*seed), DefaultPoint(space), evaluate);
-    const double minutes =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
-    int best = 0;
-    for (size_t i = 1; i < done.size(); ++i) {
-      if (done[i].objective > done[best].objective) best = static_cast<int>(i);
-    }
-
-    // Trials as JSON lines and CSV; the Pareto front; the best options.
-    FileSetStage stage;
-    const std::filesystem::path dir(*out);
-    {
-      std::ofstream jsonl(stage.Path((dir / "trials.jsonl").string()));
-      std::ofstream csv(stage.Path((dir / "trials.csv").string()));
-      csv << "index,objective,ball_precision,ball_recall,ball_f1,per_frame_ms";
-      for (const TuneParameter& p : space.parameters) csv << "," << p.option;
-      csv << "\n";
-      for (size_t i = 0; i < evaluations.size(); ++i) {
-        nlohmann::json line = EvaluationJson(evaluations[i]);
-        line["index"] = i;
-        line["point"] = done[i].point;
-        jsonl << line.dump() << "\n";
-        const SetEvaluation& e = evaluations[i];
-        csv << fmt::format("{},{},{},{},{},{}", i, e.objective, e.means.at("ball_precision"),
-                           e.means.at("ball_recall"), e.means.at("ball_f1"), e.per_frame_ms);
-        for (const TuneParameter& p : space.parameters) {
-          const size_t dot = p.option.find('.');
-          csv << "," << e.overlay[p.option.substr(0, dot)][p.option.substr(dot + 1)].dump();
-        }
-        csv << "\n";
-      }
-    }
-    nlohmann::json front = nlohmann::json::array();
-    for (int i : ParetoFront(evaluations)) {
-      nlohmann::json t = EvaluationJson(evaluations[i]);
-      t["index"] = i;
-      front.push_back(t);
-    }
-    WriteJsonFileAtomic(
-        stage.Path((dir / "pareto.json").string()),
-        {{"format", "legotracker.tune_pareto/1"},
-         {"axes", {"ball_recall (max)", "ball_precision (max)", "per_frame_ms (min)"}},
-         {"best_index", best},
-         {"front", front}});
-    nlohmann::json best_options = evaluations[best].overlay;
-    best_options["format"] = "legotracker.tracker_options/1";
-    WriteJsonFileAtomic(stage.Path((dir / "best_options.json").string()), best_options);
-
-    nlohmann::json summary = {{"format", "legotracker.tune_summary/1"},
-                              {"set", *set_file},
-                              {"space", *space_file},
-                              {"method", *method_name},
-                              {"trials", evaluations.size()},
-                              {"distinct_trials", memo.size()},
-                              {"minutes", minutes},
-                              {"trials_per_minute", evaluations.size() / std::max(minutes, 1e-9)},
-                              {"best", EvaluationJson(evaluations[best])}};
-    if (validation) {
-      spdlog::info("tune: scoring the defaults and the best options on {}", *validation_file);
-      const SetEvaluation before =
-          EvaluateSet(*validation, options, nlohmann::json::object(), "defaults", space);
-      const SetEvaluation after = EvaluateSet(*validation, options, evaluations[best].overlay,
-                                              (dir / "best_options.json").string(), space);
-      summary["validation"] = {{"set", *validation_file},
-                               {"defaults", EvaluationJson(before)},
-                               {"best", EvaluationJson(after)}};
-      std::printf("validation %s: objective %.4f -> %.4f, ball F1 %.4f -> %.4f\n",
-                  validation_file->c_str(), before.objective, after.objective,
-                  before.means.at("ball_f1"), after.means.at("ball_f1"));
-    }
-    WriteJsonFileAtomic(stage.Path((dir / "summary.json").string()), summary);
-    stage.Commit();
-
-    // The plot: matplotlib through the compiled-in script; a warning only.
-    const std::string script = (dir / "plot_tune.py").string();
-    std::ofstream(script) << kEmbeddedPlotTuneScript;
-    // Debian's interpreter first: python3-matplotlib is installed for it, and
-    // a python3 earlier on PATH (pyenv, a venv) may lack it.
-    const std::string python =
-        std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string command = python + " '" + script + "' '" + dir.string() + "' 2>&1";
-    if (std::system(command.c_str()) != 0) {
-      spdlog::warn("tune: no pareto.png (needs python3-matplotlib; `{} {} {}` draws it)", python,
-                   script, dir.string());
-    }
+    const TuneRun run = RunTrials(in, method, *trials, static_cast<uint64_t>(*seed));
+    WriteTuneOutputs(in, *method_name, run, *out);
+    DrawPareto(*out);
+    const SetEvaluation& best = run.evaluations[run.best];
     std::printf(
         "tune: %zu trials (%zu distinct) in %.1f min, %.2f trials/min; best objective %.4f "
         "(ball F1 %.4f) at trial %d\nwrote %s/best_options.json, trials.jsonl, trials.csv, "
         "pareto.json, pareto.png, summary.json\n",
-        evaluations.size(), memo.size(), minutes, evaluations.size() / std::max(minutes, 1e-9),
-        evaluations[best].objective, evaluations[best].means.at("ball_f1"), best, out->c_str());
+        run.evaluations.size(), run.distinct, run.minutes,
+        run.evaluations.size() / std::max(run.minutes, 1e-9), best.objective,
+        best.means.at("ball_f1"), run.best, out->c_str());
   };
 }
 
