@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -226,14 +227,20 @@ std::string Cell(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) 
 }  // namespace
 
 std::string FormatGateResult(const GateResult& result, bool all) {
-  std::string out = fmt::format("{:<44} {:<14} {:>10} {:>10} {:>9}  {}\n", "metric", "block",
-                                "baseline", "now", "tolerance", "verdict");
+  // Columns as wide as their longest entry, so long metric names line up.
+  size_t metric_w = 6, block_w = 5;
+  for (const GateRow& r : result.rows) {
+    metric_w = std::max(metric_w, r.metric.size());
+    block_w = std::max(block_w, r.block.size());
+  }
+  std::string out = fmt::format("{:<{}} {:<{}} {:>10} {:>10} {:>9}  {}\n", "metric", metric_w,
+                                "block", block_w, "baseline", "now", "tolerance", "verdict");
   int shown = 0;
   for (const GateRow& r : result.rows) {
     if (!all && r.verdict == GateVerdict::kOk) continue;
     out +=
-        fmt::format("{:<44} {:<14} {:>10} {:>10} {:>9}  {}\n", r.metric, r.block, Cell(r.baseline),
-                    Cell(r.now), Cell(r.tolerance), GateVerdictName(r.verdict));
+        fmt::format("{:<{}} {:<{}} {:>10} {:>10} {:>9}  {}\n", r.metric, metric_w, r.block, block_w,
+                    Cell(r.baseline), Cell(r.now), Cell(r.tolerance), GateVerdictName(r.verdict));
     ++shown;
   }
   const size_t failures = result.Failures().size();
