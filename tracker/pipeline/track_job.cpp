@@ -291,6 +291,116 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptions& option
   return RunTrackJob(input, TrackerOptionsSource::Fixed(options));
 }
 
+namespace {
+
+// What the long work needs per block, found and checked before any decoding.
+struct PreparedBlocks {
+  std::vector<const Camera*> cameras;  // nullptr: uncalibrated
+  std::vector<TrackerOptions> options;
+  std::vector<BlockSideInputs> side_inputs;
+};
+
+// The camera of the block named `name` in `cameras` (nullptr without a
+// calibration); InputError naming the video when the file has no such block.
+const Camera* CameraOfVideo(const std::vector<Camera>& cameras, const std::string& name,
+                            const std::string& video, const std::string& cameras_file) {
+  if (cameras.empty()) return nullptr;
+  const Camera* cam = FindCamera(cameras, name);
+  if (!cam) {
+    std::string names;
+    for (const auto& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
+    throw InputError(video, fmt::format("no block named \"{}\" in {}; expected the video's file "
+                                        "stem to be one of: {}",
+                                        name, cameras_file, names));
+  }
+  return cam;
+}
+
+// Every input checked before the long work: block names and cameras, the
+// videos against them, each block's options (resolved for its camera) and
+// side files. Fills result->blocks with their names, files and options.
+PreparedBlocks PrepareBlocks(const TrackJobInput& input, const TrackerOptionsSource& source,
+                             const std::vector<Camera>& cameras, PlayIdentity* identity,
+                             TrackResult* result) {
+  PreparedBlocks prepared;
+  for (size_t index = 0; index < input.videos.size(); ++index) {
+    const std::string& video = input.videos[index];
+    BlockTrack block;
+    block.name = std::filesystem::path(video).stem().string();
+    block.video = video;
+    block.pose_file = SideFile(input.openpose_files, index, video, ".openpose.json");
+    block.detections_file = SideFile(input.detection_files, index, video, ".detections.json");
+    block.hint_file = SideFile(input.hint_files, index, video, ".hint.json");
+    const Camera* cam = CameraOfVideo(cameras, block.name, video, input.cameras_file);
+    for (const auto& b : result->blocks) {
+      if (b.name == block.name) {
+        throw InputError(video, fmt::format("block \"{}\" given twice", block.name));
+      }
+    }
+    const VideoInfo probe = ProbeVideo(video);
+    if (cam) CheckVideoMatchesCamera(video, probe, *cam, input.cameras_file);
+    std::optional<ViewBallThresholds> derived;
+    prepared.options.push_back(source.Resolve(cam, &derived));
+    prepared.options.back().CheckForBlock(block.name, cam ? cam->fps : probe.fps);
+    const GbcvOptions& gbcv = prepared.options.back().gbcv;
+    if (gbcv.confidence_threshold >= gbcv.slope_weight + gbcv.distance_weight) {
+      spdlog::warn(
+          "track {}: gbcv.confidence_threshold {:g} >= slope_weight + distance_weight ({:g}), "
+          "the largest confidence: no ball triple can pass, no ball will be found",
+          block.name, gbcv.confidence_threshold, gbcv.slope_weight + gbcv.distance_weight);
+    }
+    block.options = TrackerOptionsToJson(prepared.options.back());
+    if (derived) block.view_defaults = ViewBallThresholdsToJson(*derived);
+    prepared.side_inputs.push_back(ReadSideInputs(block, probe, identity));
+    result->blocks.push_back(std::move(block));
+    prepared.cameras.push_back(cam);
+  }
+  return prepared;
+}
+
+// The multi-block PITCHf/x fit on the pixels of every calibrated block with a
+// track (when there are two or more); a successful fit gives those blocks
+// its release.
+void FitAcrossBlocks(const std::vector<const Camera*>& block_cameras,
+                     const PitchFxFitOptions& fit_options, TrackResult* result) {
+  std::vector<Camera> fit_cameras;
+  std::vector<BlockObservation> observations;
+  std::vector<std::string> fit_names;
+  for (size_t b = 0; b < result->blocks.size(); ++b) {
+    if (!block_cameras[b] || result->blocks[b].ball.points.empty()) continue;
+    const int index = static_cast<int>(fit_cameras.size());
+    fit_cameras.push_back(*block_cameras[b]);
+    fit_names.push_back(result->blocks[b].name);
+    for (const auto& p : result->blocks[b].ball.points) {
+      observations.push_back(
+          {index, ObservationTime(*block_cameras[b], p.frame, p.pixel), p.pixel});
+    }
+  }
+  if (fit_cameras.size() < 2) return;
+  const auto t0 = Clock::now();
+  const PitchFxFitResult fit = FitPitchFx(observations, fit_cameras, fit_options);
+  MultiBlockTrack m;
+  m.ok = fit.ok;
+  m.reason = fit.reason;
+  m.pitchfx = fit.pitchfx;
+  m.observations = static_cast<int>(observations.size());
+  m.blocks = fit_names;
+  m.rms_px = fit.rms_px;
+  m.release_time_s = fit.release_time_s;
+  m.release_speed_m_s = fit.release_speed_mps;
+  m.fit_ms = MsSince(t0);
+  result->multi_block = m;
+  if (!fit.ok) return;
+  for (size_t b = 0; b < result->blocks.size(); ++b) {
+    if (!block_cameras[b] || result->blocks[b].ball.points.empty()) continue;
+    result->blocks[b].release_time_s = fit.release_time_s;
+    result->blocks[b].release_frame = block_cameras[b]->FrameAtTime(fit.release_time_s);
+    result->blocks[b].release_method = "multi_block_fit";
+  }
+}
+
+}  // namespace
+
 TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptionsSource& source) {
   // The options without a camera: uncalibrated blocks and the multi-block fit.
   const TrackerOptions options = source.Resolve(nullptr);
@@ -303,105 +413,25 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptionsSource& 
     cameras = ReadCamerasFile(input.cameras_file, &play_id);
     identity.Add(play_id, input.cameras_file);
   }
-
-  // Every input checked before the long work: cameras, side files, options.
   TrackResult result;
   result.options = TrackerOptionsToJson(options);
-  std::vector<const Camera*> block_cameras;
-  std::vector<TrackerOptions> block_options;
-  std::vector<BlockSideInputs> side_inputs;
-  for (size_t index = 0; index < input.videos.size(); ++index) {
-    const std::string& video = input.videos[index];
-    BlockTrack block;
-    block.name = std::filesystem::path(video).stem().string();
-    block.video = video;
-    block.pose_file = SideFile(input.openpose_files, index, video, ".openpose.json");
-    block.detections_file = SideFile(input.detection_files, index, video, ".detections.json");
-    block.hint_file = SideFile(input.hint_files, index, video, ".hint.json");
-    const Camera* cam = nullptr;
-    if (!cameras.empty()) {
-      cam = FindCamera(cameras, block.name);
-      if (!cam) {
-        std::string names;
-        for (const auto& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
-        throw InputError(video, "no block named \"" + block.name + "\" in " + input.cameras_file +
-                                    "; expected the video's file stem to be one of: " + names);
-      }
-    }
-    for (const auto& b : result.blocks) {
-      if (b.name == block.name) throw InputError(video, "block \"" + block.name + "\" given twice");
-    }
-    const VideoInfo probe = ProbeVideo(video);
-    if (cam) CheckVideoMatchesCamera(video, probe, *cam, input.cameras_file);
-    std::optional<ViewBallThresholds> derived;
-    block_options.push_back(source.Resolve(cam, &derived));
-    block_options.back().CheckForBlock(block.name, cam ? cam->fps : probe.fps);
-    const GbcvOptions& gbcv = block_options.back().gbcv;
-    if (gbcv.confidence_threshold >= gbcv.slope_weight + gbcv.distance_weight) {
-      spdlog::warn(
-          "track {}: gbcv.confidence_threshold {:g} >= slope_weight + distance_weight ({:g}), "
-          "the largest confidence: no ball triple can pass, no ball will be found",
-          block.name, gbcv.confidence_threshold, gbcv.slope_weight + gbcv.distance_weight);
-    }
-    block.options = TrackerOptionsToJson(block_options.back());
-    if (derived) block.view_defaults = ViewBallThresholdsToJson(*derived);
-    side_inputs.push_back(ReadSideInputs(block, probe, &identity));
-    result.blocks.push_back(std::move(block));
-    block_cameras.push_back(cam);
-  }
+  PreparedBlocks prepared = PrepareBlocks(input, source, cameras, &identity, &result);
   result.play_id = identity.id();
 
   std::vector<std::vector<cv::Mat>> block_frames(result.blocks.size());
   for (size_t b = 0; b < result.blocks.size(); ++b) {
     result.blocks[b] =
-        TrackOneBlock(std::move(result.blocks[b]), block_cameras[b], input.cameras_file,
-                      block_options[b], input.allow_truncated, &block_frames[b]);
+        TrackOneBlock(std::move(result.blocks[b]), prepared.cameras[b], input.cameras_file,
+                      prepared.options[b], input.allow_truncated, &block_frames[b]);
     FitSideInputsToFrames(result.blocks[b], static_cast<int>(block_frames[b].size()),
-                          input.allow_truncated, &side_inputs[b]);
+                          input.allow_truncated, &prepared.side_inputs[b]);
   }
-
-  // Multi-block fit on the pixels of every calibrated block with a track.
-  std::vector<Camera> fit_cameras;
-  std::vector<BlockObservation> observations;
-  std::vector<std::string> fit_names;
-  for (size_t b = 0; b < result.blocks.size(); ++b) {
-    if (!block_cameras[b] || result.blocks[b].ball.points.empty()) continue;
-    const int index = static_cast<int>(fit_cameras.size());
-    fit_cameras.push_back(*block_cameras[b]);
-    fit_names.push_back(result.blocks[b].name);
-    for (const auto& p : result.blocks[b].ball.points) {
-      observations.push_back(
-          {index, ObservationTime(*block_cameras[b], p.frame, p.pixel), p.pixel});
-    }
-  }
-  if (fit_cameras.size() >= 2) {
-    const auto t0 = Clock::now();
-    const PitchFxFitResult fit = FitPitchFx(observations, fit_cameras, options.fit);
-    MultiBlockTrack m;
-    m.ok = fit.ok;
-    m.reason = fit.reason;
-    m.pitchfx = fit.pitchfx;
-    m.observations = static_cast<int>(observations.size());
-    m.blocks = fit_names;
-    m.rms_px = fit.rms_px;
-    m.release_time_s = fit.release_time_s;
-    m.release_speed_m_s = fit.release_speed_mps;
-    m.fit_ms = MsSince(t0);
-    result.multi_block = m;
-    if (fit.ok) {
-      for (size_t b = 0; b < result.blocks.size(); ++b) {
-        if (!block_cameras[b] || result.blocks[b].ball.points.empty()) continue;
-        result.blocks[b].release_time_s = fit.release_time_s;
-        result.blocks[b].release_frame = block_cameras[b]->FrameAtTime(fit.release_time_s);
-        result.blocks[b].release_method = "multi_block_fit";
-      }
-    }
-  }
+  FitAcrossBlocks(prepared.cameras, options.fit, &result);
   // The players last, with each block's final release frame: the batter's
   // event windows are anchored there, and a block's own estimate can be far
   // off (from behind home plate the plane extrapolation is useless).
   for (size_t b = 0; b < result.blocks.size(); ++b) {
-    TrackPlayers(block_frames[b], block_cameras[b], block_options[b], side_inputs[b],
+    TrackPlayers(block_frames[b], prepared.cameras[b], prepared.options[b], prepared.side_inputs[b],
                  &result.blocks[b]);
     block_frames[b] = {};
   }
