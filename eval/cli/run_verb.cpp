@@ -19,7 +19,8 @@ Action AddRunVerb(CLI::App& app) {
       "run",
       "Render a scene, track it and score it (render + track + score in one go), then print\n"
       "the score table and per-stage timings. Without SCENE the embedded default is used.\n"
-      "Tracker options: defaults, then the scene's \"tracker_options\", then --tracker-options.");
+      "Tracker options: the defaults (the ball thresholds camera-aware per block), then the\n"
+      "scene's \"tracker_options\", then --tracker-options.");
   auto scene_path = std::make_shared<std::string>();
   auto out_dir = std::make_shared<std::string>();
   auto options_file = std::make_shared<std::string>();
