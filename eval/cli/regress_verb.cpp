@@ -78,18 +78,14 @@ Action AddRegressVerb(CLI::App& app) {
   return [=] {
     ApplyThreadLimit(common->threads);
     SetScoringOptions options;
-    options.cache_dir = cache->empty() ? DefaultRenderCacheDir() : *cache;
+    options.cache_dir = RenderCacheDir(*cache);
     options.threads = common->threads;
-    if (!options_file->empty())
-      options.overlays.push_back({ReadJsonFile(*options_file), *options_file});
+    // Bad option keys fail here, before any rendering.
+    options.overlays = LoadTrackerOptions({}, "", *options_file).overlays;
     const SceneSet set = LoadSceneSet(*set_file);
     GateBaseline previous;
     const bool have_previous = std::filesystem::exists(*baseline_file);
     if (!*update || have_previous) previous = ReadGateBaseline(*baseline_file);
-    // Bad option keys fail before any rendering.
-    TrackerOptionsSource check;
-    for (const auto& o : options.overlays) check.Overlay(o.doc, o.where);
-    check.Resolve(nullptr);
 
     const std::vector<ScoredPlay> plays = ScoreSceneSet(set, options);
     const ScoreSummary summary = SummarizeScoredPlays(plays);

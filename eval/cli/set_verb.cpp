@@ -30,7 +30,7 @@ Action AddSetVerb(CLI::App& app) {
   list->add_option("--cache", *cache, "Render cache folder, to show which plays are cached");
   return [=] {
     ApplyThreadLimit(common->threads);
-    const std::string cache_dir = cache->empty() ? DefaultRenderCacheDir() : *cache;
+    const std::string cache_dir = RenderCacheDir(*cache);
     const SceneSet set = LoadSceneSet(*set_file);
     if (list->parsed()) {
       for (const SetScene& s : set.scenes) {

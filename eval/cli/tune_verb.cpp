@@ -84,8 +84,7 @@ std::vector<double> DefaultPoint(const TuneSpace& space) {
   const nlohmann::json defaults = TrackerOptionsToJson(TrackerOptions{});
   std::vector<double> point;
   for (const TuneParameter& p : space.parameters) {
-    const size_t dot = p.option.find('.');
-    const nlohmann::json& v = defaults[p.option.substr(0, dot)][p.option.substr(dot + 1)];
+    const nlohmann::json& v = defaults.at(p.Section()).at(p.Key());
     double u = 0.5;
     if (p.type == TuneParameter::Type::kChoice) {
       for (size_t i = 0; i < p.values.size(); ++i) {
@@ -201,8 +200,7 @@ void WriteTrialTables(const TuneSpace& space, const TuneRun& run, FileSetStage& 
     csv << fmt::format("{},{},{},{},{},{}", i, e.objective, e.means.at("ball_precision"),
                        e.means.at("ball_recall"), e.means.at("ball_f1"), e.per_frame_ms);
     for (const TuneParameter& p : space.parameters) {
-      const size_t dot = p.option.find('.');
-      csv << "," << e.overlay[p.option.substr(0, dot)][p.option.substr(dot + 1)].dump();
+      csv << "," << e.overlay.at(p.Section()).at(p.Key()).dump();
     }
     csv << "\n";
   }
@@ -318,7 +316,7 @@ Action AddTuneVerb(CLI::App& app) {
     in.space = ReadTuneSpace(*space_file);
     in.set = LoadSceneSet(*set_file);
     if (!validation_file->empty()) in.validation = LoadSceneSet(*validation_file);
-    in.scoring.cache_dir = cache->empty() ? DefaultRenderCacheDir() : *cache;
+    in.scoring.cache_dir = RenderCacheDir(*cache);
     in.scoring.threads = common->threads;
     std::filesystem::create_directories(*out);
 

@@ -82,7 +82,8 @@ CachedRender EnsureCachedRender(const std::string& cache_dir, const nlohmann::js
   return out;
 }
 
-std::string DefaultRenderCacheDir() {
+std::string RenderCacheDir(const std::string& given) {
+  if (!given.empty()) return given;
   if (const char* dir = std::getenv("LEGOTRACKER_CACHE"); dir && *dir) return dir;
   if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) {
     return (fs::path(xdg) / "legotracker" / "renders").string();

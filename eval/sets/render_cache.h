@@ -37,8 +37,9 @@ std::string RenderCacheKey(const nlohmann::json& concrete_scene);
 CachedRender EnsureCachedRender(const std::string& cache_dir, const nlohmann::json& concrete_scene,
                                 const std::string& source, int threads);
 
-// The default cache folder: $LEGOTRACKER_CACHE, else $XDG_CACHE_HOME/
-// legotracker/renders, else ~/.cache/legotracker/renders.
-std::string DefaultRenderCacheDir();
+// The cache folder: `given` when not empty (a --cache option), else
+// $LEGOTRACKER_CACHE, else $XDG_CACHE_HOME/legotracker/renders, else
+// ~/.cache/legotracker/renders.
+std::string RenderCacheDir(const std::string& given);
 
 }  // namespace lego

@@ -27,9 +27,7 @@ nlohmann::json TuneParameter::ValueAt(double u) const {
 nlohmann::json TuneSpace::OverlayAt(const std::vector<double>& unit_point) const {
   nlohmann::json out = nlohmann::json::object();
   for (size_t i = 0; i < parameters.size(); ++i) {
-    const std::string& option = parameters[i].option;
-    const size_t dot = option.find('.');
-    out[option.substr(0, dot)][option.substr(dot + 1)] = parameters[i].ValueAt(unit_point[i]);
+    out[parameters[i].Section()][parameters[i].Key()] = parameters[i].ValueAt(unit_point[i]);
   }
   return out;
 }

@@ -23,6 +23,9 @@ namespace lego {
 
 struct TuneParameter {
   std::string option;  // "<section>.<key>" of legotracker.tracker_options/1
+  // The two halves of `option`.
+  std::string Section() const { return option.substr(0, option.find('.')); }
+  std::string Key() const { return option.substr(option.find('.') + 1); }
   enum class Type { kReal, kInt, kChoice };
   Type type = Type::kReal;
   double min = 0, max = 1;             // kReal, kInt

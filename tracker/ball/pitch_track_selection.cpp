@@ -79,20 +79,21 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     choice.method = method;
     return choice;
   };
-  auto bright = [&](int i) { return options.prefer_bright_tracks && tracks[i].MeanContrast() > 0; };
-  // a beats b: brighter (when preferred), then more points, then more confident.
-  auto beats = [&](int a, int b) {
-    if (bright(a) != bright(b)) return bright(a);
-    if (tracks[a].points.size() != tracks[b].points.size()) {
-      return tracks[a].points.size() > tracks[b].points.size();
-    }
-    return tracks[a].confidence > tracks[b].confidence;
-  };
   auto longer = [&](int a, int b) {  // a beats b: more points, then more confident
     if (tracks[a].points.size() != tracks[b].points.size()) {
       return tracks[a].points.size() > tracks[b].points.size();
     }
     return tracks[a].confidence > tracks[b].confidence;
+  };
+  auto bright = [&](int i) { return options.prefer_bright_tracks && tracks[i].MeanContrast() > 0; };
+  // a beats b: brighter (when preferred), then longer.
+  auto beats = [&](int a, int b) { return bright(a) != bright(b) ? bright(a) : longer(a, b); };
+  // a beats b among the long uncalibrated tracks: brighter (when preferred),
+  // then earlier, then longer.
+  auto earlier = [&](int a, int b) {
+    if (bright(a) != bright(b)) return bright(a);
+    const int fa = tracks[a].points.front().frame, fb = tracks[b].points.front().frame;
+    return fa != fb ? fa < fb : longer(a, b);
   };
   int longest = 0;
   for (int i = 1; i < static_cast<int>(tracks.size()); ++i) {
@@ -119,13 +120,7 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     if (tracks[i].points.empty() || static_cast<double>(tracks[i].points.size()) < min_points) {
       continue;
     }
-    const bool brighter = earliest >= 0 && bright(i) != bright(earliest);
-    if (earliest < 0 || (brighter && bright(i)) ||
-        (!brighter && (tracks[i].points.front().frame < tracks[earliest].points.front().frame ||
-                       (tracks[i].points.front().frame == tracks[earliest].points.front().frame &&
-                        longer(i, earliest))))) {
-      earliest = i;
-    }
+    if (earliest < 0 || earlier(i, earliest)) earliest = i;
   }
   return take(earliest >= 0 ? earliest : longest, "earliest_long");
 }
