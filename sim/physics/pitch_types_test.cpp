@@ -8,6 +8,7 @@
 #include "sim/scene/play.h"
 #include "sim/scene/play_statistics.h"
 #include "sim/scene/scene.h"
+#include "tests/support/scene_json.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -33,15 +34,7 @@ Scene DrawnPitch(const std::string& type, int seed) {
                           {"release_time_s", 0.1},
                           {"release_m", {-0.5, 16.6, 1.8}},
                           {"plate_target_m", {0.0, 0.75}}}},
-                        {"blocks",
-                         {{{"name", "cam"},
-                           {"position_m", {0.6, -22.0, 13.0}},
-                           {"look_at_m", {0.0, 5.0, 1.2}},
-                           {"width_px", 320},
-                           {"height_px", 180},
-                           {"hfov_deg", 27},
-                           {"fps", 60},
-                           {"shutter_s", 0.004}}}}};
+                        {"blocks", nlohmann::json::array({lego::test::SmallHomeBlockJson()})}};
   return ParseScene(doc, "pitch.json");
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "sim/scene/scene.h"
+#include "tests/support/scene_json.h"
 
 namespace lego {
 namespace {
@@ -63,15 +64,7 @@ Scene SanityPitch(double spin_rpm, double tilt_deg) {
                           {"spin_tilt_deg", tilt_deg},
                           {"spin_efficiency", 1.0},
                           {"plate_target_m", {0.0, 0.8}}}},
-                        {"blocks",
-                         {{{"name", "cam"},
-                           {"position_m", {0.6, -22.0, 13.0}},
-                           {"look_at_m", {0.0, 5.0, 1.2}},
-                           {"width_px", 320},
-                           {"height_px", 180},
-                           {"hfov_deg", 27},
-                           {"fps", 60},
-                           {"shutter_s", 0.004}}}}};
+                        {"blocks", nlohmann::json::array({lego::test::SmallHomeBlockJson()})}};
   return ParseScene(doc, "sanity.json");
 }
 

@@ -6,6 +6,7 @@
 
 #include "sim/scene/scene.h"
 #include "sim/truth/truth.h"
+#include "tests/support/scene_json.h"
 
 namespace lego {
 namespace {
@@ -19,15 +20,7 @@ nlohmann::json PlayScene(const std::string& position, const std::string& intent,
        {{"pitcher", {{"id", seed}, {"position", position}, {"first_movement_time_s", 0.2}}},
         {"batter", {{"id", seed + 1}, {"intent", intent}}}}},
       {"pitch", {{"type", "FF"}, {"plate_target_m", {0.0, 0.8}}}},
-      {"blocks",
-       {{{"name", "cam"},
-         {"position_m", {0.6, -22.0, 13.0}},
-         {"look_at_m", {0.0, 5.0, 1.2}},
-         {"width_px", 320},
-         {"height_px", 180},
-         {"hfov_deg", 27},
-         {"fps", 60},
-         {"shutter_s", 0.004}}}}};
+      {"blocks", nlohmann::json::array({lego::test::SmallHomeBlockJson()})}};
   return s;
 }
 
