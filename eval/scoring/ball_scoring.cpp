@@ -9,6 +9,9 @@ namespace lego {
 
 void BallScoringOptions::Check() const {
   if (!(max_distance_px > 0)) throw InputError("max_distance_px", "expected a distance > 0 px");
+  if (!(min_visible_share > 0 && min_visible_share <= 1)) {
+    throw InputError("min_visible_share", "expected a share in (0, 1]");
+  }
 }
 
 nlohmann::json BallDetectionScore::ToJson() const {
@@ -19,6 +22,8 @@ nlohmann::json BallDetectionScore::ToJson() const {
           {"false_positives_invisible", false_positives_invisible},
           {"false_negatives", false_negatives},
           {"ignored_on_batted_ball", ignored_on_batted_ball},
+          {"ignored_on_hidden_ball", ignored_on_hidden_ball},
+          {"ignored_off_flight", ignored_off_flight},
           {"precision", precision},
           {"recall", recall},
           {"f1", f1},
@@ -39,30 +44,34 @@ BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
                                        const BallScoringOptions& options) {
   options.Check();
   BallDetectionScore score;
+  auto is_positive = [&](const BallFrameTruth& f) {
+    return f.in_flight && f.in_image && f.visible_share >= options.min_visible_share;
+  };
   auto positive = [&](int frame) {
     if (frame < 0 || frame >= static_cast<int>(truth.frames.size())) return false;
-    const BallFrameTruth& f = truth.frames[frame].ball;
-    return f.in_flight && f.in_image;
+    return is_positive(truth.frames[frame].ball);
   };
-  for (const auto& f : truth.frames)
-    score.positives += (f.ball.in_flight && f.ball.in_image) ? 1 : 0;
+  for (const auto& f : truth.frames) score.positives += is_positive(f.ball) ? 1 : 0;
 
   std::set<int> matched_frames;
   double squared_error = 0;
   for (const auto& d : detections) {
     ++score.detections;
     if (!positive(d.frame)) {
-      // A batted ball is a real ball, but not the pitch: a detection on it
-      // counts neither way.
-      const bool on_batted_ball =
-          d.frame >= 0 && d.frame < static_cast<int>(truth.frames.size()) &&
-          truth.frames[d.frame].ball.batted && truth.frames[d.frame].ball.in_image &&
-          DistanceToSegment(d.pixel, truth.frames[d.frame].ball.streak_start_px,
-                            truth.frames[d.frame].ball.streak_end_px) <= options.max_distance_px;
-      if (on_batted_ball) {
-        ++score.ignored_on_batted_ball;
-      } else {
+      const bool in_range = d.frame >= 0 && d.frame < static_cast<int>(truth.frames.size());
+      const BallFrameTruth* f = in_range ? &truth.frames[d.frame].ball : nullptr;
+      const bool on_ball = f && f->in_image &&
+                           DistanceToSegment(d.pixel, f->streak_start_px, f->streak_end_px) <=
+                               options.max_distance_px;
+      if (!on_ball) {
         ++score.false_positives_invisible;
+      } else if (f->batted) {
+        // A batted ball is a real ball, but not the pitch.
+        ++score.ignored_on_batted_ball;
+      } else if (f->in_flight) {
+        ++score.ignored_on_hidden_ball;
+      } else {
+        ++score.ignored_off_flight;
       }
       continue;
     }
@@ -77,7 +86,8 @@ BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
     }
   }
   score.false_negatives = score.positives - score.true_positives;
-  const int counted = score.detections - score.ignored_on_batted_ball;
+  const int counted = score.detections - score.ignored_on_batted_ball -
+                      score.ignored_on_hidden_ball - score.ignored_off_flight;
   score.precision = counted ? double(score.true_positives) / counted : 0.0;
   score.recall = score.positives ? double(score.true_positives) / score.positives : 0.0;
   score.f1 = (score.precision + score.recall) > 0

@@ -12,6 +12,10 @@ struct BallScoringOptions {
   // A detection is a true positive when it lies within this distance of the
   // true streak segment (WASB / TrackNet use 4 px on the ball centre).
   double max_distance_px = 4.0;
+  // A frame is a positive only when at least this share of the ball is
+  // visible (BallFrameTruth::visible_share, in (0, 1]): the field's metric
+  // scores the ball where it can be seen (WASB: "the ball is visible").
+  double min_visible_share = 0.5;
   void Check() const;
 };
 
@@ -22,8 +26,12 @@ struct FrameDetection {
 };
 
 // Detection quality of one block against truth. Positives are frames where the
-// pitch is in flight for the whole exposure and its centre is in the image.
-// Precision counts every detection except those on the batted ball.
+// pitch is in flight for the whole exposure, its centre is in the image and
+// at least min_visible_share of it is visible. A detection within
+// max_distance_px of the real ball in a frame that is not a positive counts
+// neither way (the ignored_* counts): it is the ball, seen where it is, but
+// not a frame of the visible flight. Every other detection counts in
+// precision.
 struct BallDetectionScore {
   int positives = 0;
   int detections = 0;
@@ -32,6 +40,13 @@ struct BallDetectionScore {
   int false_positives_invisible = 0;  // detection in a frame without a visible ball (FP2)
   int false_negatives = 0;
   int ignored_on_batted_ball = 0;  // on the ball after contact: neither TP nor FP
+  // On the pitch in flight while mostly hidden (behind the catcher, the
+  // umpire, the batter): neither TP nor FP.
+  int ignored_on_hidden_ball = 0;
+  // On the ball in the image outside the flight: in the pitcher's hand in
+  // the frames up to the release (its exposure straddles or precedes it), or
+  // in the glove after the catch. Neither TP nor FP.
+  int ignored_off_flight = 0;
   double precision = 0;
   double recall = 0;
   double f1 = 0;

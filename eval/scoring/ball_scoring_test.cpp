@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tracker/core/input_error.h"
+
 namespace lego {
 namespace {
 
@@ -39,7 +41,7 @@ TEST(BallScoring, CountsHandWorkedCase) {
       {3, {36, 50}},    // 2 px past the streak end: TP
       {4, {40, 45.5}},  // 4.5 px away: FP far
       {5, {52, 50}},    // on the streak: TP
-      {9, {92, 50}},    // ball not in flight: FP invisible
+      {9, {60, 80}},    // not near the ball, in a frame without the flight: FP invisible
   };
   const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
   EXPECT_EQ(s.positives, 6);
@@ -70,6 +72,49 @@ TEST(BallScoring, DetectionOnTheBattedBallCountsNeitherWay) {
   EXPECT_EQ(s.ignored_on_batted_ball, 1);
   EXPECT_EQ(s.false_positives_invisible, 1);  // frame 9 holds no ball in flight
   EXPECT_DOUBLE_EQ(s.precision, 0.0);         // 0 TP of 1 counted detection
+}
+
+TEST(BallScoring, DetectionOnTheBallOutsideTheFlightCountsNeitherWay) {
+  const BlockTruth truth = MakeTruth();  // frames 0, 1 (in the hand) and 8, 9 (caught)
+  const std::vector<FrameDetection> dets = {
+      {1, {13, 50}},  // on the ball in the hand (streak (10,50)-(14,50))
+      {8, {81, 52}},  // on the caught ball, 2 px off its streak
+      {0, {2, 56}},   // 6 px from the ball in the hand: not the ball
+      {3, {32, 50}},  // a true positive, so that precision is defined
+  };
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(s.ignored_off_flight, 2);
+  EXPECT_EQ(s.false_positives_invisible, 1);
+  EXPECT_EQ(s.true_positives, 1);
+  EXPECT_EQ(s.positives, 6);
+  EXPECT_DOUBLE_EQ(s.precision, 1.0 / 2.0);  // the two ignored detections are not counted
+}
+
+TEST(BallScoring, MostlyHiddenBallIsNotAPositive) {
+  BlockTruth truth = MakeTruth();
+  truth.frames[4].ball.visible_share = 0.4;  // behind the catcher: not scored
+  truth.frames[5].ball.visible_share = 0.5;  // exactly the default minimum: scored
+  const std::vector<FrameDetection> dets = {{4, {42, 50}}, {5, {52, 50}}};
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(s.positives, 5);
+  EXPECT_EQ(s.ignored_on_hidden_ball, 1);
+  EXPECT_EQ(s.true_positives, 1);
+  EXPECT_DOUBLE_EQ(s.precision, 1.0);
+  EXPECT_DOUBLE_EQ(s.recall, 1.0 / 5.0);
+
+  BallScoringOptions strict;
+  strict.min_visible_share = 0.6;  // frame 5 is now hidden too
+  const BallDetectionScore t = ScoreBallDetections(truth, dets, strict);
+  EXPECT_EQ(t.positives, 4);
+  EXPECT_EQ(t.ignored_on_hidden_ball, 2);
+}
+
+TEST(BallScoring, RejectsAMinimumVisibleShareOutsideZeroToOne) {
+  BallScoringOptions o;
+  o.min_visible_share = 0;
+  EXPECT_THROW(o.Check(), InputError);
+  o.min_visible_share = 1.5;
+  EXPECT_THROW(o.Check(), InputError);
 }
 
 TEST(BallScoring, PerfectTrackScoresOne) {

@@ -17,7 +17,7 @@ namespace lego {
 
 // Bump whenever the renderer's output for a given scene changes (pixels,
 // encoding, truth or side-file contents): old cache entries then miss.
-inline constexpr int kRenderOutputVersion = 1;
+inline constexpr int kRenderOutputVersion = 2;  // 2: truth ball visible_share
 
 struct CachedRender {
   std::string key;

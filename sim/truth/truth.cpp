@@ -197,14 +197,33 @@ PersonFrameTruth PersonTruth(const Camera& cam, const FrameProjector& project,
   return p;
 }
 
-// Frame i of camera `cam`: the ball, the people (occlusion by `visibility`),
-// the bat and the glove.
+// BallFrameTruth::visible_share of a ball in front of the camera: its centre
+// and four points at 0.7 radius along the camera's x and y axes, each allowed
+// the ball's own radius of surface in front of it.
+double BallVisibleShare(const Camera& cam, int frame, const BallFrameTruth& ball,
+                        double ball_radius_m, const VisibilityFn& visibility) {
+  const Eigen::Matrix3d world_from_cam = cam.cam_from_world.RotationMatrix().transpose();
+  const Eigen::Vector3d u = world_from_cam.col(0) * (0.7 * ball_radius_m);
+  const Eigen::Vector3d v = world_from_cam.col(1) * (0.7 * ball_radius_m);
+  const Eigen::Vector3d& c = ball.position_m;
+  const std::vector<Eigen::Vector3d> points = {c, c + u, c - u, c + v, c - v};
+  const std::vector<bool> seen = visibility(cam, frame, ball.time_mid_s, points,
+                                            std::vector<double>(points.size(), ball_radius_m));
+  const auto visible = std::count(seen.begin(), seen.end(), true);
+  return static_cast<double>(visible) / static_cast<double>(points.size());
+}
+
+// Frame i of camera `cam`: the ball and the people (occlusion by
+// `visibility`), the bat and the glove.
 FrameTruth ComputeFrameTruth(const Camera& cam, int i, const Play& play,
                              const VisibilityFn& visibility, const RowCamerasFn& row_cameras,
                              double ball_radius_m) {
   FrameTruth f;
   const FrameProjector project(cam, row_cameras ? row_cameras(cam, i) : std::vector<Camera>{});
   f.ball = BallTruth(cam, project, play, i, ball_radius_m);
+  if (visibility && f.ball.in_front) {
+    f.ball.visible_share = BallVisibleShare(cam, i, f.ball, ball_radius_m, visibility);
+  }
   const double t_mid = cam.FrameMidTime(i);
   std::vector<Eigen::Vector3d> points;
   std::vector<double> radii;
@@ -313,7 +332,8 @@ nlohmann::json FrameToJson(const FrameTruth& fr) {
                          {"in_front", f.in_front},
                          {"in_image", f.in_image},
                          {"in_flight", f.in_flight},
-                         {"batted", f.batted}};
+                         {"batted", f.batted},
+                         {"visible_share", f.visible_share}};
   if (f.in_front) {
     ball["pixel"] = Vec(f.pixel);
     ball["streak_px"] = {Vec(f.streak_start_px), Vec(f.streak_end_px)};
@@ -443,6 +463,12 @@ void ReadBallFrameTruth(const JsonView& fv, const JsonView& ball, const std::str
   f->in_image = ball.Bool("in_image", false);
   f->in_flight = ball.Bool("in_flight", false);
   f->batted = ball.Bool("batted", false);
+  // Absent in truth files older than render output version 2: taken as
+  // fully visible, as they were scored then.
+  f->visible_share = ball.Double("visible_share", 1.0);
+  if (!(f->visible_share >= 0 && f->visible_share <= 1)) {
+    ball.Fail("visible_share", "expected a share in [0, 1]");
+  }
   if (f->in_front) {
     f->pixel = ReadPixel(ball, "pixel");
     const JsonView streak = ball.Array("streak_px");

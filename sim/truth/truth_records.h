@@ -32,6 +32,12 @@ struct BallFrameTruth {
   bool in_flight = false;
   // After contact: the batted ball, scored neither way.
   bool batted = false;
+  // Share of the ball nothing hides from the camera at time_mid_s: of five
+  // points (its centre and four at 0.7 radius across the line of sight),
+  // those whose visibility ray meets no other surface first (Embree, like the
+  // joints' `occluded`). 0 when the ball is behind the catcher, the umpire or
+  // the batter; 1 when truth was computed without a visibility test.
+  double visible_share = 1;
 };
 
 // One person in one frame of one block, COCO-18 order. Joints at the frame's

@@ -237,6 +237,67 @@ TEST(Truth, JsonRoundTripPreservesPerFramePixels) {
     EXPECT_EQ(b.frames[i].ball.streak_start_px, a.frames[i].ball.streak_start_px);
     EXPECT_EQ(b.frames[i].ball.streak_end_px, a.frames[i].ball.streak_end_px);
     EXPECT_EQ(b.frames[i].ball.radius_px, a.frames[i].ball.radius_px);
+    EXPECT_EQ(b.frames[i].ball.visible_share, a.frames[i].ball.visible_share);
+  }
+}
+
+// A visibility test that hides every point on the camera's +x side of the
+// plane through the ball's centre along the camera's y and z axes, i.e. an
+// occluder edge that passes exactly through the ball's centre: of the five
+// sample points only the one at +0.7 r along x is hidden.
+TEST(Truth, BallVisibleShareCountsTheUnhiddenOfFivePoints) {
+  const Fixture& p = Simulated();
+  const double r = p.truth.ball_radius_m;
+  int ball_queries = 0;
+  const VisibilityFn half_hidden = [&](const Camera& cam, int frame, double t,
+                                       const std::vector<Eigen::Vector3d>& points,
+                                       const std::vector<double>& radii) {
+    const Eigen::Vector3d centre = p.flight.PositionAt(t);
+    const double centre_x = (cam.cam_from_world * centre).x();
+    std::vector<bool> seen;
+    for (size_t i = 0; i < points.size(); ++i) {
+      EXPECT_LE((points[i] - centre).norm(), 0.7 * r + 1e-9) << "frame " << frame;
+      EXPECT_EQ(radii[i], r);
+      seen.push_back((cam.cam_from_world * points[i]).x() <= centre_x + 1e-9);
+    }
+    ++ball_queries;
+    return seen;
+  };
+  const Truth truth = ComputeTruth(p.scene, Play(p.scene), half_hidden);
+  int in_front = 0;
+  for (const FrameTruth& f : truth.blocks[0].frames) {
+    if (!f.ball.in_front) continue;
+    ++in_front;
+    EXPECT_DOUBLE_EQ(f.ball.visible_share, 4.0 / 5.0) << "frame " << f.ball.frame;
+  }
+  EXPECT_GT(in_front, 10);
+  EXPECT_EQ(ball_queries, in_front);  // one query per frame with the ball in front; no people
+
+  const VisibilityFn all_hidden =
+      [](const Camera&, int, double, const std::vector<Eigen::Vector3d>& points,
+         const std::vector<double>&) { return std::vector<bool>(points.size(), false); };
+  for (const FrameTruth& f : ComputeTruth(p.scene, Play(p.scene), all_hidden).blocks[0].frames) {
+    if (f.ball.in_front) {
+      EXPECT_EQ(f.ball.visible_share, 0.0);
+    }
+  }
+  // Without a visibility test the ball counts as fully visible.
+  for (const FrameTruth& f : p.truth.blocks[0].frames) EXPECT_EQ(f.ball.visible_share, 1.0);
+}
+
+TEST(Truth, VisibleShareIsOptionalButChecked) {
+  const Fixture& p = Simulated();
+  nlohmann::json doc = TruthToJson(p.truth);
+  nlohmann::json& ball = doc["blocks"][0]["frames"][5]["ball"];
+  ball.erase("visible_share");  // a file written before render output version 2
+  EXPECT_EQ(TruthFromJson(doc, "old.json").blocks[0].frames[5].ball.visible_share, 1.0);
+  ball["visible_share"] = 1.5;
+  try {
+    TruthFromJson(doc, "bad.json");
+    FAIL() << "visible_share 1.5 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("visible_share"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
   }
 }
 

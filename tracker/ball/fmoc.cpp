@@ -33,9 +33,7 @@ void FmocOptions::Check() const {
 
 FmocDetector::FmocDetector(const FmocOptions& options) : options_(options) { options_.Check(); }
 
-cv::Mat FmocDetector::ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) const {
-  cv::Mat diff;
-  cv::absdiff(a, b, diff);
+double FmocDetector::Level(const cv::Mat& diff) const {
   double level = options_.fixed_level;
   if (options_.threshold != FmocOptions::Threshold::kFixed) {
     cv::Scalar mean, stddev;
@@ -45,12 +43,35 @@ cv::Mat FmocDetector::ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) 
                               : stddev[0];
     level = mean[0] + options_.threshold_n * spread;
   }
-  level = std::max(level, options_.min_level);
+  return std::max(level, options_.min_level);
+}
+
+cv::Mat FmocDetector::ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) const {
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
   // THRESH_BINARY sets diff > level; on 8-bit input OpenCV compares against
   // floor(level), which is the same test for integer differences.
   cv::Mat mask;
-  cv::threshold(diff, mask, level, 255, cv::THRESH_BINARY);
+  cv::threshold(diff, mask, Level(diff), 255, cv::THRESH_BINARY);
   return mask;
+}
+
+cv::Mat FmocDetector::OuterKeep(const cv::Mat& before, const cv::Mat& now, const cv::Mat& after,
+                                bool relative) const {
+  cv::Mat outer;
+  cv::absdiff(before, after, outer);
+  const double level = Level(outer);
+  cv::Mat keep;
+  cv::threshold(outer, keep, level, 255, cv::THRESH_BINARY_INV);  // NOT d(t-k, t+k)
+  if (!relative) return keep;
+  cv::Mat to_before, to_after, margin, stands_out;
+  cv::absdiff(now, before, to_before);
+  cv::absdiff(now, after, to_after);
+  cv::min(to_before, to_after, margin);
+  cv::subtract(margin, outer, margin);  // saturates at 0
+  cv::threshold(margin, stands_out, level, 255, cv::THRESH_BINARY);
+  cv::bitwise_or(keep, stands_out, keep);
+  return keep;
 }
 
 namespace {
@@ -151,10 +172,10 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
   // Frame t = n - k has t - k = n - 2k (frames_.front()) and t + k = n.
   const cv::Mat& d_before = pair_masks_.front();  // d(t - k, t)
   const cv::Mat& d_after = pair_masks_.back();    // d(t, t + k)
-  const cv::Mat d_outer = ThresholdedDifference(frames_.front(), frames_.back());
   cv::Mat d;
   cv::bitwise_and(d_before, d_after, d);
-  cv::subtract(d, d_outer, d);  // AND NOT on 0/255 masks (saturating).
+  cv::bitwise_and(
+      d, OuterKeep(frames_.front(), frames_[k], frames_.back(), options_.relative_outer_test), d);
 
   const cv::Mat f = SuppressRecentMotion(d, past_d_, options_.jitter_dilation_px);
   if (options_.jitter_frames > 0) {
@@ -165,17 +186,32 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
   // Frame t is frames_[k]: frames_ holds t - k .. t + k.
   out.candidates = MotionComponents(f, out.frame, options_.min_area_px, frames_.front(), frames_[k],
                                     frames_.back());
+  if (keep_path_candidates_) {
+    cv::Mat path = d;
+    if (!options_.relative_outer_test) {
+      cv::bitwise_and(d_before, d_after, path);
+      cv::bitwise_and(path, OuterKeep(frames_.front(), frames_[k], frames_.back(), true), path);
+    }
+    out.path_candidates = MotionComponents(path, out.frame, options_.min_area_px, frames_.front(),
+                                           frames_[k], frames_.back());
+  }
   last_motion_mask_ = f;
   return out;
 }
 
 std::vector<std::vector<MotionCandidate>> DetectMotionCandidates(
-    const std::vector<cv::Mat>& grey_frames, const FmocOptions& options) {
+    const std::vector<cv::Mat>& grey_frames, const FmocOptions& options,
+    std::vector<std::vector<MotionCandidate>>* path_candidates) {
   FmocDetector detector(options);
+  detector.keep_path_candidates(path_candidates != nullptr);
   std::vector<std::vector<MotionCandidate>> result(grey_frames.size());
+  if (path_candidates) path_candidates->assign(grey_frames.size(), {});
   for (const cv::Mat& frame : grey_frames) {
     if (std::optional<FmocFrame> emitted = detector.Push(frame)) {
       result[emitted->frame] = std::move(emitted->candidates);
+      if (path_candidates) {
+        (*path_candidates)[emitted->frame] = std::move(emitted->path_candidates);
+      }
     }
   }
   return result;

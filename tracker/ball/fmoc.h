@@ -49,6 +49,19 @@ struct FmocOptions {
   // noise of a compressed broadcast frame; raise it for noisy footage, lower it
   // for faint, low-contrast balls.
   double min_level = 5;
+  // The paper's rule keeps a pixel only where frames t-k and t+k agree
+  // (NOT d(t-k, t+k)): the ball is in neither. Where something moves behind
+  // the ball (right after the release, the pitcher's arm and body behind it as
+  // seen from the plate) t-k and t+k disagree and the ball is erased. With
+  // this, a pixel is also kept when I_t differs from both I_{t-k} and I_{t+k}
+  // by more than they differ from each other plus the level of d(t-k, t+k):
+  // it stands out from a background that changes more slowly. It only adds
+  // pixels to the paper's D; on a textured moving body it adds a few
+  // speckles (the differences of random texture rarely order that way by a
+  // whole level), but joins more of the bat and the batter's body into the
+  // graph: from beside the batter the swing then outgrew the pitch. False is
+  // the paper's rule; FmocFrame::path_candidates always use it.
+  bool relative_outer_test = false;
   // m >= 0: pixels set in any of the previous m D images are removed
   // (F = D - union(D^{t-m..t-1})). Suppresses camera shake, whose differences
   // recur at the same edges, but also erases any object that moves less than
@@ -97,6 +110,15 @@ struct FmocFrame {
   int frame = 0;
   // Empty for frames t < k (no frame t-k exists).
   std::vector<MotionCandidate> candidates;
+  // The candidates of a search that already knows where the ball should be
+  // (ExtendBallTrack), when the detector was asked for them
+  // (FmocDetector::keep_path_candidates); else empty: the components of D^t
+  // with the relative outer test on (see relative_outer_test) and without
+  // jitter suppression. Both erase the ball where something moves behind or
+  // just before it (right after the release, the pitcher's arm passes where
+  // the ball is next); along a predicted path the clutter they would remove
+  // elsewhere does not matter.
+  std::vector<MotionCandidate> path_candidates;
 };
 
 // Streaming FMO-C over frames pushed in order (the first pushed frame is frame
@@ -106,6 +128,10 @@ class FmocDetector {
  public:
   // Throws lego::InputError when options.Check() fails.
   explicit FmocDetector(const FmocOptions& options);
+
+  // Also emit FmocFrame::path_candidates (two more difference images and one
+  // more connected-components pass per frame).
+  void keep_path_candidates(bool keep) { keep_path_candidates_ = keep; }
 
   // Adds frame n (CV_8UC1, the same size as the first frame; copied, so the
   // caller may reuse its buffer). Once n >= k, returns the result of frame
@@ -124,8 +150,15 @@ class FmocDetector {
   const FmocOptions& options() const { return options_; }
 
  private:
+  // The threshold level of a difference image (the adaptive rule or the
+  // fixed level, never below min_level).
+  double Level(const cv::Mat& diff) const;
   // Thresholded |a - b| as a 0/255 mask.
   cv::Mat ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) const;
+  // The pixels kept by the outer test: NOT d(t-k, t+k), and with
+  // relative_outer_test also those standing out from both neighbours.
+  cv::Mat OuterKeep(const cv::Mat& before, const cv::Mat& now, const cv::Mat& after,
+                    bool relative) const;
 
   FmocOptions options_;
   int frames_pushed_ = 0;
@@ -137,12 +170,16 @@ class FmocDetector {
   // The last up to m D images, newest at the back.
   std::deque<cv::Mat> past_d_;
   cv::Mat last_motion_mask_;
+  bool keep_path_candidates_ = false;
 };
 
 // Runs FmocDetector over a whole clip: result[t] holds frame t's candidates;
-// empty for the first and last k frames (no t-k or t+k). Throws
-// lego::InputError on bad options or frames, as FmocDetector does.
+// empty for the first and last k frames (no t-k or t+k). With
+// `path_candidates`, (*path_candidates)[t] receives frame t's
+// FmocFrame::path_candidates. Throws lego::InputError on bad options or frames,
+// as FmocDetector does.
 std::vector<std::vector<MotionCandidate>> DetectMotionCandidates(
-    const std::vector<cv::Mat>& grey_frames, const FmocOptions& options);
+    const std::vector<cv::Mat>& grey_frames, const FmocOptions& options,
+    std::vector<std::vector<MotionCandidate>>* path_candidates = nullptr);
 
 }  // namespace lego

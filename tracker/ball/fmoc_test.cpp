@@ -375,5 +375,87 @@ TEST(Fmoc, ContrastTellsABrightBallFromADarkShadow) {
   EXPECT_EQ(dark, 7);
 }
 
+// A ball (radius 3, +100 grey levels) moving 8 px per frame along a band that
+// brightens by 15 grey levels every frame (what the pitcher's body does behind
+// the ball right after the release, as seen from the plate). At the ball,
+// I_{t-1} and I_{t+1} differ by 30 levels, above the outer difference's level
+// (about 23: the band makes a third of that image 30), so the paper's
+// NOT d(t-1, t+1) erases it; the ball's core stands out from both neighbours
+// by 100 - 15, more than 30 plus that level, so the relative test keeps it.
+// The band changes monotonically (d0 = 2 d+-) and is never a candidate.
+std::vector<cv::Mat> BallOverBrighteningBand(std::vector<Eigen::Vector2d>* centers) {
+  pcg32 rng(21, 1);
+  std::vector<cv::Mat> clip;
+  for (int t = 0; t < 10; ++t) {
+    cv::Mat img = NoisyBackground(rng, 2.0);
+    img(cv::Rect(0, 60, kWidth, 60)) -= cv::Scalar(108.0 - 15.0 * t);  // 20 + 15 t
+    const Eigen::Vector2d c(30.0 + 8 * t, 90.0);
+    AddDisc(img, c, 3.0, 100.0);
+    centers->push_back(c);
+    clip.push_back(ToU8(img));
+  }
+  return clip;
+}
+
+TEST(Fmoc, RelativeOuterTestKeepsABallOverAChangingBackground) {
+  std::vector<Eigen::Vector2d> centers;
+  const auto clip = BallOverBrighteningBand(&centers);
+  auto found_in = [&](const std::vector<std::vector<MotionCandidate>>& per_frame) {
+    int found = 0;
+    for (size_t t = 1; t + 1 < per_frame.size(); ++t) {
+      for (const MotionCandidate& c : per_frame[t]) {
+        if ((c.centroid - centers[t]).norm() < 1.5) {
+          ++found;
+        } else {
+          ADD_FAILURE() << "frame " << t << ": a candidate off the ball at " << c.centroid.x()
+                        << ", " << c.centroid.y();
+        }
+      }
+    }
+    return found;
+  };
+  FmocOptions paper;
+  paper.min_area_px = 8;  // the relative test keeps the disc's core, not its rim
+  EXPECT_EQ(found_in(DetectMotionCandidates(clip, paper)), 0);
+  FmocOptions relative = paper;
+  relative.relative_outer_test = true;
+  EXPECT_EQ(found_in(DetectMotionCandidates(clip, relative)), 8);  // every interior frame
+  // The path candidates use the relative test whatever the option says.
+  std::vector<std::vector<MotionCandidate>> path;
+  DetectMotionCandidates(clip, paper, &path);
+  EXPECT_EQ(found_in(path), 8);
+}
+
+// A disc (the arm) moving 8 px per frame with the ball two frames behind it on
+// the same line: the ball is always where the arm was two frames before, so
+// jitter suppression over m = 3 frames erases it, while the path candidates,
+// taken before suppression, keep it.
+TEST(Fmoc, PathCandidatesAreTakenBeforeJitterSuppression) {
+  pcg32 rng(23, 1);
+  std::vector<cv::Mat> clip;
+  for (int t = 0; t < 12; ++t) {
+    cv::Mat img = NoisyBackground(rng, 2.0);
+    AddDisc(img, {46.0 + 8 * t, 50.0}, 3.0, 60.0);  // the arm
+    AddDisc(img, {30.0 + 8 * t, 50.0}, 3.0, 60.0);  // the ball, 16 px behind
+    clip.push_back(ToU8(img));
+  }
+  FmocOptions options;
+  options.jitter_frames = 3;
+  std::vector<std::vector<MotionCandidate>> path;
+  const auto suppressed = DetectMotionCandidates(clip, options, &path);
+  int ball_suppressed = 0, ball_path = 0, arm_suppressed = 0;
+  for (int t = 4; t + 1 < 12; ++t) {  // once three earlier D images exist
+    const Eigen::Vector2d ball(30.0 + 8 * t, 50.0), arm(46.0 + 8 * t, 50.0);
+    for (const MotionCandidate& c : suppressed[t]) {
+      ball_suppressed += (c.centroid - ball).norm() < 1.5 ? 1 : 0;
+      arm_suppressed += (c.centroid - arm).norm() < 1.5 ? 1 : 0;
+    }
+    for (const MotionCandidate& c : path[t]) ball_path += (c.centroid - ball).norm() < 1.5 ? 1 : 0;
+  }
+  EXPECT_EQ(arm_suppressed, 7);  // frames 4..10: the arm, ahead, passes
+  EXPECT_EQ(ball_suppressed, 0);
+  EXPECT_EQ(ball_path, 7);
+}
+
 }  // namespace
 }  // namespace lego

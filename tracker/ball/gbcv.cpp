@@ -59,6 +59,8 @@ void GbcvOptions::Check() const {
   require(
       std::isfinite(merge_min_step_ratio) && merge_min_step_ratio >= 0 && merge_min_step_ratio <= 1,
       "merge_min_step_ratio", fmt::format("in [0, 1], got {:f}", merge_min_step_ratio));
+  require(std::isfinite(contrast_sign_margin) && contrast_sign_margin >= 0, "contrast_sign_margin",
+          fmt::format("finite and >= 0, got {:f}", contrast_sign_margin));
   require(max_gap_frames >= 0, "max_gap_frames", fmt::format(">= 0, got {}", max_gap_frames));
   require(min_track_length >= 3, "min_track_length",
           fmt::format(">= 3 (one ball triple), got {}", min_track_length));
@@ -80,6 +82,12 @@ double SlopeSimilarity(const Eigen::Vector2d& step1, const Eigen::Vector2d& step
 double DistanceSimilarity(double d1, double d2) {
   if (!(d1 > 0) || !(d2 > 0)) return 0;
   return std::min(d1 / d2, d2 / d1);
+}
+
+bool ContrastSignsConflict(double contrast_a, double contrast_b, const GbcvOptions& options) {
+  if (!options.split_by_contrast_sign) return false;
+  const double m = options.contrast_sign_margin;
+  return (contrast_a > m && contrast_b < -m) || (contrast_a < -m && contrast_b > m);
 }
 
 double TripleConfidence(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
@@ -133,7 +141,8 @@ struct EdgeGraph {
 
 // Edges stage. Guarantees: an edge joins every pair of nodes in frames t and
 // t + 1 whose centroids are more than min_dist_px and at most max_dist_px
-// apart; edges are ordered by their source frame (then source, then target
+// apart and, with split_by_contrast_sign, whose contrasts are not opposite
+// (ContrastSignsConflict); edges are ordered by their source frame (then source, then target
 // node), so in_edges and out_edges are increasing.
 EdgeGraph BuildEdges(const Nodes& n, const GbcvOptions& options) {
   const int num_frames = static_cast<int>(n.frame_begin.size()) - 1;
@@ -144,6 +153,7 @@ EdgeGraph BuildEdges(const Nodes& n, const GbcvOptions& options) {
     for (int a = n.frame_begin[t]; a < n.frame_begin[t + 1]; ++a) {
       for (int b = n.frame_begin[t + 1]; b < n.frame_begin[t + 2]; ++b) {
         const double d = (n.nodes[b]->centroid - n.nodes[a]->centroid).norm();
+        if (ContrastSignsConflict(n.nodes[a]->contrast, n.nodes[b]->contrast, options)) continue;
         if (d > options.min_dist_px && d <= options.max_dist_px) {
           g.in_edges[b].push_back(g.size());
           g.out_edges[a].push_back(g.size());

@@ -51,6 +51,18 @@ struct GbcvOptions {
   // Gap merge: at most this many frames without a point between the end of
   // one segment and the start of the next (>= 0).
   int max_gap_frames = 5;
+  // Edges join only candidates whose FMO-C contrast has the same sign, unless
+  // one of them is within contrast_sign_margin grey levels of zero. A ball
+  // and its shadow run along nearly the same image line (from behind the
+  // plate they overlap for dozens of frames), and without this gate the
+  // longest chain alternates between them, so neither is found whole. A real
+  // object keeps its sign while its background does; a ball that passes from
+  // dark stands to a brighter sky splits into two segments at the change,
+  // which the gap merge (not gated) joins again. Off is the paper's rule.
+  bool split_by_contrast_sign = true;
+  // Contrasts within this many grey levels of zero (>= 0) count as either
+  // sign: a ball over a background of its own brightness flickers around 0.
+  double contrast_sign_margin = 4;
   // Tracks with fewer points than this are dropped (>= 3, one ball triple).
   int min_track_length = 3;
 
@@ -69,6 +81,9 @@ struct BallObservation {
   cv::Rect box;
   int area_px = 0;
   double contrast = 0;  // MotionCandidate::contrast
+  // Added by ExtendBallTrack (track_extension.h) on the track's predicted
+  // path, not by a ball triple; its confidence is 0.
+  bool extended = false;
 };
 
 // A 2D ball track.
@@ -88,6 +103,11 @@ double SlopeSimilarity(const Eigen::Vector2d& step1, const Eigen::Vector2d& step
 
 // S_distances = min(d1 / d2, d2 / d1), in [0, 1]; 0 when either is <= 0.
 double DistanceSimilarity(double d1, double d2);
+
+// True when options.split_by_contrast_sign and the two FMO-C contrasts have
+// opposite signs, both more than contrast_sign_margin from zero: such
+// candidates are never joined (GbcvOptions::split_by_contrast_sign).
+bool ContrastSignsConflict(double contrast_a, double contrast_b, const GbcvOptions& options);
 
 // C of the path p0 -> p1 -> p2 (consecutive frames):
 // slope_weight * S_slopes(p1 - p0, p2 - p1) + distance_weight *

@@ -68,6 +68,9 @@ TEST(GbcvOptions, DefaultsAreValidAndBadFieldsAreNamed) {
   o.max_gap_frames = -1;
   expect_field(o, "max_gap_frames");
   o = GbcvOptions();
+  o.contrast_sign_margin = -1;
+  expect_field(o, "contrast_sign_margin");
+  o = GbcvOptions();
   o.min_track_length = 2;
   expect_field(o, "min_track_length");
   EXPECT_THROW(TrackBall(Frames(3), o), InputError);
@@ -286,6 +289,33 @@ TEST(Gbcv, BestContinuationWinsAmongSeveral) {
   const BallTrack2d track = TrackBall(frames, GbcvOptions());
   ASSERT_EQ(track.points.size(), 4u);
   EXPECT_EQ(track.points[3].pixel, Eigen::Vector2d(56, 50));
+}
+
+// A straight ball whose FMO-C contrast flips sign every frame (what a ball and
+// its shadow taking turns look like to the edges): opposite signs are never
+// joined, contrasts within the margin of zero join either sign.
+TEST(Gbcv, OppositeContrastsAreNotJoined) {
+  auto line = [](double contrast) {
+    Frames frames(12);
+    for (int t = 0; t < 12; ++t) {
+      frames[t].push_back(Candidate(t, 20.0 + 12 * t, 90));
+      frames[t].back().contrast = t % 2 ? -contrast : contrast;
+    }
+    return frames;
+  };
+  const GbcvOptions split;
+  EXPECT_TRUE(TrackAllBallCandidates(line(40), split).empty());
+  GbcvOptions any_sign;
+  any_sign.split_by_contrast_sign = false;
+  ASSERT_EQ(TrackAllBallCandidates(line(40), any_sign).size(), 1u);
+  EXPECT_EQ(TrackAllBallCandidates(line(40), any_sign)[0].points.size(), 12u);
+  // |contrast| 3 is within the default margin of 4 grey levels: one track.
+  ASSERT_EQ(TrackAllBallCandidates(line(3), split).size(), 1u);
+  EXPECT_EQ(TrackAllBallCandidates(line(3), split)[0].points.size(), 12u);
+  // ... and outside a margin of 2.
+  GbcvOptions narrow;
+  narrow.contrast_sign_margin = 2;
+  EXPECT_TRUE(TrackAllBallCandidates(line(3), narrow).empty());
 }
 
 TEST(Gbcv, RejectsMislabelledFrames) {

@@ -225,18 +225,23 @@ BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string&
   block.has_camera = cam != nullptr;
 
   t0 = Clock::now();
-  const auto candidates = DetectMotionCandidates(frames, options.fmoc);
+  std::vector<std::vector<MotionCandidate>> path_candidates;
+  const auto candidates = DetectMotionCandidates(frames, options.fmoc, &path_candidates);
   block.timings.fmoc_ms = MsSince(t0);
 
   t0 = Clock::now();
   const std::vector<BallTrack2d> tracks = TrackAllBallCandidates(candidates, options.gbcv);
   const PitchTrackChoice pitch = SelectPitchTrack(tracks, cam, options.pitch_selection);
-  block.ball = pitch.track;
+  // The extension searches only along the pitch's own path, so it looks at
+  // FMO-C's more permissive path candidates.
+  block.ball = ExtendBallTrack(pitch.track, path_candidates, options.extension, options.gbcv,
+                               &block.ball_extension);
   block.ball_selection = pitch.method;
   block.ball_tracks_found = static_cast<int>(tracks.size());
   block.timings.gbcv_ms = MsSince(t0);
-  spdlog::info("track {}: {} frames, ball in {} frames ({} of {} tracks)", block.name,
-               block.frame_count, block.ball.points.size(), pitch.method, tracks.size());
+  spdlog::info("track {}: {} frames, ball in {} frames ({} of {} tracks, {} added on its path)",
+               block.name, block.frame_count, block.ball.points.size(), pitch.method, tracks.size(),
+               block.ball_extension.Total());
   if (block.ball.points.empty()) {
     block.release_method = "none: no ball track";
     return block;

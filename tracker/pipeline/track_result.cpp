@@ -237,7 +237,8 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
                        {"confidence", p.confidence},
                        {"box_px", {p.box.x, p.box.y, p.box.width, p.box.height}},
                        {"area_px", p.area_px},
-                       {"contrast", p.contrast}});
+                       {"contrast", p.contrast},
+                       {"extended", p.extended}});
     }
     nlohmann::json jb = {{"name", b.name},
                          {"video", b.video},
@@ -250,7 +251,11 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
                           {{"track", track},
                            {"confidence", b.ball.confidence},
                            {"selection", b.ball_selection},
-                           {"tracks_found", b.ball_tracks_found}}},
+                           {"tracks_found", b.ball_tracks_found},
+                           {"extension",
+                            {{"filled_inner", b.ball_extension.filled_inner},
+                             {"added_before", b.ball_extension.added_before},
+                             {"added_after", b.ball_extension.added_after}}}}},
                          {"timings_ms",
                           {{"decode", b.timings.decode_ms},
                            {"fmoc", b.timings.fmoc_ms},
@@ -311,6 +316,12 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
     const JsonView ball = bv.Object("ball");
     b.ball_selection = ball.String("selection", "");
     b.ball_tracks_found = ball.Int("tracks_found", 0);
+    if (ball.Has("extension")) {
+      const JsonView ext = ball.Object("extension");
+      b.ball_extension.filled_inner = ext.Int("filled_inner", 0);
+      b.ball_extension.added_before = ext.Int("added_before", 0);
+      b.ball_extension.added_after = ext.Int("added_after", 0);
+    }
     const JsonView track = ball.Array("track");
     for (size_t j = 0; j < track.Size(); ++j) {
       const JsonView pv = track.Element(j);
@@ -319,6 +330,7 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       const auto px = pv.Doubles("pixel", 2);
       p.pixel = {px[0], px[1]};
       p.confidence = pv.Double("confidence", 0);
+      p.extended = pv.Bool("extended", false);
       b.ball.points.push_back(p);
     }
     if (bv.Has("release")) {

@@ -7,6 +7,7 @@
 
 #include "tracker/ball/gbcv.h"
 #include "tracker/ball/plane_speed.h"
+#include "tracker/ball/track_extension.h"
 #include "tracker/core/pitchfx_model.h"
 #include "tracker/pipeline/play_tracking.h"
 
@@ -38,6 +39,8 @@ struct BlockTrack {
   // how many tracks there were.
   std::string ball_selection;
   int ball_tracks_found = 0;
+  // What ExtendBallTrack added to the chosen track.
+  TrackExtensionStats ball_extension;
   // Best release estimate: from the multi-block fit when this block took part
   // in one, else this block's own estimate below.
   std::optional<int> release_frame;

@@ -21,6 +21,7 @@ void VisitFields(FmocOptions& o, Visitor& v) {
   v("threshold_n", o.threshold_n);
   v("fixed_level", o.fixed_level);
   v("min_level", o.min_level);
+  v("relative_outer_test", o.relative_outer_test);
   v("jitter_frames", o.jitter_frames);
   v("jitter_dilation_px", o.jitter_dilation_px);
   v("min_area_px", o.min_area_px);
@@ -53,7 +54,19 @@ void VisitFields(GbcvOptions& o, Visitor& v) {
   v("merge_slope_tolerance", o.merge_slope_tolerance);
   v("merge_min_step_ratio", o.merge_min_step_ratio);
   v("max_gap_frames", o.max_gap_frames);
+  v("split_by_contrast_sign", o.split_by_contrast_sign);
+  v("contrast_sign_margin", o.contrast_sign_margin);
   v("min_track_length", o.min_track_length);
+}
+
+template <class Visitor>
+void VisitFields(TrackExtensionOptions& o, Visitor& v) {
+  v("enabled", o.enabled);
+  v("fit_points", o.fit_points);
+  v("gate_min_px", o.gate_min_px);
+  v("gate_step_share", o.gate_step_share);
+  v("max_area_ratio", o.max_area_ratio);
+  v("max_missing_frames", o.max_missing_frames);
 }
 
 template <class Visitor>
@@ -196,6 +209,7 @@ void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("fmoc", o.fmoc);
   v.Section("gbcv", o.gbcv);
   v.Section("pitch_selection", o.pitch_selection);
+  v.Section("extension", o.extension);
   v.Section("plane", o.plane);
   v.Section("fit", o.fit);
   v.Section("release", o.release);
@@ -314,6 +328,7 @@ void TrackerOptions::Check() const {
   fmoc.Check();
   gbcv.Check();
   pitch_selection.Check();
+  extension.Check();
   plane.Check();
   fit.Check();
   release.Check();

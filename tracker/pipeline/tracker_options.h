@@ -7,6 +7,7 @@
 #include "tracker/ball/gbcv.h"
 #include "tracker/ball/pitch_track_selection.h"
 #include "tracker/ball/plane_speed.h"
+#include "tracker/ball/track_extension.h"
 #include "tracker/fit3d/pitchfx_fit.h"
 #include "tracker/pipeline/play_tracking.h"
 #include "tracker/pipeline/view_defaults.h"
@@ -30,6 +31,7 @@ struct TrackerOptions {
   FmocOptions fmoc;
   GbcvOptions gbcv;
   PitchSelectionOptions pitch_selection;
+  TrackExtensionOptions extension;
   PlaneSpeedOptions plane;
   PitchFxFitOptions fit;
   ReleaseOptions release;
