@@ -59,7 +59,8 @@ SetEvaluation EvaluateSet(const SceneSet& set, SetScoringOptions options,
   int time_n = 0;
   for (const ScoredPlay& p : plays) {
     for (const auto& [block, t] : p.timings.items()) {
-      time_sum += t.value("per_frame_ms", 0.0);
+      // Tracking alone: decoding happens once, in the first trial.
+      time_sum += t.value("track_per_frame_ms", 0.0);
       ++time_n;
     }
   }
@@ -80,8 +81,11 @@ SetEvaluation EvaluateSet(const SceneSet& set, SetScoringOptions options,
 
 // The unit-cube coordinates of the options' current defaults (clamped into
 // each range): where NLopt starts.
-std::vector<double> DefaultPoint(const TuneSpace& space) {
-  const nlohmann::json defaults = TrackerOptionsToJson(TrackerOptions{});
+std::vector<double> DefaultPoint(const TuneSpace& space,
+                                 const std::vector<TrackerOptionsOverlay>& base) {
+  TrackerOptions start;
+  for (const TrackerOptionsOverlay& o : base) start = TrackerOptionsFromJson(o.doc, o.where, start);
+  const nlohmann::json defaults = TrackerOptionsToJson(start);
   std::vector<double> point;
   for (const TuneParameter& p : space.parameters) {
     const nlohmann::json& v = defaults.at(p.Section()).at(p.Key());
@@ -174,7 +178,8 @@ TuneRun RunTrials(const TuneInputs& in, TuneMethod method, int max_trials, uint6
                  run.evaluations.size() / std::max(minutes(), 1e-9));
     return it->second.objective;
   };
-  run.trials = RunTuneSearch(in.space, method, max_trials, seed, DefaultPoint(in.space), evaluate);
+  run.trials = RunTuneSearch(in.space, method, max_trials, seed,
+                             DefaultPoint(in.space, in.scoring.overlays), evaluate);
   run.minutes = minutes();
   run.distinct = memo.size();
   for (size_t i = 1; i < run.trials.size(); ++i) {
@@ -240,7 +245,11 @@ void WriteTuneOutputs(const TuneInputs& in, const std::string& method, const Tun
        {"best_index", run.best},
        {"front", front}});
   const SetEvaluation& best = run.evaluations[run.best];
-  nlohmann::json best_options = best.overlay;
+  // The starting options (--tracker-options) with the best trial over them:
+  // the one file that reproduces the trial.
+  nlohmann::json best_options = nlohmann::json::object();
+  for (const TrackerOptionsOverlay& o : in.scoring.overlays) best_options.merge_patch(o.doc);
+  best_options.merge_patch(best.overlay);
   best_options["format"] = "legotracker.tracker_options/1";
   const std::string best_file = (dir / "best_options.json").string();
   WriteJsonFileAtomic(stage.Path(best_file), best_options);
@@ -282,8 +291,11 @@ Action AddTuneVerb(CLI::App& app) {
       "Tune tracker options on a scene set: the space file names options with ranges (real,\n"
       "int, linear or log; or choices) and a weighted objective over `regress` metrics\n"
       "(averaged over blocks) and per_frame_ms; maximised by grid, seeded random or NLopt\n"
-      "BOBYQA from the defaults. Renders each play once (the cache); every trial tracks and\n"
-      "scores the whole set. With --validation the defaults and the best trial are scored on\n"
+      "BOBYQA from the defaults (with --tracker-options over them: e.g.\n"
+      "{\"view_defaults\": {\"enabled\": false}} starts from the paper's thresholds). Renders\n"
+      "each play once (the cache) and decodes it once; every trial tracks and scores the whole\n"
+      "set, its plays in parallel. With --validation the defaults and the best trial are scored "
+      "on\n"
       "a second set too, so overfitting shows. Writes best_options.json, trials.jsonl,\n"
       "trials.csv, pareto.json, pareto.png and summary.json into --out.");
   auto set_file = std::make_shared<std::string>();
@@ -302,6 +314,10 @@ Action AddTuneVerb(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", *seed, "Seed of the random method's points")->capture_default_str();
   cmd->add_option("--validation", *validation_file, "Scene set to report the result on");
+  auto options_file = std::make_shared<std::string>();
+  cmd->add_option("--tracker-options", *options_file,
+                  "Tracker options JSON under every trial's and the validation defaults' (the "
+                  "starting point)");
   cmd->add_option("--cache", *cache, "Render cache folder (default: see `set --help`)");
   cmd->add_option("-o,--out", *out, "Output folder")->required();
   AddCommonOptions(*cmd, *common);
@@ -318,6 +334,11 @@ Action AddTuneVerb(CLI::App& app) {
     if (!validation_file->empty()) in.validation = LoadSceneSet(*validation_file);
     in.scoring.cache_dir = RenderCacheDir(*cache);
     in.scoring.threads = common->threads;
+    in.scoring.overlays = LoadTrackerOptions({}, "", *options_file).overlays;
+    // Render once, decode once, track many: every trial after the first
+    // reads the frames kept here.
+    DecodedVideoCache decoded;
+    in.scoring.decoded_videos = &decoded;
     std::filesystem::create_directories(*out);
 
     const TuneRun run = RunTrials(in, method, *trials, static_cast<uint64_t>(*seed));

@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
 
 #include "eval/scoring/play_scores.h"
 #include "eval/sets/render_cache.h"
 #include "sim/truth/truth.h"
 #include "tracker/core/input_error.h"
+#include "tracker/core/parallel.h"
 #include "tracker/pipeline/track_job.h"
 
 namespace lego {
@@ -34,38 +36,54 @@ TrackerOptionsSource PlayOptions(const SetScene& play, const SetScoringOptions& 
 }  // namespace
 
 std::vector<ScoredPlay> ScoreSceneSet(const SceneSet& set, const SetScoringOptions& options) {
-  std::vector<ScoredPlay> out;
   const auto t0 = Clock::now();
+  const int num_plays = static_cast<int>(set.scenes.size());
+  std::vector<CachedRender> renders;
   int rendered = 0;
-  for (size_t i = 0; i < set.scenes.size(); ++i) {
-    const SetScene& play = set.scenes[i];
-    const CachedRender render =
-        EnsureCachedRender(options.cache_dir, play.scene, play.source, options.threads);
-    rendered += render.rendered_now ? 1 : 0;
-    TrackJobInput input;
-    input.videos = render.videos;
-    input.cameras_file = render.cameras_file;
-    const TrackResult track = RunTrackJob(input, PlayOptions(play, options));
-    const Truth truth = ReadTruthFile(render.truth_file);
-    ScoredPlay scored;
-    scored.name = play.name;
-    scored.source = play.source;
-    scored.render_key = render.key;
-    scored.rendered_now = render.rendered_now;
-    scored.scores = ScorePlay(truth, track, options.scoring).ToJson();
-    scored.timings = nlohmann::json::object();
-    for (const BlockTrack& b : track.blocks) {
-      scored.timings[b.name] = {{"decode_ms", b.timings.decode_ms},
-                                {"fmoc_ms", b.timings.fmoc_ms},
-                                {"gbcv_ms", b.timings.gbcv_ms},
-                                {"per_frame_ms", b.timings.PerFrameMs()}};
-    }
-    out.push_back(std::move(scored));
-    const double elapsed = SecondsSince(t0);
-    const double eta = elapsed / static_cast<double>(i + 1) * (set.scenes.size() - i - 1);
-    spdlog::info("set {}: play {}/{} ({}) done, {} rendered so far, {:.0f} s elapsed, ETA {:.0f} s",
-                 set.file, i + 1, set.scenes.size(), play.name, rendered, elapsed, eta);
+  for (const SetScene& play : set.scenes) {
+    renders.push_back(
+        EnsureCachedRender(options.cache_dir, play.scene, play.source, options.threads));
+    rendered += renders.back().rendered_now ? 1 : 0;
   }
+  if (rendered > 0) {
+    spdlog::info("set {}: {} of {} plays rendered in {:.0f} s", set.file, rendered, num_plays,
+                 SecondsSince(t0));
+  }
+  std::vector<ScoredPlay> out(num_plays);
+  std::atomic<int> done{0};
+  const auto t1 = Clock::now();
+  ParallelRunner runner(options.threads);
+  runner.For(0, num_plays, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const SetScene& play = set.scenes[i];
+      const CachedRender& render = renders[i];
+      TrackJobInput input;
+      input.videos = render.videos;
+      input.cameras_file = render.cameras_file;
+      input.decoded_videos = options.decoded_videos;
+      const TrackResult track = RunTrackJob(input, PlayOptions(play, options));
+      const Truth truth = ReadTruthFile(render.truth_file);
+      ScoredPlay& scored = out[i];
+      scored.name = play.name;
+      scored.source = play.source;
+      scored.render_key = render.key;
+      scored.rendered_now = render.rendered_now;
+      scored.scores = ScorePlay(truth, track, options.scoring).ToJson();
+      scored.timings = nlohmann::json::object();
+      for (const BlockTrack& b : track.blocks) {
+        scored.timings[b.name] = {{"decode_ms", b.timings.decode_ms},
+                                  {"fmoc_ms", b.timings.fmoc_ms},
+                                  {"gbcv_ms", b.timings.gbcv_ms},
+                                  {"per_frame_ms", b.timings.PerFrameMs()},
+                                  {"track_per_frame_ms", b.timings.TrackPerFrameMs()}};
+      }
+      const int finished = ++done;
+      const double elapsed = SecondsSince(t1);
+      const double eta = elapsed / finished * (num_plays - finished);
+      spdlog::info("set {}: {}/{} plays tracked ({} just now), {:.0f} s, ETA {:.0f} s", set.file,
+                   finished, num_plays, play.name, elapsed, eta);
+    }
+  });
   return out;
 }
 

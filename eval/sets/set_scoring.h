@@ -12,6 +12,7 @@
 #include "eval/scoring/ball_scoring.h"
 #include "eval/scoring/score_summary.h"
 #include "eval/sets/scene_set.h"
+#include "tracker/core/decoded_video_cache.h"
 #include "tracker/pipeline/tracker_options_source.h"
 
 namespace lego {
@@ -21,8 +22,13 @@ struct SetScoringOptions {
   // Applied over each scene's own "tracker_options", in order (e.g. an
   // --tracker-options file).
   std::vector<TrackerOptionsOverlay> overlays;
-  int threads = -1;  // renderer threads (-1: all cores)
+  // Renderer threads, and how many plays are tracked at once (-1: all
+  // cores). Scores do not depend on it.
+  int threads = -1;
   BallScoringOptions scoring;
+  // Keeps every play's decoded frames for the next call (tune's trials);
+  // null: decode each time.
+  DecodedVideoCache* decoded_videos = nullptr;
 };
 
 struct ScoredPlay {
@@ -34,8 +40,10 @@ struct ScoredPlay {
   nlohmann::json timings;  // per block: track.json's timings_ms
 };
 
-// Plays in set order. Throws InputError naming the play's set entry for a
-// scene that does not parse or options that do not suit its blocks.
+// Plays in set order: first every missing render (one at a time, each on
+// `threads`), then the plays tracked and scored on up to `threads` at once.
+// Throws InputError naming the play's set entry for a scene that does not
+// parse or options that do not suit its blocks.
 std::vector<ScoredPlay> ScoreSceneSet(const SceneSet& set, const SetScoringOptions& options);
 
 // The `evaluate` summary of the scored plays, with the default event

@@ -10,9 +10,11 @@
 #include <iterator>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "tests/support/test_util.h"
+#include "tracker/core/decoded_video_cache.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/video_reader.h"
 
@@ -116,6 +118,47 @@ TEST(VideoWriter, LosslessRoundTripGivesBackTheExactFrames) {
     ASSERT_EQ(frames[i].type(), CV_8UC3);
     EXPECT_EQ(cv::norm(frames[i], TexturedFrame(i, 11), cv::NORM_INF), 0.0) << "frame " << i;
   }
+}
+
+// The cache decodes a video once however many callers ask, concurrently or
+// not, and gives back exactly what ReadVideoGrey decodes.
+TEST(DecodedVideoCache, DecodesOnceAndSharesTheFrames) {
+  const TempDir dir;
+  const std::string path = dir.File("clip.mp4");
+  VideoEncodingOptions options;
+  options.crf = 0;
+  WriteClip(path, options, 5);
+  VideoInfo info;
+  const std::vector<cv::Mat> direct = ReadVideoGrey(path, &info);
+
+  DecodedVideoCache cache;
+  std::vector<std::shared_ptr<const DecodedVideo>> got(4);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 4; ++i) threads.emplace_back([&, i] { got[i] = cache.Get(path, {}); });
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(cache.size(), 1);
+  for (int i = 1; i < 4; ++i) EXPECT_EQ(got[i].get(), got[0].get());  // one decode, shared
+  EXPECT_EQ(cache.Get(path, {}).get(), got[0].get());
+  ASSERT_EQ(got[0]->grey_frames.size(), direct.size());
+  EXPECT_EQ(got[0]->info.frame_count, info.frame_count);
+  for (size_t i = 0; i < direct.size(); ++i) {
+    EXPECT_EQ(cv::norm(got[0]->grey_frames[i], direct[i], cv::NORM_INF), 0.0) << "frame " << i;
+  }
+  // Another truncation rule is another entry.
+  VideoReadOptions truncated;
+  truncated.allow_truncated = true;
+  EXPECT_NE(cache.Get(path, truncated).get(), got[0].get());
+  EXPECT_EQ(cache.size(), 2);
+}
+
+TEST(DecodedVideoCache, AMissingVideoThrowsEveryTimeAndIsNotKept) {
+  const TempDir dir;
+  const std::string path = dir.File("missing.mp4");
+  DecodedVideoCache cache;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    EXPECT_THAT(InputErrorText([&] { cache.Get(path, {}); }), HasSubstr("missing.mp4"));
+  }
+  EXPECT_EQ(cache.size(), 0);
 }
 
 TEST(VideoWriter, LossyRoundTripKeepsThePattern) {

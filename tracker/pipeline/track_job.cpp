@@ -207,14 +207,20 @@ void TrackPlayers(const std::vector<cv::Mat>& frames, const Camera* cam,
 // known (the multi-block fit's, when there is one).
 BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string& cameras_file,
                          const TrackerOptions& options, bool allow_truncated,
-                         std::vector<cv::Mat>* frames_out) {
+                         DecodedVideoCache* decoded_videos, std::vector<cv::Mat>* frames_out) {
   const std::string& video = block.video;
   auto t0 = Clock::now();
   VideoInfo info;
   std::vector<cv::Mat>& frames = *frames_out;
   VideoReadOptions read_options;
   read_options.allow_truncated = allow_truncated;
-  frames = ReadVideoGrey(video, &info, read_options);
+  if (decoded_videos) {
+    const std::shared_ptr<const DecodedVideo> cached = decoded_videos->Get(video, read_options);
+    info = cached->info;
+    frames = cached->grey_frames;  // shares the buffers, which nothing writes
+  } else {
+    frames = ReadVideoGrey(video, &info, read_options);
+  }
   block.timings.decode_ms = MsSince(t0);
   if (cam) CheckVideoMatchesCamera(video, info, *cam, cameras_file);
   block.width = info.width;
@@ -425,9 +431,9 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptionsSource& 
 
   std::vector<std::vector<cv::Mat>> block_frames(result.blocks.size());
   for (size_t b = 0; b < result.blocks.size(); ++b) {
-    result.blocks[b] =
-        TrackOneBlock(std::move(result.blocks[b]), prepared.cameras[b], input.cameras_file,
-                      prepared.options[b], input.allow_truncated, &block_frames[b]);
+    result.blocks[b] = TrackOneBlock(std::move(result.blocks[b]), prepared.cameras[b],
+                                     input.cameras_file, prepared.options[b], input.allow_truncated,
+                                     input.decoded_videos, &block_frames[b]);
     FitSideInputsToFrames(result.blocks[b], static_cast<int>(block_frames[b].size()),
                           input.allow_truncated, &prepared.side_inputs[b]);
   }

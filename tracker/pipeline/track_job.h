@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "tracker/core/decoded_video_cache.h"
 #include "tracker/pipeline/track_result.h"
 #include "tracker/pipeline/tracker_options.h"
 #include "tracker/pipeline/tracker_options_source.h"
@@ -24,6 +25,10 @@ struct TrackJobInput {
   // Track a video that decodes to fewer frames than its container declares
   // (VideoReadOptions::allow_truncated) instead of refusing it.
   bool allow_truncated = false;
+  // Frames decoded by an earlier job (e.g. the previous `tune` trial on the
+  // same renders), shared read-only; null: decode every video. With a cache,
+  // a block's decode time is what the cache call took (0 when it hit).
+  DecodedVideoCache* decoded_videos = nullptr;
 };
 
 // Runs the ball pipeline on every video: decode, FMO-C, GBCV, release frame,

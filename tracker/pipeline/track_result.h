@@ -23,6 +23,8 @@ struct StageTimings {
   double PerFrameMs() const {
     return frames ? (decode_ms + fmoc_ms + gbcv_ms + speed_ms) / frames : 0.0;
   }
+  // Without decoding: what the tracker's options change.
+  double TrackPerFrameMs() const { return frames ? (fmoc_ms + gbcv_ms + speed_ms) / frames : 0.0; }
 };
 
 // What the tracker found in one block's video.
