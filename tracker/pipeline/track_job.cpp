@@ -232,7 +232,8 @@ BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string&
 
   t0 = Clock::now();
   std::vector<std::vector<MotionCandidate>> path_candidates;
-  const auto candidates = DetectMotionCandidates(frames, options.fmoc, &path_candidates);
+  const auto candidates = DetectMotionCandidates(
+      frames, options.fmoc, options.extension.enabled ? &path_candidates : nullptr);
   block.timings.fmoc_ms = MsSince(t0);
 
   t0 = Clock::now();
