@@ -126,4 +126,42 @@ TEST_F(RegressCli, BadSetsAndBaselinesAreNamed) {
   EXPECT_NE(missing.output.find("none.json"), std::string::npos) << missing.output;
 }
 
+// A two-point grid whose answer is known: at confidence 2.6 (above a1 + a2 =
+// 2) no triple passes and the ball F1 is 0, so the best trial is 1.8. The
+// --tracker-options file lies under both trials and ends up in
+// best_options.json beside the best trial's value.
+TEST_F(RegressCli, TuneFindsTheKnownBestPointAndKeepsTheStartingOptions) {
+  ASSERT_EQ(first_render_->exit_code, 0) << first_render_->output;
+  const fs::path space = *dir_ / "space.json", start = *dir_ / "start.json";
+  WriteJson(
+      space,
+      {{"format", "legotracker.tune_space/1"},
+       {"parameters",
+        {{{"option", "gbcv.confidence_threshold"}, {"type", "choice"}, {"values", {2.6, 1.8}}}}},
+       {"objective", {{"ball_f1", 1.0}}}});
+  WriteJson(start, {{"extension", {{"max_missing_frames", 2}}}});
+  const fs::path out = *dir_ / "tune";
+  const CommandResult r =
+      RunCli("tune " + Set() + " --space " + space.string() + " --method grid --cache " + Cache() +
+             " --tracker-options " + start.string() + " -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json best = ReadJson(out / "best_options.json");
+  EXPECT_EQ(best["gbcv"]["confidence_threshold"], 1.8);
+  EXPECT_EQ(best["extension"]["max_missing_frames"], 2);
+  std::ifstream trials(out / "trials.jsonl");
+  std::string line;
+  int n = 0;
+  while (std::getline(trials, line)) {
+    const nlohmann::json t = nlohmann::json::parse(line);
+    const double confidence = t["options"]["gbcv"]["confidence_threshold"];
+    if (confidence > 2) {
+      EXPECT_EQ(t["metrics"]["ball_f1"], 0.0) << line;
+    } else {
+      EXPECT_GT(t["metrics"]["ball_f1"], 0.5) << line;
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, 2);
+}
+
 }  // namespace
