@@ -81,6 +81,7 @@ set(LEGO_FUZZ_READER_SOURCES
     tracker/ball/gbcv.cpp
     tracker/players/joint_trajectory.cpp
     tracker/ball/pitch_track_selection.cpp
+    tracker/ball/track_extension.cpp
     tracker/fit3d/pitchfx_fit.cpp
     tracker/ball/plane_speed.cpp
     tracker/pipeline/play_tracking.cpp
