@@ -276,7 +276,8 @@ TEST(Truth, BallVisibleShareCountsTheUnhiddenOfFivePoints) {
   const VisibilityFn all_hidden =
       [](const Camera&, int, double, const std::vector<Eigen::Vector3d>& points,
          const std::vector<double>&) { return std::vector<bool>(points.size(), false); };
-  for (const FrameTruth& f : ComputeTruth(p.scene, Play(p.scene), all_hidden).blocks[0].frames) {
+  const Truth hidden = ComputeTruth(p.scene, Play(p.scene), all_hidden);
+  for (const FrameTruth& f : hidden.blocks[0].frames) {
     if (f.ball.in_front) {
       EXPECT_EQ(f.ball.visible_share, 0.0);
     }
