@@ -30,9 +30,10 @@ struct TrackExtensionOptions {
   // prediction. The floor covers the centroid noise of a 4-10 px component
   // (about a pixel) plus the extrapolation error over a few frames; the share
   // lets the gate grow with a fast ball. Wider gates pick up clutter beside the
-  // path (the pitcher's glove, the batter's hands). gate_min_px > 0,
-  // gate_step_share >= 0.
-  double gate_min_px = 2.5;
+  // path (the pitcher's glove, the batter's hands): 3.5 px lost points from
+  // behind the plate, 2.5 px missed the ball of a jittering camera at
+  // 640x360. gate_min_px > 0, gate_step_share >= 0.
+  double gate_min_px = 3;
   double gate_step_share = 0.2;
   // An end grows across at most this many consecutive frames with no
   // candidate in the gate (>= 1); one more ends it. Small: the prediction

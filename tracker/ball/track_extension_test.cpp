@@ -107,7 +107,7 @@ TEST(TrackExtension, GrowsBackOverEveryOtherFrameAndIgnoresTheShadow) {
 
 TEST(TrackExtension, InnerGapTakesOnlyACandidateInsideTheGate) {
   const int gap = 30;
-  // Gate at frame 30 with a share of 0.35: max(2.5, 0.35 * step), step =
+  // Gate at frame 30 with a share of 0.35: max(3, 0.35 * step), step =
   // |(9, 2)| = 9.22 px -> 3.23 px.
   TrackExtensionOptions options;
   options.gate_step_share = 0.35;
