@@ -56,21 +56,21 @@ cv::Mat FmocDetector::ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) 
   return mask;
 }
 
-cv::Mat FmocDetector::OuterKeep(const cv::Mat& before, const cv::Mat& now, const cv::Mat& after,
-                                bool relative) const {
+FmocDetector::OuterKeep FmocDetector::OuterTest(const cv::Mat& before, const cv::Mat& now,
+                                                const cv::Mat& after, bool want_relative) const {
   cv::Mat outer;
   cv::absdiff(before, after, outer);
   const double level = Level(outer);
-  cv::Mat keep;
-  cv::threshold(outer, keep, level, 255, cv::THRESH_BINARY_INV);  // NOT d(t-k, t+k)
-  if (!relative) return keep;
+  OuterKeep keep;
+  cv::threshold(outer, keep.absolute, level, 255, cv::THRESH_BINARY_INV);  // NOT d(t-k, t+k)
+  if (!want_relative) return keep;
   cv::Mat to_before, to_after, margin, stands_out;
   cv::absdiff(now, before, to_before);
   cv::absdiff(now, after, to_after);
   cv::min(to_before, to_after, margin);
   cv::subtract(margin, outer, margin);  // saturates at 0
   cv::threshold(margin, stands_out, level, 255, cv::THRESH_BINARY);
-  cv::bitwise_or(keep, stands_out, keep);
+  cv::bitwise_or(keep.absolute, stands_out, keep.relative);
   return keep;
 }
 
@@ -172,10 +172,12 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
   // Frame t = n - k has t - k = n - 2k (frames_.front()) and t + k = n.
   const cv::Mat& d_before = pair_masks_.front();  // d(t - k, t)
   const cv::Mat& d_after = pair_masks_.back();    // d(t, t + k)
-  cv::Mat d;
-  cv::bitwise_and(d_before, d_after, d);
-  cv::bitwise_and(
-      d, OuterKeep(frames_.front(), frames_[k], frames_.back(), options_.relative_outer_test), d);
+  cv::Mat moved;                                  // d(t - k, t) AND d(t, t + k)
+  cv::bitwise_and(d_before, d_after, moved);
+  const bool want_relative = options_.relative_outer_test || keep_path_candidates_;
+  const OuterKeep keep = OuterTest(frames_.front(), frames_[k], frames_.back(), want_relative);
+  cv::Mat d;  // D^t, a buffer of its own: it is kept in past_d_
+  cv::bitwise_and(moved, options_.relative_outer_test ? keep.relative : keep.absolute, d);
 
   const cv::Mat f = SuppressRecentMotion(d, past_d_, options_.jitter_dilation_px);
   if (options_.jitter_frames > 0) {
@@ -187,10 +189,12 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
   out.candidates = MotionComponents(f, out.frame, options_.min_area_px, frames_.front(), frames_[k],
                                     frames_.back());
   if (keep_path_candidates_) {
-    cv::Mat path = d;
-    if (!options_.relative_outer_test) {
-      cv::bitwise_and(d_before, d_after, path);
-      cv::bitwise_and(path, OuterKeep(frames_.front(), frames_[k], frames_.back(), true), path);
+    // Never written into d's buffer: d lives on in past_d_.
+    cv::Mat path;
+    if (options_.relative_outer_test) {
+      path = d;
+    } else {
+      cv::bitwise_and(moved, keep.relative, path);
     }
     out.path_candidates = MotionComponents(path, out.frame, options_.min_area_px, frames_.front(),
                                            frames_[k], frames_.back());

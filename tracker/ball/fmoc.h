@@ -155,10 +155,15 @@ class FmocDetector {
   double Level(const cv::Mat& diff) const;
   // Thresholded |a - b| as a 0/255 mask.
   cv::Mat ThresholdedDifference(const cv::Mat& a, const cv::Mat& b) const;
-  // The pixels kept by the outer test: NOT d(t-k, t+k), and with
-  // relative_outer_test also those standing out from both neighbours.
-  cv::Mat OuterKeep(const cv::Mat& before, const cv::Mat& now, const cv::Mat& after,
-                    bool relative) const;
+  // The pixels kept by the outer test, from one |I_{t-k} - I_{t+k}| and its
+  // level: `absolute` = NOT d(t-k, t+k) (the paper); `relative` = absolute
+  // OR standing out from both neighbours (relative_outer_test), computed only
+  // when `want_relative`. Fresh buffers.
+  struct OuterKeep {
+    cv::Mat absolute, relative;
+  };
+  OuterKeep OuterTest(const cv::Mat& before, const cv::Mat& now, const cv::Mat& after,
+                      bool want_relative) const;
 
   FmocOptions options_;
   int frames_pushed_ = 0;

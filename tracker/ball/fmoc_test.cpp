@@ -426,6 +426,45 @@ TEST(Fmoc, RelativeOuterTestKeepsABallOverAChangingBackground) {
   EXPECT_EQ(found_in(path), 8);
 }
 
+// Asking for the path candidates never changes the candidates: the D images
+// kept for jitter suppression are the paper's, not the path's. A still 10x10
+// patch reads 100, 200, 140, 200, 200, ... grey levels in frames 0, 1, 2, ...:
+// in frame 1 only the relative test keeps it (I_0 and I_2 differ by 40, I_1
+// stands out from both by 60), in frame 2 the paper's D holds it (I_1 = I_3).
+// Were frame 1's relative D kept for suppression, frame 2 would lose it.
+TEST(Fmoc, PathCandidatesLeaveTheCandidatesAlone) {
+  pcg32 rng(29, 1);
+  const double levels[] = {100, 200, 140, 200, 200, 200, 200};
+  std::vector<cv::Mat> clip;
+  for (double level : levels) {
+    cv::Mat img = NoisyBackground(rng, 1.0);
+    img(cv::Rect(100, 80, 10, 10)).setTo(cv::Scalar(level));
+    clip.push_back(ToU8(img));
+  }
+  FmocOptions options;
+  options.jitter_frames = 3;
+  std::vector<std::vector<MotionCandidate>> path;
+  const auto with_path = DetectMotionCandidates(clip, options, &path);
+  const auto without = DetectMotionCandidates(clip, options);
+  auto patch_in = [](const std::vector<MotionCandidate>& frame) {
+    for (const MotionCandidate& c : frame) {
+      if ((c.centroid - Eigen::Vector2d(104.5, 84.5)).norm() < 1) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(patch_in(path[1]));      // the relative test keeps it in frame 1
+  EXPECT_FALSE(patch_in(without[1]));  // the paper's does not
+  EXPECT_TRUE(patch_in(without[2]));   // and keeps it in frame 2
+  EXPECT_TRUE(patch_in(with_path[2])) << "frame 1's path D suppressed frame 2's candidate";
+  ASSERT_EQ(with_path.size(), without.size());
+  for (size_t t = 0; t < without.size(); ++t) {
+    ASSERT_EQ(with_path[t].size(), without[t].size()) << "frame " << t;
+    for (size_t i = 0; i < without[t].size(); ++i) {
+      EXPECT_EQ(with_path[t][i].centroid, without[t][i].centroid) << "frame " << t;
+    }
+  }
+}
+
 // A disc (the arm) moving 8 px per frame with the ball two frames behind it on
 // the same line: the ball is always where the arm was two frames before, so
 // jitter suppression over m = 3 frames erases it, while the path candidates,
