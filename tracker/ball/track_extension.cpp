@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "tracker/core/median.h"
 #include "tracker/core/option_check.h"
 
 namespace lego {
@@ -74,9 +75,7 @@ TrackShape ShapeOf(const BallTrack2d& track) {
   shape.contrast = track.MeanContrast();
   std::vector<double> areas;
   for (const BallObservation& p : track.points) areas.push_back(p.area_px);
-  std::sort(areas.begin(), areas.end());
-  const size_t n = areas.size();
-  shape.median_area_px = n % 2 ? areas[n / 2] : 0.5 * (areas[n / 2 - 1] + areas[n / 2]);
+  shape.median_area_px = MedianInPlace(areas);  // track has >= 3 points
   return shape;
 }
 
