@@ -1,5 +1,6 @@
 #include "eval/scoring/ball_scoring.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -24,6 +25,7 @@ nlohmann::json BallDetectionScore::ToJson() const {
           {"ignored_on_batted_ball", ignored_on_batted_ball},
           {"ignored_on_hidden_ball", ignored_on_hidden_ball},
           {"ignored_off_flight", ignored_off_flight},
+          {"ignored_at_image_edge", ignored_at_image_edge},
           {"precision", precision},
           {"recall", recall},
           {"f1", f1},
@@ -38,6 +40,21 @@ double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   const double s = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
   return (p - (a + s * ab)).norm();
 }
+
+namespace {
+
+// Part of the ball's disk (its streak widened by its radius) lies inside the
+// image. Truth files without an image size keep the centre rule.
+bool DiskTouchesImage(const BallFrameTruth& f, const BlockTruth& truth) {
+  if (!f.in_front || truth.width_px <= 0 || truth.height_px <= 0) return false;
+  const Eigen::Vector2d lo = f.streak_start_px.cwiseMin(f.streak_end_px);
+  const Eigen::Vector2d hi = f.streak_start_px.cwiseMax(f.streak_end_px);
+  const double r = f.radius_px;
+  return hi.x() + r >= 0 && lo.x() - r <= truth.width_px && hi.y() + r >= 0 &&
+         lo.y() - r <= truth.height_px;
+}
+
+}  // namespace
 
 BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
                                        const std::vector<FrameDetection>& detections,
@@ -60,14 +77,17 @@ BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
     if (!positive(d.frame)) {
       const bool in_range = d.frame >= 0 && d.frame < static_cast<int>(truth.frames.size());
       const BallFrameTruth* f = in_range ? &truth.frames[d.frame].ball : nullptr;
-      const bool on_ball = f && f->in_image &&
-                           DistanceToSegment(d.pixel, f->streak_start_px, f->streak_end_px) <=
-                               options.max_distance_px;
+      const bool disk_in_image = f && (f->in_image || DiskTouchesImage(*f, truth));
+      const bool on_ball =
+          disk_in_image && DistanceToSegment(d.pixel, f->streak_start_px, f->streak_end_px) <=
+                               options.max_distance_px + f->radius_px;
       if (!on_ball) {
         ++score.false_positives_invisible;
       } else if (f->batted) {
         // A batted ball is a real ball, but not the pitch.
         ++score.ignored_on_batted_ball;
+      } else if (f->in_flight && !f->in_image) {
+        ++score.ignored_at_image_edge;
       } else if (f->in_flight) {
         ++score.ignored_on_hidden_ball;
       } else {
@@ -87,7 +107,8 @@ BallDetectionScore ScoreBallDetections(const BlockTruth& truth,
   }
   score.false_negatives = score.positives - score.true_positives;
   const int counted = score.detections - score.ignored_on_batted_ball -
-                      score.ignored_on_hidden_ball - score.ignored_off_flight;
+                      score.ignored_on_hidden_ball - score.ignored_off_flight -
+                      score.ignored_at_image_edge;
   score.precision = counted ? double(score.true_positives) / counted : 0.0;
   score.recall = score.positives ? double(score.true_positives) / score.positives : 0.0;
   score.f1 = (score.precision + score.recall) > 0

@@ -30,7 +30,10 @@ struct FrameDetection {
 // at least min_visible_share of it is visible. A detection within
 // max_distance_px of the real ball in a frame that is not a positive counts
 // neither way (the ignored_* counts): it is the ball, seen where it is, but
-// not a frame of the visible flight. Every other detection counts in
+// not a frame of the visible flight. In such a frame only part of the ball
+// may be seen (the rest hidden, or outside the image), and the centre of
+// what is seen lies anywhere on the ball's disk: there the distance allowed
+// is max_distance_px plus the ball's radius. Every other detection counts in
 // precision.
 struct BallDetectionScore {
   int positives = 0;
@@ -47,6 +50,9 @@ struct BallDetectionScore {
   // the frames up to the release (its exposure straddles or precedes it), or
   // in the glove after the catch. Neither TP nor FP.
   int ignored_off_flight = 0;
+  // On the pitch in flight whose centre is outside the image while part of
+  // its disk is inside (it enters or leaves the view). Neither TP nor FP.
+  int ignored_at_image_edge = 0;
   double precision = 0;
   double recall = 0;
   double f1 = 0;

@@ -109,6 +109,59 @@ TEST(BallScoring, MostlyHiddenBallIsNotAPositive) {
   EXPECT_EQ(t.ignored_on_hidden_ball, 2);
 }
 
+TEST(BallScoring, DetectionOnTheVisiblePartOfAPartlyHiddenBallCountsNeitherWay) {
+  BlockTruth truth = MakeTruth();
+  truth.frames[4].ball.visible_share = 0.4;  // streak (40,50)-(44,50)
+  truth.frames[4].ball.radius_px = 6;
+  truth.frames[6].ball.visible_share = 0.2;  // streak (60,50)-(64,50)
+  truth.frames[6].ball.radius_px = 6;
+  // Frame 4: 7 px below the streak, on the ball's disk (7 <= 4 + 6).
+  // Frame 6: 11 px below it, off the disk and off the 4 px margin.
+  const std::vector<FrameDetection> dets = {{4, {42, 57}}, {6, {62, 61}}, {2, {22, 50}}};
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(s.ignored_on_hidden_ball, 1);
+  EXPECT_EQ(s.false_positives_invisible, 1);
+  EXPECT_EQ(s.true_positives, 1);
+  EXPECT_DOUBLE_EQ(s.precision, 1.0 / 2.0);
+}
+
+TEST(BallScoring, DetectionOnABallEnteringTheImageCountsNeitherWay) {
+  // A 100 x 80 image. In frame 7 the ball's centre is 4 px right of the
+  // image (streak (102,50)-(106,50), radius 6): the strip x in [96, 100] of
+  // its disk is inside. In frame 3 it is far outside (centre x = 130).
+  BlockTruth truth = MakeTruth();
+  truth.width_px = 100;
+  truth.height_px = 80;
+  for (int i : {3, 7}) {
+    BallFrameTruth& f = truth.frames[i].ball;
+    const double x0 = i == 7 ? 102 : 126;
+    f.streak_start_px = {x0, 50};
+    f.streak_end_px = {x0 + 4, 50};
+    f.pixel = {x0 + 2, 50};
+    f.radius_px = 6;
+    f.in_image = false;
+  }
+  const std::vector<FrameDetection> dets = {
+      {7, {98.5, 50}},  // on the visible strip, 3.5 px from the streak: ignored
+      {7, {97, 50}},    // a second one, 5 px away, still on the disk: ignored
+      {3, {99, 50}},    // 27 px from a ball whose disk is out of the image: FP
+      {2, {22, 50}},    // a true positive
+  };
+  const BallDetectionScore s = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(s.positives, 4);  // frames 2, 4, 5, 6
+  EXPECT_EQ(s.ignored_at_image_edge, 2);
+  EXPECT_EQ(s.false_positives_invisible, 1);
+  EXPECT_EQ(s.true_positives, 1);
+  EXPECT_DOUBLE_EQ(s.precision, 1.0 / 2.0);
+
+  // Without an image size (older truth files) the centre rule stays: the
+  // detections on the entering ball are false positives.
+  truth.width_px = truth.height_px = 0;
+  const BallDetectionScore old = ScoreBallDetections(truth, dets, BallScoringOptions{});
+  EXPECT_EQ(old.ignored_at_image_edge, 0);
+  EXPECT_EQ(old.false_positives_invisible, 3);
+}
+
 TEST(BallScoring, RejectsAMinimumVisibleShareOutsideZeroToOne) {
   BallScoringOptions o;
   o.min_visible_share = 0;
