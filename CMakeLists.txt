@@ -110,6 +110,17 @@ lego_library(lego_fit3d tracker/fit3d)
 target_link_libraries(lego_fit3d PUBLIC lego_ball Ceres::ceres)
 lego_library(lego_tracker tracker/pipeline)
 target_link_libraries(lego_tracker PUBLIC lego_events lego_fit3d)
+# The tracker profiles (scenes/profiles/*.json) are compiled in, so
+# --tracker-profile works without the sources.
+foreach(profile default paper)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${CMAKE_SOURCE_DIR}/scenes/profiles/${profile}.json)
+  string(TOUPPER ${profile} upper)
+  file(READ ${CMAKE_SOURCE_DIR}/scenes/profiles/${profile}.json LEGO_${upper}_PROFILE_TEXT)
+endforeach()
+configure_file(cmake/embedded_tracker_profiles.h.in
+               ${CMAKE_BINARY_DIR}/generated/tracker/embedded_tracker_profiles.h @ONLY)
+target_include_directories(lego_tracker PRIVATE ${CMAKE_BINARY_DIR}/generated)
 set(lego_tracker_all_TESTS ${lego_ball_TESTS} ${lego_players_TESTS} ${lego_events_TESTS}
     ${lego_fit3d_TESTS} ${lego_tracker_TESTS})
 
@@ -150,9 +161,19 @@ file(READ ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py LEGO_PLOT_TUNE_TEXT)
 configure_file(cmake/embedded_plot_tune.h.in
                ${CMAKE_BINARY_DIR}/generated/eval/embedded_plot_tune.h @ONLY)
 
+# Ablations: the variants and their table (no renderer); the plan is compiled in.
+lego_library(lego_ablate eval/ablate)
+target_link_libraries(lego_ablate PUBLIC lego_regress lego_tracker)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_SOURCE_DIR}/scenes/profiles/ablation.json)
+file(READ ${CMAKE_SOURCE_DIR}/scenes/profiles/ablation.json LEGO_ABLATION_PLAN_TEXT)
+configure_file(cmake/embedded_ablation.h.in
+               ${CMAKE_BINARY_DIR}/generated/eval/embedded_ablation.h @ONLY)
+target_include_directories(lego_ablate PRIVATE ${CMAKE_BINARY_DIR}/generated)
+
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/cli/*.cpp)
 add_executable(legotracker ${cli_srcs})
-target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress lego_tune CLI11::CLI11)
+target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress lego_tune lego_ablate CLI11::CLI11)
 target_include_directories(legotracker PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # Registers the test cases of `target` with ctest, each as its own test,
@@ -197,7 +218,7 @@ endfunction()
 lego_test_binary(lego_core_test lego_core "${lego_core_TESTS}")
 lego_test_binary(lego_sim_test lego_sim "${lego_sim_TESTS}" SHARED_SUITES PlayPopulation BatterMotion Truth)
 lego_test_binary(lego_tracker_test lego_tracker "${lego_tracker_all_TESTS}")
-lego_test_binary(lego_eval_test "lego_regress;lego_tune" "${lego_scoring_TESTS};${lego_regress_TESTS};${lego_tune_TESTS}")
+lego_test_binary(lego_eval_test "lego_regress;lego_tune;lego_ablate" "${lego_scoring_TESTS};${lego_regress_TESTS};${lego_tune_TESTS};${lego_ablate_TESTS}")
 
 # Cross-module and end-to-end tests in tests/, and the tests that render.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)

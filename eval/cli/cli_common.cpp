@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 
 #include "tracker/core/json_reader.h"
+#include "tracker/pipeline/tracker_profiles.h"
 
 namespace lego::cli {
 
@@ -36,13 +37,22 @@ Scene LoadSceneOrDefault(const std::string& path) {
 }
 
 TrackerOptionsSource LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
-                                        const std::string& path) {
+                                        const std::string& path, const std::string& profile) {
   TrackerOptionsSource source;
+  if (!profile.empty()) source.profile = profile;
   source.Overlay(base, base_where);
   if (!path.empty()) source.Overlay(ReadJsonFile(path), path);
   // Bad keys fail now, before any long work, naming their file.
   source.Resolve(nullptr);
   return source;
+}
+
+void AddTrackerProfileOption(CLI::App& cmd, std::string& profile) {
+  cmd.add_option("--tracker-profile", profile,
+                 "Start from this tracker profile: \"default\" (this project's options; ball\n"
+                 "thresholds camera-aware per block) or \"paper\" (the published method as its\n"
+                 "authors' code runs it; scenes/profiles/paper.json). Options files and a scene's\n"
+                 "tracker_options still apply over it; a \"profile\" key in them is ignored");
 }
 
 uint64_t SamplingRootSeed(const nlohmann::json& scene, const std::string& file, bool given,

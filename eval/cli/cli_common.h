@@ -34,8 +34,13 @@ Scene LoadSceneOrDefault(const std::string& path);
 // Tracker options: defaults (camera-aware per block), overlaid by `base`
 // (e.g. a scene's tracker_options), overlaid by the file at `path` when not
 // empty. Throws InputError on a bad key in either.
+// With `profile` not empty, the options start from that profile
+// (--tracker-profile; it wins over a "profile" key in `base` or the file).
 TrackerOptionsSource LoadTrackerOptions(const nlohmann::json& base, const std::string& base_where,
-                                        const std::string& path);
+                                        const std::string& path, const std::string& profile = "");
+
+// --tracker-profile NAME (tracker/pipeline/tracker_profiles.h).
+void AddTrackerProfileOption(CLI::App& cmd, std::string& profile);
 
 // Root seed of `sample`-style expansion: `seed` when `given` (must be >= 0),
 // else the scene's own integer "seed" (1 when absent). Throws InputError

@@ -23,26 +23,19 @@ Action AddEvaluateVerb(CLI::App& app) {
   cmd->add_option("paths", *paths, "scores.json files or folders")->required();
   cmd->add_option("-o,--out", *out, "Write the summary JSON here (legotracker.score_summary/1)");
   cmd->add_option("--tolerance", *tolerance_args,
-                  "EVENT=FRAMES, overriding a default tolerance (repeatable), e.g.\n"
-                  "batter_first_step=12");
+                  "EVENT=FRAMES or EVENT=SECONDSs, overriding a default tolerance (repeatable),\n"
+                  "e.g. batter_first_step=12 or first_movement=0.067s (a time is turned into\n"
+                  "frames by each block's frame rate, so 30 and 120 fps compare on one scale)");
   return [=] {
-    std::map<std::string, int> tolerances = DefaultEventTolerances();
+    std::map<std::string, EventTolerance> tolerances = DefaultEventTolerances();
     for (const std::string& t : *tolerance_args) {
-      const size_t eq = t.find('=');
-      const std::string name = t.substr(0, eq);
-      if (eq == std::string::npos || !tolerances.count(name)) {
-        throw InputError("--tolerance " + t,
-                         "expected EVENT=FRAMES with EVENT one of the events "
-                         "in docs/cli.md (evaluate)");
+      const auto [name, tolerance] = ParseEventTolerance(t);
+      if (!tolerances.count(name)) {
+        std::string names;
+        for (const auto& [n, unused] : tolerances) names += (names.empty() ? "" : ", ") + n;
+        throw InputError("--tolerance " + t, "expected EVENT one of: " + names);
       }
-      try {
-        size_t used = 0;
-        const int frames = std::stoi(t.substr(eq + 1), &used);
-        if (used != t.size() - eq - 1 || frames < 0) throw std::invalid_argument(t);
-        tolerances[name] = frames;
-      } catch (const std::exception&) {
-        throw InputError("--tolerance " + t, "expected a whole number of frames >= 0");
-      }
+      tolerances[name] = tolerance;
     }
     const std::vector<std::string> files = FindScoreFiles(*paths);
     std::vector<nlohmann::json> docs;

@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
   add(lego::cli::AddSetVerb);
   add(lego::cli::AddRegressVerb);
   add(lego::cli::AddTuneVerb);
+  add(lego::cli::AddAblateVerb);
 
   if (RefuseUnknownVerb(app, argc, argv)) return 2;
   try {

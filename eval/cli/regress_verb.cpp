@@ -67,6 +67,8 @@ Action AddRegressVerb(CLI::App& app) {
       ->required();
   cmd->add_option("--tracker-options", *options_file,
                   "Tracker options JSON over each scene's (legotracker.tracker_options/1)");
+  auto profile = std::make_shared<std::string>();
+  AddTrackerProfileOption(*cmd, *profile);
   cmd->add_option("--cache", *cache, "Render cache folder (default: see `set --help`)");
   cmd->add_option("--junit", *junit, "Also write the comparison as JUnit XML");
   cmd->add_option("-o,--out", *out,
@@ -81,7 +83,8 @@ Action AddRegressVerb(CLI::App& app) {
     options.cache_dir = RenderCacheDir(*cache);
     options.threads = common->threads;
     // Bad option keys fail here, before any rendering.
-    options.overlays = LoadTrackerOptions({}, "", *options_file).overlays;
+    options.overlays = LoadTrackerOptions({}, "", *options_file, *profile).overlays;
+    if (!profile->empty()) options.profile = *profile;
     const SceneSet set = LoadSceneSet(*set_file);
     GateBaseline previous;
     const bool have_previous = std::filesystem::exists(*baseline_file);

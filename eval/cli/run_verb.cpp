@@ -29,6 +29,8 @@ Action AddRunVerb(CLI::App& app) {
   cmd->add_option("scene", *scene_path, "Scene file (legotracker.scene/1); default: embedded");
   cmd->add_option("-o,--out", *out_dir, "Output directory")->required();
   cmd->add_option("--tracker-options", *options_file, "Tracker options JSON over the scene's");
+  auto profile = std::make_shared<std::string>();
+  AddTrackerProfileOption(*cmd, *profile);
   cmd->add_option("--max-distance-px", scoring->max_distance_px,
                   "Match distance to the true streak, px")
       ->capture_default_str();
@@ -36,8 +38,8 @@ Action AddRunVerb(CLI::App& app) {
   return [=] {
     Scene scene = LoadSceneOrDefault(*scene_path);
     ApplyCommonOptions(*common, &scene);
-    const TrackerOptionsSource options =
-        LoadTrackerOptions(scene.tracker_options, scene.file + " (tracker_options)", *options_file);
+    const TrackerOptionsSource options = LoadTrackerOptions(
+        scene.tracker_options, scene.file + " (tracker_options)", *options_file, *profile);
     // Before the render: options that cannot track a block fail now, naming it.
     for (const Camera& cam : scene.blocks) {
       try {

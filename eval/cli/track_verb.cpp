@@ -110,7 +110,9 @@ Action AddTrackVerb(CLI::App& app) {
   cmd->add_option("-c,--cameras", *cameras, "Calibration (legotracker.cameras/1)");
   cmd->add_option("--options", *options_file,
                   "Tracker options JSON (legotracker.tracker_options/1); any subset of keys");
-  cmd->add_option("-o,--out", *out, "Output track file")->required();
+  cmd->add_option("-o,--out", *out, "Output track file (required unless --dump-options)");
+  auto profile = std::make_shared<std::string>();
+  AddTrackerProfileOption(*cmd, *profile);
   cmd->add_flag("--dump-options", *dump,
                 "Also print, per block, the options it is tracked with as JSON, with the "
                 "camera-aware ball thresholds and the predicted ball image they come from");
@@ -136,8 +138,12 @@ Action AddTrackVerb(CLI::App& app) {
   AddCommonOptions(*cmd, *common);
   return [=] {
     ApplyThreadLimit(common->threads);
-    const TrackerOptionsSource options = LoadTrackerOptions({}, "", *options_file);
+    const TrackerOptionsSource options = LoadTrackerOptions({}, "", *options_file, *profile);
     if (*dump) DumpBlockOptions(options, *videos, *cameras);
+    if (out->empty()) {
+      if (*dump) return;
+      throw InputError("--out", "required: the track file to write (or --dump-options alone)");
+    }
     TrackJobInput input;
     input.videos = *videos;
     input.cameras_file = *cameras;

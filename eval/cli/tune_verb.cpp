@@ -20,6 +20,7 @@
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"
+#include "tracker/pipeline/tracker_profiles.h"
 
 namespace lego::cli {
 
@@ -81,9 +82,10 @@ SetEvaluation EvaluateSet(const SceneSet& set, SetScoringOptions options,
 
 // The unit-cube coordinates of the options' current defaults (clamped into
 // each range): where NLopt starts.
-std::vector<double> DefaultPoint(const TuneSpace& space,
-                                 const std::vector<TrackerOptionsOverlay>& base) {
+std::vector<double> DefaultPoint(const TuneSpace& space, const SetScoringOptions& scoring) {
+  const std::vector<TrackerOptionsOverlay>& base = scoring.overlays;
   TrackerOptions start;
+  if (scoring.profile) start = TrackerProfileOptions(*scoring.profile, "--tracker-profile");
   for (const TrackerOptionsOverlay& o : base) start = TrackerOptionsFromJson(o.doc, o.where, start);
   const nlohmann::json defaults = TrackerOptionsToJson(start);
   std::vector<double> point;
@@ -178,8 +180,8 @@ TuneRun RunTrials(const TuneInputs& in, TuneMethod method, int max_trials, uint6
                  run.evaluations.size() / std::max(minutes(), 1e-9));
     return it->second.objective;
   };
-  run.trials = RunTuneSearch(in.space, method, max_trials, seed,
-                             DefaultPoint(in.space, in.scoring.overlays), evaluate);
+  run.trials = RunTuneSearch(in.space, method, max_trials, seed, DefaultPoint(in.space, in.scoring),
+                             evaluate);
   run.minutes = minutes();
   run.distinct = memo.size();
   for (size_t i = 1; i < run.trials.size(); ++i) {
@@ -251,6 +253,7 @@ void WriteTuneOutputs(const TuneInputs& in, const std::string& method, const Tun
   for (const TrackerOptionsOverlay& o : in.scoring.overlays) best_options.merge_patch(o.doc);
   best_options.merge_patch(best.overlay);
   best_options["format"] = "legotracker.tracker_options/1";
+  if (in.scoring.profile) best_options["profile"] = *in.scoring.profile;
   const std::string best_file = (dir / "best_options.json").string();
   WriteJsonFileAtomic(stage.Path(best_file), best_options);
   nlohmann::json summary = {
@@ -318,6 +321,8 @@ Action AddTuneVerb(CLI::App& app) {
   cmd->add_option("--tracker-options", *options_file,
                   "Tracker options JSON under every trial's and the validation defaults' (the "
                   "starting point)");
+  auto profile = std::make_shared<std::string>();
+  AddTrackerProfileOption(*cmd, *profile);
   cmd->add_option("--cache", *cache, "Render cache folder (default: see `set --help`)");
   cmd->add_option("-o,--out", *out, "Output folder")->required();
   AddCommonOptions(*cmd, *common);
@@ -334,7 +339,8 @@ Action AddTuneVerb(CLI::App& app) {
     if (!validation_file->empty()) in.validation = LoadSceneSet(*validation_file);
     in.scoring.cache_dir = RenderCacheDir(*cache);
     in.scoring.threads = common->threads;
-    in.scoring.overlays = LoadTrackerOptions({}, "", *options_file).overlays;
+    in.scoring.overlays = LoadTrackerOptions({}, "", *options_file, *profile).overlays;
+    if (!profile->empty()) in.scoring.profile = *profile;
     // Render once, decode once, track many: every trial after the first
     // reads the frames kept here.
     DecodedVideoCache decoded;

@@ -21,5 +21,6 @@ Action AddBenchVerb(CLI::App& app);
 Action AddSetVerb(CLI::App& app);
 Action AddRegressVerb(CLI::App& app);
 Action AddTuneVerb(CLI::App& app);
+Action AddAblateVerb(CLI::App& app);
 
 }  // namespace lego::cli

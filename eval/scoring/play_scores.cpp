@@ -23,6 +23,7 @@ nlohmann::json PlayScores::ToJson() const {
   for (const auto& b : blocks) {
     jb.push_back(
         {{"name", b.name},
+         {"fps", b.fps},
          {"ball", b.ball.ToJson()},
          {"release_frame_truth", b.release_frame_truth},
          {"release_frame_estimate", OrNull(b.release_frame_estimate)},
@@ -102,6 +103,7 @@ PlayScores ScorePlay(const Truth& truth, const TrackResult& track,
     }
     BlockScores s;
     s.name = bt.name;
+    s.fps = bt.fps;
     std::vector<FrameDetection> detections;
     for (const auto& p : bt.ball.points) detections.push_back({p.frame, p.pixel});
     s.ball = ScoreBallDetections(*truth_block, detections, options);

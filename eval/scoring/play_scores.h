@@ -15,6 +15,7 @@ namespace lego {
 // One block's scores. Errors are estimate minus truth.
 struct BlockScores {
   std::string name;
+  double fps = 0;  // the block's frame rate (truth's), for tolerances in seconds
   BallDetectionScore ball;
   int release_frame_truth = -1;
   std::optional<int> release_frame_estimate;

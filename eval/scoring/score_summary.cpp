@@ -60,6 +60,12 @@ struct EventSums {
   ValueSums errors;
 };
 
+// Within the event's tolerance: frames, or seconds at the block's fps.
+bool WithinTolerance(const EventSummary& s, int error, double fps) {
+  if (s.tolerance_s > 0) return EventTolerance{0, s.tolerance_s}.Within(error, fps);
+  return std::abs(error) <= s.tolerance_frames;
+}
+
 struct BlockSums {
   std::string name;
   int plays = 0, plays_with_players = 0;
@@ -133,7 +139,7 @@ class Reader {
   std::string source_;
 };
 
-void AddEvent(EventSums& e, std::optional<int> estimate, std::optional<int> truth,
+void AddEvent(EventSums& e, double fps, std::optional<int> estimate, std::optional<int> truth,
               bool scorable = true) {
   if (!scorable) {
     ++e.s.not_scorable;
@@ -143,7 +149,7 @@ void AddEvent(EventSums& e, std::optional<int> estimate, std::optional<int> trut
       ++e.s.estimated;
       const int error = *estimate - *truth;
       e.errors.Add(error);
-      if (std::abs(error) <= e.s.tolerance_frames) ++e.s.within;
+      if (WithinTolerance(e.s, error, fps)) ++e.s.within;
     }
   } else if (estimate) {
     ++e.s.false_estimates;
@@ -169,6 +175,16 @@ void AddBallSums(const Reader& r, const nlohmann::json& b, const std::string& pa
 // keys) or from its players' events. `players` and `events` may be null.
 void AddEventSums(const Reader& r, const nlohmann::json& b, const std::string& path,
                   const nlohmann::json* players, const nlohmann::json* events, BlockSums& sums) {
+  const std::optional<double> block_fps = r.Number(b, "fps", path);
+  const double fps = block_fps ? *block_fps : 0;
+  for (const EventSums& e : sums.events) {
+    if (e.s.tolerance_s > 0 && !(fps > 0 && std::isfinite(fps))) {
+      r.Refuse(path + "/fps",
+               fmt::format("the block's frame rate (> 0) for the tolerance of {} in seconds; "
+                           "score files written before it was stored have none: score again",
+                           e.s.name));
+    }
+  }
   for (EventSums& e : sums.events) {
     const EventKey* key = nullptr;
     for (const EventKey& k : kEventKeys) {
@@ -177,12 +193,12 @@ void AddEventSums(const Reader& r, const nlohmann::json& b, const std::string& p
     if (!key) continue;
     if (!key->in_players) {
       if (e.s.name == "release_frame") {
-        AddEvent(e, r.Frame(b, "release_frame_estimate", path),
+        AddEvent(e, fps, r.Frame(b, "release_frame_estimate", path),
                  r.Frame(b, "release_frame_truth", path));
       } else if (const auto err = r.Frame(b, key->legacy_error_key, path)) {
-        AddEvent(e, *err, 0);  // only the error is stored: truth 0, estimate = error
+        AddEvent(e, fps, *err, 0);  // only the error is stored: truth 0, estimate = error
       } else if (r.Number(b, "release_frame_truth", path)) {
-        AddEvent(e, std::nullopt, 0);  // a release to find, no estimate
+        AddEvent(e, fps, std::nullopt, 0);  // a release to find, no estimate
       }
       continue;
     }
@@ -196,10 +212,10 @@ void AddEventSums(const Reader& r, const nlohmann::json& b, const std::string& p
       const auto scorable = ev.find("scorable");
       if (scorable != ev.end() && !scorable->is_boolean())
         r.Refuse(vpath + "/scorable", "a boolean");
-      AddEvent(e, r.Frame(ev, "estimate_frame", vpath), r.Frame(ev, "truth_frame", vpath),
+      AddEvent(e, fps, r.Frame(ev, "estimate_frame", vpath), r.Frame(ev, "truth_frame", vpath),
                scorable == ev.end() || scorable->get<bool>());
     } else if (const auto err = r.Frame(*players, key->legacy_error_key, ppath)) {
-      AddEvent(e, *err, 0);
+      AddEvent(e, fps, *err, 0);
     }
   }
 }
@@ -290,17 +306,66 @@ double EventSummary::ShareWithin() const {
 
 double CountSummary::Share() const { return total ? static_cast<double>(count) / total : kNaN; }
 
-std::map<std::string, int> DefaultEventTolerances() {
-  return {{"release_frame", 1},        {"single_camera_release_frame", 1},
-          {"release_from_arm", 1},     {"first_movement", 2},
-          {"first_movement_world", 2}, {"first_movement_run", 2},
-          {"batter_leg_lift", 3},      {"batter_foot_down", 3},
-          {"batter_first_step", 3}};
+std::map<std::string, EventTolerance> DefaultEventTolerances() {
+  std::map<std::string, EventTolerance> out;
+  for (const char* name : {"release_frame", "single_camera_release_frame", "release_from_arm"}) {
+    out[name].frames = 1;
+  }
+  for (const char* name : {"first_movement", "first_movement_world", "first_movement_run"}) {
+    out[name].frames = 2;
+  }
+  for (const char* name : {"batter_leg_lift", "batter_foot_down", "batter_first_step"}) {
+    out[name].frames = 3;
+  }
+  return out;
+}
+
+bool EventTolerance::Within(int error_frames, double fps) const {
+  if (!InSeconds()) return std::abs(error_frames) <= frames;
+  // The small slack keeps 0.1 s at 30 fps at exactly 3 frames.
+  return std::abs(error_frames) <= seconds * fps * (1 + 1e-9);
+}
+
+std::string EventTolerance::ToString() const {
+  return InSeconds() ? fmt::format("{:g}s", seconds) : fmt::format("{}", frames);
+}
+
+std::pair<std::string, EventTolerance> ParseEventTolerance(const std::string& arg) {
+  const size_t eq = arg.find('=');
+  const std::string name = eq == std::string::npos ? "" : arg.substr(0, eq);
+  const std::string value = eq == std::string::npos ? "" : arg.substr(eq + 1);
+  if (name.empty() || value.empty()) {
+    throw InputError("--tolerance " + arg,
+                     "expected EVENT=FRAMES or EVENT=SECONDSs, e.g. batter_first_step=3 or "
+                     "first_movement=0.067s");
+  }
+  EventTolerance t;
+  const bool seconds = value.back() == 's';
+  const std::string number = seconds ? value.substr(0, value.size() - 1) : value;
+  size_t used = 0;
+  try {
+    if (seconds) {
+      t.seconds = std::stod(number, &used);
+    } else {
+      const long frames = std::stol(number, &used);
+      if (frames < 0 || frames > 1000000) used = 0;
+      t.frames = static_cast<int>(frames);
+    }
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != number.size() || number.empty() ||
+      (seconds && !(std::isfinite(t.seconds) && t.seconds > 0))) {
+    throw InputError("--tolerance " + arg,
+                     seconds ? "expected a time in seconds > 0, e.g. 0.1s"
+                             : "expected a whole number of frames >= 0 (or seconds, e.g. 0.1s)");
+  }
+  return {name, t};
 }
 
 ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
                              const std::vector<std::string>& sources,
-                             const std::map<std::string, int>& tolerances) {
+                             const std::map<std::string, EventTolerance>& tolerances) {
   ScoreSummary out;
   out.sources = sources;
   std::vector<BlockSums> blocks;
@@ -329,7 +394,10 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
           EventSums e;
           e.s.name = key.name;
           const auto t = tolerances.find(key.name);
-          e.s.tolerance_frames = t != tolerances.end() ? t->second : 0;
+          if (t != tolerances.end()) {
+            e.s.tolerance_frames = t->second.frames;
+            e.s.tolerance_s = t->second.seconds;
+          }
           s.events.push_back(e);
         }
         blocks.push_back(s);
@@ -373,6 +441,8 @@ nlohmann::json ScoreSummary::ToJson() const {
     nlohmann::json events = nlohmann::json::object();
     for (const EventSummary& e : b.events) {
       events[e.name] = {{"tolerance_frames", e.tolerance_frames},
+                        {"tolerance_s", e.tolerance_s > 0 ? nlohmann::json(e.tolerance_s)
+                                                          : nlohmann::json(nullptr)},
                         {"plays_with_truth", e.plays_with_truth},
                         {"estimated", e.estimated},
                         {"within", e.within},
@@ -417,7 +487,8 @@ std::string FormatScoreSummary(const ScoreSummary& s) {
     for (const EventSummary& e : b.events) {
       // "±" is 2 bytes: printf's "%3s" gave it one space of padding.
       out += fmt::format("  {}  ±{} {} {} {} {} {:6} {:6} {:6}\n", PadRight(e.name, 28),
-                         e.tolerance_frames,
+                         e.tolerance_s > 0 ? fmt::format("{:g}s", e.tolerance_s)
+                                           : fmt::format("{}", e.tolerance_frames),
                          PadLeft(fmt::format("{}/{}", e.within, e.plays_with_truth), 9),
                          PadLeft(Fmt("{:.1f}%", 100 * e.ShareWithin()), 7),
                          PadLeft(Fmt("{:+.2f}", e.mean_error_frames), 8),

@@ -16,9 +16,29 @@
 namespace lego {
 
 // Frame errors of one event over the plays.
+// How far an event estimate may lie from the truth: a number of frames, or
+// (seconds > 0) a time, turned into frames per block by the block's frame
+// rate, so that 30 fps and 120 fps results compare on one time scale (the
+// paper quotes 0.1 s).
+struct EventTolerance {
+  int frames = 0;
+  double seconds = 0;
+  bool InSeconds() const { return seconds > 0; }
+  // |error_frames| within the tolerance at `fps` (used only in seconds; a
+  // frame error e is within when |e| / fps <= seconds).
+  bool Within(int error_frames, double fps) const;
+  std::string ToString() const;  // "2" or "0.067s"
+};
+
+// "EVENT=FRAMES" or "EVENT=SECONDSs" (e.g. "first_movement=0.067s"): the
+// event's name and tolerance. Throws InputError naming `arg` for anything
+// else (a negative or non-finite value, a missing '=').
+std::pair<std::string, EventTolerance> ParseEventTolerance(const std::string& arg);
+
 struct EventSummary {
   std::string name;
   int tolerance_frames = 0;
+  double tolerance_s = 0;  // > 0: the tolerance is this time, not tolerance_frames
   // Plays with a true event; of those the ones the tracker gave an estimate
   // for, and the ones whose |estimate - truth| <= tolerance_frames.
   int plays_with_truth = 0, estimated = 0, within = 0;
@@ -74,17 +94,19 @@ struct ScoreSummary {
 // movement +-2 (first_movement, first_movement_world, first_movement_run),
 // the batter's events +-3
 // (batter_leg_lift, batter_foot_down, batter_first_step).
-std::map<std::string, int> DefaultEventTolerances();
+std::map<std::string, EventTolerance> DefaultEventTolerances();
 
 // Aggregates `scores` (parsed scores.json documents; `sources[i]` names
-// scores[i] in error messages). Events missing from `tolerances` use 0.
+// scores[i] in error messages). Events missing from `tolerances` use 0
+// frames. A tolerance in seconds needs each block's "fps" (score files
+// written before it was stored have none: InputError).
 // Throws InputError naming the source and the JSON path on a document that
 // is not "legotracker.scores/1" or has a field of the wrong type. A score file
 // without the per-event "events" object (written before it existed) counts a
 // play for an event only when its *_error_frames field is a number.
 ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
                              const std::vector<std::string>& sources,
-                             const std::map<std::string, int>& tolerances);
+                             const std::map<std::string, EventTolerance>& tolerances);
 
 // The table for the terminal: per block one line per event (within/plays,
 // share, mean, mean |error|, missed, false), per count and per value.

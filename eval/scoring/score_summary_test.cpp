@@ -228,12 +228,67 @@ TEST(ScoreSummary, NotScorablePlaysAreNeitherHitsNorMisses) {
 }
 
 TEST(ScoreSummary, ToleranceOverrideChangesWhatIsWithin) {
-  std::map<std::string, int> tol = DefaultEventTolerances();
-  tol["batter_first_step"] = 10;
-  tol["release_frame"] = 3;
+  std::map<std::string, EventTolerance> tol = DefaultEventTolerances();
+  tol["batter_first_step"].frames = 10;
+  tol["release_frame"].frames = 3;
   const ScoreSummary s = SummarizeScores(ThreePlays(), {"a", "b", "c"}, tol);
   EXPECT_EQ(FindEvent(s.blocks[0], "batter_first_step")->within, 1);
   EXPECT_EQ(FindEvent(s.blocks[0], "release_frame")->within, 2);
+}
+
+// A block "b30" at 30 fps with first-movement errors +2 and -3 frames and a
+// block "b120" at 120 fps with +8 and -9. At 0.067 s the tolerance is 2.01
+// frames at 30 fps and 8.04 at 120 fps: +2 and +8 are within, -3 and -9 not.
+TEST(ScoreSummary, ToleranceInSecondsUsesEachBlocksFrameRate) {
+  auto play = [](int error30, int error120) {
+    json b30 = Block("b30", 1, 1, 1, 100, 100, 0, nullptr);
+    b30["fps"] = 30;
+    b30["players"] = {{"events", {{"first_movement", Event(50 + error30, 50)}}},
+                      {"bat", {{"swing_frames", 0}, {"tip_and_base_within", 0}}},
+                      {"glove", {{"frames", 0}, {"within", 0}}},
+                      {"localization", json::array()}};
+    json b120 = b30;
+    b120["name"] = "b120";
+    b120["fps"] = 120;
+    b120["players"]["events"]["first_movement"] = Event(200 + error120, 200);
+    return Doc({b30, b120}, nullptr);
+  };
+  const std::vector<json> docs = {play(2, 8), play(-3, -9)};
+  std::map<std::string, EventTolerance> tol = DefaultEventTolerances();
+  tol["first_movement"] = ParseEventTolerance("first_movement=0.067s").second;
+  const ScoreSummary s = SummarizeScores(docs, {"p1", "p2"}, tol);
+  ASSERT_EQ(s.blocks.size(), 2u);
+  EXPECT_EQ(FindEvent(s.blocks[0], "first_movement")->within, 1);
+  EXPECT_EQ(FindEvent(s.blocks[1], "first_movement")->within, 1);
+  EXPECT_DOUBLE_EQ(s.ToJson()["blocks"][1]["events"]["first_movement"]["tolerance_s"], 0.067);
+
+  // 0.1 s is exactly 3 frames at 30 fps: -3 is within now.
+  tol["first_movement"] = ParseEventTolerance("first_movement=0.1s").second;
+  EXPECT_EQ(FindEvent(SummarizeScores(docs, {"p1", "p2"}, tol).blocks[0], "first_movement")->within,
+            2);
+
+  // A score file without the block's fps cannot be judged in seconds.
+  std::vector<json> old = docs;
+  old[1]["blocks"][0].erase("fps");
+  try {
+    SummarizeScores(old, {"p1", "p2"}, tol);
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("p2: /blocks/0/fps"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScoreSummary, ParsesToleranceArguments) {
+  EXPECT_EQ(ParseEventTolerance("batter_leg_lift=3").second.frames, 3);
+  EXPECT_FALSE(ParseEventTolerance("batter_leg_lift=3").second.InSeconds());
+  const auto [name, t] = ParseEventTolerance("first_movement=0.25s");
+  EXPECT_EQ(name, "first_movement");
+  EXPECT_DOUBLE_EQ(t.seconds, 0.25);
+  EXPECT_EQ(t.ToString(), "0.25s");
+  for (const char* bad : {"first_movement", "first_movement=", "=3", "x=-1", "x=1.5", "x=abc",
+                          "x=0s", "x=-0.1s", "x=s", "x=nans", "x=3 "}) {
+    EXPECT_THROW(ParseEventTolerance(bad), InputError) << bad;
+  }
 }
 
 TEST(ScoreSummary, BadDocumentsNameTheSourceAndPath) {

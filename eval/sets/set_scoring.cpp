@@ -26,6 +26,7 @@ double SecondsSince(Clock::time_point t0) {
 // The scene's own tracker_options first, then the set-wide overlays.
 TrackerOptionsSource PlayOptions(const SetScene& play, const SetScoringOptions& options) {
   TrackerOptionsSource source;
+  source.profile = options.profile;
   if (play.scene.is_object() && play.scene.contains("tracker_options")) {
     source.Overlay(play.scene["tracker_options"], play.source + " (tracker_options)");
   }
@@ -88,13 +89,18 @@ std::vector<ScoredPlay> ScoreSceneSet(const SceneSet& set, const SetScoringOptio
 }
 
 ScoreSummary SummarizeScoredPlays(const std::vector<ScoredPlay>& plays) {
+  return SummarizeScoredPlays(plays, DefaultEventTolerances());
+}
+
+ScoreSummary SummarizeScoredPlays(const std::vector<ScoredPlay>& plays,
+                                  const std::map<std::string, EventTolerance>& tolerances) {
   std::vector<nlohmann::json> scores;
   std::vector<std::string> sources;
   for (const ScoredPlay& p : plays) {
     scores.push_back(p.scores);
     sources.push_back(p.name);
   }
-  return SummarizeScores(scores, sources, DefaultEventTolerances());
+  return SummarizeScores(scores, sources, tolerances);
 }
 
 }  // namespace lego

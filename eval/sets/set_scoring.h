@@ -5,7 +5,9 @@
 // misses; never reads a timing into the scores, so the same set, options and
 // code give the same scores bytes.
 
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,8 @@ struct SetScoringOptions {
   // Applied over each scene's own "tracker_options", in order (e.g. an
   // --tracker-options file).
   std::vector<TrackerOptionsOverlay> overlays;
+  // --tracker-profile: every play starts from this profile (TrackerOptionsSource::profile).
+  std::optional<std::string> profile;
   // Renderer threads, and how many plays are tracked at once (-1: all
   // cores). Scores do not depend on it.
   int threads = -1;
@@ -49,5 +53,8 @@ std::vector<ScoredPlay> ScoreSceneSet(const SceneSet& set, const SetScoringOptio
 // The `evaluate` summary of the scored plays, with the default event
 // tolerances.
 ScoreSummary SummarizeScoredPlays(const std::vector<ScoredPlay>& plays);
+// ... with these event tolerances (evaluate --tolerance).
+ScoreSummary SummarizeScoredPlays(const std::vector<ScoredPlay>& plays,
+                                  const std::map<std::string, EventTolerance>& tolerances);
 
 }  // namespace lego

@@ -125,21 +125,26 @@ double ComponentContrast(const cv::Mat& labels, int label, const cv::Rect& box, 
 
 // The 8-connected components of `f` of at least `min_area_px` pixels, as
 // candidates of `frame`; `before`, `now`, `after` are frames t - k, t, t + k.
-std::vector<MotionCandidate> MotionComponents(const cv::Mat& f, int frame, int min_area_px,
-                                              const cv::Mat& before, const cv::Mat& now,
-                                              const cv::Mat& after) {
+std::vector<MotionCandidate> MotionComponents(const cv::Mat& f, int frame,
+                                              const FmocOptions& options, const cv::Mat& before,
+                                              const cv::Mat& now, const cv::Mat& after) {
   std::vector<MotionCandidate> candidates;
   cv::Mat labels, stats, centroids;
   const int num = cv::connectedComponentsWithStats(f, labels, stats, centroids, 8, CV_32S);
   for (int label = 1; label < num; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
-    if (area < min_area_px) continue;
+    if (area < options.min_area_px) continue;
     MotionCandidate c;
     c.frame = frame;
     c.box =
         cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
                  stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-    c.centroid = Eigen::Vector2d(centroids.at<double>(label, 0), centroids.at<double>(label, 1));
+    if (options.node_position == FmocOptions::NodePosition::kBoxCentre) {
+      c.centroid =
+          Eigen::Vector2d(c.box.x + 0.5 * (c.box.width - 1), c.box.y + 0.5 * (c.box.height - 1));
+    } else {
+      c.centroid = Eigen::Vector2d(centroids.at<double>(label, 0), centroids.at<double>(label, 1));
+    }
     c.area_px = area;
     c.contrast = ComponentContrast(labels, label, c.box, area, before, now, after);
     candidates.push_back(c);
@@ -186,8 +191,8 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
   }
 
   // Frame t is frames_[k]: frames_ holds t - k .. t + k.
-  out.candidates = MotionComponents(f, out.frame, options_.min_area_px, frames_.front(), frames_[k],
-                                    frames_.back());
+  out.candidates =
+      MotionComponents(f, out.frame, options_, frames_.front(), frames_[k], frames_.back());
   if (keep_path_candidates_) {
     // Never written into d's buffer: d lives on in past_d_.
     cv::Mat path;
@@ -196,8 +201,8 @@ std::optional<FmocFrame> FmocDetector::Push(const cv::Mat& grey_u8) {
     } else {
       cv::bitwise_and(moved, keep.relative, path);
     }
-    out.path_candidates = MotionComponents(path, out.frame, options_.min_area_px, frames_.front(),
-                                           frames_[k], frames_.back());
+    out.path_candidates =
+        MotionComponents(path, out.frame, options_, frames_.front(), frames_[k], frames_.back());
   }
   last_motion_mask_ = f;
   return out;

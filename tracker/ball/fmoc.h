@@ -15,8 +15,12 @@
 
 namespace lego {
 
-// Parameters of FMO-C. Defaults are the paper's authors' code at the ball-speed
-// call site (k = 1, mean + 3 sqrt(std), jitter over 2k + 1 = 3 frames, area 20).
+// Parameters of FMO-C. The defaults follow the paper's authors' code at the
+// ball-speed call site (k = 1, mean + 3 sqrt(std), jitter over 2k + 1 = 3
+// frames, area 20) except for the floor min_level = 5 (the authors': none)
+// and centroids as positions (the authors': box centres). With a calibrated
+// camera `track` replaces k, jitter_frames, min_area_px and min_level by
+// values derived from the view (tracker/pipeline/view_defaults.h).
 struct FmocOptions {
   // Frame step k >= 1 (speed sensitivity). The detector compares frames t-k, t,
   // t+k, so an object is found when it moves more than about its own size in k
@@ -83,6 +87,14 @@ struct FmocOptions {
   // for the bat and 400 as their generic default. Too small admits noise
   // specks; too large loses a small or distant ball.
   int min_area_px = 20;
+  // Where a candidate (a graph node for GBCV) is placed: the mean of its
+  // pixels, or the centre of its bounding box (the authors' code). The
+  // centroid follows the mass of a blob whose outline is ragged (a streak
+  // cut by the three-frame rule, a ball half over a matching background);
+  // the box centre moves with the outermost pixels, so one noise pixel at an
+  // end shifts it by half a pixel.
+  enum class NodePosition { kCentroid, kBoxCentre };
+  NodePosition node_position = NodePosition::kCentroid;
 
   // Throws lego::InputError naming the field and the broken constraint.
   void Check() const;
@@ -93,7 +105,8 @@ struct MotionCandidate {
   int frame = 0;
   // Axis-aligned bounding box of the component's pixels.
   cv::Rect box;
-  // Mean of the component's pixel coordinates; origin at the centre of the
+  // Mean of the component's pixel coordinates (with FmocOptions::node_position
+  // kBoxCentre: its bounding box's centre); origin at the centre of the
   // top-left pixel, x right, y down.
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   // Number of pixels in the component (>= FmocOptions::min_area_px).

@@ -126,6 +126,30 @@ TEST(Fmoc, MovingDiscIsFoundInEveryInteriorFrameAtItsCentre) {
   }
 }
 
+// An L of 19 pixels that is only in frame 1: column x = 10, rows 10-19, and
+// row y = 19, columns 11-19. Its box spans 10-19 on both axes (centre 14.5,
+// 14.5); its centroid is ((10 * 10 + 11 + ... + 19) / 19, (10 + ... + 19 +
+// 9 * 19) / 19) = (235 / 19, 316 / 19).
+TEST(Fmoc, NodePositionIsTheCentroidOrTheBoxCentre) {
+  std::vector<cv::Mat> clip(3, cv::Mat(40, 40, CV_8UC1, cv::Scalar(20)));
+  clip[1] = clip[0].clone();
+  for (int y = 10; y <= 19; ++y) clip[1].at<uint8_t>(y, 10) = 220;
+  for (int x = 11; x <= 19; ++x) clip[1].at<uint8_t>(19, x) = 220;
+  FmocOptions o;
+  o.min_area_px = 19;
+  o.jitter_frames = 0;
+  auto result = DetectMotionCandidates(clip, o);
+  ASSERT_EQ(result[1].size(), 1u);
+  EXPECT_NEAR(result[1][0].centroid.x(), 235.0 / 19, 1e-9);
+  EXPECT_NEAR(result[1][0].centroid.y(), 316.0 / 19, 1e-9);
+  o.node_position = FmocOptions::NodePosition::kBoxCentre;
+  result = DetectMotionCandidates(clip, o);
+  ASSERT_EQ(result[1].size(), 1u);
+  EXPECT_DOUBLE_EQ(result[1][0].centroid.x(), 14.5);
+  EXPECT_DOUBLE_EQ(result[1][0].centroid.y(), 14.5);
+  EXPECT_EQ(result[1][0].area_px, 19);
+}
+
 TEST(Fmoc, StaticDiscIsNeverACandidate) {
   pcg32 rng(2, 1);
   std::vector<cv::Mat> clip;

@@ -16,9 +16,21 @@
 
 namespace lego {
 
-// Parameters of GBCV. Defaults are the paper's (min_dist 10 px, a1 = a2 = 1,
-// threshold 1.8, merge slope tolerance 0.4); the rest are this project's.
+// Parameters of GBCV. The paper's values: min_dist 10 px, a1 = a2 = 1,
+// threshold 1.8, merge slope tolerance 0.4; the rest, and the global search,
+// are this project's (scenes/profiles/paper.json selects the authors' rule).
 struct GbcvOptions {
+  // How triples become tracks. kGlobal: every segment is the longest chain
+  // of ball triples among the unused candidates (dynamic programming), gaps
+  // merged by direction and step, and pitch selection chooses among all the
+  // tracks (TrackAllBallCandidates). kOnline: the authors' frame-by-frame
+  // greedy growth and segment rule, one trajectory (gbcv_online.h). Online
+  // commits to the best-looking triple as soon as one appears: a clutter
+  // triple seen first (the pitcher's arm) blocks the ball until it ends, and
+  // a segment that starts on clutter sets the direction later segments must
+  // agree with.
+  enum class Method { kGlobal, kOnline };
+  Method method = Method::kGlobal;
   // Edge t -> t+1 only when the centres are more than min_dist_px apart (>= 0):
   // the ball's minimum image speed. Higher prunes slow clutter (players) and
   // work, but loses a ball that is slow in the image (e.g. flying toward the

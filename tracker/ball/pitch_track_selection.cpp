@@ -95,6 +95,7 @@ PitchTrackChoice SelectPitchTrack(const std::vector<BallTrack2d>& tracks, const 
     const int fa = tracks[a].points.front().frame, fb = tracks[b].points.front().frame;
     return fa != fb ? fa < fb : longer(a, b);
   };
+  if (!options.enabled) return take(0, "first (selection off)");
   int longest = 0;
   for (int i = 1; i < static_cast<int>(tracks.size()); ++i) {
     if (longer(i, longest)) longest = i;

@@ -16,6 +16,11 @@
 namespace lego {
 
 struct PitchSelectionOptions {
+  // False: GBCV's best track is the pitch, whatever it is (the paper, whose
+  // GBCV keeps one trajectory). True: the rules below choose among all the
+  // tracks GBCV found; the pitcher's arm, the bat, a batted ball and the
+  // ball's shadow also make tracks.
+  bool enabled = true;
   // The corridor's ends in the world (m): a typical release point and the
   // centre of the plate's front edge at mid-zone height. The image segment
   // between their projections is what a pitch follows.

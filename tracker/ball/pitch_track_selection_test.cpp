@@ -53,6 +53,16 @@ TEST(PitchTrackSelection, CalibratedPicksThePitchOverALongerBattedBall) {
   }
 }
 
+TEST(PitchTrackSelection, OffTakesGbcvsBestTrackWhateverItIs) {
+  const Fixture f;
+  PitchSelectionOptions off;
+  off.enabled = false;
+  // The first track is the batted ball: with selection off it is "the pitch".
+  const PitchTrackChoice c = SelectPitchTrack(f.Tracks(f.home), &f.home, off);
+  EXPECT_EQ(c.index, 0);
+  EXPECT_EQ(c.track.points.front().frame, 190);
+}
+
 TEST(PitchTrackSelection, CalibratedFallsBackToTheLongestWhenNothingFollowsTheCorridor) {
   const Fixture f;
   std::vector<BallTrack2d> tracks = f.Tracks(f.home);

@@ -198,8 +198,8 @@ void BatterEventsOptions::Check() const {
           fmt::format(">= 0, got {}", leg_lift_before_first_step));
   require(first_step_default_after_release >= 0, "first_step_default_after_release",
           fmt::format(">= 0, got {}", first_step_default_after_release));
-  require(leg_lift_after_release_max >= 0, "leg_lift_after_release_max",
-          fmt::format(">= 0, got {}", leg_lift_after_release_max));
+  require(leg_lift_after_release_max >= -1, "leg_lift_after_release_max",
+          fmt::format(">= 0, or -1 for no cap, got {}", leg_lift_after_release_max));
   require(rest_before_lift >= 0, "rest_before_lift", fmt::format(">= 0, got {}", rest_before_lift));
   require(foot_down_range >= 1, "foot_down_range", fmt::format(">= 1, got {}", foot_down_range));
   require(leg_height == LegHeight::kMeanOfBothLegs || leg_height == LegHeight::kHigherLeg,
@@ -346,9 +346,12 @@ std::optional<BatterLegLift> DetectBatterLegLift(const BodyJointSeries& batter, 
   BatterLegLift out;
   out.window_first_frame =
       release_frame - ScaleFrameCount(options.leg_lift_before_release, fps, ref, 0);
-  out.window_last_frame =
-      std::min(s - ScaleFrameCount(options.leg_lift_before_first_step, fps, ref, 0),
-               release_frame + ScaleFrameCount(options.leg_lift_after_release_max, fps, ref, 0));
+  out.window_last_frame = s - ScaleFrameCount(options.leg_lift_before_first_step, fps, ref, 0);
+  if (options.leg_lift_after_release_max >= 0) {
+    out.window_last_frame =
+        std::min(out.window_last_frame,
+                 release_frame + ScaleFrameCount(options.leg_lift_after_release_max, fps, ref, 0));
+  }
 
   auto y_at = [&](int frame) -> std::optional<double> {
     const int i = SeriesIndex(batter, frame);

@@ -57,10 +57,14 @@ enum class FirstStepMethod {
   kDisplacementOnset,
 };
 
-// Parameters of the batter's event detectors. Defaults are the paper's and its
-// authors' code (threshold 4 px/frame lowered by 0.3 down to 0.4, windows
-// r - 20, s - 10, l - 10, foot down within 10 frames, first step in
-// [r + 10, r + 50]), frame counts at 30 fps.
+// Parameters of the batter's event detectors, frame counts at 30 fps. The
+// paper's numbers are kept where it gives them (threshold 4 px/frame lowered
+// by 0.3 down to 0.4, windows r - 20, s - 10, l - 10, foot down within 10
+// frames, first step in [r + 10, r + 50]); two defaults are not the paper's:
+// the first step by displacement onset (the paper: the gradient threshold)
+// and the leg-lift window's cap at r + 7 frames (the paper: none).
+// scenes/profiles/paper.json selects the paper's; docs/cli.md lists every
+// deviation and what it gains.
 struct BatterEventsOptions {
   // --- first step ---
   FirstStepMethod first_step_method = FirstStepMethod::kDisplacementOnset;
@@ -132,7 +136,8 @@ struct BatterEventsOptions {
   int leg_lift_before_release = 20;
   int leg_lift_before_first_step = 10;
   int first_step_default_after_release = 30;
-  // The window also ends at r + leg_lift_after_release_max (>= 0): the lift
+  // The window also ends at r + leg_lift_after_release_max (>= 0; -1: no
+  // cap, the paper's window): the lift
   // comes before the swing, which starts about 0.22-0.3 s after the release
   // (a 0.4-0.5 s flight less a ~0.15 s swing), while s - 10 is r + 0.4 s or
   // later (r + 0.67 s without a first step): without the cap the window

@@ -364,6 +364,14 @@ TEST(BatterLegLift, WindowEndsBeforeTheSwing) {
   ASSERT_TRUE(l);
   EXPECT_EQ(l->window_last_frame, 110);
   EXPECT_EQ(l->leg_lift_frame, 107);
+  // -1 is no cap at all: the paper's window [r - 20, s - 10] with s = r + 30.
+  uncapped.leg_lift_after_release_max = -1;
+  l = DetectBatterLegLift(s, 90, std::nullopt, uncapped);
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->window_first_frame, 70);
+  EXPECT_EQ(l->window_last_frame, 110);
+  uncapped.leg_lift_after_release_max = -2;
+  EXPECT_THROW(uncapped.Check(), InputError);
 }
 
 TEST(BatterLegLift, MissingJointsAndNoRestFrames) {

@@ -30,9 +30,10 @@ inline FmocOptions DefaultFirstMovementFmocOptions() {
   return o;
 }
 
-// Parameters of the first-movement detector. Defaults are the paper's
-// (b = leg_radius_factor = 1, theta_min_length = 5, theta_max_apart = 10,
-// p = refine_half_window = 10 at 30 fps).
+// Parameters of the first-movement detector. The paper's numbers (b =
+// leg_radius_factor = 1, theta_min_length = 5, theta_max_apart = 10, p =
+// refine_half_window = 10 at 30 fps); one default is not the paper's:
+// follow_rising_leg (the authors keep the window hard).
 struct FirstMovementOptions {
   // How the candidates passed to DetectFirstMovement should be computed (use
   // FirstMovementFmocOptions() to get them at the video's frame rate). The

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "tracker/ball/gbcv_online.h"
 #include "tracker/ball/pitch_track_selection.h"
 #include "tracker/core/cameras_io.h"
 #include "tracker/core/detections_io.h"
@@ -237,7 +238,13 @@ BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string&
   block.timings.fmoc_ms = MsSince(t0);
 
   t0 = Clock::now();
-  const std::vector<BallTrack2d> tracks = TrackAllBallCandidates(candidates, options.gbcv);
+  std::vector<BallTrack2d> tracks;
+  if (options.gbcv.method == GbcvOptions::Method::kOnline) {
+    BallTrack2d online = TrackBallOnline(candidates, options.gbcv);
+    if (!online.points.empty()) tracks.push_back(std::move(online));
+  } else {
+    tracks = TrackAllBallCandidates(candidates, options.gbcv);
+  }
   const PitchTrackChoice pitch = SelectPitchTrack(tracks, cam, options.pitch_selection);
   // The extension searches only along the pitch's own path, so it looks at
   // FMO-C's more permissive path candidates.

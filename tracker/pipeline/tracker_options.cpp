@@ -5,6 +5,7 @@
 #include <set>
 
 #include "tracker/core/json_reader.h"
+#include "tracker/pipeline/tracker_profiles.h"
 
 namespace lego {
 namespace {
@@ -25,6 +26,9 @@ void VisitFields(FmocOptions& o, Visitor& v) {
   v("jitter_frames", o.jitter_frames);
   v("jitter_dilation_px", o.jitter_dilation_px);
   v("min_area_px", o.min_area_px);
+  v.Enum("node_position", o.node_position,
+         {{"centroid", FmocOptions::NodePosition::kCentroid},
+          {"box_centre", FmocOptions::NodePosition::kBoxCentre}});
 }
 
 template <class Visitor>
@@ -46,6 +50,8 @@ void VisitFields(ViewDefaultsOptions& o, Visitor& v) {
 
 template <class Visitor>
 void VisitFields(GbcvOptions& o, Visitor& v) {
+  v.Enum("method", o.method,
+         {{"global", GbcvOptions::Method::kGlobal}, {"online", GbcvOptions::Method::kOnline}});
   v("min_dist_px", o.min_dist_px);
   v("max_dist_px", o.max_dist_px);
   v("slope_weight", o.slope_weight);
@@ -71,6 +77,7 @@ void VisitFields(TrackExtensionOptions& o, Visitor& v) {
 
 template <class Visitor>
 void VisitFields(PitchSelectionOptions& o, Visitor& v) {
+  v("enabled", o.enabled);
   v("max_direction_deviation_deg", o.max_direction_deviation_deg);
   v("max_offset_fraction", o.max_offset_fraction);
   v("along_margin", o.along_margin);
@@ -127,6 +134,7 @@ void VisitFields(LocalizationOptions& o, Visitor& v) {
   v("match_partial_pose", o.match_partial_pose);
   v("reacquire_min_cover", o.reacquire_min_cover);
   v("reacquire_min_growth", o.reacquire_min_growth);
+  v("ties_ambiguous", o.ties_ambiguous);
 }
 
 template <class Visitor>
@@ -139,6 +147,11 @@ template <class Visitor>
 void VisitFields(FirstMovementOptions& o, Visitor& v) {
   v("fmoc_k", o.fmoc.k);
   v("fmoc_min_area_px", o.fmoc.min_area_px);
+  v("fmoc_min_level", o.fmoc.min_level);
+  v("fmoc_jitter_frames", o.fmoc.jitter_frames);
+  v.Enum("fmoc_node_position", o.fmoc.node_position,
+         {{"centroid", FmocOptions::NodePosition::kCentroid},
+          {"box_centre", FmocOptions::NodePosition::kBoxCentre}});
   v("leg_radius_factor", o.leg_radius_factor);
   v("theta_min_length", o.theta_min_length);
   v("theta_max_apart", o.theta_max_apart);
@@ -202,6 +215,7 @@ void VisitFields(BatTrackerOptions& o, Visitor& v) {
   v("reference_height_px", o.reference_height_px);
   v("min_area_bat_lengths_sq", o.min_area_bat_lengths_sq);
   v("motion_base_at_wrists", o.motion_base_at_wrists);
+  v("fmoc_min_level", o.fmoc_min_level);
 }
 
 template <class Visitor>
@@ -347,7 +361,7 @@ void TrackerOptions::CheckForBlock(const std::string& block, double fps) const {
 }
 
 nlohmann::json TrackerOptionsToJson(const TrackerOptions& options) {
-  nlohmann::json out = {{"format", "legotracker.tracker_options/1"}};
+  nlohmann::json out = {{"format", "legotracker.tracker_options/1"}, {"profile", options.profile}};
   TrackerOptions copy = options;
   JsonWriterVisitor writer(&out);
   VisitSections(copy, writer);
@@ -359,8 +373,13 @@ TrackerOptions TrackerOptionsFromJson(const nlohmann::json& doc, const std::stri
   const JsonView root(doc, file);
   if (!doc.is_object()) root.Fail("", "expected a JSON object of tracker options");
   if (root.Has("format")) root.RequireFormat("legotracker.tracker_options/1");
+  if (root.Has("profile")) {
+    const std::string name = root.String("profile");
+    if (name != defaults.profile) defaults = TrackerProfileOptions(name, root.Where("profile"));
+  }
   JsonReaderVisitor reader(root);
   reader.Allow("format");
+  reader.Allow("profile");
   VisitSections(defaults, reader);
   reader.RejectUnknownKeys();
   return defaults;

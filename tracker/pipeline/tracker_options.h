@@ -28,6 +28,10 @@ struct ReleaseOptions {
 // Every setting of the tracker; one JSON file holds them all, so a tuned
 // setting is a file ("legotracker.tracker_options/1"; every key optional).
 struct TrackerOptions {
+  // The profile these options start from (tracker/pipeline/tracker_profiles.h):
+  // "default" or "paper". A document's "profile" key naming another profile
+  // resets every option to that profile before its other keys apply.
+  std::string profile = "default";
   FmocOptions fmoc;
   GbcvOptions gbcv;
   PitchSelectionOptions pitch_selection;
@@ -48,8 +52,11 @@ struct TrackerOptions {
 };
 
 nlohmann::json TrackerOptionsToJson(const TrackerOptions& options);
-// Reads any subset of the keys over the defaults. An unknown key, a wrong type
-// or a broken constraint throws InputError naming `file` and the JSON path.
+// Reads any subset of the keys over the defaults. A "profile" key naming a
+// profile other than defaults.profile starts from that profile instead (so
+// {"profile": "paper", "gbcv": {...}} is the paper's method with one change).
+// An unknown key or profile, a wrong type or a broken constraint throws
+// InputError naming `file` and the JSON path.
 TrackerOptions TrackerOptionsFromJson(const nlohmann::json& doc, const std::string& file,
                                       TrackerOptions defaults = {});
 TrackerOptions ReadTrackerOptionsFile(const std::string& path, TrackerOptions defaults = {});

@@ -1,5 +1,9 @@
 #include "tracker/pipeline/tracker_options_source.h"
 
+#include <spdlog/spdlog.h>
+
+#include "tracker/pipeline/tracker_profiles.h"
+
 namespace lego {
 
 TrackerOptionsSource TrackerOptionsSource::Fixed(const TrackerOptions& options) {
@@ -19,8 +23,17 @@ TrackerOptionsSource& TrackerOptionsSource::Overlay(nlohmann::json doc, std::str
 namespace {
 
 TrackerOptions WithOverlays(TrackerOptions options,
-                            const std::vector<TrackerOptionsOverlay>& overlays) {
+                            const std::vector<TrackerOptionsOverlay>& overlays, bool keep_profile) {
   for (const TrackerOptionsOverlay& overlay : overlays) {
+    if (keep_profile && overlay.doc.is_object() && overlay.doc.contains("profile") &&
+        overlay.doc["profile"] != options.profile) {
+      nlohmann::json doc = overlay.doc;
+      spdlog::warn("{}: \"profile\": {} ignored: --tracker-profile {} wins", overlay.where,
+                   doc["profile"].dump(), options.profile);
+      doc.erase("profile");
+      options = TrackerOptionsFromJson(doc, overlay.where, options);
+      continue;
+    }
     options = TrackerOptionsFromJson(overlay.doc, overlay.where, options);
   }
   return options;
@@ -31,15 +44,21 @@ TrackerOptions WithOverlays(TrackerOptions options,
 TrackerOptions TrackerOptionsSource::Resolve(const Camera* camera,
                                              std::optional<ViewBallThresholds>* derived) const {
   if (derived) derived->reset();
-  const TrackerOptions given = WithOverlays(base, overlays);
+  const TrackerOptions start =
+      profile ? TrackerProfileOptions(*profile, "--tracker-profile") : base;
+  const bool keep_profile = profile.has_value();
+  const TrackerOptions given = WithOverlays(start, overlays, keep_profile);
   if (!derive_from_view || !camera || !given.view_defaults.enabled) return given;
+  // The profile the overlays chose is the layer the derived thresholds
+  // replace values of.
+  TrackerOptions options =
+      given.profile == start.profile ? start : TrackerProfileOptions(given.profile, "profile");
   const std::optional<ViewBallThresholds> thresholds =
       DeriveViewBallThresholds(*camera, given.view_defaults);
   if (!thresholds) return given;
   if (derived) *derived = thresholds;
-  TrackerOptions options = base;
   ApplyViewBallThresholds(*thresholds, &options.fmoc, &options.gbcv);
-  return WithOverlays(options, overlays);
+  return WithOverlays(options, overlays, keep_profile);
 }
 
 nlohmann::json ViewBallThresholdsToJson(const ViewBallThresholds& derived) {

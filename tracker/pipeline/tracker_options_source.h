@@ -1,7 +1,7 @@
 #pragma once
 
 // Where one block's tracker options come from. The layers, lowest first:
-//   1. the plain defaults (`base`);
+//   1. the plain defaults (`base`), or the profile's options (`profile`);
 //   2. for a calibrated block, the camera-aware ball thresholds derived from
 //      its view (tracker/pipeline/view_defaults.h), replacing base's values of
 //      fmoc.k, jitter_frames, min_area_px, min_level and gbcv.min_dist_px,
@@ -29,6 +29,11 @@ struct TrackerOptionsOverlay {
 
 struct TrackerOptionsSource {
   TrackerOptions base;
+  // A profile chosen on the command line (--tracker-profile): base becomes
+  // that profile's options, and a "profile" key in an overlay that names
+  // another one is ignored (a warning says so), so the flag wins over a
+  // scene's or a file's choice while their other keys still apply over it.
+  std::optional<std::string> profile;
   std::vector<TrackerOptionsOverlay> overlays;
   // False: layer 2 is skipped for every block (options used exactly as
   // given, e.g. by tests and benchmarks that fix every threshold).

@@ -91,6 +91,8 @@ void BatTrackerOptions::Check() const {
   require(std::isfinite(min_score) && min_score >= 0 && min_score <= 1, "min_score",
           fmt::format("in [0, 1], got {:f}", min_score));
   require(!bat_category.empty(), "bat_category", "non-empty");
+  require(std::isfinite(fmoc_min_level) && fmoc_min_level >= 0 && fmoc_min_level < 255,
+          "fmoc_min_level", fmt::format("in [0, 255), got {:f}", fmoc_min_level));
   require(!glove_category.empty(), "glove_category", "non-empty");
   require(std::isfinite(max_dist_bat_lengths) && max_dist_bat_lengths > 0, "max_dist_bat_lengths",
           fmt::format("finite and > 0, got {:f}", max_dist_bat_lengths));
@@ -127,6 +129,7 @@ FmocOptions BatFmocOptions(const BatTrackerOptions& options, cv::Size image_size
         fmt::format("must be at least 1x1, got {}x{}", image_size.width, image_size.height));
   }
   FmocOptions out;
+  out.min_level = options.fmoc_min_level;
   const double ratio =
       static_cast<double>(image_size.width) * image_size.height /
       (static_cast<double>(options.reference_width_px) * options.reference_height_px);

@@ -79,6 +79,9 @@ struct BatTrackerOptions {
   // The tip stays the corner opposite the one nearest the wrists. False is
   // the paper's corners for both.
   bool motion_base_at_wrists = true;
+  // FMO-C's floor on its adaptive level for the bat (FmocOptions::min_level,
+  // in [0, 255)); 0 is the authors' (no floor).
+  double fmoc_min_level = 5;
 
   // Throws lego::InputError naming the field and the broken constraint.
   void Check() const;

@@ -101,7 +101,7 @@ LocalizedFrame Decide(const PoseFrame& frame, const PixelBox& previous,
   } else if (!(best_iou > options.theta_min_iou)) {
     out.miss = LocalizationMiss::kBelowMinIou;
     out.iou = best_iou;
-  } else if (ties > 0) {
+  } else if (ties > 0 && options.ties_ambiguous) {
     // Two people equally like the target (e.g. a duplicated entry): the list
     // order would decide, and it carries no identity.
     out.miss = LocalizationMiss::kAmbiguous;

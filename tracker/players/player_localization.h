@@ -100,6 +100,11 @@ struct LocalizationOptions {
   // catcher behind the batter) from being taken for the target.
   double reacquire_min_cover = 0.8;
   double reacquire_min_growth = 2;
+  // Two people with the same, best IoU make the frame ambiguous (missing):
+  // the pose list's order carries no identity (a duplicated entry, two
+  // boxes clipped alike at the image's edge). False takes the first of them
+  // (the authors' code).
+  bool ties_ambiguous = true;
 
   // Throws lego::InputError naming the field and the broken constraint.
   void Check() const;

@@ -319,6 +319,12 @@ TEST(LocalizePlayer, ExactTieIsAmbiguous) {
   EXPECT_TRUE(track.frames[0].Found());
   EXPECT_EQ(track.frames[1].miss, LocalizationMiss::kAmbiguous);
   EXPECT_TRUE(track.frames[2].Found());
+
+  // The authors' rule: the first of the equal candidates.
+  o.ties_ambiguous = false;
+  const LocalizedTrack first = LocalizePlayer(poses, HintFor(b), 0, o);
+  EXPECT_TRUE(first.frames[1].Found());
+  EXPECT_EQ(first.frames[1].person_index, 0);
 }
 
 TEST(LocalizePlayer, PeopleWithoutABoxAreNoCandidates) {
