@@ -103,7 +103,8 @@ std::string FormatAblationTables(const std::vector<AblationResult>& results) {
     out += "\n";
     for (const AblationResult& r : results) {
       out += "| " + r.variant + " |";
-      for (const AblationColumn& c : columns) out += " " + Cell(Find(r.metrics, c.metric, block)) + " |";
+      for (const AblationColumn& c : columns)
+        out += " " + Cell(Find(r.metrics, c.metric, block)) + " |";
       out += " " + Cell(Find(r.metrics, "multi_release_speed_error_mph_mean_abs", "multi_block")) +
              " |\n";
     }

@@ -17,7 +17,7 @@ namespace lego {
 
 struct AblationVariant {
   std::string name;
-  std::string profile = "default";  // tracker/pipeline/tracker_profiles.h
+  std::string profile = "default";                    // tracker/pipeline/tracker_profiles.h
   nlohmann::json options = nlohmann::json::object();  // over the profile
   std::string paper, ours;  // what the paper does, what we do (for the docs' table)
 };

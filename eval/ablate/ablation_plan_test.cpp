@@ -60,7 +60,8 @@ TEST(AblationPlan, BadPlansNameTheFileAndPath) {
 TEST(AblationPlan, TablesHaveOneRowPerVariantAndDashForUnmeasured) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<AblationResult> results = {
-      {"paper", {{"ball_f1", "cam", 0.5}, {"multi_release_speed_error_mph_mean_abs", "multi_block", 2.25}}},
+      {"paper",
+       {{"ball_f1", "cam", 0.5}, {"multi_release_speed_error_mph_mean_abs", "multi_block", 2.25}}},
       {"default", {{"ball_f1", "cam", 0.875}, {"batter_leg_lift_within_share", "cam", nan}}}};
   const std::string t = FormatAblationTables(results);
   EXPECT_NE(t.find("block cam"), std::string::npos);

@@ -80,16 +80,16 @@ Action AddAblateVerb(CLI::App& app) {
       options.threads = common->threads;
       options.decoded_videos = &decoded;
       options.profile = v.profile;
-      options.overlays.push_back({v.options, (plan_file->empty() ? std::string("ablation plan")
-                                                                 : *plan_file) +
-                                                 " variant " + v.name});
+      options.overlays.push_back(
+          {v.options, (plan_file->empty() ? std::string("ablation plan") : *plan_file) +
+                          " variant " + v.name});
       const std::vector<ScoredPlay> plays = ScoreSceneSet(set, options);
       results.push_back({v.name, GateMetricsFromSummary(SummarizeScoredPlays(plays, tolerances))});
-      const double s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      spdlog::info("ablate: variant {}/{} ({}) done, {:.0f} s elapsed, ETA {:.0f} s", i + 1,
-                   plan.variants.size(), v.name, s,
-                   s / static_cast<double>(i + 1) * static_cast<double>(plan.variants.size() - i - 1));
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      spdlog::info(
+          "ablate: variant {}/{} ({}) done, {:.0f} s elapsed, ETA {:.0f} s", i + 1,
+          plan.variants.size(), v.name, s,
+          s / static_cast<double>(i + 1) * static_cast<double>(plan.variants.size() - i - 1));
     }
     const std::string table = FormatAblationTables(results);
     std::printf("%s", table.c_str());

@@ -20,6 +20,7 @@ void PlayTrackingOptions::Check() const {
   joint_filter.Check();
   first_movement.Check();
   batter_events.Check();
+  world_leg_height_options.Check();
   batter_run_view.Check();
   release_from_arm.Check();
   bat.Check();
@@ -81,6 +82,7 @@ PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<P
     const BodyJointSeries batter = ToBodyJointSeries(out.batter->joints);
     std::optional<int> release = ball_release_frame;
     if (!release) release = out.release_from_arm.release_frame;
+    out.batter_window_release_frame = release;
     if (camera)
       out.batter_run_view = BatterRunViewFromCamera(*camera, batter, options.batter_run_view);
     out.batter_events = DetectBatterEvents(batter, release, options.batter_events,
@@ -100,6 +102,35 @@ PlayTrack TrackPlay(const std::vector<cv::Mat>& grey_frames, const std::vector<P
   }
   out.glove = TrackGlove(detections, options.bat);
   return out;
+}
+
+void RefineBatterLegEventsInTheWorld(const std::vector<const Camera*>& cameras,
+                                     const std::vector<const PlayTrackingOptions*>& options,
+                                     const std::vector<PlayTrack*>& plays) {
+  std::vector<PlayerView> views(plays.size());
+  for (size_t b = 0; b < plays.size(); ++b) {
+    if (plays[b] && plays[b]->batter && cameras[b]) {
+      views[b] = {cameras[b], &plays[b]->batter->joints};
+    }
+  }
+  for (size_t b = 0; b < plays.size(); ++b) {
+    PlayTrack* play = plays[b];
+    if (!play || !play->batter || !cameras[b] || !options[b]->world_leg_height) continue;
+    if (!play->batter_window_release_frame) continue;
+    const std::optional<BodyJointSeries> heights =
+        WorldLegHeightSeries(views, b, options[b]->world_leg_height_options);
+    if (!heights) continue;
+    BatterEventsOptions events = options[b]->batter_events;
+    events.leg_height = LegHeight::kMeanOfBothLegs;  // the mean height of knees and ankles
+    const std::optional<int> first_step =
+        play->batter_events.first_step ? std::optional<int>(play->batter_events.first_step->frame)
+                                       : std::nullopt;
+    const std::optional<BatterLegLift> lift =
+        DetectBatterLegLift(*heights, *play->batter_window_release_frame, first_step, events);
+    if (!lift) continue;
+    play->batter_events.leg_lift = lift;
+    play->batter_leg_height = "world";
+  }
 }
 
 }  // namespace lego

@@ -16,6 +16,7 @@
 #include "tracker/events/batter_events.h"
 #include "tracker/events/first_movement.h"
 #include "tracker/events/release_from_arm.h"
+#include "tracker/pipeline/world_leg_height.h"
 #include "tracker/players/bat_tracker.h"
 #include "tracker/players/batter_run_view.h"
 #include "tracker/players/body_joint_series.h"
@@ -32,6 +33,12 @@ struct PlayTrackingOptions {
   BatterRunViewOptions batter_run_view;
   ReleaseFromArmOptions release_from_arm;
   BatTrackerOptions bat;
+  // With two or more calibrated blocks that see the batter, his leg lift and
+  // foot down are found in his triangulated leg height (world_leg_height.h)
+  // instead of image y (RefineBatterLegEventsInTheWorld). False: image y in
+  // every block (the paper).
+  bool world_leg_height = true;
+  WorldLegHeightOptions world_leg_height_options;
   void Check() const;
 };
 
@@ -56,10 +63,25 @@ struct PlayTrack {
   // be measured): the first step is then measured along it.
   std::optional<BatterRunView> batter_run_view;
   ReleaseFromArm release_from_arm;
+  // The release frame the batter's event windows were anchored at.
+  std::optional<int> batter_window_release_frame;
+  // How the leg lift and foot down were measured: "image" (image y of knees
+  // and ankles, the paper) or "world" (their triangulated height).
+  std::string batter_leg_height = "image";
   BatTrack bat;
   std::vector<GloveObservation> glove;
   PlayTrackingTimings timings;
 };
+
+// For every block whose batter was tracked, with options.world_leg_height on
+// and a world leg height series from the other calibrated blocks
+// (WorldLegHeightSeries): the leg lift and foot down found again in that
+// series (DetectBatterLegLift, its windows as before), and
+// batter_leg_height set to "world". `plays[b]` may be null (no players);
+// `cameras[b]` null (uncalibrated). Blocks left as they were otherwise.
+void RefineBatterLegEventsInTheWorld(const std::vector<const Camera*>& cameras,
+                                     const std::vector<const PlayTrackingOptions*>& options,
+                                     const std::vector<PlayTrack*>& plays);
 
 // The joints of a trajectory as the event detectors take them.
 BodyJointSeries ToBodyJointSeries(const JointTrajectory& joints);

@@ -454,6 +454,13 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptionsSource& 
                  &result.blocks[b]);
     block_frames[b] = {};
   }
+  std::vector<const PlayTrackingOptions*> play_options;
+  std::vector<PlayTrack*> plays;
+  for (size_t b = 0; b < result.blocks.size(); ++b) {
+    play_options.push_back(&prepared.options[b].players);
+    plays.push_back(result.blocks[b].players ? &*result.blocks[b].players : nullptr);
+  }
+  RefineBatterLegEventsInTheWorld(prepared.cameras, play_options, plays);
   return result;
 }
 

@@ -67,6 +67,7 @@ nlohmann::json PlayTrackToJson(const PlayTrack& t) {
       {"pitcher_first_movement_run_start", OptFrame(t.first_movement.run_first_frame)},
       {EventName(Event::kBatterLegLift), OptFrame(leg_lift)},
       {EventName(Event::kBatterFootDown), OptFrame(foot_down)},
+      {"batter_leg_height", t.batter_leg_height},
       {EventName(Event::kBatterFirstStep), OptFrame(first_step)},
       {EventName(Event::kBallReleaseFromArm), OptFrame(t.release_from_arm.release_frame)}};
   if (t.release_from_arm.throwing_arm) {
@@ -181,6 +182,7 @@ PlayTrack PlayTrackFromJson(const JsonView& v) {
     lift.foot_down_frame = ReadOptFrame(e, EventName(Event::kBatterFootDown));
     t.batter_events.leg_lift = lift;
   }
+  t.batter_leg_height = e.String("batter_leg_height", "image");
   if (const auto fs = ReadOptFrame(e, EventName(Event::kBatterFirstStep))) {
     BatterFirstStep step;
     step.frame = *fs;

@@ -218,6 +218,14 @@ void VisitFields(BatTrackerOptions& o, Visitor& v) {
   v("fmoc_min_level", o.fmoc_min_level);
 }
 
+// The world leg height section: the switch lives in PlayTrackingOptions.
+template <class Visitor>
+void VisitFields(PlayTrackingOptions& o, Visitor& v) {
+  v("enabled", o.world_leg_height);
+  v("min_ray_angle_deg", o.world_leg_height_options.min_ray_angle_deg);
+  v("min_valid_share", o.world_leg_height_options.min_valid_share);
+}
+
 template <class Visitor>
 void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("fmoc", o.fmoc);
@@ -234,6 +242,7 @@ void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("batter_run_view", o.players.batter_run_view);
   v.Section("release_from_arm", o.players.release_from_arm);
   v.Section("bat", o.players.bat);
+  v.Section("world_leg_height", o.players);
   v.Section("view_defaults", o.view_defaults);
 }
 

@@ -43,8 +43,8 @@ TEST(TrackerProfiles, PaperJointFilterIsMinus3dBAtTheAuthorsCutoff) {
     std::vector<double> x(n);
     for (int i = 0; i < n; ++i) x[i] = std::sin(2 * kPi * authors_cutoff_hz * i / fps);
     const int from = 20 * period, to = n - 20 * period;
-    EXPECT_NEAR(Amplitude(FilterOnce(sos, x), authors_cutoff_hz, fps, from, to),
-                1 / std::sqrt(2.0), 2e-3);
+    EXPECT_NEAR(Amplitude(FilterOnce(sos, x), authors_cutoff_hz, fps, from, to), 1 / std::sqrt(2.0),
+                2e-3);
     EXPECT_NEAR(Amplitude(FilterForwardBackward(sos, x), authors_cutoff_hz, fps, from, to), 0.5,
                 2e-3);
   }
