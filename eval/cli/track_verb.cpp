@@ -108,7 +108,7 @@ Action AddTrackVerb(CLI::App& app) {
   auto common = std::make_shared<CommonOptions>();
   cmd->add_option("videos", *videos, "Video files (MP4 etc.), one per block")->required();
   cmd->add_option("-c,--cameras", *cameras, "Calibration (legotracker.cameras/1)");
-  cmd->add_option("--options", *options_file,
+  cmd->add_option("--options,--tracker-options", *options_file,
                   "Tracker options JSON (legotracker.tracker_options/1); any subset of keys");
   cmd->add_option("-o,--out", *out, "Output track file (required unless --dump-options)");
   auto profile = std::make_shared<std::string>();

@@ -17,8 +17,8 @@ namespace lego {
 
 // Parameters of FMO-C. The defaults follow the paper's authors' code at the
 // ball-speed call site (k = 1, mean + 3 sqrt(std), jitter over 2k + 1 = 3
-// frames, area 20) except for the floor min_level = 5 (the authors': none)
-// and centroids as positions (the authors': box centres). With a calibrated
+// frames, area 20, box centres as positions) except for the floor
+// min_level = 5 (the authors': none). With a calibrated
 // camera `track` replaces k, jitter_frames, min_area_px and min_level by
 // values derived from the view (tracker/pipeline/view_defaults.h).
 struct FmocOptions {
@@ -94,7 +94,11 @@ struct FmocOptions {
   // the box centre moves with the outermost pixels, so one noise pixel at an
   // end shifts it by half a pixel.
   enum class NodePosition { kCentroid, kBoxCentre };
-  NodePosition node_position = NodePosition::kCentroid;
+  // The box centre is the default (the authors'): on 20 fresh plays at 30
+  // and 120 fps it gave a ball F1 and a 3D speed error as good or better
+  // than the centroid from both default blocks (docs/cli.md, "The paper
+  // profile").
+  NodePosition node_position = NodePosition::kBoxCentre;
 
   // Throws lego::InputError naming the field and the broken constraint.
   void Check() const;

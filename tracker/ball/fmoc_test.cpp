@@ -138,6 +138,7 @@ TEST(Fmoc, NodePositionIsTheCentroidOrTheBoxCentre) {
   FmocOptions o;
   o.min_area_px = 19;
   o.jitter_frames = 0;
+  o.node_position = FmocOptions::NodePosition::kCentroid;
   auto result = DetectMotionCandidates(clip, o);
   ASSERT_EQ(result[1].size(), 1u);
   EXPECT_NEAR(result[1][0].centroid.x(), 235.0 / 19, 1e-9);

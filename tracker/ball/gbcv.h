@@ -36,9 +36,11 @@ struct GbcvOptions {
   // work, but loses a ball that is slow in the image (e.g. flying toward the
   // camera).
   double min_dist_px = 10;
-  // ... and at most max_dist_px apart (> min_dist_px): the ball's maximum image
-  // speed. Bounds the work on cluttered frames; too small loses a fast ball.
-  double max_dist_px = 200;
+  // ... and at most max_dist_px apart (> min_dist_px, finite): the ball's
+  // maximum image speed. Bounds the work on cluttered frames; too small loses
+  // a fast ball. The default 1e6 px is no maximum (the paper's): on the
+  // ablation plays a 200 px bound changed no score.
+  double max_dist_px = 1e6;
   // a1 >= 0: weight of S_slopes = 1 - |u1 - u2| / 2 (u = unit step directions),
   // 1 for equal directions, 0 for opposite ones.
   double slope_weight = 1;

@@ -32,8 +32,7 @@ inline FmocOptions DefaultFirstMovementFmocOptions() {
 
 // Parameters of the first-movement detector. The paper's numbers (b =
 // leg_radius_factor = 1, theta_min_length = 5, theta_max_apart = 10, p =
-// refine_half_window = 10 at 30 fps); one default is not the paper's:
-// follow_rising_leg (the authors keep the window hard).
+// refine_half_window = 10 at 30 fps, a hard refinement window).
 struct FirstMovementOptions {
   // How the candidates passed to DetectFirstMovement should be computed (use
   // FirstMovementFmocOptions() to get them at the video's frame rate). The
@@ -72,7 +71,8 @@ struct FirstMovementOptions {
   // frames beyond that edge until the highest leg lies inside, so the result
   // is the leg's peak the paper's refinement means. False keeps the window
   // hard (the authors' code).
-  bool follow_rising_leg = true;
+  // Default false (the paper's): on the ablation plays it changed no score.
+  bool follow_rising_leg = false;
   // peak_fit_half_window >= 0: when > 0, the refined frame is the vertex of
   // the least-squares parabola through the leg heights of the frames within
   // this many frames of the highest one (rounded; kept only when the parabola

@@ -223,18 +223,20 @@ TEST(FirstMovement, FollowsALegStillRisingAtTheWindowEdge) {
   const BodyJointSeries pitcher = Pitcher(30, 160, 50, 60);
   Frames frames(160);
   PlantAtLeftKnee(frames, pitcher, Range(50, 54));
-  const FirstMovementResult r = DetectFirstMovement(frames, pitcher, {});
+  FirstMovementOptions follow;
+  follow.follow_rising_leg = true;
+  const FirstMovementResult r = DetectFirstMovement(frames, pitcher, follow);
   ASSERT_TRUE(r.run_first_frame);
   EXPECT_EQ(*r.run_first_frame, 50);
   EXPECT_EQ(r.frame, std::optional<int>(80));
-  FirstMovementOptions hard;
+  FirstMovementOptions hard;  // the default, the paper's
   hard.follow_rising_leg = false;
   EXPECT_EQ(DetectFirstMovement(frames, pitcher, hard).frame, std::optional<int>(60));
   // A run planted late, 95..99: the window [85, 105] starts while the leg is
   // already falling from its peak at 80, so the search follows it back.
   Frames late(160);
   PlantAtLeftKnee(late, pitcher, Range(95, 99));
-  EXPECT_EQ(DetectFirstMovement(late, pitcher, {}).frame, std::optional<int>(80));
+  EXPECT_EQ(DetectFirstMovement(late, pitcher, follow).frame, std::optional<int>(80));
   EXPECT_EQ(DetectFirstMovement(late, pitcher, hard).frame, std::optional<int>(85));
 }
 

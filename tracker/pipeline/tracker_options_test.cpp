@@ -202,8 +202,8 @@ TEST(TrackerOptions, BrokenConstraintIsRejectedNamingTheSection) {
   EXPECT_THAT(msg, HasSubstr("k"));
   EXPECT_THAT(msg, HasSubstr(">= 1"));
   // A constraint between two fields, one from the file and one default
-  // (max_dist_px = 200): min_dist_px must stay below it.
-  const std::string cross = ParseError(R"({"gbcv": {"min_dist_px": 250}})");
+  // (max_dist_px = 1e6): min_dist_px must stay below it.
+  const std::string cross = ParseError(R"({"gbcv": {"min_dist_px": 2e6}})");
   EXPECT_THAT(cross, HasSubstr("opts.json:/gbcv"));
   EXPECT_THAT(cross, HasSubstr("max_dist_px"));
   const std::string release = ParseError(R"({"release": {"fit_points": 2}})");

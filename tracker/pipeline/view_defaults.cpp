@@ -18,7 +18,8 @@ void ViewDefaultsOptions::Check() const {
   require(step_share > 0 && step_share <= 1, "step_share", "in (0, 1]");
   require(std::isfinite(min_dist_ceiling_px) && min_dist_ceiling_px >= 0, "min_dist_ceiling_px",
           "finite and >= 0");
-  require(std::isfinite(max_step_factor) && max_step_factor >= 1, "max_step_factor", ">= 1");
+  require(std::isfinite(max_step_factor) && (max_step_factor == 0 || max_step_factor >= 1),
+          "max_step_factor", "0 (no derived maximum) or >= 1");
   require(std::isfinite(level_at_full_contrast) && level_at_full_contrast >= 0 &&
               level_at_full_contrast < 255,
           "level_at_full_contrast", "in [0, 255)");
@@ -45,8 +46,11 @@ ViewBallThresholds ThresholdsFromBallImage(const BallImageProfile& ball,
       std::min(options.step_share * ball.min_step_px, options.min_dist_ceiling_px);
   const GbcvOptions plain;
   out.gbcv_max_dist_px =
-      std::clamp(options.max_step_factor * ball.max_step_px + ball.max_diameter_px,
-                 out.gbcv_min_dist_px + 1, std::max(plain.max_dist_px, out.gbcv_min_dist_px + 1));
+      options.max_step_factor > 0
+          ? std::clamp(options.max_step_factor * ball.max_step_px + ball.max_diameter_px,
+                       out.gbcv_min_dist_px + 1,
+                       std::max(plain.max_dist_px, out.gbcv_min_dist_px + 1))
+          : std::max(plain.max_dist_px, out.gbcv_min_dist_px + 1);
   return out;
 }
 

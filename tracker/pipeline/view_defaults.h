@@ -51,10 +51,13 @@ struct ViewDefaultsOptions {
   // (toward or away from the camera).
   double step_share = 0.5;
   double min_dist_ceiling_px = 10;
-  // gbcv.max_dist_px = max_step_factor * the fastest pitch's largest step
-  // + the largest diameter, at least min_dist + 1 and at most the plain 200.
-  // >= 1: higher admits accelerating noise; lower loses a fast pitch.
-  double max_step_factor = 2;
+  // When > 0 (then >= 1): gbcv.max_dist_px = max_step_factor * the fastest
+  // pitch's largest step + the largest diameter, at least min_dist + 1 and
+  // at most the plain max_dist_px. Higher admits accelerating noise; lower
+  // loses a fast pitch. 0 (the default, the paper's): no derived maximum,
+  // the plain max_dist_px (none) stays: on the ablation plays a derived 2
+  // changed no score at 30 or 120 fps (docs/cli.md, "The paper profile").
+  double max_step_factor = 0;
   // fmoc.min_level = level_at_full_contrast * the fastest pitch's contrast
   // share d / (d + streak), within [min_level_floor, level_at_full_contrast]:
   // a sharp ball affords a high floor against noise, a streaked ball, whose

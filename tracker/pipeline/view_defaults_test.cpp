@@ -25,8 +25,15 @@ BallImageProfile HandWorkedBall() {
   return b;
 }
 
+// The derived maximum step with max_step_factor 2 (0, the default, derives none).
+ViewDefaultsOptions WithMaxStep() {
+  ViewDefaultsOptions o;
+  o.max_step_factor = 2;
+  return o;
+}
+
 TEST(ThresholdsFromBallImage, HandWorkedExample) {
-  const ViewBallThresholds t = ThresholdsFromBallImage(HandWorkedBall(), {});
+  const ViewBallThresholds t = ThresholdsFromBallImage(HandWorkedBall(), WithMaxStep());
   // k: 0.75 / 0.4 = 1.875 -> 2 frames; with k > 1 no jitter suppression.
   EXPECT_EQ(t.fmoc_k, 2);
   EXPECT_EQ(t.fmoc_jitter_frames, 0);
@@ -37,6 +44,9 @@ TEST(ThresholdsFromBallImage, HandWorkedExample) {
   // Steps: 0.5 * 2 and 2 * 20 + 5.
   EXPECT_DOUBLE_EQ(t.gbcv_min_dist_px, 1.0);
   EXPECT_DOUBLE_EQ(t.gbcv_max_dist_px, 45.0);
+  // By default no maximum is derived: the plain (none) stays.
+  EXPECT_DOUBLE_EQ(ThresholdsFromBallImage(HandWorkedBall(), {}).gbcv_max_dist_px,
+                   GbcvOptions{}.max_dist_px);
 }
 
 TEST(ThresholdsFromBallImage, BoundsHold) {
@@ -65,7 +75,7 @@ TEST(ThresholdsFromBallImage, BoundsHold) {
 }
 
 TEST(ThresholdsFromBallImage, AppliesToTheirOptions) {
-  const ViewBallThresholds t = ThresholdsFromBallImage(HandWorkedBall(), {});
+  const ViewBallThresholds t = ThresholdsFromBallImage(HandWorkedBall(), WithMaxStep());
   FmocOptions fmoc;
   GbcvOptions gbcv;
   const GbcvOptions plain;

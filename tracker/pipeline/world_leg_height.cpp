@@ -22,10 +22,9 @@ void WorldLegHeightOptions::Check() const {
 
 namespace {
 
-constexpr int kLegSlots[] = {BodyJointSlot(CocoJoint::kLeftKnee),
-                             BodyJointSlot(CocoJoint::kRightKnee),
-                             BodyJointSlot(CocoJoint::kLeftAnkle),
-                             BodyJointSlot(CocoJoint::kRightAnkle)};
+constexpr int kLegSlots[] = {
+    BodyJointSlot(CocoJoint::kLeftKnee), BodyJointSlot(CocoJoint::kRightKnee),
+    BodyJointSlot(CocoJoint::kLeftAnkle), BodyJointSlot(CocoJoint::kRightAnkle)};
 
 // Mid-exposure of a pixel's row in frame `frame`.
 double PixelTime(const Camera& cam, int frame, const Eigen::Vector2d& px) {

@@ -21,11 +21,13 @@ constexpr int kRAnkle = BodyJointSlot(CocoJoint::kRightAnkle);
 // peak at frame 40 (frames 30-40 up, sin^2), then strides 0.6 m toward the
 // mound (+y) and back down to the ground over frames 40-50, and stays.
 Eigen::Vector3d LegJoint(int slot, int frame) {
-  const double up = frame < 30 ? 0 : frame <= 40 ? std::pow(std::sin(kPi / 2 * (frame - 30) / 10.0), 2)
-                                 : frame <= 50   ? std::pow(std::cos(kPi / 2 * (frame - 40) / 10.0), 2)
-                                                 : 0;
-  const double forward =
-      frame <= 40 ? 0 : frame <= 50 ? 0.6 * std::pow(std::sin(kPi / 2 * (frame - 40) / 10.0), 2) : 0.6;
+  const double up = frame < 30    ? 0
+                    : frame <= 40 ? std::pow(std::sin(kPi / 2 * (frame - 30) / 10.0), 2)
+                    : frame <= 50 ? std::pow(std::cos(kPi / 2 * (frame - 40) / 10.0), 2)
+                                  : 0;
+  const double forward = frame <= 40   ? 0
+                         : frame <= 50 ? 0.6 * std::pow(std::sin(kPi / 2 * (frame - 40) / 10.0), 2)
+                                       : 0.6;
   switch (slot) {
     case kRAnkle:
       return {-0.8, -0.2, 0.08};

@@ -20,9 +20,12 @@
 
 namespace lego {
 
-// Parameters of bat and glove tracking. Defaults are the authors' code (score
-// 0.6, theta_max_dist 2 bat lengths, merge gap 0.05 theta_max_dist = 0.1 bat
-// lengths, FMO-C with k = 1 and min area 1000 px).
+// Parameters of bat and glove tracking. The authors' numbers (score 0.6,
+// theta_max_dist 2 bat lengths, merge gap 0.05 theta_max_dist = 0.1 bat
+// lengths, FMO-C with k = 1 and min area 1000 px) except three defaults:
+// the FMO-C area by the squared bat length (min_area_bat_lengths_sq), the
+// motion region's base at the wrists (motion_base_at_wrists) and FMO-C's
+// level floor (fmoc_min_level); scenes/profiles/paper.json turns them back.
 struct BatTrackerOptions {
   // Detections scoring at least this (in [0, 1]) are used, bat and glove alike.
   // Lower starts tracking earlier but may start on a false bat (another

@@ -22,9 +22,12 @@
 
 namespace lego {
 
-// Parameters of the localization. Defaults: the paper's thresholds; the ROI
-// padding follows the authors' code (half the box width on every side) but
-// scales with the larger side of the torso-leg box.
+// Parameters of the localization. The paper's IoU thresholds; the rest are
+// this project's defaults: the ROI padding scales with the torso-leg box
+// (half its larger side; the paper pads by a fixed a, 30 px in its authors'
+// setting), and the aspect widening, partial-pose reference, second match,
+// re-acquisition and tie rules below (scenes/profiles/paper.json turns them
+// off; docs/cli.md, "The paper profile", shows what each gains).
 struct LocalizationOptions {
   // A person is the target only when its IoU with the previous target box is
   // > theta_min_iou (in [0, 1)). Lower follows faster motion and survives
@@ -48,8 +51,10 @@ struct LocalizationOptions {
   // previous box. roi_min_padding_px >= 0 keeps the ROI usable for tiny,
   // distant players (the authors used 30 px at their resolution; 0 keeps the
   // ROI resolution independent).
-  double roi_padding_fraction = 0.5;
-  double roi_min_padding_px = 0;
+  // The defaults are the paper's (its authors' a = 30 px): on the ablation
+  // plays half the box size changed no score.
+  double roi_padding_fraction = 0;
+  double roi_min_padding_px = 30;
 
   // Before any IoU is taken, a box narrower than iou_min_aspect times its
   // height is widened about its centre to that width (in [0, 1]; 0 keeps the
@@ -98,13 +103,16 @@ struct LocalizationOptions {
   // instead; two such people make the frame ambiguous. The growth condition
   // keeps a same-sized neighbour who merely overlaps the last box (the
   // catcher behind the batter) from being taken for the target.
-  double reacquire_min_cover = 0.8;
+  // Off by default (0, the paper's): on the ablation plays it changed no
+  // score; 0.8 re-acquires a player who steps into view from the edge.
+  double reacquire_min_cover = 0;
   double reacquire_min_growth = 2;
   // Two people with the same, best IoU make the frame ambiguous (missing):
   // the pose list's order carries no identity (a duplicated entry, two
   // boxes clipped alike at the image's edge). False takes the first of them
   // (the authors' code).
-  bool ties_ambiguous = true;
+  // Default false: on the ablation plays ties changed no score.
+  bool ties_ambiguous = false;
 
   // Throws lego::InputError naming the field and the broken constraint.
   void Check() const;

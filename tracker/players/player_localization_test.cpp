@@ -273,7 +273,9 @@ TEST(LocalizePlayer, HintPicksItsPersonAndTracksBackward) {
   }
   const LocalizedTrack track = LocalizePlayer(poses, HintFor(right), 5);
   EXPECT_FALSE(track.frames[5].Found());
-  EXPECT_EQ(track.frames[5].miss, LocalizationMiss::kBelowMinIou);  // the left one: IoU 0
+  // The left one's centre (x 130) lies outside the hint padded by 30 px
+  // ([145, 265]).
+  EXPECT_EQ(track.frames[5].miss, LocalizationMiss::kNoPersonInRoi);
   for (int n = 0; n < 10; ++n) {
     if (n == 5) continue;
     SCOPED_TRACE(n);
@@ -298,6 +300,7 @@ TEST(LocalizePlayer, RoiRestrictsCandidates) {
   EXPECT_NEAR(wide.frames[1].iou, 3750.0 / 14250.0, 1e-12);
   LocalizationOptions tight;
   tight.roi_padding_fraction = 0;  // only centres inside the previous box
+  tight.roi_min_padding_px = 0;
   const LocalizedTrack narrow = LocalizePlayer(poses, b0, 0, tight);
   EXPECT_EQ(narrow.frames[1].miss, LocalizationMiss::kNoPersonInRoi);
   tight.roi_min_padding_px = 6;  // ... or up to 6 px outside it
@@ -314,6 +317,7 @@ TEST(LocalizePlayer, ExactTieIsAmbiguous) {
   }
   LocalizationOptions o;
   o.theta_max_iou = 1;  // so only the tie rule applies
+  o.ties_ambiguous = true;
   poses[1].people.push_back(PersonIn(b));
   const LocalizedTrack track = LocalizePlayer(poses, HintFor(b), 0, o);
   EXPECT_TRUE(track.frames[0].Found());
@@ -392,11 +396,13 @@ TEST(LocalizePlayer, ReacquiresATargetThatStepsIntoFullView) {
   EXPECT_LT(IntersectionOverUnion(sliver, {900, 228, 955, 296}), 0.1);
   // Either rule alone finds him: the widened sliver's IoU (see
   // SliverIouIsTakenOnWidenedBoxes), or the re-acquisition.
-  LocalizationOptions reacquire_only;
+  LocalizationOptions both;
+  both.reacquire_min_cover = 0.8;
+  LocalizationOptions reacquire_only = both;
   reacquire_only.iou_min_aspect = 0;
-  LocalizationOptions widen_only;
+  LocalizationOptions widen_only = both;
   widen_only.reacquire_min_cover = 0;
-  for (const LocalizationOptions& o : {LocalizationOptions{}, reacquire_only, widen_only}) {
+  for (const LocalizationOptions& o : {both, reacquire_only, widen_only}) {
     const LocalizedTrack t = LocalizePlayer(EdgeScene(false), sliver, 0, o);
     for (int n = 0; n < 10; ++n) {
       SCOPED_TRACE(n);
@@ -571,6 +577,8 @@ TEST(LocalizePlayer, HisUpperHalfIsNotTheNextReference) {
   }
   LocalizationOptions kept;  // the default keep_reference_height
   kept.reacquire_min_cover = 0;
+  kept.roi_padding_fraction = 0.5;  // the ROI this case was worked out with
+  kept.roi_min_padding_px = 0;
   const LocalizedTrack t = LocalizePlayer(poses, box_at(0), 0, kept);
   for (int n = 0; n < 10; ++n) EXPECT_TRUE(t.frames[n].Found()) << n;
   EXPECT_NEAR(t.frames[2].box.Height(), 30, 1e-9);
