@@ -121,7 +121,11 @@ void RefineBatterLegEventsInTheWorld(const std::vector<const Camera*>& cameras,
         WorldLegHeightSeries(views, b, options[b]->world_leg_height_options);
     if (!heights) continue;
     BatterEventsOptions events = options[b]->batter_events;
-    events.leg_height = LegHeight::kMeanOfBothLegs;  // the mean height of knees and ankles
+    // The higher leg's knee-ankle mean: the lifted leg alone. The mean of
+    // all four halves the lift and adds the standing leg's noise: on 40
+    // fresh 120 fps plays it found the lift within 3 frames in 78 % (one
+    // 56 frames off), the higher leg in 85 % (none beyond 6).
+    events.leg_height = LegHeight::kHigherLeg;
     const std::optional<int> first_step =
         play->batter_events.first_step ? std::optional<int>(play->batter_events.first_step->frame)
                                        : std::nullopt;

@@ -76,7 +76,8 @@ struct PlayTrack {
 // For every block whose batter was tracked, with options.world_leg_height on
 // and a world leg height series from the other calibrated blocks
 // (WorldLegHeightSeries): the leg lift and foot down found again in that
-// series (DetectBatterLegLift, its windows as before), and
+// series (DetectBatterLegLift, its windows as before, the higher leg's
+// knee-ankle height), and
 // batter_leg_height set to "world". `plays[b]` may be null (no players);
 // `cameras[b]` null (uncalibrated). Blocks left as they were otherwise.
 void RefineBatterLegEventsInTheWorld(const std::vector<const Camera*>& cameras,

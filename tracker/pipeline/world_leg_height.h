@@ -42,11 +42,11 @@ struct WorldLegHeightOptions {
 // joint's row; another view's pixel linearly interpolated between its two
 // frames around that time, both valid). Returned as a BodyJointSeries of the
 // target's frames whose knee and ankle entries hold (0, -1000 z) with z the
-// world height in metres, so that LegHeight::kMeanOfBothLegs over it is the
-// mean height in millimetres, negated (smaller is higher, as image y); the
-// other joints are invalid. nullopt when fewer than two views have a camera
-// and joints, or fewer than min_valid_share of the target's frames have all
-// four joints. Throws InputError on bad options or target out of range.
+// world height in metres, so that a LegHeight over it (the mean of both
+// legs, the higher leg) is that height in millimetres, negated (smaller is
+// higher, as image y); the other joints are invalid. nullopt when fewer than two views have a
+// camera and joints, or fewer than min_valid_share of the target's frames have all four joints.
+// Throws InputError on bad options or target out of range.
 std::optional<BodyJointSeries> WorldLegHeightSeries(const std::vector<PlayerView>& views,
                                                     size_t target,
                                                     const WorldLegHeightOptions& options = {});

@@ -85,6 +85,12 @@ TEST(WorldLegHeight, TriangulatedHeightIsTheTrueHeightAndFindsTheLift) {
   ASSERT_TRUE(world);
   EXPECT_EQ(world->leg_lift_frame, 40);
   EXPECT_EQ(world->foot_down_frame, 50);
+  BatterEventsOptions higher;
+  higher.leg_height = LegHeight::kHigherLeg;  // the lifted (left) leg alone
+  const auto lifted = DetectBatterLegLift(*series, 50, std::nullopt, higher);
+  ASSERT_TRUE(lifted);
+  EXPECT_EQ(lifted->leg_lift_frame, 40);
+  EXPECT_EQ(lifted->foot_down_frame, 50);
   // Image y from behind the plate takes the stride for the lift: the
   // highest image point is where the foot is farthest toward the mound.
   BodyJointSeries image;
