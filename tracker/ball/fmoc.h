@@ -17,8 +17,8 @@ namespace lego {
 
 // Parameters of FMO-C. The defaults follow the paper's authors' code at the
 // ball-speed call site (k = 1, mean + 3 sqrt(std), jitter over 2k + 1 = 3
-// frames, area 20, box centres as positions) except for the floor
-// min_level = 5 (the authors': none). With a calibrated
+// frames, area 20) except for the floor min_level = 5 (the authors': none)
+// and centroids as positions (the authors': box centres). With a calibrated
 // camera `track` replaces k, jitter_frames, min_area_px and min_level by
 // values derived from the view (tracker/pipeline/view_defaults.h).
 struct FmocOptions {
@@ -94,11 +94,13 @@ struct FmocOptions {
   // the box centre moves with the outermost pixels, so one noise pixel at an
   // end shifts it by half a pixel.
   enum class NodePosition { kCentroid, kBoxCentre };
-  // The box centre is the default (the authors'): on 20 fresh plays at 30
-  // and 120 fps it gave a ball F1 and a 3D speed error as good or better
-  // than the centroid from both default blocks (docs/cli.md, "The paper
-  // profile").
-  NodePosition node_position = NodePosition::kBoxCentre;
+  // The centroid is the default: on 20 fresh plays at 30 and 120 fps the
+  // box centre gave a ball F1 higher by 0.002-0.018 and a 3D speed error
+  // lower by up to 0.02 mph, but a single-camera plane speed error from
+  // behind the plate of 10.2 mph against 5.3 (30 fps) and 12.1 against 8.5
+  // (120 fps), and one more false point from first base at 30 fps (F1 0.923
+  // against 0.960 on the default play; docs/cli.md, "The paper profile").
+  NodePosition node_position = NodePosition::kCentroid;
 
   // Throws lego::InputError naming the field and the broken constraint.
   void Check() const;

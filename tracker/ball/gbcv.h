@@ -38,8 +38,9 @@ struct GbcvOptions {
   double min_dist_px = 10;
   // ... and at most max_dist_px apart (> min_dist_px, finite): the ball's
   // maximum image speed. Bounds the work on cluttered frames; too small loses
-  // a fast ball. The default 1e6 px is no maximum (the paper's): on the
-  // ablation plays a 200 px bound changed no score.
+  // a fast ball. The default 1e6 px is no maximum (the paper's); with a
+  // calibrated camera `track` derives one from the view
+  // (view_defaults.max_step_factor).
   double max_dist_px = 1e6;
   // a1 >= 0: weight of S_slopes = 1 - |u1 - u2| / 2 (u = unit step directions),
   // 1 for equal directions, 0 for opposite ones.

@@ -54,10 +54,11 @@ struct ViewDefaultsOptions {
   // When > 0 (then >= 1): gbcv.max_dist_px = max_step_factor * the fastest
   // pitch's largest step + the largest diameter, at least min_dist + 1 and
   // at most the plain max_dist_px. Higher admits accelerating noise; lower
-  // loses a fast pitch. 0 (the default, the paper's): no derived maximum,
-  // the plain max_dist_px (none) stays: on the ablation plays a derived 2
-  // changed no score at 30 or 120 fps (docs/cli.md, "The paper profile").
-  double max_step_factor = 0;
+  // loses a fast pitch. 0: no derived maximum, the plain max_dist_px (none,
+  // the paper's) stays. On the ablation plays 2 and 0 score the same; on
+  // the CI set's centre-field block (640x360, 30 fps) 0 lets clutter steps
+  // into the ball's chains and its F1 falls from 0.28 to 0.
+  double max_step_factor = 2;
   // fmoc.min_level = level_at_full_contrast * the fastest pitch's contrast
   // share d / (d + streak), within [min_level_floor, level_at_full_contrast]:
   // a sharp ball affords a high floor against noise, a streaked ball, whose

@@ -44,8 +44,10 @@ TEST(ThresholdsFromBallImage, HandWorkedExample) {
   // Steps: 0.5 * 2 and 2 * 20 + 5.
   EXPECT_DOUBLE_EQ(t.gbcv_min_dist_px, 1.0);
   EXPECT_DOUBLE_EQ(t.gbcv_max_dist_px, 45.0);
-  // By default no maximum is derived: the plain (none) stays.
-  EXPECT_DOUBLE_EQ(ThresholdsFromBallImage(HandWorkedBall(), {}).gbcv_max_dist_px,
+  // With max_step_factor 0 no maximum is derived: the plain (none) stays.
+  ViewDefaultsOptions none;
+  none.max_step_factor = 0;
+  EXPECT_DOUBLE_EQ(ThresholdsFromBallImage(HandWorkedBall(), none).gbcv_max_dist_px,
                    GbcvOptions{}.max_dist_px);
 }
 
@@ -61,8 +63,8 @@ TEST(ThresholdsFromBallImage, BoundsHold) {
   EXPECT_EQ(t.fmoc_jitter_frames, FmocOptions{}.jitter_frames);
   EXPECT_EQ(t.fmoc_min_area_px, ViewDefaultsOptions{}.min_area_ceiling_px);
   EXPECT_DOUBLE_EQ(t.fmoc_min_level, 15.0);
-  EXPECT_DOUBLE_EQ(t.gbcv_min_dist_px, 10.0);                       // the paper's ceiling
-  EXPECT_DOUBLE_EQ(t.gbcv_max_dist_px, GbcvOptions{}.max_dist_px);  // 2 * 150 + 5 capped
+  EXPECT_DOUBLE_EQ(t.gbcv_min_dist_px, 10.0);   // the paper's ceiling
+  EXPECT_DOUBLE_EQ(t.gbcv_max_dist_px, 305.0);  // 2 * 150 + 5, below the plain 1e6
 
   BallImageProfile tiny = HandWorkedBall();
   tiny.min_footprint_px = 2;        // floor(1) -> the 3 px floor
