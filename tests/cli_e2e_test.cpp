@@ -380,9 +380,9 @@ std::map<std::string, std::string> HelpOptionLines(const std::string& help) {
 TEST(CliHelp, EveryVerbExplainsItself) {
   // The verbs eval/cli/main.cpp registers, listed by hand: the top-level help
   // must list exactly these, so a verb added or dropped fails here.
-  const std::vector<std::string> verbs = {"render", "track",  "score",   "evaluate",
-                                          "run",    "sample", "stats",   "overlay",
-                                          "bench",  "set",    "regress", "tune"};
+  const std::vector<std::string> verbs = {"render",  "track", "score",   "evaluate", "run",
+                                          "sample",  "stats", "overlay", "bench",    "set",
+                                          "regress", "tune",  "ablate"};
   const CommandResult top = RunCli("--help");
   ASSERT_EQ(top.exit_code, 0) << top.output;
   std::set<std::string> listed;
@@ -595,6 +595,46 @@ TEST_F(TinyPlayRender, RealFootageLayoutsWithoutCameraFile) {
   EXPECT_GT(b["play"]["players"]["pitcher"]["found_frames"].get<int>(), 40);
   EXPECT_GT(b["play"]["players"]["batter"]["found_frames"].get<int>(), 40);
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lego
+
+namespace lego {
+namespace {
+
+// --tracker-profile paper: the dumped options are the paper profile's (the
+// authors' online GBCV, no camera-aware derivation), an option file still
+// applies over it, and an unknown profile is bad input naming the flag.
+TEST(CliProfiles, TrackDumpsThePaperProfileAndOptionsStillApplyOverIt) {
+  const std::string video = "/nonexistent/high_home.mp4";  // --dump-options alone reads no video
+  const CommandResult paper = RunCli("track " + video + " --dump-options --tracker-profile paper");
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  const nlohmann::json dumped = nlohmann::json::parse(paper.output.substr(paper.output.find('[')));
+  const nlohmann::json& o = dumped.at(0).at("options");
+  EXPECT_EQ(o.at("profile"), "paper");
+  EXPECT_EQ(o.at("gbcv").at("method"), "online");
+  EXPECT_EQ(o.at("joint_filter").at("cutoff_hz"), 1.5);
+  EXPECT_EQ(o.at("view_defaults").at("enabled"), false);
+
+  const fs::path dir = FreshDir("cli_profiles");
+  const std::string options = (dir / "o.json").string();
+  std::ofstream(options) << R"({"gbcv": {"confidence_threshold": 1.7}})";
+  const CommandResult over =
+      RunCli("track " + video + " --dump-options --tracker-profile paper --options " + options);
+  ASSERT_EQ(over.exit_code, 0) << over.output;
+  const nlohmann::json o2 =
+      nlohmann::json::parse(over.output.substr(over.output.find('['))).at(0).at("options");
+  EXPECT_EQ(o2.at("gbcv").at("method"), "online");
+  EXPECT_EQ(o2.at("gbcv").at("confidence_threshold"), 1.7);
+
+  const CommandResult bad = RunCli("track " + video + " --dump-options --tracker-profile papr");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--tracker-profile"), std::string::npos) << bad.output;
+  // Without --dump-options, --out is required.
+  const CommandResult no_out = RunCli("track " + video);
+  EXPECT_EQ(no_out.exit_code, 2) << no_out.output;
+  EXPECT_NE(no_out.output.find("--out"), std::string::npos) << no_out.output;
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ std::vector<AblationColumn> AblationColumns() {
           {"ball_recall", "ball R"},
           {"ball_f1", "ball F1"},
           {"release_frame_within_share", "release ±1"},
-          {"plane_release_speed_error_mph_mean_abs", "plane mph |e|"},
+          {"plane_release_speed_error_mph_mean_abs", "plane mph err"},
           {"pitcher_right_person", "pitcher right"},
           {"batter_right_person", "batter right"},
           {"first_movement_within_share", "first mvmt"},
@@ -98,7 +98,7 @@ std::string FormatAblationTables(const std::vector<AblationResult>& results) {
   for (const std::string& block : BlocksInOrder(results)) {
     out += fmt::format("block {}\n\n| variant |", block);
     for (const AblationColumn& c : columns) out += " " + c.header + " |";
-    out += " 3D mph |e| |\n|---|";
+    out += " 3D mph err |\n|---|";
     for (size_t i = 0; i <= columns.size(); ++i) out += "---|";
     out += "\n";
     for (const AblationResult& r : results) {

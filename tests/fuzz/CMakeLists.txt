@@ -37,6 +37,18 @@ file(READ ${CMAKE_SOURCE_DIR}/scenes/default.json LEGO_DEFAULT_SCENE_TEXT)
 configure_file(${CMAKE_SOURCE_DIR}/cmake/embedded_default_scene.h.in
                ${CMAKE_BINARY_DIR}/generated/sim/embedded_default_scene.h @ONLY)
 
+# tracker_options.cpp includes the compiled-in tracker profiles, and
+# ablation_plan.cpp the ablation plan.
+foreach(profile default paper)
+  string(TOUPPER ${profile} upper)
+  file(READ ${CMAKE_SOURCE_DIR}/scenes/profiles/${profile}.json LEGO_${upper}_PROFILE_TEXT)
+endforeach()
+configure_file(${CMAKE_SOURCE_DIR}/cmake/embedded_tracker_profiles.h.in
+               ${CMAKE_BINARY_DIR}/generated/tracker/embedded_tracker_profiles.h @ONLY)
+file(READ ${CMAKE_SOURCE_DIR}/scenes/profiles/ablation.json LEGO_ABLATION_PLAN_TEXT)
+configure_file(${CMAKE_SOURCE_DIR}/cmake/embedded_ablation.h.in
+               ${CMAKE_BINARY_DIR}/generated/eval/embedded_ablation.h @ONLY)
+
 # The readers and what they call while parsing, from lego_core, lego_sim,
 # lego_tracker and lego_eval: the option structs' Check() functions live beside
 # the code they configure. Everything else those files define (rendering,
@@ -89,11 +101,16 @@ set(LEGO_FUZZ_READER_SOURCES
     tracker/events/release_from_arm.cpp
     tracker/pipeline/track_result.cpp
     tracker/pipeline/tracker_options.cpp
+    tracker/pipeline/tracker_profiles.cpp
+    tracker/pipeline/world_leg_height.cpp
+    tracker/fit3d/triangulation.cpp
+    tracker/ball/gbcv_online.cpp
     tracker/pipeline/view_defaults.cpp
     tracker/ball/ball_image_model.cpp
     eval/scoring/score_summary.cpp
     eval/regress/regression_gate.cpp
     eval/tune/tune_space.cpp
+    eval/ablate/ablation_plan.cpp
 )
 list(TRANSFORM LEGO_FUZZ_READER_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
 add_library(lego_fuzz_readers STATIC ${LEGO_FUZZ_READER_SOURCES})

@@ -394,6 +394,14 @@ TrackerOptions TrackerOptionsFromJson(const nlohmann::json& doc, const std::stri
   return defaults;
 }
 
+TrackerOptions TrackerProfileOptions(const std::string& name, const std::string& where) {
+  const nlohmann::json doc = TrackerProfileDocument(name, where);
+  TrackerOptions options =
+      TrackerOptionsFromJson(doc, "scenes/profiles/" + name + ".json (compiled in)");
+  options.profile = name;
+  return options;
+}
+
 TrackerOptions ReadTrackerOptionsFile(const std::string& path, TrackerOptions defaults) {
   return TrackerOptionsFromJson(ReadJsonFile(path), path, defaults);
 }

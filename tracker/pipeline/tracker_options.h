@@ -61,4 +61,9 @@ TrackerOptions TrackerOptionsFromJson(const nlohmann::json& doc, const std::stri
                                       TrackerOptions defaults = {});
 TrackerOptions ReadTrackerOptionsFile(const std::string& path, TrackerOptions defaults = {});
 
+// TrackerOptions{} with the profile's document (tracker_profiles.h) over it,
+// `profile` set to the name. Throws InputError naming `where` and the known
+// profiles for an unknown name.
+TrackerOptions TrackerProfileOptions(const std::string& name, const std::string& where);
+
 }  // namespace lego

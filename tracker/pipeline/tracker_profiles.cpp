@@ -22,12 +22,4 @@ nlohmann::json TrackerProfileDocument(const std::string& name, const std::string
   return ParseJsonText(text, "scenes/profiles/" + name + ".json (compiled in)");
 }
 
-TrackerOptions TrackerProfileOptions(const std::string& name, const std::string& where) {
-  const nlohmann::json doc = TrackerProfileDocument(name, where);
-  TrackerOptions options =
-      TrackerOptionsFromJson(doc, "scenes/profiles/" + name + ".json (compiled in)");
-  options.profile = name;
-  return options;
-}
-
 }  // namespace lego

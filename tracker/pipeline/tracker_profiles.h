@@ -20,8 +20,6 @@
 #include <string>
 #include <vector>
 
-#include "tracker/pipeline/tracker_options.h"
-
 namespace lego {
 
 inline constexpr const char* kDefaultTrackerProfile = "default";
@@ -31,10 +29,7 @@ std::vector<std::string> TrackerProfileNames();
 
 // The profile's options document (legotracker.tracker_options/1). Throws
 // InputError naming `where` and the known names for an unknown name.
+// TrackerProfileOptions (tracker_options.h) turns it into options.
 nlohmann::json TrackerProfileDocument(const std::string& name, const std::string& where);
-
-// TrackerOptions{} with the profile's document over it, `profile` set to the
-// name. Throws InputError as TrackerProfileDocument.
-TrackerOptions TrackerProfileOptions(const std::string& name, const std::string& where);
 
 }  // namespace lego
