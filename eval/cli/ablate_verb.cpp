@@ -63,12 +63,8 @@ Action AddAblateVerb(CLI::App& app) {
       }
       plan = chosen;
     }
-    std::map<std::string, EventTolerance> tolerances = DefaultEventTolerances();
-    for (const std::string& t : *tolerance_args) {
-      const auto [name, tolerance] = ParseEventTolerance(t);
-      if (!tolerances.count(name)) throw InputError("--tolerance " + t, "unknown event");
-      tolerances[name] = tolerance;
-    }
+    const std::map<std::string, EventTolerance> tolerances =
+        EventTolerancesFromArgs(*tolerance_args);
     const SceneSet set = LoadSceneSet(*set_file);
     DecodedVideoCache decoded;
     std::vector<AblationResult> results;

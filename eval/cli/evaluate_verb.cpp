@@ -27,16 +27,8 @@ Action AddEvaluateVerb(CLI::App& app) {
                   "e.g. batter_first_step=12 or first_movement=0.067s (a time is turned into\n"
                   "frames by each block's frame rate, so 30 and 120 fps compare on one scale)");
   return [=] {
-    std::map<std::string, EventTolerance> tolerances = DefaultEventTolerances();
-    for (const std::string& t : *tolerance_args) {
-      const auto [name, tolerance] = ParseEventTolerance(t);
-      if (!tolerances.count(name)) {
-        std::string names;
-        for (const auto& [n, unused] : tolerances) names += (names.empty() ? "" : ", ") + n;
-        throw InputError("--tolerance " + t, "expected EVENT one of: " + names);
-      }
-      tolerances[name] = tolerance;
-    }
+    const std::map<std::string, EventTolerance> tolerances =
+        EventTolerancesFromArgs(*tolerance_args);
     const std::vector<std::string> files = FindScoreFiles(*paths);
     std::vector<nlohmann::json> docs;
     // Each play once: the same file reached twice (given twice, or as a file

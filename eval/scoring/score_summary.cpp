@@ -320,6 +320,21 @@ std::map<std::string, EventTolerance> DefaultEventTolerances() {
   return out;
 }
 
+std::map<std::string, EventTolerance> EventTolerancesFromArgs(
+    const std::vector<std::string>& args) {
+  std::map<std::string, EventTolerance> tolerances = DefaultEventTolerances();
+  for (const std::string& arg : args) {
+    const auto [name, tolerance] = ParseEventTolerance(arg);
+    if (!tolerances.count(name)) {
+      std::string names;
+      for (const auto& [n, unused] : tolerances) names += (names.empty() ? "" : ", ") + n;
+      throw InputError("--tolerance " + arg, "expected EVENT one of: " + names);
+    }
+    tolerances[name] = tolerance;
+  }
+  return tolerances;
+}
+
 bool EventTolerance::Within(int error_frames, double fps) const {
   if (!InSeconds()) return std::abs(error_frames) <= frames;
   // The small slack keeps 0.1 s at 30 fps at exactly 3 frames.

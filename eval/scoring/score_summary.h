@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lego {
@@ -95,6 +96,11 @@ struct ScoreSummary {
 // the batter's events +-3
 // (batter_leg_lift, batter_foot_down, batter_first_step).
 std::map<std::string, EventTolerance> DefaultEventTolerances();
+
+// DefaultEventTolerances with each of `args` (ParseEventTolerance, e.g. the
+// repeated --tolerance of evaluate and ablate) over it. Throws InputError
+// naming the argument, and listing the events, for an event not among them.
+std::map<std::string, EventTolerance> EventTolerancesFromArgs(const std::vector<std::string>& args);
 
 // Aggregates `scores` (parsed scores.json documents; `sources[i]` names
 // scores[i] in error messages). Events missing from `tolerances` use 0

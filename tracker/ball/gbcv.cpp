@@ -114,15 +114,10 @@ Nodes CollectNodes(const std::vector<std::vector<MotionCandidate>>& candidates_p
   const int num_frames = static_cast<int>(candidates_per_frame.size());
   Nodes n;
   n.frame_begin.assign(num_frames + 1, 0);
+  CheckCandidateFrames(candidates_per_frame, "TrackAllBallCandidates");
   for (int t = 0; t < num_frames; ++t) {
     n.frame_begin[t] = n.size();
-    for (size_t j = 0; j < candidates_per_frame[t].size(); ++j) {
-      const MotionCandidate& c = candidates_per_frame[t][j];
-      if (c.frame != t) {
-        throw InputError(
-            fmt::format("TrackAllBallCandidates: candidates_per_frame[{}][{}].frame", t, j),
-            fmt::format("must equal its list index {}, got {}", t, c.frame));
-      }
+    for (const MotionCandidate& c : candidates_per_frame[t]) {
       n.nodes.push_back(&c);
       n.node_frame.push_back(t);
     }
@@ -375,6 +370,19 @@ std::vector<BallTrack2d> AssembleAndRank(const Nodes& n, const std::vector<Segme
 }
 
 }  // namespace
+
+void CheckCandidateFrames(const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
+                          const std::string& caller) {
+  for (size_t t = 0; t < candidates_per_frame.size(); ++t) {
+    for (size_t j = 0; j < candidates_per_frame[t].size(); ++j) {
+      const int frame = candidates_per_frame[t][j].frame;
+      if (frame != static_cast<int>(t)) {
+        throw InputError(fmt::format("{}: candidates_per_frame[{}][{}].frame", caller, t, j),
+                         fmt::format("must equal its list index {}, got {}", t, frame));
+      }
+    }
+  }
+}
 
 std::vector<BallTrack2d> TrackAllBallCandidates(
     const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "tracker/ball/fmoc.h"
@@ -129,6 +130,11 @@ bool ContrastSignsConflict(double contrast_a, double contrast_b, const GbcvOptio
 // S_distances(|p1 - p0|, |p2 - p1|). Does not apply the edge distance limits.
 double TripleConfidence(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
                         const Eigen::Vector2d& p2, const GbcvOptions& options);
+
+// Throws lego::InputError("<caller>: candidates_per_frame[t][j].frame", ...)
+// for the first candidate whose frame field is not its list index t.
+void CheckCandidateFrames(const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
+                          const std::string& caller);
 
 // All ball tracks, best first (most points, then highest confidence). No
 // candidate is used by two tracks. candidates_per_frame[t] holds frame t's

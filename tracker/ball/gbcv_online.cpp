@@ -1,11 +1,7 @@
 #include "tracker/ball/gbcv_online.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <set>
-
-#include "tracker/core/input_error.h"
 
 namespace lego {
 namespace {
@@ -130,16 +126,8 @@ OpenSegment BestTriple(const std::vector<std::vector<MotionCandidate>>& cands, i
 BallTrack2d TrackBallOnline(const std::vector<std::vector<MotionCandidate>>& candidates_per_frame,
                             const GbcvOptions& options) {
   options.Check();
+  CheckCandidateFrames(candidates_per_frame, "TrackBallOnline");
   const int num_frames = static_cast<int>(candidates_per_frame.size());
-  for (int t = 0; t < num_frames; ++t) {
-    for (size_t j = 0; j < candidates_per_frame[t].size(); ++j) {
-      if (candidates_per_frame[t][j].frame != t) {
-        throw InputError(fmt::format("TrackBallOnline: candidates_per_frame[{}][{}].frame", t, j),
-                         fmt::format("must equal its list index {}, got {}", t,
-                                     candidates_per_frame[t][j].frame));
-      }
-    }
-  }
   OnlineTrajectory trajectory(options);
   OpenSegment segment;
   for (int t = 2; t < num_frames; ++t) {

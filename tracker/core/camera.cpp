@@ -1,5 +1,6 @@
 #include "tracker/core/camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tracker/core/units.h"
@@ -55,6 +56,11 @@ Ray3d Camera::RayThroughPixel(const Eigen::Vector2d& pixel) const {
 bool Camera::InImage(const Eigen::Vector2d& pixel) const {
   return pixel.x() >= -0.5 && pixel.y() >= -0.5 && pixel.x() < width - 0.5 &&
          pixel.y() < height - 0.5;
+}
+
+double Camera::PixelMidTime(int frame, const Eigen::Vector2d& pixel) const {
+  const double row = std::clamp(pixel.y(), 0.0, double(height - 1));
+  return FrameOpenTime(frame) + rolling_shutter_s * row / height + 0.5 * shutter_s;
 }
 
 int Camera::FrameAtTime(double t) const {

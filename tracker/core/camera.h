@@ -49,6 +49,10 @@ struct Camera {
   // Scene clock: exposure of frame i opens at clock_offset_s + i / fps (row 0).
   double FrameOpenTime(int frame) const { return clock_offset_s + frame / fps; }
   double FrameMidTime(int frame) const { return FrameOpenTime(frame) + 0.5 * shutter_s; }
+  // Scene time at which `pixel` of frame `frame` was exposed: mid-exposure of
+  // its row, which the rolling shutter delays by rolling_shutter_s * row /
+  // height (the row clamped into the image).
+  double PixelMidTime(int frame, const Eigen::Vector2d& pixel) const;
   // Frame whose exposure-open interval [open_i, open_{i+1}) contains time t.
   int FrameAtTime(double t) const;
 

@@ -25,13 +25,6 @@ double MsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// Scene time at which a pixel of frame `frame` was exposed (mid-exposure of
-// its row, which the rolling shutter delays by rolling_shutter_s * row / h).
-double ObservationTime(const Camera& cam, int frame, const Eigen::Vector2d& pixel) {
-  const double row = std::clamp(pixel.y(), 0.0, double(cam.height - 1));
-  return cam.FrameOpenTime(frame) + cam.rolling_shutter_s * row / cam.height + 0.5 * cam.shutter_s;
-}
-
 void CheckVideoMatchesCamera(const std::string& video, const VideoInfo& info, const Camera& cam,
                              const std::string& cameras_file) {
   if (info.width != cam.width || info.height != cam.height) {
@@ -267,7 +260,7 @@ BlockTrack TrackOneBlock(BlockTrack block, const Camera* cam, const std::string&
   if (cam) {
     std::vector<TimedPixel> timed;
     for (const auto& p : block.ball.points) {
-      timed.push_back({ObservationTime(*cam, p.frame, p.pixel), p.pixel});
+      timed.push_back({cam->PixelMidTime(p.frame, p.pixel), p.pixel});
     }
     PlaneSpeedResult plane = EstimatePlaneSpeed(timed, *cam, std::nullopt, options.plane);
     const auto release =
@@ -391,8 +384,7 @@ void FitAcrossBlocks(const std::vector<const Camera*>& block_cameras,
     fit_cameras.push_back(*block_cameras[b]);
     fit_names.push_back(result->blocks[b].name);
     for (const auto& p : result->blocks[b].ball.points) {
-      observations.push_back(
-          {index, ObservationTime(*block_cameras[b], p.frame, p.pixel), p.pixel});
+      observations.push_back({index, block_cameras[b]->PixelMidTime(p.frame, p.pixel), p.pixel});
     }
   }
   if (fit_cameras.size() < 2) return;

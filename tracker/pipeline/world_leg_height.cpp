@@ -26,12 +26,6 @@ constexpr int kLegSlots[] = {
     BodyJointSlot(CocoJoint::kLeftKnee), BodyJointSlot(CocoJoint::kRightKnee),
     BodyJointSlot(CocoJoint::kLeftAnkle), BodyJointSlot(CocoJoint::kRightAnkle)};
 
-// Mid-exposure of a pixel's row in frame `frame`.
-double PixelTime(const Camera& cam, int frame, const Eigen::Vector2d& px) {
-  const double row = std::clamp(px.y(), 0.0, double(cam.height - 1));
-  return cam.FrameOpenTime(frame) + cam.rolling_shutter_s * row / cam.height + 0.5 * cam.shutter_s;
-}
-
 // The joint's pixel in `view` at scene time t, interpolated between the two
 // frames whose mid-exposures (row 0) bracket t; nullopt outside its span or
 // where either is invalid.
@@ -81,7 +75,7 @@ std::optional<BodyJointSeries> WorldLegHeightSeries(const std::vector<PlayerView
     for (int slot : kLegSlots) {
       if (!me.joints->valid[i][slot]) continue;
       const Eigen::Vector2d px = me.joints->px[i][slot];
-      const double t = PixelTime(*me.camera, frame, px);
+      const double t = me.camera->PixelMidTime(frame, px);
       std::vector<Ray3d> rays = {me.camera->RayThroughPixel(px)};
       for (size_t v = 0; v < views.size(); ++v) {
         if (v == target || !usable(views[v])) continue;
