@@ -34,22 +34,13 @@ const std::string kTinyScene = std::string(LEGO_SOURCE_DIR) + "/tests/data/tiny_
 const std::string kDefaultScene = std::string(LEGO_SOURCE_DIR) + "/scenes/default.json";
 
 // Renders, tracks and scores the tiny scene once for every test below.
-class TinySceneRun : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new fs::path(FreshDir("tiny_run"));
-    result_ = new CommandResult(RunCli("run " + kTinyScene + " --out " + dir_->string()));
+class TinySceneRun : public lego::test::CliRunOnce<TinySceneRun> {
+ public:
+  static constexpr const char* kDirName = "tiny_run";
+  static std::string Command(const std::string& out) {
+    return "run " + kTinyScene + " --out " + out;
   }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-    delete result_;
-  }
-  static fs::path* dir_;
-  static CommandResult* result_;
 };
-fs::path* TinySceneRun::dir_ = nullptr;
-CommandResult* TinySceneRun::result_ = nullptr;
 
 TEST_F(TinySceneRun, SucceedsAndWritesEveryOutput) {
   ASSERT_EQ(result_->exit_code, 0) << result_->output;
@@ -490,22 +481,13 @@ const std::string kTinyPlayScene =
     std::string(LEGO_SOURCE_DIR) + "/tests/data/tiny_play_scene.json";
 
 // Renders the tiny play once: one 320x180 block at 30 fps, 2 s, with people.
-class TinyPlayRender : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new fs::path(FreshDir("tiny_play"));
-    result_ = new CommandResult(RunCli("render " + kTinyPlayScene + " --out " + dir_->string()));
+class TinyPlayRender : public lego::test::CliRunOnce<TinyPlayRender> {
+ public:
+  static constexpr const char* kDirName = "tiny_play";
+  static std::string Command(const std::string& out) {
+    return "render " + kTinyPlayScene + " --out " + out;
   }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-    delete result_;
-  }
-  static fs::path* dir_;
-  static CommandResult* result_;
 };
-fs::path* TinyPlayRender::dir_ = nullptr;
-CommandResult* TinyPlayRender::result_ = nullptr;
 
 TEST_F(TinyPlayRender, WritesSimulatedDetectorsAndHintsThatTrackReadsBesideTheVideo) {
   ASSERT_EQ(result_->exit_code, 0) << result_->output;

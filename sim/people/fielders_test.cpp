@@ -5,25 +5,13 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/support/coco_bones.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
 namespace {
 
-const std::vector<std::pair<CocoJoint, CocoJoint>>& Bones() {
-  static const std::vector<std::pair<CocoJoint, CocoJoint>> bones = {
-      {CocoJoint::kRightShoulder, CocoJoint::kRightElbow},
-      {CocoJoint::kRightElbow, CocoJoint::kRightWrist},
-      {CocoJoint::kLeftShoulder, CocoJoint::kLeftElbow},
-      {CocoJoint::kLeftElbow, CocoJoint::kLeftWrist},
-      {CocoJoint::kRightHip, CocoJoint::kRightKnee},
-      {CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
-      {CocoJoint::kLeftHip, CocoJoint::kLeftKnee},
-      {CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle},
-      {CocoJoint::kLeftHip, CocoJoint::kRightHip},
-      {CocoJoint::kLeftShoulder, CocoJoint::kRightShoulder}};
-  return bones;
-}
+using test::RigidCocoBones;
 
 // Checks bone lengths, planted feet and joint speeds over [t0, t1] at 1 ms.
 template <typename Motion>
@@ -32,7 +20,7 @@ void ExpectRigidPlantedAndCalm(const Motion& m, double t0, double t1, double max
   Pose3d prev = ref;
   for (double t = t0 + 1e-3; t < t1; t += 1e-3) {
     const Pose3d p = m.PoseAt(t);
-    for (const auto& [a, b] : Bones()) {
+    for (const auto& [a, b] : RigidCocoBones()) {
       ASSERT_NEAR((p[CocoIndex(a)] - p[CocoIndex(b)]).norm(),
                   (ref[CocoIndex(a)] - ref[CocoIndex(b)]).norm(), 1e-6)
           << t;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/coco_bones.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -28,23 +29,7 @@ PitcherSpec Spec(int id, PitchingPosition pos, Hand hand, const std::string& typ
   return s;
 }
 
-const std::vector<std::pair<CocoJoint, CocoJoint>>& Bones() {
-  static const std::vector<std::pair<CocoJoint, CocoJoint>> bones = {
-      {CocoJoint::kRightShoulder, CocoJoint::kRightElbow},
-      {CocoJoint::kRightElbow, CocoJoint::kRightWrist},
-      {CocoJoint::kLeftShoulder, CocoJoint::kLeftElbow},
-      {CocoJoint::kLeftElbow, CocoJoint::kLeftWrist},
-      {CocoJoint::kRightHip, CocoJoint::kRightKnee},
-      {CocoJoint::kRightKnee, CocoJoint::kRightAnkle},
-      {CocoJoint::kLeftHip, CocoJoint::kLeftKnee},
-      {CocoJoint::kLeftKnee, CocoJoint::kLeftAnkle},
-      {CocoJoint::kLeftHip, CocoJoint::kRightHip},
-      {CocoJoint::kLeftShoulder, CocoJoint::kRightShoulder},
-      {CocoJoint::kNeck, CocoJoint::kNose},
-      {CocoJoint::kNose, CocoJoint::kLeftEye},
-      {CocoJoint::kRightEye, CocoJoint::kRightEar}};
-  return bones;
-}
+using test::RigidCocoBones;
 
 TEST(PitcherStyle, DrawnStylesArePlausibleAndDeterministic) {
   double lo_ext = 9, hi_ext = 0, lo_slot = 99, hi_slot = 0;
@@ -108,7 +93,7 @@ TEST(PitcherDelivery, BoneLengthsConstantEveryMillisecond) {
     const Pose3d ref = d.PoseAt(-1.0);
     for (double t = d.FirstMovementTime() - 0.2; t < d.ReleaseTime() + 1.2; t += 1e-3) {
       const Pose3d p = d.PoseAt(t);
-      for (const auto& [a, b] : Bones()) {
+      for (const auto& [a, b] : RigidCocoBones()) {
         ASSERT_NEAR((p[CocoIndex(a)] - p[CocoIndex(b)]).norm(),
                     (ref[CocoIndex(a)] - ref[CocoIndex(b)]).norm(), 1e-6)
             << "t=" << t << " bone " << CocoIndex(a) << "-" << CocoIndex(b);

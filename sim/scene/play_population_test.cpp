@@ -18,6 +18,7 @@
 #include "sim/scene/play_statistics.h"
 #include "sim/scene/scene.h"
 #include "sim/scene/scene_sampling.h"
+#include "tests/support/coco_bones.h"
 #include "tracker/core/units.h"
 
 namespace lego {
@@ -26,25 +27,7 @@ namespace {
 constexpr int kPlays = 120;
 constexpr double kDt = 2e-3;
 
-// Every rigid pair of COCO joints: the limb bones, the hip and shoulder
-// girdles, and the head points against the neck.
-const std::vector<std::pair<CocoJoint, CocoJoint>>& Bones() {
-  using C = CocoJoint;
-  static const std::vector<std::pair<C, C>> bones = {{C::kLeftShoulder, C::kLeftElbow},
-                                                     {C::kLeftElbow, C::kLeftWrist},
-                                                     {C::kRightShoulder, C::kRightElbow},
-                                                     {C::kRightElbow, C::kRightWrist},
-                                                     {C::kLeftHip, C::kLeftKnee},
-                                                     {C::kLeftKnee, C::kLeftAnkle},
-                                                     {C::kRightHip, C::kRightKnee},
-                                                     {C::kRightKnee, C::kRightAnkle},
-                                                     {C::kLeftHip, C::kRightHip},
-                                                     {C::kLeftShoulder, C::kRightShoulder},
-                                                     {C::kNeck, C::kNose},
-                                                     {C::kNeck, C::kLeftShoulder},
-                                                     {C::kNeck, C::kRightShoulder}};
-  return bones;
-}
+using test::RigidCocoBones;
 
 struct PopulationResult {
   int plays = 0;
@@ -131,7 +114,7 @@ const PopulationResult& Population() {
         const Pose3d rest = prev;
         for (double t = kDt; t < scene.duration_s; t += kDt) {
           const Pose3d p = person.pose_at(t);
-          for (const auto& [a, b] : Bones()) {
+          for (const auto& [a, b] : RigidCocoBones()) {
             r.worst_bone_change_m = std::max(
                 r.worst_bone_change_m, std::abs((p[CocoIndex(a)] - p[CocoIndex(b)]).norm() -
                                                 (rest[CocoIndex(a)] - rest[CocoIndex(b)]).norm()));

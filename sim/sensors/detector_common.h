@@ -8,11 +8,11 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-#include <initializer_list>
 #include <optional>
 #include <pcg_random.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
@@ -66,20 +66,24 @@ inline double BlurFactor(double length_px, double scale_px) {
   return scale_px > 0 ? std::exp(-length_px / scale_px) : 1.0;
 }
 
-// Throws InputError at the member's JSON path for the first member of the
-// object `view` whose key is not in `known` (a misspelt option must not be
-// silently ignored).
-inline void RejectUnknownKeys(const JsonView& view, std::initializer_list<std::string_view> known) {
+// Throws InputError unless `view` is an object whose every key is in `known`
+// (a misspelt option must not be silently ignored; the message suggests the
+// nearest known key).
+inline void RequireDetectorKeys(const JsonView& view, const std::vector<std::string>& known) {
   if (!view.value().is_object()) throw InputError(view.Where(), "expected an object");
-  for (const auto& item : view.value().items()) {
-    bool ok = false;
-    for (std::string_view k : known) ok = ok || item.key() == k;
-    if (!ok) {
-      std::string list;
-      for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      view.Fail(item.key(), "unknown key; expected one of: " + list);
-    }
+  view.RequireOnlyKeys(known);
+}
+
+// The options of the "preset" key ("default" or "perfect", default
+// "default"), which the other keys then override.
+template <class Options>
+Options OptionsFromPreset(const JsonView& view) {
+  const std::string preset = view.String("preset", "default");
+  if (preset == "perfect") return Options::Perfect();
+  if (preset != "default") {
+    view.Fail("preset", "expected \"default\" or \"perfect\", got \"" + preset + "\"");
   }
+  return Options();
 }
 
 // Runs `check` (an options Check()); an InputError it throws whose where() is

@@ -45,19 +45,13 @@ void ObjectDetectorOptions::Check() const {
 }
 
 ObjectDetectorOptions ObjectDetectorOptionsFromJson(const JsonView& view) {
-  detector_internal::RejectUnknownKeys(
+  detector_internal::RequireDetectorKeys(
       view, {"preset", "bat_sharp_probability", "bat_blur_scale_diameters", "bat_radius_m",
              "glove_sharp_probability", "glove_blur_scale_diameters", "glove_radius_m",
              "box_noise_fraction", "score_sharp", "score_blur_scale_diameters", "score_sigma",
              "score_min", "false_bat_probability", "false_glove_probability", "false_min_size",
              "false_max_size", "false_score_max"});
-  ObjectDetectorOptions o;
-  const std::string preset = view.String("preset", "default");
-  if (preset == "perfect") {
-    o = ObjectDetectorOptions::Perfect();
-  } else if (preset != "default") {
-    view.Fail("preset", "expected \"default\" or \"perfect\", got \"" + preset + "\"");
-  }
+  ObjectDetectorOptions o = detector_internal::OptionsFromPreset<ObjectDetectorOptions>(view);
   o.bat_sharp_probability = view.Double("bat_sharp_probability", o.bat_sharp_probability);
   o.bat_blur_scale_diameters = view.Double("bat_blur_scale_diameters", o.bat_blur_scale_diameters);
   o.bat_radius_m = view.Double("bat_radius_m", o.bat_radius_m);

@@ -63,36 +63,30 @@ void PoseDetectorOptions::Check() const {
 }
 
 PoseDetectorOptions PoseDetectorOptionsFromJson(const JsonView& view) {
-  detector_internal::RejectUnknownKeys(view, {"preset",
-                                              "noise_sigma_px",
-                                              "blur_noise_fraction",
-                                              "miss_probability",
-                                              "blur_scale_px",
-                                              "occluded_miss_probability",
-                                              "confidence_sharp",
-                                              "confidence_blur_scale_px",
-                                              "occluded_confidence_factor",
-                                              "confidence_sigma",
-                                              "confidence_min",
-                                              "min_joints_per_person",
-                                              "merge_iou_threshold",
-                                              "merge_probability",
-                                              "shuffle_people",
-                                              "spectator_count",
-                                              "spectator_presence",
-                                              "spectator_band_top",
-                                              "spectator_band_bottom",
-                                              "spectator_min_height",
-                                              "spectator_max_height",
-                                              "spectator_joint_miss_probability",
-                                              "spectator_confidence_factor"});
-  PoseDetectorOptions o;
-  const std::string preset = view.String("preset", "default");
-  if (preset == "perfect") {
-    o = PoseDetectorOptions::Perfect();
-  } else if (preset != "default") {
-    view.Fail("preset", "expected \"default\" or \"perfect\", got \"" + preset + "\"");
-  }
+  detector_internal::RequireDetectorKeys(view, {"preset",
+                                                "noise_sigma_px",
+                                                "blur_noise_fraction",
+                                                "miss_probability",
+                                                "blur_scale_px",
+                                                "occluded_miss_probability",
+                                                "confidence_sharp",
+                                                "confidence_blur_scale_px",
+                                                "occluded_confidence_factor",
+                                                "confidence_sigma",
+                                                "confidence_min",
+                                                "min_joints_per_person",
+                                                "merge_iou_threshold",
+                                                "merge_probability",
+                                                "shuffle_people",
+                                                "spectator_count",
+                                                "spectator_presence",
+                                                "spectator_band_top",
+                                                "spectator_band_bottom",
+                                                "spectator_min_height",
+                                                "spectator_max_height",
+                                                "spectator_joint_miss_probability",
+                                                "spectator_confidence_factor"});
+  PoseDetectorOptions o = detector_internal::OptionsFromPreset<PoseDetectorOptions>(view);
   o.noise_sigma_px = view.Double("noise_sigma_px", o.noise_sigma_px);
   o.blur_noise_fraction = view.Double("blur_noise_fraction", o.blur_noise_fraction);
   if (view.Has("miss_probability")) {

@@ -1,5 +1,6 @@
 #pragma once
 // What the command-line tests share: running the CLI and looking at files.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -63,5 +64,25 @@ inline size_t CountFiles(const fs::path& dir) {
   }
   return n;
 }
+
+// A test suite whose tests all look at one command's result: the command runs
+// once, before the first test, in a fresh folder that is removed after the
+// last. Fixture names the folder (kDirName) and builds the command line from
+// it (Command).
+template <typename Fixture>
+class CliRunOnce : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(FreshDir(Fixture::kDirName));
+    result_ = new CommandResult(RunCli(Fixture::Command(dir_->string())));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete result_;
+  }
+  static inline fs::path* dir_ = nullptr;
+  static inline CommandResult* result_ = nullptr;
+};
 
 }  // namespace lego::test

@@ -6,6 +6,7 @@
 #include <map>
 #include <vector>
 
+#include "tests/support/motion_candidates.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
@@ -13,14 +14,7 @@ namespace {
 
 using Frames = std::vector<std::vector<MotionCandidate>>;
 
-MotionCandidate Candidate(int frame, double x, double y) {
-  MotionCandidate c;
-  c.frame = frame;
-  c.centroid = Eigen::Vector2d(x, y);
-  c.box = cv::Rect(static_cast<int>(x) - 3, static_cast<int>(y) - 3, 7, 7);
-  c.area_px = 29;
-  return c;
-}
+using test::BallCandidate;
 
 // The authors' settings: min_dist 10 px, no maximum, C > 1.8, segment rule 0.4.
 GbcvOptions AuthorsOptions() {
@@ -42,16 +36,16 @@ std::map<int, Eigen::Vector2d> PointsByFrame(const BallTrack2d& track) {
 TEST(GbcvOnline, StartsFromTheBestTripleAndGrowsByTheBestChild) {
   Frames frames(6);
   // The ball: 20 px steps to the right, C = 2 for every triple.
-  for (int t = 0; t < 6; ++t) frames[t].push_back(Candidate(t, 10 + 20 * t, 50));
+  for (int t = 0; t < 6; ++t) frames[t].push_back(BallCandidate(t, 10 + 20 * t, 50));
   // A weaker triple in frames 0-2: equal directions, steps 20 and 18, so
   // C = 1 + 18/20 = 1.9 > 1.8; the start takes the ball's C = 2.
-  frames[0].push_back(Candidate(0, 10, 100));
-  frames[1].push_back(Candidate(1, 30, 100));
-  frames[2].push_back(Candidate(2, 48, 100));
+  frames[0].push_back(BallCandidate(0, 10, 100));
+  frames[1].push_back(BallCandidate(1, 30, 100));
+  frames[2].push_back(BallCandidate(2, 48, 100));
   // In frame 3 a second child of the ball at (70, 53): step (20, 3) after
   // (20, 0): S_slopes = 1 - |(1,0) - (20,3)/|(20,3)|| / 2 = 0.926,
   // S_dist = 20 / 20.22 = 0.989, C = 1.915 > 1.8 but below the ball's 2.
-  frames[3].push_back(Candidate(3, 70, 53));
+  frames[3].push_back(BallCandidate(3, 70, 53));
   const BallTrack2d track = TrackBallOnline(frames, AuthorsOptions());
   ASSERT_EQ(track.points.size(), 6u);
   for (int t = 0; t < 6; ++t) {
@@ -79,7 +73,7 @@ TEST(GbcvOnline, DropsASegmentWhoseMeanDirectionDiffersByPointFourOrMore) {
         20 * Eigen::Vector2d(std::cos(angle_deg * M_PI / 180), std::sin(angle_deg * M_PI / 180));
     for (int t = first; t <= last; ++t) {
       const Eigen::Vector2d p = start + (t - first) * step;
-      frames[t].push_back(Candidate(t, p.x(), p.y()));
+      frames[t].push_back(BallCandidate(t, p.x(), p.y()));
     }
   };
   segment(0, 4, {10, 50}, 0);
@@ -109,8 +103,8 @@ TEST(GbcvOnline, FramesAlreadyInTheTrajectoryAreNotAddedTwice) {
   // step and the jump to B is 1.02), so A ends and is kept; the best triple
   // of frames 3-5 is then B's, which grows into frame 6 and is kept too, but
   // its frames 3 and 4 are A's already.
-  for (int t = 0; t <= 4; ++t) frames[t].push_back(Candidate(t, 10 + 20 * t, 50));
-  for (int t = 3; t <= 6; ++t) frames[t].push_back(Candidate(t, 300 + 20 * (t - 3), 20));
+  for (int t = 0; t <= 4; ++t) frames[t].push_back(BallCandidate(t, 10 + 20 * t, 50));
+  for (int t = 3; t <= 6; ++t) frames[t].push_back(BallCandidate(t, 300 + 20 * (t - 3), 20));
   const std::map<int, Eigen::Vector2d> points =
       PointsByFrame(TrackBallOnline(frames, AuthorsOptions()));
   ASSERT_EQ(points.size(), 7u);
@@ -123,7 +117,7 @@ TEST(GbcvOnline, FramesAlreadyInTheTrajectoryAreNotAddedTwice) {
 TEST(GbcvOnline, StepsOfAtMostMinDistAreNoEdges) {
   Frames frames(6);
   // 10 px steps: not more than min_dist = 10, so no triple at all.
-  for (int t = 0; t < 6; ++t) frames[t].push_back(Candidate(t, 10 + 10 * t, 50));
+  for (int t = 0; t < 6; ++t) frames[t].push_back(BallCandidate(t, 10 + 10 * t, 50));
   EXPECT_TRUE(TrackBallOnline(frames, AuthorsOptions()).points.empty());
   GbcvOptions lower = AuthorsOptions();
   lower.min_dist_px = 9.5;
@@ -132,7 +126,7 @@ TEST(GbcvOnline, StepsOfAtMostMinDistAreNoEdges) {
 
 TEST(GbcvOnline, RefusesACandidateInTheWrongFrameList) {
   Frames frames(3);
-  frames[1].push_back(Candidate(2, 0, 0));
+  frames[1].push_back(BallCandidate(2, 0, 0));
   EXPECT_THROW(TrackBallOnline(frames, AuthorsOptions()), InputError);
 }
 

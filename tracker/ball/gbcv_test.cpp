@@ -6,6 +6,7 @@
 #include <iostream>
 #include <vector>
 
+#include "tests/support/motion_candidates.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/random_streams.h"
 
@@ -14,14 +15,7 @@ namespace {
 
 using Frames = std::vector<std::vector<MotionCandidate>>;
 
-MotionCandidate Candidate(int frame, double x, double y) {
-  MotionCandidate c;
-  c.frame = frame;
-  c.centroid = Eigen::Vector2d(x, y);
-  c.box = cv::Rect(static_cast<int>(x) - 3, static_cast<int>(y) - 3, 7, 7);
-  c.area_px = 29;
-  return c;
-}
+using test::BallCandidate;
 
 // `per_frame` uniformly random candidates in a 320x180 image, every frame.
 Frames Clutter(int frames, int per_frame, pcg32& rng) {
@@ -30,7 +24,7 @@ Frames Clutter(int frames, int per_frame, pcg32& rng) {
     for (int i = 0; i < per_frame; ++i) {
       const double x = UniformRange(rng, 0, 319);
       const double y = UniformRange(rng, 0, 179);
-      out[t].push_back(Candidate(t, x, y));
+      out[t].push_back(BallCandidate(t, x, y));
     }
   }
   return out;
@@ -78,8 +72,8 @@ TEST(GbcvOptions, DefaultsAreValidAndBadFieldsAreNamed) {
 
 TEST(Gbcv, MisplacedCandidateIsNamedByFunctionAndIndex) {
   Frames frames(3);
-  frames[1].push_back(Candidate(1, 10, 10));
-  frames[1].push_back(Candidate(2, 30, 10));  // says frame 2, listed under frame 1
+  frames[1].push_back(BallCandidate(1, 10, 10));
+  frames[1].push_back(BallCandidate(2, 30, 10));  // says frame 2, listed under frame 1
   try {
     TrackAllBallCandidates(frames, GbcvOptions());
     ADD_FAILURE() << "no throw";
@@ -124,20 +118,20 @@ TEST(Gbcv, ReversingTripleIsRejected) {
   const GbcvOptions options;
   EXPECT_NEAR(TripleConfidence({100, 100}, {130, 60}, {100, 100}, options), 1.0, 1e-12);
   Frames frames(3);
-  frames[0].push_back(Candidate(0, 100, 100));
-  frames[1].push_back(Candidate(1, 130, 60));
-  frames[2].push_back(Candidate(2, 100, 100));
+  frames[0].push_back(BallCandidate(0, 100, 100));
+  frames[1].push_back(BallCandidate(1, 130, 60));
+  frames[2].push_back(BallCandidate(2, 100, 100));
   EXPECT_TRUE(TrackBall(frames, options).points.empty());
   EXPECT_TRUE(TrackAllBallCandidates(frames, options).empty());
   // The same three points in a straight line at equal steps are a ball.
-  frames[2][0] = Candidate(2, 160, 20);
+  frames[2][0] = BallCandidate(2, 160, 20);
   EXPECT_EQ(TrackBall(frames, options).points.size(), 3u);
 }
 
 TEST(Gbcv, SlowTrackHasNoEdges) {
   // Steps of 8 px do not exceed min_dist = 10, so no edges and no track.
   Frames frames(6);
-  for (int t = 0; t < 6; ++t) frames[t].push_back(Candidate(t, 50 + 8 * t, 60));
+  for (int t = 0; t < 6; ++t) frames[t].push_back(BallCandidate(t, 50 + 8 * t, 60));
   EXPECT_TRUE(TrackBall(frames, GbcvOptions()).points.empty());
   GbcvOptions permissive;
   permissive.min_dist_px = 5;
@@ -164,7 +158,7 @@ ClutteredScene MakeClutteredScene(unsigned seed, double noise_px) {
         start + (t - ClutteredScene::kFirst) * step + noise_px * Eigen::Vector2d(jx, jy);
     const int pos = UniformInt(rng, 0, static_cast<int>(scene.frames[t].size()));
     scene.frames[t].insert(scene.frames[t].begin() + pos,
-                           Candidate(t, scene.truth[t].x(), scene.truth[t].y()));
+                           BallCandidate(t, scene.truth[t].x(), scene.truth[t].y()));
   }
   return scene;
 }
@@ -237,7 +231,7 @@ TEST(Gbcv, TwoFrameGapIsMerged) {
   Frames frames(22);
   for (int t = 0; t < 22; ++t) {
     if (t == 10 || t == 11) continue;
-    frames[t].push_back(Candidate(t, 10 + 12 * t, 150 - 4 * t));
+    frames[t].push_back(BallCandidate(t, 10 + 12 * t, 150 - 4 * t));
   }
   const GbcvOptions options;
   const auto all = TrackAllBallCandidates(frames, options);
@@ -264,8 +258,8 @@ TEST(Gbcv, GapIsNotMergedWhenTheNewSegmentTurnsOrJumpsBack) {
   const GbcvOptions options;
   // After the gap the new segment heads at 90 degrees to the old one.
   Frames turn(20);
-  for (int t = 0; t < 8; ++t) turn[t].push_back(Candidate(t, 10 + 12 * t, 100));
-  for (int t = 10; t < 20; ++t) turn[t].push_back(Candidate(t, 130, 20 + 12 * (t - 10)));
+  for (int t = 0; t < 8; ++t) turn[t].push_back(BallCandidate(t, 10 + 12 * t, 100));
+  for (int t = 10; t < 20; ++t) turn[t].push_back(BallCandidate(t, 130, 20 + 12 * (t - 10)));
   auto all = TrackAllBallCandidates(turn, options);
   ASSERT_EQ(all.size(), 2u);
   EXPECT_EQ(all[0].points.size(), 10u);
@@ -274,8 +268,8 @@ TEST(Gbcv, GapIsNotMergedWhenTheNewSegmentTurnsOrJumpsBack) {
 
   // Same direction, but the new segment starts behind the old one's end.
   Frames behind(20);
-  for (int t = 0; t < 8; ++t) behind[t].push_back(Candidate(t, 100 + 12 * t, 100));
-  for (int t = 10; t < 20; ++t) behind[t].push_back(Candidate(t, 20 + 12 * (t - 10), 100));
+  for (int t = 0; t < 8; ++t) behind[t].push_back(BallCandidate(t, 100 + 12 * t, 100));
+  for (int t = 10; t < 20; ++t) behind[t].push_back(BallCandidate(t, 20 + 12 * (t - 10), 100));
   all = TrackAllBallCandidates(behind, options);
   EXPECT_EQ(all.size(), 2u);
 }
@@ -284,8 +278,8 @@ TEST(Gbcv, BestContinuationWinsAmongSeveral) {
   // Frame 3 holds the true continuation and a near miss (C above threshold
   // but below the true one's): the track must take the true one.
   Frames frames(4);
-  for (int t = 0; t < 4; ++t) frames[t].push_back(Candidate(t, 20 + 12 * t, 50));
-  frames[3].insert(frames[3].begin(), Candidate(3, 20 + 12 * 3 + 1.5, 51));
+  for (int t = 0; t < 4; ++t) frames[t].push_back(BallCandidate(t, 20 + 12 * t, 50));
+  frames[3].insert(frames[3].begin(), BallCandidate(3, 20 + 12 * 3 + 1.5, 51));
   const BallTrack2d track = TrackBall(frames, GbcvOptions());
   ASSERT_EQ(track.points.size(), 4u);
   EXPECT_EQ(track.points[3].pixel, Eigen::Vector2d(56, 50));
@@ -298,7 +292,7 @@ TEST(Gbcv, OppositeContrastsAreNotJoined) {
   auto line = [](double contrast) {
     Frames frames(12);
     for (int t = 0; t < 12; ++t) {
-      frames[t].push_back(Candidate(t, 20.0 + 12 * t, 90));
+      frames[t].push_back(BallCandidate(t, 20.0 + 12 * t, 90));
       frames[t].back().contrast = t % 2 ? -contrast : contrast;
     }
     return frames;
@@ -320,7 +314,7 @@ TEST(Gbcv, OppositeContrastsAreNotJoined) {
 
 TEST(Gbcv, RejectsMislabelledFrames) {
   Frames frames(3);
-  frames[1].push_back(Candidate(0, 10, 10));
+  frames[1].push_back(BallCandidate(0, 10, 10));
   EXPECT_THROW(TrackBall(frames, GbcvOptions()), InputError);
 }
 
