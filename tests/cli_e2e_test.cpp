@@ -1,5 +1,6 @@
 // End-to-end tests through the legotracker command line: the verbs a user
 // runs, their exit codes, their files, and what they must never leave behind.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -91,12 +92,13 @@ TEST_F(TinySceneRun, TrackAgreesWithTruth) {
 TEST_F(TinySceneRun, SeparateVerbsGiveTheSameScores) {
   ASSERT_EQ(result_->exit_code, 0) << result_->output;
   const fs::path dir = FreshDir("tiny_verbs");
-  // The tracker options the run verb took from the scene.
+  // The tracker options the run verb took from the scene, and the air
+  // density it took from the scene's weather.
   const nlohmann::json scene = ReadJson(kTinyScene);
-  {
-    std::ofstream out(dir / "options.json");
-    out << scene["tracker_options"].dump();
-  }
+  nlohmann::json options = scene["tracker_options"];
+  options["physical_fit"]["air_density_kg_m3"] =
+      ReadJson(*dir_ / "track.json")["options"]["physical_fit"]["air_density_kg_m3"];
+  std::ofstream(dir / "options.json") << options.dump();
   const CommandResult track =
       RunCli("track " + (*dir_ / "side.mp4").string() + " " + (*dir_ / "diag.mp4").string() +
              " --cameras " + (*dir_ / "cameras.json").string() + " --options " +
@@ -108,6 +110,69 @@ TEST_F(TinySceneRun, SeparateVerbsGiveTheSameScores) {
   ASSERT_EQ(score.exit_code, 0) << score.output;
   // Timings stay in track.json: the two score files are the same bytes.
   EXPECT_EQ(ReadBytes(*dir_ / "scores.json"), ReadBytes(dir / "scores.json"));
+  fs::remove_all(dir);
+}
+
+TEST_F(TinySceneRun, PitchesCsvBesideTheTrackLoadsInPandasWithStatcastColumns) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  const fs::path csv = *dir_ / "pitches.csv";
+  ASSERT_TRUE(fs::is_regular_file(csv));
+  // pandas reads it with no mapping: Statcast's names, floats, one pitch whose
+  // vy0 is the track's own Statcast value. (The tiny scene's blocks first see
+  // the ball metres after the release, so its release columns are empty.)
+  const nlohmann::json track = ReadJson(*dir_ / "track.json");
+  const double vy0 = track["multi_block"]["statcast"]["vy0"].get<double>();
+  const std::string script = fmt::format(
+      "import pandas; d = pandas.read_csv('{}'); "
+      "cols = ['release_speed', 'release_pos_x', 'release_pos_z', 'release_extension', 'plate_x', "
+      "'plate_z', 'pfx_x', 'pfx_z', 'vx0', 'vy0', 'vz0', 'ax', 'ay', 'az', "
+      "'spin_rate_transverse', 'spin_axis']; "
+      "assert all(c in d.columns and c + '_sd' in d.columns for c in cols), list(d.columns); "
+      "assert len(d) == 1 and d['release_speed'].dtype.kind == 'f'; "
+      "assert abs(d['vy0'][0] - ({:.17g})) < 1e-9 and d['vy0'][0] < 0; "
+      "assert d['release_extension'].isna().all()",
+      csv.string(), vy0);
+  EXPECT_EQ(std::system(("/usr/bin/python3 -c \"" + script + "\"").c_str()), 0)
+      << "pandas could not read " << csv << " (run scripts/setup for python3-pandas)";
+}
+
+TEST_F(TinySceneRun, AClockMovedByAFractionOfFramesIsEstimatedBack) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->output;
+  // The diag block's clock in cameras.json moved by +1.3 frames: with
+  // --estimate-clock-offsets the fit must put it back (correction -1.3
+  // frames) and still give the scene's speed.
+  const fs::path dir = FreshDir("tiny_clock");
+  nlohmann::json cameras = ReadJson(*dir_ / "cameras.json");
+  double fps = 0;
+  for (auto& b : cameras["blocks"]) {
+    if (b["name"] != "diag") continue;
+    fps = b["fps"].get<double>();
+    b["clock_offset_s"] = b["clock_offset_s"].get<double>() + 1.3 / fps;
+  }
+  ASSERT_GT(fps, 0);
+  std::ofstream(dir / "cameras.json") << cameras.dump();
+  const nlohmann::json scene = ReadJson(kTinyScene);
+  std::ofstream(dir / "options.json") << scene["tracker_options"].dump();
+  const CommandResult r =
+      RunCli("track " + (*dir_ / "side.mp4").string() + " " + (*dir_ / "diag.mp4").string() +
+             " --cameras " + (dir / "cameras.json").string() + " --options " +
+             (dir / "options.json").string() + " --estimate-clock-offsets --out " +
+             (dir / "track.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json moved = ReadJson(dir / "track.json")["multi_block"];
+  ASSERT_TRUE(moved["ok"].get<bool>()) << moved["reason"];
+  EXPECT_EQ(moved["clock_reference"], "side");
+  bool found = false;
+  for (const auto& c : moved["clocks"]) {
+    if (c["block"] != "diag") continue;
+    found = true;
+    EXPECT_TRUE(c["estimated"].get<bool>());
+    EXPECT_NEAR(c["correction_s"].get<double>() * fps, -1.3, 0.1);
+  }
+  EXPECT_TRUE(found);
+  // The scene's release speed (94.2 mph), within the synchronised run's bound.
+  EXPECT_NEAR(moved["release_speed_mph"].get<double>(), 94.2, 1.5);
+  EXPECT_TRUE(fs::is_regular_file(dir / "pitches.csv"));
   fs::remove_all(dir);
 }
 

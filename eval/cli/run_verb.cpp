@@ -6,6 +6,7 @@
 #include "eval/cli/cli_common.h"
 #include "eval/cli/verbs.h"
 #include "eval/scoring/play_scores.h"
+#include "eval/sets/scene_air_density.h"
 #include "sim/render/render_job.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/pipeline/track_job.h"
@@ -38,8 +39,12 @@ Action AddRunVerb(CLI::App& app) {
   return [=] {
     Scene scene = LoadSceneOrDefault(*scene_path);
     ApplyCommonOptions(*common, &scene);
+    // The scene's weather gives the physical fit its air density, under the
+    // scene's own tracker_options and the user's.
+    nlohmann::json scene_options = AirDensityOverlay(scene);
+    if (scene.tracker_options.is_object()) scene_options.merge_patch(scene.tracker_options);
     const TrackerOptionsSource options = LoadTrackerOptions(
-        scene.tracker_options, scene.file + " (tracker_options)", *options_file, *profile);
+        scene_options, scene.file + " (tracker_options)", *options_file, *profile);
     // Before the render: options that cannot track a block fail now, naming it.
     for (const Camera& cam : scene.blocks) {
       try {
@@ -59,6 +64,7 @@ Action AddRunVerb(CLI::App& app) {
     const TrackResult track = RunTrackJob(input, options);
     const std::string track_file = (std::filesystem::path(*out_dir) / "track.json").string();
     WriteJsonFileAtomic(track_file, TrackResultToJson(track));
+    WritePitchesCsv(PitchesCsvPathBeside(track_file), PitchesCsvRows(track));
     const PlayScores scores = ScorePlay(render.truth, track, *scoring);
     const std::string scores_file = (std::filesystem::path(*out_dir) / "scores.json").string();
     WriteJsonFileAtomic(scores_file, scores.ToJson());
@@ -68,11 +74,13 @@ Action AddRunVerb(CLI::App& app) {
                 1000.0 * render.render_seconds / std::max(1, render.frames_rendered),
                 render.total_seconds);
     PrintTrackTimings(track);
-    std::printf("outputs in %s: <block>.mp4, %struth.json, cameras.json, track.json, scores.json\n",
-                out_dir->c_str(),
-                render.openpose_files.empty()
-                    ? ""
-                    : "<block>.openpose.json, <block>.detections.json, <block>.hint.json, ");
+    std::printf(
+        "outputs in %s: <block>.mp4, %struth.json, cameras.json, track.json, pitches.csv, "
+        "scores.json\n",
+        out_dir->c_str(),
+        render.openpose_files.empty()
+            ? ""
+            : "<block>.openpose.json, <block>.detections.json, <block>.hint.json, ");
   };
 }
 

@@ -105,6 +105,7 @@ Action AddTrackVerb(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto dump = std::make_shared<bool>(false);
   auto allow_truncated = std::make_shared<bool>(false);
+  auto estimate_clocks = std::make_shared<bool>(false);
   auto common = std::make_shared<CommonOptions>();
   cmd->add_option("videos", *videos, "Video files (MP4 etc.), one per block")->required();
   cmd->add_option("-c,--cameras", *cameras, "Calibration (legotracker.cameras/1)");
@@ -120,6 +121,12 @@ Action AddTrackVerb(CLI::App& app) {
                 "Track a video that decodes to fewer frames than its container declares (a "
                 "file cut short) instead of refusing it; side-file entries past the decoded "
                 "frames are dropped");
+  cmd->add_flag("--estimate-clock-offsets", *estimate_clocks,
+                "Treat every block's clock offset in cameras.json as unknown (unsynchronised "
+                "recorders): the multi-block fit estimates each against the first block (whole "
+                "frames first, then jointly with the trajectory; fit.clock_search_frames bounds "
+                "the search). Blocks that cameras.json marks \"clock_offset_known\": false are "
+                "estimated anyway");
   auto openpose = std::make_shared<std::vector<std::string>>();
   auto detections = std::make_shared<std::vector<std::string>>();
   auto hints = std::make_shared<std::vector<std::string>>();
@@ -151,17 +158,21 @@ Action AddTrackVerb(CLI::App& app) {
     input.detection_files = *detections;
     input.hint_files = *hints;
     input.allow_truncated = *allow_truncated;
+    input.estimate_clock_offsets = *estimate_clocks;
     CheckSideFileCounts(input);
     // Every output is staged beside its final path, checked writable before
     // the tracking, and moved into place only when all are written: a failed
     // overlay leaves no finished-looking track.json.
     FileSetStage stage;
     const std::string track_temp = stage.Path(*out);
+    const std::string pitches_file = PitchesCsvPathBeside(*out);
+    const std::string pitches_temp = stage.Path(pitches_file);
     const std::vector<std::string> overlay_paths = OverlayPaths(*overlay, input.videos);
     std::vector<std::string> overlay_temps;
     for (const std::string& path : overlay_paths) overlay_temps.push_back(stage.Path(path));
     const TrackResult result = RunTrackJob(input, options);
     WriteJsonFileAtomic(track_temp, TrackResultToJson(result));
+    WritePitchesCsv(pitches_temp, PitchesCsvRows(result));
     for (size_t b = 0; b < overlay_temps.size(); ++b) {
       WriteTrackOverlayVideo(result.blocks[b], overlay_temps[b]);
     }
@@ -169,6 +180,7 @@ Action AddTrackVerb(CLI::App& app) {
     for (const std::string& path : overlay_paths) std::printf("wrote %s\n", path.c_str());
     PrintTrackTimings(result);
     std::printf("wrote %s\n", out->c_str());
+    std::printf("wrote %s\n", pitches_file.c_str());
   };
 }
 

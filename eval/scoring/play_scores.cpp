@@ -42,6 +42,7 @@ nlohmann::json PlayScores::ToJson() const {
                           {"release_speed_error_mph", OrNull(multi_release_speed_error_mph)},
                           {"start_speed_mph", OrNull(multi_start_speed_mph)},
                           {"start_speed_error_mph", OrNull(multi_start_speed_error_mph)}}}};
+  if (pitch) out["multi_block"]["pitch"] = pitch->ToJson();
   if (!play_id.empty()) out["play_id"] = play_id;
   return out;
 }
@@ -134,6 +135,7 @@ PlayScores ScorePlay(const Truth& truth, const TrackResult& track,
     scores.multi_start_speed_mph = MpsToMph(track.multi_block->pitchfx.StartSpeed());
     scores.multi_start_speed_error_mph =
         *scores.multi_start_speed_mph - scores.truth_start_speed_mph;
+    scores.pitch = ScorePitch(truth, *track.multi_block);
   }
   return scores;
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "eval/scoring/ball_scoring.h"
+#include "eval/scoring/pitch_scoring.h"
 #include "eval/scoring/player_scoring.h"
 #include "sim/truth/truth.h"
 #include "tracker/pipeline/track_result.h"
@@ -40,6 +41,8 @@ struct PlayScores {
   std::optional<double> multi_release_speed_error_mph;
   std::optional<double> multi_start_speed_mph;
   std::optional<double> multi_start_speed_error_mph;
+  // Clocks, plate location, extension and spin of the multi-block fit.
+  std::optional<PitchScores> pitch;
   nlohmann::json ToJson() const;
 };
 

@@ -378,6 +378,37 @@ std::pair<std::string, EventTolerance> ParseEventTolerance(const std::string& ar
   return {name, t};
 }
 
+namespace {
+
+// The pitch values pooled over plays (multi_block.pitch of scores.json), in
+// the summary's order; clock_offset_error_frames pools every estimated block.
+const std::vector<std::string> kPitchValueNames = {"clock_offset_error_frames",
+                                                   "plate_x_error_in",
+                                                   "plate_z_error_in",
+                                                   "plate_error_in",
+                                                   "release_extension_error_ft",
+                                                   "spin_rate_error_pct",
+                                                   "spin_rate_equivalent_error_pct",
+                                                   "spin_axis_error_deg"};
+
+void AddPitch(const Reader& r, const nlohmann::json& pitch,
+              std::map<std::string, ValueSums>* values) {
+  const std::string path = "/multi_block/pitch";
+  for (const std::string& name : kPitchValueNames) {
+    if (name == "clock_offset_error_frames") {
+      const auto it = pitch.find(name);
+      if (it == pitch.end() || !it->is_object()) continue;
+      for (const auto& [block, e] : it->items()) {
+        if (const auto v = r.Number(*it, block, path + "/" + name)) (*values)[name].Add(*v);
+      }
+      continue;
+    }
+    if (const auto v = r.Number(pitch, name, path)) (*values)[name].Add(*v);
+  }
+}
+
+}  // namespace
+
 ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
                              const std::vector<std::string>& sources,
                              const std::map<std::string, EventTolerance>& tolerances) {
@@ -385,6 +416,7 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
   out.sources = sources;
   std::vector<BlockSums> blocks;
   ValueSums multi_release, multi_start;
+  std::map<std::string, ValueSums> multi_values;
   for (size_t i = 0; i < scores.size(); ++i) {
     const std::string source = i < sources.size() ? sources[i] : fmt::format("scores[{}]", i);
     const Reader r(source);
@@ -425,6 +457,7 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
       if (const auto v = r.Number(m, "release_speed_error_mph", "/multi_block"))
         multi_release.Add(*v);
       if (const auto v = r.Number(m, "start_speed_error_mph", "/multi_block")) multi_start.Add(*v);
+      if (m.contains("pitch") && m["pitch"].is_object()) AddPitch(r, m["pitch"], &multi_values);
     }
   }
   for (const BlockSums& s : blocks) {
@@ -444,6 +477,11 @@ ScoreSummary SummarizeScores(const std::vector<nlohmann::json>& scores,
     for (const std::string& name : s.value_order)
       b.values.push_back(s.values.at(name).Summary(name));
     out.blocks.push_back(b);
+  }
+  for (const std::string& name : kPitchValueNames) {
+    const auto it = multi_values.find(name);
+    out.multi_values.push_back(it == multi_values.end() ? ValueSums{}.Summary(name)
+                                                        : it->second.Summary(name));
   }
   out.multi_release_speed_error_mph = multi_release.Summary("multi_release_speed_error_mph");
   out.multi_start_speed_error_mph = multi_start.Summary("multi_start_speed_error_mph");
@@ -483,12 +521,14 @@ nlohmann::json ScoreSummary::ToJson() const {
                   {"counts", counts},
                   {"values", values}});
   }
-  return {{"format", "legotracker.score_summary/1"},
-          {"sources", sources},
-          {"blocks", jb},
-          {"multi_block",
-           {{"release_speed_error_mph", ValueJson(multi_release_speed_error_mph)},
-            {"start_speed_error_mph", ValueJson(multi_start_speed_error_mph)}}}};
+  nlohmann::json out = {{"format", "legotracker.score_summary/1"},
+                        {"sources", sources},
+                        {"blocks", jb},
+                        {"multi_block",
+                         {{"release_speed_error_mph", ValueJson(multi_release_speed_error_mph)},
+                          {"start_speed_error_mph", ValueJson(multi_start_speed_error_mph)}}}};
+  for (const ValueSummary& v : multi_values) out["multi_block"][v.name] = ValueJson(v);
+  return out;
 }
 
 std::string FormatScoreSummary(const ScoreSummary& s) {
@@ -529,6 +569,11 @@ std::string FormatScoreSummary(const ScoreSummary& s) {
     if (v->plays == 0) continue;
     out += fmt::format("{}: mean {:+.3f}, mean|v| {:.3f}, rms {:.3f} over {} plays\n", v->name,
                        v->mean, v->mean_abs, v->rms, v->plays);
+  }
+  for (const ValueSummary& v : s.multi_values) {
+    if (v.plays == 0) continue;
+    out += fmt::format("multi_{}: mean {:+.3f}, mean|v| {:.3f}, rms {:.3f} over {}\n", v.name,
+                       v.mean, v.mean_abs, v.rms, v.plays);
   }
   return out;
 }

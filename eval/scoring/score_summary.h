@@ -86,6 +86,10 @@ struct ScoreSummary {
   std::vector<std::string> sources;  // the score files, in input order
   std::vector<BlockSummary> blocks;  // in order of first appearance
   ValueSummary multi_release_speed_error_mph, multi_start_speed_error_mph;
+  // The multi-block pitch values beyond speed (clock offset error in frames,
+  // plate location in inches, extension in feet, spin rate in percent, spin
+  // axis in degrees), each over the plays that have it.
+  std::vector<ValueSummary> multi_values;
   nlohmann::json ToJson() const;  // "legotracker.score_summary/1"
 };
 

@@ -17,7 +17,8 @@ namespace lego {
 
 // Bump whenever the renderer's output for a given scene changes (pixels,
 // encoding, truth or side-file contents): old cache entries then miss.
-inline constexpr int kRenderOutputVersion = 2;  // 2: truth ball visible_share
+inline constexpr int kRenderOutputVersion =
+    3;  // 2: truth ball visible_share; 3: truth spin, plate crossing, block clocks
 
 struct CachedRender {
   std::string key;

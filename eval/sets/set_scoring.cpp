@@ -8,6 +8,7 @@
 
 #include "eval/scoring/play_scores.h"
 #include "eval/sets/render_cache.h"
+#include "eval/sets/scene_air_density.h"
 #include "sim/truth/truth.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/parallel.h"
@@ -27,6 +28,8 @@ double SecondsSince(Clock::time_point t0) {
 TrackerOptionsSource PlayOptions(const SetScene& play, const SetScoringOptions& options) {
   TrackerOptionsSource source;
   source.profile = options.profile;
+  source.Overlay(AirDensityOverlay(ParseScene(play.scene, play.source)),
+                 play.source + " (weather)");
   if (play.scene.is_object() && play.scene.contains("tracker_options")) {
     source.Overlay(play.scene["tracker_options"], play.source + " (tracker_options)");
   }

@@ -142,12 +142,15 @@ BlockEffects ParseBlockEffects(const JsonView& block) {
   BlockEffects out;
   if (block.Has("calibration_error")) {
     const JsonView c = block.Object("calibration_error");
-    c.RequireOnlyKeys({"focal_px", "principal_point_px", "rotation_deg", "translation_m"});
+    c.RequireOnlyKeys({"focal_px", "principal_point_px", "rotation_deg", "translation_m",
+                       "clock_offset_frames", "clock_offset_known"});
     CalibrationError& e = out.calibration_error;
     e.focal_px = c.NonNegativeDouble("focal_px", 0.0);
     e.principal_point_px = c.NonNegativeDouble("principal_point_px", 0.0);
     e.rotation_deg = c.NonNegativeDouble("rotation_deg", 0.0);
     e.translation_m = c.NonNegativeDouble("translation_m", 0.0);
+    e.clock_offset_frames = c.NonNegativeDouble("clock_offset_frames", 0.0);
+    e.clock_offset_known = c.Bool("clock_offset_known", true);
   }
   if (!block.Has("effects")) return out;
   const JsonView fx = block.Object("effects");

@@ -14,7 +14,8 @@ void CalibrationError::Check() const {
   const std::pair<const char*, double> fields[] = {{"focal_px", focal_px},
                                                    {"principal_point_px", principal_point_px},
                                                    {"rotation_deg", rotation_deg},
-                                                   {"translation_m", translation_m}};
+                                                   {"translation_m", translation_m},
+                                                   {"clock_offset_frames", clock_offset_frames}};
   for (const auto& [name, v] : fields) {
     if (!(std::isfinite(v) && v >= 0)) {
       throw InputError(std::string("calibration_error.") + name,
@@ -46,6 +47,10 @@ Camera PerturbCalibration(const Camera& camera, const CalibrationError& error, u
     dq = Eigen::Quaterniond(Eigen::AngleAxisd(omega.norm(), omega.normalized()));
   c.cam_from_world.rotation = (dq * camera.cam_from_world.rotation).normalized();
   c.cam_from_world.translation = -(c.cam_from_world.rotation * centre);
+  // Drawn last, so the geometric errors are those of files before it existed.
+  const double clock_frames = error.clock_offset_frames * (2 * Uniform01(rng) - 1);
+  c.clock_offset_s = camera.clock_offset_s + clock_frames / camera.fps;
+  c.clock_offset_known = error.clock_offset_known;
   return c;
 }
 

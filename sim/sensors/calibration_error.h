@@ -20,11 +20,19 @@ struct CalibrationError {
   double rotation_deg = 0;
   // Position of the camera centre, metres, per world axis.
   double translation_m = 0;
+  // Clock offset, frames of this block: the reported clock_offset_s is off by
+  // a uniform draw in [-clock_offset_frames, +clock_offset_frames] / fps (an
+  // unsynchronised recorder started at an unknown moment).
+  double clock_offset_frames = 0;
+  // False: cameras.json says the block's clock offset is not known
+  // ("clock_offset_known": false), so the tracker estimates it.
+  bool clock_offset_known = true;
 
   // Throws lego::InputError naming the field unless every value is finite and >= 0.
   void Check() const;
   bool IsZero() const {
-    return focal_px == 0 && principal_point_px == 0 && rotation_deg == 0 && translation_m == 0;
+    return focal_px == 0 && principal_point_px == 0 && rotation_deg == 0 && translation_m == 0 &&
+           clock_offset_frames == 0 && clock_offset_known;
   }
 };
 

@@ -165,6 +165,7 @@ void FillPitchTruth(const Scene& scene, const Play& play, Truth* truth) {
   truth->release_velocity_m_s = flight.VelocityAt(flight.StartTime());
   truth->release_speed_m_s = truth->release_velocity_m_s.norm();
   truth->spin_rpm = scene.pitch.spin_rpm;
+  truth->spin_rad_s = flight.spin_rad_s();
   truth->catch_time_s = play.BallInFlightUntil();
   truth->ball_radius_m = scene.flight.ball_radius_m;
 }
@@ -267,6 +268,10 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
   FillPitchTruth(scene, play, &truth);
   const auto crossing = flight.TimeAtY(kPlateFrontY);
   truth.plate_crossing_time_s = crossing ? *crossing : std::nan("");
+  if (crossing) {
+    const Eigen::Vector3d at_plate = flight.PositionAt(*crossing);
+    truth.plate_crossing_m = {at_plate.x(), at_plate.z()};
+  }
 
   if (const auto fit = FitTruePitchFx(flight)) truth.pitchfx = *fit;
 
@@ -284,6 +289,7 @@ Truth ComputeTruth(const Scene& scene, const Play& play, const VisibilityFn& vis
     bt.width_px = cam.width;
     bt.height_px = cam.height;
     bt.fps = cam.fps;
+    bt.clock_offset_s = cam.clock_offset_s;
     bt.release_frame = cam.FrameAtTime(truth.release_time_s);
     if (crossing) bt.plate_crossing_frame = cam.FrameAtTime(*crossing);
     for (int i = 0; i < bt.frame_count; ++i) {
@@ -308,7 +314,9 @@ nlohmann::json PitchToJson(const Truth& t) {
           {"release_speed_m_s", t.release_speed_m_s},
           {"release_speed_mph", MpsToMph(t.release_speed_m_s)},
           {"spin_rpm", t.spin_rpm},
+          {"spin_rad_s", Vec(t.spin_rad_s)},
           {"plate_crossing_time_s", t.plate_crossing_time_s},
+          {"plate_crossing_m", {t.plate_crossing_m.x(), t.plate_crossing_m.y()}},
           {"catch_time_s", t.catch_time_s},
           {"ball_radius_m", t.ball_radius_m},
           {"pitchfx", t.pitchfx.ToJson()}};
@@ -379,6 +387,7 @@ nlohmann::json BlockToJson(const BlockTruth& b) {
           {"width_px", b.width_px},
           {"height_px", b.height_px},
           {"fps", b.fps},
+          {"clock_offset_s", b.clock_offset_s},
           {"release_frame", b.release_frame},
           {"plate_crossing_frame", b.plate_crossing_frame},
           {"pitcher_leg_peak_image",
@@ -420,7 +429,15 @@ void ReadPitchTruth(const JsonView& pitch, Truth* t) {
   t->release_velocity_m_s = pitch.Vector3("release_velocity_m_s");
   t->release_speed_m_s = pitch.PositiveDouble("release_speed_m_s");
   t->spin_rpm = pitch.Double("spin_rpm");
+  if (pitch.Has("spin_rad_s")) t->spin_rad_s = pitch.Vector3("spin_rad_s");
   t->plate_crossing_time_s = pitch.Double("plate_crossing_time_s");
+  const nlohmann::json* plate =
+      pitch.Has("plate_crossing_m") ? &pitch.value().at("plate_crossing_m") : nullptr;
+  if (plate && plate->is_array() && plate->size() == 2 && (*plate)[0].is_number() &&
+      (*plate)[1].is_number()) {
+    const std::vector<double> xz = pitch.Doubles("plate_crossing_m", 2);
+    t->plate_crossing_m = {xz[0], xz[1]};
+  }
   t->catch_time_s = pitch.Double("catch_time_s");
   t->ball_radius_m = pitch.PositiveDouble("ball_radius_m");
   t->pitchfx = PitchFx9::FromJson(pitch.Object("pitchfx"));
@@ -562,6 +579,7 @@ BlockTruth ReadBlockTruth(const JsonView& bv, const std::string& file) {
   b.width_px = bv.Int("width_px", 0);
   b.height_px = bv.Int("height_px", 0);
   b.fps = bv.NonNegativeDouble("fps", 0.0);
+  b.clock_offset_s = bv.Double("clock_offset_s", 0.0);
   b.release_frame = bv.Int("release_frame");
   b.plate_crossing_frame = bv.Int("plate_crossing_frame");
   const JsonView frames = bv.Array("frames");

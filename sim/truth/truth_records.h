@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -105,6 +106,9 @@ struct BlockTruth {
   // refuse a track of another video.
   int width_px = 0, height_px = 0;
   double fps = 0;
+  // The block's true clock: frame i opens at clock_offset_s + i / fps (0 in
+  // files before it was written; cameras.json may report another).
+  double clock_offset_s = 0;
   int release_frame = -1;         // frame whose exposure interval contains the release
   int plate_crossing_frame = -1;  // ... the crossing of y = 0.4318 m
   std::vector<FrameTruth> frames;
@@ -131,7 +135,13 @@ struct Truth {
   Eigen::Vector3d release_velocity_m_s{0, 0, 0};
   double release_speed_m_s = 0;
   double spin_rpm = 0;
+  // The spin vector of the flight (rad/s, world frame, right-hand rule; zero
+  // in files before it was written).
+  Eigen::Vector3d spin_rad_s{0, 0, 0};
   double plate_crossing_time_s = 0;
+  // (x, z) where the ball crosses the front of the plate (y = 17 in), m; NaN
+  // when it never does or in files before it was written.
+  Eigen::Vector2d plate_crossing_m{std::nan(""), std::nan("")};
   double catch_time_s = 0;  // end of the pitch: caught, hit or stopped
   double ball_radius_m = 0;
   PitchFx9 pitchfx;  // nine-parameter fit of the true flight, y0 = 50 ft to the plate

@@ -28,6 +28,10 @@ struct Camera {
   double fps = 0;
   double shutter_s = 0;
   double clock_offset_s = 0;
+  // False when the block's clock is not synchronised with the others (real
+  // rigs: separate recorders): clock_offset_s is then only a starting value,
+  // and the multi-block fit estimates the offset against a reference block.
+  bool clock_offset_known = true;
   double rolling_shutter_s = 0;
 
   // Camera centre in world coordinates.

@@ -13,7 +13,7 @@ Camera CameraFromJson(const JsonView& v) {
                      std::string("expected a block object, got ") + v.value().type_name());
   }
   v.RequireOnlyKeys({"name", "width_px", "height_px", "K", "distortion", "cam_from_world", "fps",
-                     "shutter_s", "clock_offset_s", "rolling_shutter_s"});
+                     "shutter_s", "clock_offset_s", "clock_offset_known", "rolling_shutter_s"});
   Camera cam;
   cam.name = v.String("name");
   if (cam.name.empty()) v.Fail("name", "expected a non-empty block name");
@@ -41,7 +41,10 @@ Camera CameraFromJson(const JsonView& v) {
   if (cam.shutter_s > 1.0 / cam.fps + 1e-12) {
     v.Fail("shutter_s", "expected an exposure no longer than the frame interval 1/fps");
   }
-  cam.clock_offset_s = v.Double("clock_offset_s", 0.0);
+  // An unsynchronised block: "clock_offset_known": false, or a null offset.
+  const bool null_offset = v.Has("clock_offset_s") && v.value().at("clock_offset_s").is_null();
+  cam.clock_offset_s = null_offset ? 0.0 : v.Double("clock_offset_s", 0.0);
+  cam.clock_offset_known = !null_offset && v.Bool("clock_offset_known", true);
   cam.rolling_shutter_s = v.NonNegativeDouble("rolling_shutter_s", 0.0);
   return cam;
 }
@@ -51,7 +54,7 @@ Camera CameraFromJson(const JsonView& v) {
 nlohmann::json CameraToJson(const Camera& c) {
   const Eigen::Quaterniond& q = c.cam_from_world.rotation;
   const Eigen::Vector3d& t = c.cam_from_world.translation;
-  return {
+  nlohmann::json j = {
       {"name", c.name},
       {"width_px", c.width},
       {"height_px", c.height},
@@ -63,6 +66,9 @@ nlohmann::json CameraToJson(const Camera& c) {
       {"shutter_s", c.shutter_s},
       {"clock_offset_s", c.clock_offset_s},
       {"rolling_shutter_s", c.rolling_shutter_s}};
+  // Written only when false, so synchronised rigs keep their files as before.
+  if (!c.clock_offset_known) j["clock_offset_known"] = false;
+  return j;
 }
 
 nlohmann::json CamerasToJson(const std::vector<Camera>& cameras, const std::string& play_id) {

@@ -15,7 +15,10 @@ namespace lego {
 //                "K": [[fx,0,cx],[0,fy,cy],[0,0,1]],
 //                "distortion": [k1,k2,p1,p2,k3],
 //                "cam_from_world": {"rotation_wxyz": [w,x,y,z], "translation_m": [x,y,z]},
-//                "fps", "shutter_s", "clock_offset_s", "rolling_shutter_s"}]}
+//                "fps", "shutter_s", "clock_offset_s", "rolling_shutter_s",
+//                "clock_offset_known" (optional, default true)}]}
+// An unsynchronised block says "clock_offset_known": false (or gives
+// "clock_offset_s": null); its offset is then estimated by the multi-block fit.
 nlohmann::json CameraToJson(const Camera& camera);
 // With a `play_id` (a rendered play's Scene::play_id) it is written as
 // "play_id"; real rigs have none.

@@ -12,6 +12,7 @@
 #include "tracker/ball/plane_speed.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
+#include "tracker/fit3d/camera_projection.h"
 #include "tracker/fit3d/triangulation.h"
 
 namespace lego {
@@ -55,47 +56,35 @@ std::string ImplausibleFitReason(const PitchFxFitResult& r, const std::vector<in
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Pixel residual of the polynomial trajectory c (p, v, a at t_ref) at time
-// offset tau through one camera, distortion included.
+// offset tau through one camera, distortion included; with a second parameter
+// block, that block's clock correction is added to tau.
 class ReprojectionCost {
  public:
   ReprojectionCost(const Camera& camera, double tau, const Eigen::Vector2d& pixel)
-      : rotation_(camera.cam_from_world.RotationMatrix()),
-        translation_(camera.cam_from_world.translation),
-        fx_(camera.fx),
-        fy_(camera.fy),
-        cx_(camera.cx),
-        cy_(camera.cy),
-        distortion_(camera.distortion),
-        tau_(tau),
-        pixel_(pixel) {}
+      : projection_(camera), tau_(tau), pixel_(pixel) {}
 
   template <typename T>
   bool operator()(const T* const c, T* residual) const {
-    T p[3];
-    for (int k = 0; k < 3; ++k) p[k] = c[k] + c[3 + k] * tau_ + 0.5 * c[6 + k] * tau_ * tau_;
-    T pc[3];
-    for (int r = 0; r < 3; ++r) {
-      pc[r] = rotation_(r, 0) * p[0] + rotation_(r, 1) * p[1] + rotation_(r, 2) * p[2] +
-              translation_(r);
-    }
-    if (!(pc[2] > T(1e-6))) return false;
-    const T x = pc[0] / pc[2], y = pc[1] / pc[2];
-    const double k1 = distortion_[0], k2 = distortion_[1], p1 = distortion_[2], p2 = distortion_[3],
-                 k3 = distortion_[4];
-    const T r2 = x * x + y * y;
-    const T radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const T xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
-    const T yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
-    residual[0] = fx_ * xd + cx_ - pixel_.x();
-    residual[1] = fy_ * yd + cy_ - pixel_.y();
-    return true;
+    return Residual(c, T(tau_), residual);
+  }
+  template <typename T>
+  bool operator()(const T* const c, const T* const clock, T* residual) const {
+    return Residual(c, T(tau_) + clock[0], residual);
   }
 
  private:
-  Eigen::Matrix3d rotation_;
-  Eigen::Vector3d translation_;
-  double fx_, fy_, cx_, cy_;
-  std::array<double, 5> distortion_;
+  template <typename T>
+  bool Residual(const T* const c, const T& tau, T* residual) const {
+    T p[3];
+    for (int k = 0; k < 3; ++k) p[k] = c[k] + c[3 + k] * tau + 0.5 * c[6 + k] * tau * tau;
+    T pixel[2];
+    if (!projection_(p, pixel)) return false;
+    residual[0] = pixel[0] - pixel_.x();
+    residual[1] = pixel[1] - pixel_.y();
+    return true;
+  }
+
+  CameraProjection projection_;
   double tau_;
   Eigen::Vector2d pixel_;
 };
@@ -189,6 +178,10 @@ void PitchFxFitOptions::Check() const {
     throw InputError("PitchFxFitOptions.huber_px", "must be finite and > 0");
   }
   if (max_iterations < 1) throw InputError("PitchFxFitOptions.max_iterations", "must be >= 1");
+  if (min_blocks < 1) throw InputError("PitchFxFitOptions.min_blocks", "must be >= 1");
+  if (!(clock_search_frames >= 0 && clock_search_frames <= 100)) {
+    throw InputError("PitchFxFitOptions.clock_search_frames", "must lie in [0, 100]");
+  }
   if (!std::isfinite(y0_m)) throw InputError("PitchFxFitOptions.y0_m", "must be finite");
   if (!std::isfinite(release_y_m)) {
     throw InputError("PitchFxFitOptions.release_y_m", "must be finite");
@@ -401,18 +394,44 @@ void SetRelease(std::optional<double> release_time_s, double first_time,
 
 }  // namespace
 
-PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
-                            const std::vector<Camera>& cameras, const PitchFxFitOptions& options,
-                            std::optional<double> release_time_s,
-                            const std::optional<PitchFx9>& initial_guess) {
-  options.Check();
-  ValidateObservations(observations, cameras);
-  if (release_time_s && !std::isfinite(*release_time_s)) {
-    throw InputError("FitPitchFx: release_time_s", "must be finite");
-  }
+namespace {
+
+// Covariance of the nine coefficients c (p, v, a at t_ref) at the solution,
+// scaled by the residuals' own variance (2 cost / (residuals - parameters)),
+// mapped to (p0, v0, a) at t0 with t0 held fixed. Zero when Ceres cannot
+// compute it (rank-deficient problem).
+Eigen::Matrix<double, 9, 9> TrajectoryCovariance(ceres::Problem* problem, const double* c,
+                                                 double t_ref, double t0, double final_cost,
+                                                 int residuals) {
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
+  ceres::Covariance::Options covariance_options;
+  covariance_options.num_threads = 1;
+  ceres::Covariance estimator(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{c, c}};
+  if (!estimator.Compute(blocks, problem)) return covariance;
+  Eigen::Matrix<double, 9, 9, Eigen::RowMajor> at_ref;
+  if (!estimator.GetCovarianceBlock(c, c, at_ref.data())) return covariance;
+  const int dof = residuals - 9;
+  const double scale = dof > 0 ? 2 * final_cost / dof : 1.0;
+  const double d = t0 - t_ref;
+  Eigen::Matrix<double, 9, 9> map = Eigen::Matrix<double, 9, 9>::Identity();
+  map.block<3, 3>(0, 3) = d * Eigen::Matrix3d::Identity();
+  map.block<3, 3>(0, 6) = 0.5 * d * d * Eigen::Matrix3d::Identity();
+  map.block<3, 3>(3, 6) = d * Eigen::Matrix3d::Identity();
+  covariance = scale * map * at_ref * map.transpose();
+  return covariance;
+}
+
+// The fit with every block's clock as given (observation times as they are).
+PitchFxFitResult FitWithFixedClocks(const std::vector<BlockObservation>& observations,
+                                    const std::vector<Camera>& cameras,
+                                    const PitchFxFitOptions& options,
+                                    std::optional<double> release_time_s,
+                                    const std::optional<PitchFx9>& initial_guess) {
   PitchFxFitResult result;
   result.rms_px.assign(cameras.size(), kNaN);
   result.observations_per_block.assign(cameras.size(), 0);
+  result.clock_offsets.assign(cameras.size(), ClockOffsetEstimate{});
   result.release_time_s = kNaN;
   result.release_speed_mps = kNaN;
   if (observations.size() < 5) {
@@ -460,6 +479,10 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
     return result;
   }
   result.pitchfx = *at_y0;
+  if (options.compute_covariance) {
+    result.covariance = TrajectoryCovariance(&problem, c, t_ref, at_y0->t0_s, summary.final_cost,
+                                             2 * static_cast<int>(used.size()));
+  }
 
   std::vector<int> outliers_per_block(cameras.size(), 0);
   const double first_time =
@@ -467,6 +490,186 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
   SetRelease(release_time_s, first_time, options, &result);
   result.reason = ImplausibleFitReason(result, outliers_per_block, options);
   result.ok = result.reason.empty();
+  return result;
+}
+
+// The observations with block b's times moved by corrections[b].
+std::vector<BlockObservation> WithClockCorrections(
+    const std::vector<BlockObservation>& observations, const std::vector<double>& corrections) {
+  std::vector<BlockObservation> shifted = observations;
+  for (BlockObservation& o : shifted) o.time_s += corrections[o.block];
+  return shifted;
+}
+
+// The block whose clock the others are measured against: the first with
+// observations and a known offset, else the first with observations; and
+// the blocks with observations whose offset is to be estimated.
+int ClockReference(const std::vector<BlockObservation>& observations,
+                   const std::vector<Camera>& cameras, std::vector<int>* unknown) {
+  std::vector<bool> observed(cameras.size(), false);
+  for (const BlockObservation& o : observations) observed[o.block] = true;
+  int reference = -1;
+  for (size_t b = 0; b < cameras.size() && reference < 0; ++b) {
+    if (observed[b] && cameras[b].clock_offset_known) reference = static_cast<int>(b);
+  }
+  for (size_t b = 0; b < cameras.size() && reference < 0; ++b) {
+    if (observed[b]) reference = static_cast<int>(b);
+  }
+  for (size_t b = 0; b < cameras.size(); ++b) {
+    if (observed[b] && !cameras[b].clock_offset_known && static_cast<int>(b) != reference) {
+      unknown->push_back(static_cast<int>(b));
+    }
+  }
+  return reference;
+}
+
+// Cost per observation of the fixed-clock fit of the reference block and
+// block b with b's times moved by `shift` (infinite when there is no fit).
+double PairCostAtShift(const std::vector<BlockObservation>& observations,
+                       const std::vector<Camera>& cameras, const PitchFxFitOptions& options,
+                       int reference, int b, double shift) {
+  std::vector<BlockObservation> pair;
+  for (const BlockObservation& o : observations) {
+    if (o.block == reference) pair.push_back(o);
+    if (o.block == b) pair.push_back({o.block, o.time_s + shift, o.pixel});
+  }
+  PitchFxFitOptions quick = options;
+  quick.compute_covariance = false;
+  const PitchFxFitResult fit = FitWithFixedClocks(pair, cameras, quick, std::nullopt, std::nullopt);
+  int used = 0;
+  for (int n : fit.observations_per_block) used += n;
+  if (used < 5 || !std::isfinite(fit.final_cost)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return fit.final_cost / used;
+}
+
+// The coarse clock search of block b: whole frames of b in
+// [-clock_search_frames, +clock_search_frames] around its given offset, each
+// fitted with the reference block alone; the best frame, refined by the
+// parabola through it and its neighbours (so the joint fit starts within a
+// fraction of a frame and cannot lock onto a wrong frame).
+ClockOffsetEstimate CoarseClockSearch(const std::vector<BlockObservation>& observations,
+                                      const std::vector<Camera>& cameras,
+                                      const PitchFxFitOptions& options, int reference, int b) {
+  const double frame_s = 1.0 / cameras[b].fps;
+  const int n = options.clock_search_frames;
+  std::vector<double> cost(2 * n + 1);
+  for (int k = -n; k <= n; ++k) {
+    cost[k + n] = PairCostAtShift(observations, cameras, options, reference, b, k * frame_s);
+  }
+  const int best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  ClockOffsetEstimate estimate;
+  estimate.estimated = true;
+  estimate.coarse_frames = best - n;
+  double vertex = 0;
+  if (best > 0 && best < 2 * n && std::isfinite(cost[best - 1]) && std::isfinite(cost[best + 1])) {
+    const double curvature = cost[best - 1] - 2 * cost[best] + cost[best + 1];
+    if (curvature > 0)
+      vertex = std::clamp(0.5 * (cost[best - 1] - cost[best + 1]) / curvature, -0.5, 0.5);
+  }
+  estimate.correction_s = (estimate.coarse_frames + vertex) * frame_s;
+  return estimate;
+}
+
+// The joint fit of the trajectory and the clock corrections of `unknown`
+// (starting at `estimates`), which it refines in place with their standard
+// deviations. False when the start has no usable fit.
+bool RefineClocksJointly(const std::vector<BlockObservation>& observations,
+                         const std::vector<Camera>& cameras, const PitchFxFitOptions& options,
+                         const std::vector<int>& unknown,
+                         std::vector<ClockOffsetEstimate>* estimates) {
+  std::vector<double> corrections(cameras.size(), 0.0);
+  for (int b : unknown) corrections[b] = (*estimates)[b].correction_s;
+  PitchFxFitOptions quick = options;
+  quick.compute_covariance = false;
+  const PitchFxFitResult start = FitWithFixedClocks(WithClockCorrections(observations, corrections),
+                                                    cameras, quick, std::nullopt, std::nullopt);
+  // No trajectory at all (no initial guess, or Ceres failed at the start).
+  if (!(start.pitchfx.v0_m_s.squaredNorm() > 0) || !start.pitchfx.p0_m.allFinite()) return false;
+  double t_ref = 0;
+  for (const BlockObservation& o : observations) t_ref += o.time_s;
+  t_ref /= observations.size();
+  double c[9];
+  Eigen::Map<Eigen::Vector3d>{c} = start.pitchfx.PositionAt(t_ref);
+  Eigen::Map<Eigen::Vector3d>{c + 3} = start.pitchfx.VelocityAt(t_ref);
+  Eigen::Map<Eigen::Vector3d>{c + 6} = start.pitchfx.a_m_s2;
+  ceres::Problem problem;
+  int residuals = 0;
+  for (const BlockObservation& o : observations) {
+    if (!cameras[o.block].ProjectToPixel(
+            start.pitchfx.PositionAt(o.time_s + corrections[o.block]))) {
+      continue;
+    }
+    auto* functor = new ReprojectionCost(cameras[o.block], o.time_s - t_ref, o.pixel);
+    if (std::find(unknown.begin(), unknown.end(), o.block) != unknown.end()) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 9, 1>(functor),
+                               MakeLoss(options), c, &corrections[o.block]);
+    } else {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 9>(functor),
+                               MakeLoss(options), c);
+    }
+    residuals += 2;
+  }
+  const ceres::Solver::Summary summary = SolveQuietly(&problem, options.max_iterations);
+  if (!summary.IsSolutionUsable()) return false;
+  ceres::Covariance::Options covariance_options;
+  covariance_options.num_threads = 1;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (int b : unknown) {
+    if (problem.HasParameterBlock(&corrections[b]))
+      blocks.push_back({&corrections[b], &corrections[b]});
+  }
+  const bool have_covariance = covariance.Compute(blocks, &problem);
+  const int dof = residuals - 9 - static_cast<int>(unknown.size());
+  const double scale = dof > 0 ? 2 * summary.final_cost / dof : 1.0;
+  for (int b : unknown) {
+    ClockOffsetEstimate& e = (*estimates)[b];
+    e.correction_s = corrections[b];
+    double variance = kNaN;
+    if (have_covariance && problem.HasParameterBlock(&corrections[b])) {
+      covariance.GetCovarianceBlock(&corrections[b], &corrections[b], &variance);
+    }
+    e.sd_s = std::sqrt(scale * variance);
+  }
+  return true;
+}
+
+}  // namespace
+
+PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
+                            const std::vector<Camera>& cameras, const PitchFxFitOptions& options,
+                            std::optional<double> release_time_s,
+                            const std::optional<PitchFx9>& initial_guess) {
+  options.Check();
+  ValidateObservations(observations, cameras);
+  if (release_time_s && !std::isfinite(*release_time_s)) {
+    throw InputError("FitPitchFx: release_time_s", "must be finite");
+  }
+  std::vector<int> unknown;
+  const int reference = ClockReference(observations, cameras, &unknown);
+  if (unknown.empty()) {
+    PitchFxFitResult result =
+        FitWithFixedClocks(observations, cameras, options, release_time_s, initial_guess);
+    result.clock_reference = reference;
+    return result;
+  }
+  std::vector<ClockOffsetEstimate> estimates(cameras.size());
+  for (int b : unknown) {
+    estimates[b] = CoarseClockSearch(observations, cameras, options, reference, b);
+  }
+  const bool refined = RefineClocksJointly(observations, cameras, options, unknown, &estimates);
+  std::vector<double> corrections(cameras.size(), 0.0);
+  for (int b : unknown) corrections[b] = estimates[b].correction_s;
+  PitchFxFitResult result = FitWithFixedClocks(WithClockCorrections(observations, corrections),
+                                               cameras, options, release_time_s, initial_guess);
+  result.clock_offsets = estimates;
+  result.clock_reference = reference;
+  if (!refined && result.ok) {
+    result.ok = false;
+    result.reason = "the joint fit of the trajectory and the clock offsets failed";
+  }
   return result;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,19 @@ struct PitchFxFitOptions {
   double max_pair_gap_s = 0.05;
   // Initial guess: pairs of rays closer to parallel than this are not triangulated.
   double min_triangulation_angle_deg = 1.5;
+  // Blocks whose clock offset is not known (Camera::clock_offset_known
+  // false): the coarse search tries every whole frame of the block in
+  // [-clock_search_frames, +clock_search_frames] around the given offset, one
+  // two-block fit each, before the joint fit refines it. Wider finds larger
+  // errors at 2 fits per frame more; the true offset must lie inside.
+  int clock_search_frames = 4;
+  // `track` fits when at least this many calibrated blocks have a ball
+  // track. 1 lets one block fit alone (its depth then comes from the model
+  // and the plane start only: far less accurate, for studies).
+  int min_blocks = 2;
+  // Compute the covariance of the fitted trajectory (PitchFxFitResult::
+  // covariance; about as costly as the fit itself).
+  bool compute_covariance = true;
 
   // Plausibility of a converged fit; outside these it is refused (ok false,
   // with the reason) rather than reported. The release speed in [min, max]
@@ -65,6 +79,22 @@ struct PitchFxFitOptions {
   // max_outlier_share in (0, 1], max_release_side_m > 0, min < max release
   // height.
   void Check() const;
+};
+
+// What the fit found for one block's clock.
+struct ClockOffsetEstimate {
+  // True when the offset was estimated (the block's clock_offset_known was
+  // false and it is not the reference); otherwise the block's clock was used
+  // as given and correction_s is 0.
+  bool estimated = false;
+  // Seconds to add to the block's clock_offset_s (and so to every
+  // observation time of the block) to put it on the reference block's clock.
+  double correction_s = 0;
+  // Standard deviation of correction_s from the joint fit's covariance
+  // (scaled by the residuals' variance); NaN when not estimated.
+  double sd_s = std::numeric_limits<double>::quiet_NaN();
+  // The whole-frame offset the coarse search chose.
+  int coarse_frames = 0;
 };
 
 // Where the initial guess of the fit came from.
@@ -104,6 +134,14 @@ struct PitchFxFitResult {
   std::string release_method;
   int iterations = 0;
   double final_cost = 0;  // Ceres cost (1/2 sum of loss), px^2
+  // Covariance of (p0, v0, a) of `pitchfx` (SI) with its t0 held fixed,
+  // scaled by the residuals' variance; zero when not computed or the problem
+  // is rank-deficient.
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
+  // Per block (indexed like `cameras`); the block whose clock the others are
+  // put on (-1 without observations).
+  std::vector<ClockOffsetEstimate> clock_offsets;
+  int clock_reference = -1;
 };
 
 // Initial trajectory for FitPitchFx: triangulates each observation of one block
@@ -127,6 +165,14 @@ std::optional<PitchFxInitialGuess> InitialPitchFxGuess(
 // precision. Observations behind their camera at the initial guess are not
 // used. Throws InputError when options are invalid, a block index is out of
 // range or an input is not finite.
+// Blocks whose camera says clock_offset_known = false (other than the
+// reference, ClockReference below) get their clock estimated: a coarse search
+// over whole frames against the reference block alone, then a joint fit of
+// the trajectory and every such block's clock correction (Ceres), then the
+// fit above on the corrected times. Observation times must include the
+// rolling-shutter row delay (Camera::PixelMidTime), so the correction is one
+// number per block. The reference is the first observed block with a known
+// offset, else the first observed block.
 PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
                             const std::vector<Camera>& cameras,
                             const PitchFxFitOptions& options = {},

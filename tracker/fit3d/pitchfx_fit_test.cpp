@@ -236,5 +236,89 @@ TEST(PitchFxFit, ImplausibleFitsAreRefusedWithTheReason) {
   EXPECT_THAT(wrong.reason, ::testing::HasSubstr("outliers"));
 }
 
+// A block whose recorder started at an unknown moment: the fit is given
+// times on its wrong clock (the reported offset is off by `error_frames`) and
+// must find the correction that puts it back on the reference block's clock.
+struct ClockCase {
+  double error_frames;
+  double noise_px;
+};
+
+PitchFxFitResult FitWithWrongClock(const ClockCase& c, std::vector<Camera>* cams) {
+  *cams = Rig();
+  const std::vector<BlockObservation> exact = Observe(*cams, Truth());
+  (*cams)[1].clock_offset_known = false;
+  const double error_s = c.error_frames / (*cams)[1].fps;
+  std::vector<BlockObservation> given = exact;
+  pcg32 rng(91, static_cast<uint64_t>(std::abs(c.error_frames) * 1000));
+  for (BlockObservation& o : given) {
+    if (o.block == 1) o.time_s += error_s;
+    o.pixel += c.noise_px * Eigen::Vector2d(StandardNormal(rng), StandardNormal(rng));
+  }
+  return FitPitchFx(given, *cams);
+}
+
+TEST(PitchFxFitClock, ExactTracksGiveTheClockErrorBackForAnyOffsetInTheSearch) {
+  for (double error_frames : {1.3, -2.0, 0.45, 3.7}) {
+    SCOPED_TRACE(error_frames);
+    std::vector<Camera> cams;
+    const PitchFxFitResult fit = FitWithWrongClock({error_frames, 0.0}, &cams);
+    ASSERT_TRUE(fit.ok) << fit.reason;
+    EXPECT_EQ(fit.clock_reference, 0);
+    ASSERT_EQ(fit.clock_offsets.size(), 2u);
+    EXPECT_FALSE(fit.clock_offsets[0].estimated);
+    EXPECT_EQ(fit.clock_offsets[0].correction_s, 0.0);
+    EXPECT_TRUE(fit.clock_offsets[1].estimated);
+    // The correction undoes the error: -error / fps, to a microsecond.
+    EXPECT_NEAR(fit.clock_offsets[1].correction_s, -error_frames / cams[1].fps, 1e-6);
+    EXPECT_EQ(fit.clock_offsets[1].coarse_frames, -static_cast<int>(std::lround(error_frames)));
+    EXPECT_NEAR(MpsToMph(fit.pitchfx.StartSpeed()), MpsToMph(Truth().StartSpeed()), 1e-3);
+  }
+}
+
+TEST(PitchFxFitClock, NoisyTracksKeepTheClockWithinAFewHundredthsOfAFrame) {
+  // 0.5 px noise on ~100 points per block: the offset's standard error is a
+  // few thousandths of a frame, so 0.02 frame is several sigma; the reported
+  // sd must be of that order too (not zero, not larger than the bound).
+  std::vector<Camera> cams;
+  const PitchFxFitResult fit = FitWithWrongClock({-1.6, 0.5}, &cams);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  const double error_frames = (fit.clock_offsets[1].correction_s - 1.6 / cams[1].fps) * cams[1].fps;
+  EXPECT_LT(std::abs(error_frames), 0.02);
+  const double sd_frames = fit.clock_offsets[1].sd_s * cams[1].fps;
+  EXPECT_GT(sd_frames, 0.0);
+  EXPECT_LT(sd_frames, 0.02);
+  EXPECT_NEAR(MpsToMph(fit.pitchfx.StartSpeed()), MpsToMph(Truth().StartSpeed()), 0.1);
+}
+
+TEST(PitchFxFitClock, KnownClocksAreNotTouchedAndTheCovarianceMatchesTheNoise) {
+  // With every clock known, no block is estimated; with noise sigma the
+  // covariance's x0 variance must be positive and its sd within a factor 3
+  // of the spread the same fit shows over 12 noise draws (an independent
+  // Monte-Carlo check of the propagated uncertainty).
+  const std::vector<Camera> cams = Rig();
+  const std::vector<BlockObservation> exact = Observe(cams, Truth());
+  std::vector<double> x0;
+  double predicted_sd = 0;
+  for (int draw = 0; draw < 12; ++draw) {
+    pcg32 rng(4242, draw);
+    std::vector<BlockObservation> obs = exact;
+    for (BlockObservation& o : obs) {
+      o.pixel += 1.0 * Eigen::Vector2d(StandardNormal(rng), StandardNormal(rng));
+    }
+    const PitchFxFitResult fit = FitPitchFx(obs, cams);
+    ASSERT_TRUE(fit.ok) << fit.reason;
+    EXPECT_FALSE(fit.clock_offsets[1].estimated);
+    x0.push_back(fit.pitchfx.p0_m.z());
+    predicted_sd = std::sqrt(fit.covariance(2, 2));
+  }
+  double mean = 0, var = 0;
+  for (double v : x0) mean += v / x0.size();
+  for (double v : x0) var += (v - mean) * (v - mean) / (x0.size() - 1);
+  ASSERT_GT(predicted_sd, 0.0);
+  EXPECT_GT(predicted_sd, std::sqrt(var) / 3);
+  EXPECT_LT(predicted_sd, std::sqrt(var) * 3);
+}
+
 }  // namespace
 }  // namespace lego

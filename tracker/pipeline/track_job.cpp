@@ -370,44 +370,149 @@ PreparedBlocks PrepareBlocks(const TrackJobInput& input, const TrackerOptionsSou
   return prepared;
 }
 
-// The multi-block PITCHf/x fit on the pixels of every calibrated block with a
-// track (when there are two or more); a successful fit gives those blocks
-// its release.
-void FitAcrossBlocks(const std::vector<const Camera*>& block_cameras,
-                     const PitchFxFitOptions& fit_options, TrackResult* result) {
-  std::vector<Camera> fit_cameras;
+// The multi-block inputs: every calibrated block with a track, its camera
+// (unsynchronised when `estimate_clocks` says so) and its observations.
+struct FitInputs {
+  std::vector<Camera> cameras;
+  std::vector<size_t> block_index;  // into result->blocks
+  std::vector<std::string> names;
   std::vector<BlockObservation> observations;
-  std::vector<std::string> fit_names;
-  for (size_t b = 0; b < result->blocks.size(); ++b) {
-    if (!block_cameras[b] || result->blocks[b].ball.points.empty()) continue;
-    const int index = static_cast<int>(fit_cameras.size());
-    fit_cameras.push_back(*block_cameras[b]);
-    fit_names.push_back(result->blocks[b].name);
-    for (const auto& p : result->blocks[b].ball.points) {
-      observations.push_back({index, block_cameras[b]->PixelMidTime(p.frame, p.pixel), p.pixel});
+};
+
+FitInputs CollectFitInputs(const std::vector<const Camera*>& block_cameras, bool estimate_clocks,
+                           const TrackResult& result) {
+  FitInputs in;
+  for (size_t b = 0; b < result.blocks.size(); ++b) {
+    if (!block_cameras[b] || result.blocks[b].ball.points.empty()) continue;
+    const int index = static_cast<int>(in.cameras.size());
+    in.cameras.push_back(*block_cameras[b]);
+    if (estimate_clocks) in.cameras.back().clock_offset_known = false;
+    in.block_index.push_back(b);
+    in.names.push_back(result.blocks[b].name);
+    for (const auto& p : result.blocks[b].ball.points) {
+      in.observations.push_back({index, block_cameras[b]->PixelMidTime(p.frame, p.pixel), p.pixel});
     }
   }
-  if (fit_cameras.size() < 2) return;
+  return in;
+}
+
+std::vector<BlockClock> ClocksOfFit(const FitInputs& in, const PitchFxFitResult& fit) {
+  std::vector<BlockClock> clocks;
+  for (size_t i = 0; i < in.cameras.size(); ++i) {
+    BlockClock c;
+    c.block = in.names[i];
+    c.given_offset_s = in.cameras[i].clock_offset_s;
+    if (i < fit.clock_offsets.size()) {
+      const ClockOffsetEstimate& e = fit.clock_offsets[i];
+      c.estimated = e.estimated;
+      c.correction_s = e.correction_s;
+      c.sd_s = e.sd_s;
+      c.coarse_frames = e.coarse_frames;
+    }
+    c.offset_s = c.given_offset_s + c.correction_s;
+    clocks.push_back(c);
+  }
+  return clocks;
+}
+
+// The physical fit on the observations put on the reference clock.
+PhysicalFitTrack FitPhysically(const FitInputs& in, const PitchFxFitResult& fit,
+                               const NathanFitOptions& options) {
   const auto t0 = Clock::now();
-  const PitchFxFitResult fit = FitPitchFx(observations, fit_cameras, fit_options);
+  std::vector<BlockObservation> on_one_clock = in.observations;
+  for (BlockObservation& o : on_one_clock) o.time_s += fit.clock_offsets[o.block].correction_s;
+  const NathanFitResult nathan = FitNathan(on_one_clock, in.cameras, fit.pitchfx, options);
+  PhysicalFitTrack p;
+  p.ok = nathan.ok;
+  p.reason = nathan.reason;
+  p.air_density_kg_m3 = options.air_density_kg_m3;
+  p.spin_rate_transverse_rpm = nathan.spin_rate_transverse_rpm;
+  p.spin_rate_transverse_sd_rpm = nathan.spin_rate_transverse_sd_rpm;
+  p.spin_axis_deg = nathan.spin_axis_deg;
+  p.spin_axis_sd_deg = nathan.spin_axis_sd_deg;
+  p.spin_rad_s = nathan.spin_rad_s;
+  p.rms_px = nathan.rms_px;
+  p.fit_ms = MsSince(t0);
+  return p;
+}
+
+// Statcast's columns of the fitted pitch. Its release is half a frame before
+// the first moment a block saw the ball out of the hand (the earliest
+// observation on the reference clock), when that is within 1 m in front of
+// fit.release_y_m (54 ft); the release columns are empty otherwise.
+StatcastPitch StatcastOfFit(const FitInputs& in, const PitchFxFitResult& fit,
+                            const std::optional<PhysicalFitTrack>& physical, double release_y_m) {
+  // A release seen at most this far in front of the nominal release distance.
+  constexpr double max_release_gap_m = 1.0;
+  PitchEstimate e;
+  e.pitchfx = fit.pitchfx;
+  e.covariance = fit.covariance;
+  double first = std::numeric_limits<double>::infinity();
+  double frame_s = 0;
+  for (const BlockObservation& o : in.observations) {
+    const double t = o.time_s + fit.clock_offsets[o.block].correction_s;
+    if (t < first) {
+      first = t;
+      frame_s = 1.0 / in.cameras[o.block].fps;
+    }
+  }
+  // The ball left the hand during the frame before its first sighting:
+  // uniform over that frame, so its middle, with that spread. A first
+  // sighting far from the pitcher is no release: the release columns stay
+  // empty rather than report a made-up extension.
+  const double release = first - 0.5 * frame_s;
+  if (fit.pitchfx.PositionAt(release).y() >= release_y_m - max_release_gap_m) {
+    e.release_time_s = release;
+    e.release_time_sd_s = frame_s / std::sqrt(12.0);
+  }
+  if (physical && physical->ok) {
+    e.spin_rate_transverse_rpm = physical->spin_rate_transverse_rpm;
+    e.spin_rate_transverse_sd_rpm = physical->spin_rate_transverse_sd_rpm;
+    e.spin_axis_deg = physical->spin_axis_deg;
+    e.spin_axis_sd_deg = physical->spin_axis_sd_deg;
+  }
+  return StatcastFromEstimate(e);
+}
+
+// The multi-block PITCHf/x fit on the pixels of every calibrated block with a
+// track (when there are two or more), the clock offsets of unsynchronised
+// blocks with it, then the physical fit and the Statcast columns. A
+// successful fit gives those blocks its release; the estimated clocks are
+// returned per block (by name) for the stages after it.
+std::vector<BlockClock> FitAcrossBlocks(const std::vector<const Camera*>& block_cameras,
+                                        const TrackerOptions& options, bool estimate_clocks,
+                                        TrackResult* result) {
+  const FitInputs in = CollectFitInputs(block_cameras, estimate_clocks, *result);
+  if (in.cameras.size() < static_cast<size_t>(options.fit.min_blocks)) return {};
+  const auto t0 = Clock::now();
+  const PitchFxFitResult fit = FitPitchFx(in.observations, in.cameras, options.fit);
   MultiBlockTrack m;
   m.ok = fit.ok;
   m.reason = fit.reason;
   m.pitchfx = fit.pitchfx;
-  m.observations = static_cast<int>(observations.size());
-  m.blocks = fit_names;
+  m.observations = static_cast<int>(in.observations.size());
+  m.blocks = in.names;
   m.rms_px = fit.rms_px;
   m.release_time_s = fit.release_time_s;
   m.release_speed_m_s = fit.release_speed_mps;
+  m.clocks = ClocksOfFit(in, fit);
+  if (fit.clock_reference >= 0) m.clock_reference = in.names[fit.clock_reference];
   m.fit_ms = MsSince(t0);
-  result->multi_block = m;
-  if (!fit.ok) return;
-  for (size_t b = 0; b < result->blocks.size(); ++b) {
-    if (!block_cameras[b] || result->blocks[b].ball.points.empty()) continue;
-    result->blocks[b].release_time_s = fit.release_time_s;
-    result->blocks[b].release_frame = block_cameras[b]->FrameAtTime(fit.release_time_s);
-    result->blocks[b].release_method = "multi_block_fit";
+  if (fit.ok && options.physical_fit.enabled) {
+    m.physical = FitPhysically(in, fit, options.physical_fit);
   }
+  if (fit.ok) m.statcast = StatcastOfFit(in, fit, m.physical, options.fit.release_y_m);
+  result->multi_block = m;
+  if (!fit.ok) return {};
+  for (size_t i = 0; i < in.cameras.size(); ++i) {
+    Camera on_reference_clock = in.cameras[i];
+    on_reference_clock.clock_offset_s = m.clocks[i].offset_s;
+    BlockTrack& block = result->blocks[in.block_index[i]];
+    block.release_time_s = fit.release_time_s;
+    block.release_frame = on_reference_clock.FrameAtTime(fit.release_time_s);
+    block.release_method = "multi_block_fit";
+  }
+  return m.clocks;
 }
 
 }  // namespace
@@ -437,7 +542,15 @@ TrackResult RunTrackJob(const TrackJobInput& input, const TrackerOptionsSource& 
     FitSideInputsToFrames(result.blocks[b], static_cast<int>(block_frames[b].size()),
                           input.allow_truncated, &prepared.side_inputs[b]);
   }
-  FitAcrossBlocks(prepared.cameras, options.fit, &result);
+  const std::vector<BlockClock> clocks =
+      FitAcrossBlocks(prepared.cameras, options, input.estimate_clock_offsets, &result);
+  // The stages after the fit (the world leg height triangulates joints of
+  // several blocks at one instant) see the clocks the fit estimated.
+  for (const BlockClock& c : clocks) {
+    for (Camera& camera : cameras) {
+      if (camera.name == c.block) camera.clock_offset_s = c.offset_s;
+    }
+  }
   // The players last, with each block's final release frame: the batter's
   // event windows are anchored there, and a block's own estimate can be far
   // off (from behind home plate the plane extrapolation is useless).

@@ -29,6 +29,11 @@ struct TrackJobInput {
   // same renders), shared read-only; null: decode every video. With a cache,
   // a block's decode time is what the cache call took (0 when it hit).
   DecodedVideoCache* decoded_videos = nullptr;
+  // Treat every calibrated block's clock offset as unknown (real rigs of
+  // unsynchronised recorders): the multi-block fit estimates each against
+  // the first block. Blocks that cameras.json marks unknown are estimated
+  // either way.
+  bool estimate_clock_offsets = false;
 };
 
 // Runs the ball pipeline on every video: decode, FMO-C, GBCV, release frame,

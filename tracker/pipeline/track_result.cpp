@@ -120,6 +120,37 @@ double DoubleOrNaN(const JsonView& v, const std::string& key) {
   return v.Double(key);
 }
 
+nlohmann::json PhysicalFitToJson(const PhysicalFitTrack& p,
+                                 const std::vector<std::string>& blocks) {
+  nlohmann::json rms = nlohmann::json::object();
+  for (size_t i = 0; i < blocks.size() && i < p.rms_px.size(); ++i) rms[blocks[i]] = p.rms_px[i];
+  return {{"ok", p.ok},
+          {"reason", p.reason},
+          {"model", "nathan"},
+          {"air_density_kg_m3", p.air_density_kg_m3},
+          {"spin_rate_transverse_rpm", p.spin_rate_transverse_rpm},
+          {"spin_rate_transverse_sd_rpm", p.spin_rate_transverse_sd_rpm},
+          {"spin_axis_deg", p.spin_axis_deg},
+          {"spin_axis_sd_deg", p.spin_axis_sd_deg},
+          {"spin_rad_s", {p.spin_rad_s.x(), p.spin_rad_s.y(), p.spin_rad_s.z()}},
+          {"gyro_spin", "not observable from the path (held at 0)"},
+          {"rms_px", rms},
+          {"fit_ms", p.fit_ms}};
+}
+
+PhysicalFitTrack PhysicalFitFromJson(const JsonView& v) {
+  PhysicalFitTrack p;
+  p.ok = v.Bool("ok", false);
+  p.reason = v.String("reason", "");
+  p.air_density_kg_m3 = DoubleOrNaN(v, "air_density_kg_m3");
+  p.spin_rate_transverse_rpm = DoubleOrNaN(v, "spin_rate_transverse_rpm");
+  p.spin_rate_transverse_sd_rpm = DoubleOrNaN(v, "spin_rate_transverse_sd_rpm");
+  p.spin_axis_deg = DoubleOrNaN(v, "spin_axis_deg");
+  p.spin_axis_sd_deg = DoubleOrNaN(v, "spin_axis_sd_deg");
+  if (v.Has("spin_rad_s")) p.spin_rad_s = v.Vector3("spin_rad_s");
+  return p;
+}
+
 std::optional<int> ReadOptFrame(const JsonView& v, const std::string& key) {
   if (!v.Has(key) || v.value().at(key).is_null()) return std::nullopt;
   return v.Int(key);
@@ -294,6 +325,20 @@ nlohmann::json TrackResultToJson(const TrackResult& result) {
                           {"release_speed_m_s", m.release_speed_m_s},
                           {"fit_ms", m.fit_ms}};
     if (m.ok) out["multi_block"]["pitchfx"] = m.pitchfx.ToJson();
+    out["multi_block"]["clock_reference"] = m.clock_reference;
+    nlohmann::json clocks = nlohmann::json::array();
+    for (const BlockClock& c : m.clocks) {
+      clocks.push_back({{"block", c.block},
+                        {"estimated", c.estimated},
+                        {"given_offset_s", c.given_offset_s},
+                        {"offset_s", c.offset_s},
+                        {"correction_s", c.correction_s},
+                        {"sd_s", c.sd_s},
+                        {"coarse_frames", c.coarse_frames}});
+    }
+    out["multi_block"]["clocks"] = clocks;
+    if (m.physical) out["multi_block"]["physical"] = PhysicalFitToJson(*m.physical, m.blocks);
+    if (m.statcast) out["multi_block"]["statcast"] = StatcastPitchToJson(*m.statcast);
   }
   out["options"] = result.options;
   return out;
@@ -382,6 +427,24 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       const JsonView fx = mv.Object("pitchfx");
       m.pitchfx = PitchFx9::FromJson(fx);
     }
+    m.clock_reference = mv.String("clock_reference", "");
+    if (mv.Has("clocks")) {
+      const JsonView clocks = mv.Array("clocks");
+      for (size_t i = 0; i < clocks.Size(); ++i) {
+        const JsonView c = clocks.Element(i);
+        BlockClock clock;
+        clock.block = c.String("block");
+        clock.estimated = c.Bool("estimated", false);
+        clock.given_offset_s = c.Double("given_offset_s", 0.0);
+        clock.offset_s = c.Double("offset_s", clock.given_offset_s);
+        clock.correction_s = c.Double("correction_s", 0.0);
+        clock.sd_s = DoubleOrNaN(c, "sd_s");
+        clock.coarse_frames = c.Int("coarse_frames", 0);
+        m.clocks.push_back(clock);
+      }
+    }
+    if (mv.Has("physical")) m.physical = PhysicalFitFromJson(mv.Object("physical"));
+    if (mv.Has("statcast")) m.statcast = StatcastPitchFromJson(mv.Object("statcast"));
     result.multi_block = m;
   }
   if (root.Has("options")) result.options = root.Object("options").value();
@@ -390,6 +453,19 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
 
 TrackResult ReadTrackFile(const std::string& path) {
   return TrackResultFromJson(ReadJsonFile(path), path);
+}
+
+std::vector<PitchesCsvRow> PitchesCsvRows(const TrackResult& result) {
+  std::vector<PitchesCsvRow> rows;
+  if (!result.multi_block || !result.multi_block->statcast) return rows;
+  std::string blocks;
+  for (const std::string& b : result.multi_block->blocks) blocks += (blocks.empty() ? "" : "+") + b;
+  rows.push_back({result.play_id, blocks, *result.multi_block->statcast});
+  return rows;
+}
+
+std::string PitchesCsvPathBeside(const std::string& track_file) {
+  return (std::filesystem::path(track_file).parent_path() / "pitches.csv").string();
 }
 
 }  // namespace lego

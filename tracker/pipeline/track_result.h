@@ -1,5 +1,7 @@
 #pragma once
 
+#include <Eigen/Core>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -9,6 +11,7 @@
 #include "tracker/ball/plane_speed.h"
 #include "tracker/ball/track_extension.h"
 #include "tracker/core/pitchfx_model.h"
+#include "tracker/fit3d/statcast_pitch.h"
 #include "tracker/pipeline/play_tracking.h"
 
 namespace lego {
@@ -66,6 +69,33 @@ struct BlockTrack {
   nlohmann::json view_defaults;
 };
 
+// One block's clock in the multi-block fit.
+struct BlockClock {
+  std::string block;
+  // True when the offset was estimated (cameras.json's clock_offset_known
+  // false, or track --estimate-clock-offsets); otherwise used as given.
+  bool estimated = false;
+  double given_offset_s = 0;  // cameras.json's clock_offset_s
+  double offset_s = 0;        // the offset used: given_offset_s + correction_s
+  double correction_s = 0;
+  double sd_s = std::numeric_limits<double>::quiet_NaN();  // of correction_s
+  int coarse_frames = 0;  // the whole frames the coarse search chose
+};
+
+// The physical (Nathan) fit of the same observations: spin.
+struct PhysicalFitTrack {
+  bool ok = false;
+  std::string reason;
+  double air_density_kg_m3 = 0;
+  double spin_rate_transverse_rpm = std::numeric_limits<double>::quiet_NaN();
+  double spin_rate_transverse_sd_rpm = std::numeric_limits<double>::quiet_NaN();
+  double spin_axis_deg = std::numeric_limits<double>::quiet_NaN();
+  double spin_axis_sd_deg = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector3d spin_rad_s = Eigen::Vector3d::Zero();  // transverse; gyro not observable
+  std::vector<double> rms_px;                            // per block of MultiBlockTrack::blocks
+  double fit_ms = 0;
+};
+
 // The multi-block 3D fit (PITCHf/x nine parameters on all blocks' pixels).
 struct MultiBlockTrack {
   bool ok = false;
@@ -77,6 +107,13 @@ struct MultiBlockTrack {
   double release_time_s = 0;
   double release_speed_m_s = 0;
   double fit_ms = 0;
+  // The block whose clock the others were put on, and every block's clock.
+  std::string clock_reference;
+  std::vector<BlockClock> clocks;
+  std::optional<PhysicalFitTrack> physical;
+  // The pitch in Statcast's columns (absent when the fit failed): the row of
+  // pitches.csv.
+  std::optional<StatcastPitch> statcast;
 };
 
 // Output of `legotracker track` ("legotracker.track/1").
@@ -93,6 +130,11 @@ struct TrackResult {
 };
 
 nlohmann::json TrackResultToJson(const TrackResult& result);
+// The rows of pitches.csv: one per pitch with a multi-block Statcast record
+// (play_id, the fit's blocks joined by "+"); none without one.
+std::vector<PitchesCsvRow> PitchesCsvRows(const TrackResult& result);
+// Where `track` and `run` put pitches.csv: beside the track file.
+std::string PitchesCsvPathBeside(const std::string& track_file);
 // Reads what scoring needs back (tracks, release, speeds); errors name the path.
 TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& file);
 TrackResult ReadTrackFile(const std::string& path);

@@ -115,6 +115,9 @@ void VisitFields(PitchFxFitOptions& o, Visitor& v) {
   v("max_release_side_m", o.max_release_side_m);
   v("min_release_height_m", o.min_release_height_m);
   v("max_release_height_m", o.max_release_height_m);
+  v("clock_search_frames", o.clock_search_frames);
+  v("min_blocks", o.min_blocks);
+  v("compute_covariance", o.compute_covariance);
 }
 
 template <class Visitor>
@@ -227,6 +230,17 @@ void VisitFields(PlayTrackingOptions& o, Visitor& v) {
 }
 
 template <class Visitor>
+void VisitFields(NathanFitOptions& o, Visitor& v) {
+  v("enabled", o.enabled);
+  v("air_density_kg_m3", o.air_density_kg_m3);
+  v("ball_mass_kg", o.ball_mass_kg);
+  v("ball_radius_m", o.ball_radius_m);
+  v("time_step_s", o.time_step_s);
+  v("huber_px", o.huber_px);
+  v("max_iterations", o.max_iterations);
+}
+
+template <class Visitor>
 void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("fmoc", o.fmoc);
   v.Section("gbcv", o.gbcv);
@@ -234,6 +248,7 @@ void VisitSections(TrackerOptions& o, Visitor& v) {
   v.Section("extension", o.extension);
   v.Section("plane", o.plane);
   v.Section("fit", o.fit);
+  v.Section("physical_fit", o.physical_fit);
   v.Section("release", o.release);
   v.Section("localization", o.players.localization);
   v.Section("joint_filter", o.players.joint_filter);
@@ -354,6 +369,7 @@ void TrackerOptions::Check() const {
   extension.Check();
   plane.Check();
   fit.Check();
+  physical_fit.Check();
   release.Check();
   players.Check();
   view_defaults.Check();

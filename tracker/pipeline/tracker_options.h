@@ -8,6 +8,7 @@
 #include "tracker/ball/pitch_track_selection.h"
 #include "tracker/ball/plane_speed.h"
 #include "tracker/ball/track_extension.h"
+#include "tracker/fit3d/nathan_fit.h"
 #include "tracker/fit3d/pitchfx_fit.h"
 #include "tracker/pipeline/play_tracking.h"
 #include "tracker/pipeline/view_defaults.h"
@@ -38,6 +39,8 @@ struct TrackerOptions {
   TrackExtensionOptions extension;
   PlaneSpeedOptions plane;
   PitchFxFitOptions fit;
+  // The physical (Nathan) fit after the nine-parameter one: spin.
+  NathanFitOptions physical_fit;
   ReleaseOptions release;
   // Players, events and bat (used when a block has pose input).
   PlayTrackingOptions players;

@@ -1,0 +1,194 @@
+#include "tracker/fit3d/nathan_fit.h"
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tracker/core/input_error.h"
+#include "tracker/core/option_check.h"
+#include "tracker/fit3d/camera_projection.h"
+#include "tracker/fit3d/statcast_pitch.h"
+
+namespace lego {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRadPerSToRpm = 60.0 / (2 * kPi);
+
+// Two unit vectors perpendicular to v and to each other: the transverse
+// spin's basis (e1 horizontal when v is not vertical).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> TransverseBasis(const Eigen::Vector3d& v) {
+  const Eigen::Vector3d v_hat = v.normalized();
+  Eigen::Vector3d e1 = Eigen::Vector3d::UnitZ().cross(v_hat);
+  if (e1.norm() < 1e-9) e1 = Eigen::Vector3d::UnitX().cross(v_hat);
+  e1.normalize();
+  return {e1, v_hat.cross(e1)};
+}
+
+// Pixel residual of the Nathan flight from state (p, v) at t_ref with spin
+// s1 e1 + s2 e2, at time offset tau.
+class NathanReprojectionCost {
+ public:
+  NathanReprojectionCost(const Camera& camera, double tau, const Eigen::Vector2d& pixel,
+                         const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                         const NathanFitOptions& options)
+      : projection_(camera), tau_(tau), pixel_(pixel), e1_(e1), e2_(e2), options_(options) {}
+
+  template <typename T>
+  bool operator()(const T* const state, const T* const spin, T* residual) const {
+    T omega[3];
+    for (int i = 0; i < 3; ++i) omega[i] = spin[0] * e1_[i] + spin[1] * e2_[i];
+    T p[3], v[3];
+    NathanStateAt(state, state + 3, omega, tau_, options_, p, v);
+    T pixel[2];
+    if (!projection_(p, pixel)) return false;
+    residual[0] = pixel[0] - pixel_.x();
+    residual[1] = pixel[1] - pixel_.y();
+    return true;
+  }
+
+ private:
+  CameraProjection projection_;
+  double tau_;
+  Eigen::Vector2d pixel_;
+  Eigen::Vector3d e1_, e2_;
+  NathanFitOptions options_;
+};
+
+// Spin rate and axis with their standard deviations from the 2x2 covariance
+// of the spin components (s1, s2) in the basis (e1, e2).
+void SetSpinReport(const Eigen::Vector2d& s, const Eigen::Matrix2d& covariance,
+                   const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, NathanFitResult* r) {
+  const double rate = s.norm();
+  r->spin_rate_transverse_rpm = rate * kRadPerSToRpm;
+  const Eigen::Vector3d omega = s.x() * e1 + s.y() * e2;
+  r->spin_rad_s = omega;
+  if (rate > 0) r->spin_axis_deg = StatcastSpinAxisDeg(omega.cross(r->velocity_m_s));
+  if (!covariance.allFinite() || !(rate > 0)) return;
+  const Eigen::Vector2d along = s / rate;
+  const Eigen::Vector2d across(-along.y(), along.x());
+  r->spin_rate_transverse_sd_rpm = std::sqrt(along.dot(covariance * along)) * kRadPerSToRpm;
+  // Turning the spin about the velocity turns the Magnus direction, and so
+  // the axis, by the same angle.
+  r->spin_axis_sd_deg = std::sqrt(across.dot(covariance * across)) / rate * 180.0 / kPi;
+}
+
+}  // namespace
+
+void NathanFitOptions::Check() const {
+  const OptionCheck check("NathanFitOptions");
+  check.RangeAbove("air_density_kg_m3", air_density_kg_m3, 0, 5);
+  check.Positive("ball_mass_kg", ball_mass_kg);
+  check.Positive("ball_radius_m", ball_radius_m);
+  check.RangeAbove("time_step_s", time_step_s, 0, 0.05);
+  check.Positive("huber_px", huber_px);
+  check.Expect(max_iterations >= 1, "max_iterations", ">= 1", max_iterations);
+}
+
+Eigen::Vector3d NathanFitResult::PositionAt(double t, const NathanFitOptions& options) const {
+  Eigen::Vector3d p, v;
+  NathanStateAt(position_m.data(), velocity_m_s.data(), spin_rad_s.data(), t - t_ref_s, options,
+                p.data(), v.data());
+  return p;
+}
+
+Eigen::Vector3d NathanFitResult::VelocityAt(double t, const NathanFitOptions& options) const {
+  Eigen::Vector3d p, v;
+  NathanStateAt(position_m.data(), velocity_m_s.data(), spin_rad_s.data(), t - t_ref_s, options,
+                p.data(), v.data());
+  return v;
+}
+
+NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
+                          const std::vector<Camera>& cameras, const PitchFx9& start,
+                          const NathanFitOptions& options) {
+  options.Check();
+  NathanFitResult result;
+  result.rms_px.assign(cameras.size(), kNaN);
+  for (const BlockObservation& o : observations) {
+    if (o.block < 0 || o.block >= static_cast<int>(cameras.size())) {
+      throw InputError(
+          "FitNathan: observations.block",
+          fmt::format("expected a camera index in [0, {}), got {}", cameras.size(), o.block));
+    }
+    if (!std::isfinite(o.time_s) || !o.pixel.allFinite()) {
+      throw InputError("FitNathan: observations", "time_s and pixel must be finite");
+    }
+  }
+  if (observations.size() < 8) {
+    result.reason =
+        fmt::format("need at least 8 observations for 8 parameters, got {}", observations.size());
+    return result;
+  }
+  double t_ref = 0;
+  for (const BlockObservation& o : observations) t_ref += o.time_s;
+  t_ref /= observations.size();
+  result.t_ref_s = t_ref;
+  double state[6];
+  Eigen::Map<Eigen::Vector3d>{state} = start.PositionAt(t_ref);
+  Eigen::Map<Eigen::Vector3d>{state + 3} = start.VelocityAt(t_ref);
+  const auto [e1, e2] = TransverseBasis(start.VelocityAt(t_ref));
+  double spin[2] = {0, 0};
+
+  ceres::Problem problem;
+  std::vector<const BlockObservation*> used;
+  for (const BlockObservation& o : observations) {
+    if (!cameras[o.block].ProjectToPixel(start.PositionAt(o.time_s))) continue;
+    auto* cost = new ceres::AutoDiffCostFunction<NathanReprojectionCost, 2, 6, 2>(
+        new NathanReprojectionCost(cameras[o.block], o.time_s - t_ref, o.pixel, e1, e2, options));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_px), state, spin);
+    used.push_back(&o);
+  }
+  if (used.size() < 8) {
+    result.reason = "fewer than 8 observations in front of their cameras at the start";
+    return result;
+  }
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = 1e-12;
+  solver_options.parameter_tolerance = 1e-12;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result.final_cost = summary.final_cost;
+  if (!summary.IsSolutionUsable()) {
+    result.reason = "Ceres: " + summary.message;
+    return result;
+  }
+  result.position_m = Eigen::Map<Eigen::Vector3d>(state);
+  result.velocity_m_s = Eigen::Map<Eigen::Vector3d>(state + 3);
+
+  Eigen::Matrix2d spin_covariance = Eigen::Matrix2d::Constant(kNaN);
+  ceres::Covariance::Options covariance_options;
+  covariance_options.num_threads = 1;
+  ceres::Covariance covariance(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> spin_block = {{spin, spin}};
+  if (covariance.Compute(spin_block, &problem)) {
+    Eigen::Matrix<double, 2, 2, Eigen::RowMajor> c;
+    covariance.GetCovarianceBlock(spin, spin, c.data());
+    const int dof = 2 * static_cast<int>(used.size()) - 8;
+    spin_covariance = (dof > 0 ? 2 * summary.final_cost / dof : 1.0) * c;
+  }
+  SetSpinReport(Eigen::Vector2d(spin[0], spin[1]), spin_covariance, e1, e2, &result);
+
+  std::vector<double> sum_sq(cameras.size(), 0.0);
+  std::vector<int> count(cameras.size(), 0);
+  for (const BlockObservation* o : used) {
+    const auto px = cameras[o->block].ProjectToPixel(result.PositionAt(o->time_s, options));
+    const double err = px ? (*px - o->pixel).norm() : std::numeric_limits<double>::infinity();
+    sum_sq[o->block] += err * err;
+    ++count[o->block];
+  }
+  for (size_t b = 0; b < cameras.size(); ++b) {
+    if (count[b] > 0) result.rms_px[b] = std::sqrt(sum_sq[b] / count[b]);
+  }
+  result.ok = true;
+  return result;
+}
+
+}  // namespace lego
