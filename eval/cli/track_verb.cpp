@@ -22,10 +22,29 @@ void PrintTrackTimings(const TrackResult& result) {
         b.timings.speed_ms, b.timings.PerFrameMs());
   }
   if (result.multi_block) {
-    std::printf(
-        "track multi-block fit: %d observations, %.1f ms%s\n", result.multi_block->observations,
-        result.multi_block->fit_ms,
-        result.multi_block->ok ? "" : (" (failed: " + result.multi_block->reason + ")").c_str());
+    const MultiBlockTrack& m = *result.multi_block;
+    std::printf("track multi-block fit: %d observations, %.1f ms%s\n", m.observations, m.fit_ms,
+                m.ok ? "" : (" (failed: " + m.reason + ")").c_str());
+    for (const BlockClock& c : m.clocks) {
+      if (!c.estimated) continue;
+      const std::string frames =
+          c.sd_s > 0 ? fmt::format(" (sd {:.2f} ms)", 1000 * c.sd_s) : std::string();
+      std::printf("track clock of %s: estimated against %s, offset %+.3f ms (given %+.3f)%s\n",
+                  c.block.c_str(), m.clock_reference.c_str(), 1000 * c.offset_s,
+                  1000 * c.given_offset_s, frames.c_str());
+    }
+    if (m.physical) {
+      const PhysicalFitTrack& p = *m.physical;
+      if (p.ok) {
+        std::printf(
+            "track physical fit: transverse spin %.0f rpm (sd %.0f), spin axis %.1f deg (sd "
+            "%.1f), %.1f ms\n",
+            p.spin_rate_transverse_rpm, p.spin_rate_transverse_sd_rpm, p.spin_axis_deg,
+            p.spin_axis_sd_deg, p.fit_ms);
+      } else {
+        std::printf("track physical fit: failed (%s)\n", p.reason.c_str());
+      }
+    }
   }
   for (const auto& b : result.blocks) {
     if (!b.players) continue;

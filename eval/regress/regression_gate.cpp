@@ -71,6 +71,11 @@ std::vector<GateMetric> GateMetricsFromSummary(const ScoreSummary& summary) {
                  summary.multi_release_speed_error_mph.mean_abs, false});
   out.push_back({"multi_start_speed_error_mph_mean_abs", "multi_block",
                  summary.multi_start_speed_error_mph.mean_abs, false});
+  // Clocks, plate location, extension and spin: RMS, lower is better; only
+  // those the set has (a set without unsynchronised blocks has no clocks).
+  for (const ValueSummary& v : summary.multi_values) {
+    if (v.plays > 0) out.push_back({"multi_" + v.name + "_rms", "multi_block", v.rms, false});
+  }
   return out;
 }
 
@@ -80,6 +85,13 @@ double DefaultGateTolerance(const std::string& metric) {
     return 0.01;
   }
   if (EndsWith(metric, "_within_share")) return 0.1;
+  // The multi-block pitch values (RMS): a fiftieth of a frame, a quarter
+  // inch, half a foot of extension, 5 % of spin, 3 degrees of axis.
+  if (metric == "multi_clock_offset_error_frames_rms") return 0.02;
+  if (EndsWith(metric, "_in_rms")) return 0.25;
+  if (EndsWith(metric, "_ft_rms")) return 0.5;
+  if (EndsWith(metric, "_pct_rms")) return 5.0;
+  if (EndsWith(metric, "_deg_rms")) return 3.0;
   if (EndsWith(metric, "_frames")) return 1.0;
   if (metric.find("speed_error_mph") != std::string::npos) return 0.3;
   if (EndsWith(metric, "_mean_abs")) return 0.5;

@@ -1,5 +1,7 @@
 #include "eval/scoring/pitch_scoring.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "tracker/core/units.h"
@@ -111,6 +113,25 @@ PitchScores ScorePitch(const Truth& truth, const MultiBlockTrack& multi) {
   }
   ScoreSpin(truth, multi, &s);
   return s;
+}
+
+std::string FormatPitchScores(const PitchScores& s) {
+  auto num = [](const std::optional<double>& v, const char* spec) {
+    return v ? fmt::format(fmt::runtime(spec), *v) : std::string("-");
+  };
+  std::string out;
+  for (const ClockScore& c : s.clocks) {
+    out += fmt::format("multi-block clock of {}: estimated, error {:+.3f} frames\n", c.block,
+                       c.error_frames);
+  }
+  out += fmt::format(
+      "multi-block pitch: plate error {} in (x {}, z {}), extension error {} ft; transverse spin "
+      "{} rpm true, error {} %; spin axis {} deg true, error {} deg\n",
+      num(s.plate_error_in, "{:.2f}"), num(s.plate_x_error_in, "{:+.2f}"),
+      num(s.plate_z_error_in, "{:+.2f}"), num(s.release_extension_error_ft, "{:+.2f}"),
+      num(s.spin_rate_transverse_truth_rpm, "{:.0f}"), num(s.spin_rate_error_pct, "{:+.1f}"),
+      num(s.spin_axis_truth_deg, "{:.1f}"), num(s.spin_axis_error_deg, "{:+.1f}"));
+  return out;
 }
 
 nlohmann::json PitchScores::ToJson() const {

@@ -47,4 +47,8 @@ double LiftEquivalentTransverseSpinRpm(const Eigen::Vector3d& spin_rad_s,
 
 PitchScores ScorePitch(const Truth& truth, const MultiBlockTrack& multi);
 
+// Terminal lines: each estimated clock's error, the plate location and
+// extension errors, the spin against the truth's ("-" where unknown).
+std::string FormatPitchScores(const PitchScores& s);
+
 }  // namespace lego

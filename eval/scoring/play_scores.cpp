@@ -171,6 +171,7 @@ std::string FormatScoreTable(const PlayScores& s) {
   } else {
     out += "multi-block 3D fit: not available\n";
   }
+  if (s.pitch) out += FormatPitchScores(*s.pitch);
   for (const auto& b : s.blocks) {
     if (!b.players) continue;
     const PlayerModuleScores& p = *b.players;

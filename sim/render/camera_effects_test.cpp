@@ -462,5 +462,44 @@ TEST(CalibrationError, PerturbsKAndPoseWithTheGivenSpread) {
   EXPECT_THROW(PerturbCalibration(cam, e, 3), InputError);
 }
 
+// The clock error is uniform in +-clock_offset_frames frames of the block
+// (variance w^2 / 3), drawn after the geometric errors (which do not move),
+// and clock_offset_known passes through to cameras.json's view.
+TEST(CalibrationError, ClockErrorIsUniformInTheGivenFramesAndMarksTheClockUnknown) {
+  Camera cam = LevelCamera("clock", 960, 540);
+  cam.fps = 120;
+  cam.clock_offset_s = 0.004;
+  CalibrationError geometric;
+  geometric.focal_px = 5;
+  CalibrationError e = geometric;
+  e.clock_offset_frames = 2;
+  e.clock_offset_known = false;
+  EXPECT_FALSE(e.IsZero());
+  const int n = 4000;
+  double sum = 0, sum_sq = 0, lo = 0, hi = 0;
+  for (int i = 0; i < n; ++i) {
+    Camera c = cam;
+    c.name = "clock" + std::to_string(i);
+    const Camera p = PerturbCalibration(c, e, 5);
+    EXPECT_FALSE(p.clock_offset_known);
+    EXPECT_EQ(p.fx, PerturbCalibration(c, geometric, 5).fx);
+    const double frames = (p.clock_offset_s - c.clock_offset_s) * c.fps;
+    ASSERT_LE(std::abs(frames), 2.0);
+    sum += frames;
+    sum_sq += frames * frames;
+    lo = std::min(lo, frames);
+    hi = std::max(hi, frames);
+  }
+  EXPECT_NEAR(sum / n, 0.0, 4 * std::sqrt(4.0 / 3 / n));
+  EXPECT_NEAR(sum_sq / n, 4.0 / 3, 0.1);  // w^2 / 3 for w = 2
+  EXPECT_LT(lo, -1.95);
+  EXPECT_GT(hi, 1.95);
+  CalibrationError only_unknown;
+  only_unknown.clock_offset_known = false;
+  const Camera p = PerturbCalibration(cam, only_unknown, 5);
+  EXPECT_FALSE(p.clock_offset_known);
+  EXPECT_EQ(p.clock_offset_s, cam.clock_offset_s);
+}
+
 }  // namespace
 }  // namespace lego

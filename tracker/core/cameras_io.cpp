@@ -44,7 +44,8 @@ Camera CameraFromJson(const JsonView& v) {
   // An unsynchronised block: "clock_offset_known": false, or a null offset.
   const bool null_offset = v.Has("clock_offset_s") && v.value().at("clock_offset_s").is_null();
   cam.clock_offset_s = null_offset ? 0.0 : v.Double("clock_offset_s", 0.0);
-  cam.clock_offset_known = !null_offset && v.Bool("clock_offset_known", true);
+  const bool known = v.Bool("clock_offset_known", true);  // read (and checked) either way
+  cam.clock_offset_known = known && !null_offset;
   cam.rolling_shutter_s = v.NonNegativeDouble("rolling_shutter_s", 0.0);
   return cam;
 }

@@ -106,6 +106,28 @@ TEST(CamerasIo, OptionalTimingKeysDefaultToZero) {
   EXPECT_EQ(out[1].rolling_shutter_s, 0.0);
 }
 
+TEST(CamerasIo, AnUnknownClockIsWrittenOnlyWhenUnknownAndReadBothWays) {
+  std::vector<Camera> cams = TestCameras();
+  nlohmann::json doc = CamerasToJson(cams);
+  EXPECT_FALSE(doc["blocks"][1].contains("clock_offset_known"));  // files as before
+  cams[1].clock_offset_known = false;
+  doc = CamerasToJson(cams);
+  EXPECT_EQ(doc["blocks"][1]["clock_offset_known"], false);
+  std::vector<Camera> back = CamerasFromJson(doc, "c.json");
+  EXPECT_TRUE(back[0].clock_offset_known);
+  EXPECT_FALSE(back[1].clock_offset_known);
+  EXPECT_EQ(back[1].clock_offset_s, -0.0123);  // kept as the starting value
+  // A null offset says the same.
+  doc["blocks"][1].erase("clock_offset_known");
+  doc["blocks"][1]["clock_offset_s"] = nullptr;
+  back = CamerasFromJson(doc, "c.json");
+  EXPECT_FALSE(back[1].clock_offset_known);
+  EXPECT_EQ(back[1].clock_offset_s, 0.0);
+  doc["blocks"][1]["clock_offset_known"] = "no";
+  EXPECT_THAT(InputErrorText([&] { CamerasFromJson(doc, "c.json"); }),
+              HasSubstr("clock_offset_known"));
+}
+
 TEST(CamerasIo, DuplicateBlockNameIsRejected) {
   nlohmann::json doc = CamerasToJson(TestCameras());
   doc["blocks"][1]["name"] = "high_home";

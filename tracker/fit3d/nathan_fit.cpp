@@ -28,18 +28,19 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> TransverseBasis(const Eigen::Vector3
 }
 
 // Pixel residual of the Nathan flight from state (p, v) at t_ref with spin
-// s1 e1 + s2 e2, at time offset tau.
+// s1 e1 + s2 e2 + s3 e3 (e3 along the velocity at t_ref), at time offset tau.
 class NathanReprojectionCost {
  public:
   NathanReprojectionCost(const Camera& camera, double tau, const Eigen::Vector2d& pixel,
-                         const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
-                         const NathanFitOptions& options)
-      : projection_(camera), tau_(tau), pixel_(pixel), e1_(e1), e2_(e2), options_(options) {}
+                         const Eigen::Matrix3d& basis, const NathanFitOptions& options)
+      : projection_(camera), tau_(tau), pixel_(pixel), basis_(basis), options_(options) {}
 
   template <typename T>
   bool operator()(const T* const state, const T* const spin, T* residual) const {
     T omega[3];
-    for (int i = 0; i < 3; ++i) omega[i] = spin[0] * e1_[i] + spin[1] * e2_[i];
+    for (int i = 0; i < 3; ++i) {
+      omega[i] = spin[0] * basis_(i, 0) + spin[1] * basis_(i, 1) + spin[2] * basis_(i, 2);
+    }
     T p[3], v[3];
     NathanStateAt(state, state + 3, omega, tau_, options_, p, v);
     T pixel[2];
@@ -53,26 +54,36 @@ class NathanReprojectionCost {
   CameraProjection projection_;
   double tau_;
   Eigen::Vector2d pixel_;
-  Eigen::Vector3d e1_, e2_;
+  Eigen::Matrix3d basis_;  // columns e1, e2 (across the velocity), e3 (along it)
   NathanFitOptions options_;
 };
 
-// Spin rate and axis with their standard deviations from the 2x2 covariance
-// of the spin components (s1, s2) in the basis (e1, e2).
-void SetSpinReport(const Eigen::Vector2d& s, const Eigen::Matrix2d& covariance,
-                   const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, NathanFitResult* r) {
-  const double rate = s.norm();
-  r->spin_rate_transverse_rpm = rate * kRadPerSToRpm;
-  const Eigen::Vector3d omega = s.x() * e1 + s.y() * e2;
+// Spin rates and axis, with their standard deviations, from the spin
+// components s in `basis` and their 3x3 covariance (NaN: not computed),
+// split against the velocity `v_release` at the first observation: like
+// Statcast's, at the release. (The velocity turns by several degrees over the
+// flight, and with it the split of a constant spin into transverse and gyro
+// parts: 5 degrees move 9 % of a 1600 rpm gyro spin across.)
+void SetSpinReport(const Eigen::Vector3d& s, const Eigen::Matrix3d& covariance,
+                   const Eigen::Matrix3d& basis, bool full, const Eigen::Vector3d& v_release,
+                   NathanFitResult* r) {
+  const Eigen::Vector3d omega = basis * s;
   r->spin_rad_s = omega;
-  if (rate > 0) r->spin_axis_deg = StatcastSpinAxisDeg(omega.cross(r->velocity_m_s));
+  const Eigen::Vector3d v_hat = v_release.normalized();
+  const Eigen::Vector3d transverse = omega - omega.dot(v_hat) * v_hat;
+  const double rate = transverse.norm();
+  r->spin_rate_transverse_rpm = rate * kRadPerSToRpm;
+  if (rate > 0) r->spin_axis_deg = StatcastSpinAxisDeg(transverse.cross(v_release));
+  if (full) r->spin_rate_gyro_rpm = std::abs(omega.dot(v_hat)) * kRadPerSToRpm;
   if (!covariance.allFinite() || !(rate > 0)) return;
-  const Eigen::Vector2d along = s / rate;
-  const Eigen::Vector2d across(-along.y(), along.x());
-  r->spin_rate_transverse_sd_rpm = std::sqrt(along.dot(covariance * along)) * kRadPerSToRpm;
+  const Eigen::Matrix3d world = basis * covariance * basis.transpose();
+  const Eigen::Vector3d along = transverse / rate;
   // Turning the spin about the velocity turns the Magnus direction, and so
   // the axis, by the same angle.
-  r->spin_axis_sd_deg = std::sqrt(across.dot(covariance * across)) / rate * 180.0 / kPi;
+  const Eigen::Vector3d turn = v_hat.cross(along);
+  r->spin_rate_transverse_sd_rpm = std::sqrt(along.dot(world * along)) * kRadPerSToRpm;
+  r->spin_axis_sd_deg = std::sqrt(turn.dot(world * turn)) / rate * 180.0 / kPi;
+  if (full) r->spin_rate_gyro_sd_rpm = std::sqrt(v_hat.dot(world * v_hat)) * kRadPerSToRpm;
 }
 
 }  // namespace
@@ -99,6 +110,20 @@ Eigen::Vector3d NathanFitResult::VelocityAt(double t, const NathanFitOptions& op
   NathanStateAt(position_m.data(), velocity_m_s.data(), spin_rad_s.data(), t - t_ref_s, options,
                 p.data(), v.data());
   return v;
+}
+
+Eigen::Vector2d NathanFitResult::CrossingAtY(const NathanFitOptions& options, double y) const {
+  // The ball moves toward -y: y(t) decreases through the flight.
+  double lo = t_ref_s - 1.0, hi = t_ref_s + 1.0;
+  if (!(PositionAt(lo, options).y() > y && PositionAt(hi, options).y() < y)) {
+    return Eigen::Vector2d::Constant(kNaN);
+  }
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (PositionAt(mid, options).y() > y ? lo : hi) = mid;
+  }
+  const Eigen::Vector3d p = PositionAt(0.5 * (lo + hi), options);
+  return {p.x(), p.z()};
 }
 
 NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
@@ -130,14 +155,19 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
   Eigen::Map<Eigen::Vector3d>{state} = start.PositionAt(t_ref);
   Eigen::Map<Eigen::Vector3d>{state + 3} = start.VelocityAt(t_ref);
   const auto [e1, e2] = TransverseBasis(start.VelocityAt(t_ref));
-  double spin[2] = {0, 0};
+  Eigen::Matrix3d basis;
+  basis << e1, e2, start.VelocityAt(t_ref).normalized();
+  const bool full = options.spin_model == NathanSpinModel::kFull;
+  // The gyro part starts off zero: at zero the cost is flat in it (it enters
+  // through |ω| only), so the solver would never leave.
+  double spin[3] = {0, 0, full ? 100.0 : 0.0};
 
   ceres::Problem problem;
   std::vector<const BlockObservation*> used;
   for (const BlockObservation& o : observations) {
     if (!cameras[o.block].ProjectToPixel(start.PositionAt(o.time_s))) continue;
-    auto* cost = new ceres::AutoDiffCostFunction<NathanReprojectionCost, 2, 6, 2>(
-        new NathanReprojectionCost(cameras[o.block], o.time_s - t_ref, o.pixel, e1, e2, options));
+    auto* cost = new ceres::AutoDiffCostFunction<NathanReprojectionCost, 2, 6, 3>(
+        new NathanReprojectionCost(cameras[o.block], o.time_s - t_ref, o.pixel, basis, options));
     problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_px), state, spin);
     used.push_back(&o);
   }
@@ -145,6 +175,7 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
     result.reason = "fewer than 8 observations in front of their cameras at the start";
     return result;
   }
+  if (!full) problem.SetManifold(spin, new ceres::SubsetManifold(3, {2}));
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
   solver_options.max_num_iterations = options.max_iterations;
@@ -163,18 +194,21 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
   result.position_m = Eigen::Map<Eigen::Vector3d>(state);
   result.velocity_m_s = Eigen::Map<Eigen::Vector3d>(state + 3);
 
-  Eigen::Matrix2d spin_covariance = Eigen::Matrix2d::Constant(kNaN);
+  Eigen::Matrix3d spin_covariance = Eigen::Matrix3d::Constant(kNaN);
   ceres::Covariance::Options covariance_options;
   covariance_options.num_threads = 1;
   ceres::Covariance covariance(covariance_options);
   const std::vector<std::pair<const double*, const double*>> spin_block = {{spin, spin}};
   if (covariance.Compute(spin_block, &problem)) {
-    Eigen::Matrix<double, 2, 2, Eigen::RowMajor> c;
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c;
     covariance.GetCovarianceBlock(spin, spin, c.data());
-    const int dof = 2 * static_cast<int>(used.size()) - 8;
+    const int dof = 2 * static_cast<int>(used.size()) - (full ? 9 : 8);
     spin_covariance = (dof > 0 ? 2 * summary.final_cost / dof : 1.0) * c;
   }
-  SetSpinReport(Eigen::Vector2d(spin[0], spin[1]), spin_covariance, e1, e2, &result);
+  double first_time = std::numeric_limits<double>::infinity();
+  for (const BlockObservation* o : used) first_time = std::min(first_time, o->time_s);
+  SetSpinReport(Eigen::Vector3d(spin[0], spin[1], spin[2]), spin_covariance, basis, full,
+                result.VelocityAt(first_time, options), &result);
 
   std::vector<double> sum_sq(cameras.size(), 0.0);
   std::vector<int> count(cameras.size(), 0);

@@ -15,6 +15,9 @@
 
 namespace lego {
 
+// Which spin components the physical fit frees (NathanFitOptions::spin_model).
+enum class NathanSpinModel { kTransverse, kFull };
+
 struct NathanFitOptions {
   // Fit the physical model after the nine-parameter fit (it costs about
   // 20 ms a pitch on one core).
@@ -30,6 +33,14 @@ struct NathanFitOptions {
   // RK4 step, seconds: 2 ms keeps the integration error below 1 µm over a
   // pitch; larger steps are faster and less exact.
   double time_step_s = 0.002;
+  // Which spin the fit frees. "transverse": the two components across the
+  // velocity, the gyro part (along it) held at 0 — it adds no Magnus force in
+  // real air. "full": all three; in the flight model the total spin also
+  // sets the drag coefficient (Cd grows 0.0292 per 1000 rpm) and the lift's
+  // saturation (CL of S = r|ω|/|v|), so a track precise enough to measure
+  // the drag separates the gyro part from the transverse one (its sign
+  // stays unknown: the fit reports |gyro|).
+  NathanSpinModel spin_model = NathanSpinModel::kFull;
   // Robust loss scale, pixels, and iteration cap, as in the nine-parameter fit.
   double huber_px = 2.0;
   int max_iterations = 100;
@@ -98,11 +109,16 @@ struct NathanFitResult {
   double t_ref_s = 0;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();
-  // The transverse spin (perpendicular to the velocity at t_ref), rad/s. The
-  // gyro part (along the velocity) adds no Magnus force and barely any drag,
-  // so the path does not show it: the fit holds it at 0, and a pitch with
-  // gyro spin is reported with the transverse spin whose lift matches.
+  // The fitted spin vector, rad/s (world frame). Its transverse and gyro
+  // parts below are split against the velocity at the first observation
+  // (nearest the release, as Statcast reports them). In real air the gyro
+  // part adds no Magnus force, so the path does not show it; in this flight
+  // model it leaves a weak mark through the drag and the lift's saturation,
+  // which spin_model "full" uses (see NathanFitOptions::spin_model).
   Eigen::Vector3d spin_rad_s = Eigen::Vector3d::Zero();
+  // |gyro spin| (rpm) and its sd with spin_model "full"; NaN otherwise.
+  double spin_rate_gyro_rpm = std::numeric_limits<double>::quiet_NaN();
+  double spin_rate_gyro_sd_rpm = std::numeric_limits<double>::quiet_NaN();
   double spin_rate_transverse_rpm = std::numeric_limits<double>::quiet_NaN();
   double spin_rate_transverse_sd_rpm = std::numeric_limits<double>::quiet_NaN();
   // Statcast's spin_axis (degrees, 180 = pure backspin, 0 = pure topspin,
@@ -113,6 +129,10 @@ struct NathanFitResult {
   int iterations = 0;
   double final_cost = 0;
 
+  // (x, z) where the fitted flight reaches y (default: the front of the
+  // plate, 17 in), by bisection on t in [t_ref - 1 s, t_ref + 1 s]; NaN when
+  // it does not get there in that time.
+  Eigen::Vector2d CrossingAtY(const NathanFitOptions& options, double y = kPitchFxPlateY) const;
   // Position and velocity of the fitted flight at scene time t.
   Eigen::Vector3d PositionAt(double t, const NathanFitOptions& options) const;
   Eigen::Vector3d VelocityAt(double t, const NathanFitOptions& options) const;

@@ -430,7 +430,10 @@ PhysicalFitTrack FitPhysically(const FitInputs& in, const PitchFxFitResult& fit,
   p.spin_rate_transverse_sd_rpm = nathan.spin_rate_transverse_sd_rpm;
   p.spin_axis_deg = nathan.spin_axis_deg;
   p.spin_axis_sd_deg = nathan.spin_axis_sd_deg;
+  p.spin_rate_gyro_rpm = nathan.spin_rate_gyro_rpm;
+  p.spin_rate_gyro_sd_rpm = nathan.spin_rate_gyro_sd_rpm;
   p.spin_rad_s = nathan.spin_rad_s;
+  if (nathan.ok) p.plate_crossing_m = nathan.CrossingAtY(options);
   p.rms_px = nathan.rms_px;
   p.fit_ms = MsSince(t0);
   return p;

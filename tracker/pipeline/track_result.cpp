@@ -132,8 +132,10 @@ nlohmann::json PhysicalFitToJson(const PhysicalFitTrack& p,
           {"spin_rate_transverse_sd_rpm", p.spin_rate_transverse_sd_rpm},
           {"spin_axis_deg", p.spin_axis_deg},
           {"spin_axis_sd_deg", p.spin_axis_sd_deg},
+          {"spin_rate_gyro_rpm", p.spin_rate_gyro_rpm},
+          {"spin_rate_gyro_sd_rpm", p.spin_rate_gyro_sd_rpm},
           {"spin_rad_s", {p.spin_rad_s.x(), p.spin_rad_s.y(), p.spin_rad_s.z()}},
-          {"gyro_spin", "not observable from the path (held at 0)"},
+          {"plate_crossing_m", {p.plate_crossing_m.x(), p.plate_crossing_m.y()}},
           {"rms_px", rms},
           {"fit_ms", p.fit_ms}};
 }
@@ -147,6 +149,8 @@ PhysicalFitTrack PhysicalFitFromJson(const JsonView& v) {
   p.spin_rate_transverse_sd_rpm = DoubleOrNaN(v, "spin_rate_transverse_sd_rpm");
   p.spin_axis_deg = DoubleOrNaN(v, "spin_axis_deg");
   p.spin_axis_sd_deg = DoubleOrNaN(v, "spin_axis_sd_deg");
+  p.spin_rate_gyro_rpm = DoubleOrNaN(v, "spin_rate_gyro_rpm");
+  p.spin_rate_gyro_sd_rpm = DoubleOrNaN(v, "spin_rate_gyro_sd_rpm");
   if (v.Has("spin_rad_s")) p.spin_rad_s = v.Vector3("spin_rad_s");
   return p;
 }

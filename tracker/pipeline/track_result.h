@@ -91,8 +91,16 @@ struct PhysicalFitTrack {
   double spin_rate_transverse_sd_rpm = std::numeric_limits<double>::quiet_NaN();
   double spin_axis_deg = std::numeric_limits<double>::quiet_NaN();
   double spin_axis_sd_deg = std::numeric_limits<double>::quiet_NaN();
-  Eigen::Vector3d spin_rad_s = Eigen::Vector3d::Zero();  // transverse; gyro not observable
-  std::vector<double> rms_px;                            // per block of MultiBlockTrack::blocks
+  // |gyro spin| and its sd (spin_model "full"; NaN otherwise): weakly
+  // observable in the flight model only, through the drag and the lift's
+  // saturation; in real air not at all.
+  double spin_rate_gyro_rpm = std::numeric_limits<double>::quiet_NaN();
+  double spin_rate_gyro_sd_rpm = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector3d spin_rad_s = Eigen::Vector3d::Zero();
+  // Where the fitted flight crosses the front of the plate (x, z), m.
+  Eigen::Vector2d plate_crossing_m =
+      Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> rms_px;  // per block of MultiBlockTrack::blocks
   double fit_ms = 0;
 };
 

@@ -236,6 +236,8 @@ void VisitFields(NathanFitOptions& o, Visitor& v) {
   v("ball_mass_kg", o.ball_mass_kg);
   v("ball_radius_m", o.ball_radius_m);
   v("time_step_s", o.time_step_s);
+  v.Enum("spin_model", o.spin_model,
+         {{"transverse", NathanSpinModel::kTransverse}, {"full", NathanSpinModel::kFull}});
   v("huber_px", o.huber_px);
   v("max_iterations", o.max_iterations);
 }
