@@ -96,6 +96,7 @@ set(LEGO_FUZZ_READER_SOURCES
     tracker/ball/track_extension.cpp
     tracker/fit3d/pitchfx_fit.cpp
     tracker/fit3d/nathan_fit.cpp
+    tracker/fit3d/fit_support.cpp
     tracker/fit3d/statcast_pitch.cpp
     tracker/ball/plane_speed.cpp
     tracker/pipeline/play_tracking.cpp

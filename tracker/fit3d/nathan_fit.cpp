@@ -9,6 +9,7 @@
 #include "tracker/core/input_error.h"
 #include "tracker/core/option_check.h"
 #include "tracker/fit3d/camera_projection.h"
+#include "tracker/fit3d/fit_support.h"
 #include "tracker/fit3d/statcast_pitch.h"
 
 namespace lego {
@@ -132,16 +133,7 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
   options.Check();
   NathanFitResult result;
   result.rms_px.assign(cameras.size(), kNaN);
-  for (const BlockObservation& o : observations) {
-    if (o.block < 0 || o.block >= static_cast<int>(cameras.size())) {
-      throw InputError(
-          "FitNathan: observations.block",
-          fmt::format("expected a camera index in [0, {}), got {}", cameras.size(), o.block));
-    }
-    if (!std::isfinite(o.time_s) || !o.pixel.allFinite()) {
-      throw InputError("FitNathan: observations", "time_s and pixel must be finite");
-    }
-  }
+  CheckBlockObservations(observations, cameras);
   if (observations.size() < 8) {
     result.reason =
         fmt::format("need at least 8 observations for 8 parameters, got {}", observations.size());
@@ -176,15 +168,7 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
     return result;
   }
   if (!full) problem.SetManifold(spin, new ceres::SubsetManifold(3, {2}));
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = 1e-12;
-  solver_options.parameter_tolerance = 1e-12;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
+  const ceres::Solver::Summary summary = SolveQuietly(&problem, options.max_iterations);
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.final_cost = summary.final_cost;
   if (!summary.IsSolutionUsable()) {

@@ -13,6 +13,7 @@
 #include "tracker/core/input_error.h"
 #include "tracker/core/units.h"
 #include "tracker/fit3d/camera_projection.h"
+#include "tracker/fit3d/fit_support.h"
 #include "tracker/fit3d/triangulation.h"
 
 namespace lego {
@@ -88,21 +89,6 @@ class ReprojectionCost {
   double tau_;
   Eigen::Vector2d pixel_;
 };
-
-void ValidateObservations(const std::vector<BlockObservation>& observations,
-                          const std::vector<Camera>& cameras) {
-  for (size_t i = 0; i < observations.size(); ++i) {
-    const BlockObservation& o = observations[i];
-    const std::string where = fmt::format("observations[{}]", i);
-    if (o.block < 0 || o.block >= static_cast<int>(cameras.size())) {
-      throw InputError(where + ".block", fmt::format("expected a camera index in [0, {}), got {}",
-                                                     cameras.size(), o.block));
-    }
-    if (!std::isfinite(o.time_s) || !o.pixel.allFinite()) {
-      throw InputError(where, "time_s and pixel must be finite");
-    }
-  }
-}
 
 // Observations of each block, sorted by time.
 std::vector<std::vector<BlockObservation>> ByBlock(
@@ -226,7 +212,7 @@ std::optional<PitchFxInitialGuess> InitialPitchFxGuess(
     const std::vector<BlockObservation>& observations, const std::vector<Camera>& cameras,
     const PitchFxFitOptions& options) {
   options.Check();
-  ValidateObservations(observations, cameras);
+  CheckBlockObservations(observations, cameras);
   const auto by_block = ByBlock(observations, cameras.size());
   TriangulationOptions tri_options;
   tri_options.min_angle_deg = options.min_triangulation_angle_deg;
@@ -330,21 +316,6 @@ std::vector<const BlockObservation*> AddReprojectionResiduals(
     used.push_back(&o);
   }
   return used;
-}
-
-ceres::Solver::Summary SolveQuietly(ceres::Problem* problem, int max_iterations) {
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = max_iterations;
-  solver_options.function_tolerance = 1e-14;
-  solver_options.gradient_tolerance = 1e-14;
-  solver_options.parameter_tolerance = 1e-14;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, problem, &summary);
-  return summary;
 }
 
 // Residual statistics per block at the fit: observations, RMS, outliers
@@ -643,7 +614,7 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
                             std::optional<double> release_time_s,
                             const std::optional<PitchFx9>& initial_guess) {
   options.Check();
-  ValidateObservations(observations, cameras);
+  CheckBlockObservations(observations, cameras);
   if (release_time_s && !std::isfinite(*release_time_s)) {
     throw InputError("FitPitchFx: release_time_s", "must be finite");
   }
