@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "tracker/core/camera.h"
-#include "tracker/fit3d/pitchfx_fit.h"
+#include "tracker/fit3d/block_observation.h"
 
 namespace lego {
 

@@ -8,15 +8,9 @@
 
 #include "tracker/core/camera.h"
 #include "tracker/core/pitchfx_model.h"
+#include "tracker/fit3d/block_observation.h"
 
 namespace lego {
-
-// One 2D ball observation in one camera block.
-struct BlockObservation {
-  int block = 0;      // index into the cameras vector
-  double time_s = 0;  // scene time of the observation (include the rolling-shutter row delay)
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-};
 
 // Loss applied to each observation's pixel residual norm.
 enum class PitchFxLoss {

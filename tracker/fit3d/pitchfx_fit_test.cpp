@@ -276,6 +276,36 @@ TEST(PitchFxFitClock, ExactTracksGiveTheClockErrorBackForAnyOffsetInTheSearch) {
   }
 }
 
+TEST(PitchFxFitClock, RollingShutterRowTimesAndAnUnknownClockTogether) {
+  // Both blocks read their rows over 15 ms: each observation's time is its
+  // row's mid-exposure (Camera::PixelMidTime), found by iterating projection
+  // and row time; the unknown clock of block 1 is off by 2.6 frames.
+  std::vector<Camera> cams = Rig();
+  for (Camera& c : cams) c.rolling_shutter_s = 0.015;
+  const PitchFx9 truth = Truth();
+  const double t_begin = *truth.TimeAtY(55 * kMetersPerFoot);
+  const double t_end = *truth.TimeAtY(kPitchFxPlateY);
+  const double error_s = 2.6 / cams[1].fps;
+  std::vector<BlockObservation> given;
+  for (size_t b = 0; b < cams.size(); ++b) {
+    for (int i = 0; i < 200; ++i) {
+      double t = cams[b].FrameMidTime(i);
+      Eigen::Vector2d px = *cams[b].ProjectToPixel(truth.PositionAt(t));
+      for (int k = 0; k < 5; ++k) {
+        t = cams[b].PixelMidTime(i, px);
+        px = *cams[b].ProjectToPixel(truth.PositionAt(t));
+      }
+      if (t < t_begin || t > t_end || !cams[b].InImage(px)) continue;
+      given.push_back({static_cast<int>(b), t + (b == 1 ? error_s : 0.0), px});
+    }
+  }
+  cams[1].clock_offset_known = false;
+  const PitchFxFitResult fit = FitPitchFx(given, cams);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  EXPECT_NEAR(fit.clock_offsets[1].correction_s, -error_s, 1e-6);
+  EXPECT_NEAR(MpsToMph(fit.pitchfx.StartSpeed()), MpsToMph(truth.StartSpeed()), 1e-3);
+}
+
 TEST(PitchFxFitClock, NoisyTracksKeepTheClockWithinAFewHundredthsOfAFrame) {
   // 0.5 px noise on ~100 points per block: the offset's standard error is a
   // few thousandths of a frame, so 0.02 frame is several sigma; the reported
