@@ -135,8 +135,7 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
   result.rms_px.assign(cameras.size(), kNaN);
   CheckBlockObservations(observations, cameras);
   if (observations.size() < 8) {
-    result.reason =
-        fmt::format("need at least 8 observations for 8 parameters, got {}", observations.size());
+    result.reason = fmt::format("need at least 8 observations, got {}", observations.size());
     return result;
   }
   double t_ref = 0;
@@ -191,6 +190,8 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
   }
   double first_time = std::numeric_limits<double>::infinity();
   for (const BlockObservation* o : used) first_time = std::min(first_time, o->time_s);
+  // The velocity at the first observation of the fitted flight, spin included.
+  result.spin_rad_s = basis * Eigen::Vector3d(spin[0], spin[1], spin[2]);
   SetSpinReport(Eigen::Vector3d(spin[0], spin[1], spin[2]), spin_covariance, basis, full,
                 result.VelocityAt(first_time, options), &result);
 

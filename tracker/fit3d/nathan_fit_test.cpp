@@ -132,6 +132,34 @@ TEST(NathanFit, RecoversTheTransverseSpinOfExactTracks) {
   for (double rms : fit.rms_px) EXPECT_LT(rms, 0.01);
 }
 
+TEST(NathanFit, GyroSpinIsSplitAgainstTheVelocityAtTheFirstObservation) {
+  // A four-seamer with as much gyro spin as transverse spin (1500 rpm each,
+  // along and across the release velocity). The flight's velocity turns
+  // by degrees before the first observation, which moves gyro spin across:
+  // the reported split is the true spin split against the true velocity
+  // there (worked here from the exact flight), to 1 %.
+  const std::vector<Camera> cams = Rig();
+  const Eigen::Vector3d v0(1.0, -41.0, -1.0);
+  const Eigen::Vector3d m = LiftDirection(210);
+  const Eigen::Vector3d m_perp = (m - m.dot(v0.normalized()) * v0.normalized()).normalized();
+  const Eigen::Vector3d omega =
+      1500 * kRpmToRadPerS * (v0.normalized().cross(m_perp) + v0.normalized());
+  const Flight f = Observe(cams, v0, omega, 0.0, 1);
+  NathanFitOptions o;
+  const NathanFitResult fit = FitNathan(f.observations, cams, f.start, o);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  double first = 1e9;
+  for (const BlockObservation& ob : f.observations) first = std::min(first, ob.time_s);
+  const Eigen::Vector3d p0(-0.5, 54 * kMetersPerFoot, 1.8);
+  Eigen::Vector3d p, v;
+  NathanStateAt(p0.data(), v0.data(), omega.data(), first, o, p.data(), v.data());
+  const Eigen::Vector3d v_hat = v.normalized();
+  const double transverse = (omega - omega.dot(v_hat) * v_hat).norm() / kRpmToRadPerS;
+  const double gyro = std::abs(omega.dot(v_hat)) / kRpmToRadPerS;
+  EXPECT_NEAR(fit.spin_rate_transverse_rpm, transverse, 0.01 * transverse);
+  EXPECT_NEAR(fit.spin_rate_gyro_rpm, gyro, 0.01 * gyro);
+}
+
 TEST(NathanFit, NoiseGivesAnHonestUncertainty) {
   // A left-hander's curveball: 2500 rpm of topspin tilted to his glove side
   // (-x; his arm is on the first-base side), lift down and toward -x, axis
