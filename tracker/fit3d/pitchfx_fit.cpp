@@ -641,6 +641,18 @@ PitchFxFitResult FitPitchFx(const std::vector<BlockObservation>& observations,
     result.ok = false;
     result.reason = "the joint fit of the trajectory and the clock offsets failed";
   }
+  // The best whole frame at the edge of the search: the true offset may lie
+  // beyond it, and the fit is then not to be trusted.
+  for (int b : unknown) {
+    const int n = options.clock_search_frames;
+    if (result.ok && n > 0 && std::abs(estimates[b].coarse_frames) == n) {
+      result.ok = false;
+      result.reason = fmt::format(
+          "block {}'s clock lands on the edge of the search ({:+} frames): its offset may lie "
+          "beyond +-{} frames; widen fit.clock_search_frames",
+          b, estimates[b].coarse_frames, n);
+    }
+  }
   return result;
 }
 

@@ -40,7 +40,9 @@ struct PitchFxFitOptions {
   // false): the coarse search tries every whole frame of the block in
   // [-clock_search_frames, +clock_search_frames] around the given offset, one
   // two-block fit each, before the joint fit refines it. Wider finds larger
-  // errors at 2 fits per frame more; the true offset must lie inside.
+  // errors at 2 fits per frame more. The true offset must lie within
+  // +-(clock_search_frames - 0.5) frames: a best frame on the edge of the
+  // search refuses the fit (ok false, the reason says to widen it).
   int clock_search_frames = 4;
   // `track` fits when at least this many calibrated blocks have a ball
   // track. 1 lets one block fit alone (its depth then comes from the model

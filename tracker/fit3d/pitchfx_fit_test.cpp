@@ -259,7 +259,7 @@ PitchFxFitResult FitWithWrongClock(const ClockCase& c, std::vector<Camera>* cams
 }
 
 TEST(PitchFxFitClock, ExactTracksGiveTheClockErrorBackForAnyOffsetInTheSearch) {
-  for (double error_frames : {1.3, -2.0, 0.45, 3.7}) {
+  for (double error_frames : {1.3, -2.0, 0.45, 3.4}) {
     SCOPED_TRACE(error_frames);
     std::vector<Camera> cams;
     const PitchFxFitResult fit = FitWithWrongClock({error_frames, 0.0}, &cams);
@@ -304,6 +304,27 @@ TEST(PitchFxFitClock, RollingShutterRowTimesAndAnUnknownClockTogether) {
   ASSERT_TRUE(fit.ok) << fit.reason;
   EXPECT_NEAR(fit.clock_offsets[1].correction_s, -error_s, 1e-6);
   EXPECT_NEAR(MpsToMph(fit.pitchfx.StartSpeed()), MpsToMph(truth.StartSpeed()), 1e-3);
+}
+
+TEST(PitchFxFitClock, AnOffsetBeyondTheSearchIsRefusedWithTheOptionToWiden) {
+  // 6 frames off with the default search of +-4: the best whole frame is the
+  // edge, so the fit must not be trusted; with a search of +-8 it is found.
+  std::vector<Camera> cams;
+  const PitchFxFitResult refused = FitWithWrongClock({6.0, 0.0}, &cams);
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.reason.find("fit.clock_search_frames"), std::string::npos) << refused.reason;
+  cams = Rig();
+  const std::vector<BlockObservation> exact = Observe(cams, Truth());
+  cams[1].clock_offset_known = false;
+  std::vector<BlockObservation> given = exact;
+  for (BlockObservation& o : given) {
+    if (o.block == 1) o.time_s += 6.0 / cams[1].fps;
+  }
+  PitchFxFitOptions wide;
+  wide.clock_search_frames = 8;
+  const PitchFxFitResult found = FitPitchFx(given, cams, wide);
+  ASSERT_TRUE(found.ok) << found.reason;
+  EXPECT_NEAR(found.clock_offsets[1].correction_s, -6.0 / cams[1].fps, 1e-6);
 }
 
 TEST(PitchFxFitClock, NoisyTracksKeepTheClockWithinAFewHundredthsOfAFrame) {
