@@ -316,7 +316,7 @@ nlohmann::json PitchToJson(const Truth& t) {
           {"spin_rpm", t.spin_rpm},
           {"spin_rad_s", Vec(t.spin_rad_s)},
           {"plate_crossing_time_s", t.plate_crossing_time_s},
-          {"plate_crossing_m", {t.plate_crossing_m.x(), t.plate_crossing_m.y()}},
+          {"plate_crossing_m", Vec(t.plate_crossing_m)},
           {"catch_time_s", t.catch_time_s},
           {"ball_radius_m", t.ball_radius_m},
           {"pitchfx", t.pitchfx.ToJson()}};
@@ -431,13 +431,7 @@ void ReadPitchTruth(const JsonView& pitch, Truth* t) {
   t->spin_rpm = pitch.Double("spin_rpm");
   if (pitch.Has("spin_rad_s")) t->spin_rad_s = pitch.Vector3("spin_rad_s");
   t->plate_crossing_time_s = pitch.Double("plate_crossing_time_s");
-  const nlohmann::json* plate =
-      pitch.Has("plate_crossing_m") ? &pitch.value().at("plate_crossing_m") : nullptr;
-  if (plate && plate->is_array() && plate->size() == 2 && (*plate)[0].is_number() &&
-      (*plate)[1].is_number()) {
-    const std::vector<double> xz = pitch.Doubles("plate_crossing_m", 2);
-    t->plate_crossing_m = {xz[0], xz[1]};
-  }
+  if (pitch.Has("plate_crossing_m")) t->plate_crossing_m = ReadPixel(pitch, "plate_crossing_m");
   t->catch_time_s = pitch.Double("catch_time_s");
   t->ball_radius_m = pitch.PositiveDouble("ball_radius_m");
   t->pitchfx = PitchFx9::FromJson(pitch.Object("pitchfx"));

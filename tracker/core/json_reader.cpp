@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "tracker/core/signal_cleanup.h"
@@ -273,6 +274,11 @@ double JsonView::Double(const std::string& key) const {
 
 double JsonView::Double(const std::string& key, double default_value) const {
   return Has(key) ? Double(key) : default_value;
+}
+
+double JsonView::DoubleOrNaN(const std::string& key) const {
+  if (!Has(key) || value_->at(key).is_null()) return std::numeric_limits<double>::quiet_NaN();
+  return Double(key);
 }
 
 double JsonView::PositiveDouble(const std::string& key) const {

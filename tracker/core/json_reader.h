@@ -71,6 +71,9 @@ class JsonView {
 
   double Double(const std::string& key) const;  // finite number
   double Double(const std::string& key, double default_value) const;
+  // NaN when the key is absent or null (how our writers store an unknown
+  // number), else a finite number.
+  double DoubleOrNaN(const std::string& key) const;
   double PositiveDouble(const std::string& key) const;  // finite and > 0
   double NonNegativeDouble(const std::string& key) const;
   double NonNegativeDouble(const std::string& key, double default_value) const;

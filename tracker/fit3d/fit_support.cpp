@@ -39,4 +39,30 @@ ceres::Solver::Summary SolveQuietly(ceres::Problem* problem, int max_iterations)
   return summary;
 }
 
+double MeanObservationTime(const std::vector<BlockObservation>& observations) {
+  double sum = 0;
+  for (const BlockObservation& o : observations) sum += o.time_s;
+  return sum / observations.size();
+}
+
+std::optional<std::vector<Eigen::MatrixXd>> ScaledCovariances(
+    ceres::Problem* problem, const std::vector<CovarianceBlock>& blocks, double final_cost,
+    int residuals, int parameters) {
+  ceres::Covariance::Options options;
+  options.num_threads = 1;
+  ceres::Covariance covariance(options);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (const CovarianceBlock& b : blocks) pairs.push_back({b.values, b.values});
+  if (!covariance.Compute(pairs, problem)) return std::nullopt;
+  const int dof = residuals - parameters;
+  const double scale = dof > 0 ? 2 * final_cost / dof : 1.0;
+  std::vector<Eigen::MatrixXd> out;
+  for (const CovarianceBlock& b : blocks) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(b.size, b.size);
+    if (!covariance.GetCovarianceBlock(b.values, b.values, c.data())) return std::nullopt;
+    out.push_back(scale * c);
+  }
+  return out;
+}
+
 }  // namespace lego

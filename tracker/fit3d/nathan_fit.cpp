@@ -138,9 +138,7 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
     result.reason = fmt::format("need at least 8 observations, got {}", observations.size());
     return result;
   }
-  double t_ref = 0;
-  for (const BlockObservation& o : observations) t_ref += o.time_s;
-  t_ref /= observations.size();
+  const double t_ref = MeanObservationTime(observations);
   result.t_ref_s = t_ref;
   double state[6];
   Eigen::Map<Eigen::Vector3d>{state} = start.PositionAt(t_ref);
@@ -178,15 +176,9 @@ NathanFitResult FitNathan(const std::vector<BlockObservation>& observations,
   result.velocity_m_s = Eigen::Map<Eigen::Vector3d>(state + 3);
 
   Eigen::Matrix3d spin_covariance = Eigen::Matrix3d::Constant(kNaN);
-  ceres::Covariance::Options covariance_options;
-  covariance_options.num_threads = 1;
-  ceres::Covariance covariance(covariance_options);
-  const std::vector<std::pair<const double*, const double*>> spin_block = {{spin, spin}};
-  if (covariance.Compute(spin_block, &problem)) {
-    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c;
-    covariance.GetCovarianceBlock(spin, spin, c.data());
-    const int dof = 2 * static_cast<int>(used.size()) - (full ? 9 : 8);
-    spin_covariance = (dof > 0 ? 2 * summary.final_cost / dof : 1.0) * c;
+  if (const auto c = ScaledCovariances(&problem, {{spin, 3}}, summary.final_cost,
+                                       2 * static_cast<int>(used.size()), full ? 9 : 8)) {
+    spin_covariance = (*c)[0];
   }
   double first_time = std::numeric_limits<double>::infinity();
   for (const BlockObservation* o : used) first_time = std::min(first_time, o->time_s);

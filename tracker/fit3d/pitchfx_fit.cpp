@@ -368,29 +368,19 @@ void SetRelease(std::optional<double> release_time_s, double first_time,
 namespace {
 
 // Covariance of the nine coefficients c (p, v, a at t_ref) at the solution,
-// scaled by the residuals' own variance (2 cost / (residuals - parameters)),
-// mapped to (p0, v0, a) at t0 with t0 held fixed. Zero when Ceres cannot
-// compute it (rank-deficient problem).
+// scaled by the residuals' own variance, mapped to (p0, v0, a) at t0 with t0
+// held fixed. Zero when Ceres cannot compute it (rank-deficient problem).
 Eigen::Matrix<double, 9, 9> TrajectoryCovariance(ceres::Problem* problem, const double* c,
                                                  double t_ref, double t0, double final_cost,
                                                  int residuals) {
-  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
-  ceres::Covariance::Options covariance_options;
-  covariance_options.num_threads = 1;
-  ceres::Covariance estimator(covariance_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{c, c}};
-  if (!estimator.Compute(blocks, problem)) return covariance;
-  Eigen::Matrix<double, 9, 9, Eigen::RowMajor> at_ref;
-  if (!estimator.GetCovarianceBlock(c, c, at_ref.data())) return covariance;
-  const int dof = residuals - 9;
-  const double scale = dof > 0 ? 2 * final_cost / dof : 1.0;
+  const auto at_ref = ScaledCovariances(problem, {{c, 9}}, final_cost, residuals, 9);
+  if (!at_ref) return Eigen::Matrix<double, 9, 9>::Zero();
   const double d = t0 - t_ref;
   Eigen::Matrix<double, 9, 9> map = Eigen::Matrix<double, 9, 9>::Identity();
   map.block<3, 3>(0, 3) = d * Eigen::Matrix3d::Identity();
   map.block<3, 3>(0, 6) = 0.5 * d * d * Eigen::Matrix3d::Identity();
   map.block<3, 3>(3, 6) = d * Eigen::Matrix3d::Identity();
-  covariance = scale * map * at_ref * map.transpose();
-  return covariance;
+  return map * (*at_ref)[0] * map.transpose();
 }
 
 // The fit with every block's clock as given (observation times as they are).
@@ -412,9 +402,7 @@ PitchFxFitResult FitWithFixedClocks(const std::vector<BlockObservation>& observa
   }
   if (!ChooseInitialGuess(observations, cameras, options, initial_guess, &result)) return result;
 
-  double t_ref = 0;
-  for (const BlockObservation& o : observations) t_ref += o.time_s;
-  t_ref /= observations.size();
+  const double t_ref = MeanObservationTime(observations);
   const PitchFx9& start = result.initial.pitchfx;
   double c[9];
   Eigen::Map<Eigen::Vector3d> c_p(c), c_v(c + 3), c_a(c + 6);
@@ -558,9 +546,7 @@ bool RefineClocksJointly(const std::vector<BlockObservation>& observations,
                                                     cameras, quick, std::nullopt, std::nullopt);
   // No trajectory at all (no initial guess, or Ceres failed at the start).
   if (!(start.pitchfx.v0_m_s.squaredNorm() > 0) || !start.pitchfx.p0_m.allFinite()) return false;
-  double t_ref = 0;
-  for (const BlockObservation& o : observations) t_ref += o.time_s;
-  t_ref /= observations.size();
+  const double t_ref = MeanObservationTime(observations);
   double c[9];
   Eigen::Map<Eigen::Vector3d>{c} = start.pitchfx.PositionAt(t_ref);
   Eigen::Map<Eigen::Vector3d>{c + 3} = start.pitchfx.VelocityAt(t_ref);
@@ -584,25 +570,19 @@ bool RefineClocksJointly(const std::vector<BlockObservation>& observations,
   }
   const ceres::Solver::Summary summary = SolveQuietly(&problem, options.max_iterations);
   if (!summary.IsSolutionUsable()) return false;
-  ceres::Covariance::Options covariance_options;
-  covariance_options.num_threads = 1;
-  ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> blocks;
+  std::vector<CovarianceBlock> blocks;
   for (int b : unknown) {
-    if (problem.HasParameterBlock(&corrections[b]))
-      blocks.push_back({&corrections[b], &corrections[b]});
+    if (problem.HasParameterBlock(&corrections[b])) blocks.push_back({&corrections[b], 1});
   }
-  const bool have_covariance = covariance.Compute(blocks, &problem);
-  const int dof = residuals - 9 - static_cast<int>(unknown.size());
-  const double scale = dof > 0 ? 2 * summary.final_cost / dof : 1.0;
+  const auto covariances = ScaledCovariances(&problem, blocks, summary.final_cost, residuals,
+                                             9 + static_cast<int>(unknown.size()));
   for (int b : unknown) {
     ClockOffsetEstimate& e = (*estimates)[b];
     e.correction_s = corrections[b];
-    double variance = kNaN;
-    if (have_covariance && problem.HasParameterBlock(&corrections[b])) {
-      covariance.GetCovarianceBlock(&corrections[b], &corrections[b], &variance);
+    e.sd_s = kNaN;
+    for (size_t i = 0; covariances && i < blocks.size(); ++i) {
+      if (blocks[i].values == &corrections[b]) e.sd_s = std::sqrt((*covariances)[i](0, 0));
     }
-    e.sd_s = std::sqrt(scale * variance);
   }
   return true;
 }

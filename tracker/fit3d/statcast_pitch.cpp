@@ -200,13 +200,9 @@ nlohmann::json StatcastPitchToJson(const StatcastPitch& p) {
 
 StatcastPitch StatcastPitchFromJson(const JsonView& view) {
   StatcastPitch p;
-  auto read = [&](const std::string& key) {
-    if (!view.Has(key) || view.value().at(key).is_null()) return StatcastPitch::kNaN;
-    return view.Double(key);
-  };
   for (const Column& c : kColumns) {
-    p.*c.value = read(c.name);
-    p.*c.sd = read(std::string(c.name) + "_sd");
+    p.*c.value = view.DoubleOrNaN(c.name);
+    p.*c.sd = view.DoubleOrNaN(std::string(c.name) + "_sd");
   }
   return p;
 }

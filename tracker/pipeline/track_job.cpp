@@ -415,12 +415,11 @@ std::vector<BlockClock> ClocksOfFit(const FitInputs& in, const PitchFxFitResult&
   return clocks;
 }
 
-// The physical fit on the observations put on the reference clock.
-PhysicalFitTrack FitPhysically(const FitInputs& in, const PitchFxFitResult& fit,
+// The physical fit of the observations on the reference clock.
+PhysicalFitTrack FitPhysically(const std::vector<BlockObservation>& on_one_clock,
+                               const FitInputs& in, const PitchFxFitResult& fit,
                                const NathanFitOptions& options) {
   const auto t0 = Clock::now();
-  std::vector<BlockObservation> on_one_clock = in.observations;
-  for (BlockObservation& o : on_one_clock) o.time_s += fit.clock_offsets[o.block].correction_s;
   const NathanFitResult nathan = FitNathan(on_one_clock, in.cameras, fit.pitchfx, options);
   PhysicalFitTrack p;
   p.ok = nathan.ok;
@@ -443,7 +442,8 @@ PhysicalFitTrack FitPhysically(const FitInputs& in, const PitchFxFitResult& fit,
 // the first moment a block saw the ball out of the hand (the earliest
 // observation on the reference clock), when that is within 1 m in front of
 // fit.release_y_m (54 ft); the release columns are empty otherwise.
-StatcastPitch StatcastOfFit(const FitInputs& in, const PitchFxFitResult& fit,
+StatcastPitch StatcastOfFit(const std::vector<BlockObservation>& on_one_clock, const FitInputs& in,
+                            const PitchFxFitResult& fit,
                             const std::optional<PhysicalFitTrack>& physical, double release_y_m) {
   // A release seen at most this far in front of the nominal release distance.
   constexpr double max_release_gap_m = 1.0;
@@ -452,10 +452,9 @@ StatcastPitch StatcastOfFit(const FitInputs& in, const PitchFxFitResult& fit,
   e.covariance = fit.covariance;
   double first = std::numeric_limits<double>::infinity();
   double frame_s = 0;
-  for (const BlockObservation& o : in.observations) {
-    const double t = o.time_s + fit.clock_offsets[o.block].correction_s;
-    if (t < first) {
-      first = t;
+  for (const BlockObservation& o : on_one_clock) {
+    if (o.time_s < first) {
+      first = o.time_s;
       frame_s = 1.0 / in.cameras[o.block].fps;
     }
   }
@@ -501,10 +500,15 @@ std::vector<BlockClock> FitAcrossBlocks(const std::vector<const Camera*>& block_
   m.clocks = ClocksOfFit(in, fit);
   if (fit.clock_reference >= 0) m.clock_reference = in.names[fit.clock_reference];
   m.fit_ms = MsSince(t0);
-  if (fit.ok && options.physical_fit.enabled) {
-    m.physical = FitPhysically(in, fit, options.physical_fit);
+  if (fit.ok) {
+    // Every observation on the reference clock, for the fits after this one.
+    std::vector<BlockObservation> on_one_clock = in.observations;
+    for (BlockObservation& o : on_one_clock) o.time_s += fit.clock_offsets[o.block].correction_s;
+    if (options.physical_fit.enabled) {
+      m.physical = FitPhysically(on_one_clock, in, fit, options.physical_fit);
+    }
+    m.statcast = StatcastOfFit(on_one_clock, in, fit, m.physical, options.fit.release_y_m);
   }
-  if (fit.ok) m.statcast = StatcastOfFit(in, fit, m.physical, options.fit.release_y_m);
   result->multi_block = m;
   if (!fit.ok) return {};
   for (size_t i = 0; i < in.cameras.size(); ++i) {

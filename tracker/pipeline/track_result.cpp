@@ -113,13 +113,6 @@ nlohmann::json PlayTrackToJson(const PlayTrack& t) {
             {"bat", t.timings.bat_ms}}}};
 }
 
-// A number that `track` writes as null when it is NaN (an estimate that
-// failed); absent or null reads as NaN.
-double DoubleOrNaN(const JsonView& v, const std::string& key) {
-  if (!v.Has(key) || v.value().at(key).is_null()) return std::numeric_limits<double>::quiet_NaN();
-  return v.Double(key);
-}
-
 nlohmann::json PhysicalFitToJson(const PhysicalFitTrack& p,
                                  const std::vector<std::string>& blocks) {
   nlohmann::json rms = nlohmann::json::object();
@@ -144,13 +137,13 @@ PhysicalFitTrack PhysicalFitFromJson(const JsonView& v) {
   PhysicalFitTrack p;
   p.ok = v.Bool("ok", false);
   p.reason = v.String("reason", "");
-  p.air_density_kg_m3 = DoubleOrNaN(v, "air_density_kg_m3");
-  p.spin_rate_transverse_rpm = DoubleOrNaN(v, "spin_rate_transverse_rpm");
-  p.spin_rate_transverse_sd_rpm = DoubleOrNaN(v, "spin_rate_transverse_sd_rpm");
-  p.spin_axis_deg = DoubleOrNaN(v, "spin_axis_deg");
-  p.spin_axis_sd_deg = DoubleOrNaN(v, "spin_axis_sd_deg");
-  p.spin_rate_gyro_rpm = DoubleOrNaN(v, "spin_rate_gyro_rpm");
-  p.spin_rate_gyro_sd_rpm = DoubleOrNaN(v, "spin_rate_gyro_sd_rpm");
+  p.air_density_kg_m3 = v.DoubleOrNaN("air_density_kg_m3");
+  p.spin_rate_transverse_rpm = v.DoubleOrNaN("spin_rate_transverse_rpm");
+  p.spin_rate_transverse_sd_rpm = v.DoubleOrNaN("spin_rate_transverse_sd_rpm");
+  p.spin_axis_deg = v.DoubleOrNaN("spin_axis_deg");
+  p.spin_axis_sd_deg = v.DoubleOrNaN("spin_axis_sd_deg");
+  p.spin_rate_gyro_rpm = v.DoubleOrNaN("spin_rate_gyro_rpm");
+  p.spin_rate_gyro_sd_rpm = v.DoubleOrNaN("spin_rate_gyro_sd_rpm");
   if (v.Has("spin_rad_s")) p.spin_rad_s = v.Vector3("spin_rad_s");
   return p;
 }
@@ -403,7 +396,7 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
       p.release_speed_mps =
           p.ok ? pv.Double("release_speed_m_s") : std::numeric_limits<double>::quiet_NaN();
       // No release time either when there was no observation at all.
-      p.release_time_s = DoubleOrNaN(pv, "release_time_s");
+      p.release_time_s = pv.DoubleOrNaN("release_time_s");
       b.plane = p;
     }
     if (bv.Has("options")) b.options = bv.Object("options").value();
@@ -425,8 +418,8 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
     m.reason = mv.String("reason", "");
     m.observations = mv.Int("observations", 0);
     // A failed fit writes NaN (null) for what it could not estimate.
-    m.release_time_s = DoubleOrNaN(mv, "release_time_s");
-    m.release_speed_m_s = DoubleOrNaN(mv, "release_speed_m_s");
+    m.release_time_s = mv.DoubleOrNaN("release_time_s");
+    m.release_speed_m_s = mv.DoubleOrNaN("release_speed_m_s");
     if (m.ok) {
       const JsonView fx = mv.Object("pitchfx");
       m.pitchfx = PitchFx9::FromJson(fx);
@@ -442,7 +435,7 @@ TrackResult TrackResultFromJson(const nlohmann::json& doc, const std::string& fi
         clock.given_offset_s = c.Double("given_offset_s", 0.0);
         clock.offset_s = c.Double("offset_s", clock.given_offset_s);
         clock.correction_s = c.Double("correction_s", 0.0);
-        clock.sd_s = DoubleOrNaN(c, "sd_s");
+        clock.sd_s = c.DoubleOrNaN("sd_s");
         clock.coarse_frames = c.Int("coarse_frames", 0);
         m.clocks.push_back(clock);
       }
