@@ -186,11 +186,21 @@ std::vector<BadInputCase> SceneCases() {
                               s["detectors"] = {{"poses", {}}};
                             },
                             {"/detectors/poses"}));
-  cases.push_back(SceneCase("cam_from_world",
+  cases.push_back(SceneCase("cam_from_world_without_translation",
                             [](json& s) {
+                              for (const char* key : {"position_m", "look_at_m", "roll_deg"}) {
+                                s["blocks"][0].erase(key);
+                              }
                               s["blocks"][0]["cam_from_world"] = {{"rotation_wxyz", {1, 0, 0, 0}}};
                             },
-                            {"/blocks/0/cam_from_world", "roll_deg"}));
+                            {"/blocks/0/cam_from_world/translation_m"}));
+  cases.push_back(SceneCase("cam_from_world_and_look_at",
+                            [](json& s) {
+                              s["blocks"][0]["position_m"] = {0, -20, 10};
+                              s["blocks"][0]["cam_from_world"] = {{"rotation_wxyz", {1, 0, 0, 0}},
+                                                                  {"translation_m", {0, 0, 0}}};
+                            },
+                            {"/blocks/0/position_m", "either cam_from_world"}));
   cases.push_back(SceneCase("roll_out_of_range", [](json& s) { s["blocks"][0]["roll_deg"] = 500; },
                             {"/blocks/0/roll_deg", "[-180, 180]"}));
   // Sizes refused before any allocation.

@@ -12,6 +12,7 @@
 #include "sim/scene/scene_sampling.h"
 #include "sim/sensors/object_detector_options.h"
 #include "sim/sensors/pose_detector_options.h"
+#include "tracker/core/cameras_io.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/random_streams.h"
 #include "tracker/core/roles.h"
@@ -60,14 +61,18 @@ const CameraPreset* BlockPreset(const JsonView& v) {
 }
 
 Camera ParseBlock(const JsonView& v) {
-  if (v.Has("cam_from_world")) {
-    v.Fail("cam_from_world",
-           "a block's orientation is given by position_m, look_at_m and roll_deg; a full "
-           "cam_from_world rotation is not accepted in a scene (cameras.json holds one)");
-  }
-  v.RequireOnlyKeys({"name", "preset", "position_m", "look_at_m", "roll_deg", "width_px",
-                     "height_px", "hfov_deg", "K", "distortion", "fps", "shutter_s",
+  v.RequireOnlyKeys({"name", "preset", "position_m", "look_at_m", "roll_deg", "cam_from_world",
+                     "width_px", "height_px", "hfov_deg", "K", "distortion", "fps", "shutter_s",
                      "clock_offset_s", "rolling_shutter_s", "effects", "calibration_error"});
+  // A full rotation replaces the look-at pose (and a preset's) entirely.
+  const bool full_pose = v.Has("cam_from_world");
+  if (full_pose) {
+    for (const char* key : {"position_m", "look_at_m", "roll_deg"}) {
+      if (v.Has(key)) {
+        v.Fail(key, "expected either cam_from_world or position_m/look_at_m/roll_deg, not both");
+      }
+    }
+  }
   // With a preset every key below is optional and overrides the preset's value.
   const CameraPreset* preset = BlockPreset(v);
   const bool own = preset == nullptr;
@@ -78,9 +83,17 @@ Camera ParseBlock(const JsonView& v) {
                                "names the block's files), got \"{}\"",
                                kMaxBlockNameLength, name));
   }
+  std::optional<Rigid3d> given_pose;
+  if (full_pose) given_pose = CamFromWorldFromJson(v.Object("cam_from_world"));
+  // Camera::LookAt builds the intrinsics either way; a full pose overrides its pose below.
   const Eigen::Vector3d position =
-      own_or("position_m") ? v.Vector3("position_m") : preset->position_m;
-  const Eigen::Vector3d look_at = own_or("look_at_m") ? v.Vector3("look_at_m") : preset->look_at_m;
+      full_pose ? given_pose->Inverse().translation
+                : (own_or("position_m") ? v.Vector3("position_m") : preset->position_m);
+  // (Any horizontal direction serves a full pose: a look straight down would
+  // be degenerate for LookAt's world-up image.)
+  const Eigen::Vector3d look_at =
+      full_pose ? Eigen::Vector3d(position + Eigen::Vector3d::UnitY())
+                : (own_or("look_at_m") ? v.Vector3("look_at_m") : preset->look_at_m);
   if ((look_at - position).norm() < 1e-6) {
     v.Fail("look_at_m", "expected a point different from position_m");
   }
@@ -111,6 +124,7 @@ Camera ParseBlock(const JsonView& v) {
     if (hfov >= 179) v.Fail("hfov_deg", "expected a field of view in (0, 179) degrees");
     cam = Camera::LookAt(name, position, look_at, width, height, hfov);
   }
+  if (given_pose) cam.cam_from_world = *given_pose;
   if (v.Has("roll_deg")) {
     const double roll = v.Double("roll_deg");
     if (std::abs(roll) > 180) v.Fail("roll_deg", "expected a roll in [-180, 180] degrees");

@@ -358,6 +358,51 @@ TEST(SceneBlock, RollTurnsTheImageAboutThePrincipalPoint) {
   EXPECT_NEAR((*zero.ProjectToPixel(point) - before).norm(), 0.0, 1e-9);
 }
 
+TEST(SceneBlock, AFullCamFromWorldGivesAnyOrientation) {
+  // Oracle: a camera 30 m above (0, 10, 0) looking straight down (no look-at
+  // pose can say this: its image up is world up) with camera x = world x,
+  // camera y = world -y, camera z = world -z, i.e. the rotation of pi about
+  // x, quaternion (0, 1, 0, 0), and t = -R c. A ground point 1 m toward
+  // first base images fx / 30 px right of the principal point; one 1 m toward
+  // the pitcher fy / 30 px above it.
+  nlohmann::json doc = SmallScene();
+  auto& block = doc["blocks"][0];
+  block.erase("position_m");
+  block.erase("look_at_m");
+  block["distortion"] = {0, 0, 0, 0, 0};
+  block["cam_from_world"] = {{"rotation_wxyz", {0, 1, 0, 0}}, {"translation_m", {0, 10, 30}}};
+  const Camera down = ParseScene(doc, "s.json").blocks[0];
+  EXPECT_NEAR((down.CenterInWorld() - Eigen::Vector3d(0, 10, 30)).norm(), 0.0, 1e-9);
+  const Eigen::Vector2d right = *down.ProjectToPixel({1, 10, 0});
+  EXPECT_NEAR(right.x(), down.cx + down.fx / 30, 1e-9);
+  EXPECT_NEAR(right.y(), down.cy, 1e-9);
+  const Eigen::Vector2d toward_pitcher = *down.ProjectToPixel({0, 11, 0});
+  EXPECT_NEAR(toward_pitcher.x(), down.cx, 1e-9);
+  EXPECT_NEAR(toward_pitcher.y(), down.cy - down.fy / 30, 1e-9);
+
+  // A pose is given one way only, and the quaternion must be a unit one.
+  for (const char* key : {"position_m", "look_at_m", "roll_deg"}) {
+    nlohmann::json both = doc;
+    both["blocks"][0][key] =
+        std::string(key) == "roll_deg" ? nlohmann::json(10) : nlohmann::json({1, 2, 3});
+    try {
+      ParseScene(both, "s.json");
+      ADD_FAILURE() << key;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(std::string("s.json:/blocks/0/") + key));
+      EXPECT_THAT(e.what(), HasSubstr("either cam_from_world"));
+    }
+  }
+  nlohmann::json scaled = doc;
+  scaled["blocks"][0]["cam_from_world"]["rotation_wxyz"] = {0, 2, 0, 0};
+  try {
+    ParseScene(scaled, "s.json");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("s.json:/blocks/0/cam_from_world/rotation_wxyz"));
+  }
+}
+
 TEST(SceneBlock, NamesAreSafeFileNames) {
   for (const std::string& ok :
        std::vector<std::string>{"a", "high_home", "Cam-2", std::string(64, 'x')}) {

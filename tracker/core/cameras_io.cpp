@@ -27,15 +27,7 @@ Camera CameraFromJson(const JsonView& v) {
   if (!(cam.fx > 0) || !(cam.fy > 0)) v.Fail("K", "expected focal lengths fx, fy > 0");
   const auto dist = v.Doubles("distortion", 5);
   for (int i = 0; i < 5; ++i) cam.distortion[i] = dist[i];
-  const JsonView pose = v.Object("cam_from_world");
-  pose.RequireOnlyKeys({"rotation_wxyz", "translation_m"});
-  const auto q = pose.Doubles("rotation_wxyz", 4);
-  Eigen::Quaterniond rotation(q[0], q[1], q[2], q[3]);
-  if (std::abs(rotation.norm() - 1.0) > 1e-6) {
-    pose.Fail("rotation_wxyz", "expected a unit quaternion (norm 1 within 1e-6)");
-  }
-  cam.cam_from_world.rotation = rotation.normalized();
-  cam.cam_from_world.translation = pose.Vector3("translation_m");
+  cam.cam_from_world = CamFromWorldFromJson(v.Object("cam_from_world"));
   cam.fps = v.PositiveDouble("fps");
   cam.shutter_s = v.PositiveDouble("shutter_s");
   if (cam.shutter_s > 1.0 / cam.fps + 1e-12) {
@@ -52,21 +44,37 @@ Camera CameraFromJson(const JsonView& v) {
 
 }  // namespace
 
+Rigid3d CamFromWorldFromJson(const JsonView& pose) {
+  pose.RequireOnlyKeys({"rotation_wxyz", "translation_m"});
+  const auto q = pose.Doubles("rotation_wxyz", 4);
+  const Eigen::Quaterniond rotation(q[0], q[1], q[2], q[3]);
+  if (std::abs(rotation.norm() - 1.0) > 1e-6) {
+    pose.Fail("rotation_wxyz", "expected a unit quaternion (norm 1 within 1e-6)");
+  }
+  Rigid3d cam_from_world;
+  cam_from_world.rotation = rotation.normalized();
+  cam_from_world.translation = pose.Vector3("translation_m");
+  return cam_from_world;
+}
+
+nlohmann::json CamFromWorldToJson(const Rigid3d& cam_from_world) {
+  const Eigen::Quaterniond& q = cam_from_world.rotation;
+  const Eigen::Vector3d& t = cam_from_world.translation;
+  return {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+          {"translation_m", {t.x(), t.y(), t.z()}}};
+}
+
 nlohmann::json CameraToJson(const Camera& c) {
-  const Eigen::Quaterniond& q = c.cam_from_world.rotation;
-  const Eigen::Vector3d& t = c.cam_from_world.translation;
-  nlohmann::json j = {
-      {"name", c.name},
-      {"width_px", c.width},
-      {"height_px", c.height},
-      {"K", {{c.fx, 0.0, c.cx}, {0.0, c.fy, c.cy}, {0.0, 0.0, 1.0}}},
-      {"distortion", c.distortion},
-      {"cam_from_world",
-       {{"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}}, {"translation_m", {t.x(), t.y(), t.z()}}}},
-      {"fps", c.fps},
-      {"shutter_s", c.shutter_s},
-      {"clock_offset_s", c.clock_offset_s},
-      {"rolling_shutter_s", c.rolling_shutter_s}};
+  nlohmann::json j = {{"name", c.name},
+                      {"width_px", c.width},
+                      {"height_px", c.height},
+                      {"K", {{c.fx, 0.0, c.cx}, {0.0, c.fy, c.cy}, {0.0, 0.0, 1.0}}},
+                      {"distortion", c.distortion},
+                      {"cam_from_world", CamFromWorldToJson(c.cam_from_world)},
+                      {"fps", c.fps},
+                      {"shutter_s", c.shutter_s},
+                      {"clock_offset_s", c.clock_offset_s},
+                      {"rolling_shutter_s", c.rolling_shutter_s}};
   // Written only when false, so synchronised rigs keep their files as before.
   if (!c.clock_offset_known) j["clock_offset_known"] = false;
   return j;

@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "tracker/core/camera.h"
+#include "tracker/core/json_reader.h"
+#include "tracker/core/rigid3.h"
 
 namespace lego {
 
@@ -20,6 +22,10 @@ namespace lego {
 // An unsynchronised block says "clock_offset_known": false (or gives
 // "clock_offset_s": null); its offset is then estimated by the multi-block fit.
 nlohmann::json CameraToJson(const Camera& camera);
+// A "cam_from_world" object, {"rotation_wxyz": [w, x, y, z] (unit within
+// 1e-6), "translation_m": [x, y, z]}, as cameras.json and scene blocks hold it.
+Rigid3d CamFromWorldFromJson(const JsonView& pose);
+nlohmann::json CamFromWorldToJson(const Rigid3d& cam_from_world);
 // With a `play_id` (a rendered play's Scene::play_id) it is written as
 // "play_id"; real rigs have none.
 nlohmann::json CamerasToJson(const std::vector<Camera>& cameras, const std::string& play_id = "");
