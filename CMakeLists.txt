@@ -171,9 +171,22 @@ configure_file(cmake/embedded_ablation.h.in
                ${CMAKE_BINARY_DIR}/generated/eval/embedded_ablation.h @ONLY)
 target_include_directories(lego_ablate PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
+# Camera placement: candidates, Embree visibility, predicted errors, the
+# search, maps and verification renders (links the renderer through lego_sets).
+# The measured 2D detection error model is compiled in.
+lego_library(lego_place eval/place)
+target_link_libraries(lego_place PUBLIC lego_sets)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_SOURCE_DIR}/scenes/place/detection_error_model.json)
+file(READ ${CMAKE_SOURCE_DIR}/scenes/place/detection_error_model.json
+     LEGO_DETECTION_ERROR_MODEL_TEXT)
+configure_file(cmake/embedded_detection_error_model.h.in
+               ${CMAKE_BINARY_DIR}/generated/eval/embedded_detection_error_model.h @ONLY)
+target_include_directories(lego_place PRIVATE ${CMAKE_BINARY_DIR}/generated)
+
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/cli/*.cpp)
 add_executable(legotracker ${cli_srcs})
-target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress lego_tune lego_ablate CLI11::CLI11)
+target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress lego_tune lego_ablate lego_place CLI11::CLI11)
 target_include_directories(legotracker PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # Registers the test cases of `target` with ctest, each as its own test,
@@ -222,9 +235,10 @@ lego_test_binary(lego_eval_test "lego_regress;lego_tune;lego_ablate" "${lego_sco
 
 # Cross-module and end-to-end tests in tests/, and the tests that render.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
-list(APPEND e2e_tests ${lego_render_TESTS} ${lego_viz_TESTS} ${lego_bench_lib_TESTS} ${lego_sets_TESTS})
+list(APPEND e2e_tests ${lego_render_TESTS} ${lego_viz_TESTS} ${lego_bench_lib_TESTS} ${lego_sets_TESTS}
+     ${lego_place_TESTS})
 add_executable(lego_e2e_test ${e2e_tests})
-target_link_libraries(lego_e2e_test PRIVATE lego_viz lego_bench_lib lego_sets lego_regress GTest::gtest GTest::gtest_main GTest::gmock)
+target_link_libraries(lego_e2e_test PRIVATE lego_viz lego_bench_lib lego_sets lego_regress lego_place GTest::gtest GTest::gtest_main GTest::gmock)
 target_compile_definitions(lego_e2e_test PRIVATE
     LEGO_CLI_PATH="$<TARGET_FILE:legotracker>" LEGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(lego_e2e_test legotracker)

@@ -41,6 +41,7 @@ const std::vector<LayerRule> kRules = {
       "sim/truth", "tracker/", "tests/support"}},
     {"eval/sets", {"eval/sets", "eval/scoring", "sim/", "tracker/", "tests/support"}},
     {"eval/tune", {"eval/tune", "tracker/", "tests/support"}},
+    {"eval/place", {"eval/place", "eval/sets", "eval/scoring", "sim/", "tracker/", "tests/support"}},
 };
 
 TEST(IncludeGraph, FindsACycleAndOnlyIt) {

@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
   add(lego::cli::AddRegressVerb);
   add(lego::cli::AddTuneVerb);
   add(lego::cli::AddAblateVerb);
+  add(lego::cli::AddPlaceVerb);
+  add(lego::cli::AddDetectionErrorsVerb);
 
   if (RefuseUnknownVerb(app, argc, argv)) return 2;
   try {

@@ -22,5 +22,7 @@ Action AddSetVerb(CLI::App& app);
 Action AddRegressVerb(CLI::App& app);
 Action AddTuneVerb(CLI::App& app);
 Action AddAblateVerb(CLI::App& app);
+Action AddPlaceVerb(CLI::App& app);
+Action AddDetectionErrorsVerb(CLI::App& app);
 
 }  // namespace lego::cli

@@ -67,6 +67,7 @@ std::vector<ScoredPlay> ScoreSceneSet(const SceneSet& set, const SetScoringOptio
       input.decoded_videos = options.decoded_videos;
       const TrackResult track = RunTrackJob(input, PlayOptions(play, options));
       const Truth truth = ReadTruthFile(render.truth_file);
+      if (options.on_tracked) options.on_tracked(i, truth, track);
       ScoredPlay& scored = out[i];
       scored.name = play.name;
       scored.source = play.source;

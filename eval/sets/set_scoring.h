@@ -5,6 +5,7 @@
 // misses; never reads a timing into the scores, so the same set, options and
 // code give the same scores bytes.
 
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -14,7 +15,9 @@
 #include "eval/scoring/ball_scoring.h"
 #include "eval/scoring/score_summary.h"
 #include "eval/sets/scene_set.h"
+#include "sim/truth/truth.h"
 #include "tracker/core/decoded_video_cache.h"
+#include "tracker/pipeline/track_result.h"
 #include "tracker/pipeline/tracker_options_source.h"
 
 namespace lego {
@@ -33,6 +36,9 @@ struct SetScoringOptions {
   // Keeps every play's decoded frames for the next call (tune's trials);
   // null: decode each time.
   DecodedVideoCache* decoded_videos = nullptr;
+  // Called once per play with its set index, truth and track, from the
+  // thread that tracked it (calls for different plays may run at once).
+  std::function<void(int play, const Truth& truth, const TrackResult& track)> on_tracked;
 };
 
 struct ScoredPlay {

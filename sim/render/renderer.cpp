@@ -2214,74 +2214,134 @@ cv::Mat StadiumRenderer::RenderInstanceIds(const Camera& camera, int frame,
   return ids;
 }
 
+double StadiumRenderer::SurfaceHeightAt(double x_m, double y_m) const {
+  if (!std::isfinite(x_m) || !std::isfinite(y_m)) {
+    throw InputError("SurfaceHeightAt", "expected a finite x and y");
+  }
+  // Straight down from above everything the stadium builds (stands <= 100 m,
+  // their back wall 2.5 m more); seated spectators are passed through: the
+  // surface is what they sit on.
+  constexpr double kTopM = 110;
+  const Impl& im = *impl_;
+  double top = kTopM;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  for (int pass = 0; pass < 64; ++pass) {
+    SampleRay ray;
+    ray.org[0] = static_cast<float>(x_m);
+    ray.org[1] = static_cast<float>(y_m);
+    ray.org[2] = static_cast<float>(top);
+    ray.dir[0] = 0;
+    ray.dir[1] = 0;
+    ray.dir[2] = -1;
+    RTCRayHit hit = MakeRayHit(ray, std::numeric_limits<float>::infinity(), 0.0f);
+    rtcIntersect1(im.static_scene.get(), &ctx, &hit);
+    im.device.ThrowIfError("SurfaceHeightAt");
+    if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return 0.0;
+    const double z = top - hit.ray.tfar;
+    if (im.mesh.kind[hit.hit.primID] != SurfaceKind::kSpectator) return z;
+    top = z - 1e-3;
+  }
+  return 0.0;
+}
+
 std::vector<PointVisibility> StadiumRenderer::PointsVisible(
     const Camera& camera, int frame, double t_s, const std::vector<Eigen::Vector3d>& points,
     const std::vector<double>& self_radius_m, const std::vector<MovingSphere>& spheres,
     const std::vector<MovingBody>& bodies) const {
-  ValidateCamera(camera);
+  return PointsVisibleFromCameras({camera}, frame, t_s, points, self_radius_m, spheres, bodies)[0];
+}
+
+std::vector<std::vector<PointVisibility>> StadiumRenderer::PointsVisibleFromCameras(
+    const std::vector<Camera>& cameras, int frame, double t_s,
+    const std::vector<Eigen::Vector3d>& points, const std::vector<double>& self_radius_m,
+    const std::vector<MovingSphere>& spheres, const std::vector<MovingBody>& bodies) const {
+  if (cameras.empty()) throw InputError("PointsVisibleFromCameras.cameras", "must not be empty");
+  for (const Camera& camera : cameras) ValidateCamera(camera);
   if (self_radius_m.size() != points.size()) {
     throw InputError("PointsVisible.self_radius_m",
                      fmt::format("must have one entry per point ({}), got {}", points.size(),
                                  self_radius_m.size()));
   }
+  const auto exposure = FrameExposureUnion(cameras[0], frame);
+  for (size_t c = 1; c < cameras.size(); ++c) {
+    const auto other = FrameExposureUnion(cameras[c], frame);
+    if (std::abs(other.first - exposure.first) > 1e-12 ||
+        std::abs(other.second - exposure.second) > 1e-12) {
+      throw InputError(Indexed("PointsVisibleFromCameras.cameras", c),
+                       fmt::format("must expose frame {} over the same interval as cameras[0] "
+                                   "([{:f}, {:f}] s), got [{:f}, {:f}] s",
+                                   frame, exposure.first, exposure.second, other.first,
+                                   other.second));
+    }
+  }
   const Impl& im = *impl_;
-  const FrameMotion motion = SampleMotion(camera, frame, spheres, bodies);
+  const FrameMotion motion = SampleMotion(cameras[0], frame, spheres, bodies);
   const double eps = 1e-9 * (1.0 + std::abs(t_s));
   if (!(t_s >= motion.t0 - eps && t_s <= motion.t0 + motion.span + eps)) {
     throw InputError("PointsVisible.t_s",
                      fmt::format("must lie in frame {}'s exposure [{:f}, {:f}] s, got {:f}", frame,
                                  motion.t0, motion.t0 + motion.span, t_s));
   }
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!Finite(points[i])) throw InputError(Indexed("PointsVisible.points", i), "must be finite");
+    if (!(std::isfinite(self_radius_m[i]) && self_radius_m[i] >= 0)) {
+      throw InputError(Indexed("PointsVisible.self_radius_m", i), "must be >= 0 and finite");
+    }
+  }
   const float time = motion.span > 0
                          ? static_cast<float>(std::clamp((t_s - motion.t0) / motion.span, 0.0, 1.0))
                          : 0.0f;
+  // The movers' scene is built once for all cameras: it depends only on the
+  // exposure interval they share.
   const std::unique_ptr<FrameScene> fs = im.BuildScene(motion, /*with_field=*/false);
-  const Eigen::Vector3d centre = camera.CenterInWorld();
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  std::vector<PointVisibility> out(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d& p = points[i];
-    const double self_r = self_radius_m[i];
-    if (!Finite(p)) throw InputError(Indexed("PointsVisible.points", i), "must be finite");
-    if (!(std::isfinite(self_r) && self_r >= 0)) {
-      throw InputError(Indexed("PointsVisible.self_radius_m", i), "must be >= 0 and finite");
-    }
-    PointVisibility& v = out[i];
-    const auto px = camera.ProjectToPixel(p);
-    v.in_view = px.has_value() && camera.InImage(*px);
-    const Eigen::Vector3d to_p = p - centre;
-    v.distance_m = to_p.norm();
-    v.hit_distance_m = kDInf;
-    if (!(v.distance_m > 0)) continue;
-    SampleRay ray;
-    for (int k = 0; k < 3; ++k) {
-      ray.org[k] = static_cast<float>(centre[k]);
-      ray.dir[k] = static_cast<float>(to_p[k] / v.distance_m);
-    }
-    RTCRayHit field = MakeRayHit(ray, static_cast<float>(v.distance_m), time);
-    rtcIntersect1(im.static_scene.get(), &ctx, &field);
-    RTCRayHit mover = MakeRayHit(ray, field.ray.tfar, time);
-    rtcIntersect1(fs->scene.get(), &ctx, &mover);
-    if (mover.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-      const GeomInfo& gi = fs->info[mover.hit.geomID];
-      v.hit_distance_m = mover.ray.tfar;
-      v.occluder = gi.kind == GeomKind::kSphere ? Occluder::kSphere : Occluder::kBody;
-      v.occluder_index = gi.mover;
-      v.occluder_instance_id = Impl::InstanceId(gi, spheres, bodies);
-    } else if (field.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-      v.hit_distance_m = field.ray.tfar;
-      v.occluder = Occluder::kField;
-    }
-    v.occluded = v.hit_distance_m < v.distance_m - self_r - kVisibilitySlackM;
-    if (!v.occluded) {
-      v.occluder = Occluder::kNone;
-      v.occluder_index = -1;
-      v.occluder_instance_id = -1;
+  std::vector<std::vector<PointVisibility>> all(cameras.size());
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    const Camera& camera = cameras[c];
+    const Eigen::Vector3d centre = camera.CenterInWorld();
+    std::vector<PointVisibility>& out = all[c];
+    out.resize(points.size());
+    for (size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3d& p = points[i];
+      const double self_r = self_radius_m[i];
+      PointVisibility& v = out[i];
+      const auto px = camera.ProjectToPixel(p);
+      v.in_view = px.has_value() && camera.InImage(*px);
+      const Eigen::Vector3d to_p = p - centre;
+      v.distance_m = to_p.norm();
+      v.hit_distance_m = kDInf;
+      if (!(v.distance_m > 0)) continue;
+      SampleRay ray;
+      for (int k = 0; k < 3; ++k) {
+        ray.org[k] = static_cast<float>(centre[k]);
+        ray.dir[k] = static_cast<float>(to_p[k] / v.distance_m);
+      }
+      RTCRayHit field = MakeRayHit(ray, static_cast<float>(v.distance_m), time);
+      rtcIntersect1(im.static_scene.get(), &ctx, &field);
+      RTCRayHit mover = MakeRayHit(ray, field.ray.tfar, time);
+      rtcIntersect1(fs->scene.get(), &ctx, &mover);
+      if (mover.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+        const GeomInfo& gi = fs->info[mover.hit.geomID];
+        v.hit_distance_m = mover.ray.tfar;
+        v.occluder = gi.kind == GeomKind::kSphere ? Occluder::kSphere : Occluder::kBody;
+        v.occluder_index = gi.mover;
+        v.occluder_instance_id = Impl::InstanceId(gi, spheres, bodies);
+      } else if (field.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+        v.hit_distance_m = field.ray.tfar;
+        v.occluder = Occluder::kField;
+      }
+      v.occluded = v.hit_distance_m < v.distance_m - self_r - kVisibilitySlackM;
+      if (!v.occluded) {
+        v.occluder = Occluder::kNone;
+        v.occluder_index = -1;
+        v.occluder_instance_id = -1;
+      }
     }
   }
   im.device.ThrowIfError("PointsVisible");
-  return out;
+  return all;
 }
 
 }  // namespace lego

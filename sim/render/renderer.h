@@ -176,6 +176,18 @@ class StadiumRenderer {
                                              const std::vector<double>& self_radius_m,
                                              const std::vector<MovingSphere>& spheres,
                                              const std::vector<MovingBody>& bodies) const;
+  // PointsVisible of the same points from several cameras that expose frame
+  // `frame` over the same interval (same fps, shutter, clock offset and
+  // rolling shutter; else lego::InputError naming the camera): the movers'
+  // scene is built once for all of them. Result [camera][point].
+  std::vector<std::vector<PointVisibility>> PointsVisibleFromCameras(
+      const std::vector<Camera>& cameras, int frame, double t_s,
+      const std::vector<Eigen::Vector3d>& points, const std::vector<double>& self_radius_m,
+      const std::vector<MovingSphere>& spheres, const std::vector<MovingBody>& bodies) const;
+  // Height (z, metres) of the static stadium's top surface above (x, y):
+  // the field, a wall top or a stand tier; 0 where nothing was built.
+  // Throws InputError for a non-finite x or y.
+  double SurfaceHeightAt(double x_m, double y_m) const;
   // Extra tolerance of PointsVisible on top of self_radius_m.
   static constexpr double kVisibilitySlackM = 0.005;
 

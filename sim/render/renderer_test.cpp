@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim/render/embree_device.h"
+#include "sim/scene/mound_geometry.h"
 #include "sim/scene/stadium_geometry.h"
 #include "tests/support/render_test_support.h"
 #include "tracker/core/input_error.h"
@@ -1057,6 +1058,73 @@ TEST(Visibility, InstanceIdImage) {
   const int wall_px = cv::countNonZero(ids == 7);
   EXPECT_GT(wall_px, 0.8 * wall_area);
   EXPECT_LT(wall_px, 1.05 * wall_area);
+}
+
+// (17) Several cameras with one timing see exactly what each sees alone; a
+// camera with another exposure is refused, naming it.
+TEST(Visibility, SeveralCamerasAnswerAsEachAlone) {
+  StadiumRenderer renderer(StadiumOptions(), RenderOptions(), 29);
+  const VisibilitySetup v;
+  Camera side = TestCamera("side", {6, 10, 1.5}, {0, 10, 1.5}, 40);
+  side.fps = v.cam.fps;
+  side.shutter_s = v.cam.shutter_s;
+  const std::vector<Camera> cams = {v.cam, side};
+  const double t = v.cam.FrameMidTime(0);
+  const std::vector<Eigen::Vector3d> points = {
+      {0, 15, 1.5}, {0, 5, 1.5}, {0, 10.3, 1.5}, {3, 20, -1}};
+  const std::vector<double> radii = {0, 0, 0.3, 0};
+  const auto both = renderer.PointsVisibleFromCameras(cams, 0, t, points, radii, {}, {v.wall});
+  ASSERT_EQ(both.size(), 2u);
+  for (size_t c = 0; c < cams.size(); ++c) {
+    const auto alone = renderer.PointsVisible(cams[c], 0, t, points, radii, {}, {v.wall});
+    ASSERT_EQ(both[c].size(), alone.size());
+    for (size_t i = 0; i < alone.size(); ++i) {
+      EXPECT_EQ(both[c][i].visible(), alone[i].visible()) << c << " " << i;
+      EXPECT_EQ(both[c][i].occluder, alone[i].occluder) << c << " " << i;
+      EXPECT_EQ(both[c][i].hit_distance_m, alone[i].hit_distance_m) << c << " " << i;
+    }
+  }
+  // From the side the point behind the capsule (seen along y from the front)
+  // is in the open: the two answers differ where the geometry says so.
+  EXPECT_TRUE(both[0][0].occluded);
+  EXPECT_FALSE(both[1][0].occluded);
+  Camera slower = side;
+  slower.fps = v.cam.fps / 2;
+  try {
+    renderer.PointsVisibleFromCameras({v.cam, slower}, 1, v.cam.FrameMidTime(1), points, radii, {},
+                                      {v.wall});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cameras[1]"), std::string::npos) << e.what();
+  }
+}
+
+// (18) The surface height: the field is at 0, the mound's flat top at the
+// rubber's 10 in, and behind home the stands rise row by row to their top
+// tier, stands_height_m, whether or not spectators sit on them.
+TEST(Visibility, SurfaceHeightFollowsFieldMoundAndStands) {
+  for (const double occupancy : {0.0, 1.0}) {
+    StadiumOptions stadium;
+    stadium.stands_height_m = 15;
+    stadium.crowd_occupancy = occupancy;
+    const StadiumRenderer renderer(stadium, RenderOptions(), 30);
+    // (The infield grass lies 6 mm up, above the dirt, against z-fighting.)
+  EXPECT_NEAR(renderer.SurfaceHeightAt(6, 8), 0.006, 1e-4);
+  EXPECT_NEAR(renderer.SurfaceHeightAt(40, 60), 0.0, 1e-4);
+    EXPECT_NEAR(renderer.SurfaceHeightAt(0, MoundGeometry::kRubberFrontYM + 0.1),
+                MoundGeometry::kRubberTopZM, 2e-3);
+    double highest = 0, previous = 0;
+    int drops = 0;
+    for (double y = -19; y > -80; y -= 0.25) {
+      const double h = renderer.SurfaceHeightAt(0.3, y);
+      if (h < previous - 1e-3 && h > 0) ++drops;
+      if (h > 0) previous = h;
+      highest = std::max(highest, h);
+    }
+    EXPECT_NEAR(highest, stadium.stands_height_m, 1e-3) << occupancy;
+    EXPECT_EQ(drops, 0) << occupancy;
+    EXPECT_THROW(renderer.SurfaceHeightAt(std::nan(""), 0), InputError);
+  }
 }
 
 }  // namespace
