@@ -171,9 +171,17 @@ configure_file(cmake/embedded_ablation.h.in
                ${CMAKE_BINARY_DIR}/generated/eval/embedded_ablation.h @ONLY)
 target_include_directories(lego_ablate PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
+# The plane-vs-3D speed study (no renderer); its plot script is compiled in.
+lego_library(lego_study eval/study)
+target_link_libraries(lego_study PUBLIC lego_sim lego_tracker)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/plot_plane_study.py)
+file(READ ${CMAKE_SOURCE_DIR}/scripts/plot_plane_study.py LEGO_PLOT_PLANE_STUDY_TEXT)
+configure_file(cmake/embedded_plot_plane_study.h.in
+               ${CMAKE_BINARY_DIR}/generated/eval/embedded_plot_plane_study.h @ONLY)
+
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/eval/cli/*.cpp)
 add_executable(legotracker ${cli_srcs})
-target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress lego_tune lego_ablate CLI11::CLI11)
+target_link_libraries(legotracker PRIVATE lego_viz lego_bench_lib lego_sets lego_regress lego_tune lego_ablate lego_study CLI11::CLI11)
 target_include_directories(legotracker PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # Registers the test cases of `target` with ctest, each as its own test,
@@ -218,7 +226,7 @@ endfunction()
 lego_test_binary(lego_core_test lego_core "${lego_core_TESTS}")
 lego_test_binary(lego_sim_test lego_sim "${lego_sim_TESTS}" SHARED_SUITES PlayPopulation BatterMotion Truth)
 lego_test_binary(lego_tracker_test lego_tracker "${lego_tracker_all_TESTS}")
-lego_test_binary(lego_eval_test "lego_regress;lego_tune;lego_ablate" "${lego_scoring_TESTS};${lego_regress_TESTS};${lego_tune_TESTS};${lego_ablate_TESTS}")
+lego_test_binary(lego_eval_test "lego_regress;lego_tune;lego_ablate;lego_study" "${lego_scoring_TESTS};${lego_regress_TESTS};${lego_tune_TESTS};${lego_ablate_TESTS};${lego_study_TESTS}")
 
 # Cross-module and end-to-end tests in tests/, and the tests that render.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)

@@ -41,6 +41,9 @@ const std::vector<LayerRule> kRules = {
       "sim/truth", "tracker/", "tests/support"}},
     {"eval/sets", {"eval/sets", "eval/scoring", "sim/", "tracker/", "tests/support"}},
     {"eval/tune", {"eval/tune", "tracker/", "tests/support"}},
+    {"eval/study",
+     {"eval/study", "sim/physics", "sim/people", "sim/scene", "sim/sensors", "sim/truth",
+      "tracker/", "tests/support"}},
 };
 
 TEST(IncludeGraph, FindsACycleAndOnlyIt) {

@@ -11,6 +11,7 @@
 //   set     scene sets and their render cache
 //   regress a scene set scored against a committed baseline (exit 1: worse)
 //   tune    tracker options searched on a scene set (grid, random, NLopt)
+//   study   studies without rendering (study plane: the plane speed vs the 3D fit)
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -89,6 +90,7 @@ int main(int argc, char** argv) {
   add(lego::cli::AddRegressVerb);
   add(lego::cli::AddTuneVerb);
   add(lego::cli::AddAblateVerb);
+  add(lego::cli::AddStudyVerb);
 
   if (RefuseUnknownVerb(app, argc, argv)) return 2;
   try {

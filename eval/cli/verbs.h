@@ -22,5 +22,6 @@ Action AddSetVerb(CLI::App& app);
 Action AddRegressVerb(CLI::App& app);
 Action AddTuneVerb(CLI::App& app);
 Action AddAblateVerb(CLI::App& app);
+Action AddStudyVerb(CLI::App& app);
 
 }  // namespace lego::cli
