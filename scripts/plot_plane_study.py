@@ -4,9 +4,9 @@
 
 Top: the plane speed's error (estimate - truth, mph) over the pitch's release x
 for the first configuration's two cameras, coloured by the pitcher's hand.
-Bottom: each side's mean plane error (with its sd) over the depression angle
-and over the camera's distance from the plane, for every configuration; the
-multi-block fit's mean error beside it."""
+Bottom: each side's mean plane error (all plays, right- and left-handers
+apart) over the depression angle and over the camera's distance from the
+plane, for every configuration; the multi-block fit's mean error beside it."""
 import csv
 import json
 import os
@@ -51,29 +51,32 @@ def main():
             ax.scatter([], [], c="k", s=10,
                        label=f"multi-block mean {sum(multi) / len(multi):.2f} mph")
         ax.legend(fontsize=8)
-    markers = {"third_base": ("o", "tab:orange"), "first_base": ("s", "tab:green")}
+    markers = {"third_base": "o", "first_base": "s"}
+    groups = [("plane_error", "black", "all"), ("plane_error_rhp", "tab:red", "RHP"),
+              ("plane_error_lhp", "tab:blue", "LHP")]
     for k, (key, label) in enumerate([("depression_deg", "depression angle to mid-pitch (deg)"),
                                       ("plane_distance_m", "camera distance from the plane (m)")]):
         ax = axes[1][k]
-        for side, (marker, colour) in markers.items():
-            xs, ys, es = [], [], []
-            for c in study["configs"]:
-                for s in c["sides"]:
-                    if s["side"] == side and s["plane_error"]["mean_mph"] is not None:
-                        xs.append(s[key])
-                        ys.append(s["plane_error"]["mean_mph"])
-                        es.append(s["plane_error"]["sd_mph"] or 0)
-            ax.errorbar(xs, ys, yerr=es, fmt=marker, color=colour, alpha=0.7, capsize=2,
-                        label=f"plane, {side}")
+        for side, marker in markers.items():
+            for stat, colour, who in groups:
+                xs, ys = [], []
+                for c in study["configs"]:
+                    for s in c["sides"]:
+                        if s["side"] == side and s[stat]["mean_mph"] is not None:
+                            xs.append(s[key])
+                            ys.append(s[stat]["mean_mph"])
+                ax.scatter(xs, ys, marker=marker, s=22, alpha=0.7,
+                           facecolors=colour if who != "all" else "none", edgecolors=colour,
+                           label=f"plane, {side}, {who}")
         xs = [c["sides"][0][key] for c in study["configs"]
               if c["multi_block_error"]["mean_mph"] is not None]
         ys = [c["multi_block_error"]["mean_mph"] for c in study["configs"]
               if c["multi_block_error"]["mean_mph"] is not None]
-        ax.scatter(xs, ys, marker="x", color="k", label="multi-block (both cameras)")
+        ax.scatter(xs, ys, marker="x", color="tab:green", label="multi-block (both cameras)")
         ax.axhline(0, color="grey", lw=0.8)
         ax.set_xlabel(label)
-        ax.set_ylabel("mean error (mph) ± sd")
-        ax.legend(fontsize=8)
+        ax.set_ylabel("mean error (mph)")
+        ax.legend(fontsize=7, ncol=2)
     fig.suptitle(f"Plane vs 3D speed, {study['plays']} plays, estimate - truth at release; "
                  f"noise {study['pixel_noise_px']} px")
     fig.tight_layout()

@@ -49,9 +49,10 @@ void RunStudyPlane(const std::string& spec_file, int plays, int64_t seed, const 
   options.Check();
   const std::string family_name =
       options.scene_file.empty() ? "<embedded default.json>" : options.scene_file;
-  const nlohmann::json family = options.scene_file.empty()
-                                    ? ParseJsonText(EmbeddedDefaultSceneText(), family_name)
-                                    : ReadJsonFile(options.scene_file);
+  const nlohmann::json family = WithPitcherHand(
+      options.scene_file.empty() ? ParseJsonText(EmbeddedDefaultSceneText(), family_name)
+                                 : ReadJsonFile(options.scene_file),
+      options.pitcher_hand, family_name);
   // Bad output folders fail before the work.
   OutputStage stage(out);
   const auto t0 = std::chrono::steady_clock::now();
@@ -70,6 +71,7 @@ void RunStudyPlane(const std::string& spec_file, int plays, int64_t seed, const 
   WriteJsonFileAtomic(stage.Path("spec.json"), spec_doc);
   stage.Commit();
   std::printf("%s", PlaneStudyTable(result).c_str());
+  std::fflush(stdout);
   DrawPlaneStudy(out);
   std::printf("wrote %s/study.json, plane_study.csv, spec.json, plane_study.png\n", out.c_str());
 }

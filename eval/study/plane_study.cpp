@@ -43,6 +43,19 @@ nlohmann::json StatsJson(const ErrorStats& s) {
 
 }  // namespace
 
+nlohmann::json WithPitcherHand(const nlohmann::json& family, const std::string& hand,
+                               const std::string& file) {
+  if (hand == "family") return family;
+  const nlohmann::json::json_pointer pointer("/play/pitcher");
+  if (!family.is_object() || !family.contains(pointer) || !family.at(pointer).is_object()) {
+    throw InputError(file + ":/play/pitcher",
+                     "expected a pitcher (a scene with a play) for pitcher_hand \"" + hand + "\"");
+  }
+  nlohmann::json out = family;
+  out[pointer]["hand"] = hand;
+  return out;
+}
+
 std::vector<StudyPitch> SampleStudyPitches(const nlohmann::json& family, const std::string& file,
                                            int plays, uint64_t seed) {
   std::vector<StudyPitch> pitches(plays);
@@ -363,6 +376,7 @@ nlohmann::json PlaneStudyJson(const PlaneStudyResult& result,
           {"plays", pitches.size()},
           {"seed", options.seed},
           {"pixel_noise_px", options.pixel_noise_px},
+          {"pitcher_hand", options.pitcher_hand},
           {"plane_speed",
            {{"plane_rotation_deg", options.plane.plane_rotation_deg},
             {"plane_offset_m", options.plane.plane_offset_m},

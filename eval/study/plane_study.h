@@ -32,6 +32,12 @@ struct StudyPitch {
   double plate_x_m = 0;  // x where the ball crosses the front of the plate
 };
 
+// The family with every pitcher's hand set to `hand` ("right", "left");
+// unchanged for "family". Throws InputError naming `file` when a hand is
+// asked for and the family has no "/play/pitcher".
+nlohmann::json WithPitcherHand(const nlohmann::json& family, const std::string& hand,
+                               const std::string& file);
+
 // `plays` pitches of the scene family `family` (read from `file`, for
 // messages): concrete scene i = SampleConcreteScene(family, seed, i), its
 // Play. Throws InputError naming the file for a bad family or scene.

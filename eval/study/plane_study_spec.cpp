@@ -31,6 +31,8 @@ void PlaneStudyOptions::Check() const {
   const OptionCheck check("PlaneStudyOptions");
   check(plays >= 1 && plays <= 100000, "plays", "in [1, 100000]");
   check.NonNegative("pixel_noise_px", pixel_noise_px);
+  check(pitcher_hand == "family" || pitcher_hand == "right" || pitcher_hand == "left",
+        "pitcher_hand", "\"family\", \"right\" or \"left\"");
   check(std::isfinite(shift_min_m) && shift_min_m < 0, "shift_min_m", "finite and < 0");
   check(std::isfinite(shift_max_m) && shift_max_m > 0, "shift_max_m", "finite and > 0");
   check.Positive("shift_tolerance_m", shift_tolerance_m);
@@ -170,8 +172,8 @@ PlaneStudyOptions ParsePlaneStudySpec(const nlohmann::json& doc, const std::stri
   const JsonView root(doc, file);
   if (!doc.is_object()) root.Fail("", "expected a JSON object (legotracker.plane_study_spec/1)");
   root.RequireFormat("legotracker.plane_study_spec/1");
-  root.RequireOnlyKeys({"format", "scene", "plays", "seed", "pixel_noise_px", "plane_speed",
-                        "shift_search_m", "shift_tolerance_m", "configs", "sweep"});
+  root.RequireOnlyKeys({"format", "scene", "plays", "seed", "pixel_noise_px", "pitcher_hand",
+                        "plane_speed", "shift_search_m", "shift_tolerance_m", "configs", "sweep"});
   PlaneStudyOptions o;
   if (root.Has("scene")) {
     const std::filesystem::path scene = root.String("scene");
@@ -185,6 +187,10 @@ PlaneStudyOptions ParsePlaneStudySpec(const nlohmann::json& doc, const std::stri
     o.seed = static_cast<uint64_t>(seed);
   }
   o.pixel_noise_px = root.NonNegativeDouble("pixel_noise_px", o.pixel_noise_px);
+  o.pitcher_hand = root.String("pitcher_hand", o.pitcher_hand);
+  if (o.pitcher_hand != "family" && o.pitcher_hand != "right" && o.pitcher_hand != "left") {
+    root.Fail("pitcher_hand", "expected \"family\", \"right\" or \"left\"");
+  }
   if (root.Has("plane_speed")) {
     const JsonView p = root.Object("plane_speed");
     p.RequireOnlyKeys({"plane_rotation_deg", "plane_offset_m", "min_speed_mph", "max_speed_mph",

@@ -44,6 +44,11 @@ struct PlaneStudyOptions {
   // the plays are sampled from; "" = the embedded scenes/default.json.
   std::string scene_file;
   int plays = 200;
+  // "family": the pitcher's hand as the family samples it (the default scene:
+  // 72 % right, 28 % left); "right" or "left": every play's pitcher throws
+  // with that hand (the family's "/play/pitcher/hand" replaced), e.g. a data
+  // set of right-handers only.
+  std::string pitcher_hand = "family";
   uint64_t seed = 1;
   // Standard deviation of the Gaussian noise added to each pixel coordinate.
   double pixel_noise_px = 0.5;
@@ -58,8 +63,8 @@ struct PlaneStudyOptions {
 
   // Throws InputError naming "PlaneStudyOptions.<field>" (configs[i].<field>
   // for a configuration): plays in [1, 100000], pixel_noise_px finite >= 0,
-  // shift_min_m < 0 < shift_max_m, shift_tolerance_m > 0, at least one
-  // configuration with unique names, plane options valid.
+  // pitcher_hand "family", "right" or "left", shift_min_m < 0 < shift_max_m, shift_tolerance_m > 0,
+  // at least one configuration with unique names, plane options valid.
   void Check() const;
 };
 
@@ -70,7 +75,7 @@ const std::string& DefaultPlaneStudySpecText();
 
 // Reads a legotracker.plane_study_spec/1 document. Keys (all optional except
 // "format"): "scene" (path, relative to the spec file's folder), "plays",
-// "seed", "pixel_noise_px", "plane_speed" (an object of
+// "seed", "pixel_noise_px", "pitcher_hand", "plane_speed" (an object of
 // plane_rotation_deg, plane_offset_m, min_speed_mph, max_speed_mph,
 // time_speeds_at_midpoint), "shift_search_m" ([min, max]),
 // "shift_tolerance_m", "configs" (array of {name, position_m, look_at_m,

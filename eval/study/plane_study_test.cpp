@@ -185,6 +185,20 @@ TEST(PlaneStudy, SampledPlaysGiveIdenticalResultsWithOneAndTwoThreadsAndHaveBoth
   }
 }
 
+TEST(PlaneStudy, PitcherHandOverridesTheFamilysHand) {
+  const std::string name = "<embedded default.json>";
+  const nlohmann::json family = ParseJsonText(EmbeddedDefaultSceneText(), name);
+  for (const char* hand : {"right", "left"}) {
+    const std::vector<StudyPitch> p =
+        SampleStudyPitches(WithPitcherHand(family, hand, name), name, 8, 3);
+    for (const StudyPitch& q : p) {
+      EXPECT_EQ(q.left_handed, std::string(hand) == "left");
+      EXPECT_EQ(q.release_m.x() > 0, q.left_handed);
+    }
+  }
+  EXPECT_THROW(WithPitcherHand(nlohmann::json::object(), "right", "x.json"), InputError);
+}
+
 TEST(PlaneStudySpec, TheDefaultSpecParsesWithBothSidesAndASweep) {
   const PlaneStudyOptions o =
       ParsePlaneStudySpec(ParseJsonText(DefaultPlaneStudySpecText(), "default"), "default");
@@ -223,6 +237,7 @@ TEST(PlaneStudySpec, BadInputNamesTheFileTheFieldAndWhatWasExpected) {
                   {"shift_search_m", "min < 0"});
   ExpectSpecError(R"({"format": "legotracker.scene/1"})", {"format"});
   ExpectSpecError(head + R"("plays": 3})", {"configs", "at least one"});
+  ExpectSpecError(head + R"("pitcher_hand": "both", "plays": 3})", {"pitcher_hand", "\"right\""});
 }
 
 }  // namespace
