@@ -281,13 +281,15 @@ PlaneStudyResult RunPlaneStudy(const std::vector<StudyPitch>& pitches,
     } else {
       s.slope_mph_per_m = s.intercept_mph = kNaN;
     }
-    // The mean plane error over the plays as a function of the plane's offset.
-    auto mean_error = [&](double offset_m) {
+    // The mean plane error over the plays (hand -1: all, 0: right-handers,
+    // 1: left-handers) as a function of the plane's offset.
+    auto mean_error = [&](double offset_m, int hand) {
       PlaneSpeedOptions plane = options.plane;
       plane.plane_offset_m = offset_m;
       double sum = 0;
       int count = 0;
       for (int play = 0; play < n_plays; ++play) {
+        if (hand >= 0 && pitches[play].left_handed != (hand == 1)) continue;
         const size_t r = (static_cast<size_t>(play) * n_configs + config) * 2 + side;
         const PlaneSpeedResult est =
             EstimatePlaneSpeed(tracks[r], camera, pitches[play].release_time_s, plane);
@@ -297,10 +299,15 @@ PlaneStudyResult RunPlaneStudy(const std::vector<StudyPitch>& pitches,
       }
       return count ? sum / count : kNaN;
     };
-    s.shift_m = FindPlaneShift(mean_error, options.shift_min_m, options.shift_max_m,
-                               options.shift_tolerance_m);
+    auto shift_for = [&](int hand) {
+      return FindPlaneShift([&](double o) { return mean_error(o, hand); }, options.shift_min_m,
+                            options.shift_max_m, options.shift_tolerance_m);
+    };
+    s.shift_rhp_m = shift_for(0);
+    s.shift_lhp_m = shift_for(1);
+    s.shift_m = shift_for(-1);
     if (std::isfinite(s.shift_m)) {
-      s.mean_error_at_shift_mph = mean_error(s.shift_m);
+      s.mean_error_at_shift_mph = mean_error(s.shift_m, -1);
     } else {
       s.mean_error_at_shift_mph = kNaN;
       s.shift_reason = fmt::format(
@@ -357,7 +364,13 @@ nlohmann::json PlaneStudyJson(const PlaneStudyResult& result,
             {{"plane_offset_m", Num(s.shift_m)},
              {"plane_offset_in", Num(s.shift_m * kInchesPerMeter)},
              {"mean_plane_error_at_shift_mph", Num(s.mean_error_at_shift_mph)},
-             {"reason", s.shift_reason}}}});
+             {"reason", s.shift_reason}}},
+           {"corrective_shift_rhp",
+            {{"plane_offset_m", Num(s.shift_rhp_m)},
+             {"plane_offset_in", Num(s.shift_rhp_m * kInchesPerMeter)}}},
+           {"corrective_shift_lhp",
+            {{"plane_offset_m", Num(s.shift_lhp_m)},
+             {"plane_offset_in", Num(s.shift_lhp_m * kInchesPerMeter)}}}});
     }
     configs.push_back({{"name", cr.config.name},
                        {"fps", cr.config.fps},
@@ -420,9 +433,9 @@ std::string PlaneStudyCsv(const PlaneStudyResult& result, const std::vector<Stud
 std::string PlaneStudyTable(const PlaneStudyResult& result) {
   std::string out = fmt::format(
       "{:<18} {:<10} {:>4} {:>5} {:>5} {:>5} {:>4} | {:>6} {:>5} {:>5} {:>6} {:>6} {:>6} | {:>6} "
-      "{:>5} | {:>7} {:>6}\n",
+      "{:>5} | {:>7} {:>6} {:>6} {:>6}\n",
       "config", "side", "fps", "D_m", "h_m", "dep°", "n", "plane", "sd", "MAE", "RHP", "LHP",
-      "mph/m", "multi", "sd", "shift_m", "in");
+      "mph/m", "multi", "sd", "shift_m", "in", "RHP_m", "LHP_m");
   auto f = [](double v, int digits) {
     return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : std::string("-");
   };
@@ -430,19 +443,19 @@ std::string PlaneStudyTable(const PlaneStudyResult& result) {
     for (const PlaneStudySide& s : cr.sides) {
       out += fmt::format(
           "{:<18} {:<10} {:>4g} {:>5.1f} {:>5.1f} {:>5.1f} {:>4} | {:>6} {:>5} {:>5} {:>6} {:>6} "
-          "{:>6} | {:>6} {:>5} | {:>7} {:>6}\n",
+          "{:>6} | {:>6} {:>5} | {:>7} {:>6} {:>6} {:>6}\n",
           cr.config.name, s.side_name, cr.config.fps, s.plane_distance_m, s.camera_m.z(),
           s.depression_deg, s.plane.n, f(s.plane.mean, 2), f(s.plane.sd, 2), f(s.plane.mae, 2),
           f(s.plane_rhp.mean, 2), f(s.plane_lhp.mean, 2), f(s.slope_mph_per_m, 2),
           f(cr.multi.mean, 2), f(cr.multi.sd, 2), f(s.shift_m, 3),
-          f(s.shift_m * kInchesPerMeter, 1));
+          f(s.shift_m * kInchesPerMeter, 1), f(s.shift_rhp_m, 3), f(s.shift_lhp_m, 3));
     }
   }
   out +=
       "plane/multi: estimate - truth of the release speed, mph (mean, sd, MAE); RHP/LHP: mean "
       "plane error per pitcher hand; mph/m: slope of the plane error over the release x; shift: "
       "plane_offset_m (and inches) that zeroes the side's mean plane error (+x = toward first "
-      "base)\n";
+      "base); RHP_m / LHP_m: the same over one hand's plays\n";
   return out;
 }
 

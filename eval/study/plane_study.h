@@ -106,6 +106,10 @@ struct PlaneStudySide {
   double shift_m = 0;
   double mean_error_at_shift_mph = 0;
   std::string shift_reason;
+  // The same over the right-handers' and the left-handers' plays alone (NaN
+  // when there are none or no sign change).
+  double shift_rhp_m = 0;
+  double shift_lhp_m = 0;
 };
 
 struct PlaneStudyConfigResult {

@@ -92,6 +92,20 @@ TEST(PlaneStudy, CorrectiveShiftOfABallParallelToThePlaneIsItsOffset) {
   }
 }
 
+TEST(PlaneStudy, PerHandShiftsAreEachHandsOffset) {
+  // A right-hander's ball at x = -0.6, a left-hander's at +0.45.
+  const PlaneStudyResult r =
+      RunPlaneStudy({StraightPitch(-0.6, 0), StraightPitch(0.45, 1)}, OneConfig(35, 15, 60));
+  for (int side = 0; side < 2; ++side) {
+    const PlaneStudySide& s = r.configs[0].sides[side];
+    EXPECT_NEAR(s.shift_rhp_m, -0.6, 1e-4);
+    EXPECT_NEAR(s.shift_lhp_m, 0.45, 1e-4);
+    // Both together: between the two.
+    EXPECT_GT(s.shift_m, -0.6);
+    EXPECT_LT(s.shift_m, 0.45);
+  }
+}
+
 TEST(PlaneStudy, FindPlaneShiftBisectsAndRefusesNoSignChange) {
   EXPECT_NEAR(FindPlaneShift([](double o) { return 2.0 * (o - 0.3); }, -5, 5, 1e-9), 0.3, 1e-8);
   EXPECT_NEAR(FindPlaneShift([](double o) { return std::tanh(0.7 - o); }, -5, 5, 1e-9), 0.7, 1e-8);
