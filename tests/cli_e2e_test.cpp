@@ -438,7 +438,7 @@ TEST(CliHelp, EveryVerbExplainsItself) {
   // must list exactly these, so a verb added or dropped fails here.
   const std::vector<std::string> verbs = {"render",  "track", "score",   "evaluate", "run",
                                           "sample",  "stats", "overlay", "bench",    "set",
-                                          "regress", "tune",  "ablate"};
+                                          "regress", "tune",  "ablate",  "study"};
   const CommandResult top = RunCli("--help");
   ASSERT_EQ(top.exit_code, 0) << top.output;
   std::set<std::string> listed;
