@@ -24,5 +24,6 @@ Action AddTuneVerb(CLI::App& app);
 Action AddAblateVerb(CLI::App& app);
 Action AddPlaceVerb(CLI::App& app);
 Action AddDetectionErrorsVerb(CLI::App& app);
+Action AddStudyVerb(CLI::App& app);
 
 }  // namespace lego::cli
