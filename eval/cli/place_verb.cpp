@@ -115,12 +115,14 @@ void RunPlace(const PlaceArgs& args) {
   // Per candidate, alone and as the second block of the best layout's first.
   const size_t n = candidates.size();
   const int first = ranked[0].candidates[0];
-  std::vector<double> second_speed(n, kNaN), second_plate(n, kNaN), second_angle(n, kNaN);
+  std::vector<double> second_speed(n, kNaN), second_sd(n, kNaN), second_plate(n, kNaN),
+      second_angle(n, kNaN);
   for (size_t c = 0; c < n; ++c) {
     if (static_cast<int>(c) == first) continue;
     const LayoutPrediction p = predictor.Predict({first, static_cast<int>(c)});
     if (p.fit_share > 0) {
       second_speed[c] = p.release_speed_rms_mph;
+      second_sd[c] = p.release_speed_sd_mph;
       second_plate[c] = p.plate_rms_in;
       second_angle[c] = p.triangulation_angle_deg;
     }
@@ -206,17 +208,18 @@ void RunPlace(const PlaceArgs& args) {
     std::ofstream csv(stage.Path((dir / "candidates.csv").string()));
     csv << "index,region,camera_model,x_m,y_m,z_m,hfov_deg,ball_visible_share,expected_detections,"
            "ball_diameter_px,ball_motion_px,ball_blur_px,sigma_px,pitcher_coverage,batter_coverage,"
-           "second_block_release_speed_rms_mph,second_block_plate_rms_in,"
+           "second_block_release_speed_rms_mph,second_block_release_speed_sd_mph,"
+           "second_block_plate_rms_in,"
            "second_block_triangulation_deg\n";
     for (size_t c = 0; c < n; ++c) {
       const PlacementCandidate& k = candidates[c];
       auto f = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); };
-      csv << fmt::format("{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{}\n",
-                         c, k.region, spec.cameras[k.model].name, k.position_m.x(),
-                         k.position_m.y(), k.position_m.z(), HfovDeg(k.camera), f(visible_share[c]),
-                         f(detections[c]), f(diameter[c]), f(motion[c]), f(blur[c]), f(sigma[c]),
-                         f(pitcher[c]), f(batter[c]), f(second_speed[c]), f(second_plate[c]),
-                         f(second_angle[c]));
+      csv << fmt::format(
+          "{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{}\n", c, k.region,
+          spec.cameras[k.model].name, k.position_m.x(), k.position_m.y(), k.position_m.z(),
+          HfovDeg(k.camera), f(visible_share[c]), f(detections[c]), f(diameter[c]), f(motion[c]),
+          f(blur[c]), f(sigma[c]), f(pitcher[c]), f(batter[c]), f(second_speed[c]), f(second_sd[c]),
+          f(second_plate[c]), f(second_angle[c]));
     }
   }
   const std::vector<int> best_blocks = ranked[0].candidates;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "eval/embedded_detection_error_model.h"
@@ -91,22 +92,32 @@ DetectionErrorModel::Expectation DetectionErrorModel::Lookup(double radius_px,
                                                              double blur_px) const {
   const int r0 = BinOf(radius_edges_px, radius_px);
   const int b0 = BinOf(blur_edges_px, blur_px);
-  // The nearest populated cell; sigma needs detections, the share frames.
-  const Cell* best = nullptr;
-  int best_distance = std::numeric_limits<int>::max();
-  for (int b = 0; b < static_cast<int>(blur_edges_px.size()) - 1; ++b) {
-    for (int r = 0; r < static_cast<int>(radius_edges_px.size()) - 1; ++r) {
-      const Cell& c = cells[r][b];
-      if (c.frames < min_samples || c.detections == 0) continue;
-      const int d = std::abs(r - r0) + std::abs(b - b0);
-      if (d < best_distance) {
-        best_distance = d;
-        best = &c;
+  // The nearest cell (bin distance; ties to the smaller blur, then radius)
+  // that passes `usable`.
+  auto nearest = [&](const std::function<bool(const Cell&)>& usable) -> const Cell* {
+    const Cell* best = nullptr;
+    int best_distance = std::numeric_limits<int>::max();
+    for (int b = 0; b < static_cast<int>(blur_edges_px.size()) - 1; ++b) {
+      for (int r = 0; r < static_cast<int>(radius_edges_px.size()) - 1; ++r) {
+        const Cell& c = cells[r][b];
+        if (!usable(c)) continue;
+        const int d = std::abs(r - r0) + std::abs(b - b0);
+        if (d < best_distance) {
+          best_distance = d;
+          best = &c;
+        }
       }
     }
-  }
-  if (!best) return {};
-  return {best->sigma_px, best->detect_share};
+    return best;
+  };
+  // The share from the nearest cell with enough frames (a cell where the
+  // tracker never found the ball says 0); the sd from the nearest cell with
+  // enough frames and detections.
+  const Cell* share = nearest([&](const Cell& c) { return c.frames >= min_samples; });
+  const Cell* sigma =
+      nearest([&](const Cell& c) { return c.frames >= min_samples && c.detections > 0; });
+  if (!share || !sigma) return {};
+  return {sigma->sigma_px, share->detect_share};
 }
 
 nlohmann::json DetectionErrorModel::ToJson() const {

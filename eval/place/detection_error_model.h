@@ -22,9 +22,11 @@ namespace lego {
 //   (true positives) over the frames where the ball was visible in flight;
 // - sigma_px: the per-axis standard deviation of those detections about the
 //   true mid-exposure centre, sqrt(mean |e|^2 / 2) (what the fit's residuals are).
-// A cell with fewer than min_samples frames borrows from its nearest
-// populated cell (by bin distance, ties to the smaller blur, then the smaller
-// radius), so a lookup always answers.
+// A cell with fewer than min_samples frames borrows from its nearest cell
+// that has them (by bin distance, ties to the smaller blur, then the smaller
+// radius): its detect_share, and its sigma_px when it has detections, else
+// the nearest such cell's. A cell of many frames without a detection answers
+// a share of 0. So a lookup always answers.
 struct DetectionErrorModel {
   // Bin edges, increasing; a value v falls into bin i when edges[i] <= v <
   // edges[i + 1], values beyond the last edge into the last bin.

@@ -53,6 +53,17 @@ TEST(DetectionErrorModel, FitsPerCellSdAndShare) {
   EXPECT_NEAR(m.Lookup(1, 1).sigma_px, std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(m.Lookup(30, 30).sigma_px, 2.5, 1e-12);
   EXPECT_NEAR(m.Lookup(1, 30).sigma_px, std::sqrt(0.5), 1e-12);
+
+  // A cell of enough frames without one detection: share 0 (not borrowed),
+  // the sd from the nearest cell that has detections.
+  std::vector<DetectionSample> misses = samples;
+  for (int i = 0; i < 3; ++i) misses.push_back(Sample(3, 1, false));
+  DetectionErrorModel strict = bins;
+  strict.min_samples = 2;
+  const DetectionErrorModel n = FitDetectionErrorModel(misses, strict);
+  EXPECT_EQ(n.cells[1][0].frames, 3);
+  EXPECT_EQ(n.Lookup(3, 1).detect_share, 0.0);
+  EXPECT_NEAR(n.Lookup(3, 1).sigma_px, std::sqrt(0.5), 1e-12);
 }
 
 TEST(DetectionErrorModel, JsonRoundTripAndStrictReading) {

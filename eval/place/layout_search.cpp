@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <mutex>
-#include <set>
 
 #include "tracker/core/parallel.h"
 
@@ -81,11 +81,12 @@ std::vector<LayoutPrediction> SearchLayouts(const PlacementSpec& spec,
         current = best;
         layout = current.candidates;
       }
-      // Local moves: one block for another while the layout improves.
+      // Local moves: one block for another while the layout improves; the
+      // start stays, so each start gives the best layout with its mount.
       bool improved = true;
       while (improved) {
         improved = false;
-        for (size_t slot = 0; slot < layout.size(); ++slot) {
+        for (size_t slot = 1; slot < layout.size(); ++slot) {
           std::vector<int> rest = layout;
           rest.erase(rest.begin() + slot);
           for (int c = 0; c < n; ++c) {
@@ -111,12 +112,37 @@ std::vector<LayoutPrediction> SearchLayouts(const PlacementSpec& spec,
     }
   });
   std::sort(finals.begin(), finals.end(), better);
+  // Greedy matching of b's mounts to a's: the largest distance of a pair.
+  auto farthest_match = [&](const std::vector<int>& a, const std::vector<int>& b) {
+    std::vector<bool> used(b.size(), false);
+    double worst = 0;
+    for (int i : a) {
+      double nearest = std::numeric_limits<double>::infinity();
+      size_t pick = 0;
+      for (size_t j = 0; j < b.size(); ++j) {
+        if (used[j]) continue;
+        const double d = (candidates[i].position_m - candidates[b[j]].position_m).norm();
+        if (d < nearest) {
+          nearest = d;
+          pick = j;
+        }
+      }
+      used[pick] = true;
+      worst = std::max(worst, nearest);
+    }
+    return worst;
+  };
   std::vector<LayoutPrediction> out;
-  std::set<std::vector<int>> seen;
   for (LayoutPrediction& p : finals) {
     if (static_cast<int>(out.size()) >= spec.top) break;
-    if (!seen.insert(p.candidates).second) continue;
-    out.push_back(std::move(p));
+    bool distinct = true;
+    for (const LayoutPrediction& listed : out) {
+      if (farthest_match(listed.candidates, p.candidates) <= spec.rank_separation_m) {
+        distinct = false;
+        break;
+      }
+    }
+    if (distinct) out.push_back(std::move(p));
   }
   return out;
 }

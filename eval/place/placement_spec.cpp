@@ -159,7 +159,8 @@ PlacementSpec PlacementSpecFromJson(const nlohmann::json& doc, const std::string
   const JsonView v(doc, file);
   v.RequireFormat(kFormat);
   v.RequireOnlyKeys({"format", "description", "plays", "blocks", "mounts", "cameras", "aim",
-                     "objective", "min_separation_m", "top", "detection_error_model"});
+                     "objective", "min_separation_m", "top", "rank_separation_m",
+                     "detection_error_model"});
   PlacementSpec spec;
   spec.file = file;
   const fs::path base = fs::path(file).parent_path();
@@ -241,6 +242,7 @@ PlacementSpec PlacementSpecFromJson(const nlohmann::json& doc, const std::string
   spec.min_separation_m = v.NonNegativeDouble("min_separation_m", spec.min_separation_m);
   spec.top = v.Int("top", spec.top);
   if (spec.top < 1) v.Fail("top", "expected at least 1 layout");
+  spec.rank_separation_m = v.NonNegativeDouble("rank_separation_m", spec.rank_separation_m);
   if (v.Has("detection_error_model")) {
     const std::string path = (base / v.String("detection_error_model")).string();
     try {

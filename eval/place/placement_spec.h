@@ -81,8 +81,10 @@ struct PlacementSpec {
   double min_detections = 6;
   // Mounts of one layout at least this far apart.
   double min_separation_m = 3;
-  // How many ranked layouts to write.
+  // How many ranked layouts to write, and how different each must be from
+  // every better one: some block more than rank_separation_m from its match.
   int top = 10;
+  double rank_separation_m = 10;
   // The 2D model; the compiled-in one unless the spec names a file.
   DetectionErrorModel detection_errors;
   std::string detection_errors_source = "compiled in";

@@ -49,6 +49,12 @@ file(READ ${CMAKE_SOURCE_DIR}/scenes/profiles/ablation.json LEGO_ABLATION_PLAN_T
 configure_file(${CMAKE_SOURCE_DIR}/cmake/embedded_ablation.h.in
                ${CMAKE_BINARY_DIR}/generated/eval/embedded_ablation.h @ONLY)
 
+# detection_error_model.cpp includes the compiled-in detection error model.
+file(READ ${CMAKE_SOURCE_DIR}/scenes/place/detection_error_model.json
+     LEGO_DETECTION_ERROR_MODEL_TEXT)
+configure_file(${CMAKE_SOURCE_DIR}/cmake/embedded_detection_error_model.h.in
+               ${CMAKE_BINARY_DIR}/generated/eval/embedded_detection_error_model.h @ONLY)
+
 # The readers and what they call while parsing, from lego_core, lego_sim,
 # lego_tracker and lego_eval: the option structs' Check() functions live beside
 # the code they configure. Everything else those files define (rendering,
@@ -114,6 +120,9 @@ set(LEGO_FUZZ_READER_SOURCES
     eval/regress/regression_gate.cpp
     eval/tune/tune_space.cpp
     eval/ablate/ablation_plan.cpp
+    eval/scoring/ball_scoring.cpp
+    eval/place/detection_error_model.cpp
+    eval/place/placement_spec.cpp
 )
 list(TRANSFORM LEGO_FUZZ_READER_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
 add_library(lego_fuzz_readers STATIC ${LEGO_FUZZ_READER_SOURCES})
