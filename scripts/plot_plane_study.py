@@ -77,7 +77,9 @@ def main():
         ax.set_xlabel(label)
         ax.set_ylabel("mean error (mph)")
         ax.legend(fontsize=7, ncol=2)
-    fig.suptitle(f"Plane vs 3D speed, {study['plays']} plays, estimate - truth at release; "
+    truth = ("truth at 50 ft (start_speed)" if study.get("truth_speed") == "start_50ft"
+             else "truth at release")
+    fig.suptitle(f"Plane vs 3D speed, {study['plays']} plays, estimate - {truth}; "
                  f"noise {study['pixel_noise_px']} px")
     fig.tight_layout()
     fig.savefig(out, dpi=110)

@@ -424,7 +424,9 @@ LayoutPrediction LayoutPredictor::Predict(const std::vector<int>& layout) const 
     out.release_speed_rms_mph = out.release_speed_sd_mph = out.release_speed_bias_rms_mph =
         out.plate_rms_in = kInf;
   }
-  out.feasible = fitted > 0 && out.fit_share >= spec_.min_fit_share;
+  out.feasible = fitted > 0 && out.fit_share >= spec_.min_fit_share &&
+                 out.pitcher_coverage >= spec_.min_pitcher_coverage &&
+                 out.batter_coverage >= spec_.min_batter_coverage;
   const double metric = spec_.objective == PlacementObjective::kReleaseSpeed
                             ? out.release_speed_rms_mph
                             : out.plate_rms_in;

@@ -92,6 +92,43 @@ TEST(LayoutSearch, FindsTheExhaustiveBestPair) {
   }
 }
 
+// Oracle: with a pitcher-coverage floor, the exhaustive best among the pairs
+// that hold a block seeing the pitcher (every third candidate) is ranked
+// first, and no listed layout lacks such a block.
+TEST(LayoutSearch, CoverageFloorsDecideFeasibility) {
+  RandomViews r(12, 2, 11);
+  r.spec.min_pitcher_coverage = 0.5;
+  for (auto& play : r.views) {
+    for (int c = 0; c < 12; ++c) play[c].pitcher_coverage = c % 3 == 0 ? 0.8 : 0.1;
+  }
+  const LayoutPredictor predictor(r.spec, r.plays, r.views);
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> best_pair;
+  for (int a = 0; a < 12; ++a) {
+    for (int b = a + 1; b < 12; ++b) {
+      if (a % 3 != 0 && b % 3 != 0) continue;
+      if ((r.candidates[a].position_m - r.candidates[b].position_m).norm() <
+          r.spec.min_separation_m) {
+        continue;
+      }
+      const double v = predictor.Predict({a, b}).release_speed_rms_mph;
+      if (v < best) {
+        best = v;
+        best_pair = {a, b};
+      }
+    }
+  }
+  EXPECT_FALSE(predictor.Predict({1, 2}).feasible);
+  const auto ranked = SearchLayouts(r.spec, r.candidates, predictor, 1);
+  ASSERT_FALSE(ranked.empty());
+  EXPECT_EQ(ranked[0].candidates, best_pair);
+  for (const auto& l : ranked) {
+    if (l.feasible) {
+      EXPECT_TRUE(l.candidates[0] % 3 == 0 || l.candidates[1] % 3 == 0);
+    }
+  }
+}
+
 // Oracle: adding a block adds information, so the best three-block layout
 // predicts no more error than the best pair.
 TEST(LayoutSearch, AThirdBlockNeverHurts) {

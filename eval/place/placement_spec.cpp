@@ -226,7 +226,8 @@ PlacementSpec PlacementSpecFromJson(const nlohmann::json& doc, const std::string
   }
   if (v.Has("objective")) {
     const JsonView o = v.Object("objective");
-    o.RequireOnlyKeys({"metric", "min_fit_share", "min_detections"});
+    o.RequireOnlyKeys({"metric", "min_fit_share", "min_detections", "min_pitcher_coverage",
+                       "min_batter_coverage"});
     const std::string metric = o.String("metric", "release_speed");
     if (metric == "release_speed") {
       spec.objective = PlacementObjective::kReleaseSpeed;
@@ -238,6 +239,11 @@ PlacementSpec PlacementSpecFromJson(const nlohmann::json& doc, const std::string
     spec.min_fit_share = o.NonNegativeDouble("min_fit_share", spec.min_fit_share);
     if (spec.min_fit_share > 1) o.Fail("min_fit_share", "expected a share in [0, 1]");
     spec.min_detections = o.NonNegativeDouble("min_detections", spec.min_detections);
+    for (auto [key, field] : {std::pair{"min_pitcher_coverage", &spec.min_pitcher_coverage},
+                              std::pair{"min_batter_coverage", &spec.min_batter_coverage}}) {
+      *field = o.NonNegativeDouble(key, 0.0);
+      if (*field > 1) o.Fail(key, "expected a share in [0, 1]");
+    }
   }
   spec.min_separation_m = v.NonNegativeDouble("min_separation_m", spec.min_separation_m);
   spec.top = v.Int("top", spec.top);

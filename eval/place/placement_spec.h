@@ -79,6 +79,10 @@ struct PlacementSpec {
   // the plays (every block with min_detections expected detections).
   double min_fit_share = 0.9;
   double min_detections = 6;
+  // And the best block's mean share of the pitcher's (first movement) and
+  // the batter's (events, bat) body joints visible at least these.
+  double min_pitcher_coverage = 0;
+  double min_batter_coverage = 0;
   // Mounts of one layout at least this far apart.
   double min_separation_m = 3;
   // How many ranked layouts to write, and how different each must be from

@@ -27,6 +27,11 @@ const Eigen::Vector3d kMidPitchM(0.0, 9.4, 1.2);
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
+// The speed the estimates are held against (PlaneStudyOptions::truth_speed).
+double TruthSpeedMps(const StudyPitch& pitch, const PlaneStudyOptions& options) {
+  return options.truth_speed == "start_50ft" ? pitch.start_speed_50ft_mps : pitch.release_speed_mps;
+}
+
 uint64_t NoiseKey(uint64_t seed, int play, int config, int side) {
   uint64_t k = SplitMix64(seed ^ Fnv1a64("plane_study/pixel_noise"));
   k = SplitMix64(k + static_cast<uint64_t>(play));
@@ -72,6 +77,8 @@ std::vector<StudyPitch> SampleStudyPitches(const nlohmann::json& family, const s
     p.release_time_s = play->ReleaseTime();
     p.release_m = flight.PositionAt(p.release_time_s);
     p.release_speed_mps = flight.VelocityAt(p.release_time_s).norm();
+    const std::optional<double> at_50ft = flight.TimeAtY(50 * kMetersPerFoot);
+    p.start_speed_50ft_mps = at_50ft ? flight.VelocityAt(*at_50ft).norm() : kNaN;
     const std::optional<double> crossing = flight.TimeAtY(PitchSpec::kPlateFrontYM);
     p.end_time_s = std::min(crossing ? *crossing : flight.EndTime(), play->BallInFlightUntil());
     p.plate_x_m = crossing ? flight.PositionAt(*crossing).x() : kNaN;
@@ -206,12 +213,12 @@ PlaneStudyResult RunPlaneStudy(const std::vector<StudyPitch>& pitches,
       rec.config = config;
       rec.side = side;
       rec.observations = static_cast<int>(tracks[r].size());
-      rec.truth_mph = MpsToMph(pitch.release_speed_mps);
+      rec.truth_mph = MpsToMph(TruthSpeedMps(pitch, options));
       const PlaneSpeedResult est =
           EstimatePlaneSpeed(tracks[r], camera, pitch.release_time_s, options.plane);
       rec.plane_mph = est.ok ? MpsToMph(est.release_speed_mps) : kNaN;
       rec.plane_error_mph =
-          est.ok ? ErrorMph(est.release_speed_mps, pitch.release_speed_mps) : kNaN;
+          est.ok ? ErrorMph(est.release_speed_mps, TruthSpeedMps(pitch, options)) : kNaN;
       rec.plane_reason = est.reason;
     }
     const std::vector<Camera> pair = {cameras[config * 2], cameras[config * 2 + 1]};
@@ -220,7 +227,7 @@ PlaneStudyResult RunPlaneStudy(const std::vector<StudyPitch>& pitches,
     if (!observations.empty()) {
       const PitchFxFitResult fit =
           FitPitchFx(observations, pair, fit_options, pitch.release_time_s);
-      if (fit.ok) multi = ErrorMph(fit.release_speed_mps, pitch.release_speed_mps);
+      if (fit.ok) multi = ErrorMph(fit.release_speed_mps, TruthSpeedMps(pitch, options));
       reason = fit.reason;
     } else {
       reason = "no observations";
@@ -294,7 +301,7 @@ PlaneStudyResult RunPlaneStudy(const std::vector<StudyPitch>& pitches,
         const PlaneSpeedResult est =
             EstimatePlaneSpeed(tracks[r], camera, pitches[play].release_time_s, plane);
         if (!est.ok) continue;
-        sum += ErrorMph(est.release_speed_mps, pitches[play].release_speed_mps);
+        sum += ErrorMph(est.release_speed_mps, TruthSpeedMps(pitches[play], options));
         ++count;
       }
       return count ? sum / count : kNaN;
@@ -336,7 +343,7 @@ nlohmann::json PlaneStudyJson(const PlaneStudyResult& result,
                               const PlaneStudyOptions& options) {
   std::vector<double> truth, rhp_x, lhp_x;
   for (const StudyPitch& p : pitches) {
-    truth.push_back(MpsToMph(p.release_speed_mps));
+    truth.push_back(MpsToMph(TruthSpeedMps(p, options)));
     (p.left_handed ? lhp_x : rhp_x).push_back(p.release_m.x());
   }
   auto mean = [](const std::vector<double>& v) {
@@ -390,6 +397,7 @@ nlohmann::json PlaneStudyJson(const PlaneStudyResult& result,
           {"seed", options.seed},
           {"pixel_noise_px", options.pixel_noise_px},
           {"pitcher_hand", options.pitcher_hand},
+          {"truth_speed", options.truth_speed},
           {"plane_speed",
            {{"plane_rotation_deg", options.plane.plane_rotation_deg},
             {"plane_offset_m", options.plane.plane_offset_m},

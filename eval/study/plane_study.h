@@ -27,7 +27,10 @@ struct StudyPitch {
   double release_time_s = 0;
   // Observations are made up to here (the plate crossing, or contact if earlier).
   double end_time_s = 0;
-  double release_speed_mps = 0;  // |v| at the release: the truth of both estimates
+  double release_speed_mps = 0;  // |v| at the release
+  // |v| where the ball is 50 ft from the plate: PITCHf/x's start_speed, what
+  // MLBAM's labels gave before Statcast (NaN when the flight never gets there).
+  double start_speed_50ft_mps = 0;
   Eigen::Vector3d release_m = Eigen::Vector3d::Zero();
   double plate_x_m = 0;  // x where the ball crosses the front of the plate
 };

@@ -33,6 +33,8 @@ void PlaneStudyOptions::Check() const {
   check.NonNegative("pixel_noise_px", pixel_noise_px);
   check(pitcher_hand == "family" || pitcher_hand == "right" || pitcher_hand == "left",
         "pitcher_hand", "\"family\", \"right\" or \"left\"");
+  check(truth_speed == "release" || truth_speed == "start_50ft", "truth_speed",
+        "\"release\" or \"start_50ft\"");
   check(std::isfinite(shift_min_m) && shift_min_m < 0, "shift_min_m", "finite and < 0");
   check(std::isfinite(shift_max_m) && shift_max_m > 0, "shift_max_m", "finite and > 0");
   check.Positive("shift_tolerance_m", shift_tolerance_m);
@@ -173,7 +175,8 @@ PlaneStudyOptions ParsePlaneStudySpec(const nlohmann::json& doc, const std::stri
   if (!doc.is_object()) root.Fail("", "expected a JSON object (legotracker.plane_study_spec/1)");
   root.RequireFormat("legotracker.plane_study_spec/1");
   root.RequireOnlyKeys({"format", "scene", "plays", "seed", "pixel_noise_px", "pitcher_hand",
-                        "plane_speed", "shift_search_m", "shift_tolerance_m", "configs", "sweep"});
+                        "truth_speed", "plane_speed", "shift_search_m", "shift_tolerance_m",
+                        "configs", "sweep"});
   PlaneStudyOptions o;
   if (root.Has("scene")) {
     const std::filesystem::path scene = root.String("scene");
@@ -190,6 +193,10 @@ PlaneStudyOptions ParsePlaneStudySpec(const nlohmann::json& doc, const std::stri
   o.pitcher_hand = root.String("pitcher_hand", o.pitcher_hand);
   if (o.pitcher_hand != "family" && o.pitcher_hand != "right" && o.pitcher_hand != "left") {
     root.Fail("pitcher_hand", "expected \"family\", \"right\" or \"left\"");
+  }
+  o.truth_speed = root.String("truth_speed", o.truth_speed);
+  if (o.truth_speed != "release" && o.truth_speed != "start_50ft") {
+    root.Fail("truth_speed", "expected \"release\" or \"start_50ft\"");
   }
   if (root.Has("plane_speed")) {
     const JsonView p = root.Object("plane_speed");

@@ -49,6 +49,11 @@ struct PlaneStudyOptions {
   // with that hand (the family's "/play/pitcher/hand" replaced), e.g. a data
   // set of right-handers only.
   std::string pitcher_hand = "family";
+  // The truth both estimates are held against: "release" (|v| at the
+  // release, Statcast's release_speed) or "start_50ft" (|v| at 50 ft,
+  // PITCHf/x's start_speed). The estimates stay release speeds either way,
+  // so "start_50ft" shows what labels of the older kind do to the errors.
+  std::string truth_speed = "release";
   uint64_t seed = 1;
   // Standard deviation of the Gaussian noise added to each pixel coordinate.
   double pixel_noise_px = 0.5;

@@ -199,6 +199,33 @@ TEST(PlaneStudy, SampledPlaysGiveIdenticalResultsWithOneAndTwoThreadsAndHaveBoth
   }
 }
 
+// Oracle: the ball slows down in flight, so |v| at 50 ft (PITCHf/x's
+// start_speed, the ball's own velocity from the flight) lies below the
+// release speed; held against it, every estimate's error grows by exactly
+// that difference (the estimates themselves do not change).
+TEST(PlaneStudy, AStartSpeedTruthShiftsEveryErrorByTheDrop) {
+  PlaneStudyOptions o =
+      ParsePlaneStudySpec(ParseJsonText(DefaultPlaneStudySpecText(), "default"), "default");
+  o.configs.resize(1);
+  const std::vector<StudyPitch> p = SampledPitches(6);
+  const PlaneStudyResult at_release = RunPlaneStudy(p, o);
+  o.truth_speed = "start_50ft";
+  const PlaneStudyResult at_50ft = RunPlaneStudy(p, o);
+  ASSERT_EQ(at_release.records.size(), at_50ft.records.size());
+  for (size_t i = 0; i < at_release.records.size(); ++i) {
+    const StudyPitch& pitch = p[at_release.records[i].play];
+    const double drop_mph = MpsToMph(pitch.release_speed_mps - pitch.start_speed_50ft_mps);
+    EXPECT_GT(drop_mph, 0.1) << i;
+    EXPECT_NEAR(at_50ft.records[i].truth_mph, MpsToMph(pitch.start_speed_50ft_mps), 1e-9);
+    EXPECT_NEAR(at_50ft.records[i].plane_error_mph - at_release.records[i].plane_error_mph,
+                drop_mph, 1e-9)
+        << i;
+    EXPECT_NEAR(at_50ft.records[i].multi_error_mph - at_release.records[i].multi_error_mph,
+                drop_mph, 1e-9)
+        << i;
+  }
+}
+
 TEST(PlaneStudy, PitcherHandOverridesTheFamilysHand) {
   const std::string name = "<embedded default.json>";
   const nlohmann::json family = ParseJsonText(EmbeddedDefaultSceneText(), name);
@@ -252,6 +279,8 @@ TEST(PlaneStudySpec, BadInputNamesTheFileTheFieldAndWhatWasExpected) {
   ExpectSpecError(R"({"format": "legotracker.scene/1"})", {"format"});
   ExpectSpecError(head + R"("plays": 3})", {"configs", "at least one"});
   ExpectSpecError(head + R"("pitcher_hand": "both", "plays": 3})", {"pitcher_hand", "\"right\""});
+  ExpectSpecError(head + R"("truth_speed": "statcast", "plays": 3})",
+                  {"truth_speed", "start_50ft"});
 }
 
 }  // namespace
