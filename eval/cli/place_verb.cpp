@@ -223,37 +223,43 @@ void RunPlace(const PlaceArgs& args) {
     }
   }
   const std::vector<int> best_blocks = ranked[0].candidates;
-  const std::vector<PlacementMap> maps = {
-      {"predicted release-speed RMS with a second block (first: 1)",
-       "mph",
-       second_speed,
-       true,
-       {first}},
-      {"predicted plate-location RMS with a second block (first: 1)",
-       "in",
-       second_plate,
-       true,
-       {first}},
-      {"triangulation angle with the first block (1)", "deg", second_angle, false, {first}},
-      {"ball visible in flight (share of frames), best layout circled", "", visible_share, false,
-       best_blocks},
-      {"ball image diameter (mean over visible frames)", "px", diameter, false, best_blocks},
-      {"ball motion per frame", "px", motion, false, best_blocks},
-      {"ball blur streak", "px", blur, true, best_blocks},
-      {"pitcher's joints visible in the delivery (share)", "", pitcher, false, best_blocks},
-      {"batter's joints visible in the pitch (share)", "", batter, false, best_blocks}};
-  const std::vector<std::string> map_names = {"map_second_block_release_speed.png",
-                                              "map_second_block_plate.png",
-                                              "map_second_block_angle.png",
-                                              "map_ball_visible_share.png",
-                                              "map_ball_diameter.png",
-                                              "map_ball_motion.png",
-                                              "map_ball_blur.png",
-                                              "map_pitcher_coverage.png",
-                                              "map_batter_coverage.png"};
-  for (size_t m = 0; m < maps.size(); ++m) {
-    WriteBgrPng(stage.Path((dir / map_names[m]).string()), DrawPlacementMap(candidates, maps[m]));
+  // Each map with its file name.
+  const std::vector<std::pair<std::string, PlacementMap>> maps = {
+      {"map_second_block_release_speed.png",
+       {"predicted release-speed RMS with a second block (first: 1)",
+        "mph",
+        second_speed,
+        true,
+        {first}}},
+      {"map_second_block_release_speed_sd.png",
+       {"predicted release-speed sd (2D noise only) with a second block (first: 1)",
+        "mph",
+        second_sd,
+        true,
+        {first}}},
+      {"map_second_block_plate.png",
+       {"predicted plate-location RMS with a second block (first: 1)",
+        "in",
+        second_plate,
+        true,
+        {first}}},
+      {"map_second_block_angle.png",
+       {"triangulation angle with the first block (1)", "deg", second_angle, false, {first}}},
+      {"map_ball_visible_share.png",
+       {"ball visible in flight (share of frames), best layout circled", "", visible_share, false,
+        best_blocks}},
+      {"map_ball_diameter.png",
+       {"ball image diameter (mean over visible frames)", "px", diameter, false, best_blocks}},
+      {"map_ball_motion.png", {"ball motion per frame", "px", motion, false, best_blocks}},
+      {"map_ball_blur.png", {"ball blur streak", "px", blur, true, best_blocks}},
+      {"map_pitcher_coverage.png",
+       {"pitcher's joints visible in the delivery (share)", "", pitcher, false, best_blocks}},
+      {"map_batter_coverage.png",
+       {"batter's joints visible in the pitch (share)", "", batter, false, best_blocks}}};
+  for (const auto& [name, map] : maps) {
+    WriteBgrPng(stage.Path((dir / name).string()), DrawPlacementMap(candidates, map));
   }
+
   if (!measured.empty()) {
     std::ofstream csv(stage.Path((dir / "verification.csv").string()));
     csv << "rank,predicted_release_speed_rms_mph,measured_release_speed_rms_mph,ratio,"

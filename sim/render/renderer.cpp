@@ -2268,11 +2268,11 @@ std::vector<std::vector<PointVisibility>> StadiumRenderer::PointsVisibleFromCame
     const auto other = FrameExposureUnion(cameras[c], frame);
     if (std::abs(other.first - exposure.first) > 1e-12 ||
         std::abs(other.second - exposure.second) > 1e-12) {
-      throw InputError(Indexed("PointsVisibleFromCameras.cameras", c),
-                       fmt::format("must expose frame {} over the same interval as cameras[0] "
-                                   "([{:f}, {:f}] s), got [{:f}, {:f}] s",
-                                   frame, exposure.first, exposure.second, other.first,
-                                   other.second));
+      throw InputError(
+          Indexed("PointsVisibleFromCameras.cameras", c),
+          fmt::format("must expose frame {} over the same interval as cameras[0] "
+                      "([{:f}, {:f}] s), got [{:f}, {:f}] s",
+                      frame, exposure.first, exposure.second, other.first, other.second));
     }
   }
   const Impl& im = *impl_;

@@ -1109,8 +1109,8 @@ TEST(Visibility, SurfaceHeightFollowsFieldMoundAndStands) {
     stadium.crowd_occupancy = occupancy;
     const StadiumRenderer renderer(stadium, RenderOptions(), 30);
     // (The infield grass lies 6 mm up, above the dirt, against z-fighting.)
-  EXPECT_NEAR(renderer.SurfaceHeightAt(6, 8), 0.006, 1e-4);
-  EXPECT_NEAR(renderer.SurfaceHeightAt(40, 60), 0.0, 1e-4);
+    EXPECT_NEAR(renderer.SurfaceHeightAt(6, 8), 0.006, 1e-4);
+    EXPECT_NEAR(renderer.SurfaceHeightAt(40, 60), 0.0, 1e-4);
     EXPECT_NEAR(renderer.SurfaceHeightAt(0, MoundGeometry::kRubberFrontYM + 0.1),
                 MoundGeometry::kRubberTopZM, 2e-3);
     double highest = 0, previous = 0;
