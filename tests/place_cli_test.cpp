@@ -37,8 +37,21 @@ nlohmann::json TinySpec() {
 
 TEST(CliPlace, WritesRankedLayoutsScenesMapsAndAVerification) {
   const fs::path dir = FreshDir("place");
+  // A one-cell detection model (every visible ball found within 0.5 px):
+  // the small images here would be below what the shipped model detects.
+  std::ofstream(dir / "model.json") << nlohmann::json{
+      {"format", "legotracker.detection_error_model/1"},
+      {"radius_edges_px", {0, 100}},
+      {"blur_edges_px", {0, 1000}},
+      {"min_samples", 1},
+      {"cells",
+       {{{{"frames", 100}, {"detections", 100}, {"sigma_px", 0.5}, {"detect_share", 1.0}}}}},
+      {"provenance",
+       nlohmann::json::object()}}.dump();
+  nlohmann::json doc = TinySpec();
+  doc["detection_error_model"] = "model.json";
   const fs::path spec = dir / "spec.json";
-  std::ofstream(spec) << TinySpec().dump();
+  std::ofstream(spec) << doc.dump();
   const fs::path out = dir / "out";
   const CommandResult r =
       RunCli("place " + spec.string() + " --out " + out.string() + " --verify 1 --verify-plays 1 " +
@@ -50,7 +63,14 @@ TEST(CliPlace, WritesRankedLayoutsScenesMapsAndAVerification) {
   const nlohmann::json& layouts = result["layouts"];
   ASSERT_GE(layouts.size(), 1u);
   ASSERT_LE(layouts.size(), 3u);
+  // Feasible layouts first, by objective; the infeasible (objective null) after.
+  ASSERT_TRUE(layouts[0]["feasible"].get<bool>()) << layouts.dump(1);
   for (size_t i = 1; i < layouts.size(); ++i) {
+    if (!layouts[i]["feasible"].get<bool>()) {
+      EXPECT_TRUE(layouts[i]["objective"].is_null());
+      continue;
+    }
+    ASSERT_TRUE(layouts[i - 1]["feasible"].get<bool>());
     EXPECT_LE(layouts[i - 1]["objective"].get<double>(), layouts[i]["objective"].get<double>());
   }
   // The scene fragment is a scene whose blocks are the layout's cameras,
