@@ -36,19 +36,6 @@ void CheckEdges(const std::vector<double>& edges, const std::string& name) {
   }
 }
 
-std::vector<double> ReadEdges(const JsonView& v, const std::string& key) {
-  const JsonView arr = v.Array(key);
-  std::vector<double> out;
-  for (size_t i = 0; i < arr.Size(); ++i) {
-    const nlohmann::json& e = arr.value()[i];
-    if (!e.is_number() || !std::isfinite(e.get<double>())) {
-      arr.Fail(std::to_string(i), "expected a finite number");
-    }
-    out.push_back(e.get<double>());
-  }
-  return out;
-}
-
 }  // namespace
 
 void DetectionErrorModel::Check() const {
@@ -147,8 +134,8 @@ DetectionErrorModel DetectionErrorModel::FromJson(const nlohmann::json& doc,
   v.RequireOnlyKeys(
       {"format", "radius_edges_px", "blur_edges_px", "min_samples", "cells", "provenance"});
   DetectionErrorModel m;
-  m.radius_edges_px = ReadEdges(v, "radius_edges_px");
-  m.blur_edges_px = ReadEdges(v, "blur_edges_px");
+  m.radius_edges_px = v.DoubleArray("radius_edges_px");
+  m.blur_edges_px = v.DoubleArray("blur_edges_px");
   m.min_samples = v.PositiveInt("min_samples");
   if (v.Has("provenance")) m.provenance = v.Object("provenance").value();
   const JsonView rows = v.Array("cells");

@@ -22,16 +22,8 @@ constexpr const char* kFormat = "legotracker.placement/1";
 constexpr size_t kMaxMountPoints = 20000;
 
 std::vector<double> NumberList(const JsonView& v, const std::string& key) {
-  const JsonView arr = v.Array(key);
-  if (arr.Size() == 0) v.Fail(key, "expected a non-empty array of numbers");
-  std::vector<double> out;
-  for (size_t i = 0; i < arr.Size(); ++i) {
-    const nlohmann::json& e = arr.value()[i];
-    if (!e.is_number() || !std::isfinite(e.get<double>())) {
-      arr.Fail(std::to_string(i), "expected a finite number");
-    }
-    out.push_back(e.get<double>());
-  }
+  std::vector<double> out = v.DoubleArray(key);
+  if (out.empty()) v.Fail(key, "expected a non-empty array of numbers");
   return out;
 }
 

@@ -351,6 +351,19 @@ std::vector<double> JsonView::Doubles(const std::string& key, size_t expected_si
   return out;
 }
 
+std::vector<double> JsonView::DoubleArray(const std::string& key) const {
+  const auto& j = Member(key, "an array of finite numbers");
+  if (!j.is_array()) Fail(key, "expected an array of finite numbers");
+  std::vector<double> out;
+  for (size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) {
+      Fail(fmt::format("{}/{}", key, i), "expected a finite number");
+    }
+    out.push_back(j[i].get<double>());
+  }
+  return out;
+}
+
 Eigen::Vector3d JsonView::Vector3(const std::string& key) const {
   const auto v = Doubles(key, 3);
   return Eigen::Vector3d(v[0], v[1], v[2]);

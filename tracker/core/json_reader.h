@@ -86,6 +86,8 @@ class JsonView {
   // Array of exactly N finite numbers.
   Eigen::Vector3d Vector3(const std::string& key) const;
   std::vector<double> Doubles(const std::string& key, size_t expected_size) const;
+  // Array of any number of finite numbers (possibly none).
+  std::vector<double> DoubleArray(const std::string& key) const;
   // A 3x3 matrix written as three rows of three finite numbers.
   Eigen::Matrix3d Matrix3(const std::string& key) const;
 

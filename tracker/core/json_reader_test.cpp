@@ -240,6 +240,17 @@ TEST(JsonView, ElementPathsIndexArrays) {
   EXPECT_THAT(out_of_range, HasSubstr("b.json:/blocks"));
 }
 
+TEST(JsonView, DoubleArrayTakesAnyLengthOfFiniteNumbers) {
+  const nlohmann::json doc = {
+      {"a", {0, 1.5, -2}}, {"e", nlohmann::json::array()}, {"s", {1, "x"}}, {"o", {{"k", 1}}}};
+  const JsonView v(doc, "d.json");
+  EXPECT_EQ(v.DoubleArray("a"), (std::vector<double>{0, 1.5, -2}));
+  EXPECT_TRUE(v.DoubleArray("e").empty());
+  EXPECT_THAT(InputErrorText([&] { v.DoubleArray("s"); }), HasSubstr("d.json:/s/1"));
+  EXPECT_THAT(InputErrorText([&] { v.DoubleArray("o"); }), HasSubstr("d.json:/o"));
+  EXPECT_THAT(InputErrorText([&] { v.DoubleArray("missing"); }), HasSubstr("d.json:/missing"));
+}
+
 TEST(JsonView, IntOutsideIntRangeIsRejectedNotWrapped) {
   const nlohmann::json doc = nlohmann::json::parse(
       R"({"max": 2147483647, "min": -2147483648, "w": 4294967297, "n": -3000000000})");
