@@ -12,16 +12,13 @@
 #include "sim/render/render_job.h"
 #include "sim/render/renderer.h"
 #include "sim/scene/play.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/input_error.h"
 
 namespace lego {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 }  // namespace
 

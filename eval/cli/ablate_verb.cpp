@@ -12,6 +12,7 @@
 #include "eval/sets/scene_set.h"
 #include "eval/sets/set_scoring.h"
 #include "tracker/core/decoded_video_cache.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"
@@ -81,7 +82,7 @@ Action AddAblateVerb(CLI::App& app) {
                           " variant " + v.name});
       const std::vector<ScoredPlay> plays = ScoreSceneSet(set, options);
       results.push_back({v.name, GateMetricsFromSummary(SummarizeScoredPlays(plays, tolerances))});
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double s = SecondsSince(t0);
       spdlog::info(
           "ablate: variant {}/{} ({}) done, {:.0f} s elapsed, ETA {:.0f} s", i + 1,
           plan.variants.size(), v.name, s,

@@ -14,6 +14,7 @@
 #include "eval/place/placement_spec.h"
 #include "eval/place/placement_verification.h"
 #include "eval/sets/render_cache.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/image_io.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
@@ -28,10 +29,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 double HfovDeg(const Camera& c) { return 2 * std::atan(0.5 * c.width / c.fx) * 180 / kPi; }
 

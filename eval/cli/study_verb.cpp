@@ -12,6 +12,7 @@
 #include "eval/study/plane_study.h"
 #include "eval/study/plane_study_spec.h"
 #include "sim/scene/scene.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"
@@ -65,7 +66,7 @@ void RunStudyPlane(const std::string& spec_file, int plays, int64_t seed, const 
   const PlaneStudyResult result = RunPlaneStudy(pitches, options);
   nlohmann::json study = PlaneStudyJson(result, pitches, options);
   study["spec"] = spec_name;
-  study["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  study["seconds"] = SecondsSince(t0);
   WriteJsonFileAtomic(stage.Path("study.json"), study);
   WriteTextFileAtomic(stage.Path("plane_study.csv"), PlaneStudyCsv(result, pitches));
   WriteJsonFileAtomic(stage.Path("spec.json"), spec_doc);

@@ -17,6 +17,7 @@
 #include "eval/sets/set_scoring.h"
 #include "eval/tune/tune_search.h"
 #include "eval/tune/tune_space.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
 #include "tracker/core/output_stage.h"
@@ -162,9 +163,7 @@ struct TuneRun {
 TuneRun RunTrials(const TuneInputs& in, TuneMethod method, int max_trials, uint64_t seed) {
   TuneRun run;
   const auto t0 = std::chrono::steady_clock::now();
-  auto minutes = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
-  };
+  auto minutes = [&] { return SecondsSince(t0) / 60; };
   std::map<std::string, SetEvaluation> memo;
   auto evaluate = [&](const std::vector<double>& point) {
     const nlohmann::json overlay = in.space.OverlayAt(point);

@@ -10,6 +10,7 @@
 #include "eval/sets/render_cache.h"
 #include "eval/sets/scene_air_density.h"
 #include "sim/truth/truth.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/parallel.h"
 #include "tracker/pipeline/track_job.h"
@@ -19,10 +20,6 @@ namespace lego {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // The scene's own tracker_options first, then the set-wide overlays.
 TrackerOptionsSource PlayOptions(const SetScene& play, const SetScoringOptions& options) {

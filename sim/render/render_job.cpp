@@ -15,6 +15,7 @@
 #include "sim/sensors/pose_detector_model.h"
 #include "tracker/core/cameras_io.h"
 #include "tracker/core/detections_io.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/image_io.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/json_reader.h"
@@ -63,10 +64,6 @@ Eigen::Vector3f CapsuleColor(const TeamColors& c, int a, int b) {
 }
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The start hint of one block, as the paper's metadata gives it: the true
 // boxes of pitcher and batter in the first frame where both are mostly (half

@@ -3,15 +3,13 @@
 #include <chrono>
 
 #include "tracker/ball/fmoc.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/roles.h"
 
 namespace lego {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "tracker/ball/pitch_track_selection.h"
 #include "tracker/core/cameras_io.h"
 #include "tracker/core/detections_io.h"
+#include "tracker/core/elapsed.h"
 #include "tracker/core/input_error.h"
 #include "tracker/core/openpose_io.h"
 #include "tracker/core/video_reader.h"
@@ -20,10 +21,6 @@ namespace lego {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 void CheckVideoMatchesCamera(const std::string& video, const VideoInfo& info, const Camera& cam,
                              const std::string& cameras_file) {
