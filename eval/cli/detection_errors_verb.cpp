@@ -25,7 +25,7 @@ struct DetectionErrorArgs {
 
 void RunDetectionErrors(const DetectionErrorArgs& args) {
   std::vector<DetectionSample> samples;
-  nlohmann::json provenance = {{"sets", args.sets}, {"plays", 0}, {"blocks", 0}};
+  int plays = 0, blocks = 0;
   const BallScoringOptions scoring;
   for (const std::string& file : args.sets) {
     const SceneSet set = LoadSceneSet(file);
@@ -45,15 +45,12 @@ void RunDetectionErrors(const DetectionErrorArgs& args) {
     };
     const std::vector<ScoredPlay> scored = ScoreSceneSet(set, options);
     for (const auto& s : per_play) samples.insert(samples.end(), s.begin(), s.end());
-    provenance["plays"] = provenance["plays"].get<int>() + static_cast<int>(scored.size());
-    for (const ScoredPlay& p : scored) {
-      provenance["blocks"] =
-          provenance["blocks"].get<int>() + static_cast<int>(p.scores.at("blocks").size());
-    }
+    plays += static_cast<int>(scored.size());
+    for (const ScoredPlay& p : scored) blocks += static_cast<int>(p.scores.at("blocks").size());
   }
   DetectionErrorModel model = FitDetectionErrorModel(samples, DetectionErrorModel{});
-  provenance["frames"] = samples.size();
-  model.provenance = provenance;
+  model.provenance = {
+      {"sets", args.sets}, {"plays", plays}, {"blocks", blocks}, {"frames", samples.size()}};
   model.Check();
   const fs::path parent = fs::path(args.out).parent_path();
   if (!parent.empty()) fs::create_directories(parent);
@@ -61,22 +58,19 @@ void RunDetectionErrors(const DetectionErrorArgs& args) {
   fmt::print(
       "detection errors from {} frames of {} plays: per cell sigma_px / detect_share "
       "(frames)\n",
-      samples.size(), provenance["plays"].get<int>());
+      samples.size(), plays);
+  // A bin's range; the last holds everything from its lower edge up.
+  auto bin_label = [](const std::vector<double>& edges, size_t i) {
+    return i + 2 < edges.size() ? fmt::format("{:g}-{:g}", edges[i], edges[i + 1])
+                                : fmt::format(">={:g}", edges[i]);
+  };
   fmt::print("{:>12}", "radius\\blur");
-  for (size_t b = 0; b + 1 < model.blur_edges_px.size() + 1; ++b) {
-    const std::string label =
-        b + 1 < model.blur_edges_px.size()
-            ? fmt::format("{:g}-{:g}", model.blur_edges_px[b], model.blur_edges_px[b + 1])
-            : fmt::format(">{:g}", model.blur_edges_px[b]);
-    if (b < model.cells[0].size()) fmt::print("  {:>16}", label);
+  for (size_t b = 0; b + 1 < model.blur_edges_px.size(); ++b) {
+    fmt::print("  {:>16}", bin_label(model.blur_edges_px, b));
   }
   fmt::print("\n");
   for (size_t r = 0; r < model.cells.size(); ++r) {
-    const std::string label =
-        r + 1 < model.radius_edges_px.size() - 1
-            ? fmt::format("{:g}-{:g}", model.radius_edges_px[r], model.radius_edges_px[r + 1])
-            : fmt::format(">{:g}", model.radius_edges_px[r]);
-    fmt::print("{:>12}", label);
+    fmt::print("{:>12}", bin_label(model.radius_edges_px, r));
     for (const auto& c : model.cells[r]) {
       fmt::print("  {:>16}",
                  c.frames ? fmt::format("{:.2f}/{:.2f} ({})", c.sigma_px, c.detect_share, c.frames)

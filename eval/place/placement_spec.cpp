@@ -341,17 +341,11 @@ std::optional<Camera> AimedCamera(const PlacementSpec& spec, const PlacementCame
 nlohmann::json CandidateBlockJson(const PlacementSpec& spec, const PlacementCandidate& candidate,
                                   const std::string& name) {
   const PlacementCameraModel& model = spec.cameras[candidate.model];
-  const Camera& c = candidate.camera;
-  nlohmann::json block = {{"name", name},
-                          {"cam_from_world", CamFromWorldToJson(c.cam_from_world)},
-                          {"width_px", c.width},
-                          {"height_px", c.height},
-                          {"K", {{c.fx, 0.0, c.cx}, {0.0, c.fy, c.cy}, {0.0, 0.0, 1.0}}},
-                          {"distortion", c.distortion},
-                          {"fps", c.fps},
-                          {"shutter_s", c.shutter_s},
-                          {"clock_offset_s", 0.0},
-                          {"rolling_shutter_s", c.rolling_shutter_s}};
+  // A scene block takes exactly the keys cameras.json writes for a block
+  // whose clock is known.
+  Camera camera = candidate.camera;
+  camera.name = name;
+  nlohmann::json block = CameraToJson(camera);
   if (!model.effects.is_null()) block["effects"] = model.effects;
   if (!model.calibration_error.is_null()) block["calibration_error"] = model.calibration_error;
   return block;

@@ -341,14 +341,7 @@ std::vector<double> JsonView::Doubles(const std::string& key, size_t expected_si
   const std::string expected = fmt::format("an array of {} finite numbers", expected_size);
   const auto& j = Member(key, expected.c_str());
   if (!j.is_array() || j.size() != expected_size) Fail(key, "expected " + expected);
-  std::vector<double> out;
-  for (size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) {
-      Fail(fmt::format("{}/{}", key, i), "expected a finite number");
-    }
-    out.push_back(j[i].get<double>());
-  }
-  return out;
+  return DoubleArray(key);
 }
 
 std::vector<double> JsonView::DoubleArray(const std::string& key) const {
